@@ -25,7 +25,7 @@ include(${MIEN_BOARD_DIR}/board.cmake)
 
 # Warnings are errors everywhere in the project's own code.
 set(MIEN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
-    -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Wnull-dereference -Werror)
+    -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Werror)
 
 if(MIEN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)

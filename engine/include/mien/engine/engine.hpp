@@ -1,0 +1,211 @@
+// The engine: per-channel concatenation (paper §5.2, paper-notes §3), the
+// cross-channel resolver with its Dmin− lookahead (paper §6, paper-notes §5),
+// and the frame ring the consumer drains.
+//
+// Streaming model. Each step() advances the *head* tick h by one and, once the
+// lookahead is primed, emits the frame of tick k = h − L, where L is the
+// longest Dmin− in ticks. At h the engine evaluates every channel only to
+// learn which parameters are *blocked* there (paper-notes §5: the test uses
+// the channels' own curves) and stores those block masks in a lookahead ring;
+// at k it evaluates the channels again for their values and applies
+// aF = min(F, Ψ←, Ψ→), Ψ→ being known because the blocks up to k + L are.
+// Evaluating twice costs less RAM than a delay line of 240 curve values per
+// tick (the masks are 48 bytes a tick).
+//
+// Feeding. The caller adds each channel's movements in order of start before
+// the head reaches them: every movement with start <= next_head_tick() must be
+// added before the next step(). Only the movements still needed are kept
+// (the one playing at k and those starting up to h), so a script of hours
+// plays in fixed memory; more than SlotsPerChannel at once is
+// Status::capacity_exceeded, never a silent drop.
+#pragma once
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "mien/engine/channel.hpp"
+#include "mien/engine/conflicts.hpp"
+#include "mien/engine/fixed.hpp"
+#include "mien/engine/params.hpp"
+#include "mien/engine/ring.hpp"
+#include "mien/engine/rng.hpp"
+#include "mien/engine/status.hpp"
+
+namespace mien {
+
+// One atomic movement (paper §4) on one channel, times in ticks.
+struct MovementSpec {
+  Channel channel = Channel::emotion;
+  Tick start = 0;   // Ts
+  Tick end = 0;     // Te (exclusive: the value is 0 at Te)
+  Tick onset = 0;   // Do
+  Tick offset = 0;  // Dr
+  std::array<q14_storage, kParamCount> target{};  // PV_p, Q14; 0 where unused
+  std::uint32_t id = 0;  // the caller's tag (the front-end puts the source line here)
+};
+
+struct EngineConfig {
+  std::uint16_t tick_hz = 100;
+  Priority priority = kDefaultPriority;  // high to low
+  q14 threshold = 164;                   // activation ε, Q14 (164/16384 = 0.0100)
+  std::array<Tick, kParamCount> dmin_onset{};   // Dmin+ per parameter, ticks
+  std::array<Tick, kParamCount> dmin_offset{};  // Dmin− per parameter, ticks
+  ConflictTable conflicts = kDefaultConflicts;
+  std::uint64_t seed = 0;
+
+  // Defaults of paper-notes §5 at a given tick rate: Dmin± = 0.3 s.
+  static constexpr EngineConfig at_rate(std::uint16_t hz) {
+    EngineConfig c;
+    c.tick_hz = hz;
+    const Tick d = static_cast<Tick>((3 * static_cast<std::int32_t>(hz) + 5) / 10);
+    for (auto& v : c.dmin_onset) v = d;
+    for (auto& v : c.dmin_offset) v = d;
+    return c;
+  }
+};
+
+// One output frame: all 40 parameters at one tick, Q14.
+struct Frame {
+  Tick tick = 0;
+  std::array<q14_storage, kParamCount> value{};
+};
+
+// A movement as the engine keeps it once admitted.
+struct MovementSlot {
+  Tick start, end, onset, offset;
+  Tick prev_offset;                         // Dr of the movement before (overlap only)
+  std::uint32_t recip_onset, recip_offset;  // reciprocal_q31 of Do, Dr
+  std::uint32_t recip_prev_offset;          // of Dr of the movement before (the fall's curve)
+  q14 rise_at_release;                      // 2^(x/Do) at x = Te − Dr − Ts (transition value there)
+  q14 fall_at_release;                      // 2^(−x/Dr_prev) at the same x
+  std::uint64_t mask;       // parameters this piece drives: target != 0 or starting value != 0
+  std::uint64_t rise_mask;  // overlap only: parameters that rise (h < PV); the rest fall
+  bool overlap;             // started before the previous movement ended (Ts2 < Te1)
+  std::uint32_t id;
+  std::array<q14_storage, kParamCount> target;  // PV, Q14
+  std::array<q14_storage, kParamCount> from;    // h = channel curve at Ts (overlap only), Q14
+};
+
+// Block masks of one tick: bit p of blocked[c] = p blocked in channel c.
+struct LookaheadEntry {
+  std::array<std::uint64_t, kChannelCount> blocked;
+};
+
+// Curve values of all channels at one tick (scratch, Q14) with per-channel
+// masks of the parameters that may be non-zero.
+struct ChannelValues {
+  std::array<std::array<q14, kParamCount>, kChannelCount> value;
+  std::array<std::uint64_t, kChannelCount> mask;
+};
+
+class EngineCore {
+ public:
+  EngineCore(const EngineCore&) = delete;
+  EngineCore& operator=(const EngineCore&) = delete;
+
+  // Resets all state. Errors: invalid_config (tick_hz 0, threshold outside
+  // (0, 1), a Dmin outside [0, capacity], priority not a permutation, a
+  // conflict pair outside 1..19).
+  Status configure(const EngineConfig& config);
+
+  // Errors: invalid_movement (end <= start, negative or too long durations,
+  // onset + offset > end − start, a target outside its range), out_of_order
+  // / nested_movement (paper §5.2), late_movement (start < next_head_tick()),
+  // capacity_exceeded.
+  Status add_movement(const MovementSpec& m);
+
+  // Movements starting at or before this tick must be added before step().
+  Tick next_head_tick() const { return head_; }
+  // The tick of the next frame step() will emit.
+  Tick next_emit_tick() const { return head_ - lookahead_; }
+  Tick lookahead_ticks() const { return lookahead_; }
+
+  // Advances one tick; emits one frame into frames() once primed.
+  // ring_full: nothing was done, drain frames() first.
+  Status step();
+
+  RingBufferBase<Frame>& frames() { return *frames_; }
+  Pcg32& rng() { return rng_; }
+  const EngineConfig& config() const { return config_; }
+  std::size_t slots_per_channel() const { return slots_per_channel_; }
+  std::size_t movements_held(Channel c) const { return count_[index(c)]; }
+
+  // The channel curve F_p(t, c) before cross-channel resolution (paper-notes
+  // §3), for tests and tools; valid for t at or after next_emit_tick().
+  q14 channel_value(Channel c, Param p, Tick t) const;
+
+ protected:
+  EngineCore(MovementSlot* slots, std::size_t slots_per_channel, LookaheadEntry* lookahead,
+             std::size_t lookahead_capacity, RingBufferBase<Frame>& frames)
+      : slots_(slots),
+        slots_per_channel_(slots_per_channel),
+        lookahead_ring_(lookahead),
+        lookahead_capacity_(lookahead_capacity),
+        frames_(&frames) {}
+  ~EngineCore() = default;
+
+ private:
+  static constexpr Tick kNone = -0x7FFFFFFF;  // "no such tick"
+
+  MovementSlot& slot(std::size_t c, std::size_t i) const {
+    return slots_[c * slots_per_channel_ + (first_[c] + i) % slots_per_channel_];
+  }
+  const MovementSlot* piece_at(std::size_t c, Tick t) const;
+  void evaluate_channels(Tick t, ChannelValues& out) const;
+  void find_next_block(std::size_t c, std::size_t p, Tick after);
+  void retire(Tick next_emit);
+
+  MovementSlot* slots_;
+  std::size_t slots_per_channel_;
+  LookaheadEntry* lookahead_ring_;
+  std::size_t lookahead_capacity_;
+  RingBufferBase<Frame>* frames_;
+
+  EngineConfig config_{};
+  bool configured_ = false;
+  Tick head_ = 0;
+  Tick lookahead_ = 0;  // L = max Dmin− in ticks
+  std::array<std::uint64_t, kParamCount> conflicts_{};
+  std::array<std::uint32_t, kParamCount> recip_dmin_onset_{};
+  std::array<std::uint32_t, kParamCount> recip_dmin_offset_{};
+  std::array<std::size_t, kChannelCount> first_{};
+  std::array<std::size_t, kChannelCount> count_{};
+  // Per channel and parameter: the last blocked tick already emitted (for
+  // Ψ←) and the earliest blocked tick in (k, h] (for Ψ→), kNone if none.
+  std::array<std::array<Tick, kParamCount>, kChannelCount> last_block_{};
+  std::array<std::array<Tick, kParamCount>, kChannelCount> next_block_{};
+  Pcg32 rng_{0};
+};
+
+// Default capacities: 5 movements per channel held at once, lookahead for
+// Dmin− up to 63 ticks (0.63 s at 100 Hz), 16 frames produced ahead.
+inline constexpr std::size_t kDefaultSlotsPerChannel = 5;
+inline constexpr std::size_t kDefaultLookaheadCapacity = 64;
+inline constexpr std::size_t kDefaultRingFrames = 16;
+
+namespace detail {
+// Storage as a base constructed before EngineCore (see Engine).
+template <std::size_t SlotsPerChannel, std::size_t LookaheadCapacity, std::size_t RingFrames>
+struct EngineStorage {
+  std::array<MovementSlot, SlotsPerChannel * kChannelCount> slot_storage_{};
+  std::array<LookaheadEntry, LookaheadCapacity> lookahead_storage_{};
+  RingBuffer<Frame, RingFrames> ring_{};
+};
+}  // namespace detail
+
+// The application's static storage handed to the engine core (QP style);
+// capacities are compile-time, the code is shared (ETL style).
+template <std::size_t SlotsPerChannel = kDefaultSlotsPerChannel, std::size_t LookaheadCapacity = kDefaultLookaheadCapacity,
+          std::size_t RingFrames = kDefaultRingFrames>
+class Engine : private detail::EngineStorage<SlotsPerChannel, LookaheadCapacity, RingFrames>, public EngineCore {
+  static_assert(SlotsPerChannel >= 2, "a channel needs room for the playing and the next movement");
+  static_assert(LookaheadCapacity >= 1);
+  using Storage = detail::EngineStorage<SlotsPerChannel, LookaheadCapacity, RingFrames>;
+
+ public:
+  Engine()
+      : EngineCore(Storage::slot_storage_.data(), SlotsPerChannel, Storage::lookahead_storage_.data(),
+                   LookaheadCapacity, Storage::ring_) {}
+};
+
+}  // namespace mien

@@ -1,0 +1,20 @@
+# The application: tick loop (all boards), hosted front-end and the CLI.
+add_library(mien_firmware INTERFACE)
+target_include_directories(mien_firmware INTERFACE include)
+target_link_libraries(mien_firmware INTERFACE mien_engine mien_hal)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PUGIXML REQUIRED IMPORTED_TARGET pugixml)
+find_package(CLI11 CONFIG QUIET)
+
+add_library(mien_frontend STATIC src/frontend/markup.cpp)
+target_include_directories(mien_frontend PUBLIC include)
+target_link_libraries(mien_frontend PUBLIC mien_firmware PRIVATE PkgConfig::PUGIXML)
+target_compile_options(mien_frontend PRIVATE ${MIEN_WARNINGS})
+
+add_executable(mien src/cli/main.cpp)
+target_link_libraries(mien PRIVATE mien_frontend mien_hal_file)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(mien PRIVATE CLI11::CLI11)
+endif()
+target_compile_options(mien PRIVATE ${MIEN_WARNINGS})

@@ -1,0 +1,14 @@
+# HAL: small interfaces (include/mien/hal) and one folder per backend, chosen
+# by the board.
+add_library(mien_hal INTERFACE)
+target_include_directories(mien_hal INTERFACE include)
+target_link_libraries(mien_hal INTERFACE mien_engine)
+
+if(MIEN_BAREMETAL)
+  add_subdirectory(baremetal)
+else()
+  add_library(mien_hal_file STATIC file/src/file_sinks.cpp)
+  target_include_directories(mien_hal_file PUBLIC file/include)
+  target_link_libraries(mien_hal_file PUBLIC mien_hal)
+  target_compile_options(mien_hal_file PRIVATE ${MIEN_WARNINGS})
+endif()
