@@ -1,1 +1,69 @@
+# Test suites. Hosted boards: GoogleTest suites, the golden and determinism
+# checks, the CLI tests. Bare-metal boards: the engine's plans as qemu images.
+set(MIEN_EMULATOR ${CMAKE_CROSSCOMPILING_EMULATOR})
 
+add_library(mien_test_plans STATIC plans/plans.cpp)
+target_include_directories(mien_test_plans PUBLIC plans)
+target_link_libraries(mien_test_plans PUBLIC mien_firmware)
+target_compile_options(mien_test_plans PRIVATE ${MIEN_WARNINGS} -fno-exceptions -fno-rtti)
+
+if(MIEN_BAREMETAL)
+  # The plans on the Cortex-M4 image must print exactly what the host prints.
+  mien_add_m4_image(mien_plans_m4 SOURCES plans/run_plans_m4.cpp LIBS mien_test_plans mien_hal_baremetal)
+  mien_add_qemu_test(engine.plans_match_host mien_plans_m4 EXPECTED_FILE ${CMAKE_CURRENT_SOURCE_DIR}/golden/plan-hashes.txt)
+  return()
+endif()
+
+find_package(GTest REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+include(GoogleTest)
+
+# Cross-architecture determinism: the same plans, the same hashes.
+add_executable(mien_plans plans/run_plans_hosted.cpp)
+target_link_libraries(mien_plans PRIVATE mien_test_plans)
+target_compile_options(mien_plans PRIVATE ${MIEN_WARNINGS})
+add_test(NAME engine.plans_match_golden
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/compare-output.sh
+                 ${CMAKE_CURRENT_SOURCE_DIR}/golden/plan-hashes.txt -- ${MIEN_EMULATOR} $<TARGET_FILE:mien_plans>)
+add_test(NAME cli.example_hashes_match_golden
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/check-example-hashes.sh
+                 ${CMAKE_CURRENT_SOURCE_DIR}/golden/example-hashes.txt ${CMAKE_SOURCE_DIR} -- ${MIEN_EMULATOR} $<TARGET_FILE:mien>)
+add_test(NAME cli.contract
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py
+                 --mien $<TARGET_FILE:mien> --cases ${CMAKE_CURRENT_SOURCE_DIR}/cli --examples ${CMAKE_SOURCE_DIR}/examples
+                 --emulator "${MIEN_EMULATOR}")
+
+if(NOT MIEN_FULL_TESTS)
+  return()
+endif()
+
+add_library(mien_reference STATIC reference/paper_reference.cpp)
+target_include_directories(mien_reference PUBLIC reference)
+target_link_libraries(mien_reference PUBLIC mien_engine)
+
+add_executable(mien_engine_tests
+  engine/fixed_test.cpp
+  engine/ring_rng_conflicts_test.cpp
+  engine/engine_api_test.cpp
+  engine/golden_test.cpp
+  engine/fatal_hook.cpp
+)
+target_include_directories(mien_engine_tests PRIVATE engine)
+target_link_libraries(mien_engine_tests PRIVATE mien_reference mien_firmware GTest::gtest_main)
+gtest_discover_tests(mien_engine_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "engine.")
+
+if(NOT MIEN_SANITIZE)
+  # Interposes malloc; ASan owns malloc in the sanitizer build.
+  add_executable(mien_alloc_tests engine/alloc_test.cpp engine/fatal_hook.cpp)
+  target_include_directories(mien_alloc_tests PRIVATE engine)
+  target_link_libraries(mien_alloc_tests PRIVATE mien_firmware GTest::gtest_main)
+  gtest_discover_tests(mien_alloc_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "alloc.")
+endif()
+
+add_executable(mien_frontend_tests frontend/markup_test.cpp engine/fatal_hook.cpp)
+target_link_libraries(mien_frontend_tests PRIVATE mien_frontend GTest::gtest_main)
+gtest_discover_tests(mien_frontend_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "frontend.")
+
+if(MIEN_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -50,7 +50,11 @@ inline q14 piece_base(const MovementSlot& s, std::size_t p, q14 e_rise, q14 e_fa
 std::uint64_t evaluate_piece(const MovementSlot& s, Tick t, q14* out) {
   if (t >= s.end) return 0;
   const Tick x = t - s.start;
-  if (x == 0 && !s.overlap) return 0;  // t <= Ts: 0
+  if (x == 0) {  // t <= Ts: the curve so far, h (0 after a finished movement)
+    if (!s.overlap) return 0;
+    for (std::uint64_t m = s.mask; m != 0; m &= m - 1) out[lowest_bit(m)] = s.from[lowest_bit(m)];
+    return s.mask;
+  }
   const Tick release = s.end - s.offset;
   std::uint64_t m = s.mask;
   if (t > release) {

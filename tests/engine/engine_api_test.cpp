@@ -1,0 +1,137 @@
+// The engine's contract: errors as values, capacities, streaming, the ring.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "engine_harness.hpp"
+
+namespace mien {
+namespace {
+
+using testing::movement;
+using P = Param;
+using C = Channel;
+
+std::unique_ptr<Engine<>> configured(const EngineConfig& c = EngineConfig::at_rate(100)) {
+  auto e = std::make_unique<Engine<>>();
+  EXPECT_EQ(e->configure(c), Status::ok);
+  return e;
+}
+
+TEST(EngineApi, RejectsBadConfigurations) {
+  Engine<> e;
+  EngineConfig c = EngineConfig::at_rate(100);
+  c.tick_hz = 0;
+  EXPECT_EQ(e.configure(c), Status::invalid_config);
+  c = EngineConfig::at_rate(100);
+  c.priority[1] = c.priority[0];  // repeated channel
+  EXPECT_EQ(e.configure(c), Status::invalid_config);
+  c = EngineConfig::at_rate(100);
+  c.threshold = 0;
+  EXPECT_EQ(e.configure(c), Status::invalid_config);
+  c = EngineConfig::at_rate(100);
+  c.dmin_offset[3] = static_cast<Tick>(kDefaultLookaheadCapacity);  // needs capacity + 1 entries
+  EXPECT_EQ(e.configure(c), Status::invalid_config);
+  c.dmin_offset[3] = static_cast<Tick>(kDefaultLookaheadCapacity - 1);
+  EXPECT_EQ(e.configure(c), Status::ok);
+  EXPECT_EQ(e.lookahead_ticks(), static_cast<Tick>(kDefaultLookaheadCapacity - 1));
+  Engine<> fresh;
+  EXPECT_EQ(fresh.step(), Status::not_configured);
+}
+
+TEST(EngineApi, RejectsBadMovements) {
+  auto e = configured();
+  EXPECT_EQ(e->add_movement(movement(C::emotion, 1, 0, 0, 0, {})), Status::invalid_movement);  // empty
+  EXPECT_EQ(e->add_movement(movement(C::emotion, 1, 1, 0.6, 0.6, {})), Status::invalid_movement);  // Do+Dr > D
+  EXPECT_EQ(e->add_movement(movement(C::emotion, 1, 1, 0, 0, {{P::masseter, -0.1}})), Status::invalid_movement);
+  EXPECT_EQ(e->add_movement(movement(C::head, 1, 1, 0, 0, {{P::head_yaw, -1.0}})), Status::ok);
+  MovementSpec big = movement(C::gaze, 1, 1, 0, 0, {});
+  big.target[index(P::eye_yaw)] = kOne + 1;
+  EXPECT_EQ(e->add_movement(big), Status::invalid_movement);
+}
+
+TEST(EngineApi, EnforcesSequentialMovementsPerChannel) {
+  auto e = configured();
+  ASSERT_EQ(e->add_movement(movement(C::emotion, 1, 4, 1, 1, {{P::masseter, 0.5}})), Status::ok);
+  EXPECT_EQ(e->add_movement(movement(C::emotion, 0.5, 6, 1, 1, {})), Status::out_of_order);
+  EXPECT_EQ(e->add_movement(movement(C::emotion, 1, 6, 1, 1, {})), Status::nested_movement);  // same start
+  EXPECT_EQ(e->add_movement(movement(C::emotion, 2, 2, 0.5, 0.5, {})), Status::nested_movement);  // ends inside
+  EXPECT_EQ(e->add_movement(movement(C::emotion, 2, 4, 0.5, 0.5, {})), Status::ok);
+  EXPECT_EQ(e->add_movement(movement(C::speech, 0, 1, 0, 0, {})), Status::ok);  // other channels are free
+}
+
+TEST(EngineApi, LateMovementsAreRejected) {
+  auto e = configured();
+  Frame f;
+  for (int i = 0; i < 50; ++i) {
+    ASSERT_EQ(e->step(), Status::ok);
+    while (!e->frames().empty()) ASSERT_TRUE(e->frames().pop(f));
+  }
+  EXPECT_EQ(e->next_head_tick(), 50);
+  EXPECT_EQ(e->add_movement(movement(C::emotion, 0.49, 1, 0, 0, {})), Status::late_movement);
+  EXPECT_EQ(e->add_movement(movement(C::emotion, 0.50, 1, 0, 0, {})), Status::ok);
+}
+
+TEST(EngineApi, CapacityIsReportedNotDropped) {
+  auto e = configured();
+  // Six movements starting within the lookahead window in one channel.
+  for (std::size_t i = 0; i < kDefaultSlotsPerChannel; ++i)
+    ASSERT_EQ(e->add_movement(movement(C::emotion, 0.01 * static_cast<double>(i + 1), 1 + 0.01 * static_cast<double>(i), 0, 0, {})), Status::ok);
+  EXPECT_EQ(e->add_movement(movement(C::emotion, 0.2, 2, 0, 0, {})), Status::capacity_exceeded);
+}
+
+TEST(EngineApi, RingFullStallsTheEngine) {
+  auto e = configured();
+  const Tick primed = e->lookahead_ticks();
+  int steps = 0;
+  while (e->step() == Status::ok) ++steps;
+  EXPECT_EQ(steps, primed + static_cast<int>(kDefaultRingFrames));
+  EXPECT_EQ(e->step(), Status::ring_full);
+  EXPECT_EQ(e->frames().size(), kDefaultRingFrames);
+  Frame f;
+  ASSERT_TRUE(e->frames().pop(f));
+  EXPECT_EQ(f.tick, 0);
+  EXPECT_EQ(e->step(), Status::ok);  // room again
+}
+
+TEST(EngineApi, HoursOfMovementsPlayInFixedMemory) {
+  // One hour at 100 Hz with a movement every 1.5 s in four channels
+  // (~9600 movements), fed as the head approaches them.
+  std::vector<MovementSpec> plan;
+  const C channels[] = {C::emotion, C::conversational, C::gaze, C::head};
+  for (int i = 0; i < 2400; ++i)
+    for (const C c : channels)
+      plan.push_back(movement(c, 1.5 * i, 2.0, 0.4, 0.4,
+                              {{c == C::gaze ? P::eye_yaw : c == C::head ? P::head_yaw : P::frontalis_medialis_l,
+                                (i % 2 ? 0.6 : 0.3)}}));
+  auto e = configured();
+  testing::sort_plan(plan);
+  std::size_t held_max = 0;
+  std::size_t next = 0;
+  Tick emitted = 0;
+  Frame f;
+  const Tick last = testing::last_tick_of(plan);
+  while (e->next_emit_tick() <= last) {
+    while (next < plan.size() && plan[next].start <= e->next_head_tick()) ASSERT_EQ(e->add_movement(plan[next++]), Status::ok);
+    ASSERT_EQ(e->step(), Status::ok);
+    for (const C c : channels) held_max = std::max(held_max, e->movements_held(c));
+    while (!e->frames().empty()) {
+      ASSERT_TRUE(e->frames().pop(f));
+      ASSERT_EQ(f.tick, emitted++);
+    }
+  }
+  EXPECT_EQ(next, plan.size());
+  EXPECT_LE(held_max, 3u);
+  EXPECT_EQ(emitted, last + 1);
+}
+
+TEST(EngineApi, SameSeedSameSequence) {
+  EngineConfig c = EngineConfig::at_rate(100);
+  c.seed = 1234;
+  auto a = configured(c);
+  auto b = configured(c);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(a->rng().next(), b->rng().next());
+}
+
+}  // namespace
+}  // namespace mien

@@ -1,0 +1,161 @@
+#include "plans.hpp"
+
+#include "mien/engine/frame_hash.hpp"
+#include "mien/engine/rng.hpp"
+#include "mien/firmware/tick_loop.hpp"
+
+namespace mien::plans {
+namespace {
+
+constexpr std::size_t kMaxMovements = 96;
+
+struct Plan {
+  const char* name;
+  EngineConfig config;
+  MovementSpec movements[kMaxMovements];
+  std::size_t count;
+  Tick last;
+};
+
+class HashSink final : public hal::FrameSink {
+ public:
+  bool write(const Frame& f) override {
+    hasher.add(f);
+    return true;
+  }
+  FrameHasher hasher;
+};
+
+// Static storage: the M4 image has no heap, and its stack stays small.
+Engine<> g_engine;
+Plan g_plan;
+
+q14_storage q(std::int32_t milli) { return static_cast<q14_storage>((milli * kOne + (milli < 0 ? -500 : 500)) / 1000); }
+
+void add(Plan& p, Channel c, Tick start, Tick len, Tick on, Tick off, Param a, std::int32_t va, Param b = Param::masseter,
+         std::int32_t vb = 0) {
+  MovementSpec& m = p.movements[p.count++];
+  m = MovementSpec{};
+  m.channel = c;
+  m.start = start;
+  m.end = start + len;
+  m.onset = on;
+  m.offset = off;
+  m.target[index(a)] = q(va);
+  if (vb != 0) m.target[index(b)] = q(vb);
+  if (m.end > p.last) p.last = m.end;
+}
+
+void figure5(Plan& p) {
+  p.name = "figure5";
+  add(p, Channel::emotion, 100, 500, 100, 200, Param::masseter, 800);
+  add(p, Channel::emotion, 300, 700, 150, 200, Param::masseter, 500);
+}
+
+void figure6(Plan& p) {
+  p.name = "figure6-priority";
+  add(p, Channel::emotion, 0, 1200, 100, 100, Param::zygomatic_major_l, 800, Param::zygomatic_major_r, 800);
+  add(p, Channel::speech, 300, 300, 100, 100, Param::orbicularis_oris_funneler, 1000);
+}
+
+void signed_heads(Plan& p) {
+  p.name = "signed-head-gaze";
+  add(p, Channel::head, 0, 600, 100, 100, Param::head_yaw, -800, Param::head_pitch, 200);
+  add(p, Channel::head, 300, 400, 100, 100, Param::head_yaw, 900, Param::head_pitch, -300);
+  add(p, Channel::gaze, 0, 800, 50, 50, Param::eye_yaw, 400, Param::head_yaw, 300);
+}
+
+// Every channel, every parameter, overlapping chains: the dense case.
+void dense(Plan& p, std::uint64_t seed, const char* name) {
+  p.name = name;
+  Pcg32 rng(seed);
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    Tick start = static_cast<Tick>(rng.below(40));
+    Tick prev_end = 0;
+    for (int i = 0; i < 12; ++i) {
+      MovementSpec& m = p.movements[p.count++];
+      m = MovementSpec{};
+      m.channel = static_cast<Channel>(c);
+      m.start = start;
+      Tick len = 40 + static_cast<Tick>(rng.below(200));
+      if (m.start + len <= prev_end) len = prev_end - m.start + 1 + static_cast<Tick>(rng.below(40));
+      m.end = m.start + len;
+      m.onset = static_cast<Tick>(rng.below(static_cast<std::uint32_t>(len / 2 + 1)));
+      m.offset = static_cast<Tick>(rng.below(static_cast<std::uint32_t>(len - m.onset + 1)));
+      for (std::size_t k = 0; k < kParamCount; ++k) {
+        const auto v = static_cast<std::int32_t>(rng.below(kOne + 1));
+        m.target[k] = static_cast<q14_storage>(is_signed(k) && (rng.next() & 1u) ? -v : v);
+      }
+      prev_end = m.end;
+      if (m.end > p.last) p.last = m.end;
+      start += 12 + static_cast<Tick>(rng.below(static_cast<std::uint32_t>(len)));
+    }
+  }
+}
+
+// Sorted by start for the feeder; stable, so per-channel order holds
+// (insertion sort: no library).
+void sort_by_start(Plan& p) {
+  for (std::size_t i = 1; i < p.count; ++i)
+    for (std::size_t j = i; j > 0 && p.movements[j - 1].start > p.movements[j].start; --j) {
+      const MovementSpec t = p.movements[j];
+      p.movements[j] = p.movements[j - 1];
+      p.movements[j - 1] = t;
+    }
+}
+
+void append(char*& out, const char* s) {
+  while (*s) *out++ = *s++;
+}
+
+void append_hex(char*& out, std::uint64_t v) {
+  append(out, "0x");
+  for (int shift = 60; shift >= 0; shift -= 4) *out++ = "0123456789abcdef"[(v >> shift) & 0xFu];
+}
+
+}  // namespace
+
+int run_all(void (*write)(const char*)) {
+  int failures = 0;
+  for (int which = 0; which < 6; ++which) {
+    Plan& p = g_plan;
+    p.count = 0;
+    p.last = 0;
+    p.config = EngineConfig::at_rate(100);
+    switch (which) {
+      case 0: figure5(p); break;
+      case 1: figure6(p); break;
+      case 2: signed_heads(p); break;
+      case 3: dense(p, 7, "dense-7"); break;
+      case 4: dense(p, 99, "dense-99"); break;
+      default:
+        dense(p, 2024, "dense-2024-emotion-first");
+        p.config.priority = {Channel::emotion, Channel::head, Channel::gaze, Channel::speech, Channel::manipulator,
+                             Channel::conversational};
+        p.config.dmin_offset[index(Param::zygomatic_major_l)] = 50;
+        break;
+    }
+    sort_by_start(p);
+    HashSink sink;
+    firmware::RunResult r;
+    if (!ok(g_engine.configure(p.config))) r.status = Status::invalid_config;
+    else r = firmware::run_plan(g_engine, p.movements, p.count, p.last, &sink);
+    char line[96];
+    char* out = line;
+    append(out, p.name);
+    append(out, " ");
+    if (ok(r.status) && r.frames == p.last + 1) {
+      append_hex(out, sink.hasher.value());
+    } else {
+      append(out, "FAILED ");
+      append(out, status_name(r.status));
+      ++failures;
+    }
+    append(out, "\n");
+    *out = '\0';
+    write(line);
+  }
+  return failures;
+}
+
+}  // namespace mien::plans
