@@ -1,0 +1,14 @@
+# Bare-metal backend: Arm semihosting text + exit status for test images under
+# qemu-system-arm, and printf-free number formatting. Freestanding: no heap,
+# no exceptions, no newlib stdio.
+if(NOT MIEN_BAREMETAL)
+  return()
+endif()
+
+add_library(mien_hal_baremetal STATIC src/semihosting.cpp)
+target_include_directories(mien_hal_baremetal PUBLIC include)
+if(DEFINED MIEN_WARNINGS)
+  target_compile_options(mien_hal_baremetal PRIVATE ${MIEN_WARNINGS})
+else()
+  target_compile_options(mien_hal_baremetal PRIVATE -Wall -Wextra -Werror)
+endif()
