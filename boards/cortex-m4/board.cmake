@@ -163,3 +163,11 @@ function(mien_add_qemu_test name image_target)
   math(EXPR ctest_timeout "${timeout} + 30")
   set_tests_properties(${name} PROPERTIES TIMEOUT ${ctest_timeout} LABELS "m4;qemu")
 endfunction()
+
+# The board's own tests (smoke image, exit status, fault report, link bans)
+# are in tests.cmake, included once the top-level CMakeLists has finished:
+# they need MIEN_WARNINGS, hal/ and enable_testing(), which come after this
+# file. (A deferred call may include() but not add_subdirectory().)
+if(MIEN_TESTS)
+  cmake_language(DEFER CALL include ${MIEN_M4_BOARD_DIR}/tests.cmake)
+endif()

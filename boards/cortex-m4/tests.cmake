@@ -1,0 +1,29 @@
+# The cortex-m4 board's own tests: that an image boots, prints and exits with
+# main's status under qemu, that faults end a test instead of hanging it, and
+# that the heap/exception link ban actually bites. board.cmake includes this
+# at the end of the top-level CMakeLists (deferred: MIEN_WARNINGS, hal/ and
+# enable_testing() exist by then), so the top level needs no line for it.
+include_guard(GLOBAL)
+set(board_dir ${CMAKE_CURRENT_LIST_DIR})
+
+if(DEFINED MIEN_WARNINGS)
+  set(board_warnings ${MIEN_WARNINGS})
+else()
+  set(board_warnings -Wall -Wextra -Werror)
+endif()
+
+mien_add_m4_image(m4_smoke SOURCES ${board_dir}/smoke/smoke.cpp)
+mien_add_m4_image(m4_exit_status SOURCES ${board_dir}/smoke/exit_status.cpp)
+mien_add_m4_image(m4_fault SOURCES ${board_dir}/smoke/fault.cpp)
+foreach(image m4_smoke m4_exit_status m4_fault)
+  target_compile_options(${image} PRIVATE ${board_warnings})
+endforeach()
+
+mien_add_qemu_test(m4_smoke m4_smoke EXPECTED_FILE ${board_dir}/smoke/smoke.expected)
+# main's non-zero return reaches qemu's exit status exactly...
+mien_add_qemu_test(m4_exit_status_is_main_return m4_exit_status EXPECTED_STATUS 3)
+# ...and so a test expecting success fails on it.
+mien_add_qemu_test(m4_nonzero_main_fails_test m4_exit_status)
+set_tests_properties(m4_nonzero_main_fails_test PROPERTIES WILL_FAIL TRUE)
+# HardFault (exception 3) is reported as 128 + 3, well before the timeout.
+mien_add_qemu_test(m4_fault_is_reported m4_fault EXPECTED_STATUS 131 TIMEOUT 20)
