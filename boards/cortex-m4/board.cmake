@@ -17,12 +17,21 @@
 #       [EXPECTED_FILE <file>]       # semihosted stdout must equal it byte for byte
 #       [EXPECTED_STATUS <n>]        # qemu exit status (default 0 = main returned 0)
 #       [TIMEOUT <seconds>])         # default 60; qemu is killed after it
+#
+#   mien_add_m4_link_ban_test(<test-name>
+#       SOURCES <file>...            # an image that must NOT link
+#       SYMBOLS <symbol>...          # banned symbols its link error must name
+#       [LIBS <lib>...])
+#     -> an EXCLUDE_FROM_ALL image plus a test that builds it and passes only
+#        if the build fails with "undefined reference to `__wrap_<symbol>'"
+#        for every listed symbol.
 set(MIEN_BAREMETAL ON)
 
 set(MIEN_M4_BOARD_DIR ${CMAKE_CURRENT_LIST_DIR})
 set(MIEN_M4_LINKER_SCRIPT ${MIEN_M4_BOARD_DIR}/linker.ld)
 set(MIEN_M4_STARTUP_SOURCE ${MIEN_M4_BOARD_DIR}/startup.cpp)
 set(MIEN_M4_QEMU_RUNNER ${MIEN_M4_BOARD_DIR}/run-qemu.sh)
+set(MIEN_M4_LINK_FAILURE_CHECK ${MIEN_M4_BOARD_DIR}/expect-link-failure.sh)
 set(MIEN_M4_QEMU_MACHINE mps2-an386)
 find_program(MIEN_QEMU_SYSTEM_ARM qemu-system-arm)
 if(NOT MIEN_QEMU_SYSTEM_ARM)
@@ -162,6 +171,21 @@ function(mien_add_qemu_test name image_target)
   # ctest's own limit is a backstop behind the runner's `timeout`.
   math(EXPR ctest_timeout "${timeout} + 30")
   set_tests_properties(${name} PROPERTIES TIMEOUT ${ctest_timeout} LABELS "m4;qemu")
+endfunction()
+
+function(mien_add_m4_link_ban_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;SYMBOLS;LIBS")
+  if(arg_UNPARSED_ARGUMENTS OR NOT arg_SOURCES OR NOT arg_SYMBOLS)
+    message(FATAL_ERROR "mien_add_m4_link_ban_test(${name} SOURCES ... SYMBOLS ... [LIBS ...])")
+  endif()
+  set(image ${name}_image)
+  mien_add_m4_image(${image} EXCLUDE_FROM_ALL SOURCES ${arg_SOURCES} LIBS ${arg_LIBS})
+  add_test(NAME ${name}
+    COMMAND ${MIEN_M4_LINK_FAILURE_CHECK} ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR} ${image} ${arg_SYMBOLS})
+  # These tests run the build tool in the build tree; two at once would race
+  # on its logs, so they take turns.
+  set_tests_properties(${name} PROPERTIES TIMEOUT 120 LABELS "m4;link-ban"
+    RESOURCE_LOCK mien_build_tree)
 endfunction()
 
 # The board's own tests (smoke image, exit status, fault report, link bans)

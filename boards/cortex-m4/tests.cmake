@@ -27,3 +27,13 @@ mien_add_qemu_test(m4_nonzero_main_fails_test m4_exit_status)
 set_tests_properties(m4_nonzero_main_fails_test PROPERTIES WILL_FAIL TRUE)
 # HardFault (exception 3) is reported as 128 + 3, well before the timeout.
 mien_add_qemu_test(m4_fault_is_reported m4_fault EXPECTED_STATUS 131 TIMEOUT 20)
+
+mien_add_m4_link_ban_test(m4_link_ban_malloc SOURCES ${board_dir}/canary/uses_malloc.cpp
+  SYMBOLS malloc free)
+mien_add_m4_link_ban_test(m4_link_ban_new SOURCES ${board_dir}/canary/uses_new.cpp
+  SYMBOLS _Znwj _ZdlPvj)
+mien_add_m4_link_ban_test(m4_link_ban_exceptions SOURCES ${board_dir}/canary/throws.cpp
+  SYMBOLS __cxa_allocate_exception __cxa_throw __cxa_begin_catch __gxx_personality_v0)
+set_source_files_properties(${board_dir}/canary/throws.cpp PROPERTIES COMPILE_OPTIONS -fexceptions)
+mien_add_m4_link_ban_test(m4_link_ban_printf SOURCES ${board_dir}/canary/uses_printf.cpp
+  SYMBOLS _malloc_r)
