@@ -100,11 +100,8 @@ function(_mien_m4_ensure_startup)
   endif()
   add_library(mien_m4_startup OBJECT ${MIEN_M4_STARTUP_SOURCE})
   target_link_libraries(mien_m4_startup PUBLIC mien_hal_baremetal)
-  if(DEFINED MIEN_WARNINGS)
-    target_compile_options(mien_m4_startup PRIVATE ${MIEN_WARNINGS})
-  else()
-    target_compile_options(mien_m4_startup PRIVATE -Wall -Wextra -Werror)
-  endif()
+  # MIEN_WARNINGS: the top level sets it before any image can be declared.
+  target_compile_options(mien_m4_startup PRIVATE ${MIEN_WARNINGS})
 endfunction()
 
 function(mien_add_m4_image target)

@@ -31,7 +31,7 @@ extern "C" int mien_application_main() __asm__("main");
 namespace {
 
 // Exit statuses the startup itself reports (main's own return value passes
-// through unchanged). Faults mimic a shell's 128 + signal-like number.
+// through unchanged), above any status a test's main would pick.
 constexpr int kFaultStatusBase = 128;  // + exception number (HardFault = 3 -> 131)
 constexpr int kAbortStatus = 134;      // like SIGABRT
 constexpr int kPureVirtualStatus = 135;

@@ -6,17 +6,11 @@
 include_guard(GLOBAL)
 set(board_dir ${CMAKE_CURRENT_LIST_DIR})
 
-if(DEFINED MIEN_WARNINGS)
-  set(board_warnings ${MIEN_WARNINGS})
-else()
-  set(board_warnings -Wall -Wextra -Werror)
-endif()
-
 mien_add_m4_image(m4_smoke SOURCES ${board_dir}/smoke/smoke.cpp)
 mien_add_m4_image(m4_exit_status SOURCES ${board_dir}/smoke/exit_status.cpp)
 mien_add_m4_image(m4_fault SOURCES ${board_dir}/smoke/fault.cpp)
 foreach(image m4_smoke m4_exit_status m4_fault)
-  target_compile_options(${image} PRIVATE ${board_warnings})
+  target_compile_options(${image} PRIVATE ${MIEN_WARNINGS})
 endforeach()
 
 mien_add_qemu_test(m4_smoke m4_smoke EXPECTED_FILE ${board_dir}/smoke/smoke.expected)
