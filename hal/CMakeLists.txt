@@ -1,5 +1,5 @@
 # HAL: small interfaces (include/mien/hal) and one folder per backend, chosen
-# by the board.
+# by the board: baremetal (semihosting) on bare-metal boards, file otherwise.
 add_library(mien_hal INTERFACE)
 target_include_directories(mien_hal INTERFACE include)
 target_link_libraries(mien_hal INTERFACE mien_engine)
