@@ -3,6 +3,10 @@ add_library(mien_firmware INTERFACE)
 target_include_directories(mien_firmware INTERFACE include)
 target_link_libraries(mien_firmware INTERFACE mien_engine mien_hal)
 
+if(MIEN_BAREMETAL)
+  return()  # the rest is the hosted front-end and CLI
+endif()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PUGIXML REQUIRED IMPORTED_TARGET pugixml)
 find_package(CLI11 CONFIG QUIET)
