@@ -7,18 +7,18 @@ inline std::size_t lowest_bit(std::uint64_t m) { return static_cast<std::size_t>
 inline q14 magnitude(q14 v) { return v < 0 ? -v : v; }
 
 // The in-channel transition of paper-notes §3 for one parameter, from the
-// curve's value h at Ts2 toward PV, given e_rise = 2^(x/Do2) and
-// e_fall = 2^(−x/Dr1) at x = t − Ts2 (all Q14):
-//   rise (h < PV):  h + φ+(x, Do2)           = h + e_rise − 1,        capped at PV
-//   fall (h >= PV): PV + φ−(x + x0, Dr1)     = PV + (1 + h − PV)·e_fall − 1, floored at PV
-// (x0 = Dr1·(1 − log2(1 + h − PV)) folds into the factor 1 + h − PV.)
-inline q14 transition(q14 h, q14 pv, bool rise, q14 e_rise, q14 e_fall) {
-  if (rise) {
-    const q14 v = h + e_rise - kOne;
-    return v < pv ? v : pv;
-  }
-  const q14 v = pv + mul_q14(kOne + (h - pv), e_fall) - kOne;
-  return v > pv ? v : pv;
+// curve's value h at Ts2 toward PV, given the excess e = h − PV,
+// e_rise = 2^(x/Do2) and e_fall = 2^(−x/Dr1) at x = t − Ts2 (all Q14):
+//   rise (e < 0):  h + φ+(x, Do2)        = PV + e + e_rise − 1,            capped at PV
+//   fall (e >= 0): PV + φ−(x + x0, Dr1)  = PV + (1 + e)·e_fall − 1
+//                                        = PV + e_fall − 1 + e·e_fall,     floored at PV
+// (x0 = Dr1·(1 − log2(1 + e)) folds into the factor 1 + e.) Branch-free, and
+// the one product is int16 × int16, so the loops over 40 parameters
+// vectorise with plain SSE2 on x86.
+inline q14 transition(q14_storage pv, q14_storage excess, q14 e_rise, q14_storage e_fall) {
+  const q14 rise = pv + excess + e_rise - kOne;
+  const q14 fall = pv + e_fall - kOne + ((excess * e_fall + (1 << 13)) >> 14);
+  return excess < 0 ? (rise < pv ? rise : pv) : (fall > pv ? fall : static_cast<q14>(pv));
 }
 
 // 2^(x/Do); beyond x = 2·Do every rise (at most 2, signed) has ended, and a
@@ -31,60 +31,46 @@ inline q14 rise_factor(Tick x, Tick onset, std::uint32_t recip) {
 
 // 2^(−x/Dr1); beyond x = 2·Dr1 the factor (1 + h − PV)/4 < 1 and every fall
 // has reached PV; Dr1 = 0 drops at once.
-inline q14 fall_factor(Tick x, Tick prev_offset, std::uint32_t recip) {
+inline q14_storage fall_factor(Tick x, Tick prev_offset, std::uint32_t recip) {
   if (prev_offset == 0) return 0;
   if (x > 2 * prev_offset) x = 2 * prev_offset;
-  return exp2_q14(-ratio_q16(x, recip));
+  return static_cast<q14_storage>(exp2_q14(-ratio_q16(x, recip)));  // <= 1
 }
 
-inline q14 piece_base(const MovementSlot& s, std::size_t p, q14 e_rise, q14 e_fall) {
-  return s.overlap ? transition(s.from[p], s.target[p], ((s.rise_mask >> p) & 1u) != 0, e_rise, e_fall)
-                   : static_cast<q14>(s.target[p]);
-}
+// Curve values stay within [-1, 1] (transitions are capped at PV, releases
+// scale a value that is), so they are kept as int16 Q14: half the scratch,
+// and SSE2 handles 8 of them per instruction on x86.
+inline q14_storage narrow(q14 v) { return static_cast<q14_storage>(v); }
 
-// F_p(t) of the channel while s is its latest movement (s.start <= t):
-// paper-notes §2 for a movement that follows a finished one, §3 for one that
-// overlaps its predecessor, including the release from wherever the curve is
-// at Te − Dr (which is PV unless a long fall has not arrived yet).
-// Writes out[p] for the returned mask only.
-std::uint64_t evaluate_piece(const MovementSlot& s, Tick t, q14* out) {
-  if (t >= s.end) return 0;
+// F_p(t) of the channel while s is its latest movement (s.start <= t), for
+// all 40 parameters: paper-notes §2 for a movement that follows a finished
+// one, §3 for one that overlaps its predecessor, including the release from
+// wherever the curve is at Te − Dr (PV unless a long fall has not arrived).
+void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) {
   const Tick x = t - s.start;
-  if (x == 0) {  // t <= Ts: the curve so far, h (0 after a finished movement)
-    if (!s.overlap) return 0;
-    for (std::uint64_t m = s.mask; m != 0; m &= m - 1) out[lowest_bit(m)] = s.from[lowest_bit(m)];
-    return s.mask;
+  if (t >= s.end || (x == 0 && !s.overlap)) {  // t <= Ts after a finished movement, or t >= Te
+    for (std::size_t p = 0; p < kParamCount; ++p) out[p] = 0;
+    return;
   }
   const Tick release = s.end - s.offset;
-  std::uint64_t m = s.mask;
   if (t > release) {
     const q14 e = phi_offset(ratio_q16(t - release, s.recip_offset));
-    for (; m != 0; m &= m - 1) {
-      const std::size_t p = lowest_bit(m);
-      out[p] = mul_q14(piece_base(s, p, s.rise_at_release, s.fall_at_release), e);
+    if (s.overlap) {
+      for (std::size_t p = 0; p < kParamCount; ++p)
+        out[p] = narrow(mul_q14(transition(s.target[p], s.excess[p], s.rise_at_release, s.fall_at_release), e));
+    } else {
+      for (std::size_t p = 0; p < kParamCount; ++p) out[p] = narrow(mul_q14(s.target[p], e));
     }
   } else if (!s.overlap) {
-    if (x < s.onset) {
-      const q14 e = phi_onset(ratio_q16(x, s.recip_onset));
-      for (; m != 0; m &= m - 1) {
-        const std::size_t p = lowest_bit(m);
-        out[p] = mul_q14(s.target[p], e);
-      }
-    } else {
-      for (; m != 0; m &= m - 1) {
-        const std::size_t p = lowest_bit(m);
-        out[p] = s.target[p];
-      }
-    }
+    const q14 e = x < s.onset ? phi_onset(ratio_q16(x, s.recip_onset)) : kOne;
+    for (std::size_t p = 0; p < kParamCount; ++p) out[p] = narrow(mul_q14(s.target[p], e));
   } else {
-    const q14 e_rise = rise_factor(x, s.onset, s.recip_onset);
-    const q14 e_fall = fall_factor(x, s.prev_offset, s.recip_prev_offset);
-    for (; m != 0; m &= m - 1) {
-      const std::size_t p = lowest_bit(m);
-      out[p] = transition(s.from[p], s.target[p], ((s.rise_mask >> p) & 1u) != 0, e_rise, e_fall);
-    }
+    // At x = 0 both factors are 1 and the curve is h, except after a step
+    // (Do2 = 0 or Dr1 = 0), which only takes effect from the next tick.
+    const q14 e_rise = x == 0 ? kOne : rise_factor(x, s.onset, s.recip_onset);
+    const q14_storage e_fall = x == 0 ? q14_storage{kOne} : fall_factor(x, s.prev_offset, s.recip_prev_offset);
+    for (std::size_t p = 0; p < kParamCount; ++p) out[p] = narrow(transition(s.target[p], s.excess[p], e_rise, e_fall));
   }
-  return s.mask;
 }
 
 inline q14 clamp_param(std::size_t p, q14 v) {
@@ -109,14 +95,18 @@ Status EngineCore::configure(const EngineConfig& config) {
     const Tick on = config.dmin_onset[p];
     const Tick off = config.dmin_offset[p];
     if (on < 0 || on > kMaxDurationTicks || off < 0) return Status::invalid_config;
-    if (static_cast<std::size_t>(off) + 1 > lookahead_capacity_) return Status::invalid_config;
+    if (static_cast<std::size_t>(off) + 1 > lookahead_mask_ + 1) return Status::invalid_config;
     if (off > lookahead) lookahead = off;
     recip_dmin_onset_[p] = reciprocal_q31(on);
     recip_dmin_offset_[p] = reciprocal_q31(off);
   }
   std::uint64_t conflicts[kParamCount];
   if (!expand_conflicts(config.conflicts, conflicts)) return Status::invalid_config;
-  for (std::size_t p = 0; p < kParamCount; ++p) conflicts_[p] = conflicts[p];
+  conflicting_count_ = 0;
+  for (std::size_t p = 0; p < kParamCount; ++p) {
+    conflicts_[p] = conflicts[p];
+    if (conflicts[p] != 0) conflicting_list_[conflicting_count_++] = static_cast<std::uint8_t>(p);
+  }
 
   config_ = config;
   lookahead_ = lookahead;
@@ -125,6 +115,9 @@ Status EngineCore::configure(const EngineConfig& config) {
   count_.fill(0);
   for (auto& row : last_block_) row.fill(kNone);
   for (auto& row : next_block_) row.fill(kNone);
+  pending_.fill(0);
+  recent_.fill(0);
+  blocked_prev_.fill(0);
   frames_->clear();
   rng_.reseed(config.seed, 0xda3e39cb94b95bdbULL);
   configured_ = true;
@@ -156,12 +149,11 @@ Status EngineCore::add_movement(const MovementSpec& m) {
   MovementSlot& s = slot(c, count_[c]);
   // Read h from the previous piece before s is written: with one slot of
   // headroom they are distinct, and prev stays valid.
-  std::array<q14, kParamCount> h{};
+  std::array<q14_storage, kParamCount> h{};
   const bool overlap = prev != nullptr && m.start < prev->end;
-  std::uint64_t h_mask = 0;
   Tick prev_offset = 0;
   if (overlap) {
-    h_mask = evaluate_piece(*prev, m.start, h.data());
+    evaluate_piece(*prev, m.start, h.data());
     prev_offset = prev->offset;
   }
 
@@ -175,14 +167,12 @@ Status EngineCore::add_movement(const MovementSpec& m) {
   s.recip_prev_offset = reciprocal_q31(prev_offset);
   s.overlap = overlap;
   s.id = m.id;
-  s.mask = 0;
-  s.rise_mask = 0;
   for (std::size_t p = 0; p < kParamCount; ++p) {
-    const q14 from = ((h_mask >> p) & 1u) != 0 ? h[p] : 0;
     s.target[p] = m.target[p];
-    s.from[p] = static_cast<q14_storage>(from);
-    if (m.target[p] != 0 || from != 0) s.mask |= std::uint64_t{1} << p;
-    if (from < m.target[p]) s.rise_mask |= std::uint64_t{1} << p;
+    // h − PV spans [−2, 2]; +2 (a signed swing from 1 to −1) saturates to
+    // 32767/16384, 6e-5 short.
+    const q14 excess = h[p] - m.target[p];
+    s.excess[p] = static_cast<q14_storage>(excess > 32767 ? 32767 : excess);
   }
   const Tick at_release = m.end - m.offset - m.start;
   s.rise_at_release = rise_factor(at_release, s.onset, s.recip_onset);
@@ -199,28 +189,30 @@ const MovementSlot* EngineCore::piece_at(std::size_t c, Tick t) const {
   return nullptr;
 }
 
-void EngineCore::evaluate_channels(Tick t, ChannelValues& out) const {
+void EngineCore::evaluate_channels(Tick t, ChannelValues& out, std::size_t skip) const {
   for (std::size_t c = 0; c < kChannelCount; ++c) {
+    if (c == skip) continue;
     const MovementSlot* s = piece_at(c, t);
-    out.mask[c] = s != nullptr ? evaluate_piece(*s, t, out.value[c].data()) : 0;
+    if (s != nullptr) evaluate_piece(*s, t, out[c].data());
+    else out[c].fill(0);
   }
 }
 
 q14 EngineCore::channel_value(Channel c, Param p, Tick t) const {
   ChannelValues v;
   evaluate_channels(t, v);
-  return ((v.mask[index(c)] >> index(p)) & 1u) != 0 ? v.value[index(c)][index(p)] : 0;
+  return v[index(c)][index(p)];
 }
 
 void EngineCore::find_next_block(std::size_t c, std::size_t p, Tick after) {
   for (Tick j = after + 1; j < head_; ++j) {
-    const LookaheadEntry& e = lookahead_ring_[static_cast<std::size_t>(j) % lookahead_capacity_];
-    if (((e.blocked[c] >> p) & 1u) != 0) {
+    if (((lookahead_at(j).blocked[c] >> p) & 1u) != 0) {
       next_block_[c][p] = j;
       return;
     }
   }
   next_block_[c][p] = kNone;
+  pending_[c] &= ~(std::uint64_t{1} << p);
 }
 
 void EngineCore::retire(Tick next_emit) {
@@ -239,62 +231,73 @@ Status EngineCore::step() {
 
   // 1. Head tick h: which parameters are blocked in which channel.
   const Tick h = head_;
+  // The lowest channel blocks nobody: it is not evaluated here.
   ChannelValues vals;
-  evaluate_channels(h, vals);
-  LookaheadEntry& entry = lookahead_ring_[static_cast<std::size_t>(h) % lookahead_capacity_];
+  evaluate_channels(h, vals, index(config_.priority[kChannelCount - 1]));
+  LookaheadEntry& entry = lookahead_at(h);
   std::uint64_t blocked_below = 0;  // conflicts of everything activated in higher channels
-  for (const Channel ch : config_.priority) {
-    const std::size_t c = index(ch);
+  for (std::size_t r = 0; r < kChannelCount; ++r) {
+    const std::size_t c = index(config_.priority[r]);
     entry.blocked[c] = blocked_below;
-    for (std::uint64_t m = vals.mask[c]; m != 0; m &= m - 1) {
-      const std::size_t q = lowest_bit(m);
-      if (magnitude(vals.value[c][q]) > config_.threshold) blocked_below |= conflicts_[q];
+    if (r == kChannelCount - 1) break;
+    for (std::size_t i = 0; i < conflicting_count_; ++i) {
+      const std::size_t q = conflicting_list_[i];
+      const bool active = magnitude(vals[c][q]) > config_.threshold;
+      blocked_below |= conflicts_[q] & (0 - static_cast<std::uint64_t>(active));
     }
   }
   for (std::size_t c = 0; c < kChannelCount; ++c) {
-    for (std::uint64_t m = entry.blocked[c]; m != 0; m &= m - 1) {
-      const std::size_t p = lowest_bit(m);
-      if (next_block_[c][p] == kNone) next_block_[c][p] = h;
-    }
+    const std::uint64_t fresh = entry.blocked[c] & ~pending_[c];  // no earlier block still ahead
+    for (std::uint64_t m = fresh; m != 0; m &= m - 1) next_block_[c][lowest_bit(m)] = h;
+    pending_[c] |= fresh;
   }
   ++head_;
   if (!emits) return Status::ok;
 
   // 2. Emit tick k = h − L: aF = 0 where blocked, else min(F, Ψ←, Ψ→);
   // then the max over channels (largest magnitude for signed parameters,
-  // the higher-priority channel winning a tie).
+  // the higher-priority channel winning a tie). Ψ is computed only where a
+  // block is near (recent_ / pending_ masks); everywhere else aF = F.
   const Tick k = h - lookahead_;
   if (lookahead_ > 0) evaluate_channels(k, vals);
-  const LookaheadEntry& at_k = lookahead_ring_[static_cast<std::size_t>(k) % lookahead_capacity_];
-  std::array<q14, kParamCount> out{};
+  const LookaheadEntry& at_k = lookahead_at(k);
+  std::array<q14_storage, kParamCount> out{};
   for (const Channel ch : config_.priority) {
     const std::size_t c = index(ch);
+    q14_storage* v = vals[c].data();
     const std::uint64_t blocked = at_k.blocked[c];
-    for (std::uint64_t m = blocked; m != 0; m &= m - 1) {
+    // Ψ← starts where a block ends: T← = k − 1 for what was blocked at k − 1.
+    const std::uint64_t released = blocked_prev_[c] & ~blocked;
+    for (std::uint64_t m = released; m != 0; m &= m - 1) last_block_[c][lowest_bit(m)] = k - 1;
+    recent_[c] |= released;
+    blocked_prev_[c] = blocked;
+    for (std::uint64_t m = blocked; m != 0; m &= m - 1) v[lowest_bit(m)] = 0;
+    for (std::uint64_t m = (recent_[c] | pending_[c]) & ~blocked; m != 0; m &= m - 1) {
       const std::size_t p = lowest_bit(m);
-      last_block_[c][p] = k;
-      if (next_block_[c][p] == k) find_next_block(c, p, k);
-    }
-    for (std::uint64_t m = vals.mask[c] & ~blocked; m != 0; m &= m - 1) {
-      const std::size_t p = lowest_bit(m);
-      const q14 v = vals.value[c][p];
-      if (v == 0) continue;
+      const std::uint64_t b = std::uint64_t{1} << p;
       q14 psi = kOne;
-      const Tick last = last_block_[c][p];
-      if (last != kNone && k - last < config_.dmin_onset[p])
-        psi = phi_onset(ratio_q16(k - last, recip_dmin_onset_[p]));  // Ψ←
-      const Tick next = next_block_[c][p];
-      if (next != kNone && next - k < config_.dmin_offset[p]) {
-        const q14 ahead = phi_onset(ratio_q16(next - k, recip_dmin_offset_[p]));  // Ψ→ = φ−(Dmin− − d, Dmin−)
-        if (ahead < psi) psi = ahead;
+      if ((recent_[c] & b) != 0) {
+        const Tick since = k - last_block_[c][p];
+        if (since < config_.dmin_onset[p]) psi = phi_onset(ratio_q16(since, recip_dmin_onset_[p]));  // Ψ←
+        else recent_[c] &= ~b;
       }
-      const q14 a = magnitude(v) <= psi ? v : (v < 0 ? -psi : psi);
-      if (magnitude(a) > magnitude(out[p])) out[p] = a;
+      if ((pending_[c] & b) != 0) {
+        // next_block_ goes stale while p stays blocked; look again once it is free.
+        if (next_block_[c][p] <= k) find_next_block(c, p, k);
+        const Tick ahead = next_block_[c][p] - k;
+        if ((pending_[c] & b) != 0 && ahead < config_.dmin_offset[p]) {
+          const q14 psi_ahead = phi_onset(ratio_q16(ahead, recip_dmin_offset_[p]));  // Ψ→ = φ−(Dmin− − d, Dmin−)
+          if (psi_ahead < psi) psi = psi_ahead;
+        }
+      }
+      if (magnitude(v[p]) > psi) v[p] = narrow(v[p] < 0 ? -psi : psi);
     }
+    // Muscles are never negative, so "largest magnitude" is their max too.
+    for (std::size_t p = 0; p < kParamCount; ++p) out[p] = magnitude(v[p]) > magnitude(out[p]) ? v[p] : out[p];
   }
   Frame frame;
   frame.tick = k;
-  for (std::size_t p = 0; p < kParamCount; ++p) frame.value[p] = static_cast<q14_storage>(clamp_param(p, out[p]));
+  for (std::size_t p = 0; p < kParamCount; ++p) frame.value[p] = narrow(clamp_param(p, out[p]));
   if (!frames_->push(frame)) mien_fatal("frame ring full after the check in step()");
   retire(k + 1);
   return Status::ok;

@@ -1,1 +1,9 @@
-
+find_package(benchmark REQUIRED)
+add_executable(mien_engine_bench engine_bench.cpp)
+target_link_libraries(mien_engine_bench PRIVATE mien_firmware benchmark::benchmark)
+add_executable(mien_callgrind_ticks callgrind_ticks.cpp)
+target_link_libraries(mien_callgrind_ticks PRIVATE mien_firmware)
+target_compile_options(mien_callgrind_ticks PRIVATE ${MIEN_WARNINGS})
+# The benchmark binaries must keep working: a short run of each is a test.
+add_test(NAME bench.callgrind_driver_runs COMMAND mien_callgrind_ticks 300)
+add_test(NAME bench.benchmark_runs COMMAND mien_engine_bench --benchmark_min_time=0.01)

@@ -77,13 +77,11 @@ struct MovementSlot {
   std::uint32_t recip_onset, recip_offset;  // reciprocal_q31 of Do, Dr
   std::uint32_t recip_prev_offset;          // of Dr of the movement before (the fall's curve)
   q14 rise_at_release;                      // 2^(x/Do) at x = Te − Dr − Ts (transition value there)
-  q14 fall_at_release;                      // 2^(−x/Dr_prev) at the same x
-  std::uint64_t mask;       // parameters this piece drives: target != 0 or starting value != 0
-  std::uint64_t rise_mask;  // overlap only: parameters that rise (h < PV); the rest fall
+  q14_storage fall_at_release;              // 2^(−x/Dr_prev) at the same x
   bool overlap;             // started before the previous movement ended (Ts2 < Te1)
   std::uint32_t id;
   std::array<q14_storage, kParamCount> target;  // PV, Q14
-  std::array<q14_storage, kParamCount> from;    // h = channel curve at Ts (overlap only), Q14
+  std::array<q14_storage, kParamCount> excess;  // h − PV, h = channel curve at Ts (overlap only), Q14
 };
 
 // Block masks of one tick: bit p of blocked[c] = p blocked in channel c.
@@ -91,12 +89,8 @@ struct LookaheadEntry {
   std::array<std::uint64_t, kChannelCount> blocked;
 };
 
-// Curve values of all channels at one tick (scratch, Q14) with per-channel
-// masks of the parameters that may be non-zero.
-struct ChannelValues {
-  std::array<std::array<q14, kParamCount>, kChannelCount> value;
-  std::array<std::uint64_t, kChannelCount> mask;
-};
+// Curve values of all channels at one tick (scratch, Q14 in int16).
+using ChannelValues = std::array<std::array<q14_storage, kParamCount>, kChannelCount>;
 
 class EngineCore {
  public:
@@ -140,7 +134,7 @@ class EngineCore {
       : slots_(slots),
         slots_per_channel_(slots_per_channel),
         lookahead_ring_(lookahead),
-        lookahead_capacity_(lookahead_capacity),
+        lookahead_mask_(lookahead_capacity - 1),
         frames_(&frames) {}
   ~EngineCore() = default;
 
@@ -151,14 +145,17 @@ class EngineCore {
     return slots_[c * slots_per_channel_ + (first_[c] + i) % slots_per_channel_];
   }
   const MovementSlot* piece_at(std::size_t c, Tick t) const;
-  void evaluate_channels(Tick t, ChannelValues& out) const;
+  // All channels but `skip` (kChannelCount: none) at tick t.
+  void evaluate_channels(Tick t, ChannelValues& out, std::size_t skip = kChannelCount) const;
   void find_next_block(std::size_t c, std::size_t p, Tick after);
   void retire(Tick next_emit);
 
   MovementSlot* slots_;
   std::size_t slots_per_channel_;
+  LookaheadEntry& lookahead_at(Tick t) const { return lookahead_ring_[static_cast<std::size_t>(t) & lookahead_mask_]; }
+
   LookaheadEntry* lookahead_ring_;
-  std::size_t lookahead_capacity_;
+  std::size_t lookahead_mask_;  // capacity − 1, capacity a power of two
   RingBufferBase<Frame>* frames_;
 
   EngineConfig config_{};
@@ -166,14 +163,21 @@ class EngineCore {
   Tick head_ = 0;
   Tick lookahead_ = 0;  // L = max Dmin− in ticks
   std::array<std::uint64_t, kParamCount> conflicts_{};
+  std::array<std::uint8_t, kParamCount> conflicting_list_{};  // parameters that conflict with any other
+  std::size_t conflicting_count_ = 0;
   std::array<std::uint32_t, kParamCount> recip_dmin_onset_{};
   std::array<std::uint32_t, kParamCount> recip_dmin_offset_{};
   std::array<std::size_t, kChannelCount> first_{};
   std::array<std::size_t, kChannelCount> count_{};
   // Per channel and parameter: the last blocked tick already emitted (for
-  // Ψ←) and the earliest blocked tick in (k, h] (for Ψ→), kNone if none.
+  // Ψ←, written when a block ends) and the earliest blocked tick in (k, h]
+  // (for Ψ→; while p stays blocked it may be stale and is looked up again
+  // when p is free), kNone if none.
   std::array<std::array<Tick, kParamCount>, kChannelCount> last_block_{};
   std::array<std::array<Tick, kParamCount>, kChannelCount> next_block_{};
+  std::array<std::uint64_t, kChannelCount> pending_{};  // next_block_ is set (a block ahead in the ring)
+  std::array<std::uint64_t, kChannelCount> recent_{};   // last_block_ may be within Dmin+
+  std::array<std::uint64_t, kChannelCount> blocked_prev_{};  // blocked at the previous emitted tick
   Pcg32 rng_{0};
 };
 
@@ -199,7 +203,8 @@ template <std::size_t SlotsPerChannel = kDefaultSlotsPerChannel, std::size_t Loo
           std::size_t RingFrames = kDefaultRingFrames>
 class Engine : private detail::EngineStorage<SlotsPerChannel, LookaheadCapacity, RingFrames>, public EngineCore {
   static_assert(SlotsPerChannel >= 2, "a channel needs room for the playing and the next movement");
-  static_assert(LookaheadCapacity >= 1);
+  static_assert(LookaheadCapacity >= 1 && (LookaheadCapacity & (LookaheadCapacity - 1)) == 0,
+                "lookahead capacity: a power of two");
   using Storage = detail::EngineStorage<SlotsPerChannel, LookaheadCapacity, RingFrames>;
 
  public:

@@ -1,0 +1,34 @@
+// The dense benchmark scenario: all 40 parameters active in all 6 channels,
+// each channel a chain of overlapping movements (a new one every 0.4 s, each
+// 1 s long, so every tick is in a transition, an apex or a release), and the
+// default conflict table blocking lower channels so Ψ← and Ψ→ are live.
+#pragma once
+#include <vector>
+
+#include "mien/engine/engine.hpp"
+#include "mien/engine/rng.hpp"
+
+namespace mien::bench {
+
+inline std::vector<MovementSpec> dense_plan(Tick ticks, std::uint64_t seed = 1) {
+  Pcg32 rng(seed);
+  std::vector<MovementSpec> plan;
+  for (Tick start = 0; start < ticks; start += 40) {
+    for (std::size_t c = 0; c < kChannelCount; ++c) {
+      MovementSpec m;
+      m.channel = static_cast<Channel>(c);
+      m.start = start + static_cast<Tick>(c);  // staggered across channels
+      m.end = m.start + 100;
+      m.onset = 20 + static_cast<Tick>(rng.below(20));
+      m.offset = 20 + static_cast<Tick>(rng.below(30));
+      for (std::size_t p = 0; p < kParamCount; ++p) {
+        const auto v = static_cast<std::int32_t>(1000 + rng.below(kOne - 1000));
+        m.target[p] = static_cast<q14_storage>(is_signed(p) && (rng.next() & 1u) ? -v : v);
+      }
+      plan.push_back(m);
+    }
+  }
+  return plan;  // sorted by start: channels are staggered within a round
+}
+
+}  // namespace mien::bench
