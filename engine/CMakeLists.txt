@@ -5,6 +5,8 @@ add_library(mien_engine STATIC
   src/fixed.cpp
   src/conflicts.cpp
   src/params.cpp
+  src/lips.cpp
+  src/visemes.cpp
 )
 target_include_directories(mien_engine PUBLIC include)
 target_compile_options(mien_engine PRIVATE ${MIEN_WARNINGS} -fno-exceptions -fno-rtti -fno-threadsafe-statics)

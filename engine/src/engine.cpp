@@ -108,6 +108,10 @@ Status EngineCore::configure(const EngineConfig& config) {
     if (conflicts[p] != 0) conflicting_list_[conflicting_count_++] = static_cast<std::uint8_t>(p);
   }
 
+  if (config.visemes == nullptr ||
+      !ok(lips_.configure(*config.visemes, config.tick_hz, segments_, segment_capacity_)))
+    return Status::invalid_config;
+
   config_ = config;
   lookahead_ = lookahead;
   head_ = 0;
@@ -181,6 +185,14 @@ Status EngineCore::add_movement(const MovementSpec& m) {
   return Status::ok;
 }
 
+Status EngineCore::add_segment(const LipSegment& s) {
+  if (!configured_) return Status::not_configured;
+  // Ticks up to head_ − 1 are evaluated already: a segment may have
+  // influenced them if it starts within the radius of the last one.
+  if (head_ > 0 && s.start < (head_ - 1) * 256 + lips_.radius()) return Status::late_movement;
+  return lips_.add(s);
+}
+
 const MovementSlot* EngineCore::piece_at(std::size_t c, Tick t) const {
   for (std::size_t i = count_[c]; i-- > 0;) {
     const MovementSlot& s = slot(c, i);
@@ -196,6 +208,8 @@ void EngineCore::evaluate_channels(Tick t, ChannelValues& out, std::size_t skip)
     if (s != nullptr) evaluate_piece(*s, t, out[c].data());
     else out[c].fill(0);
   }
+  // The speech channel: its movements and the dominance blend, by max.
+  if (skip != index(Channel::speech)) lips_.evaluate(t, out[index(Channel::speech)].data());
 }
 
 q14 EngineCore::channel_value(Channel c, Param p, Tick t) const {
@@ -216,6 +230,7 @@ void EngineCore::find_next_block(std::size_t c, std::size_t p, Tick after) {
 }
 
 void EngineCore::retire(Tick next_emit) {
+  lips_.retire(next_emit);
   for (std::size_t c = 0; c < kChannelCount; ++c) {
     while (count_[c] >= 2 && slot(c, 1).start <= next_emit) {
       first_[c] = (first_[c] + 1) % slots_per_channel_;

@@ -9,14 +9,17 @@ constexpr std::uint32_t kExp2Q30[257] = {
 
 }  // namespace
 
+std::uint32_t exp2_mantissa_q30(std::uint32_t f) {
+  const std::uint32_t i = (f >> 8) & 0xFFu;
+  const std::uint32_t frac = f & 0xFFu;
+  const std::uint32_t a = kExp2Q30[i];
+  return a + (((kExp2Q30[i + 1] - a) * frac + 128u) >> 8);
+}
+
 q14 exp2_q14(std::int32_t u_q16) {
   if (u_q16 > 2 * kRatioOne) u_q16 = 2 * kRatioOne;  // documented domain [-16, 2]
   const std::int32_t n = u_q16 >> 16;  // floor (arithmetic shift)
-  const auto f = static_cast<std::uint32_t>(u_q16) & 0xFFFFu;
-  const std::uint32_t i = f >> 8;
-  const std::uint32_t frac = f & 0xFFu;
-  const std::uint32_t a = kExp2Q30[i];
-  const std::uint32_t m = a + (((kExp2Q30[i + 1] - a) * frac + 128u) >> 8);  // Q30, [1, 2]
+  const std::uint32_t m = exp2_mantissa_q30(static_cast<std::uint32_t>(u_q16) & 0xFFFFu);  // Q30, [1, 2]
   const std::int32_t shift = 16 - n;  // Q30 * 2^n -> Q14
   if (shift >= 32) return 0;
   return static_cast<q14>((m + (1u << (shift - 1))) >> shift);

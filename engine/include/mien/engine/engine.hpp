@@ -26,6 +26,7 @@
 #include "mien/engine/channel.hpp"
 #include "mien/engine/conflicts.hpp"
 #include "mien/engine/fixed.hpp"
+#include "mien/engine/lips.hpp"
 #include "mien/engine/params.hpp"
 #include "mien/engine/ring.hpp"
 #include "mien/engine/rng.hpp"
@@ -51,6 +52,7 @@ struct EngineConfig {
   std::array<Tick, kParamCount> dmin_onset{};   // Dmin+ per parameter, ticks
   std::array<Tick, kParamCount> dmin_offset{};  // Dmin− per parameter, ticks
   ConflictTable conflicts = kDefaultConflicts;
+  const VisemeTable* visemes = &kDefaultVisemes;
   std::uint64_t seed = 0;
 
   // Defaults of paper-notes §5 at a given tick rate: Dmin± = 0.3 s.
@@ -108,6 +110,14 @@ class EngineCore {
   // capacity_exceeded.
   Status add_movement(const MovementSpec& m);
 
+  // A phoneme segment for the speech channel's dominance model, in time
+  // order. Segments starting at or before lip_horizon() (Q8 ticks) must be
+  // added before the next step(): anticipatory coarticulation looks ahead.
+  // Errors: late_movement, out_of_order, invalid_movement, capacity_exceeded.
+  Status add_segment(const LipSegment& s);
+  std::int32_t lip_horizon() const { return head_ * 256 + lips_.radius(); }
+  std::size_t segments_held() const { return lips_.held(); }
+
   // Movements starting at or before this tick must be added before step().
   Tick next_head_tick() const { return head_; }
   // The tick of the next frame step() will emit.
@@ -130,8 +140,11 @@ class EngineCore {
 
  protected:
   EngineCore(MovementSlot* slots, std::size_t slots_per_channel, LookaheadEntry* lookahead,
-             std::size_t lookahead_capacity, RingBufferBase<Frame>& frames)
-      : slots_(slots),
+             std::size_t lookahead_capacity, LipSegment* segments, std::size_t segment_capacity,
+             RingBufferBase<Frame>& frames)
+      : segments_(segments),
+        segment_capacity_(segment_capacity),
+        slots_(slots),
         slots_per_channel_(slots_per_channel),
         lookahead_ring_(lookahead),
         lookahead_mask_(lookahead_capacity - 1),
@@ -150,6 +163,9 @@ class EngineCore {
   void find_next_block(std::size_t c, std::size_t p, Tick after);
   void retire(Tick next_emit);
 
+  LipSegment* segments_;
+  std::size_t segment_capacity_;
+  LipChannel lips_;
   MovementSlot* slots_;
   std::size_t slots_per_channel_;
   LookaheadEntry& lookahead_at(Tick t) const { return lookahead_ring_[static_cast<std::size_t>(t) & lookahead_mask_]; }
@@ -182,17 +198,21 @@ class EngineCore {
 };
 
 // Default capacities: 5 movements per channel held at once, lookahead for
-// Dmin− up to 63 ticks (0.63 s at 100 Hz), 16 frames produced ahead.
+// Dmin− up to 63 ticks (0.63 s at 100 Hz), 16 frames produced ahead, 32
+// phoneme segments held (those within the dominance radius of the ticks
+// between emit and head: about a second of speech).
 inline constexpr std::size_t kDefaultSlotsPerChannel = 5;
 inline constexpr std::size_t kDefaultLookaheadCapacity = 64;
 inline constexpr std::size_t kDefaultRingFrames = 16;
+inline constexpr std::size_t kDefaultSegmentCapacity = 32;
 
 namespace detail {
 // Storage as a base constructed before EngineCore (see Engine).
-template <std::size_t SlotsPerChannel, std::size_t LookaheadCapacity, std::size_t RingFrames>
+template <std::size_t SlotsPerChannel, std::size_t LookaheadCapacity, std::size_t RingFrames, std::size_t Segments>
 struct EngineStorage {
   std::array<MovementSlot, SlotsPerChannel * kChannelCount> slot_storage_{};
   std::array<LookaheadEntry, LookaheadCapacity> lookahead_storage_{};
+  std::array<LipSegment, Segments> segment_storage_{};
   RingBuffer<Frame, RingFrames> ring_{};
 };
 }  // namespace detail
@@ -200,17 +220,18 @@ struct EngineStorage {
 // The application's static storage handed to the engine core (QP style);
 // capacities are compile-time, the code is shared (ETL style).
 template <std::size_t SlotsPerChannel = kDefaultSlotsPerChannel, std::size_t LookaheadCapacity = kDefaultLookaheadCapacity,
-          std::size_t RingFrames = kDefaultRingFrames>
-class Engine : private detail::EngineStorage<SlotsPerChannel, LookaheadCapacity, RingFrames>, public EngineCore {
+          std::size_t RingFrames = kDefaultRingFrames, std::size_t Segments = kDefaultSegmentCapacity>
+class Engine : private detail::EngineStorage<SlotsPerChannel, LookaheadCapacity, RingFrames, Segments>,
+               public EngineCore {
   static_assert(SlotsPerChannel >= 2, "a channel needs room for the playing and the next movement");
   static_assert(LookaheadCapacity >= 1 && (LookaheadCapacity & (LookaheadCapacity - 1)) == 0,
                 "lookahead capacity: a power of two");
-  using Storage = detail::EngineStorage<SlotsPerChannel, LookaheadCapacity, RingFrames>;
+  using Storage = detail::EngineStorage<SlotsPerChannel, LookaheadCapacity, RingFrames, Segments>;
 
  public:
   Engine()
       : EngineCore(Storage::slot_storage_.data(), SlotsPerChannel, Storage::lookahead_storage_.data(),
-                   LookaheadCapacity, Storage::ring_) {}
+                   LookaheadCapacity, Storage::segment_storage_.data(), Segments, Storage::ring_) {}
 };
 
 }  // namespace mien

@@ -39,6 +39,9 @@ constexpr std::int32_t ratio_q16(Tick x, std::uint32_t recip_q31) {
 // 2^u, u Q16 in [-16, 2], result Q14 (bound above).
 q14 exp2_q14(std::int32_t u_q16);
 
+// 2^f for a fraction f (Q16, [0, 1)) as a Q30 mantissa in [2^30, 2^31].
+std::uint32_t exp2_mantissa_q30(std::uint32_t frac_q16);
+
 // φ+(x, D) = 2^(x/D) - 1 with r = x/D as Q16, clamped to [0, 1].
 inline q14 phi_onset(std::int32_t r_q16) {
   if (r_q16 <= 0) return 0;

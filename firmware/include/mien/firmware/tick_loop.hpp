@@ -13,19 +13,38 @@ namespace mien::firmware {
 struct RunResult {
   Status status = Status::ok;
   std::size_t failed_movement = 0;  // index into the plan when add_movement failed
+  bool failed_on_segment = false;   // ... or into the segments when add_segment failed
   bool sink_failed = false;
   Tick frames = 0;  // frames written
 };
 
+// A plan: movements sorted by start, phoneme segments in time order.
+struct PlanView {
+  const MovementSpec* movements = nullptr;
+  std::size_t movement_count = 0;
+  const LipSegment* segments = nullptr;
+  std::size_t segment_count = 0;
+};
+
 // Runs ticks 0..last_tick inclusive. The engine must be configured.
-inline RunResult run_plan(EngineCore& engine, const MovementSpec* plan, std::size_t count, Tick last_tick,
-                          hal::FrameSink* sink) {
+inline RunResult run_plan(EngineCore& engine, const PlanView& plan, Tick last_tick, hal::FrameSink* sink) {
   RunResult r;
   std::size_t next = 0;
+  std::size_t next_segment = 0;
   Frame frame;
   while (engine.next_emit_tick() <= last_tick) {
-    while (next < count && plan[next].start <= engine.next_head_tick()) {
-      const Status s = engine.add_movement(plan[next]);
+    while (next_segment < plan.segment_count && plan.segments[next_segment].start <= engine.lip_horizon()) {
+      const Status s = engine.add_segment(plan.segments[next_segment]);
+      if (!ok(s)) {
+        r.status = s;
+        r.failed_movement = next_segment;
+        r.failed_on_segment = true;
+        return r;
+      }
+      ++next_segment;
+    }
+    while (next < plan.movement_count && plan.movements[next].start <= engine.next_head_tick()) {
+      const Status s = engine.add_movement(plan.movements[next]);
       if (!ok(s)) {
         r.status = s;
         r.failed_movement = next;
@@ -48,6 +67,12 @@ inline RunResult run_plan(EngineCore& engine, const MovementSpec* plan, std::siz
     }
   }
   return r;
+}
+
+// Movements only.
+inline RunResult run_plan(EngineCore& engine, const MovementSpec* plan, std::size_t count, Tick last_tick,
+                          hal::FrameSink* sink) {
+  return run_plan(engine, PlanView{plan, count, nullptr, 0}, last_tick, sink);
 }
 
 }  // namespace mien::firmware

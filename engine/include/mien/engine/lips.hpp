@@ -1,0 +1,125 @@
+// The lip channel (paper §5.1, paper-notes §4): Cohen–Massaro dominance
+// blending of viseme targets over phoneme segments, in fixed point.
+//
+//   D_sp(t) = α_sp · exp(−θ_sp · τ^c)     τ = distance from t to s's apex
+//   F_p(t)  = Σ_s D_sp(t) · T_sp / Σ_s D_sp(t)
+//
+// θ− (anticipatory) applies before the apex, θ+ (carry-over) after it. Only
+// segments of the utterance that contains t take part. mien cuts D to 0
+// where exp(−θ·τ^c) < 2^−12, so every segment has a finite reach (and the
+// float reference in tests/ does the same). Outside every utterance the
+// channel is 0.
+#pragma once
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "mien/engine/fixed.hpp"
+#include "mien/engine/params.hpp"
+#include "mien/engine/status.hpp"
+
+namespace mien {
+
+// MPEG-4 FAP 1 / Oculus 15 visemes (reference-data.md), in this order.
+enum class Viseme : std::uint8_t { sil, PP, FF, TH, DD, kk, CH, SS, nn, RR, aa, E, ih, oh, ou };
+inline constexpr std::size_t kVisemeCount = 15;
+extern const char* const kVisemeNames[kVisemeCount];
+
+// The lip parameters the dominance model drives; a paired one drives both sides.
+enum class LipParam : std::uint8_t {
+  funneler,                  // orbicularis_oris_funneler: rounding, protrusion
+  pressor,                   // orbicularis_oris_pressor: lips pressed together
+  masseter,                  // jaw opening
+  risorius,                  // lip corners stretched (i, E, s)
+  depressor_labii,           // lower lip down (open vowels)
+  mentalis,                  // lower lip up against the upper teeth (f v)
+  levator_labii_superioris,  // upper lip up (f v, open vowels)
+};
+inline constexpr std::size_t kLipParamCount = 7;
+// The canonical parameters each LipParam drives.
+extern const std::uint64_t kLipParamMask[kLipParamCount];
+
+// One viseme's articulation of one lip parameter.
+struct Dominance {
+  q14_storage target;        // T_sp, Q14
+  std::uint16_t magnitude;   // α, Q8 (256 = 1.0), 1..65535
+  std::uint16_t rate_before; // θ− per second^c, Q4 (16 = 1/s)
+  std::uint16_t rate_after;  // θ+ per second^c, Q4
+};
+
+struct VisemeShape {
+  std::array<Dominance, kLipParamCount> param;
+  std::uint8_t exponent;  // c, Q4 (16 = 1.0); 8..64
+  std::uint8_t apex_ms;   // Da: the apex interval around the centre, ms
+};
+
+struct VisemeTable {
+  std::array<VisemeShape, kVisemeCount> viseme;
+};
+
+// mien's default table (engine/src/visemes.cpp; docs/speech.md says why).
+extern const VisemeTable kDefaultVisemes;
+
+// One phoneme segment, times in Q8 ticks (1/256 tick) so phoneme boundaries
+// keep sub-tick precision. Segments of one utterance are contiguous.
+struct LipSegment {
+  std::int32_t start = 0;  // Q8 ticks
+  std::int32_t end = 0;    // Q8 ticks, > start
+  Viseme viseme = Viseme::sil;
+  bool reduced = false;    // schwa-like: half the dominance
+  std::uint16_t utterance = 0;
+};
+
+// Fixed-capacity store of the segments near the ticks being computed, and
+// their evaluation. The engine owns one (its speech channel).
+class LipChannel {
+ public:
+  // Precomputes the per-tick-rate constants and the influence radius.
+  // invalid_config for a table value out of range.
+  Status configure(const VisemeTable& table, std::uint16_t tick_hz, LipSegment* storage, std::size_t capacity);
+
+  // Segments arrive in time order, each starting at or after the previous
+  // one's end; out_of_order / invalid_movement / capacity_exceeded otherwise.
+  Status add(const LipSegment& s);
+
+  // Q8 ticks: segments starting at or before head_tick·256 + radius() must be
+  // added before the engine evaluates head_tick.
+  std::int32_t radius() const { return radius_; }
+
+  // Values at tick t into out (all 40 parameters; only lip parameters are
+  // written: the rest keep what out had). Returns false (writing nothing)
+  // when t is outside every utterance.
+  bool evaluate(Tick t, q14_storage* out) const;
+
+  // Forgets segments that can no longer influence ticks >= t.
+  void retire(Tick t);
+
+  std::size_t held() const { return count_; }
+
+ private:
+  const LipSegment& at(std::size_t i) const { return storage_[(first_ + i) % capacity_]; }
+  // D as Q14 (α applied) of one viseme/param at distance tau (Q8 ticks).
+  q14 dominance(std::size_t viseme, std::size_t param, bool before, std::int32_t tau) const;
+
+  const VisemeTable* table_ = nullptr;
+  LipSegment* storage_ = nullptr;
+  std::size_t capacity_ = 0;
+  std::size_t first_ = 0;
+  std::size_t count_ = 0;
+  std::int32_t radius_ = 0;  // Q8 ticks
+  std::int32_t last_end_ = 0;
+  // Per viseme and lip parameter, before (0) / after (1) the apex: for c = 1
+  // the exponent of 2 is y = τ·rate >> 8 (τ Q8 ticks, y Q16); for other c,
+  // log2(θ·log2 e) as Q16, used with log2 τ.
+  std::array<std::array<std::array<std::int32_t, 2>, kLipParamCount>, kVisemeCount> rate_{};
+  std::array<std::int32_t, kVisemeCount> half_apex_{};  // Q8 ticks
+  std::array<std::int32_t, kVisemeCount> reach_{};      // Q8 ticks from the apex: beyond, D = 0
+  std::int32_t log2_q8_tick_per_second_ = 0;            // log2(256·hz), Q16
+};
+
+// log2(x) for x >= 1 as Q16 (table + interpolation; error < 2e-5).
+std::int32_t log2_q16(std::uint32_t x);
+// 2^u for u Q16 in [−16, 14], result Q16 (u > 14 saturates).
+std::uint32_t exp2_q16(std::int32_t u_q16);
+
+}  // namespace mien

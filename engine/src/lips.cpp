@@ -1,0 +1,186 @@
+#include "mien/engine/lips.hpp"
+
+namespace mien {
+namespace {
+
+constexpr std::uint32_t kLog2Q30[257] = {
+#include "log2_table.inc"
+};
+
+constexpr std::int32_t kExponentOne = 16;           // c = 1.0 in Q4
+constexpr std::int32_t kLog2OfLog2E = 34657;        // log2(log2 e) = 0.52882 as Q16
+constexpr std::uint64_t kLog2EQ24 = 24204407;       // log2 e as Q24
+// Dominance is cut to 0 where exp(−θ·τ^c) < 2^−12 (y >= 12): part of the
+// model's definition (the float reference cuts the same way), it gives each
+// segment a finite reach.
+constexpr std::int32_t kNegligibleY = 12 << 16;
+constexpr std::int32_t kMaxRadius = 2 * 256 * 1000; // 2 s at 1000 Hz, Q8 ticks (ceiling)
+
+}  // namespace
+
+const char* const kVisemeNames[kVisemeCount] = {"sil", "PP", "FF", "TH", "DD", "kk", "CH", "SS",
+                                                "nn",  "RR", "aa", "E",  "ih", "oh", "ou"};
+
+const std::uint64_t kLipParamMask[kLipParamCount] = {
+    bit(Param::orbicularis_oris_funneler),
+    bit(Param::orbicularis_oris_pressor),
+    bit(Param::masseter),
+    bit(Param::risorius_l) | bit(Param::risorius_r),
+    bit(Param::depressor_labii_l) | bit(Param::depressor_labii_r),
+    bit(Param::mentalis_l) | bit(Param::mentalis_r),
+    bit(Param::levator_labii_superioris_l) | bit(Param::levator_labii_superioris_r),
+};
+
+std::int32_t log2_q16(std::uint32_t x) {
+  if (x == 0) return -(32 << 16);
+  const int n = 31 - __builtin_clz(x);
+  const std::uint32_t m = x << (31 - n);  // Q31 mantissa in [2^31, 2^32)
+  const std::uint32_t i = (m >> 23) & 0xFFu;
+  const std::uint32_t frac = (m >> 15) & 0xFFu;
+  const std::uint32_t a = kLog2Q30[i];
+  const std::uint32_t f = a + (((kLog2Q30[i + 1] - a) * frac + 128u) >> 8);  // Q30
+  return (n << 16) + static_cast<std::int32_t>((f + (1u << 13)) >> 14);
+}
+
+std::uint32_t exp2_q16(std::int32_t u) {
+  if (u > (14 << 16)) u = 14 << 16;
+  const std::int32_t n = u >> 16;
+  const std::uint32_t m = exp2_mantissa_q30(static_cast<std::uint32_t>(u) & 0xFFFFu);  // Q30
+  const std::int32_t shift = 14 - n;
+  if (shift >= 32) return 0;
+  if (shift <= 0) return m;  // n = 14: Q30 · 2^14 as Q16 is m itself
+  return (m + (1u << (shift - 1))) >> shift;
+}
+
+Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, LipSegment* storage,
+                             std::size_t capacity) {
+  if (tick_hz == 0 || capacity == 0) return Status::invalid_config;
+  table_ = &table;
+  storage_ = storage;
+  capacity_ = capacity;
+  first_ = 0;
+  count_ = 0;
+  last_end_ = 0;
+  log2_q8_tick_per_second_ = (8 << 16) + log2_q16(tick_hz);
+  for (std::size_t v = 0; v < kVisemeCount; ++v) {
+    const VisemeShape& shape = table.viseme[v];
+    if (shape.exponent < 8 || shape.exponent > 64) return Status::invalid_config;
+    // apex_ms → Q8 ticks: ms · hz · 256 / 1000, halved.
+    half_apex_[v] = static_cast<std::int32_t>((static_cast<std::uint32_t>(shape.apex_ms) * tick_hz * 128u + 500u) / 1000u);
+    for (std::size_t g = 0; g < kLipParamCount; ++g) {
+      const Dominance& d = shape.param[g];
+      if (d.magnitude == 0 || d.rate_before == 0 || d.rate_after == 0 || d.target < 0 || d.target > kOne)
+        return Status::invalid_config;
+      for (std::size_t side = 0; side < 2; ++side) {
+        const std::uint32_t theta_q4 = side == 0 ? d.rate_before : d.rate_after;
+        if (shape.exponent == kExponentOne) {
+          // y (Q16) = τ_q8 · rate >> 8, rate = θ · log2 e · 65536 / hz.
+          rate_[v][g][side] = static_cast<std::int32_t>(
+              (theta_q4 * kLog2EQ24 + (static_cast<std::uint64_t>(tick_hz) << 11)) / (static_cast<std::uint64_t>(tick_hz) << 12));
+        } else {
+          // log2(θ · log2 e), Q16.
+          rate_[v][g][side] = log2_q16(theta_q4) - (4 << 16) + kLog2OfLog2E;
+        }
+      }
+    }
+  }
+  // Each viseme's reach: the smallest τ at which all its dominances are 0
+  // (they fall monotonically with τ); the channel's radius is the largest.
+  radius_ = 0;
+  for (std::size_t v = 0; v < kVisemeCount; ++v) {
+    const auto negligible = [&](std::int32_t tau) {
+      for (std::size_t g = 0; g < kLipParamCount; ++g)
+        if (dominance(v, g, true, tau) != 0 || dominance(v, g, false, tau) != 0) return false;
+      return true;
+    };
+    std::int32_t hi = 256;
+    while (!negligible(hi)) {
+      hi *= 2;
+      if (hi > kMaxRadius) return Status::invalid_config;  // rates too low: reach beyond 2 s
+    }
+    std::int32_t lo = 0;
+    while (hi - lo > 1) {
+      const std::int32_t mid = lo + (hi - lo) / 2;
+      (negligible(mid) ? hi : lo) = mid;
+    }
+    reach_[v] = hi;
+    if (hi + half_apex_[v] > radius_) radius_ = hi + half_apex_[v];
+  }
+  return Status::ok;
+}
+
+q14 LipChannel::dominance(std::size_t v, std::size_t g, bool before, std::int32_t tau) const {
+  const VisemeShape& shape = table_->viseme[v];
+  const std::int32_t rate = rate_[v][g][before ? 0 : 1];
+  std::int64_t y;  // exponent of 2, Q16
+  if (tau <= 0) {
+    y = 0;
+  } else if (shape.exponent == kExponentOne) {
+    y = static_cast<std::int64_t>((static_cast<std::uint64_t>(tau) * static_cast<std::uint32_t>(rate)) >> 8);
+  } else {
+    // y = θ·log2 e · τ_s^c = 2^(log2(θ·log2 e) + c·(log2 τ_q8 − log2(256·hz)))
+    const std::int32_t log_tau_s = log2_q16(static_cast<std::uint32_t>(tau)) - log2_q8_tick_per_second_;
+    const std::int32_t log_y = rate + (shape.exponent * log_tau_s) / kExponentOne;
+    y = log_y > (5 << 16) ? kNegligibleY : exp2_q16(log_y);
+  }
+  if (y >= kNegligibleY) return 0;
+  const q14 e = exp2_q14(-static_cast<std::int32_t>(y));
+  return static_cast<q14>((static_cast<std::int64_t>(e) * shape.param[g].magnitude + 128) >> 8);
+}
+
+Status LipChannel::add(const LipSegment& s) {
+  if (table_ == nullptr) return Status::not_configured;
+  if (s.end <= s.start || static_cast<std::size_t>(s.viseme) >= kVisemeCount) return Status::invalid_movement;
+  if (count_ > 0 && s.start < last_end_) return Status::out_of_order;
+  if (count_ == capacity_) return Status::capacity_exceeded;
+  storage_[(first_ + count_) % capacity_] = s;
+  ++count_;
+  last_end_ = s.end;
+  return Status::ok;
+}
+
+bool LipChannel::evaluate(Tick t, q14_storage* out) const {
+  const std::int32_t t8 = t * 256;
+  std::size_t i = 0;
+  while (i < count_ && !(at(i).start <= t8 && t8 < at(i).end)) ++i;
+  if (i == count_) return false;
+  const std::uint16_t utterance = at(i).utterance;
+
+  std::array<std::int64_t, kLipParamCount> sum_dt{};
+  std::array<std::int32_t, kLipParamCount> sum_d{};
+  for (std::size_t j = 0; j < count_; ++j) {
+    const LipSegment& s = at(j);
+    if (s.utterance != utterance) continue;
+    const std::size_t v = static_cast<std::size_t>(s.viseme);
+    const std::int32_t centre = s.start + (s.end - s.start) / 2;
+    const std::int32_t half = half_apex_[v];
+    const bool before = t8 < centre - half;
+    const std::int32_t tau = before ? centre - half - t8 : (t8 > centre + half ? t8 - centre - half : 0);
+    if (tau >= reach_[v]) continue;
+    const VisemeShape& shape = table_->viseme[v];
+    for (std::size_t g = 0; g < kLipParamCount; ++g) {
+      q14 d = dominance(v, g, before, tau);
+      if (s.reduced) d >>= 1;
+      sum_d[g] += d;
+      sum_dt[g] += static_cast<std::int64_t>(d) * shape.param[g].target;
+    }
+  }
+  for (std::size_t g = 0; g < kLipParamCount; ++g) {
+    const q14 f = sum_d[g] > 0 ? static_cast<q14>((sum_dt[g] + sum_d[g] / 2) / sum_d[g]) : 0;
+    for (std::uint64_t m = kLipParamMask[g]; m != 0; m &= m - 1) {
+      const auto p = static_cast<std::size_t>(__builtin_ctzll(m));
+      if (f > out[p]) out[p] = static_cast<q14_storage>(f);  // max with the channel's movements
+    }
+  }
+  return true;
+}
+
+void LipChannel::retire(Tick t) {
+  const std::int32_t t8 = t * 256;
+  while (count_ > 0 && at(0).end + radius_ <= t8) {
+    first_ = (first_ + 1) % capacity_;
+    --count_;
+  }
+}
+
+}  // namespace mien
