@@ -46,6 +46,7 @@ add_executable(mien_engine_tests
   engine/ring_rng_conflicts_test.cpp
   engine/engine_api_test.cpp
   engine/golden_test.cpp
+  engine/lips_test.cpp
   engine/fatal_hook.cpp
 )
 target_include_directories(mien_engine_tests PRIVATE engine)

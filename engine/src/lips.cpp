@@ -109,7 +109,7 @@ Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, Li
   return Status::ok;
 }
 
-q14 LipChannel::dominance(std::size_t v, std::size_t g, bool before, std::int32_t tau) const {
+std::uint64_t LipChannel::dominance(std::size_t v, std::size_t g, bool before, std::int32_t tau) const {
   const VisemeShape& shape = table_->viseme[v];
   const std::int32_t rate = rate_[v][g][before ? 0 : 1];
   std::int64_t y;  // exponent of 2, Q16
@@ -124,8 +124,12 @@ q14 LipChannel::dominance(std::size_t v, std::size_t g, bool before, std::int32_
     y = log_y > (5 << 16) ? kNegligibleY : exp2_q16(log_y);
   }
   if (y >= kNegligibleY) return 0;
-  const q14 e = exp2_q14(-static_cast<std::int32_t>(y));
-  return static_cast<q14>((static_cast<std::int64_t>(e) * shape.param[g].magnitude + 128) >> 8);
+  // 2^−y as Q28 keeps 16 significant bits down to the cut (y < 12): small
+  // dominances still weigh right where every segment is far from its apex.
+  const auto n = static_cast<std::uint32_t>(y >> 16);
+  const auto f = static_cast<std::uint32_t>(y) & 0xFFFFu;
+  const std::uint32_t e = f == 0 ? (1u << 28) >> n : exp2_mantissa_q30(0x10000u - f) >> (3 + n);  // 2^(1−f)·2^(−n−1)
+  return (static_cast<std::uint64_t>(e) * shape.param[g].magnitude) >> 8;  // α (Q8) applied: Q28
 }
 
 Status LipChannel::add(const LipSegment& s) {
@@ -146,8 +150,10 @@ bool LipChannel::evaluate(Tick t, q14_storage* out) const {
   if (i == count_) return false;
   const std::uint16_t utterance = at(i).utterance;
 
-  std::array<std::int64_t, kLipParamCount> sum_dt{};
-  std::array<std::int32_t, kLipParamCount> sum_d{};
+  // D as Q28 (up to 2^36 with α), D·T up to 2^50: 64-bit sums hold
+  // thousands of segments.
+  std::array<std::uint64_t, kLipParamCount> sum_dt{};
+  std::array<std::uint64_t, kLipParamCount> sum_d{};
   for (std::size_t j = 0; j < count_; ++j) {
     const LipSegment& s = at(j);
     if (s.utterance != utterance) continue;
@@ -159,14 +165,14 @@ bool LipChannel::evaluate(Tick t, q14_storage* out) const {
     if (tau >= reach_[v]) continue;
     const VisemeShape& shape = table_->viseme[v];
     for (std::size_t g = 0; g < kLipParamCount; ++g) {
-      q14 d = dominance(v, g, before, tau);
+      std::uint64_t d = dominance(v, g, before, tau);
       if (s.reduced) d >>= 1;
       sum_d[g] += d;
-      sum_dt[g] += static_cast<std::int64_t>(d) * shape.param[g].target;
+      sum_dt[g] += d * static_cast<std::uint64_t>(shape.param[g].target);
     }
   }
   for (std::size_t g = 0; g < kLipParamCount; ++g) {
-    const q14 f = sum_d[g] > 0 ? static_cast<q14>((sum_dt[g] + sum_d[g] / 2) / sum_d[g]) : 0;
+    const q14 f = sum_d[g] > 0 ? static_cast<q14>((sum_dt[g] + sum_d[g] / 2) / sum_d[g]) : 0;  // Q14
     for (std::uint64_t m = kLipParamMask[g]; m != 0; m &= m - 1) {
       const auto p = static_cast<std::size_t>(__builtin_ctzll(m));
       if (f > out[p]) out[p] = static_cast<q14_storage>(f);  // max with the channel's movements

@@ -98,8 +98,8 @@ class LipChannel {
 
  private:
   const LipSegment& at(std::size_t i) const { return storage_[(first_ + i) % capacity_]; }
-  // D as Q14 (α applied) of one viseme/param at distance tau (Q8 ticks).
-  q14 dominance(std::size_t viseme, std::size_t param, bool before, std::int32_t tau) const;
+  // D as Q28 (α applied) of one viseme/param at distance tau (Q8 ticks).
+  std::uint64_t dominance(std::size_t viseme, std::size_t param, bool before, std::int32_t tau) const;
 
   const VisemeTable* table_ = nullptr;
   LipSegment* storage_ = nullptr;

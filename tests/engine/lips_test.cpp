@@ -1,0 +1,141 @@
+// The lip channel's fixed-point dominance blend against its float reference,
+// and its streaming contract.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "engine_harness.hpp"
+#include "lips_reference.hpp"
+#include "mien/engine/rng.hpp"
+
+namespace mien {
+namespace {
+
+TEST(LipMath, Log2AndWideExp2) {
+  double worst = 0;
+  for (std::uint32_t x = 1; x < 4000000; x = x * 5 / 4 + 1)
+    worst = std::max(worst, std::fabs(log2_q16(x) / 65536.0 - std::log2(static_cast<double>(x))));
+  EXPECT_LE(worst, 3e-5);
+  for (std::int32_t u = -16 << 16; u <= 14 << 16; u += 4099) {
+    const double want = std::exp2(u / 65536.0);
+    EXPECT_NEAR(exp2_q16(u) / 65536.0, want, want * 2e-6 + 1.0 / 65536) << u;
+  }
+}
+
+std::vector<LipSegment> random_utterances(std::uint64_t seed, int hz) {
+  Pcg32 rng(seed);
+  std::vector<LipSegment> out;
+  std::int32_t t = 10 * 256;
+  for (std::uint16_t u = 0; u < 3; ++u) {
+    const int n = 8 + static_cast<int>(rng.below(20));
+    for (int i = 0; i < n; ++i) {
+      LipSegment s;
+      s.start = t;
+      // 30–250 ms, with sub-tick boundaries
+      s.end = t + static_cast<std::int32_t>((30 + rng.below(220)) * hz * 256 / 1000) + static_cast<std::int32_t>(rng.below(256));
+      s.viseme = i == 0 || i == n - 1 ? Viseme::sil : static_cast<Viseme>(rng.below(kVisemeCount));
+      s.reduced = rng.below(5) == 0;
+      s.utterance = u;
+      out.push_back(s);
+      t = s.end;
+    }
+    t += static_cast<std::int32_t>(rng.below(80)) * 256;  // sometimes a gap, sometimes adjacent
+  }
+  return out;
+}
+
+VisemeTable with_exponents() {
+  // c = 1.5 and 2 and apex intervals: the general τ^c path.
+  VisemeTable t = kDefaultVisemes;
+  for (std::size_t v = 0; v < kVisemeCount; ++v) {
+    t.viseme[v].exponent = v % 2 ? 32 : 24;
+    t.viseme[v].apex_ms = static_cast<std::uint8_t>(v * 3);
+    for (auto& d : t.viseme[v].param) {
+      d.rate_before = static_cast<std::uint16_t>(d.rate_before * 4);  // θ per s^c: keep the reach near
+      d.rate_after = static_cast<std::uint16_t>(d.rate_after * 4);
+    }
+  }
+  return t;
+}
+
+TEST(LipChannel, MatchesTheFloatReference) {
+  static const VisemeTable tables[] = {kDefaultVisemes, with_exponents()};
+  for (const VisemeTable& table : tables)
+  for (const int hz : {50, 100, 200}) {
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      const auto segs = random_utterances(seed, hz);
+      static LipSegment storage[256];
+      LipChannel lips;
+      ASSERT_EQ(lips.configure(table, static_cast<std::uint16_t>(hz), storage, 256), Status::ok);
+      for (const auto& s : segs) ASSERT_EQ(lips.add(s), Status::ok);
+      double worst = 0;
+      int inside = 0;
+      const Tick last = segs.back().end / 256 + 2;
+      for (Tick t = 0; t <= last; ++t) {
+        std::array<q14_storage, kParamCount> got{};
+        std::array<double, kLipParamCount> want{};
+        const bool a = lips.evaluate(t, got.data());
+        const bool b = reference::lips(table, segs, hz, t, want);
+        ASSERT_EQ(a, b) << "tick " << t;
+        if (!a) {
+          for (const auto v : got) ASSERT_EQ(v, 0);
+          continue;
+        }
+        ++inside;
+        for (std::size_t g = 0; g < kLipParamCount; ++g)
+          for (std::uint64_t m = kLipParamMask[g]; m != 0; m &= m - 1)
+            worst = std::max(worst, std::fabs(got[static_cast<std::size_t>(__builtin_ctzll(m))] / 16384.0 - want[g]));
+      }
+      EXPECT_GT(inside, 50);
+      EXPECT_LE(worst, 1.0 / 1000) << "hz " << hz << " seed " << seed;
+    }
+  }
+}
+
+TEST(LipChannel, RejectsOverlapAndOverflow) {
+  static LipSegment storage[4];
+  LipChannel lips;
+  ASSERT_EQ(lips.configure(kDefaultVisemes, 100, storage, 4), Status::ok);
+  EXPECT_EQ(lips.add({0, 0, Viseme::sil, false, 0}), Status::invalid_movement);
+  EXPECT_EQ(lips.add({0, 2560, Viseme::sil, false, 0}), Status::ok);
+  EXPECT_EQ(lips.add({2000, 3000, Viseme::PP, false, 0}), Status::out_of_order);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(lips.add({2560 + i * 256, 2816 + i * 256, Viseme::aa, false, 0}), Status::ok);
+  EXPECT_EQ(lips.add({5000, 6000, Viseme::aa, false, 0}), Status::capacity_exceeded);
+}
+
+TEST(LipChannel, InTheEngineSpeechTakesTheMaxWithMovementsAndBlocksTheSmile) {
+  // "ou" rounds the lips; the funneler blocks an emotion channel's smile.
+  std::vector<LipSegment> segs = {{0, 100 * 256, Viseme::sil, false, 0},
+                                  {100 * 256, 130 * 256, Viseme::ou, false, 0},
+                                  {130 * 256, 200 * 256, Viseme::sil, false, 0}};
+  std::vector<MovementSpec> plan = {testing::movement(Channel::emotion, 0, 4, 0.5, 0.5, {{Param::zygomatic_major_l, 0.8}}),
+                                    testing::movement(Channel::speech, 0.2, 0.5, 0.1, 0.1, {{Param::masseter, 0.9}})};
+  testing::sort_plan(plan);
+  auto engine = std::make_unique<Engine<>>();
+  ASSERT_EQ(engine->configure(EngineConfig::at_rate(100)), Status::ok);
+  testing::CollectSink sink;
+  const auto r = firmware::run_plan(*engine, firmware::PlanView{plan.data(), plan.size(), segs.data(), segs.size()}, 400, &sink);
+  ASSERT_EQ(r.status, Status::ok);
+  const auto& f = sink.frames;
+  EXPECT_GT(f[115].value[index(Param::orbicularis_oris_funneler)] / 16384.0, 0.5);
+  EXPECT_EQ(f[115].value[index(Param::zygomatic_major_l)], 0);                     // blocked
+  EXPECT_NEAR(f[300].value[index(Param::zygomatic_major_l)] / 16384.0, 0.8, 1e-3);  // after the utterance
+  EXPECT_NEAR(f[45].value[index(Param::masseter)] / 16384.0, 0.9, 1e-3);           // the movement wins the max
+  EXPECT_EQ(f[250].value[index(Param::orbicularis_oris_funneler)], 0);             // outside the utterance
+}
+
+TEST(LipChannel, LateSegmentsAreRejected) {
+  auto engine = std::make_unique<Engine<>>();
+  ASSERT_EQ(engine->configure(EngineConfig::at_rate(100)), Status::ok);
+  Frame f;
+  for (int i = 0; i < 10; ++i) {
+    ASSERT_EQ(engine->step(), Status::ok);
+    while (!engine->frames().empty()) ASSERT_TRUE(engine->frames().pop(f));
+  }
+  EXPECT_EQ(engine->add_segment({5 * 256, 20 * 256, Viseme::sil, false, 0}), Status::late_movement);
+  EXPECT_EQ(engine->add_segment({engine->lip_horizon(), engine->lip_horizon() + 256, Viseme::sil, false, 0}), Status::ok);
+}
+
+}  // namespace
+}  // namespace mien
