@@ -8,12 +8,15 @@ namespace mien::plans {
 namespace {
 
 constexpr std::size_t kMaxMovements = 96;
+constexpr std::size_t kMaxSegments = 160;
 
 struct Plan {
   const char* name;
   EngineConfig config;
   MovementSpec movements[kMaxMovements];
   std::size_t count;
+  LipSegment segments[kMaxSegments];
+  std::size_t segment_count;
   Tick last;
 };
 
@@ -93,6 +96,29 @@ void dense(Plan& p, std::uint64_t seed, const char* name) {
   }
 }
 
+// Speech: three utterances of pseudo-random visemes with sub-tick
+// boundaries, a smile that the funneler blocks, a nod.
+void speech(Plan& p) {
+  p.name = "speech-smile";
+  Pcg32 rng(5);
+  std::int32_t t = 20 * 256;
+  for (std::uint16_t u = 0; u < 3; ++u) {
+    const std::size_t n = 30 + rng.below(20);
+    for (std::size_t i = 0; i < n; ++i) {
+      LipSegment& s = p.segments[p.segment_count++];
+      s.start = t;
+      s.end = t + static_cast<std::int32_t>(5 * 256 + rng.below(15 * 256));
+      s.viseme = i == 0 || i + 1 == n ? Viseme::sil : static_cast<Viseme>(rng.below(kVisemeCount));
+      s.reduced = rng.below(4) == 0;
+      s.utterance = u;
+      t = s.end;
+    }
+    t += 50 * 256;
+  }
+  add(p, Channel::emotion, 0, t / 256 + 100, 100, 100, Param::zygomatic_major_l, 900, Param::zygomatic_major_r, 900);
+  add(p, Channel::head, 200, 300, 80, 120, Param::head_pitch, 250);
+}
+
 // Sorted by start for the feeder; stable, so per-channel order holds
 // (insertion sort: no library).
 void sort_by_start(Plan& p) {
@@ -117,9 +143,10 @@ void append_hex(char*& out, std::uint64_t v) {
 
 int run_all(void (*write)(const char*)) {
   int failures = 0;
-  for (int which = 0; which < 6; ++which) {
+  for (int which = 0; which < 7; ++which) {
     Plan& p = g_plan;
     p.count = 0;
+    p.segment_count = 0;
     p.last = 0;
     p.config = EngineConfig::at_rate(100);
     switch (which) {
@@ -128,6 +155,7 @@ int run_all(void (*write)(const char*)) {
       case 2: signed_heads(p); break;
       case 3: dense(p, 7, "dense-7"); break;
       case 4: dense(p, 99, "dense-99"); break;
+      case 5: speech(p); break;
       default:
         dense(p, 2024, "dense-2024-emotion-first");
         p.config.priority = {Channel::emotion, Channel::head, Channel::gaze, Channel::speech, Channel::manipulator,
@@ -139,7 +167,7 @@ int run_all(void (*write)(const char*)) {
     HashSink sink;
     firmware::RunResult r;
     if (!ok(g_engine.configure(p.config))) r.status = Status::invalid_config;
-    else r = firmware::run_plan(g_engine, p.movements, p.count, p.last, &sink);
+    else r = firmware::run_plan(g_engine, firmware::PlanView{p.movements, p.count, p.segments, p.segment_count}, p.last, &sink);
     char line[96];
     char* out = line;
     append(out, p.name);
