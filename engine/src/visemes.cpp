@@ -41,7 +41,7 @@ const VisemeTable kDefaultVisemes = {{{
     /* SS  */ {{{weak,             weak,              d(70, 150, 30, 30), d(300, 100, 28, 28), weak,              weak,               weak}}, c1, 0},
     /* nn  */ {{{weak,             weak,              d(200, 100, 28, 28),  weak,              weak,               weak,               weak}}, c1, 0},
     /* RR  */ {{{d(350, 150, 26, 26), weak,          d(180, 100, 26, 26), weak,              weak,               weak,               weak}}, c1, 0},
-    /* aa  */ {{{weak,             weak,              d(700, 200, 22, 22),  d(100, 50, 20, 20), d(350, 100, 20, 20), weak,              d(200, 60, 20, 20)}}, c1, 0},
+    /* aa  */ {{{weak,             weak,              d(750, 250, 22, 22),  d(100, 50, 20, 20), d(350, 100, 20, 20), weak,              d(200, 60, 20, 20)}}, c1, 0},
     /* E   */ {{{weak,             weak,              d(450, 150, 22, 22), d(350, 100, 20, 20), d(150, 60, 20, 20), weak,           weak}}, c1, 0},
     /* ih  */ {{{weak,             weak,              d(220, 120, 22, 22), d(450, 100, 20, 20), weak,              weak,               weak}}, c1, 0},
     /* oh  */ {{{d(550, 200, 20, 20), weak,            d(450, 150, 22, 22), d(0, 60, 20, 20), weak,              weak,               weak}}, c1, 0},
