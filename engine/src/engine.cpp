@@ -113,6 +113,7 @@ Status EngineCore::configure(const EngineConfig& config) {
     return Status::invalid_config;
 
   config_ = config;
+  rehearsed_ = false;
   lookahead_ = lookahead;
   head_ = 0;
   first_.fill(0);
@@ -201,20 +202,25 @@ const MovementSlot* EngineCore::piece_at(std::size_t c, Tick t) const {
   return nullptr;
 }
 
-void EngineCore::evaluate_channels(Tick t, ChannelValues& out, std::size_t skip) const {
+std::uint32_t EngineCore::evaluate_channels(Tick t, ChannelValues& out, std::size_t skip) const {
+  std::uint32_t live = 0;
   for (std::size_t c = 0; c < kChannelCount; ++c) {
     if (c == skip) continue;
     const MovementSlot* s = piece_at(c, t);
-    if (s != nullptr) evaluate_piece(*s, t, out[c].data());
-    else out[c].fill(0);
+    if (s != nullptr && t < s->end) {
+      evaluate_piece(*s, t, out[c].data());
+      live |= 1u << c;
+    }
   }
-  // The speech channel: its movements and the dominance blend, by max.
-  if (skip != index(Channel::speech)) lips_.evaluate(t, out[index(Channel::speech)].data());
+  return live;  // channels not in it are left as they were: callers skip them
+
 }
 
 q14 EngineCore::channel_value(Channel c, Param p, Tick t) const {
-  ChannelValues v;
+  ChannelValues v{};
   evaluate_channels(t, v);
+  LipValues lips;
+  if (lips_.evaluate(t, lips)) LipChannel::apply(lips, v[index(Channel::speech)].data());
   return v[index(c)][index(p)];
 }
 
@@ -239,22 +245,39 @@ void EngineCore::retire(Tick next_emit) {
   }
 }
 
-Status EngineCore::step() {
+Status EngineCore::rehearse_step() {
   if (!configured_) return Status::not_configured;
+  rehearsed_ = true;
+  const Tick h = head_++;
+  if (h >= lookahead_) retire(h - lookahead_ + 1);
+  return Status::ok;
+}
+
+Status EngineCore::step() {
+  if (!configured_ || rehearsed_) return Status::not_configured;
   const bool emits = head_ >= lookahead_;
   if (emits && frames_->full()) return Status::ring_full;
 
   // 1. Head tick h: which parameters are blocked in which channel.
   const Tick h = head_;
   // The lowest channel blocks nobody: it is not evaluated here.
+  const std::size_t lowest = index(config_.priority[kChannelCount - 1]);
   ChannelValues vals;
-  evaluate_channels(h, vals, index(config_.priority[kChannelCount - 1]));
+  std::uint32_t live = evaluate_channels(h, vals, lowest);  // channels with a movement under way
   LookaheadEntry& entry = lookahead_at(h);
+  entry.speaking = lips_.evaluate(h, entry.lips);
+  const std::size_t speech = index(Channel::speech);
+  if (entry.speaking && lowest != speech) {
+    if (((live >> speech) & 1u) == 0) vals[speech].fill(0);
+    LipChannel::apply(entry.lips, vals[speech].data());
+    live |= 1u << speech;
+  }
   std::uint64_t blocked_below = 0;  // conflicts of everything activated in higher channels
   for (std::size_t r = 0; r < kChannelCount; ++r) {
     const std::size_t c = index(config_.priority[r]);
     entry.blocked[c] = blocked_below;
     if (r == kChannelCount - 1) break;
+    if (((live >> c) & 1u) == 0) continue;  // all 0: activates nothing
     for (std::size_t i = 0; i < conflicting_count_; ++i) {
       const std::size_t q = conflicting_list_[i];
       const bool active = magnitude(vals[c][q]) > config_.threshold;
@@ -274,8 +297,13 @@ Status EngineCore::step() {
   // the higher-priority channel winning a tie). Ψ is computed only where a
   // block is near (recent_ / pending_ masks); everywhere else aF = F.
   const Tick k = h - lookahead_;
-  if (lookahead_ > 0) evaluate_channels(k, vals);
   const LookaheadEntry& at_k = lookahead_at(k);
+  live = evaluate_channels(k, vals);
+  if (at_k.speaking) {
+    if (((live >> speech) & 1u) == 0) vals[speech].fill(0);
+    LipChannel::apply(at_k.lips, vals[speech].data());
+    live |= 1u << speech;
+  }
   std::array<q14_storage, kParamCount> out{};
   for (const Channel ch : config_.priority) {
     const std::size_t c = index(ch);
@@ -286,6 +314,9 @@ Status EngineCore::step() {
     for (std::uint64_t m = released; m != 0; m &= m - 1) last_block_[c][lowest_bit(m)] = k - 1;
     recent_[c] |= released;
     blocked_prev_[c] = blocked;
+    // A channel with nothing under way adds nothing; recent_ bits it keeps
+    // are cleared lazily once it is live again (last_block_ is kept).
+    if (((live >> c) & 1u) == 0) continue;
     for (std::uint64_t m = blocked; m != 0; m &= m - 1) v[lowest_bit(m)] = 0;
     for (std::uint64_t m = (recent_[c] | pending_[c]) & ~blocked; m != 0; m &= m - 1) {
       const std::size_t p = lowest_bit(m);

@@ -1,20 +1,6 @@
 #include "mien/engine/fixed.hpp"
 
 namespace mien {
-namespace {
-
-constexpr std::uint32_t kExp2Q30[257] = {
-#include "exp2_table.inc"
-};
-
-}  // namespace
-
-std::uint32_t exp2_mantissa_q30(std::uint32_t f) {
-  const std::uint32_t i = (f >> 8) & 0xFFu;
-  const std::uint32_t frac = f & 0xFFu;
-  const std::uint32_t a = kExp2Q30[i];
-  return a + (((kExp2Q30[i + 1] - a) * frac + 128u) >> 8);
-}
 
 q14 exp2_q14(std::int32_t u_q16) {
   if (u_q16 > 2 * kRatioOne) u_q16 = 2 * kRatioOne;  // documented domain [-16, 2]

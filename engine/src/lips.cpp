@@ -84,32 +84,38 @@ Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, Li
       }
     }
   }
-  // Each viseme's reach: the smallest τ at which all its dominances are 0
-  // (they fall monotonically with τ); the channel's radius is the largest.
-  radius_ = 0;
-  for (std::size_t v = 0; v < kVisemeCount; ++v) {
-    const auto negligible = [&](std::int32_t tau) {
-      for (std::size_t g = 0; g < kLipParamCount; ++g)
-        if (dominance(v, g, true, tau) != 0 || dominance(v, g, false, tau) != 0) return false;
-      return true;
-    };
+  // Reaches: the smallest τ at which a dominance is 0 (they fall
+  // monotonically with τ), per viseme, lip parameter and side; a viseme's
+  // reach is the largest of its own, the channel's radius the largest of all.
+  const auto reach_of = [&](auto negligible) {
     std::int32_t hi = 256;
     while (!negligible(hi)) {
       hi *= 2;
-      if (hi > kMaxRadius) return Status::invalid_config;  // rates too low: reach beyond 2 s
+      if (hi > kMaxRadius) return -1;  // rates too low: reach beyond 2 s
     }
     std::int32_t lo = 0;
     while (hi - lo > 1) {
       const std::int32_t mid = lo + (hi - lo) / 2;
       (negligible(mid) ? hi : lo) = mid;
     }
-    reach_[v] = hi;
-    if (hi + half_apex_[v] > radius_) radius_ = hi + half_apex_[v];
+    return hi;
+  };
+  radius_ = 0;
+  for (std::size_t v = 0; v < kVisemeCount; ++v) {
+    reach_[v] = 0;
+    for (std::size_t g = 0; g < kLipParamCount; ++g)
+      for (std::size_t side = 0; side < 2; ++side) {
+        const std::int32_t r = reach_of([&](std::int32_t tau) { return dominance(v, g, side == 0, tau) == 0; });
+        if (r < 0) return Status::invalid_config;
+        param_reach_[v][g][side] = r;
+        if (r > reach_[v]) reach_[v] = r;
+      }
+    if (reach_[v] + half_apex_[v] > radius_) radius_ = reach_[v] + half_apex_[v];
   }
   return Status::ok;
 }
 
-std::uint64_t LipChannel::dominance(std::size_t v, std::size_t g, bool before, std::int32_t tau) const {
+inline std::uint64_t LipChannel::dominance(std::size_t v, std::size_t g, bool before, std::int32_t tau) const {
   const VisemeShape& shape = table_->viseme[v];
   const std::int32_t rate = rate_[v][g][before ? 0 : 1];
   std::int64_t y;  // exponent of 2, Q16
@@ -143,7 +149,8 @@ Status LipChannel::add(const LipSegment& s) {
   return Status::ok;
 }
 
-bool LipChannel::evaluate(Tick t, q14_storage* out) const {
+bool LipChannel::evaluate(Tick t, LipValues& out) const {
+  out.fill(0);
   const std::int32_t t8 = t * 256;
   std::size_t i = 0;
   while (i < count_ && !(at(i).start <= t8 && t8 < at(i).end)) ++i;
@@ -164,21 +171,27 @@ bool LipChannel::evaluate(Tick t, q14_storage* out) const {
     const std::int32_t tau = before ? centre - half - t8 : (t8 > centre + half ? t8 - centre - half : 0);
     if (tau >= reach_[v]) continue;
     const VisemeShape& shape = table_->viseme[v];
+    const std::size_t side = before ? 0 : 1;
     for (std::size_t g = 0; g < kLipParamCount; ++g) {
+      if (tau >= param_reach_[v][g][side]) continue;
       std::uint64_t d = dominance(v, g, before, tau);
       if (s.reduced) d >>= 1;
       sum_d[g] += d;
       sum_dt[g] += d * static_cast<std::uint64_t>(shape.param[g].target);
     }
   }
+  for (std::size_t g = 0; g < kLipParamCount; ++g)
+    out[g] = sum_d[g] > 0 ? static_cast<q14_storage>((sum_dt[g] + sum_d[g] / 2) / sum_d[g]) : q14_storage{0};  // Q14
+  return true;
+}
+
+void LipChannel::apply(const LipValues& lips, q14_storage* out) {
   for (std::size_t g = 0; g < kLipParamCount; ++g) {
-    const q14 f = sum_d[g] > 0 ? static_cast<q14>((sum_dt[g] + sum_d[g] / 2) / sum_d[g]) : 0;  // Q14
     for (std::uint64_t m = kLipParamMask[g]; m != 0; m &= m - 1) {
       const auto p = static_cast<std::size_t>(__builtin_ctzll(m));
-      if (f > out[p]) out[p] = static_cast<q14_storage>(f);  // max with the channel's movements
+      if (lips[g] > out[p]) out[p] = lips[g];
     }
   }
-  return true;
 }
 
 void LipChannel::retire(Tick t) {

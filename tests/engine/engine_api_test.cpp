@@ -125,6 +125,24 @@ TEST(EngineApi, HoursOfMovementsPlayInFixedMemory) {
   EXPECT_EQ(emitted, last + 1);
 }
 
+TEST(EngineApi, RehearsalFailsWhereTheRunFails) {
+  std::vector<MovementSpec> plan;
+  for (int i = 0; i < 40; ++i) plan.push_back(movement(C::emotion, 0.5 * i, 1.0, 0.1, 0.1, {{P::masseter, 0.5}}));
+  for (int i = 0; i < 6; ++i) plan.push_back(movement(C::gaze, 10 + 0.02 * i, 1 + 0.02 * i, 0, 0, {{P::eye_yaw, 0.2}}));
+  testing::sort_plan(plan);
+  const Tick last = testing::last_tick_of(plan);
+  auto a = configured();
+  const auto run = firmware::run_plan(*a, plan.data(), plan.size(), last, nullptr);
+  auto b = configured();
+  const auto rehearsal = firmware::run_plan(*b, firmware::PlanView{plan.data(), plan.size(), nullptr, 0}, last, nullptr, true);
+  EXPECT_EQ(run.status, Status::capacity_exceeded);
+  EXPECT_EQ(rehearsal.status, run.status);
+  EXPECT_EQ(rehearsal.failed_movement, run.failed_movement);
+  EXPECT_EQ(b->step(), Status::not_configured);  // curves' state is stale after a rehearsal
+  ASSERT_EQ(b->configure(EngineConfig::at_rate(100)), Status::ok);
+  EXPECT_EQ(b->step(), Status::ok);
+}
+
 TEST(EngineApi, SameSeedSameSequence) {
   EngineConfig c = EngineConfig::at_rate(100);
   c.seed = 1234;

@@ -75,7 +75,9 @@ TEST(LipChannel, MatchesTheFloatReference) {
       for (Tick t = 0; t <= last; ++t) {
         std::array<q14_storage, kParamCount> got{};
         std::array<double, kLipParamCount> want{};
-        const bool a = lips.evaluate(t, got.data());
+        LipValues values;
+        const bool a = lips.evaluate(t, values);
+        LipChannel::apply(values, got.data());
         const bool b = reference::lips(table, segs, hz, t, want);
         ASSERT_EQ(a, b) << "tick " << t;
         if (!a) {

@@ -6,7 +6,9 @@
 #include <array>
 #include <cerrno>
 #include <charconv>
+#include <cctype>
 #include <cmath>
+#include <tuple>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -23,7 +25,7 @@
 namespace mien::frontend {
 namespace {
 
-constexpr std::string_view kKnownTags = "CONFIG, MOVEMENT";
+constexpr std::string_view kKnownTags = "CONFIG, MOVEMENT, EMOTIONDISPLAY, PHONEME";
 
 // Line/column lookup over the original bytes. Columns count UTF-8 characters.
 class SourceMap {
@@ -142,6 +144,45 @@ std::string suggest(std::string_view name, const std::vector<std::string>& candi
   return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
 }
 
+// EMOTIONDISPLAY: each emotion's muscles at full intensity, from the EMFACS
+// prototypes (reference-data.md: happiness 6+12, sadness 1+4+15, surprise
+// 1+2+5+26, fear 1+2+4+5+20+26, anger 4+5+7+23, disgust 9+15+16) through the
+// FACS column of paper-notes §1. The levels are mien's own; a display's
+// targets are intensity × level, the max over its emotions. (The paper's
+// fuzzy rule system, Bui et al. 2001, is not reproduced: its tables are not
+// available. docs/engine.md.)
+struct EmotionPrototype {
+  const char* name;
+  std::vector<std::pair<const char*, double>> levels;  // base or canonical parameter names
+};
+
+const std::vector<EmotionPrototype>& emotion_prototypes() {
+  static const std::vector<EmotionPrototype> table = {
+      {"happiness", {{"zygomatic_major", 1.0}, {"zygomatic_minor", 0.6}, {"orbicularis_oculi_orbitalis", 0.7}}},
+      {"sadness",
+       {{"frontalis_medialis", 0.8}, {"corrugator_supercilii", 0.6}, {"depressor_supercilii", 0.4}, {"triangularis", 0.8}}},
+      {"surprise",
+       {{"frontalis_medialis", 1.0}, {"frontalis_lateralis", 1.0}, {"levator_palpebrae_superioris", 0.9}, {"masseter", 0.6}}},
+      {"fear",
+       {{"frontalis_medialis", 0.9}, {"frontalis_lateralis", 0.6}, {"corrugator_supercilii", 0.6},
+        {"depressor_supercilii", 0.4}, {"levator_palpebrae_superioris", 1.0}, {"risorius", 0.8}, {"masseter", 0.5}}},
+      {"anger",
+       {{"corrugator_supercilii", 1.0}, {"depressor_supercilii", 0.8}, {"depressor_glabellae", 0.7},
+        {"levator_palpebrae_superioris", 0.6}, {"orbicularis_oris_pressor", 0.8}}},
+      {"disgust",
+       {{"levator_labii_nasi", 0.9}, {"triangularis", 0.5}, {"depressor_labii", 0.6}, {"levator_labii_superioris", 0.5}}},
+  };
+  return table;
+}
+
+const EmotionPrototype* emotion_by_name(std::string_view name) {
+  std::string lower(name);
+  for (auto& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  for (const auto& e : emotion_prototypes())
+    if (lower == e.name) return &e;
+  return nullptr;
+}
+
 std::optional<Channel> channel_by_name(std::string_view s) {
   for (std::size_t c = 0; c < kChannelCount; ++c)
     if (s == kChannelNames[c]) return static_cast<Channel>(c);
@@ -196,6 +237,7 @@ class ElementReader {
   }
 
   const pugi::xml_node& node() const { return node_; }
+  const char* base() const { return base_; }
 
  private:
   const pugi::xml_node& node_;
@@ -337,18 +379,41 @@ class Parser {
     std::copy(order.begin(), order.end(), cfg.priority.begin());
   }
 
-  void read_movement(const ElementReader& r, std::size_t order) {
+  // MOVEMENT, or EMOTIONDISPLAY (emotion channel, emotion intensities).
+  void read_movement(const ElementReader& r, std::size_t order, bool display = false) {
+    const std::string tag = display ? "EMOTIONDISPLAY" : "MOVEMENT";
     PendingMovement m{};
     m.line = map_.at(r.element_offset(), "").line;
     m.column = map_.at(r.element_offset(), "").column;
     m.order = order;
     std::optional<Channel> channel;
+    if (display) channel = Channel::emotion;
     std::optional<double> time, duration, onset, offset;
     std::uint64_t set_mask = 0;
     bool ok = true;
+    std::vector<const EmotionPrototype*> emotions_seen;
     for (const pugi::xml_attribute a : r.node().attributes()) {
       const std::string_view name = a.name();
-      if (name == "channel") {
+      if (display && emotion_by_name(name) != nullptr) {
+        const EmotionPrototype* e = emotion_by_name(name);
+        const auto v = r.number(a, "emotion");
+        if (!v) {
+          ok = false;
+        } else if (std::find(emotions_seen.begin(), emotions_seen.end(), e) != emotions_seen.end()) {
+          r.error(a, "emotion '" + std::string(name) + "' is given twice in this EMOTIONDISPLAY");
+          ok = false;
+        } else if (*v < 0 || *v > 1) {
+          r.error(a, std::string(name) + "=\"" + a.value() + "\" is out of range: intensities are in [0, 1]");
+          ok = false;
+        } else {
+          emotions_seen.push_back(e);
+          for (const auto& [pname, level] : e->levels) {
+            const std::uint64_t mask = *lookup_param(pname);
+            for (std::size_t p = 0; p < kParamCount; ++p)
+              if ((mask >> p) & 1u) m.target[p] = std::max(m.target[p], *v * level);
+          }
+        }
+      } else if (name == "channel" && !display) {
         channel = channel_by_name(trim(a.value()));
         if (!channel) {
           r.error(a, "unknown channel '" + std::string(a.value()) + "'; use one of " + channel_list());
@@ -356,7 +421,7 @@ class Parser {
         }
       } else if (name == "time" || name == "duration" || name == "onset" || name == "offset") {
         auto& slot = name == "time" ? time : name == "duration" ? duration : name == "onset" ? onset : offset;
-        slot = r.number(a, "MOVEMENT attribute");
+        slot = r.number(a, (tag + " attribute").c_str());
         if (!slot) {
           ok = false;
         } else if (*slot < 0) {
@@ -366,7 +431,7 @@ class Parser {
           r.error(a, "duration must be greater than 0 s");
           ok = false;
         }
-      } else if (const auto mask = lookup_param(name)) {
+      } else if (const auto mask = display ? std::nullopt : lookup_param(name)) {
         const auto v = r.number(a, "parameter");
         if (!v) {
           ok = false;
@@ -389,6 +454,12 @@ class Parser {
           }
           m.target[p] = *v;
         }
+      } else if (display) {
+        std::vector<std::string> cands = {"time", "duration", "onset", "offset"};
+        for (const auto& e : emotion_prototypes()) cands.push_back(e.name);
+        r.error(a, "unknown EMOTIONDISPLAY attribute or emotion '" + std::string(name) +
+                       "'; emotions are Happiness, Sadness, Surprise, Fear, Anger, Disgust" + suggest(name, cands));
+        ok = false;
       } else {
         std::vector<std::string> cands = {"channel", "time", "duration", "onset", "offset"};
         for (const auto& n : param_names()) cands.push_back(n.name);
@@ -401,11 +472,11 @@ class Parser {
       ok = false;
     }
     if (!time && ok) {
-      r.error("MOVEMENT needs time=\"SECONDS\" (its start)");
+      r.error(tag + " needs time=\"SECONDS\" (its start)");
       ok = false;
     }
     if (!duration && ok) {
-      r.error("MOVEMENT needs duration=\"SECONDS\"");
+      r.error(tag + " needs duration=\"SECONDS\"");
       ok = false;
     }
     if (!ok) return;
@@ -423,6 +494,87 @@ class Parser {
     }
     pending_.push_back(m);
   }
+
+  // <PHONEME time= text= [voice=] [rate=]/>, <PHONEME time= phones= [audio=]/>
+  // or <PHONEME time= textgrid= [audio=]/>: one utterance each.
+  void read_phoneme(const ElementReader& r, Script& script) {
+    UtteranceSpec u;
+    const Diagnostic at = map_.at(r.element_offset(), "");
+    u.line = at.line;
+    u.column = at.column;
+    std::optional<double> time;
+    bool ok = true;
+    int sources = 0;
+    const auto where = [&](const pugi::xml_attribute& a) {
+      const Diagnostic d = map_.at(static_cast<std::size_t>(a.value() - base_of(r)), "");
+      return std::pair<int, int>{d.line, d.column};
+    };
+    for (const pugi::xml_attribute a : r.node().attributes()) {
+      const std::string_view name = a.name();
+      if (name == "time") {
+        time = r.number(a, "PHONEME attribute");
+        if (!time) ok = false;
+        else if (*time < 0) {
+          r.error(a, "time must not be negative");
+          ok = false;
+        }
+      } else if (name == "text" || name == "phones" || name == "textgrid") {
+        ++sources;
+        u.kind = name == "text" ? UtteranceSpec::Kind::text
+                 : name == "phones" ? UtteranceSpec::Kind::phones : UtteranceSpec::Kind::textgrid;
+        u.source = a.value();
+        std::tie(u.source_line, u.source_column) = where(a);
+        if (trim(u.source).empty()) {
+          r.error(a, std::string(name) + " is empty");
+          ok = false;
+        }
+      } else if (name == "voice") {
+        u.voice = trim(a.value());
+        std::tie(u.voice_line, u.voice_column) = where(a);
+      } else if (name == "rate") {
+        if (const auto v = r.number(a, "PHONEME attribute")) {
+          if (*v < 80 || *v > 450 || *v != std::floor(*v)) {
+            r.error(a, "rate is in words per minute, a whole number in 80..450 (espeak-ng's range)");
+            ok = false;
+          } else {
+            u.rate = static_cast<int>(*v);
+          }
+        } else {
+          ok = false;
+        }
+      } else if (name == "audio") {
+        u.audio = a.value();
+        std::tie(u.audio_line, u.audio_column) = where(a);
+      } else {
+        r.error(a, "unknown PHONEME attribute '" + std::string(name) + "'" +
+                       suggest(name, {"time", "text", "phones", "textgrid", "voice", "rate", "audio"}));
+        ok = false;
+      }
+    }
+    if (ok && sources != 1) {
+      r.error(sources == 0 ? "PHONEME needs one of text=\"...\", phones=\"...\" or textgrid=\"FILE\""
+                           : "PHONEME takes one of text, phones and textgrid, not several");
+      ok = false;
+    }
+    if (ok && !time) {
+      r.error("PHONEME needs time=\"SECONDS\" (when the utterance starts)");
+      ok = false;
+    }
+    if (ok && u.kind != UtteranceSpec::Kind::text && (!u.voice.empty() || u.rate != 0)) {
+      r.error("voice and rate apply to text=; phones and textgrid carry their own timing");
+      ok = false;
+    }
+    if (ok && u.kind == UtteranceSpec::Kind::text && !u.audio.empty()) {
+      r.error("audio= goes with phones= or textgrid=; text= is spoken by espeak-ng");
+      ok = false;
+    }
+    if (!ok) return;
+    if (u.voice.empty()) u.voice = "en-us";
+    u.time = *time;
+    script.utterances.push_back(std::move(u));
+  }
+
+  static const char* base_of(const ElementReader& r) { return r.base(); }
 
   static std::string fmt(double v) {
     std::ostringstream o;
@@ -515,6 +667,7 @@ class Parser {
     const char* base = buffer.data();
     std::vector<pugi::xml_node> movements;
     std::vector<pugi::xml_node> configs;
+    std::vector<pugi::xml_node> phonemes;
     for (pugi::xml_node n = doc.first_child(); n; n = n.next_sibling()) {
       if (n.type() == pugi::node_pcdata || n.type() == pugi::node_cdata) {
         if (!trim(n.value()).empty())
@@ -531,15 +684,18 @@ class Parser {
       }
       const std::string_view tag = n.name();
       if (tag == "CONFIG") configs.push_back(n);
-      else if (tag == "MOVEMENT") movements.push_back(n);
+      else if (tag == "MOVEMENT" || tag == "EMOTIONDISPLAY") movements.push_back(n);
+      else if (tag == "PHONEME") phonemes.push_back(n);
       else {
-        std::string hint = suggest(tag, {"CONFIG", "MOVEMENT"});
+        std::string hint = suggest(tag, {"CONFIG", "MOVEMENT", "EMOTIONDISPLAY", "PHONEME"});
         r.error("unknown tag <" + std::string(tag) + ">; this version knows " + std::string(kKnownTags) + hint);
       }
     }
     for (const auto& n : configs) read_config(ElementReader(n, base, map_, errors_), script);
     std::size_t order = 0;
-    for (const auto& n : movements) read_movement(ElementReader(n, base, map_, errors_), order++);
+    for (const auto& n : movements)
+      read_movement(ElementReader(n, base, map_, errors_), order++, std::string_view(n.name()) == "EMOTIONDISPLAY");
+    for (const auto& n : phonemes) read_phoneme(ElementReader(n, base, map_, errors_), script);
     if (errors_.empty()) build_plan(script);
     std::sort(errors_.begin(), errors_.end(), [](const Diagnostic& a, const Diagnostic& b) {
       return a.line != b.line ? a.line < b.line : a.column < b.column;
@@ -600,12 +756,19 @@ std::vector<Diagnostic> dry_run(const Script& script) {
     errors.push_back({1, 1, "internal error: the engine rejected the configuration"});
     return errors;
   }
-  std::vector<MovementSpec> plan;
-  plan.reserve(script.movements.size());
-  for (const auto& m : script.movements) plan.push_back(m.spec);
-  const firmware::RunResult r = firmware::run_plan(*engine, plan.data(), plan.size(), script.last_tick, nullptr);
+  const std::vector<MovementSpec> plan = script.movement_plan();
+  const firmware::PlanView view{plan.data(), plan.size(), script.segments.data(), script.segments.size()};
+  const firmware::RunResult r = firmware::run_plan(*engine, view, script.last_tick, nullptr, /*rehearse=*/true);
   if (ok(r.status)) return errors;
-  if (r.failed_movement < script.movements.size() && r.status != Status::ring_full) {
+  if (r.failed_on_segment && r.failed_movement < script.segments.size()) {
+    const std::size_t id = script.segments[r.failed_movement].utterance;
+    const UtteranceSpec& u = script.utterances[script.utterance_of_segment_id.at(id)];
+    std::string what = status_name(r.status);
+    if (r.status == Status::capacity_exceeded)
+      what = "too many phonemes at once: the engine holds " + std::to_string(kDefaultSegmentCapacity) +
+             " segments (about a second of speech around the current tick); slow the speech down";
+    errors.push_back({u.line, u.column, what});
+  } else if (!r.failed_on_segment && r.failed_movement < script.movements.size() && r.status != Status::ring_full) {
     const SourcedMovement& m = script.movements[r.failed_movement];
     std::string what = status_name(r.status);
     if (r.status == Status::capacity_exceeded)

@@ -86,9 +86,13 @@ struct MovementSlot {
   std::array<q14_storage, kParamCount> excess;  // h − PV, h = channel curve at Ts (overlap only), Q14
 };
 
-// Block masks of one tick: bit p of blocked[c] = p blocked in channel c.
+// What the head learnt about one tick: bit p of blocked[c] = p blocked in
+// channel c; and the lip blend there, computed once at the head and reused
+// when the tick is emitted (it is the costliest part of a speaking tick).
 struct LookaheadEntry {
   std::array<std::uint64_t, kChannelCount> blocked;
+  LipValues lips;
+  bool speaking;
 };
 
 // Curve values of all channels at one tick (scratch, Q14 in int16).
@@ -128,6 +132,13 @@ class EngineCore {
   // ring_full: nothing was done, drain frames() first.
   Status step();
 
+  // Advances one tick doing only the bookkeeping that decides whether
+  // movements and segments fit (admission, retirement): no curves, no frames.
+  // A whole plan rehearsed this way fails exactly where step() would, at a
+  // fraction of the cost. Afterwards step() refuses (not_configured) until
+  // configure() is called again.
+  Status rehearse_step();
+
   RingBufferBase<Frame>& frames() { return *frames_; }
   Pcg32& rng() { return rng_; }
   const EngineConfig& config() const { return config_; }
@@ -158,8 +169,10 @@ class EngineCore {
     return slots_[c * slots_per_channel_ + (first_[c] + i) % slots_per_channel_];
   }
   const MovementSlot* piece_at(std::size_t c, Tick t) const;
-  // All channels but `skip` (kChannelCount: none) at tick t.
-  void evaluate_channels(Tick t, ChannelValues& out, std::size_t skip = kChannelCount) const;
+  // The movements of all channels but `skip` (kChannelCount: none) at tick
+  // t; returns the mask of channels with a movement under way. The others
+  // are all 0 and their rows of out are not written.
+  std::uint32_t evaluate_channels(Tick t, ChannelValues& out, std::size_t skip = kChannelCount) const;
   void find_next_block(std::size_t c, std::size_t p, Tick after);
   void retire(Tick next_emit);
 
@@ -176,6 +189,7 @@ class EngineCore {
 
   EngineConfig config_{};
   bool configured_ = false;
+  bool rehearsed_ = false;  // rehearse_step() left the curves' state behind
   Tick head_ = 0;
   Tick lookahead_ = 0;  // L = max Dmin− in ticks
   std::array<std::uint64_t, kParamCount> conflicts_{};

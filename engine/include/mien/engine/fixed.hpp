@@ -39,8 +39,21 @@ constexpr std::int32_t ratio_q16(Tick x, std::uint32_t recip_q31) {
 // 2^u, u Q16 in [-16, 2], result Q14 (bound above).
 q14 exp2_q14(std::int32_t u_q16);
 
-// 2^f for a fraction f (Q16, [0, 1)) as a Q30 mantissa in [2^30, 2^31].
-std::uint32_t exp2_mantissa_q30(std::uint32_t frac_q16);
+namespace detail {
+// round(2^(i/256) · 2^30), i = 0..256: Q30 mantissas of 2^x on [0, 1].
+inline constexpr std::uint32_t kExp2Q30[257] = {
+#include "mien/engine/exp2_table.inc"
+};
+}  // namespace detail
+
+// 2^f for a fraction f (Q16, [0, 1)) as a Q30 mantissa in [2^30, 2^31]
+// (inline: the tick path calls it hundreds of times).
+inline std::uint32_t exp2_mantissa_q30(std::uint32_t f) {
+  const std::uint32_t i = (f >> 8) & 0xFFu;
+  const std::uint32_t frac = f & 0xFFu;
+  const std::uint32_t a = detail::kExp2Q30[i];
+  return a + (((detail::kExp2Q30[i + 1] - a) * frac + 128u) >> 8);
+}
 
 // φ+(x, D) = 2^(x/D) - 1 with r = x/D as Q16, clamped to [0, 1].
 inline q14 phi_onset(std::int32_t r_q16) {

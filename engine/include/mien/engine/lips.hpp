@@ -60,6 +60,8 @@ struct VisemeTable {
 // mien's default table (engine/src/visemes.cpp; docs/speech.md says why).
 extern const VisemeTable kDefaultVisemes;
 
+using LipValues = std::array<q14_storage, kLipParamCount>;
+
 // One phoneme segment, times in Q8 ticks (1/256 tick) so phoneme boundaries
 // keep sub-tick precision. Segments of one utterance are contiguous.
 struct LipSegment {
@@ -86,10 +88,13 @@ class LipChannel {
   // added before the engine evaluates head_tick.
   std::int32_t radius() const { return radius_; }
 
-  // Values at tick t into out (all 40 parameters; only lip parameters are
-  // written: the rest keep what out had). Returns false (writing nothing)
-  // when t is outside every utterance.
-  bool evaluate(Tick t, q14_storage* out) const;
+  // F of every lip parameter at tick t (Q14). Returns false (all 0) when t
+  // is outside every utterance.
+  bool evaluate(Tick t, LipValues& out) const;
+
+  // The speech channel: its movements' curve and the blend, by max (paper-
+  // notes §4). out holds all 40 parameters.
+  static void apply(const LipValues& lips, q14_storage* out);
 
   // Forgets segments that can no longer influence ticks >= t.
   void retire(Tick t);
@@ -113,7 +118,10 @@ class LipChannel {
   // log2(θ·log2 e) as Q16, used with log2 τ.
   std::array<std::array<std::array<std::int32_t, 2>, kLipParamCount>, kVisemeCount> rate_{};
   std::array<std::int32_t, kVisemeCount> half_apex_{};  // Q8 ticks
-  std::array<std::int32_t, kVisemeCount> reach_{};      // Q8 ticks from the apex: beyond, D = 0
+  // Q8 ticks from the apex beyond which D = 0, per viseme and per viseme
+  // and lip parameter (before / after the apex).
+  std::array<std::int32_t, kVisemeCount> reach_{};
+  std::array<std::array<std::array<std::int32_t, 2>, kLipParamCount>, kVisemeCount> param_reach_{};
   std::int32_t log2_q8_tick_per_second_ = 0;            // log2(256·hz), Q16
 };
 

@@ -27,7 +27,9 @@ struct PlanView {
 };
 
 // Runs ticks 0..last_tick inclusive. The engine must be configured.
-inline RunResult run_plan(EngineCore& engine, const PlanView& plan, Tick last_tick, hal::FrameSink* sink) {
+// rehearse: only check that the plan fits (EngineCore::rehearse_step), no frames.
+inline RunResult run_plan(EngineCore& engine, const PlanView& plan, Tick last_tick, hal::FrameSink* sink,
+                          bool rehearse = false) {
   RunResult r;
   std::size_t next = 0;
   std::size_t next_segment = 0;
@@ -52,7 +54,7 @@ inline RunResult run_plan(EngineCore& engine, const PlanView& plan, Tick last_ti
       }
       ++next;
     }
-    const Status s = engine.step();
+    const Status s = rehearse ? engine.rehearse_step() : engine.step();
     if (!ok(s)) {
       r.status = s;
       return r;

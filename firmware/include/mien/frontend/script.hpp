@@ -21,6 +21,21 @@ struct SourcedMovement {
   int column = 1;
 };
 
+// One <PHONEME>: what the markup says; the speech front-end resolves it.
+struct UtteranceSpec {
+  enum class Kind { text, phones, textgrid };
+  int line = 1, column = 1;  // the tag
+  double time = 0;           // s: when the utterance starts
+  Kind kind = Kind::text;
+  std::string source;        // the text, the phones, or the TextGrid path
+  int source_line = 1, source_column = 1;  // where that value starts
+  std::string voice;         // text: espeak-ng voice (default en-us)
+  int voice_line = 1, voice_column = 1;
+  int rate = 0;              // text: words per minute, 0 = espeak-ng's default
+  std::string audio;         // phones/textgrid: a WAV to play with it
+  int audio_line = 1, audio_column = 1;
+};
+
 struct Script {
   std::string path;
   EngineConfig config = EngineConfig::at_rate(100);
@@ -29,7 +44,20 @@ struct Script {
   bool auto_signals = false;
   // Sorted by start tick (stable: file order among equal starts), all channels.
   std::vector<SourcedMovement> movements;
-  Tick last_tick = 0;  // the last tick to output: the end of the last movement
+  Tick last_tick = 0;  // the last tick to output: the end of the last movement or utterance
+  std::vector<UtteranceSpec> utterances;  // in file order
+  // Filled by the speech front-end (speech_plan.hpp): the lip channel's
+  // segments in time order, and where each utterance's phonemes came from.
+  std::vector<LipSegment> segments;
+  std::vector<std::size_t> utterance_of_segment_id;  // LipSegment::utterance -> index into utterances
+
+  // The movements as the engine takes them (sorted by start).
+  std::vector<MovementSpec> movement_plan() const {
+    std::vector<MovementSpec> plan;
+    plan.reserve(movements.size());
+    for (const auto& m : movements) plan.push_back(m.spec);
+    return plan;
+  }
   std::vector<std::string> warnings;
 };
 
@@ -45,8 +73,9 @@ ParseResult parse_script(const std::string& path, std::string text);
 // Reads and parses a file; an unreadable file is a Diagnostic at 1:1.
 ParseResult load_script(const std::string& path);
 
-// Runs the plan through the engine once without output, so capacity and
-// ordering problems surface as diagnostics before any frame is written.
+// Rehearses the plan through the engine (EngineCore::rehearse_step: the
+// admission bookkeeping only), so capacity and ordering problems surface as
+// diagnostics before any frame is written.
 std::vector<Diagnostic> dry_run(const Script& script);
 
 std::string format_diagnostic(const std::string& path, const Diagnostic& d);

@@ -21,7 +21,6 @@ class CsvFrameSink final : public FrameSink {
  private:
   std::FILE* out_;
   unsigned tick_hz_;
-  std::string line_;
 };
 
 class HashFrameSink final : public FrameSink {
