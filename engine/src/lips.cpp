@@ -91,7 +91,7 @@ Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, Li
     std::int32_t hi = 256;
     while (!negligible(hi)) {
       hi *= 2;
-      if (hi > kMaxRadius) return -1;  // rates too low: reach beyond 2 s
+      if (hi > kMaxRadius) return std::int32_t{-1};  // rates too low: reach beyond 2 s
     }
     std::int32_t lo = 0;
     while (hi - lo > 1) {
