@@ -226,7 +226,7 @@ q14 EngineCore::channel_value(Channel c, Param p, Tick t) const {
 
 void EngineCore::find_next_block(std::size_t c, std::size_t p, Tick after) {
   for (Tick j = after + 1; j < head_; ++j) {
-    if (((lookahead_at(j).blocked[c] >> p) & 1u) != 0) {
+    if (lookahead_at(j).blocked[c].has(p)) {
       next_block_[c][p] = j;
       return;
     }
@@ -275,7 +275,7 @@ Status EngineCore::step() {
   std::uint64_t blocked_below = 0;  // conflicts of everything activated in higher channels
   for (std::size_t r = 0; r < kChannelCount; ++r) {
     const std::size_t c = index(config_.priority[r]);
-    entry.blocked[c] = blocked_below;
+    entry.blocked[c].set(blocked_below);
     if (r == kChannelCount - 1) break;
     if (((live >> c) & 1u) == 0) continue;  // all 0: activates nothing
     for (std::size_t i = 0; i < conflicting_count_; ++i) {
@@ -285,7 +285,7 @@ Status EngineCore::step() {
     }
   }
   for (std::size_t c = 0; c < kChannelCount; ++c) {
-    const std::uint64_t fresh = entry.blocked[c] & ~pending_[c];  // no earlier block still ahead
+    const std::uint64_t fresh = entry.blocked[c].get() & ~pending_[c];  // no earlier block still ahead
     for (std::uint64_t m = fresh; m != 0; m &= m - 1) next_block_[c][lowest_bit(m)] = h;
     pending_[c] |= fresh;
   }
@@ -308,7 +308,7 @@ Status EngineCore::step() {
   for (const Channel ch : config_.priority) {
     const std::size_t c = index(ch);
     q14_storage* v = vals[c].data();
-    const std::uint64_t blocked = at_k.blocked[c];
+    const std::uint64_t blocked = at_k.blocked[c].get();
     // Ψ← starts where a block ends: T← = k − 1 for what was blocked at k − 1.
     const std::uint64_t released = blocked_prev_[c] & ~blocked;
     for (std::uint64_t m = released; m != 0; m &= m - 1) last_block_[c][lowest_bit(m)] = k - 1;

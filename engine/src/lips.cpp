@@ -107,7 +107,7 @@ Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, Li
       for (std::size_t side = 0; side < 2; ++side) {
         const std::int32_t r = reach_of([&](std::int32_t tau) { return dominance(v, g, side == 0, tau) == 0; });
         if (r < 0) return Status::invalid_config;
-        param_reach_[v][g][side] = r;
+        param_reach_[v][g][side] = static_cast<std::uint16_t>((r + 255) / 256);
         if (r > reach_[v]) reach_[v] = r;
       }
     if (reach_[v] + half_apex_[v] > radius_) radius_ = reach_[v] + half_apex_[v];
@@ -173,7 +173,7 @@ bool LipChannel::evaluate(Tick t, LipValues& out) const {
     const VisemeShape& shape = table_->viseme[v];
     const std::size_t side = before ? 0 : 1;
     for (std::size_t g = 0; g < kLipParamCount; ++g) {
-      if (tau >= param_reach_[v][g][side]) continue;
+      if (tau >= param_reach_[v][g][side] * 256) continue;
       std::uint64_t d = dominance(v, g, before, tau);
       if (s.reduced) d >>= 1;
       sum_d[g] += d;

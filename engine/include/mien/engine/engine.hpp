@@ -86,11 +86,28 @@ struct MovementSlot {
   std::array<q14_storage, kParamCount> excess;  // h − PV, h = channel curve at Ts (overlap only), Q14
 };
 
-// What the head learnt about one tick: bit p of blocked[c] = p blocked in
-// channel c; and the lip blend there, computed once at the head and reused
-// when the tick is emitted (it is the costliest part of a speaking tick).
+// A set of the 40 parameters in 5 bytes: bits 0..31 and 32..39 apart (the
+// lookahead ring holds 64 ticks of six of them: this saves 1 KiB of RAM
+// over uint64, and two loads put one back together).
+class ParamSet {
+ public:
+  constexpr std::uint64_t get() const { return low_ | (static_cast<std::uint64_t>(high_) << 32); }
+  constexpr void set(std::uint64_t m) {
+    low_ = static_cast<std::uint32_t>(m);
+    high_ = static_cast<std::uint8_t>(m >> 32);
+  }
+  constexpr bool has(std::size_t p) const { return ((get() >> p) & 1u) != 0; }
+
+ private:
+  std::uint32_t low_ = 0;
+  std::uint8_t high_ = 0;
+} __attribute__((packed, aligned(1)));
+
+// What the head learnt about one tick: blocked[c] = the parameters blocked
+// in channel c; and the lip blend there, computed once at the head and
+// reused when the tick is emitted (it is the costliest part of a speaking tick).
 struct LookaheadEntry {
-  std::array<std::uint64_t, kChannelCount> blocked;
+  std::array<ParamSet, kChannelCount> blocked;
   LipValues lips;
   bool speaking;
 };

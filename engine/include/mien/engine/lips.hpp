@@ -118,10 +118,11 @@ class LipChannel {
   // log2(θ·log2 e) as Q16, used with log2 τ.
   std::array<std::array<std::array<std::int32_t, 2>, kLipParamCount>, kVisemeCount> rate_{};
   std::array<std::int32_t, kVisemeCount> half_apex_{};  // Q8 ticks
-  // Q8 ticks from the apex beyond which D = 0, per viseme and per viseme
-  // and lip parameter (before / after the apex).
+  // How far from the apex D stays above 0: per viseme (Q8 ticks) and per
+  // viseme and lip parameter, before / after the apex (whole ticks, a
+  // rounded-up bound to skip work; the cut itself is exact).
   std::array<std::int32_t, kVisemeCount> reach_{};
-  std::array<std::array<std::array<std::int32_t, 2>, kLipParamCount>, kVisemeCount> param_reach_{};
+  std::array<std::array<std::array<std::uint16_t, 2>, kLipParamCount>, kVisemeCount> param_reach_{};  // whole ticks, rounded up
   std::int32_t log2_q8_tick_per_second_ = 0;            // log2(256·hz), Q16
 };
 
