@@ -1,0 +1,15 @@
+# mien_speech: the hosted speech front-end (phoneme -> viseme mappings,
+# phones="..." strings, Praat TextGrid import, WAV I/O; espeak-ng synthesis
+# joins later).
+
+add_library(mien_speech STATIC
+  src/ipa.cpp
+  src/segment.cpp
+  src/utf8.cpp
+  src/viseme.cpp
+)
+add_library(mien::speech ALIAS mien_speech)
+target_include_directories(mien_speech PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(mien_speech PUBLIC cxx_std_20)
+target_compile_options(mien_speech PRIVATE ${MIEN_WARNINGS})

@@ -1,0 +1,16 @@
+# Tests of the hosted speech front-end (mien_speech).
+find_package(GTest REQUIRED)
+
+add_executable(mien_speech_tests
+  test_viseme.cpp
+)
+target_link_libraries(mien_speech_tests PRIVATE mien_speech GTest::gtest GTest::gtest_main)
+target_compile_options(mien_speech_tests PRIVATE ${MIEN_WARNINGS})
+target_compile_definitions(mien_speech_tests PRIVATE
+  MIEN_SPEECH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+include(GoogleTest)
+# PRE_TEST: discovery runs the binary, which must not happen at build time when
+# cross-compiling (it runs under the emulator at test time instead).
+gtest_discover_tests(mien_speech_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS "speech" TIMEOUT 300)
