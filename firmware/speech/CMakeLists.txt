@@ -4,6 +4,7 @@
 
 add_library(mien_speech STATIC
   src/ipa.cpp
+  src/phones.cpp
   src/segment.cpp
   src/utf8.cpp
   src/viseme.cpp
