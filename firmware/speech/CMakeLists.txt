@@ -6,6 +6,7 @@ add_library(mien_speech STATIC
   src/ipa.cpp
   src/phones.cpp
   src/segment.cpp
+  src/textgrid.cpp
   src/utf8.cpp
   src/viseme.cpp
 )

@@ -1,0 +1,441 @@
+// Praat TextGrid reader (long and short text formats).
+//
+// Both formats hold the same sequence of values (strings, numbers, <flags>);
+// the long one puts labels in front of them ("xmin = 0", "item [1]:",
+// "intervals: size = 3"). The reader walks the values in order and, in the
+// long format, skips the labels: a token after "=" is always a value, so a
+// malformed number is reported rather than skipped.
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "mien/speech/textgrid.hpp"
+#include "file_io.hpp"
+#include "utf8.hpp"
+
+namespace mien::speech {
+
+namespace {
+
+enum class Tok { string, flag, word, end };
+
+struct Token {
+  Tok kind = Tok::end;
+  std::string text;
+  std::size_t line = 0;
+};
+
+Error err(std::size_t line, std::string message) {
+  Error e;
+  e.message = std::move(message);
+  e.line = line;
+  return e;
+}
+
+class Lexer {
+ public:
+  explicit Lexer(std::string_view s) : s_(s) {}
+
+  Result<Token> next() {
+    skip_space_and_comments();
+    Token t;
+    t.line = line_;
+    if (i_ >= s_.size()) {
+      t.kind = Tok::end;
+      return t;
+    }
+    const char c = s_[i_];
+    if (c == '"') {
+      t.kind = Tok::string;
+      ++i_;
+      while (true) {
+        if (i_ >= s_.size()) return err(t.line, "unterminated string (missing closing \")");
+        const char d = s_[i_++];
+        if (d == '"') {
+          if (i_ < s_.size() && s_[i_] == '"') {  // "" is an escaped quote
+            t.text.push_back('"');
+            ++i_;
+            continue;
+          }
+          break;
+        }
+        if (d == '\n') ++line_;
+        t.text.push_back(d);
+      }
+      return t;
+    }
+    if (c == '<') {
+      t.kind = Tok::flag;
+      while (i_ < s_.size() && !is_space(s_[i_])) t.text.push_back(s_[i_++]);
+      return t;
+    }
+    t.kind = Tok::word;
+    while (i_ < s_.size() && !is_space(s_[i_]) && s_[i_] != '"') t.text.push_back(s_[i_++]);
+    return t;
+  }
+
+ private:
+  static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
+  void skip_space_and_comments() {
+    while (i_ < s_.size()) {
+      const char c = s_[i_];
+      if (c == '\n') {
+        ++line_;
+        ++i_;
+      } else if (is_space(c)) {
+        ++i_;
+      } else if (c == '!') {  // Praat comment (short format) up to the end of the line
+        while (i_ < s_.size() && s_[i_] != '\n') ++i_;
+      } else {
+        break;
+      }
+    }
+  }
+  std::string_view s_;
+  std::size_t i_ = 0;
+  std::size_t line_ = 1;
+};
+
+bool parse_number(const std::string& s, double& out) {
+  const char* first = s.data();
+  const char* last = s.data() + s.size();
+  const auto [ptr, ec] = std::from_chars(first, last, out);
+  return ec == std::errc() && ptr == last && std::isfinite(out);
+}
+
+// In the long format a string that swallowed the next "label =" lines lost
+// its closing quote (Praat strings may span lines, but not like this).
+bool looks_unterminated(const std::string& s) {
+  static const char* const kLabels[] = {"xmin =", "xmax =", "text =", "intervals [", "intervals:", "item [",
+                                        "name =", "class =", "number =", "mark =", "points ["};
+  std::size_t pos = s.find('\n');
+  while (pos != std::string::npos) {
+    std::size_t a = pos + 1;
+    while (a < s.size() && (s[a] == ' ' || s[a] == '\t' || s[a] == '\r')) ++a;
+    for (const char* label : kLabels) {
+      if (s.compare(a, std::strlen(label), label) == 0) return true;
+    }
+    pos = s.find('\n', a);
+  }
+  return false;
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string_view s) : lex_(s) {}
+
+  void set_long(bool v) { long_ = v; }
+  std::size_t last_line() const { return last_line_; }
+
+  // Next value token (string, flag, or word holding a number), skipping labels.
+  Result<Token> value(const char* what) {
+    bool after_eq = false;
+    while (true) {
+      Result<Token> r = lex_.next();
+      if (!r) return r;
+      Token t = std::move(r).value();
+      last_line_ = t.line;
+      if (t.kind == Tok::end) return err(t.line, std::string("unexpected end of file (expected ") + what + ")");
+      if (t.kind == Tok::string && long_ && looks_unterminated(t.text)) {
+        return err(t.line, "unterminated string (missing closing \")");
+      }
+      if (t.kind != Tok::word || !long_ || after_eq) return t;
+      if (t.text == "=") {
+        after_eq = true;
+        continue;
+      }
+      double ignored = 0.0;
+      if (parse_number(t.text, ignored)) return t;  // a bare value without a label
+      // Otherwise a label ("xmin", "item", "[1]:", "intervals:") - skip it.
+    }
+  }
+
+  Result<double> number(const char* what, std::size_t* line = nullptr) {
+    Result<Token> r = value(what);
+    if (!r) return r.error();
+    if (line != nullptr) *line = r->line;
+    double v = 0.0;
+    if (r->kind != Tok::word || !parse_number(r->text, v)) {
+      return err(r->line, std::string("malformed number for ") + what + ": '" + r->text + "'");
+    }
+    return v;
+  }
+
+  Result<std::size_t> count(const char* what) {
+    std::size_t line = 0;
+    Result<double> r = number(what, &line);
+    if (!r) return r.error();
+    const double v = *r;
+    if (v < 0.0 || v != std::floor(v) || v > 1e8) {
+      return err(line, std::string("malformed count for ") + what + ": " + std::to_string(v));
+    }
+    return static_cast<std::size_t>(v);
+  }
+
+  Result<Token> string(const char* what) {
+    Result<Token> r = value(what);
+    if (!r) return r;
+    if (r->kind != Tok::string) {
+      return err(r->line, std::string("expected a quoted string for ") + what + ", got '" + r->text + "'");
+    }
+    return r;
+  }
+
+  Result<Token> flag(const char* what) {
+    Result<Token> r = value(what);
+    if (!r) return r;
+    if (r->kind != Tok::flag) return err(r->line, std::string("expected ") + what + ", got '" + r->text + "'");
+    return r;
+  }
+
+  // Peeks whether the next token is a label (long format) without consuming values.
+  Lexer& lexer() { return lex_; }
+
+ private:
+  Lexer lex_;
+  bool long_ = true;
+  std::size_t last_line_ = 1;
+};
+
+struct RawInterval {
+  double xmin, xmax;
+  std::string text;
+  std::size_t line;       // line of the interval's xmin
+  std::size_t text_line;  // line of its text
+};
+
+struct RawTier {
+  std::string name;
+  std::size_t line = 0;
+  bool interval = false;
+  std::vector<RawInterval> intervals;
+};
+
+std::string lower(std::string_view s) {
+  std::string o;
+  for (char c : s) o.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+  return o;
+}
+
+std::string trim(std::string_view s) {
+  std::size_t a = 0, b = s.size();
+  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+  return std::string(s.substr(a, b - a));
+}
+
+// UTF-16 (with BOM) -> UTF-8.
+std::string from_utf16(std::string_view s, bool big_endian) {
+  std::string out;
+  out.reserve(s.size() / 2);
+  auto unit = [&](std::size_t k) -> char32_t {
+    const auto b0 = static_cast<unsigned char>(s[k]);
+    const auto b1 = static_cast<unsigned char>(s[k + 1]);
+    return big_endian ? static_cast<char32_t>((b0 << 8) | b1) : static_cast<char32_t>((b1 << 8) | b0);
+  };
+  for (std::size_t k = 2; k + 1 < s.size(); k += 2) {
+    char32_t c = unit(k);
+    if (c >= 0xD800 && c <= 0xDBFF && k + 3 < s.size()) {
+      const char32_t lo = unit(k + 2);
+      if (lo >= 0xDC00 && lo <= 0xDFFF) {
+        c = 0x10000 + ((c - 0xD800) << 10) + (lo - 0xDC00);
+        k += 2;
+      }
+    }
+    detail::append_utf8(out, c);
+  }
+  return out;
+}
+
+Result<TextGridPhones> parse_utf8(std::string_view text) {
+  Reader rd(text);
+  // Header: File type = "ooTextFile", Object class = "TextGrid".
+  Result<Token> ft = rd.value("File type");
+  if (!ft) return err(1, "not a Praat TextGrid (expected File type = \"ooTextFile\")");
+  if (ft->kind != Tok::string || (ft->text != "ooTextFile" && ft->text != "ooTextFile short")) {
+    if (ft->kind == Tok::string && ft->text == "ooBinaryFile") {
+      return err(ft->line, "binary TextGrid is not supported; save it as a text file in Praat");
+    }
+    return err(ft->line, "not a Praat TextGrid (expected File type = \"ooTextFile\")");
+  }
+  Result<Token> oc = rd.value("Object class");
+  if (!oc) return oc.error();
+  if (oc->kind != Tok::string || oc->text != "TextGrid") {
+    return err(oc->line, "not a TextGrid (Object class = \"" + oc->text + "\")");
+  }
+  // Long or short format: the long one has a label before xmin.
+  {
+    Lexer probe = rd.lexer();
+    Result<Token> t = probe.next();
+    double ignored = 0.0;
+    rd.set_long(t && t->kind == Tok::word && !parse_number(t->text, ignored));
+  }
+
+  TextGridPhones out;
+  Result<double> xmin = rd.number("xmin");
+  if (!xmin) return xmin.error();
+  Result<double> xmax = rd.number("xmax");
+  if (!xmax) return xmax.error();
+  out.xmin = *xmin;
+  out.xmax = *xmax;
+  Result<Token> tiers_flag = rd.flag("<exists> or <absent>");
+  if (!tiers_flag) return tiers_flag.error();
+  std::vector<RawTier> tiers;
+  std::size_t size_line = tiers_flag->line;
+  if (tiers_flag->text == "<exists>") {
+    Result<std::size_t> n = rd.count("the number of tiers");
+    if (!n) return n.error();
+    size_line = rd.last_line();
+    for (std::size_t k = 0; k < *n; ++k) {
+      RawTier tier;
+      Result<Token> cls = rd.string("tier class");
+      if (!cls) return cls.error();
+      Result<Token> name = rd.string("tier name");
+      if (!name) return name.error();
+      tier.name = name->text;
+      tier.line = name->line;
+      if (Result<double> r = rd.number("tier xmin"); !r) return r.error();
+      if (Result<double> r = rd.number("tier xmax"); !r) return r.error();
+      if (cls->text == "IntervalTier") {
+        tier.interval = true;
+        Result<std::size_t> m = rd.count("the number of intervals");
+        if (!m) return m.error();
+        tier.intervals.reserve(std::min<std::size_t>(*m, 100000));
+        for (std::size_t j = 0; j < *m; ++j) {
+          RawInterval iv{};
+          Result<double> a = rd.number("interval xmin", &iv.line);
+          if (!a) return a.error();
+          Result<double> b = rd.number("interval xmax");
+          if (!b) return b.error();
+          Result<Token> t = rd.string("interval text");
+          if (!t) return t.error();
+          iv.xmin = *a;
+          iv.xmax = *b;
+          iv.text = t->text;
+          iv.text_line = t->line;
+          tier.intervals.push_back(std::move(iv));
+        }
+      } else if (cls->text == "TextTier") {
+        Result<std::size_t> m = rd.count("the number of points");
+        if (!m) return m.error();
+        for (std::size_t j = 0; j < *m; ++j) {
+          if (Result<double> r = rd.number("point time"); !r) return r.error();
+          if (Result<Token> r = rd.string("point mark"); !r) return r.error();
+        }
+      } else {
+        return err(cls->line, "unknown tier class \"" + cls->text + "\"");
+      }
+      tiers.push_back(std::move(tier));
+    }
+  } else if (tiers_flag->text != "<absent>") {
+    return err(tiers_flag->line, "expected <exists> or <absent>, got '" + tiers_flag->text + "'");
+  }
+
+  // The phone tier.
+  const RawTier* chosen = nullptr;
+  for (const RawTier& t : tiers) {
+    if (t.interval && lower(t.name) == "phones") {
+      chosen = &t;
+      break;
+    }
+  }
+  if (chosen == nullptr) {
+    for (const RawTier& t : tiers) {
+      if (t.interval && lower(t.name).find("phone") != std::string::npos) {
+        chosen = &t;
+        break;
+      }
+    }
+  }
+  if (chosen == nullptr) {
+    std::string names;
+    for (const RawTier& t : tiers) names += (names.empty() ? "\"" : ", \"") + t.name + "\"";
+    return err(size_line, "no phone tier (an IntervalTier named \"phones\" or containing \"phone\"); tiers: " +
+                              (names.empty() ? std::string("none") : names));
+  }
+  out.tier_name = chosen->name;
+
+  std::vector<PhoneKind> kinds;
+  auto push = [&](double a, double b, std::string phoneme, std::string ipa, const PhoneVisemes& v) {
+    // Consecutive pauses merge.
+    if (v.kind == PhoneKind::pause && !out.segments.empty() && kinds.back() == PhoneKind::pause) {
+      out.segments.back().end_s = b;
+      return;
+    }
+    Segment s;
+    s.start_s = a;
+    s.end_s = b;
+    s.phoneme = std::move(phoneme);
+    s.ipa = std::move(ipa);
+    s.viseme = v.kind == PhoneKind::pause ? Viseme::sil : v.first;
+    s.second_half = v.second;
+    s.reduced = v.reduced;
+    out.segments.push_back(std::move(s));
+    kinds.push_back(v.kind);
+  };
+  const PhoneVisemes pause{PhoneKind::pause, Viseme::sil, std::nullopt, false};
+  constexpr double kEps = 1e-9;
+  double prev_end = chosen->intervals.empty() ? 0.0 : chosen->intervals.front().xmin;
+  for (const RawInterval& iv : chosen->intervals) {
+    if (iv.xmax < iv.xmin) {
+      return err(iv.line, "interval ends (xmax = " + std::to_string(iv.xmax) + ") before it starts (xmin = " +
+                              std::to_string(iv.xmin) + ")");
+    }
+    if (iv.xmin < prev_end - kEps) {
+      return err(iv.line, "interval starts at " + std::to_string(iv.xmin) + ", before the previous one ends (" +
+                              std::to_string(prev_end) + ")");
+    }
+    if (iv.xmax - iv.xmin <= kEps) continue;  // empty interval
+    if (iv.xmin > prev_end + kEps) push(prev_end, iv.xmin, "_", "_", pause);  // a gap is silence
+    const std::string label = trim(iv.text);
+    if (label.empty()) {
+      push(iv.xmin, iv.xmax, "_", "_", pause);
+    } else {
+      const bool has_upper = std::any_of(label.begin(), label.end(),
+                                         [](char c) { return c >= 'A' && c <= 'Z'; });
+      if (const ArpabetInfo* a = find_arpabet(label)) {
+        const bool p = a->visemes.kind == PhoneKind::pause;
+        push(iv.xmin, iv.xmax, p ? "_" : std::string(a->mnemonic), p ? "_" : std::string(a->ipa), a->visemes);
+      } else {
+        const PhoneVisemes v = has_upper ? PhoneVisemes{} : visemes_for_ipa(label);
+        if (v.kind == PhoneKind::unknown) {
+          return err(iv.text_line, "unknown phone label \"" + label + "\" (ARPAbet such as AA1, IY0, sil, sp expected)");
+        }
+        push(iv.xmin, iv.xmax, v.kind == PhoneKind::pause ? "_" : "", label, v);
+      }
+    }
+    prev_end = iv.xmax;
+  }
+  resolve_neighbours(out.segments, kinds);
+  return out;
+}
+
+}  // namespace
+
+Result<TextGridPhones> parse_textgrid(std::string_view text) {
+  if (text.size() >= 2) {
+    const auto b0 = static_cast<unsigned char>(text[0]);
+    const auto b1 = static_cast<unsigned char>(text[1]);
+    if ((b0 == 0xFF && b1 == 0xFE) || (b0 == 0xFE && b1 == 0xFF)) {
+      const std::string utf8 = from_utf16(text, b0 == 0xFE);
+      return parse_utf8(utf8);
+    }
+  }
+  if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
+      static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF) {
+    text.remove_prefix(3);
+  }
+  return parse_utf8(text);
+}
+
+Result<TextGridPhones> read_textgrid(const std::string& path) {
+  std::string text, why;
+  if (!detail::read_whole_file(path, text, why)) return err(0, path + ": " + why);
+  return parse_textgrid(text);
+}
+
+}  // namespace mien::speech

@@ -1,0 +1,217 @@
+// Praat TextGrid import (Montreal Forced Aligner output).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "mien/speech/textgrid.hpp"
+
+using namespace mien::speech;
+using V = Viseme;
+
+namespace {
+
+const std::string kData = MIEN_SPEECH_TEST_DATA;
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// 1-based line of the n-th (0-based) line containing `needle`.
+std::size_t line_of(const std::string& text, const std::string& needle, int nth = 0) {
+  std::size_t line = 1, pos = 0;
+  int seen = 0;
+  while (pos <= text.size()) {
+    const std::size_t eol = text.find('\n', pos);
+    const std::string l = text.substr(pos, eol == std::string::npos ? std::string::npos : eol - pos);
+    if (l.find(needle) != std::string::npos && seen++ == nth) return line;
+    if (eol == std::string::npos) break;
+    pos = eol + 1;
+    ++line;
+  }
+  return 0;
+}
+
+std::string replace_once(std::string s, const std::string& from, const std::string& to) {
+  const std::size_t p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  if (p != std::string::npos) s.replace(p, from.size(), to);
+  return s;
+}
+
+void expect_hello(const TextGridPhones& t) {
+  EXPECT_EQ(t.tier_name, "phones");
+  EXPECT_DOUBLE_EQ(t.xmin, 0.0);
+  EXPECT_DOUBLE_EQ(t.xmax, 1.0);
+  const auto& s = t.segments;
+  ASSERT_EQ(s.size(), 10u);
+  const char* phonemes[] = {"_", "h", "@", "l", "oU", "w", "3:", "l", "d", "_"};
+  const V visemes[] = {V::sil, V::E, V::E, V::nn, V::oh, V::ou, V::RR, V::nn, V::DD, V::sil};
+  const double starts[] = {0, 0.05, 0.12, 0.18, 0.25, 0.4, 0.48, 0.62, 0.68, 0.75};
+  for (std::size_t i = 0; i < 10; ++i) {
+    EXPECT_EQ(s[i].phoneme, phonemes[i]) << i;
+    EXPECT_EQ(s[i].viseme, visemes[i]) << i;
+    EXPECT_DOUBLE_EQ(s[i].start_s, starts[i]) << i;
+    EXPECT_DOUBLE_EQ(s[i].end_s, i + 1 < 10 ? starts[i + 1] : 1.0) << i;
+  }
+  EXPECT_TRUE(s[1].borrowed);  // HH takes AH0's shape
+  EXPECT_TRUE(s[2].reduced);   // AH0 is the schwa
+  ASSERT_TRUE(s[4].second_half.has_value());  // OW1 is a diphthong
+  EXPECT_EQ(*s[4].second_half, V::ou);
+  EXPECT_EQ(s[4].ipa, "oʊ");
+  EXPECT_EQ(s[0].ipa, "_");
+}
+
+}  // namespace
+
+TEST(TextGrid, MfaLongFormat) {
+  Result<TextGridPhones> r = read_textgrid(kData + "/hello_mfa.TextGrid");
+  ASSERT_TRUE(r) << r.error().message << " line " << r.error().line;
+  expect_hello(*r);
+}
+
+TEST(TextGrid, ShortFormatGivesTheSame) {
+  Result<TextGridPhones> r = read_textgrid(kData + "/hello_short.TextGrid");
+  ASSERT_TRUE(r) << r.error().message << " line " << r.error().line;
+  expect_hello(*r);
+}
+
+TEST(TextGrid, Utf16AndBom) {
+  const std::string utf8 = slurp(kData + "/hello_mfa.TextGrid");
+  std::string le = "\xFF\xFE";
+  std::string be = "\xFE\xFF";
+  for (char c : utf8) {  // the file is ASCII
+    le.push_back(c);
+    le.push_back('\0');
+    be.push_back('\0');
+    be.push_back(c);
+  }
+  for (const std::string& text : {le, be, "\xEF\xBB\xBF" + utf8, replace_once(utf8, "\n", "\r\n")}) {
+    Result<TextGridPhones> r = parse_textgrid(text);
+    ASSERT_TRUE(r) << r.error().message << " line " << r.error().line;
+    expect_hello(*r);
+  }
+}
+
+TEST(TextGrid, TierNamedLikePhonesPointTiersIpaLabels) {
+  Result<TextGridPhones> r = read_textgrid(kData + "/speakers.TextGrid");
+  ASSERT_TRUE(r) << r.error().message << " line " << r.error().line;
+  EXPECT_EQ(r->tier_name, "Speaker1 - phones");
+  const auto& s = r->segments;
+  ASSERT_EQ(s.size(), 6u);
+  EXPECT_EQ(s[0].viseme, V::sil);
+  EXPECT_EQ(s[1].viseme, V::PP);
+  EXPECT_EQ(s[2].viseme, V::aa);
+  EXPECT_EQ(s[3].viseme, V::PP);  // lower-case ARPAbet
+  EXPECT_EQ(s[4].viseme, V::aa);  // "aj": an IPA label (MFA's IPA models)
+  ASSERT_TRUE(s[4].second_half.has_value());
+  EXPECT_EQ(*s[4].second_half, V::ih);
+  EXPECT_EQ(s[4].ipa, "aj");
+  EXPECT_EQ(s[5].viseme, V::sil);  // sp
+  EXPECT_DOUBLE_EQ(s[5].end_s, 0.9);
+}
+
+TEST(TextGrid, GapsAreSilenceAndPausesMerge) {
+  std::string t = slurp(kData + "/hello_mfa.TextGrid");
+  // Make the W interval start later (gap 0.40-0.42) and the D one a pause.
+  t = replace_once(t, "            xmin = 0.4 \n            xmax = 0.48 ", "            xmin = 0.42 \n            xmax = 0.48 ");
+  t = replace_once(t, "text = \"D\"", "text = \"sp\"");
+  Result<TextGridPhones> r = parse_textgrid(t);
+  ASSERT_TRUE(r) << r.error().message << " line " << r.error().line;
+  const auto& s = r->segments;
+  ASSERT_EQ(s.size(), 10u);  // + gap, - the merged sp/""
+  EXPECT_EQ(s[5].viseme, V::sil);
+  EXPECT_DOUBLE_EQ(s[5].start_s, 0.4);
+  EXPECT_DOUBLE_EQ(s[5].end_s, 0.42);
+  EXPECT_EQ(s[9].viseme, V::sil);
+  EXPECT_DOUBLE_EQ(s[9].start_s, 0.68);
+  EXPECT_DOUBLE_EQ(s[9].end_s, 1.0);
+}
+
+struct Bad {
+  std::string name;
+  std::string text;
+  std::size_t line;
+  std::string message_part;
+};
+
+TEST(TextGrid, ErrorsGiveTheLine) {
+  const std::string good = slurp(kData + "/hello_mfa.TextGrid");
+  const std::string short_good = slurp(kData + "/hello_short.TextGrid");
+  std::vector<Bad> cases;
+  cases.push_back({"not praat", "hello world\n", 1, "not a Praat TextGrid"});
+  cases.push_back({"empty", "", 1, "not a Praat TextGrid"});
+  cases.push_back({"other class", replace_once(good, "\"TextGrid\"", "\"Sound\""), 2, "not a TextGrid"});
+  {
+    const std::string t = replace_once(good, "xmax = 0.18 ", "xmax = 0.1x8 ");
+    cases.push_back({"bad number", t, line_of(t, "0.1x8"), "malformed number"});
+  }
+  {
+    const std::string t = replace_once(good, "xmax = 0.12 ", "xmax = ");
+    // The next token ("text") is taken as the value.
+    cases.push_back({"missing number", t, line_of(t, "text = \"HH\""), "malformed number"});
+  }
+  {
+    const std::string t = replace_once(good, "text = \"OW1\"", "text = \"XX1\"");
+    cases.push_back({"unknown label", t, line_of(t, "XX1"), "unknown phone label \"XX1\""});
+  }
+  {
+    const std::string t = replace_once(good, "name = \"phones\"", "name = \"segments\"");
+    cases.push_back({"no phone tier", t, line_of(t, "size = 2"), "no phone tier"});
+  }
+  {
+    const std::string t = replace_once(good, "            xmin = 0.68 \n            xmax = 0.75 ",
+                                       "            xmin = 0.68 \n            xmax = 0.6 ");
+    cases.push_back({"backwards", t, line_of(t, "xmin = 0.68"), "before it starts"});
+  }
+  {
+    const std::string t = replace_once(good, "            xmin = 0.62 \n            xmax = 0.68 ",
+                                       "            xmin = 0.55 \n            xmax = 0.68 ");
+    cases.push_back({"overlap", t, line_of(t, "xmin = 0.55"), "before the previous one ends"});
+  }
+  {
+    const std::string t = good.substr(0, good.find("text = \"ER1\""));
+    // Reported at the end of the file.
+    cases.push_back({"truncated", t, static_cast<std::size_t>(std::count(t.begin(), t.end(), '\n')) + 1,
+                     "unexpected end of file"});
+  }
+  {
+    const std::string t = replace_once(good, "text = \"L\"", "text = \"L");
+    cases.push_back({"unterminated string", t, line_of(t, "text = \"L"), "unterminated string"});
+  }
+  {
+    const std::string t = replace_once(good, "intervals: size = 10 ", "intervals: size = 1.5 ");
+    cases.push_back({"bad count", t, line_of(t, "size = 1.5"), "malformed count"});
+  }
+  {
+    const std::string t = replace_once(short_good, "0.48\n", "0,48\n");
+    cases.push_back({"short format bad number", t, line_of(t, "0,48"), "malformed number"});
+  }
+  {
+    const std::string t = replace_once(good, "\"IntervalTier\"", "\"SomeTier\"");
+    cases.push_back({"unknown tier class", t, line_of(t, "SomeTier"), "unknown tier class"});
+  }
+  for (const Bad& b : cases) {
+    Result<TextGridPhones> r = parse_textgrid(b.text);
+    ASSERT_FALSE(r) << b.name;
+    EXPECT_EQ(r.error().line, b.line) << b.name << ": " << r.error().message;
+    EXPECT_NE(r.error().message.find(b.message_part), std::string::npos) << b.name << ": " << r.error().message;
+  }
+}
+
+TEST(TextGrid, UnreadableFile) {
+  Result<TextGridPhones> r = read_textgrid(kData + "/does-not-exist.TextGrid");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().line, 0u);
+  EXPECT_NE(r.error().message.find("does-not-exist.TextGrid: cannot open"), std::string::npos) << r.error().message;
+  Result<TextGridPhones> d = read_textgrid(kData);
+  ASSERT_FALSE(d);
+  EXPECT_NE(d.error().message.find("directory"), std::string::npos) << d.error().message;
+}
