@@ -9,6 +9,7 @@ add_library(mien_speech STATIC
   src/textgrid.cpp
   src/utf8.cpp
   src/viseme.cpp
+  src/wav.cpp
 )
 add_library(mien::speech ALIAS mien_speech)
 target_include_directories(mien_speech PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -5,6 +5,7 @@ add_executable(mien_speech_tests
   test_viseme.cpp
   test_phones.cpp
   test_textgrid.cpp
+  test_wav.cpp
 )
 target_link_libraries(mien_speech_tests PRIVATE mien_speech GTest::gtest GTest::gtest_main)
 target_compile_options(mien_speech_tests PRIVATE ${MIEN_WARNINGS})
