@@ -3,6 +3,7 @@ find_package(GTest REQUIRED)
 
 add_executable(mien_speech_tests
   test_viseme.cpp
+  test_espeak.cpp
   test_phones.cpp
   test_textgrid.cpp
   test_wav.cpp
