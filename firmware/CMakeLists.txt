@@ -11,9 +11,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(PUGIXML REQUIRED IMPORTED_TARGET pugixml)
 find_package(CLI11 CONFIG QUIET)
 
-add_library(mien_frontend STATIC src/frontend/markup.cpp)
+add_subdirectory(speech)  # espeak-ng, visemes, phones, TextGrid, WAV (hosted)
+
+add_library(mien_frontend STATIC src/frontend/markup.cpp src/frontend/speech_plan.cpp src/frontend/commands.cpp)
 target_include_directories(mien_frontend PUBLIC include)
-target_link_libraries(mien_frontend PUBLIC mien_firmware PRIVATE PkgConfig::PUGIXML)
+target_link_libraries(mien_frontend PUBLIC mien_firmware mien_speech PRIVATE mien_hal_file PkgConfig::PUGIXML)
 target_compile_options(mien_frontend PRIVATE ${MIEN_WARNINGS})
 
 add_executable(mien src/cli/main.cpp)

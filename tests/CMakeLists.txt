@@ -65,6 +65,13 @@ add_executable(mien_frontend_tests frontend/markup_test.cpp engine/fatal_hook.cp
 target_link_libraries(mien_frontend_tests PRIVATE mien_frontend GTest::gtest_main)
 gtest_discover_tests(mien_frontend_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "frontend.")
 
+add_subdirectory(speech)
+
+add_executable(mien_lipsync_tests lipsync/corpus_test.cpp engine/fatal_hook.cpp)
+target_link_libraries(mien_lipsync_tests PRIVATE mien_frontend GTest::gtest_main)
+target_compile_definitions(mien_lipsync_tests PRIVATE MIEN_LIPSYNC_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/lipsync/corpus.txt")
+gtest_discover_tests(mien_lipsync_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "lipsync.")
+
 if(MIEN_BENCH)
   add_subdirectory(bench)
 endif()

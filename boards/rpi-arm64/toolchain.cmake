@@ -11,4 +11,7 @@ set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE BOTH)
 set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
 set(ENV{PKG_CONFIG_LIBDIR} /usr/lib/aarch64-linux-gnu/pkgconfig:/usr/share/pkgconfig)
-set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64;-L;/usr/aarch64-linux-gnu)
+# Run against the multiarch arm64 libraries (libc6:arm64, libstdc++6:arm64),
+# not the cross sysroot: with the cross glibc (2.36-8cross1) every
+# pthread_create hangs under qemu-aarch64 7.2, and espeak-ng starts a thread.
+set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64;-L;/)

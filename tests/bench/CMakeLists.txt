@@ -7,3 +7,12 @@ target_compile_options(mien_callgrind_ticks PRIVATE ${MIEN_WARNINGS})
 # The benchmark binaries must keep working: a short run of each is a test.
 add_test(NAME bench.callgrind_driver_runs COMMAND mien_callgrind_ticks 300)
 add_test(NAME bench.benchmark_runs COMMAND mien_engine_bench --benchmark_min_time=0.01)
+add_executable(mien_synth_only synth_only.cpp)
+target_link_libraries(mien_synth_only PRIVATE mien_speech)
+target_compile_options(mien_synth_only PRIVATE ${MIEN_WARNINGS})
+add_test(NAME bench.synth_only_runs COMMAND mien_synth_only ${CMAKE_SOURCE_DIR}/examples/paragraph.txt)
+add_executable(mien_speech_cost speech_cost.cpp)
+target_link_libraries(mien_speech_cost PRIVATE mien_frontend)
+target_compile_options(mien_speech_cost PRIVATE ${MIEN_WARNINGS})
+add_test(NAME bench.speech_cost_runs
+         COMMAND mien_speech_cost ${CMAKE_SOURCE_DIR}/examples/paragraph.txt ${CMAKE_SOURCE_DIR}/examples/paragraph.xml 1)

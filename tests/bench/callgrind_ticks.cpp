@@ -1,10 +1,11 @@
 // Runs N ticks of the dense scenario inside mien_bench_run_ticks, so that
 // `valgrind --tool=callgrind --toggle-collect=mien_bench_run_ticks` counts
 // exactly the tick loop (feeding, step, draining the ring), not setup.
-// Usage: mien_callgrind_ticks [TICKS]   (default 3000)
+// Usage: mien_callgrind_ticks [TICKS [speech]]   (default 3000, no speech)
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <string>
 
 #include "dense_plan.hpp"
 #include "mien/firmware/tick_loop.hpp"
@@ -26,17 +27,20 @@ extern "C" [[noreturn]] void mien_fatal(const char* what) {
 }
 
 extern "C" __attribute__((noinline)) mien::firmware::RunResult mien_bench_run_ticks(
-    mien::EngineCore& engine, const mien::MovementSpec* plan, std::size_t n, mien::Tick last, mien::hal::FrameSink* sink) {
-  return mien::firmware::run_plan(engine, plan, n, last, sink);
+    mien::EngineCore& engine, const mien::firmware::PlanView* plan, mien::Tick last, mien::hal::FrameSink* sink) {
+  return mien::firmware::run_plan(engine, *plan, last, sink);
 }
 
 int main(int argc, char** argv) {
   const mien::Tick ticks = argc > 1 ? std::atoi(argv[1]) : 3000;
+  const bool speech = argc > 2 && std::string(argv[2]) == "speech";
   const auto plan = mien::bench::dense_plan(ticks + 200);
+  const auto segments = speech ? mien::bench::dense_speech(ticks + 200) : std::vector<mien::LipSegment>{};
   auto engine = std::make_unique<mien::Engine<>>();
   if (!mien::ok(engine->configure(mien::EngineConfig::at_rate(100)))) return 1;
   SumSink sink;
-  const auto r = mien_bench_run_ticks(*engine, plan.data(), plan.size(), ticks - 1, &sink);
+  const mien::firmware::PlanView view{plan.data(), plan.size(), segments.data(), segments.size()};
+  const auto r = mien_bench_run_ticks(*engine, &view, ticks - 1, &sink);
   std::printf("ticks %d frames %d status %s checksum %ld\n", ticks, r.frames, mien::status_name(r.status), sink.sum);
   return mien::ok(r.status) && r.frames == ticks ? 0 : 1;
 }

@@ -31,4 +31,21 @@ inline std::vector<MovementSpec> dense_plan(Tick ticks, std::uint64_t seed = 1) 
   return plan;  // sorted by start: channels are staggered within a round
 }
 
+// Continuous speech over the same ticks: one utterance of pseudo-random
+// visemes, 50–130 ms each (12 phonemes a second), sub-tick boundaries.
+inline std::vector<LipSegment> dense_speech(Tick ticks, std::uint64_t seed = 1) {
+  Pcg32 rng(seed);
+  std::vector<LipSegment> segments;
+  for (std::int32_t t = 0; t < ticks * 256;) {
+    LipSegment s;
+    s.start = t;
+    s.end = t + static_cast<std::int32_t>(5 * 256 + rng.below(8 * 256));
+    s.viseme = static_cast<Viseme>(rng.below(kVisemeCount));
+    s.reduced = rng.below(5) == 0;
+    segments.push_back(s);
+    t = s.end;
+  }
+  return segments;
+}
+
 }  // namespace mien::bench

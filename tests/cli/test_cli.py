@@ -9,6 +9,7 @@ import shlex
 import subprocess
 import sys
 import tempfile
+import wave
 
 NAMES = ("zygomatic_major_l zygomatic_major_r zygomatic_minor_l zygomatic_minor_r triangularis_l triangularis_r "
          "risorius_l risorius_r depressor_labii_l depressor_labii_r mentalis_l mentalis_r orbicularis_oris_funneler "
@@ -65,6 +66,24 @@ BAD = [
     ("on-off", '<CONFIG random_blinks="maybe"/>\n', 1, 9, r"must be on or off"),
     ("second-config", '<CONFIG tick_hz="100"/>\n<CONFIG seed="3"/>\n', 2, 1, r"second <CONFIG>"),
     ("empty-number", M + 'masseter=""/>\n', 1, 76, r"finite number"),
+    # The speech channel (issue 3).
+    ("unknown-voice", '<PHONEME time="0" text="Hello." voice="xx-nowhere"/>\n', 1, 40, r"voice"),
+    ("unknown-phoneme", '<PHONEME time="0" phones="h:80 QQ:60 l:70"/>\n', 1, 32, r"phones: .*QQ|unknown"),
+    ("zero-duration-phone", '<PHONEME time="0" phones="h:80 @:0"/>\n', 1, None, r"phones: "),
+    ("garbage-phones", '<PHONEME time="0" phones="h80 @:60"/>\n', 1, None, r"phones: "),
+    ("missing-textgrid", '<PHONEME time="0" textgrid="no-such.TextGrid"/>\n', 1, 29, r"TextGrid .*no-such.TextGrid"),
+    ("malformed-textgrid", '<PHONEME time="0" textgrid="bad.TextGrid"/>\n', 1, 29, r"TextGrid .*bad.TextGrid:\d+: "),
+    ("missing-wav", '<PHONEME time="0" textgrid="good.TextGrid" audio="no-such.wav"/>\n', 1, 51, r"audio: .*no-such.wav"),
+    ("overlapping-utterances", '<PHONEME time="0" text="This sentence takes a while to say."/>\n'
+     '<PHONEME time="0.5" text="Overlap."/>\n', 2, 1, r"overlaps the one at line 1"),
+    ("phoneme-no-source", '<PHONEME time="0"/>\n', 1, 1, r"needs one of text"),
+    ("phoneme-two-sources", '<PHONEME time="0" text="a" phones="a:100"/>\n', 1, 1, r"not several"),
+    ("phoneme-rate", '<PHONEME time="0" text="a" rate="5"/>\n', 1, 28, r"words per minute"),
+    ("phoneme-voice-with-phones", '<PHONEME time="0" phones="a:100" voice="de"/>\n', 1, 1, r"apply to text"),
+    ("phoneme-negative-time", '<PHONEME time="-1" text="a"/>\n', 1, 10, r"negative"),
+    ("phoneme-unknown-attribute", '<PHONEME time="0" txt="a"/>\n', 1, 19, r"unknown PHONEME attribute 'txt'.*text"),
+    ("emotion-unknown", '<EMOTIONDISPLAY time="0" duration="2" Joy="0.5"/>\n', 1, 39, r"unknown EMOTIONDISPLAY .*Happiness"),
+    ("emotion-range", '<EMOTIONDISPLAY time="0" duration="2" Surprise="1.5"/>\n', 1, 39, r"intensities are in \[0, 1\]"),
 ]
 
 
@@ -91,6 +110,11 @@ def main():
         return subprocess.run(cmd + list(a), capture_output=True, timeout=120)
 
     with tempfile.TemporaryDirectory() as tmp:
+        with open(os.path.join(tmp, "bad.TextGrid"), "w") as f:
+            f.write('File type = "ooTextFile"\nObject class = "TextGrid"\n\nxmin = zero\n')
+        with open(os.path.join(args.examples, "recorded", "hello.TextGrid")) as src, \
+                open(os.path.join(tmp, "good.TextGrid"), "w") as dst:
+            dst.write(src.read())
         for name, text, line, col, pattern in BAD:
             path = os.path.join(tmp, name + ".xml")
             with open(path, "wb") as f:
@@ -158,10 +182,76 @@ def main():
         r = run("frames", path)
         check("generators not yet built warn", r.returncode == 0 and b"warning: random_blinks" in r.stderr)
 
-        for ex in sorted(os.listdir(args.examples)):
-            if ex.endswith(".xml"):
-                r = run("frames", os.path.join(args.examples, ex))
-                check("example " + ex, r.returncode == 0 and r.stdout.count(b"\n") > 1, r.stderr.decode()[:200])
+        examples = sorted(os.path.join(d, f) for d, _, fs in os.walk(args.examples) for f in fs if f.endswith(".xml"))
+        check("examples found", len(examples) >= 5, str(examples))
+        for ex in examples:
+            r = run("frames", ex)
+            check("example " + os.path.relpath(ex, args.examples), r.returncode == 0 and r.stdout.count(b"\n") > 1,
+                  r.stderr.decode()[:200])
+
+        # mien phonemes: the paper's example.
+        paper = os.path.join(tmp, "paper.xml")
+        with open(paper, "w") as f:
+            f.write('<PHONEME time=\u201c0.5\u201d text=\u201cOh really? I like it very much.\u201d />\n'
+                    '<EMOTIONDISPLAY time=\u201c0\u201d duration=\u201c2.0\u201d Surprise=\u201c0.7\u201d />\n')
+        r = run("phonemes", paper)
+        rows = [ln.split("\t") for ln in r.stdout.decode().splitlines()]
+        check("phonemes: header", r.returncode == 0 and rows and rows[0] == ["start", "end", "phoneme", "ipa", "viseme"],
+              r.stderr.decode()[:200])
+        body = rows[1:]
+        times = [(float(a[0]), float(a[1])) for a in body]
+        check("phonemes: contiguous, in time order, from the utterance's time",
+              len(body) > 10 and abs(times[0][0] - 0.5) < 1e-6 and
+              all(abs(times[i][1] - times[i + 1][0]) < 1e-6 and times[i][0] < times[i][1] for i in range(len(times) - 1)))
+        check("phonemes: opens and closes with silence", body[0][4] == "sil" and body[-1][4] == "sil")
+        check("phonemes: oU is rounded, v is labiodental",
+              any(a[2] == "oU" and a[4] == "oh+ou" for a in body) and any(a[2] == "v" and a[4] == "FF" for a in body),
+              str(body[:4]))
+        check("phonemes: mnemonics carry no stress marks", all("'" not in a[2] and "," not in a[2] for a in body))
+
+        # mien speak: a WAV aligned with the frames.
+        wav = os.path.join(tmp, "paper.wav")
+        r = run("speak", paper, "-o", wav)
+        ok = r.returncode == 0 and os.path.exists(wav)
+        check("speak: writes a WAV", ok, r.stderr.decode()[:200])
+        if ok:
+            with wave.open(wav) as w:
+                rate, n, data = w.getframerate(), w.getnframes(), w.readframes(w.getnframes())
+            samples = [int.from_bytes(data[i:i + 2], "little", signed=True) for i in range(0, len(data), 2)]
+            first = next(i for i, v in enumerate(samples) if v != 0)
+            frames = run("frames", paper).stdout.decode().splitlines()
+            speech_start = next(float(a[0]) for a in body if a[4] != "sil")
+            check("speak: 22050 Hz mono, as long as the frames", rate == 22050 and abs(n / rate - (len(frames) - 1) / 100) < 0.02,
+                  "%d Hz, %.3f s vs %d frames" % (rate, n / rate, len(frames) - 1))
+            check("speak: sound starts with the first phoneme (A/V offset <= one tick)",
+                  abs(first / rate - speech_start) <= 0.01, "audio %.4f s, phoneme %.4f s" % (first / rate, speech_start))
+            check("speak: silent before the utterance's time", all(v == 0 for v in samples[:int(0.5 * rate)]))
+        out = os.path.join(tmp, "never.wav")
+        r = run("speak", os.path.join(tmp, "unknown-voice.xml"), "-o", out)
+        check("speak: bad input writes no file", r.returncode == 2 and not os.path.exists(out)
+              and not os.path.exists(out + ".partial"), r.stderr.decode()[:200])
+
+        # A recording: the TextGrid's phones with a WAV of the same take.
+        take = os.path.join(tmp, "take.wav")
+        phones_script = os.path.join(tmp, "take.xml")
+        with open(phones_script, "w") as f:
+            f.write('<PHONEME time="0" text="Hello world."/>\n')
+        run("speak", phones_script, "-o", take)
+        rec = os.path.join(tmp, "rec.xml")
+        with open(rec, "w") as f:
+            f.write('<PHONEME time="1" textgrid="good.TextGrid" audio="take.wav"/>\n')
+        r = run("speak", rec, "-o", os.path.join(tmp, "rec.wav"))
+        ok = r.returncode == 0
+        if ok:
+            with wave.open(os.path.join(tmp, "rec.wav")) as w:
+                data = w.readframes(w.getnframes())
+            samples = [int.from_bytes(data[i:i + 2], "little", signed=True) for i in range(0, len(data), 2)]
+            with wave.open(take) as w:
+                tdata = w.readframes(w.getnframes())
+            ok = data[2 * 22050:2 * 22050 + len(tdata)] == tdata and all(v == 0 for v in samples[:22050])
+        check("speak: a recording plays from its PHONEME's time", ok, r.stderr.decode()[:200])
+        r = run("frames", rec)
+        check("frames: TextGrid lip sync", r.returncode == 0, r.stderr.decode()[:200])
 
     print("%d passed, %d failed" % (passed, failed))
     return 1 if failed else 0

@@ -11,7 +11,8 @@ add_executable(mien_speech_tests
 target_link_libraries(mien_speech_tests PRIVATE mien_speech GTest::gtest GTest::gtest_main)
 target_compile_options(mien_speech_tests PRIVATE ${MIEN_WARNINGS})
 target_compile_definitions(mien_speech_tests PRIVATE
-  MIEN_SPEECH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  MIEN_SPEECH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  MIEN_DEATH_TEST_STYLE="$<IF:$<BOOL:${CMAKE_CROSSCOMPILING}>,fast,threadsafe>")
 
 include(GoogleTest)
 # PRE_TEST: discovery runs the binary, which must not happen at build time when

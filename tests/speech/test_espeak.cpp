@@ -335,7 +335,11 @@ TEST(Espeak, PhonemeInputAndPauses) {
 // process (death-test machinery) because espeak-ng is initialised once.
 TEST(EspeakDeathTest, MissingDataNamesThePackage) {
   REQUIRE_ESPEAK();  // the death-test child is started with clone(), which also fails there
-  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  // threadsafe re-executes the binary: impossible under qemu-user (no
+  // binfmt), where the cross build's ctest runs it. There "fast" (fork) is
+  // used; ctest runs each test in a process of its own, so espeak-ng is not
+  // initialised yet when the child forks.
+  GTEST_FLAG_SET(death_test_style, MIEN_DEATH_TEST_STYLE);
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "mien_speech_no_data";
   std::filesystem::create_directories(dir / "espeak-ng-data");
   EXPECT_EXIT(

@@ -1,0 +1,135 @@
+#include "mien/frontend/commands.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "mien/firmware/tick_loop.hpp"
+#include "mien/frontend/script.hpp"
+#include "mien/frontend/speech_plan.hpp"
+#include "mien/hal/file_sinks.hpp"
+#include "mien/speech/wav.hpp"
+
+namespace mien::frontend {
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitFailure = 1;
+
+int report(const std::string& path, const std::vector<Diagnostic>& errors, std::ostream& err) {
+  for (const auto& d : errors) err << format_diagnostic(path, d) << '\n';
+  return kExitBadInput;
+}
+
+// Parses a whole script, resolves its speech and rehearses it through the
+// engine, so nothing is written unless the run will succeed.
+bool load(const std::string& path, const SpeechOptions& options, Script& script, SpeechResult& speech, int& exit_code,
+          std::ostream& err) {
+  ParseResult parsed = load_script(path);
+  if (parsed.errors.empty()) parsed.errors = resolve_speech(parsed.script, options, speech);
+  if (parsed.errors.empty()) parsed.errors = dry_run(parsed.script);
+  if (!parsed.errors.empty()) {
+    exit_code = report(path, parsed.errors, err);
+    return false;
+  }
+  for (const auto& w : parsed.script.warnings) err << w << '\n';
+  for (const auto& w : speech.warnings) err << w << '\n';
+  script = std::move(parsed.script);
+  return true;
+}
+
+}  // namespace
+
+int command_frames(const std::string& path, const std::string& format, std::FILE* out, std::ostream& err) {
+  Script script;
+  SpeechResult speech;
+  int code = 0;
+  if (!load(path, {}, script, speech, code, err)) return code;
+
+  auto engine = std::make_unique<mien::Engine<>>();
+  if (!mien::ok(engine->configure(script.config))) {
+    err << "mien: internal error: configuration rejected after validation\n";
+    return kExitFailure;
+  }
+  const std::vector<mien::MovementSpec> plan = script.movement_plan();
+  const mien::firmware::PlanView view{plan.data(), plan.size(), script.segments.data(), script.segments.size()};
+
+  mien::firmware::RunResult r;
+  if (format == "hash") {
+    mien::hal::HashFrameSink sink;
+    r = mien::firmware::run_plan(*engine, view, script.last_tick, &sink);
+    if (mien::ok(r.status)) std::fprintf(out, "%s\n", mien::hal::format_hash(sink.value()).c_str());
+  } else {
+    mien::hal::CsvFrameSink sink(out, script.config.tick_hz);
+    if (!sink.write_header()) r.sink_failed = true;
+    else r = mien::firmware::run_plan(*engine, view, script.last_tick, &sink);
+  }
+  if (!mien::ok(r.status)) {
+    err << "mien: internal error: " << mien::status_name(r.status) << " after validation\n";
+    return kExitFailure;
+  }
+  if (r.sink_failed || std::fflush(out) != 0) {
+    err << "mien: cannot write the frames to stdout\n";
+    return kExitFailure;
+  }
+  return 0;
+}
+
+int command_phonemes(const std::string& path, std::FILE* out, std::ostream& err) {
+  Script script;
+  SpeechResult speech;
+  int code = 0;
+  SpeechOptions options;
+  options.mnemonics = true;
+  if (!load(path, options, script, speech, code, err)) return code;
+  std::string text = "start\tend\tphoneme\tipa\tviseme\n";
+  char times[64];
+  for (const auto& u : speech.utterances) {
+    for (const auto& s : u.segments) {
+      std::snprintf(times, sizeof times, "%.6f\t%.6f\t", s.start_s, s.end_s);
+      text += times;
+      text += s.phoneme.empty() ? "_" : s.phoneme;
+      text += '\t';
+      text += s.ipa.empty() ? "_" : s.ipa;
+      text += '\t';
+      text += speech::viseme_label(s);
+      text += '\n';
+    }
+  }
+  if (std::fwrite(text.data(), 1, text.size(), out) != text.size() || std::fflush(out) != 0) {
+    err << "mien: cannot write to stdout\n";
+    return kExitFailure;
+  }
+  return 0;
+}
+
+int command_speak(const std::string& path, const std::string& output, std::ostream& err) {
+  Script script;
+  SpeechResult speech;
+  int code = 0;
+  SpeechOptions options;
+  options.audio = true;
+  if (!load(path, options, script, speech, code, err)) return code;
+  // Written next to the target and renamed: never a half-written WAV.
+  const std::string partial = output + ".partial";
+  if (const auto st = speech::write_wav(partial, speech.track.samples, speech.track.sample_rate); !st) {
+    std::error_code ec;
+    std::filesystem::remove(partial, ec);
+    err << "mien: cannot write " << output << ": " << st.error().message << '\n';
+    return kExitFailure;
+  }
+  std::error_code ec;
+  std::filesystem::rename(partial, output, ec);
+  if (ec) {
+    std::filesystem::remove(partial, ec);
+    err << "mien: cannot write " << output << ": " << ec.message() << '\n';
+    return kExitFailure;
+  }
+  return 0;
+}
+
+
+}  // namespace mien::frontend

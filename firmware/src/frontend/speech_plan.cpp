@@ -1,0 +1,229 @@
+#include "mien/frontend/speech_plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "mien/speech/espeak.hpp"
+#include "mien/speech/phones.hpp"
+#include "mien/speech/textgrid.hpp"
+#include "mien/speech/wav.hpp"
+
+namespace mien::frontend {
+namespace {
+
+// The engine's Viseme and the speech library's are the same list in the same
+// order (reference-data.md); the conversion is by value.
+static_assert(speech::kVisemeCount == kVisemeCount);
+Viseme to_engine(speech::Viseme v) { return static_cast<Viseme>(static_cast<std::uint8_t>(v)); }
+
+// Silence that opens and closes hand-written phones and TextGrids when they
+// do not: the mouth starts from and returns to rest.
+constexpr double kEdgeSilence = 0.1;  // s
+
+struct Pending {
+  const UtteranceSpec* spec;
+  std::vector<speech::Segment> segments;  // utterance-relative
+  double offset = 0;                      // s: segment time + offset = script time
+  std::vector<std::int16_t> samples;      // utterance audio, sample 0 at `audio_at`
+  int sample_rate = 0;
+  double audio_at = 0;
+};
+
+std::string script_relative(const std::string& script_path, const std::string& file) {
+  const std::filesystem::path p(file);
+  if (p.is_absolute()) return file;
+  return (std::filesystem::path(script_path).parent_path() / p).string();
+}
+
+// Linear resampling of one utterance's audio to the track's rate.
+std::vector<std::int16_t> resample(const std::vector<std::int16_t>& in, int from, int to) {
+  if (from == to || in.empty()) return in;
+  const auto n = static_cast<std::size_t>(std::llround(static_cast<double>(in.size()) * to / from));
+  std::vector<std::int16_t> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = static_cast<double>(i) * from / to;
+    const auto j = static_cast<std::size_t>(x);
+    const double f = x - static_cast<double>(j);
+    const double a = in[std::min(j, in.size() - 1)];
+    const double b = in[std::min(j + 1, in.size() - 1)];
+    out[i] = static_cast<std::int16_t>(std::lround(a + (b - a) * f));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Diagnostic> resolve_speech(Script& script, const SpeechOptions& options, SpeechResult& out) {
+  std::vector<Diagnostic> errors;
+  std::vector<Pending> pending;
+  const auto at_source = [](const UtteranceSpec& u, std::size_t offset, std::string message) {
+    return Diagnostic{u.source_line, u.source_column + static_cast<int>(offset == speech::kNoOffset ? 0 : offset),
+                      std::move(message)};
+  };
+
+  // espeak-ng: check the voices, then synthesise every text (mnemonics need
+  // a second pass: one batch call for all of them).
+  std::vector<speech::SynthRequest> requests;
+  std::vector<std::size_t> request_of;
+  for (const UtteranceSpec& u : script.utterances) {
+    Pending p{&u, {}, u.time, {}, 0, u.time};
+    if (u.kind == UtteranceSpec::Kind::text) {
+      if (const auto st = speech::check_voice(u.voice); !st) {
+        errors.push_back({u.voice_line, u.voice_column, st.error().message});
+        continue;
+      }
+      if (options.mnemonics) {
+        requests.push_back({u.source, u.voice, u.rate});
+        request_of.push_back(pending.size());
+      } else {
+        speech::SynthOptions so;
+        so.keep_audio = options.audio;
+        auto r = speech::synthesize(u.source, u.voice, u.rate, so);
+        if (!r) {
+          errors.push_back({u.line, u.column, r.error().message});
+          continue;
+        }
+        p.segments = std::move(r->segments);
+        p.samples = std::move(r->samples);
+        p.sample_rate = r->sample_rate;
+      }
+    } else {
+      if (u.kind == UtteranceSpec::Kind::phones) {
+        auto r = speech::parse_phones(u.source);
+        if (!r) {
+          errors.push_back(at_source(u, r.error().offset, "phones: " + r.error().message));
+          continue;
+        }
+        p.segments = std::move(*r);
+      } else {
+        const std::string path = script_relative(script.path, u.source);
+        auto r = speech::read_textgrid(path);
+        if (!r) {
+          // Errors inside the file name its line; "cannot open" ones name the file already.
+          const std::string where = r.error().line > 0 ? path + ":" + std::to_string(r.error().line) + ": " : "";
+          errors.push_back(at_source(u, speech::kNoOffset, "TextGrid " + where + r.error().message));
+          continue;
+        }
+        p.segments = std::move(r->segments);
+      }
+      if (!u.audio.empty()) {
+        const std::string path = script_relative(script.path, u.audio);
+        auto w = speech::read_wav(path);
+        if (!w) {
+          errors.push_back({u.audio_line, u.audio_column, "audio: " + w.error().message});
+          continue;
+        }
+        p.samples = std::move(w->samples);
+        p.sample_rate = w->sample_rate;
+      } else if (options.audio) {
+        out.warnings.push_back(script.path + ":" + std::to_string(u.line) +
+                               ": warning: no audio= for this PHONEME; the WAV is silent there");
+      }
+      // Open and close with silence; the lead-in goes before `time`, so the
+      // phones keep the times the script gives them.
+      const double shift = speech::add_silence_bounds(p.segments, kEdgeSilence, kEdgeSilence);
+      p.offset = u.time - shift;
+    }
+    pending.push_back(std::move(p));
+  }
+  if (!requests.empty() && errors.empty()) {
+    speech::SynthOptions so;
+    so.keep_audio = options.audio;
+    auto r = speech::synthesize_with_mnemonics(requests, so);
+    if (!r) {
+      const UtteranceSpec& u = *pending[request_of.front()].spec;
+      errors.push_back({u.line, u.column, r.error().message});
+    } else {
+      for (std::size_t i = 0; i < request_of.size(); ++i) {
+        Pending& p = pending[request_of[i]];
+        p.segments = std::move((*r)[i].segments);
+        p.samples = std::move((*r)[i].samples);
+        p.sample_rate = (*r)[i].sample_rate;
+      }
+    }
+  }
+  if (!errors.empty()) return errors;
+
+  // Time order; utterances may follow each other but not overlap.
+  std::stable_sort(pending.begin(), pending.end(), [](const Pending& a, const Pending& b) {
+    return a.offset + a.segments.front().start_s < b.offset + b.segments.front().start_s;
+  });
+  for (std::size_t i = 1; i < pending.size(); ++i) {
+    const Pending& a = pending[i - 1];
+    const Pending& b = pending[i];
+    const double a_end = a.offset + a.segments.back().end_s;
+    const double b_start = b.offset + b.segments.front().start_s;
+    if (b_start < a_end - 1e-9)
+      errors.push_back({b.spec->line, b.spec->column,
+                        "this utterance (from " + std::to_string(b_start) + " s) overlaps the one at line " +
+                            std::to_string(a.spec->line) + ", which lasts until " + std::to_string(a_end) +
+                            " s; start it later"});
+  }
+  if (pending.size() > 0xFFFF) errors.push_back({1, 1, "more than 65535 utterances"});
+  if (!errors.empty()) return errors;
+
+  const double hz = script.config.tick_hz;
+  const auto q8 = [&](double s) { return static_cast<std::int32_t>(std::llround(std::max(0.0, s) * hz * 256)); };
+  if (std::max(0.0, pending.empty() ? 0.0 : pending.back().offset + pending.back().segments.back().end_s) * hz >=
+      (1 << 22)) {
+    errors.push_back({pending.back().spec->line, pending.back().spec->column, "speech ends too late for the engine's clock"});
+    return errors;
+  }
+  script.segments.clear();
+  script.utterance_of_segment_id.clear();
+  for (std::size_t u = 0; u < pending.size(); ++u) {
+    const Pending& p = pending[u];
+    script.utterance_of_segment_id.push_back(static_cast<std::size_t>(p.spec - script.utterances.data()));
+    ResolvedUtterance r{p.spec, p.segments};
+    for (auto& s : r.segments) {
+      s.start_s = std::max(0.0, s.start_s + p.offset);
+      s.end_s = std::max(0.0, s.end_s + p.offset);
+    }
+    for (const auto& s : r.segments) {
+      const std::int32_t a = q8(s.start_s);
+      const std::int32_t b = q8(s.end_s);
+      if (b <= a) continue;  // shorter than 1/256 tick, or cut at time 0
+      const auto half = [&](std::int32_t from, std::int32_t to, speech::Viseme v) {
+        LipSegment ls;
+        ls.start = from;
+        ls.end = to;
+        ls.viseme = to_engine(v);
+        ls.reduced = s.reduced;
+        ls.utterance = static_cast<std::uint16_t>(u);
+        script.segments.push_back(ls);
+      };
+      if (s.second_half && b - a >= 2) {  // diphthongs: each half gets half the time
+        const std::int32_t mid = a + (b - a) / 2;
+        half(a, mid, s.viseme);
+        half(mid, b, *s.second_half);
+      } else {
+        half(a, b, s.viseme);
+      }
+    }
+    if (!script.segments.empty())
+      script.last_tick = std::max(script.last_tick, static_cast<Tick>((script.segments.back().end + 255) / 256));
+    out.utterances.push_back(std::move(r));
+  }
+
+  if (options.audio) {
+    int rate = 0;
+    for (const Pending& p : pending)
+      if (p.sample_rate > 0 && rate == 0) rate = p.sample_rate;
+    out.track.sample_rate = rate > 0 ? rate : 22050;
+    const auto length = static_cast<std::size_t>(std::ceil((script.last_tick + 1) / hz * out.track.sample_rate));
+    out.track.samples.assign(length, 0);
+    for (const Pending& p : pending) {
+      if (p.samples.empty()) continue;
+      const auto audio = resample(p.samples, p.sample_rate, out.track.sample_rate);
+      // Synthesised audio and recordings both start at the utterance's time
+      // (segment times count from their sample 0).
+      const auto first = static_cast<std::size_t>(std::llround(p.spec->time * out.track.sample_rate));
+      if (first + audio.size() > out.track.samples.size()) out.track.samples.resize(first + audio.size(), 0);
+      std::copy(audio.begin(), audio.end(), out.track.samples.begin() + static_cast<std::ptrdiff_t>(first));
+    }
+  }
+  return errors;
+}
+
+}  // namespace mien::frontend
