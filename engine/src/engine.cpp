@@ -329,11 +329,13 @@ Status EngineCore::step() {
       }
       if ((pending_[c] & b) != 0) {
         // next_block_ goes stale while p stays blocked; look again once it is free.
-        if (next_block_[c][p] <= k) find_next_block(c, p, k);
-        const Tick ahead = next_block_[c][p] - k;
-        if ((pending_[c] & b) != 0 && ahead < config_.dmin_offset[p]) {
-          const q14 psi_ahead = phi_onset(ratio_q16(ahead, recip_dmin_offset_[p]));  // Ψ→ = φ−(Dmin− − d, Dmin−)
-          if (psi_ahead < psi) psi = psi_ahead;
+        if (next_block_[c][p] <= k) find_next_block(c, p, k);  // may find none: kNone, not pending
+        if ((pending_[c] & b) != 0) {
+          const Tick ahead = next_block_[c][p] - k;
+          if (ahead < config_.dmin_offset[p]) {
+            const q14 psi_ahead = phi_onset(ratio_q16(ahead, recip_dmin_offset_[p]));  // Ψ→ = φ−(Dmin− − d, Dmin−)
+            if (psi_ahead < psi) psi = psi_ahead;
+          }
         }
       }
       if (magnitude(v[p]) > psi) v[p] = narrow(v[p] < 0 ? -psi : psi);

@@ -53,7 +53,7 @@ TEST(Allocation, CountingWorks) {
   EXPECT_EQ(g_allocations.load() - before, 2);
 }
 
-TEST(Allocation, NoneAcrossTicks) {
+TEST(Allocation, NoneAcrossTicksWithSpeech) {
   std::vector<MovementSpec> plan;
   for (int i = 0; i < 200; ++i) {
     plan.push_back(movement(Channel::emotion, 0.5 * i, 0.9, 0.2, 0.3, {{Param::zygomatic_major_l, 0.8}}));
@@ -61,11 +61,15 @@ TEST(Allocation, NoneAcrossTicks) {
     plan.push_back(movement(Channel::head, 0.5 * i + 0.1, 0.9, 0.3, 0.3, {{Param::head_yaw, i % 2 ? 0.5 : -0.5}}));
   }
   testing::sort_plan(plan);
+  std::vector<LipSegment> speech;
+  for (std::int32_t t = 0; t < 10000 * 256; t += 9 * 256)
+    speech.push_back({t, t + 9 * 256, static_cast<Viseme>((t / 2304) % kVisemeCount), false, 0});
   static Engine<> engine;  // init: the application hands static storage over
   ASSERT_EQ(engine.configure(EngineConfig::at_rate(100)), Status::ok);
   NullSink sink;
   const long before = g_allocations.load();
-  const auto r = firmware::run_plan(engine, plan.data(), plan.size(), testing::last_tick_of(plan), &sink);
+  const auto r = firmware::run_plan(engine, firmware::PlanView{plan.data(), plan.size(), speech.data(), speech.size()},
+                                    testing::last_tick_of(plan), &sink);
   const long during = g_allocations.load() - before;
   EXPECT_EQ(r.status, Status::ok);
   EXPECT_GT(r.frames, 10000);

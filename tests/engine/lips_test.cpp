@@ -127,6 +127,53 @@ TEST(LipChannel, InTheEngineSpeechTakesTheMaxWithMovementsAndBlocksTheSmile) {
   EXPECT_EQ(f[250].value[index(Param::orbicularis_oris_funneler)], 0);             // outside the utterance
 }
 
+TEST(LipChannel, ThePapersCasesUseTheFunneler) {
+  // "@U" (Hello) is oh then ou, "v" (very) is FF: both round with the funneler.
+  const auto funneler = static_cast<std::size_t>(LipParam::funneler);
+  EXPECT_GE(kDefaultVisemes.viseme[static_cast<std::size_t>(Viseme::oh)].param[funneler].target, kOne * 3 / 10);
+  EXPECT_GE(kDefaultVisemes.viseme[static_cast<std::size_t>(Viseme::ou)].param[funneler].target, kOne * 7 / 10);
+  EXPECT_GE(kDefaultVisemes.viseme[static_cast<std::size_t>(Viseme::FF)].param[funneler].target, kOne * 3 / 10);
+  for (const auto& d : kDefaultVisemes.viseme[static_cast<std::size_t>(Viseme::sil)].param) EXPECT_EQ(d.target, 0);
+}
+
+TEST(LipChannel, MinutesOfSpeechPlayInFixedMemory) {
+  // Ten minutes at 100 Hz: utterances of ~40 phonemes with pauses between,
+  // over 5000 segments, through the 32 the engine holds.
+  Pcg32 rng(11);
+  std::vector<LipSegment> segs;
+  std::int32_t t = 0;
+  for (std::uint16_t u = 0; t < 600 * 100 * 256; ++u) {
+    for (int i = 0; i < 40; ++i) {
+      LipSegment s{t, t + static_cast<std::int32_t>(5 * 256 + rng.below(10 * 256)),
+                   i == 0 || i == 39 ? Viseme::sil : static_cast<Viseme>(rng.below(kVisemeCount)), false, u};
+      segs.push_back(s);
+      t = s.end;
+    }
+    t += static_cast<std::int32_t>(rng.below(100)) * 256;
+  }
+  ASSERT_GT(segs.size(), 5000u);
+  auto engine = std::make_unique<Engine<>>();
+  ASSERT_EQ(engine->configure(EngineConfig::at_rate(100)), Status::ok);
+  std::size_t next = 0, held_max = 0;
+  Tick emitted = 0;
+  long rounded = 0;
+  Frame f;
+  const Tick last = segs.back().end / 256 + 1;
+  while (engine->next_emit_tick() <= last) {
+    while (next < segs.size() && segs[next].start <= engine->lip_horizon()) ASSERT_EQ(engine->add_segment(segs[next++]), Status::ok);
+    ASSERT_EQ(engine->step(), Status::ok);
+    held_max = std::max(held_max, engine->segments_held());
+    while (!engine->frames().empty()) {
+      ASSERT_TRUE(engine->frames().pop(f));
+      ASSERT_EQ(f.tick, emitted++);
+      rounded += f.value[index(Param::orbicularis_oris_funneler)] > kOne / 2;
+    }
+  }
+  EXPECT_EQ(next, segs.size());
+  EXPECT_LE(held_max, kDefaultSegmentCapacity);
+  EXPECT_GT(rounded, 1000);  // the lips did move all along
+}
+
 TEST(LipChannel, LateSegmentsAreRejected) {
   auto engine = std::make_unique<Engine<>>();
   ASSERT_EQ(engine->configure(EngineConfig::at_rate(100)), Status::ok);
