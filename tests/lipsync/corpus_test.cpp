@@ -16,21 +16,12 @@
 #include <set>
 #include <string>
 
-#include "mien/firmware/tick_loop.hpp"
+#include "engine_harness.hpp"
 #include "mien/frontend/script.hpp"
 #include "mien/frontend/speech_plan.hpp"
 
 namespace mien {
 namespace {
-
-class Collect final : public hal::FrameSink {
- public:
-  bool write(const Frame& f) override {
-    frames.push_back(f);
-    return true;
-  }
-  std::vector<Frame> frames;
-};
 
 struct Rate {
   int pass = 0, total = 0;
@@ -70,7 +61,7 @@ TEST(LipSync, ClosureContactRoundingAndOpeningOnTheCorpus) {
     const frontend::Script& script = parsed.script;
     auto engine = std::make_unique<Engine<>>();
     ASSERT_EQ(engine->configure(script.config), Status::ok);
-    Collect sink;
+    testing::CollectSink sink;
     const auto plan = script.movement_plan();
     const auto r = firmware::run_plan(*engine, {plan.data(), plan.size(), script.segments.data(), script.segments.size()},
                                       script.last_tick, &sink);
