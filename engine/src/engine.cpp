@@ -190,7 +190,7 @@ Status EngineCore::add_segment(const LipSegment& s) {
   if (!configured_) return Status::not_configured;
   // Ticks up to head_ − 1 are evaluated already: a segment may have
   // influenced them if it starts within the radius of the last one.
-  if (head_ > 0 && s.start < (head_ - 1) * 256 + lips_.radius()) return Status::late_movement;
+  if (head_ > 0 && s.start < lip_time(head_ - 1) + lips_.radius()) return Status::late_movement;
   return lips_.add(s);
 }
 

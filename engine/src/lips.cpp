@@ -140,7 +140,8 @@ inline std::uint64_t LipChannel::dominance(std::size_t v, std::size_t g, bool be
 
 Status LipChannel::add(const LipSegment& s) {
   if (table_ == nullptr) return Status::not_configured;
-  if (s.end <= s.start || static_cast<std::size_t>(s.viseme) >= kVisemeCount) return Status::invalid_movement;
+  if (s.start < 0 || s.end <= s.start || s.end > lip_time(kMaxLipTick) || static_cast<std::size_t>(s.viseme) >= kVisemeCount)
+    return Status::invalid_movement;
   if (count_ > 0 && s.start < last_end_) return Status::out_of_order;
   if (count_ == capacity_) return Status::capacity_exceeded;
   storage_[(first_ + count_) % capacity_] = s;
@@ -151,7 +152,7 @@ Status LipChannel::add(const LipSegment& s) {
 
 bool LipChannel::evaluate(Tick t, LipValues& out) const {
   out.fill(0);
-  const std::int32_t t8 = t * 256;
+  const std::int32_t t8 = lip_time(t);
   std::size_t i = 0;
   while (i < count_ && !(at(i).start <= t8 && t8 < at(i).end)) ++i;
   if (i == count_) return false;
@@ -195,7 +196,7 @@ void LipChannel::apply(const LipValues& lips, q14_storage* out) {
 }
 
 void LipChannel::retire(Tick t) {
-  const std::int32_t t8 = t * 256;
+  const std::int32_t t8 = lip_time(t);
   while (count_ > 0 && at(0).end + radius_ <= t8) {
     first_ = (first_ + 1) % capacity_;
     --count_;

@@ -137,7 +137,7 @@ TEST(EngineApi, RehearsalFailsWhereTheRunFails) {
   const auto rehearsal = firmware::run_plan(*b, firmware::PlanView{plan.data(), plan.size(), nullptr, 0}, last, nullptr, true);
   EXPECT_EQ(run.status, Status::capacity_exceeded);
   EXPECT_EQ(rehearsal.status, run.status);
-  EXPECT_EQ(rehearsal.failed_movement, run.failed_movement);
+  EXPECT_EQ(rehearsal.failed_index, run.failed_index);
   EXPECT_EQ(b->step(), Status::not_configured);  // curves' state is stale after a rehearsal
   ASSERT_EQ(b->configure(EngineConfig::at_rate(100)), Status::ok);
   EXPECT_EQ(b->step(), Status::ok);

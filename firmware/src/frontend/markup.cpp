@@ -506,7 +506,7 @@ class Parser {
     bool ok = true;
     int sources = 0;
     const auto where = [&](const pugi::xml_attribute& a) {
-      const Diagnostic d = map_.at(static_cast<std::size_t>(a.value() - base_of(r)), "");
+      const Diagnostic d = map_.at(static_cast<std::size_t>(a.value() - r.base()), "");
       return std::pair<int, int>{d.line, d.column};
     };
     for (const pugi::xml_attribute a : r.node().attributes()) {
@@ -573,8 +573,6 @@ class Parser {
     u.time = *time;
     script.utterances.push_back(std::move(u));
   }
-
-  static const char* base_of(const ElementReader& r) { return r.base(); }
 
   static std::string fmt(double v) {
     std::ostringstream o;
@@ -760,16 +758,16 @@ std::vector<Diagnostic> dry_run(const Script& script) {
   const firmware::PlanView view{plan.data(), plan.size(), script.segments.data(), script.segments.size()};
   const firmware::RunResult r = firmware::run_plan(*engine, view, script.last_tick, nullptr, /*rehearse=*/true);
   if (ok(r.status)) return errors;
-  if (r.failed_on_segment && r.failed_movement < script.segments.size()) {
-    const std::size_t id = script.segments[r.failed_movement].utterance;
+  if (r.failed_on_segment && r.failed_index < script.segments.size()) {
+    const std::size_t id = script.segments[r.failed_index].utterance;
     const UtteranceSpec& u = script.utterances[script.utterance_of_segment_id.at(id)];
     std::string what = status_name(r.status);
     if (r.status == Status::capacity_exceeded)
       what = "too many phonemes at once: the engine holds " + std::to_string(kDefaultSegmentCapacity) +
              " segments (about a second of speech around the current tick); slow the speech down";
     errors.push_back({u.line, u.column, what});
-  } else if (!r.failed_on_segment && r.failed_movement < script.movements.size() && r.status != Status::ring_full) {
-    const SourcedMovement& m = script.movements[r.failed_movement];
+  } else if (!r.failed_on_segment && r.failed_index < script.movements.size() && r.status != Status::ring_full) {
+    const SourcedMovement& m = script.movements[r.failed_index];
     std::string what = status_name(r.status);
     if (r.status == Status::capacity_exceeded)
       what = "too many " + std::string(kChannelNames[index(m.spec.channel)]) + " movements at once: a channel holds " +

@@ -165,9 +165,10 @@ std::vector<Diagnostic> resolve_speech(Script& script, const SpeechOptions& opti
 
   const double hz = script.config.tick_hz;
   const auto q8 = [&](double s) { return static_cast<std::int32_t>(std::llround(std::max(0.0, s) * hz * 256)); };
-  if (std::max(0.0, pending.empty() ? 0.0 : pending.back().offset + pending.back().segments.back().end_s) * hz >=
-      (1 << 22)) {
-    errors.push_back({pending.back().spec->line, pending.back().spec->column, "speech ends too late for the engine's clock"});
+  if (!pending.empty() && (pending.back().offset + pending.back().segments.back().end_s) * hz >= kMaxLipTick) {
+    errors.push_back({pending.back().spec->line, pending.back().spec->column,
+                      "speech must end within " + std::to_string(kMaxLipTick / static_cast<int>(hz)) +
+                          " s at this tick rate (the lip channel's clock)"});
     return errors;
   }
   script.segments.clear();

@@ -136,7 +136,7 @@ class EngineCore {
   // added before the next step(): anticipatory coarticulation looks ahead.
   // Errors: late_movement, out_of_order, invalid_movement, capacity_exceeded.
   Status add_segment(const LipSegment& s);
-  std::int32_t lip_horizon() const { return head_ * 256 + lips_.radius(); }
+  std::int32_t lip_horizon() const { return lip_time(head_) + lips_.radius(); }
   std::size_t segments_held() const { return lips_.held(); }
 
   // Movements starting at or before this tick must be added before step().

@@ -62,8 +62,15 @@ extern const VisemeTable kDefaultVisemes;
 
 using LipValues = std::array<q14_storage, kLipParamCount>;
 
+inline constexpr Tick kMaxLipTick = (1 << 23) - 1;  // Q8 ticks of it still fit int32
+
+// t as Q8 ticks, saturated at kMaxLipTick: past it no segment can exist.
+constexpr std::int32_t lip_time(Tick t) { return (t > kMaxLipTick ? kMaxLipTick : t) * 256; }
+
 // One phoneme segment, times in Q8 ticks (1/256 tick) so phoneme boundaries
-// keep sub-tick precision. Segments of one utterance are contiguous.
+// keep sub-tick precision. Segments of one utterance are contiguous. Speech
+// must end before tick kMaxLipTick (23 hours at 100 Hz); movements alone
+// may run longer.
 struct LipSegment {
   std::int32_t start = 0;  // Q8 ticks
   std::int32_t end = 0;    // Q8 ticks, > start

@@ -12,8 +12,8 @@ namespace mien::firmware {
 
 struct RunResult {
   Status status = Status::ok;
-  std::size_t failed_movement = 0;  // index into the plan when add_movement failed
-  bool failed_on_segment = false;   // ... or into the segments when add_segment failed
+  std::size_t failed_index = 0;   // what failed to be added: an index into the movements,
+  bool failed_on_segment = false;  // or into the segments when this is set
   bool sink_failed = false;
   Tick frames = 0;  // frames written
 };
@@ -39,7 +39,7 @@ inline RunResult run_plan(EngineCore& engine, const PlanView& plan, Tick last_ti
       const Status s = engine.add_segment(plan.segments[next_segment]);
       if (!ok(s)) {
         r.status = s;
-        r.failed_movement = next_segment;
+        r.failed_index = next_segment;
         r.failed_on_segment = true;
         return r;
       }
@@ -49,7 +49,7 @@ inline RunResult run_plan(EngineCore& engine, const PlanView& plan, Tick last_ti
       const Status s = engine.add_movement(plan.movements[next]);
       if (!ok(s)) {
         r.status = s;
-        r.failed_movement = next;
+        r.failed_index = next;
         return r;
       }
       ++next;
