@@ -46,30 +46,33 @@ inline q14_storage narrow(q14 v) { return static_cast<q14_storage>(v); }
 // all 40 parameters: paper-notes §2 for a movement that follows a finished
 // one, §3 for one that overlaps its predecessor, including the release from
 // wherever the curve is at Te − Dr (PV unless a long fall has not arrived).
+// Count < 40 evaluates only the first Count parameters (the head's
+// activation test needs only those that conflict).
+template <std::size_t Count = kParamCount>
 void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) {
   const Tick x = t - s.start;
   if (t >= s.end || (x == 0 && !s.overlap)) {  // t <= Ts after a finished movement, or t >= Te
-    for (std::size_t p = 0; p < kParamCount; ++p) out[p] = 0;
+    for (std::size_t p = 0; p < Count; ++p) out[p] = 0;
     return;
   }
   const Tick release = s.end - s.offset;
   if (t > release) {
     const q14 e = phi_offset(ratio_q16(t - release, s.recip_offset));
     if (s.overlap) {
-      for (std::size_t p = 0; p < kParamCount; ++p)
+      for (std::size_t p = 0; p < Count; ++p)
         out[p] = narrow(mul_q14(transition(s.target[p], s.excess[p], s.rise_at_release, s.fall_at_release), e));
     } else {
-      for (std::size_t p = 0; p < kParamCount; ++p) out[p] = narrow(mul_q14(s.target[p], e));
+      for (std::size_t p = 0; p < Count; ++p) out[p] = narrow(mul_q14(s.target[p], e));
     }
   } else if (!s.overlap) {
     const q14 e = x < s.onset ? phi_onset(ratio_q16(x, s.recip_onset)) : kOne;
-    for (std::size_t p = 0; p < kParamCount; ++p) out[p] = narrow(mul_q14(s.target[p], e));
+    for (std::size_t p = 0; p < Count; ++p) out[p] = narrow(mul_q14(s.target[p], e));
   } else {
     // At x = 0 both factors are 1 and the curve is h, except after a step
     // (Do2 = 0 or Dr1 = 0), which only takes effect from the next tick.
     const q14 e_rise = x == 0 ? kOne : rise_factor(x, s.onset, s.recip_onset);
     const q14_storage e_fall = x == 0 ? q14_storage{kOne} : fall_factor(x, s.prev_offset, s.recip_prev_offset);
-    for (std::size_t p = 0; p < kParamCount; ++p) out[p] = narrow(transition(s.target[p], s.excess[p], e_rise, e_fall));
+    for (std::size_t p = 0; p < Count; ++p) out[p] = narrow(transition(s.target[p], s.excess[p], e_rise, e_fall));
   }
 }
 
@@ -103,9 +106,12 @@ Status EngineCore::configure(const EngineConfig& config) {
   std::uint64_t conflicts[kParamCount];
   if (!expand_conflicts(config.conflicts, conflicts)) return Status::invalid_config;
   conflicting_count_ = 0;
+  conflicting_below_32_ = true;
   for (std::size_t p = 0; p < kParamCount; ++p) {
     conflicts_[p] = conflicts[p];
-    if (conflicts[p] != 0) conflicting_list_[conflicting_count_++] = static_cast<std::uint8_t>(p);
+    if (conflicts[p] == 0) continue;
+    conflicting_list_[conflicting_count_++] = static_cast<std::uint8_t>(p);
+    if (p >= 32) conflicting_below_32_ = false;
   }
 
   if (config.visemes == nullptr ||
@@ -204,11 +210,15 @@ const MovementSlot* EngineCore::piece_at(std::size_t c, Tick t) const {
 
 std::uint32_t EngineCore::evaluate_channels(Tick t, ChannelValues& out, std::size_t skip) const {
   std::uint32_t live = 0;
+  // At the head (skip set) only the conflicting parameters matter; with the
+  // default table they all lie in the first 32.
+  const bool head_only = skip < kChannelCount && conflicting_below_32_;
   for (std::size_t c = 0; c < kChannelCount; ++c) {
     if (c == skip) continue;
     const MovementSlot* s = piece_at(c, t);
     if (s != nullptr && t < s->end) {
-      evaluate_piece(*s, t, out[c].data());
+      if (head_only) evaluate_piece<32>(*s, t, out[c].data());
+      else evaluate_piece(*s, t, out[c].data());
       live |= 1u << c;
     }
   }
@@ -262,7 +272,7 @@ Status EngineCore::step() {
   const Tick h = head_;
   // The lowest channel blocks nobody: it is not evaluated here.
   const std::size_t lowest = index(config_.priority[kChannelCount - 1]);
-  ChannelValues vals;
+  ChannelValues vals{};  // zeroed: the head writes only what it tests
   std::uint32_t live = evaluate_channels(h, vals, lowest);  // channels with a movement under way
   LookaheadEntry& entry = lookahead_at(h);
   entry.speaking = lips_.evaluate(h, entry.lips);

@@ -188,7 +188,8 @@ class EngineCore {
   const MovementSlot* piece_at(std::size_t c, Tick t) const;
   // The movements of all channels but `skip` (kChannelCount: none) at tick
   // t; returns the mask of channels with a movement under way. The others
-  // are all 0 and their rows of out are not written.
+  // are all 0 and their rows of out are not written. With a skip (the head's
+  // call) only the parameters that can conflict are sure to be written.
   std::uint32_t evaluate_channels(Tick t, ChannelValues& out, std::size_t skip = kChannelCount) const;
   void find_next_block(std::size_t c, std::size_t p, Tick after);
   void retire(Tick next_emit);
@@ -212,6 +213,7 @@ class EngineCore {
   std::array<std::uint64_t, kParamCount> conflicts_{};
   std::array<std::uint8_t, kParamCount> conflicting_list_{};  // parameters that conflict with any other
   std::size_t conflicting_count_ = 0;
+  bool conflicting_below_32_ = true;  // the head may evaluate the first 32 parameters only
   std::array<std::uint32_t, kParamCount> recip_dmin_onset_{};
   std::array<std::uint32_t, kParamCount> recip_dmin_offset_{};
   std::array<std::size_t, kChannelCount> first_{};
