@@ -223,7 +223,6 @@ std::uint32_t EngineCore::evaluate_channels(Tick t, ChannelValues& out, std::siz
     }
   }
   return live;  // channels not in it are left as they were: callers skip them
-
 }
 
 q14 EngineCore::channel_value(Channel c, Param p, Tick t) const {
