@@ -1,8 +1,8 @@
-<!-- Figure 7's scenario without the voice (the lip channel arrives with the
-     speech issue): a full surprise display from 0 s for 2 s, then a full
-     happiness display from 1 s for 3 s in the same emotion channel; a
-     rounded "v"-like lip shape on the speech channel at 2.4 s whose
-     funneler conflicts with the smile; a nod and a glance. -->
+<!-- Movements only, no voice: a surprise display from 0 s for 2 s, then a
+     happiness display from 1 s for 3 s in the same emotion channel, written
+     as raw muscle targets; a rounded "v"-like lip shape on the speech
+     channel at 2.4 s whose funneler conflicts with the smile; a nod and a
+     glance. examples/paper-figure7.xml is the same scene with speech. -->
 <CONFIG tick_hz="100" random_blinks="off" idle_motion="off" auto_signals="off"/>
 <MOVEMENT channel="emotion" time="0" duration="2" onset="0.3" offset="0.6"
           frontalis_medialis="1" frontalis_lateralis="1" levator_palpebrae_superioris="1" masseter="0.6"/>
