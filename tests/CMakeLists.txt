@@ -70,7 +70,8 @@ add_subdirectory(speech)
 add_executable(mien_lipsync_tests lipsync/corpus_test.cpp engine/fatal_hook.cpp)
 target_include_directories(mien_lipsync_tests PRIVATE engine)
 target_link_libraries(mien_lipsync_tests PRIVATE mien_frontend GTest::gtest_main)
-target_compile_definitions(mien_lipsync_tests PRIVATE MIEN_LIPSYNC_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/lipsync/corpus.txt")
+target_compile_definitions(mien_lipsync_tests PRIVATE MIEN_LIPSYNC_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/lipsync/corpus.txt"
+                                                  MIEN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
 gtest_discover_tests(mien_lipsync_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "lipsync.")
 
 if(MIEN_BENCH)

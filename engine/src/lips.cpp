@@ -25,9 +25,7 @@ const std::uint64_t kLipParamMask[kLipParamCount] = {
     bit(Param::orbicularis_oris_funneler),
     bit(Param::orbicularis_oris_pressor),
     bit(Param::masseter),
-    bit(Param::risorius_l) | bit(Param::risorius_r),
     bit(Param::depressor_labii_l) | bit(Param::depressor_labii_r),
-    bit(Param::mentalis_l) | bit(Param::mentalis_r),
     bit(Param::levator_labii_superioris_l) | bit(Param::levator_labii_superioris_r),
 };
 

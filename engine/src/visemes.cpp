@@ -9,8 +9,13 @@
 //    negligible one segment away;
 //  * vowels have the broadest dominance (θ = 20/s: 1/e at 50 ms), so the jaw
 //    and the rounding spread over their neighbours; consonants 26–40/s.
-// Order of parameters: funneler, pressor, masseter, risorius,
-// depressor_labii, mentalis, levator_labii_superioris.
+//  * no viseme uses a muscle that conflicts with the smile other than the
+//    lip funneler and pressor (paper §6, Figure 7: the happiness display
+//    combines with "I like it"; only the funneler of "v" inhibits it), so
+//    spreading and lower-lip raising are left to the jaw and the lip
+//    raisers/depressors.
+// Order of parameters: funneler, pressor, masseter, depressor_labii,
+// levator_labii_superioris.
 #include "mien/engine/lips.hpp"
 
 namespace mien {
@@ -30,22 +35,22 @@ constexpr std::uint8_t c1 = 16;  // exponent c = 1 (Q4)
 }  // namespace
 
 const VisemeTable kDefaultVisemes = {{{
-    //        funneler            pressor             masseter            risorius            depressor_labii     mentalis            levator_labii_sup
-    /* sil */ {{{d(0, 100, 20, 20),  d(0, 100, 20, 20),   d(0, 100, 20, 20),    d(0, 100, 20, 20),    d(0, 100, 20, 20),    d(0, 100, 20, 20),    d(0, 100, 20, 20)}}, c1, 0},
-    /* PP  */ {{{d(0, 100, 36, 36),  d(850, 800, 40, 40), d(0, 800, 40, 40),   d(0, 100, 36, 36),    d(0, 200, 36, 36),    d(200, 100, 36, 36),  d(0, 200, 36, 36)}}, c1, 20},
-    /* FF  */ {{{d(450, 300, 36, 36), weak,             d(80, 400, 36, 36), d(0, 100, 28, 28),   d(0, 100, 28, 28),    d(600, 400, 36, 36),  d(300, 200, 32, 32)}}, c1, 10},
-    /* TH  */ {{{weak,             weak,              d(180, 100, 28, 28), d(100, 60, 28, 28), weak,              weak,               d(100, 60, 28, 28)}}, c1, 0},
-    /* DD  */ {{{weak,             weak,              d(200, 100, 28, 28),  d(100, 50, 28, 28), weak,              weak,               weak}}, c1, 0},
-    /* kk  */ {{{weak,             weak,              d(280, 100, 26, 26), weak,              weak,               weak,               weak}}, c1, 0},
-    /* CH  */ {{{d(500, 150, 28, 28), weak,           d(120, 120, 28, 28), weak,            weak,               weak,               d(150, 80, 28, 28)}}, c1, 0},
-    /* SS  */ {{{weak,             weak,              d(70, 150, 30, 30), d(300, 100, 28, 28), weak,              weak,               weak}}, c1, 0},
-    /* nn  */ {{{weak,             weak,              d(200, 100, 28, 28),  weak,              weak,               weak,               weak}}, c1, 0},
-    /* RR  */ {{{d(350, 150, 26, 26), weak,          d(180, 100, 26, 26), weak,              weak,               weak,               weak}}, c1, 0},
-    /* aa  */ {{{weak,             weak,              d(750, 250, 22, 22),  d(100, 50, 20, 20), d(350, 100, 20, 20), weak,              d(200, 60, 20, 20)}}, c1, 0},
-    /* E   */ {{{weak,             weak,              d(450, 150, 22, 22), d(350, 100, 20, 20), d(150, 60, 20, 20), weak,           weak}}, c1, 0},
-    /* ih  */ {{{weak,             weak,              d(220, 120, 22, 22), d(450, 100, 20, 20), weak,              weak,               weak}}, c1, 0},
-    /* oh  */ {{{d(550, 200, 20, 20), weak,            d(450, 150, 22, 22), d(0, 60, 20, 20), weak,              weak,               weak}}, c1, 0},
-    /* ou  */ {{{d(850, 300, 22, 22), weak,            d(150, 120, 22, 22), d(0, 100, 20, 20),   weak,              d(100, 50, 20, 20), weak}}, c1, 0},
+    //        funneler, pressor, masseter, depressor_labii, levator_labii_superioris
+    /* sil */ {{{d(0, 100, 20, 20), d(0, 100, 20, 20), d(0, 100, 20, 20), d(0, 100, 20, 20), d(0, 100, 20, 20)}}, c1, 0},
+    /* PP  */ {{{d(0, 100, 36, 36), d(850, 800, 40, 40), d(0, 800, 40, 40), d(0, 200, 36, 36), d(0, 200, 36, 36)}}, c1, 20},
+    /* FF  */ {{{d(450, 300, 36, 36), weak, d(80, 400, 36, 36), d(0, 100, 28, 28), d(300, 200, 32, 32)}}, c1, 10},
+    /* TH  */ {{{weak, weak, d(180, 100, 28, 28), weak, d(100, 60, 28, 28)}}, c1, 0},
+    /* DD  */ {{{weak, weak, d(200, 100, 28, 28), weak, weak}}, c1, 0},
+    /* kk  */ {{{weak, weak, d(280, 100, 26, 26), weak, weak}}, c1, 0},
+    /* CH  */ {{{d(500, 150, 28, 28), weak, d(120, 120, 28, 28), weak, d(150, 80, 28, 28)}}, c1, 0},
+    /* SS  */ {{{weak, weak, d(70, 150, 30, 30), weak, weak}}, c1, 0},
+    /* nn  */ {{{weak, weak, d(200, 100, 28, 28), weak, weak}}, c1, 0},
+    /* RR  */ {{{d(350, 150, 26, 26), weak, d(180, 100, 26, 26), weak, weak}}, c1, 0},
+    /* aa  */ {{{weak, weak, d(750, 250, 22, 22), d(350, 100, 20, 20), d(200, 60, 20, 20)}}, c1, 0},
+    /* E   */ {{{weak, weak, d(450, 150, 22, 22), d(150, 60, 20, 20), weak}}, c1, 0},
+    /* ih  */ {{{weak, weak, d(220, 120, 22, 22), weak, weak}}, c1, 0},
+    /* oh  */ {{{d(550, 200, 20, 20), weak, d(450, 150, 22, 22), weak, weak}}, c1, 0},
+    /* ou  */ {{{d(850, 300, 22, 22), weak, d(150, 120, 22, 22), weak, weak}}, c1, 0},
 }}};
 
 }  // namespace mien

@@ -112,3 +112,49 @@ TEST(LipSync, ClosureContactRoundingAndOpeningOnTheCorpus) {
 
 }  // namespace
 }  // namespace mien
+
+namespace mien {
+namespace {
+
+// The paper's Figure 7: "the happiness display is then combined with the
+// visual speech for 'I like it' as there are no conflicting parameters ...
+// the pronunciation of phoneme 'v' in the word 'very' requires the
+// activation of the lip funneler Orbicularis Oris ... the activation ...
+// results in the deactivation of the Zygomatic Major and Minor. This
+// deactivation, however, starts earlier ... After finishing the sentence,
+// the Zygomatic Major and Minor gradually reach the full contraction."
+TEST(LipSync, Figure7SmileCombinesWithILikeItAndYieldsToV) {
+  auto parsed = frontend::load_script(MIEN_EXAMPLES "/paper-figure7.xml");
+  ASSERT_TRUE(parsed.errors.empty());
+  frontend::SpeechOptions options;
+  options.mnemonics = true;
+  frontend::SpeechResult speech;
+  ASSERT_TRUE(frontend::resolve_speech(parsed.script, options, speech).empty());
+  const frontend::Script& script = parsed.script;
+  auto engine = std::make_unique<Engine<>>();
+  ASSERT_EQ(engine->configure(script.config), Status::ok);
+  testing::CollectSink sink;
+  const auto plan = script.movement_plan();
+  ASSERT_EQ(firmware::run_plan(*engine, {plan.data(), plan.size(), script.segments.data(), script.segments.size()},
+                               script.last_tick, &sink).status,
+            Status::ok);
+  const auto& segs = speech.utterances.at(0).segments;
+  double like_start = -1, v_centre = -1;
+  for (const auto& s : segs) {
+    if (s.phoneme == "l" && like_start < 0 && s.start_s > 0.8) like_start = s.start_s;  // "like"
+    if (s.phoneme == "v") v_centre = (s.start_s + s.end_s) / 2;
+  }
+  ASSERT_GT(like_start, 0);
+  ASSERT_GT(v_centre, like_start);
+  const double sentence_end = segs.back().start_s;  // the closing pause starts where speech ends
+  double smile_during_like = 0;
+  for (double t = like_start; t < v_centre - 0.3; t += 0.01) smile_during_like = std::max(smile_during_like, at(sink.frames, t, 100, Param::zygomatic_major_l));
+  EXPECT_GE(smile_during_like, 0.5) << "the smile combines with 'I like it'";
+  EXPECT_EQ(at(sink.frames, v_centre, 100, Param::zygomatic_major_l), 0) << "the funneler of 'v' inhibits it";
+  EXPECT_GT(at(sink.frames, v_centre, 100, Param::orbicularis_oris_funneler), 0.3);
+  EXPECT_LT(at(sink.frames, v_centre - 0.1, 100, Param::zygomatic_major_l), smile_during_like) << "released before the conflict";
+  EXPECT_GE(at(sink.frames, sentence_end + 0.45, 100, Param::zygomatic_major_l), 0.9) << "full again after the sentence";
+}
+
+}  // namespace
+}  // namespace mien

@@ -30,12 +30,13 @@ enum class LipParam : std::uint8_t {
   funneler,                  // orbicularis_oris_funneler: rounding, protrusion
   pressor,                   // orbicularis_oris_pressor: lips pressed together
   masseter,                  // jaw opening
-  risorius,                  // lip corners stretched (i, E, s)
   depressor_labii,           // lower lip down (open vowels)
-  mentalis,                  // lower lip up against the upper teeth (f v)
   levator_labii_superioris,  // upper lip up (f v, open vowels)
 };
-inline constexpr std::size_t kLipParamCount = 7;
+// Risorius and mentalis would shape i/E and f/v better, but they conflict
+// with the smile's zygomatics (Table 2): speech would then block every
+// smile all along, which the paper's Figure 7 does not do.
+inline constexpr std::size_t kLipParamCount = 5;
 // The canonical parameters each LipParam drives.
 extern const std::uint64_t kLipParamMask[kLipParamCount];
 
