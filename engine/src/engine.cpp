@@ -105,12 +105,12 @@ Status EngineCore::configure(const EngineConfig& config) {
   }
   std::uint64_t conflicts[kParamCount];
   if (!expand_conflicts(config.conflicts, conflicts)) return Status::invalid_config;
-  conflicting_count_ = 0;
+  conflicting_mask_ = 0;
   conflicting_below_32_ = true;
   for (std::size_t p = 0; p < kParamCount; ++p) {
     conflicts_[p] = conflicts[p];
     if (conflicts[p] == 0) continue;
-    conflicting_list_[conflicting_count_++] = static_cast<std::uint8_t>(p);
+    conflicting_mask_ |= std::uint64_t{1} << p;
     if (p >= 32) conflicting_below_32_ = false;
   }
 
@@ -188,6 +188,22 @@ Status EngineCore::add_movement(const MovementSpec& m) {
   const Tick at_release = m.end - m.offset - m.start;
   s.rise_at_release = rise_factor(at_release, s.onset, s.recip_onset);
   s.fall_at_release = fall_factor(at_release, s.prev_offset, s.recip_prev_offset);
+  s.sure_active = 0;
+  s.ambiguous = 0;
+  const q14 eps = config_.threshold;
+  for (std::size_t p = 0; p < kParamCount; ++p) {
+    const std::uint64_t b = std::uint64_t{1} << p;
+    const q14 pv = s.target[p];
+    if (!overlap) {
+      if (magnitude(pv) > eps) s.sure_active |= b;  // the apex
+      continue;
+    }
+    const q14 h_eff = pv + s.excess[p];  // the transition's start as it is evaluated
+    const q14 lo = h_eff < pv ? h_eff : pv;
+    const q14 hi = h_eff < pv ? pv : h_eff;
+    if (lo > eps || hi < -eps) s.sure_active |= b;
+    else if (lo < -eps || hi > eps) s.ambiguous |= b;
+  }
   ++count_[c];
   return Status::ok;
 }
@@ -208,21 +224,36 @@ const MovementSlot* EngineCore::piece_at(std::size_t c, Tick t) const {
   return nullptr;
 }
 
-std::uint32_t EngineCore::evaluate_channels(Tick t, ChannelValues& out, std::size_t skip) const {
+std::uint32_t EngineCore::evaluate_channels(Tick t, ChannelValues& out) const {
   std::uint32_t live = 0;
-  // At the head (skip set) only the conflicting parameters matter; with the
-  // default table they all lie in the first 32.
-  const bool head_only = skip < kChannelCount && conflicting_below_32_;
   for (std::size_t c = 0; c < kChannelCount; ++c) {
-    if (c == skip) continue;
     const MovementSlot* s = piece_at(c, t);
     if (s != nullptr && t < s->end) {
-      if (head_only) evaluate_piece<32>(*s, t, out[c].data());
-      else evaluate_piece(*s, t, out[c].data());
+      evaluate_piece(*s, t, out[c].data());
       live |= 1u << c;
     }
   }
   return live;  // channels not in it are left as they were: callers skip them
+}
+
+std::uint64_t EngineCore::head_activation(std::size_t c, Tick h) const {
+  const MovementSlot* s = piece_at(c, h);
+  if (s == nullptr || h >= s->end) return 0;
+  const Tick x = h - s->start;
+  if (x == 0 && !s->overlap) return 0;
+  const bool curve = h > s->end - s->offset || (!s->overlap && x < s->onset);  // release or onset
+  std::uint64_t active = curve ? 0 : s->sure_active;
+  const std::uint64_t test = (curve ? conflicting_mask_ : s->ambiguous) & conflicting_mask_;
+  if (test != 0) {
+    std::array<q14_storage, kParamCount> v;
+    if (conflicting_below_32_) evaluate_piece<32>(*s, h, v.data());
+    else evaluate_piece(*s, h, v.data());
+    for (std::uint64_t m = test; m != 0; m &= m - 1) {
+      const std::size_t q = lowest_bit(m);
+      if (magnitude(v[q]) > config_.threshold) active |= std::uint64_t{1} << q;
+    }
+  }
+  return active & conflicting_mask_;
 }
 
 q14 EngineCore::channel_value(Channel c, Param p, Tick t) const {
@@ -267,31 +298,26 @@ Status EngineCore::step() {
   const bool emits = head_ >= lookahead_;
   if (emits && frames_->full()) return Status::ring_full;
 
-  // 1. Head tick h: which parameters are blocked in which channel.
+  // 1. Head tick h: which parameters are blocked in which channel. Only
+  // activations matter here, mostly known without a curve (head_activation);
+  // the lowest channel blocks nobody and is not looked at.
   const Tick h = head_;
-  // The lowest channel blocks nobody: it is not evaluated here.
-  const std::size_t lowest = index(config_.priority[kChannelCount - 1]);
-  ChannelValues vals{};  // zeroed: the head writes only what it tests
-  std::uint32_t live = evaluate_channels(h, vals, lowest);  // channels with a movement under way
   LookaheadEntry& entry = lookahead_at(h);
   entry.speaking = lips_.evaluate(h, entry.lips);
-  const std::size_t speech = index(Channel::speech);
-  if (entry.speaking && lowest != speech) {
-    if (((live >> speech) & 1u) == 0) vals[speech].fill(0);
-    LipChannel::apply(entry.lips, vals[speech].data());
-    live |= 1u << speech;
-  }
+  std::uint64_t lips_active = 0;
+  if (entry.speaking)
+    for (std::size_t g = 0; g < kLipParamCount; ++g)
+      if (magnitude(entry.lips[g]) > config_.threshold) lips_active |= kLipParamMask[g];
   std::uint64_t blocked_below = 0;  // conflicts of everything activated in higher channels
   for (std::size_t r = 0; r < kChannelCount; ++r) {
     const std::size_t c = index(config_.priority[r]);
     entry.blocked[c].set(blocked_below);
     if (r == kChannelCount - 1) break;
-    if (((live >> c) & 1u) == 0) continue;  // all 0: activates nothing
-    for (std::size_t i = 0; i < conflicting_count_; ++i) {
-      const std::size_t q = conflicting_list_[i];
-      const bool active = magnitude(vals[c][q]) > config_.threshold;
-      blocked_below |= conflicts_[q] & (0 - static_cast<std::uint64_t>(active));
-    }
+    // The speech channel is the max of its movements and the blend: active
+    // where either is (both are >= 0 on the lip parameters).
+    std::uint64_t active = head_activation(c, h);
+    if (c == index(Channel::speech)) active |= lips_active & conflicting_mask_;
+    for (std::uint64_t m = active; m != 0; m &= m - 1) blocked_below |= conflicts_[lowest_bit(m)];
   }
   for (std::size_t c = 0; c < kChannelCount; ++c) {
     const std::uint64_t fresh = entry.blocked[c].get() & ~pending_[c];  // no earlier block still ahead
@@ -307,7 +333,9 @@ Status EngineCore::step() {
   // block is near (recent_ / pending_ masks); everywhere else aF = F.
   const Tick k = h - lookahead_;
   const LookaheadEntry& at_k = lookahead_at(k);
-  live = evaluate_channels(k, vals);
+  const std::size_t speech = index(Channel::speech);
+  ChannelValues vals;
+  std::uint32_t live = evaluate_channels(k, vals);
   if (at_k.speaking) {
     if (((live >> speech) & 1u) == 0) vals[speech].fill(0);
     LipChannel::apply(at_k.lips, vals[speech].data());

@@ -81,6 +81,11 @@ struct MovementSlot {
   q14 rise_at_release;                      // 2^(x/Do) at x = Te − Dr − Ts (transition value there)
   q14_storage fall_at_release;              // 2^(−x/Dr_prev) at the same x
   bool overlap;             // started before the previous movement ended (Ts2 < Te1)
+  // The head's activation test without curves, exact: until Te − Dr every
+  // value lies between h and PV (the transition is monotone and capped) or
+  // is PV (the apex), so |F| > ε is known from those two ends.
+  std::uint64_t sure_active;  // |F| > ε wherever the piece is between its start and Te − Dr
+  std::uint64_t ambiguous;    // overlap only: the interval [h, PV] straddles ε; evaluate
   std::uint32_t id;
   std::array<q14_storage, kParamCount> target;  // PV, Q14
   std::array<q14_storage, kParamCount> excess;  // h − PV, h = channel curve at Ts (overlap only), Q14
@@ -186,11 +191,13 @@ class EngineCore {
     return slots_[c * slots_per_channel_ + (first_[c] + i) % slots_per_channel_];
   }
   const MovementSlot* piece_at(std::size_t c, Tick t) const;
-  // The movements of all channels but `skip` (kChannelCount: none) at tick
-  // t; returns the mask of channels with a movement under way. The others
-  // are all 0 and their rows of out are not written. With a skip (the head's
-  // call) only the parameters that can conflict are sure to be written.
-  std::uint32_t evaluate_channels(Tick t, ChannelValues& out, std::size_t skip = kChannelCount) const;
+  // The movements of all channels at tick t; returns the mask of channels
+  // with a movement under way. The others are all 0 and their rows of out
+  // are not written.
+  std::uint32_t evaluate_channels(Tick t, ChannelValues& out) const;
+  // The parameters of channel c activated at the head tick h (|F| > ε),
+  // among the conflicting ones, mostly without evaluating a curve.
+  std::uint64_t head_activation(std::size_t c, Tick h) const;
   void find_next_block(std::size_t c, std::size_t p, Tick after);
   void retire(Tick next_emit);
 
@@ -211,8 +218,7 @@ class EngineCore {
   Tick head_ = 0;
   Tick lookahead_ = 0;  // L = max Dmin− in ticks
   std::array<std::uint64_t, kParamCount> conflicts_{};
-  std::array<std::uint8_t, kParamCount> conflicting_list_{};  // parameters that conflict with any other
-  std::size_t conflicting_count_ = 0;
+  std::uint64_t conflicting_mask_ = 0;  // parameters that conflict with any other
   bool conflicting_below_32_ = true;  // the head may evaluate the first 32 parameters only
   std::array<std::uint32_t, kParamCount> recip_dmin_onset_{};
   std::array<std::uint32_t, kParamCount> recip_dmin_offset_{};
