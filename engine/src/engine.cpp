@@ -76,6 +76,27 @@ void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) 
   }
 }
 
+// For each byte value, 8 int16 lanes: 0 where the bit is set, all ones where
+// it is not. Clearing the blocked parameters of a row is then 5 lookups and
+// an AND the compiler vectorises, instead of a loop over the set bits
+// (4 KiB of flash, built at compile time).
+struct ByteKeepMasks {
+  std::array<std::array<std::int16_t, 8>, 256> lanes{};
+  constexpr ByteKeepMasks() {
+    for (std::size_t b = 0; b < 256; ++b)
+      for (std::size_t i = 0; i < 8; ++i) lanes[b][i] = ((b >> i) & 1u) != 0 ? std::int16_t{0} : std::int16_t{-1};
+  }
+};
+constexpr ByteKeepMasks kByteKeepMasks{};
+
+// v[p] = 0 for every p in the set (40 parameters: 5 bytes).
+inline void clear_params(q14_storage* __restrict v, std::uint64_t set) {
+  for (std::size_t byte = 0; byte < kParamCount / 8; ++byte) {
+    const auto& keep = kByteKeepMasks.lanes[(set >> (8 * byte)) & 0xFFu];
+    for (std::size_t i = 0; i < 8; ++i) v[8 * byte + i] = static_cast<q14_storage>(v[8 * byte + i] & keep[i]);
+  }
+}
+
 inline q14 clamp_param(std::size_t p, q14 v) {
   const q14 lo = is_signed(p) ? -kOne : 0;
   return v < lo ? lo : (v > kOne ? kOne : v);
@@ -354,7 +375,7 @@ Status EngineCore::step() {
     // A channel with nothing under way adds nothing; recent_ bits it keeps
     // are cleared lazily once it is live again (last_block_ is kept).
     if (((live >> c) & 1u) == 0) continue;
-    for (std::uint64_t m = blocked; m != 0; m &= m - 1) v[lowest_bit(m)] = 0;
+    if (blocked != 0) clear_params(v, blocked);
     for (std::uint64_t m = (recent_[c] | pending_[c]) & ~blocked; m != 0; m &= m - 1) {
       const std::size_t p = lowest_bit(m);
       const std::uint64_t b = std::uint64_t{1} << p;
@@ -377,8 +398,12 @@ Status EngineCore::step() {
       }
       if (magnitude(v[p]) > psi) v[p] = narrow(v[p] < 0 ? -psi : psi);
     }
-    // Muscles are never negative, so "largest magnitude" is their max too.
-    for (std::size_t p = 0; p < kParamCount; ++p) out[p] = magnitude(v[p]) > magnitude(out[p]) ? v[p] : out[p];
+    // Muscles are never negative, so "largest magnitude" is their max: the
+    // first 32 parameters are all muscles (a plain max, 4 SSE2 instructions);
+    // the last 8 hold the signed ones.
+    static_assert(kMuscleParamCount >= 32);
+    for (std::size_t p = 0; p < 32; ++p) out[p] = v[p] > out[p] ? v[p] : out[p];
+    for (std::size_t p = 32; p < kParamCount; ++p) out[p] = magnitude(v[p]) > magnitude(out[p]) ? v[p] : out[p];
   }
   Frame frame;
   frame.tick = k;

@@ -52,7 +52,8 @@ std::uint32_t exp2_q16(std::int32_t u) {
 
 Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, LipSegment* storage,
                              std::size_t capacity) {
-  if (tick_hz == 0 || capacity == 0) return Status::invalid_config;
+  // A power of two: the ring's index is a mask, not a division.
+  if (tick_hz == 0 || capacity == 0 || (capacity & (capacity - 1)) != 0) return Status::invalid_config;
   table_ = &table;
   storage_ = storage;
   capacity_ = capacity;
@@ -142,7 +143,7 @@ Status LipChannel::add(const LipSegment& s) {
     return Status::invalid_movement;
   if (count_ > 0 && s.start < last_end_) return Status::out_of_order;
   if (count_ == capacity_) return Status::capacity_exceeded;
-  storage_[(first_ + count_) % capacity_] = s;
+  storage_[(first_ + count_) & (capacity_ - 1)] = s;
   ++count_;
   last_end_ = s.end;
   return Status::ok;
@@ -196,7 +197,7 @@ void LipChannel::apply(const LipValues& lips, q14_storage* out) {
 void LipChannel::retire(Tick t) {
   const std::int32_t t8 = lip_time(t);
   while (count_ > 0 && at(0).end + radius_ <= t8) {
-    first_ = (first_ + 1) % capacity_;
+    first_ = (first_ + 1) & (capacity_ - 1);
     --count_;
   }
 }

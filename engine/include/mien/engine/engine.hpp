@@ -263,6 +263,7 @@ template <std::size_t SlotsPerChannel = kDefaultSlotsPerChannel, std::size_t Loo
 class Engine : private detail::EngineStorage<SlotsPerChannel, LookaheadCapacity, RingFrames, Segments>,
                public EngineCore {
   static_assert(SlotsPerChannel >= 2, "a channel needs room for the playing and the next movement");
+  static_assert(Segments >= 1 && (Segments & (Segments - 1)) == 0, "segment capacity: a power of two");
   static_assert(LookaheadCapacity >= 1 && (LookaheadCapacity & (LookaheadCapacity - 1)) == 0,
                 "lookahead capacity: a power of two");
   using Storage = detail::EngineStorage<SlotsPerChannel, LookaheadCapacity, RingFrames, Segments>;

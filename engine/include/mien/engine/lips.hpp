@@ -85,7 +85,7 @@ struct LipSegment {
 class LipChannel {
  public:
   // Precomputes the per-tick-rate constants and the influence radius.
-  // invalid_config for a table value out of range.
+  // capacity: a power of two. invalid_config for a table value out of range.
   Status configure(const VisemeTable& table, std::uint16_t tick_hz, LipSegment* storage, std::size_t capacity);
 
   // Segments arrive in time order, each starting at or after the previous
@@ -110,7 +110,7 @@ class LipChannel {
   std::size_t held() const { return count_; }
 
  private:
-  const LipSegment& at(std::size_t i) const { return storage_[(first_ + i) % capacity_]; }
+  const LipSegment& at(std::size_t i) const { return storage_[(first_ + i) & (capacity_ - 1)]; }
   // D as Q28 (α applied) of one viseme/param at distance tau (Q8 ticks).
   std::uint64_t dominance(std::size_t viseme, std::size_t param, bool before, std::int32_t tau) const;
 
