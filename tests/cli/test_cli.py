@@ -209,6 +209,16 @@ def main():
               str(body[:4]))
         check("phonemes: mnemonics carry no stress marks", all("'" not in a[2] and "," not in a[2] for a in body))
 
+        # Hand-written phones at time 0: the lead-in silence is cut at 0, no empty rows.
+        ph0 = os.path.join(tmp, "ph0.xml")
+        with open(ph0, "w") as f:
+            f.write('<PHONEME time="0" phones="h:80 @:60 l:70 oU:250"/>\n')
+        r = run("phonemes", ph0)
+        rows0 = [ln.split("\t") for ln in r.stdout.decode().splitlines()[1:]]
+        check("phonemes: phones keep their times, no empty segments",
+              r.returncode == 0 and rows0[0][2] == "h" and float(rows0[0][0]) == 0 and abs(float(rows0[0][1]) - 0.08) < 1e-9
+              and all(float(a[1]) > float(a[0]) for a in rows0) and rows0[-1][4] == "sil", str(rows0[:2]))
+
         # mien speak: a WAV aligned with the frames.
         wav = os.path.join(tmp, "paper.wav")
         r = run("speak", paper, "-o", wav)

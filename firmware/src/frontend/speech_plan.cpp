@@ -181,6 +181,9 @@ std::vector<Diagnostic> resolve_speech(Script& script, const SpeechOptions& opti
       s.start_s = std::max(0.0, s.start_s + p.offset);
       s.end_s = std::max(0.0, s.end_s + p.offset);
     }
+    // A lead-in silence added before time 0 is cut there; what is left of
+    // it may be nothing.
+    std::erase_if(r.segments, [](const speech::Segment& s) { return s.end_s <= s.start_s; });
     for (const auto& s : r.segments) {
       const std::int32_t a = q8(s.start_s);
       const std::int32_t b = q8(s.end_s);
