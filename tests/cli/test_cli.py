@@ -106,8 +106,8 @@ def main():
             failed += 1
             print("FAIL  " + name + (": " + detail if detail else ""))
 
-    def run(*a):
-        return subprocess.run(cmd + list(a), capture_output=True, timeout=120)
+    def run(*a, env=None):
+        return subprocess.run(cmd + list(a), capture_output=True, timeout=120, env=env)
 
     with tempfile.TemporaryDirectory() as tmp:
         with open(os.path.join(tmp, "bad.TextGrid"), "w") as f:
@@ -208,6 +208,15 @@ def main():
               any(a[2] == "oU" and a[4] == "oh+ou" for a in body) and any(a[2] == "v" and a[4] == "FF" for a in body),
               str(body[:4]))
         check("phonemes: mnemonics carry no stress marks", all("'" not in a[2] and "," not in a[2] for a in body))
+
+        # espeak-ng without its data: one diagnostic that names the package.
+        nodata = os.path.join(tmp, "nodata")
+        os.makedirs(os.path.join(nodata, "espeak-ng-data"))
+        r = run("frames", paper, env=dict(os.environ, ESPEAK_DATA_PATH=nodata))
+        err = r.stderr.decode().splitlines()
+        check("espeak-ng failing to initialise: exit 2, one line naming espeak-ng-data",
+              r.returncode == 2 and r.stdout == b"" and len(err) == 1 and
+              re.match(re.escape(paper) + r":1:1: error: .*espeak-ng-data", err[0]) is not None, repr(err))
 
         # Hand-written phones at time 0: the lead-in silence is cut at 0, no empty rows.
         ph0 = os.path.join(tmp, "ph0.xml")

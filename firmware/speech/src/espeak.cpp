@@ -2,6 +2,8 @@
 // See espeak.hpp for the espeak-ng behaviour this relies on.
 #include <espeak-ng/espeak_ng.h>
 #include <espeak-ng/speak_lib.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -103,7 +105,15 @@ class Engine {
     // Re-initialising (to switch between IPA and mnemonic events) is the only
     // way to change the event mode; espeak-ng then starts one more idle
     // thread, so the mode is switched only when needed.
+    // espeak-ng prints its own complaints to stderr; mien reports them in
+    // its FILE:LINE:COL form (init_error_), so they are kept off stderr.
+    const int saved_stderr = ::dup(2);
+    const int null_fd = ::open("/dev/null", O_WRONLY);
+    if (saved_stderr >= 0 && null_fd >= 0) ::dup2(null_fd, 2);
     const int rate = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr, options);
+    if (saved_stderr >= 0 && null_fd >= 0) ::dup2(saved_stderr, 2);
+    if (null_fd >= 0) ::close(null_fd);
+    if (saved_stderr >= 0) ::close(saved_stderr);
     if (rate <= 0) {
       failed_ = true;
       init_error_ = "espeak-ng failed to initialise";

@@ -502,6 +502,9 @@ class Parser {
     const Diagnostic at = map_.at(r.element_offset(), "");
     u.line = at.line;
     u.column = at.column;
+    // Problems with a default voice (espeak-ng missing, say) point at the tag.
+    u.voice_line = u.audio_line = u.source_line = at.line;
+    u.voice_column = u.audio_column = u.source_column = at.column;
     std::optional<double> time;
     bool ok = true;
     int sources = 0;
