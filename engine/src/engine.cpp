@@ -198,7 +198,6 @@ Status EngineCore::add_movement(const MovementSpec& m) {
   s.recip_offset = reciprocal_q31(m.offset);
   s.recip_prev_offset = reciprocal_q31(prev_offset);
   s.overlap = overlap;
-  s.id = m.id;
   for (std::size_t p = 0; p < kParamCount; ++p) {
     s.target[p] = m.target[p];
     // h − PV spans [−2, 2]; +2 (a signed swing from 1 to −1) saturates to
@@ -275,14 +274,6 @@ std::uint64_t EngineCore::head_activation(std::size_t c, Tick h) const {
     }
   }
   return active & conflicting_mask_;
-}
-
-q14 EngineCore::channel_value(Channel c, Param p, Tick t) const {
-  ChannelValues v{};
-  evaluate_channels(t, v);
-  LipValues lips;
-  if (lips_.evaluate(t, lips)) LipChannel::apply(lips, v[index(Channel::speech)].data());
-  return v[index(c)][index(p)];
 }
 
 void EngineCore::find_next_block(std::size_t c, std::size_t p, Tick after) {

@@ -323,15 +323,11 @@ class Parser {
                                       "random_blinks", "idle_motion", "auto_signals"}));
       }
     }
-    const Priority priority = cfg.priority;
-    const ConflictTable conflicts = cfg.conflicts;
-    const std::uint64_t seed = cfg.seed;
-    const q14 threshold = cfg.threshold;
-    cfg = EngineConfig::at_rate(static_cast<std::uint16_t>(hz));
-    cfg.priority = priority;
-    cfg.conflicts = conflicts;
-    cfg.seed = seed;
-    cfg.threshold = threshold;
+    // The tick rate decides the default Dmin± in ticks; overrides follow.
+    const EngineConfig at_rate = EngineConfig::at_rate(static_cast<std::uint16_t>(hz));
+    cfg.tick_hz = at_rate.tick_hz;
+    cfg.dmin_onset = at_rate.dmin_onset;
+    cfg.dmin_offset = at_rate.dmin_offset;
     const auto set_dmin = [&](std::uint64_t mask, bool is_off, double s) {
       for (std::size_t p = 0; p < kParamCount; ++p)
         if ((mask >> p) & 1u) (is_off ? cfg.dmin_offset : cfg.dmin_onset)[p] = to_ticks(s, hz);
@@ -629,7 +625,6 @@ class Parser {
       if (s.spec.onset + s.spec.offset > span) s.spec.offset = span - s.spec.onset;
       for (std::size_t p = 0; p < kParamCount; ++p)
         s.spec.target[p] = static_cast<q14_storage>(std::lround(m.target[p] * kOne));
-      s.spec.id = static_cast<std::uint32_t>(m.line);
 
       const std::size_t c = index(m.channel);
       if (prev[c] != nullptr) {
@@ -743,6 +738,7 @@ ParseResult load_script(const std::string& path) {
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) {
     ParseResult r;
+    r.script.path = path;
     r.errors.push_back({1, 1, "cannot read the script"});
     return r;
   }

@@ -42,7 +42,6 @@ struct MovementSpec {
   Tick onset = 0;   // Do
   Tick offset = 0;  // Dr
   std::array<q14_storage, kParamCount> target{};  // PV_p, Q14; 0 where unused
-  std::uint32_t id = 0;  // the caller's tag (the front-end puts the source line here)
 };
 
 struct EngineConfig {
@@ -86,7 +85,6 @@ struct MovementSlot {
   // is PV (the apex), so |F| > ε is known from those two ends.
   std::uint64_t sure_active;  // |F| > ε wherever the piece is between its start and Te − Dr
   std::uint64_t ambiguous;    // overlap only: the interval [h, PV] straddles ε; evaluate
-  std::uint32_t id;
   std::array<q14_storage, kParamCount> target;  // PV, Q14
   std::array<q14_storage, kParamCount> excess;  // h − PV, h = channel curve at Ts (overlap only), Q14
 };
@@ -166,10 +164,6 @@ class EngineCore {
   const EngineConfig& config() const { return config_; }
   std::size_t slots_per_channel() const { return slots_per_channel_; }
   std::size_t movements_held(Channel c) const { return count_[index(c)]; }
-
-  // The channel curve F_p(t, c) before cross-channel resolution (paper-notes
-  // §3), for tests and tools; valid for t at or after next_emit_tick().
-  q14 channel_value(Channel c, Param p, Tick t) const;
 
  protected:
   EngineCore(MovementSlot* slots, std::size_t slots_per_channel, LookaheadEntry* lookahead,
