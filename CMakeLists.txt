@@ -23,9 +23,11 @@ endif()
 # Sets MIEN_BAREMETAL (ON/OFF) and whatever the board needs.
 include(${MIEN_BOARD_DIR}/board.cmake)
 
-# Warnings are errors everywhere in the project's own code.
-set(MIEN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
-    -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Werror)
+# mien_warnings, mien_freestanding, mien_add_test() and the check that every
+# target links mien_warnings (run at the very end, after the board's deferred
+# test images).
+include(cmake/mien.cmake)
+cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL mien_check_targets)
 
 if(MIEN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)

@@ -14,6 +14,6 @@ add_library(mien_engine STATIC
   src/generators/generators.cpp
 )
 target_include_directories(mien_engine PUBLIC include)
-target_compile_options(mien_engine PRIVATE ${MIEN_WARNINGS} -fno-exceptions -fno-rtti -fno-threadsafe-statics)
-# Code that could pull floating point into the engine fails to compile.
-target_compile_options(mien_engine PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wdouble-promotion -Wfloat-conversion>)
+# mien_freestanding: no exceptions, RTTI or guarded statics, and code that could
+# pull floating point into the engine fails to compile.
+target_link_libraries(mien_engine PRIVATE mien_warnings mien_freestanding)

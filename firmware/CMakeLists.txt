@@ -12,7 +12,7 @@ endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PUGIXML REQUIRED IMPORTED_TARGET pugixml)
-find_package(CLI11 CONFIG QUIET)
+find_package(CLI11 CONFIG REQUIRED)  # libcli11-dev
 
 add_subdirectory(speech)  # espeak-ng, visemes, phones, TextGrid, WAV (hosted)
 
@@ -25,22 +25,19 @@ add_library(mien_frontend STATIC src/frontend/auto_signals.cpp src/frontend/emot
   src/frontend/markup/gaze_tag.cpp src/frontend/markup/head_tag.cpp
   src/frontend/cue_script.cpp)
 target_include_directories(mien_frontend PUBLIC include)
-target_link_libraries(mien_frontend PUBLIC mien_firmware mien_speech mien_cue_encoder PRIVATE mien_hal_file PkgConfig::PUGIXML)
-target_compile_options(mien_frontend PRIVATE ${MIEN_WARNINGS})
+target_link_libraries(mien_frontend PUBLIC mien_firmware mien_speech mien_cue_encoder PRIVATE mien_warnings mien_hal_file PkgConfig::PUGIXML)
 
 find_package(Threads REQUIRED)
 # Boards as data (TOML, hosted) and the hardware output stages (issue 9).
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 add_library(mien_board STATIC board/src/board_toml.cpp)
 target_include_directories(mien_board PUBLIC board/include)
-target_link_libraries(mien_board PUBLIC mien_engine PRIVATE mien_firmware PkgConfig::TOMLPP)
-target_compile_options(mien_board PRIVATE ${MIEN_WARNINGS})
+target_link_libraries(mien_board PUBLIC mien_engine PRIVATE mien_warnings mien_firmware PkgConfig::TOMLPP)
 add_library(mien_output STATIC output/src/servo_map.cpp output/src/hid_link.cpp output/src/hid_writer.cpp
                                output/src/servo_output.cpp output/src/led_face.cpp output/src/max7219_driver.cpp
                                output/src/led_output.cpp)
 target_include_directories(mien_output PUBLIC output/include)
-target_link_libraries(mien_output PUBLIC mien_board mien_hal mien_hal_hid_protocol)
-target_compile_options(mien_output PRIVATE ${MIEN_WARNINGS})
+target_link_libraries(mien_output PUBLIC mien_board mien_hal mien_hal_hid_protocol PRIVATE mien_warnings)
 
 add_subdirectory(export)  # ARKit / Live Link / glTF / Oculus visemes (hosted)
 
@@ -56,7 +53,4 @@ target_link_libraries(mien PRIVATE mien_sim mien_hal_sim)
 # window library exists (it needs SDL2, optional in cross builds).
 target_link_libraries(mien PRIVATE $<$<TARGET_EXISTS:mien_sim_window>:mien_sim_window>)
 target_compile_definitions(mien PRIVATE $<$<TARGET_EXISTS:mien_sim_window>:MIEN_HAVE_SDL2>)
-if(TARGET CLI11::CLI11)
-  target_link_libraries(mien PRIVATE CLI11::CLI11)
-endif()
-target_compile_options(mien PRIVATE ${MIEN_WARNINGS})
+target_link_libraries(mien PRIVATE mien_warnings CLI11::CLI11)

@@ -33,8 +33,8 @@ add_library(mien_sim STATIC
 )
 target_include_directories(mien_sim PUBLIC include)
 target_include_directories(mien_sim SYSTEM PUBLIC ${MIEN_GLM_INCLUDE_DIR})
-target_link_libraries(mien_sim PUBLIC mien_engine mien_hal mien_hal_sim PRIVATE mien_hal_file PkgConfig::LIBPNG)
-target_compile_options(mien_sim PRIVATE ${MIEN_WARNINGS} ${MIEN_SIM_FP})
+target_link_libraries(mien_sim PUBLIC mien_engine mien_hal mien_hal_sim PRIVATE mien_warnings mien_hal_file PkgConfig::LIBPNG)
+target_compile_options(mien_sim PRIVATE ${MIEN_SIM_FP})
 
 # The live window: SDL2. Required on the host; a cross build without the
 # target's SDL2 builds everything else.
@@ -45,6 +45,6 @@ else()
 endif()
 if(SDL2_FOUND)
   add_library(mien_sim_window STATIC window/live_window.cpp)
-  target_link_libraries(mien_sim_window PUBLIC mien_sim PRIVATE PkgConfig::SDL2)
-  target_compile_options(mien_sim_window PRIVATE ${MIEN_WARNINGS} ${MIEN_SIM_FP})
+  target_link_libraries(mien_sim_window PUBLIC mien_sim PRIVATE mien_warnings PkgConfig::SDL2)
+  target_compile_options(mien_sim_window PRIVATE ${MIEN_SIM_FP})
 endif()

@@ -8,7 +8,8 @@ target_link_libraries(mien_test_plans PUBLIC mien_firmware)
 # No -fno-rtti here: its sinks and sources are called from the tick loop's
 # library, and UBSan's vptr check (host-asan) rejects objects whose vtables
 # were emitted without RTTI. The bare-metal toolchain turns RTTI off for all.
-target_compile_options(mien_test_plans PRIVATE ${MIEN_WARNINGS} -fno-exceptions)
+target_link_libraries(mien_test_plans PRIVATE mien_warnings)
+target_compile_options(mien_test_plans PRIVATE -fno-exceptions)
 
 if(MIEN_BAREMETAL)
   # The plans on the Cortex-M4 image must print exactly what the host prints.
@@ -22,10 +23,14 @@ find_package(GTest REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 include(GoogleTest)
 
+# The engine's fatal hook for test binaries (mien_add_test links it). An
+# OBJECT library: its definition goes into every binary that links it.
+add_library(mien_test_fatal_hook OBJECT engine/fatal_hook.cpp)
+target_link_libraries(mien_test_fatal_hook PRIVATE mien_warnings)
+
 # Cross-architecture determinism: the same plans, the same hashes.
 add_executable(mien_plans plans/run_plans_hosted.cpp)
-target_link_libraries(mien_plans PRIVATE mien_test_plans)
-target_compile_options(mien_plans PRIVATE ${MIEN_WARNINGS})
+target_link_libraries(mien_plans PRIVATE mien_warnings mien_test_plans)
 add_test(NAME engine.plans_match_golden
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/compare-output.sh
                  ${CMAKE_CURRENT_SOURCE_DIR}/golden/plan-hashes.txt -- ${MIEN_EMULATOR} $<TARGET_FILE:mien_plans>)
@@ -50,40 +55,27 @@ endif()
 
 add_library(mien_reference STATIC reference/paper_reference.cpp)
 target_include_directories(mien_reference PUBLIC reference)
-target_link_libraries(mien_reference PUBLIC mien_engine)
+target_link_libraries(mien_reference PUBLIC mien_engine PRIVATE mien_warnings)
 
-add_executable(mien_engine_tests
-  engine/fixed_test.cpp
-  engine/ring_rng_conflicts_test.cpp
-  engine/engine_api_test.cpp
-  engine/golden_test.cpp
-  engine/lips_test.cpp
-  engine/generators_test.cpp
-  engine/fatal_hook.cpp
-)
-target_include_directories(mien_engine_tests PRIVATE engine)
-target_link_libraries(mien_engine_tests PRIVATE mien_reference mien_firmware GTest::gtest_main)
-gtest_discover_tests(mien_engine_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "engine.")
+mien_add_test(mien_engine_tests PREFIX "engine."
+  SOURCES engine/fixed_test.cpp engine/ring_rng_conflicts_test.cpp engine/engine_api_test.cpp
+          engine/golden_test.cpp engine/lips_test.cpp engine/generators_test.cpp
+  LIBS mien_reference mien_firmware INCLUDES engine)
 
 if(NOT MIEN_SANITIZE)
   # Interposes malloc; ASan owns malloc in the sanitizer build.
-  add_executable(mien_alloc_tests engine/alloc_test.cpp engine/fatal_hook.cpp)
-  target_include_directories(mien_alloc_tests PRIVATE engine)
-  target_link_libraries(mien_alloc_tests PRIVATE mien_firmware GTest::gtest_main)
-  gtest_discover_tests(mien_alloc_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "alloc.")
+  mien_add_test(mien_alloc_tests PREFIX "alloc." SOURCES engine/alloc_test.cpp LIBS mien_firmware INCLUDES engine)
 endif()
 
-add_executable(mien_frontend_tests frontend/markup_test.cpp frontend/emotion_test.cpp frontend/auto_signals_test.cpp engine/fatal_hook.cpp)
-target_link_libraries(mien_frontend_tests PRIVATE mien_frontend GTest::gtest_main)
-target_compile_definitions(mien_frontend_tests PRIVATE MIEN_FRONTEND_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/frontend/data")
-gtest_discover_tests(mien_frontend_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "frontend.")
+mien_add_test(mien_frontend_tests PREFIX "frontend."
+  SOURCES frontend/markup_test.cpp frontend/emotion_test.cpp frontend/auto_signals_test.cpp LIBS mien_frontend
+  DEFINITIONS MIEN_FRONTEND_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/frontend/data")
 
 add_subdirectory(speech)
 add_subdirectory(export)
 
-add_executable(mien_emotion_levels tools/emotion_levels.cpp engine/fatal_hook.cpp)
-target_link_libraries(mien_emotion_levels PRIVATE mien_frontend)
-target_compile_options(mien_emotion_levels PRIVATE ${MIEN_WARNINGS})
+add_executable(mien_emotion_levels tools/emotion_levels.cpp)
+target_link_libraries(mien_emotion_levels PRIVATE mien_warnings mien_test_fatal_hook mien_frontend)
 
 add_subdirectory(frontend)
 
@@ -92,19 +84,11 @@ add_subdirectory(board)  # board files and the hardware commands
 
 add_subdirectory(loop)
 
-add_executable(mien_lipsync_tests lipsync/corpus_test.cpp engine/fatal_hook.cpp)
-target_include_directories(mien_lipsync_tests PRIVATE engine)
-target_link_libraries(mien_lipsync_tests PRIVATE mien_frontend GTest::gtest_main)
-target_compile_definitions(mien_lipsync_tests PRIVATE MIEN_LIPSYNC_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/lipsync/corpus.txt"
-                                                  MIEN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
-gtest_discover_tests(mien_lipsync_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "lipsync.")
+mien_add_test(mien_lipsync_tests PREFIX "lipsync." SOURCES lipsync/corpus_test.cpp LIBS mien_frontend INCLUDES engine
+  DEFINITIONS MIEN_LIPSYNC_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/lipsync/corpus.txt" MIEN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
 
-add_executable(mien_corrections_tests lipsync/corrections_test.cpp engine/fatal_hook.cpp)
-target_include_directories(mien_corrections_tests PRIVATE engine)
-target_link_libraries(mien_corrections_tests PRIVATE mien_frontend GTest::gtest_main)
-target_compile_definitions(mien_corrections_tests PRIVATE MIEN_LIPSYNC_DATA="${CMAKE_CURRENT_SOURCE_DIR}/lipsync/data")
-target_compile_options(mien_corrections_tests PRIVATE ${MIEN_WARNINGS})
-gtest_discover_tests(mien_corrections_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "corrections.")
+mien_add_test(mien_corrections_tests PREFIX "corrections." SOURCES lipsync/corrections_test.cpp LIBS mien_frontend
+  INCLUDES engine DEFINITIONS MIEN_LIPSYNC_DATA="${CMAKE_CURRENT_SOURCE_DIR}/lipsync/data")
 
 if(MIEN_BENCH)
   add_subdirectory(bench)

@@ -12,7 +12,7 @@ include(${CMAKE_CURRENT_LIST_DIR}/../common/arm-none-eabi.cmake)
 
 # The board's own tests (smoke image, exit status, fault report, link bans)
 # are in tests.cmake, included once the top-level CMakeLists has finished:
-# they need MIEN_WARNINGS, hal/ and enable_testing(), which come after this
+# they need hal/ and enable_testing(), which come after this
 # file. (A deferred call may include() but not add_subdirectory().)
 if(MIEN_TESTS)
   cmake_language(DEFER CALL include ${MIEN_M4_BOARD_DIR}/tests.cmake)

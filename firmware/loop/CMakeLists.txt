@@ -3,5 +3,4 @@
 # bare-metal boards alike.
 add_library(mien_firmware_loop STATIC src/plan_source.cpp src/feeder.cpp src/tick_loop.cpp)
 target_include_directories(mien_firmware_loop PUBLIC include)
-target_link_libraries(mien_firmware_loop PUBLIC mien_engine mien_hal)
-target_compile_options(mien_firmware_loop PRIVATE ${MIEN_WARNINGS})  # -fno-exceptions -fno-rtti come from the bare-metal toolchain
+target_link_libraries(mien_firmware_loop PUBLIC mien_engine mien_hal PRIVATE mien_warnings)  # -fno-exceptions -fno-rtti come from the bare-metal toolchain

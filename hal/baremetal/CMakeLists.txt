@@ -8,5 +8,4 @@ endif()
 
 add_library(mien_hal_baremetal STATIC src/semihosting.cpp src/systick_clock.cpp src/stack_usage.cpp)
 target_include_directories(mien_hal_baremetal PUBLIC include)
-target_link_libraries(mien_hal_baremetal PUBLIC mien_hal)
-target_compile_options(mien_hal_baremetal PRIVATE ${MIEN_WARNINGS})
+target_link_libraries(mien_hal_baremetal PUBLIC mien_hal PRIVATE mien_warnings)

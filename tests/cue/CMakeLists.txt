@@ -15,12 +15,8 @@ if(MIEN_BAREMETAL)
   set_tests_properties(m4_cue_hash_check_fails_on_a_different_script PROPERTIES WILL_FAIL TRUE TIMEOUT 90 LABELS "m4;qemu;cue")
   return()
 endif()
-add_executable(mien_cue_tests cue_test.cpp ../engine/fatal_hook.cpp)
-target_link_libraries(mien_cue_tests PRIVATE mien_frontend mien_hal_file GTest::gtest_main)
-target_compile_definitions(mien_cue_tests PRIVATE MIEN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples"
-                                              MIEN_CUE_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
-target_compile_options(mien_cue_tests PRIVATE ${MIEN_WARNINGS})
-gtest_discover_tests(mien_cue_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "cue.")
+mien_add_test(mien_cue_tests PREFIX "cue." SOURCES cue_test.cpp LIBS mien_frontend mien_hal_file
+              DEFINITIONS MIEN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples" MIEN_CUE_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
 
 add_test(NAME cue.cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_cue_cli.py
          --mien $<TARGET_FILE:mien> --examples ${CMAKE_SOURCE_DIR}/examples --emulator "${MIEN_EMULATOR}")
@@ -30,12 +26,12 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   # (seeds: compiled example cues).
   # The decoder and the loop compiled into the target itself, so libFuzzer's
   # coverage instrumentation sees them (the libraries are built without it).
-  add_executable(fuzz_cue fuzz_cue.cpp ../engine/fatal_hook.cpp
+  add_executable(fuzz_cue fuzz_cue.cpp
     ${CMAKE_SOURCE_DIR}/firmware/cue/src/decoder.cpp ${CMAKE_SOURCE_DIR}/firmware/cue/src/crc32.cpp
     ${CMAKE_SOURCE_DIR}/firmware/loop/src/plan_source.cpp ${CMAKE_SOURCE_DIR}/firmware/loop/src/feeder.cpp
     ${CMAKE_SOURCE_DIR}/firmware/loop/src/tick_loop.cpp)
   target_include_directories(fuzz_cue PRIVATE ${CMAKE_SOURCE_DIR}/firmware/cue/include ${CMAKE_SOURCE_DIR}/firmware/loop/include)
-  target_link_libraries(fuzz_cue PRIVATE mien_engine mien_hal)
-  target_compile_options(fuzz_cue PRIVATE ${MIEN_WARNINGS} -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_cue PRIVATE mien_warnings mien_test_fatal_hook mien_engine mien_hal)
+  target_compile_options(fuzz_cue PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(fuzz_cue PRIVATE -fsanitize=fuzzer,address,undefined)
 endif()

@@ -63,7 +63,7 @@ TEST(Allocation, NoneAcrossTicksWithSpeech) {
   testing::sort_plan(plan);
   std::vector<LipSegment> speech;
   for (std::int32_t t = 0; t < 10000 * 256; t += 9 * 256)
-    speech.push_back({t, t + 9 * 256, static_cast<Viseme>((t / 2304) % kVisemeCount), false, 0});
+    speech.push_back({t, t + 9 * 256, static_cast<Viseme>(static_cast<std::size_t>(t / 2304) % kVisemeCount), false, 0});
   static Engine<> engine;  // init: the application hands static storage over
   ASSERT_EQ(engine.configure(EngineConfig::at_rate(100)), Status::ok);
   NullSink sink;

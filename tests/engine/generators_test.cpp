@@ -70,7 +70,8 @@ BlinkStats blink_stats(const std::vector<MovementSpec>& blinks, Tick span) {
   }
   std::vector<double> sorted = intervals;
   std::sort(sorted.begin(), sorted.end());
-  return {blinks.size() * 6000.0 / span, std::accumulate(intervals.begin(), intervals.end(), 0.0) / intervals.size(),
+  return {static_cast<double>(blinks.size()) * 6000.0 / span,
+          std::accumulate(intervals.begin(), intervals.end(), 0.0) / static_cast<double>(intervals.size()),
           sorted[sorted.size() / 2], gap};
 }
 
@@ -169,9 +170,13 @@ TEST(Generators, IdleMotionAndBlinksYieldToScriptedMovements) {
   ctx.scripted.push_back(testing::movement(Channel::manipulator, 30, 0.3, 0.1, 0.2, {{Param::orbicularis_oculi_palpebralis_l, 1}, {Param::orbicularis_oculi_palpebralis_r, 1}}));
   std::sort(ctx.scripted.begin(), ctx.scripted.end(), [](const auto& a, const auto& b) { return a.start < b.start; });
   const auto all = generate(ctx, 6000, 3);
-  for (const auto& m : all)
-    for (const auto& s : ctx.scripted)
-      if (m.channel == s.channel) EXPECT_TRUE(m.end <= s.start || m.start >= s.end) << "generated on " << index(m.channel) << " at " << m.start;
+  for (const auto& m : all) {
+    for (const auto& s : ctx.scripted) {
+      if (m.channel == s.channel) {
+        EXPECT_TRUE(m.end <= s.start || m.start >= s.end) << "generated on " << index(m.channel) << " at " << m.start;
+      }
+    }
+  }
   for (const auto& m : on(all, Channel::manipulator))
     EXPECT_TRUE(m.end + 30 <= 3000 || m.start >= 3030 + 30) << "a random blink within the refractory period of a scripted one";
   // And the engine takes the merged plan.

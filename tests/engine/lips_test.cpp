@@ -33,7 +33,7 @@ std::vector<LipSegment> random_utterances(std::uint64_t seed, int hz) {
       LipSegment s;
       s.start = t;
       // 30–250 ms, with sub-tick boundaries
-      s.end = t + static_cast<std::int32_t>((30 + rng.below(220)) * hz * 256 / 1000) + static_cast<std::int32_t>(rng.below(256));
+      s.end = t + static_cast<std::int32_t>((30 + rng.below(220)) * static_cast<std::uint32_t>(hz) * 256 / 1000) + static_cast<std::int32_t>(rng.below(256));
       s.viseme = i == 0 || i == n - 1 ? Viseme::sil : static_cast<Viseme>(rng.below(kVisemeCount));
       s.reduced = rng.below(5) == 0;
       s.utterance = u;

@@ -168,7 +168,7 @@ TEST_P(Figure7, SmileCombinesWithILikeItAndYieldsToV) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Generators, Figure7, ::testing::Values(false, true),
-                         [](const auto& info) { return info.param ? "GeneratorsOn" : "GeneratorsOff"; });
+                         [](const auto& generators) { return generators.param ? "GeneratorsOn" : "GeneratorsOff"; });
 
 }  // namespace
 }  // namespace mien

@@ -1,8 +1,7 @@
 # The simulator: rendering tests on image statistics, golden pixel hashes
 # (host and arm64 must match), the CLI (render/plot/play) and the benchmark.
 add_executable(mien_sim_golden golden_frames.cpp)
-target_link_libraries(mien_sim_golden PRIVATE mien_sim)
-target_compile_options(mien_sim_golden PRIVATE ${MIEN_WARNINGS})
+target_link_libraries(mien_sim_golden PRIVATE mien_warnings mien_sim)
 add_test(NAME sim.golden_pixels_match
          COMMAND bash ${CMAKE_SOURCE_DIR}/tests/golden/compare-output.sh ${CMAKE_CURRENT_SOURCE_DIR}/golden-hashes.txt
                  -- ${MIEN_EMULATOR} $<TARGET_FILE:mien_sim_golden>)
@@ -11,10 +10,7 @@ if(NOT MIEN_FULL_TESTS)
   return()
 endif()
 
-add_executable(mien_sim_tests render_test.cpp sim_sink_test.cpp plot_test.cpp ${CMAKE_SOURCE_DIR}/tests/engine/fatal_hook.cpp)
-target_link_libraries(mien_sim_tests PRIVATE mien_sim mien_hal_sim GTest::gtest_main)
-target_compile_options(mien_sim_tests PRIVATE ${MIEN_WARNINGS})
-gtest_discover_tests(mien_sim_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "sim.")
+mien_add_test(mien_sim_tests PREFIX "sim." SOURCES render_test.cpp sim_sink_test.cpp plot_test.cpp LIBS mien_sim mien_hal_sim)
 
 add_test(NAME sim.cli_render_plot_play
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_sim_cli.py --mien $<TARGET_FILE:mien>
@@ -22,7 +18,6 @@ add_test(NAME sim.cli_render_plot_play
 
 if(MIEN_BENCH)
   add_executable(mien_sim_bench sim_bench.cpp)
-  target_link_libraries(mien_sim_bench PRIVATE mien_sim)
-  target_compile_options(mien_sim_bench PRIVATE ${MIEN_WARNINGS})
+  target_link_libraries(mien_sim_bench PRIVATE mien_warnings mien_sim)
   add_test(NAME bench.sim_runs COMMAND mien_sim_bench 20 1 160 120)
 endif()

@@ -26,6 +26,7 @@
 #include "mien/engine/channel.hpp"
 #include "mien/engine/conflicts.hpp"
 #include "mien/engine/fixed.hpp"
+#include "mien/engine/frame.hpp"
 #include "mien/engine/lips.hpp"
 #include "mien/engine/observer.hpp"
 #include "mien/engine/params.hpp"
@@ -70,12 +71,6 @@ struct EngineConfig {
     }
     return c;
   }
-};
-
-// One output frame: all 40 parameters at one tick, Q14.
-struct Frame {
-  Tick tick = 0;
-  std::array<q14_storage, kParamCount> value{};
 };
 
 // A movement as the engine keeps it once admitted.

@@ -1,6 +1,6 @@
 // Where frames go: the renderer, a file, a HID device, an LED chain.
 #pragma once
-#include "mien/engine/engine.hpp"
+#include "mien/engine/frame.hpp"
 
 namespace mien::hal {
 

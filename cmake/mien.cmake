@@ -1,0 +1,87 @@
+# Build rules every mien target follows, as interface targets and helpers:
+#
+#   mien_warnings      warnings are errors in the project's own code. Every
+#                      library and executable links it (PRIVATE): the check at
+#                      the end of the top-level CMakeLists refuses one that
+#                      does not.
+#   mien_freestanding  the engine's rules: no exceptions, no RTTI, no guarded
+#                      statics, and no float promotion or conversion that could
+#                      pull floating point into the tick path (the Cortex-M4
+#                      test engine.m4_no_floating_point checks the result).
+#   mien_add_test()    a GoogleTest executable with its discovered tests (tests/).
+#   mien_check_targets() the check above.
+
+add_library(mien_warnings INTERFACE)
+target_compile_options(mien_warnings INTERFACE
+  $<$<COMPILE_LANGUAGE:C,CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wcast-align -Werror>
+  $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor -Wold-style-cast>)
+
+add_library(mien_freestanding INTERFACE)
+target_compile_options(mien_freestanding INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -fno-threadsafe-statics -Wdouble-promotion -Wfloat-conversion>)
+
+# Every target defined in DIR and below that builds code, as "name|dir" pairs.
+function(_mien_collect_targets dir out)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  set(found "")
+  foreach(t IN LISTS targets)
+    get_target_property(type ${t} TYPE)
+    if(type MATCHES "^(STATIC_LIBRARY|SHARED_LIBRARY|MODULE_LIBRARY|OBJECT_LIBRARY|EXECUTABLE)$")
+      list(APPEND found ${t})
+    endif()
+  endforeach()
+  foreach(d IN LISTS subdirs)
+    _mien_collect_targets(${d} sub)
+    list(APPEND found ${sub})
+  endforeach()
+  set(${out} ${found} PARENT_SCOPE)
+endfunction()
+
+# Fails the configure step for a target that builds code without mien_warnings.
+function(mien_check_targets)
+  _mien_collect_targets(${CMAKE_SOURCE_DIR} all)
+  set(missing "")
+  foreach(t IN LISTS all)
+    get_target_property(libs ${t} LINK_LIBRARIES)
+    if(NOT libs OR NOT "mien_warnings" IN_LIST libs)
+      list(APPEND missing ${t})
+    endif()
+  endforeach()
+  if(missing)
+    list(JOIN missing ", " names)
+    message(FATAL_ERROR "these targets do not link mien_warnings (add `target_link_libraries(<t> PRIVATE mien_warnings)`, "
+                        "or use mien_add_test() for a test): ${names}")
+  endif()
+endfunction()
+
+# mien_add_test(<target> PREFIX <area.> SOURCES <src>... [LIBS <lib>...]
+#               [INCLUDES <dir>...] [DEFINITIONS <def>...] [DISCOVERY_TIMEOUT <s>]
+#               [PROPERTIES <prop> <value>...])
+# A GoogleTest executable: warnings as errors, the test binaries' fatal hook
+# (mien_test_fatal_hook), gtest_main, and its tests discovered at test time
+# (PRE_TEST: a cross build runs them under the emulator, never at build time)
+# with their names prefixed by PREFIX.
+function(mien_add_test target)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "PREFIX;DISCOVERY_TIMEOUT" "SOURCES;LIBS;INCLUDES;DEFINITIONS;PROPERTIES")
+  if(arg_UNPARSED_ARGUMENTS OR NOT arg_SOURCES OR NOT arg_PREFIX)
+    message(FATAL_ERROR "mien_add_test(${target}): needs PREFIX and SOURCES; unexpected: ${arg_UNPARSED_ARGUMENTS}")
+  endif()
+  add_executable(${target} ${arg_SOURCES})
+  target_link_libraries(${target} PRIVATE mien_warnings mien_test_fatal_hook ${arg_LIBS} GTest::gtest_main)
+  if(arg_INCLUDES)
+    target_include_directories(${target} PRIVATE ${arg_INCLUDES})
+  endif()
+  if(arg_DEFINITIONS)
+    target_compile_definitions(${target} PRIVATE ${arg_DEFINITIONS})
+  endif()
+  if(NOT arg_DISCOVERY_TIMEOUT)
+    set(arg_DISCOVERY_TIMEOUT 60)  # seconds: discovery under qemu-aarch64 is slow
+  endif()
+  set(properties "")
+  if(arg_PROPERTIES)
+    set(properties PROPERTIES ${arg_PROPERTIES})
+  endif()
+  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST TEST_PREFIX "${arg_PREFIX}"
+                       DISCOVERY_TIMEOUT ${arg_DISCOVERY_TIMEOUT} ${properties})
+endfunction()
