@@ -1,0 +1,35 @@
+# The soak test (docs/reliability.md, "Soak"): mien_soak plays generated
+# scripts of all six channels through one engine and checks every tick;
+# soak.short runs two simulated minutes, scripts/soak the hour.
+add_library(mien_soak_lib STATIC invariants.cpp script_generator.cpp soak_runner.cpp tick_recorder.cpp)
+target_include_directories(mien_soak_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mien_soak_lib PUBLIC mien_frontend)
+target_compile_options(mien_soak_lib PRIVATE ${MIEN_WARNINGS})
+
+# heap_probe.cpp replaces the global operator new: in the executable only.
+add_executable(mien_soak soak_main.cpp heap_probe.cpp ../engine/fatal_hook.cpp)
+target_link_libraries(mien_soak PRIVATE mien_soak_lib)
+target_compile_options(mien_soak PRIVATE ${MIEN_WARNINGS})
+
+add_executable(mien_soak_tests invariants_test.cpp script_generator_test.cpp signed_combination_test.cpp heap_probe.cpp ../engine/fatal_hook.cpp)
+target_link_libraries(mien_soak_tests PRIVATE mien_soak_lib GTest::gtest_main)
+target_compile_options(mien_soak_tests PRIVATE ${MIEN_WARNINGS})
+target_compile_definitions(mien_soak_tests PRIVATE MIEN_SOAK_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
+gtest_discover_tests(mien_soak_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "soak.")
+
+# Two simulated minutes (a few seconds); the time ratio is generous: two
+# tenths of 12 s of different random content on a shared machine.
+add_test(NAME soak.short
+         COMMAND mien_soak 2 --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR}/out/short --time-ratio 3)
+add_test(NAME soak.short_other_priority
+         COMMAND mien_soak 1 --seed 7 --out ${CMAKE_CURRENT_BINARY_DIR}/out/short7 --time-ratio 3)
+
+# The heap and time checks can fail: a leak of 4 KiB a chunk and ticks that
+# get slower must each be reported (the exit status is 1 either way; the
+# message says which check caught it).
+add_test(NAME soak.detects_heap_growth
+         COMMAND mien_soak 6 --seed 2 --out ${CMAKE_CURRENT_BINARY_DIR}/out/leak --inject-leak 4096)
+set_tests_properties(soak.detects_heap_growth PROPERTIES PASS_REGULAR_EXPRESSION "FAILED seed 2: the heap grew by")
+add_test(NAME soak.detects_slower_ticks
+         COMMAND mien_soak 1 --seed 2 --out ${CMAKE_CURRENT_BINARY_DIR}/out/slow --inject-slowdown)
+set_tests_properties(soak.detects_slower_ticks PROPERTIES PASS_REGULAR_EXPRESSION "FAILED seed 2: time per tick grew")

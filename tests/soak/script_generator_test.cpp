@@ -1,0 +1,62 @@
+// The soak's script generator: repeatable from its seed, and what it writes
+// is a valid script the front-end accepts (docs/markup.md).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "mien/frontend/session.hpp"
+#include "script_generator.hpp"
+
+namespace mien::soak {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(ScriptGenerator, SameSeedAndIndexSameChunk) {
+  const ScriptGenerator a(5, {}), b(5, {});
+  EXPECT_EQ(a.chunk(3, "x").script, b.chunk(3, "x").script);
+  EXPECT_NE(a.chunk(3, "x").script, a.chunk(4, "x").script);
+  EXPECT_NE(a.chunk(3, "x").script, ScriptGenerator(6, {}).chunk(3, "x").script);
+}
+
+TEST(ScriptGenerator, UsesEveryChannelAndSpeechRoute) {
+  const ScriptGenerator g(1, {});
+  std::string all;
+  for (std::size_t i = 0; i < 4; ++i) all += g.chunk(i, "x").script;
+  for (const char* tag : {"<EMOTIONDISPLAY", "<BLINK", "<CONVSIGNAL", "<GAZE", "<HEAD type=", "<HEAD time=",
+                          "phones=", "textgrid=", "channel=\"speech\"", "channel=\"manipulator\"",
+                          "random_blinks=\"on\""})
+    EXPECT_NE(all.find(tag), std::string::npos) << tag;
+}
+
+TEST(ScriptGenerator, PriorityFromTheSeed) {
+  EXPECT_EQ(ScriptGenerator(8, {}).priority(), kDefaultPriority);
+  bool other = false;
+  for (std::uint64_t s = 1; s < 4; ++s) other = other || ScriptGenerator(s, {}).priority() != kDefaultPriority;
+  EXPECT_TRUE(other);
+}
+
+TEST(ScriptGenerator, ChunksAreValidScripts) {
+  const fs::path dir = fs::path(MIEN_SOAK_OUT) / "generator_test";
+  fs::create_directories(dir);
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    const ScriptGenerator g(seed, {});
+    for (std::size_t i = 0; i < 3; ++i) {
+      const std::string stem = "s" + std::to_string(seed) + "c" + std::to_string(i);
+      const GeneratedChunk c = g.chunk(i, stem);
+      for (const GeneratedFile& f : c.files) std::ofstream(dir / f.name) << f.content;
+      const fs::path script = dir / (stem + ".xml");
+      std::ofstream(script) << c.script;
+      frontend::LoadedScript loaded;
+      std::ostringstream err;
+      ASSERT_EQ(frontend::load_for_run(script.string(), {}, loaded, err), frontend::kExitOk) << err.str();
+      EXPECT_EQ(loaded.script.last_tick, 3000) << stem;
+      EXPECT_FALSE(loaded.script.segments.empty()) << stem;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mien::soak
