@@ -349,9 +349,13 @@ Status EngineCore::step() {
   if (!emits) return Status::ok;
 
   // 2. Emit tick k = h − L: aF = 0 where blocked, else min(F, Ψ←, Ψ→);
-  // then the max over channels (largest magnitude for signed parameters,
-  // the higher-priority channel winning a tie). Ψ is computed only where a
-  // block is near (recent_ / pending_ masks); everywhere else aF = F.
+  // then the max over channels; a signed parameter is the largest positive
+  // value plus the most negative one (the largest magnitude where the
+  // channels agree in sign; where they disagree they offset each other, so
+  // the output stays continuous: picking the larger magnitude jumped from
+  // +a to −a when two opposite curves crossed, docs/reliability.md "Soak").
+  // Ψ is computed only where a block is near (recent_ / pending_ masks);
+  // everywhere else aF = F.
   const Tick k = h - lookahead_;
   const LookaheadEntry& at_k = lookahead_at(k);
   const std::size_t speech = index(Channel::speech);
@@ -363,7 +367,8 @@ Status EngineCore::step() {
     live |= 1u << speech;
   }
   if (observer_ != nullptr) observer_->on_channel_values(k, vals, live);
-  std::array<q14_storage, kParamCount> out{};
+  std::array<q14_storage, kParamCount> out{};                     // max(0, max over channels)
+  std::array<q14_storage, kParamCount - kMuscleParamCount> low{};  // signed: min(0, min over channels)
   for (const Channel ch : config_.priority) {
     const std::size_t c = index(ch);
     q14_storage* v = vals[c].data();
@@ -399,16 +404,19 @@ Status EngineCore::step() {
       }
       if (magnitude(v[p]) > psi) v[p] = narrow(v[p] < 0 ? -psi : psi);
     }
-    // Muscles are never negative, so "largest magnitude" is their max: the
-    // first 32 parameters are all muscles (a plain max, 4 SSE2 instructions);
-    // the last 8 hold the signed ones.
-    static_assert(kMuscleParamCount >= 32);
-    for (std::size_t p = 0; p < 32; ++p) out[p] = v[p] > out[p] ? v[p] : out[p];
-    for (std::size_t p = 32; p < kParamCount; ++p) out[p] = magnitude(v[p]) > magnitude(out[p]) ? v[p] : out[p];
+    // A plain max for all 40 (SSE2 in blocks of 8); the signed parameters'
+    // negative side apart.
+    for (std::size_t p = 0; p < kParamCount; ++p) out[p] = v[p] > out[p] ? v[p] : out[p];
+    for (std::size_t p = kMuscleParamCount; p < kParamCount; ++p) {
+      q14_storage& l = low[p - kMuscleParamCount];
+      l = v[p] < l ? v[p] : l;
+    }
   }
   Frame frame;
   frame.tick = k;
-  for (std::size_t p = 0; p < kParamCount; ++p) frame.value[p] = narrow(clamp_param(p, out[p]));
+  for (std::size_t p = 0; p < kMuscleParamCount; ++p) frame.value[p] = narrow(clamp_param(p, out[p]));
+  for (std::size_t p = kMuscleParamCount; p < kParamCount; ++p)
+    frame.value[p] = narrow(clamp_param(p, out[p] + low[p - kMuscleParamCount]));
   if (observer_ != nullptr) observer_->on_emit(k, vals, live, frame);
   if (!frames_->push(frame)) mien_fatal("frame ring full after the check in step()");
   retire(k + 1);

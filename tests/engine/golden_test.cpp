@@ -167,7 +167,10 @@ TEST(Golden, LeftRightConflictsHoldOnTheSameSide) {
   EXPECT_EQ(run.frames[700].value[index(P::zygomatic_major_r)], 0);
 }
 
-TEST(Golden, SignedParametersTakeTheLargestMagnitude) {
+// Signed parameters: the largest positive plus the most negative channel
+// value (continuous where channels disagree in sign; the soak's first
+// finding, docs/reliability.md "Soak").
+TEST(Golden, SignedParametersAddTheirPositiveAndNegativeSides) {
   const std::vector<MovementSpec> plan = {
       movement(C::head, 0, 6, 1, 1, {{P::head_yaw, -0.8}, {P::head_pitch, 0.2}}),
       movement(C::head, 3, 4, 1, 1, {{P::head_yaw, 0.9}, {P::head_pitch, -0.3}}),  // a rise of 1.7
@@ -175,7 +178,8 @@ TEST(Golden, SignedParametersTakeTheLargestMagnitude) {
       movement(C::conversational, 1, 2, 0.2, 0.2, {{P::head_pitch, -0.25}})};
   EXPECT_MATCHES_REFERENCE(kConfig, plan);
   const auto run = testing::run_engine(kConfig, plan);
-  EXPECT_NEAR(run.frames[200].value[index(P::head_yaw)] / 16384.0, -0.8, 1e-3);  // |−0.8| beats 0.3
+  EXPECT_NEAR(run.frames[200].value[index(P::head_yaw)] / 16384.0, -0.8 + 0.3, 1e-3);  // head −0.8, gaze +0.3
+  EXPECT_NEAR(run.frames[200].value[index(P::eye_yaw)] / 16384.0, 0.4, 1e-3);        // one channel: its value
 }
 
 TEST(Golden, PerParameterDminOverridesAndZeroDmin) {

@@ -111,7 +111,7 @@ Frames run(const EngineConfig& config, const std::vector<MovementSpec>& plan, Ti
   for (Tick k = 0; k <= last_tick; ++k) {
     const double t = k / hz;
     for (std::size_t p = 0; p < kParamCount; ++p) {
-      double best = 0;
+      double highest = 0, lowest = 0;
       for (std::size_t r = 0; r < kChannelCount; ++r) {
         const std::size_t c = index(config.priority[r]);
         double a = 0;
@@ -132,9 +132,10 @@ Frames run(const EngineConfig& config, const std::vector<MovementSpec>& plan, Ti
           const double v = curve[static_cast<std::size_t>(k)][c][p];
           a = v < 0 ? -std::min(-v, psi) : std::min(v, psi);
         }
-        if (std::fabs(a) > std::fabs(best)) best = a;
+        highest = std::max(highest, a);  // signed: the largest positive plus the most negative value
+        lowest = std::min(lowest, a);
       }
-      out.value[static_cast<std::size_t>(k)][p] = best;
+      out.value[static_cast<std::size_t>(k)][p] = is_signed(p) ? highest + lowest : highest;
     }
   }
   return out;
