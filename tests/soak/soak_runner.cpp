@@ -356,6 +356,7 @@ class Soak {
                       std::to_string(ring_checker_.popped_count()) + " popped, " +
                       std::to_string(source_.last_tick() + 1) + " in the plan");
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    source_.checked_up_to(std::numeric_limits<Tick>::max());  // every chunk passed: its files go
     return summarise(wall);
   }
 
