@@ -368,7 +368,10 @@ Status EngineCore::step() {
   }
   if (observer_ != nullptr) observer_->on_channel_values(k, vals, live);
   std::array<q14_storage, kParamCount> out{};                     // max(0, max over channels)
-  std::array<q14_storage, kParamCount - kMuscleParamCount> low{};  // signed: min(0, min over channels)
+  // min(0, min over channels) of the last 8 parameters: the 5 signed ones
+  // and 3 muscles (>= 0: their low stays 0), one SSE2 block like each 8 of out.
+  std::array<q14_storage, 8> low{};
+  static_assert(kParamCount - 8 <= kMuscleParamCount);
   for (const Channel ch : config_.priority) {
     const std::size_t c = index(ch);
     q14_storage* v = vals[c].data();
@@ -404,19 +407,15 @@ Status EngineCore::step() {
       }
       if (magnitude(v[p]) > psi) v[p] = narrow(v[p] < 0 ? -psi : psi);
     }
-    // A plain max for all 40 (SSE2 in blocks of 8); the signed parameters'
-    // negative side apart.
+    // A plain max for all 40 and a min for the last 8 (SSE2, blocks of 8).
     for (std::size_t p = 0; p < kParamCount; ++p) out[p] = v[p] > out[p] ? v[p] : out[p];
-    for (std::size_t p = kMuscleParamCount; p < kParamCount; ++p) {
-      q14_storage& l = low[p - kMuscleParamCount];
-      l = v[p] < l ? v[p] : l;
-    }
+    for (std::size_t i = 0; i < 8; ++i) low[i] = v[kParamCount - 8 + i] < low[i] ? v[kParamCount - 8 + i] : low[i];
   }
   Frame frame;
   frame.tick = k;
-  for (std::size_t p = 0; p < kMuscleParamCount; ++p) frame.value[p] = narrow(clamp_param(p, out[p]));
-  for (std::size_t p = kMuscleParamCount; p < kParamCount; ++p)
-    frame.value[p] = narrow(clamp_param(p, out[p] + low[p - kMuscleParamCount]));
+  for (std::size_t p = 0; p < kParamCount - 8; ++p) frame.value[p] = narrow(clamp_param(p, out[p]));
+  for (std::size_t p = kParamCount - 8; p < kParamCount; ++p)
+    frame.value[p] = narrow(clamp_param(p, out[p] + low[p - (kParamCount - 8)]));
   if (observer_ != nullptr) observer_->on_emit(k, vals, live, frame);
   if (!frames_->push(frame)) mien_fatal("frame ring full after the check in step()");
   retire(k + 1);
