@@ -11,7 +11,7 @@ add_executable(mien_soak soak_main.cpp heap_probe.cpp ../engine/fatal_hook.cpp)
 target_link_libraries(mien_soak PRIVATE mien_soak_lib)
 target_compile_options(mien_soak PRIVATE ${MIEN_WARNINGS})
 
-add_executable(mien_soak_tests invariants_test.cpp script_generator_test.cpp signed_combination_test.cpp heap_probe.cpp ../engine/fatal_hook.cpp)
+add_executable(mien_soak_tests invariants_test.cpp script_generator_test.cpp signed_combination_test.cpp open_findings_test.cpp heap_probe.cpp ../engine/fatal_hook.cpp)
 target_link_libraries(mien_soak_tests PRIVATE mien_soak_lib GTest::gtest_main)
 target_compile_options(mien_soak_tests PRIVATE ${MIEN_WARNINGS})
 target_compile_definitions(mien_soak_tests PRIVATE MIEN_SOAK_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")

@@ -412,7 +412,9 @@ class Soak {
 
   int fail_at(Tick k, const std::string& why) {
     const ChunkInfo* c = source_.chunk_at(k);
-    err_ << "soak: FAILED seed " << options_.seed << " tick " << k;
+    err_ << "soak: FAILED ";
+    if (options_.replay.empty()) err_ << "seed " << options_.seed << ' ';
+    err_ << "tick " << k;
     if (c != nullptr) {
       char t[64];
       std::snprintf(t, sizeof t, "%.2f", static_cast<double>(k - c->offset) / kHz);

@@ -1,0 +1,47 @@
+// Soak findings not fixed yet (docs/reliability.md, "Soak"): each test
+// reproduces one and is disabled until it is fixed; run them with
+// --gtest_also_run_disabled_tests.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "invariants.hpp"
+#include "mien/frontend/script.hpp"
+#include "mien/frontend/session.hpp"
+#include "mien/frontend/speech_plan.hpp"
+#include "mien/hal/frame_sink.hpp"
+
+namespace mien::soak {
+namespace {
+
+class CollectSink final : public hal::FrameSink {
+ public:
+  bool write(const Frame& f) override {
+    frames.push_back(f);
+    return true;
+  }
+  std::vector<Frame> frames;
+};
+
+// Seed 4, chunk 66 (found with --espeak; the utterance is phones=): an
+// utterance at time 0 that opens with a bilabial. Its 0.1 s lead-in silence
+// goes before time 0 and is cut there, so the lips cannot ramp from rest:
+// tick 0 is already 0.055 and the pressor rises 0.2065 in one tick.
+TEST(OpenFindings, DISABLED_UtteranceAtTimeZeroRampsFromRest) {
+  auto parsed = frontend::parse_script("t.xml", R"(<CONFIG random_blinks="off" idle_motion="off" auto_signals="off"/>
+<PHONEME time="0" phones="p:87 h:155 3::235 aI:248"/>)");
+  ASSERT_TRUE(parsed.errors.empty());
+  frontend::SpeechResult speech;
+  ASSERT_TRUE(frontend::resolve_speech(parsed.script, {}, speech).empty());
+  CollectSink sink;
+  ASSERT_EQ(frontend::play(parsed.script, sink).status, Status::ok);
+  const std::size_t p = index(Param::orbicularis_oris_pressor);
+  double worst = std::fabs(sink.frames.at(0).value[p] / 16384.0);  // from rest
+  for (std::size_t k = 1; k < sink.frames.size(); ++k)
+    worst = std::max(worst, std::fabs(sink.frames[k].value[p] - sink.frames[k - 1].value[p]) / 16384.0);
+  EXPECT_LE(worst, kLipStepPerTick);
+}
+
+}  // namespace
+}  // namespace mien::soak
