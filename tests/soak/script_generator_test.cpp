@@ -31,6 +31,28 @@ TEST(ScriptGenerator, UsesEveryChannelAndSpeechRoute) {
     EXPECT_NE(all.find(tag), std::string::npos) << tag;
 }
 
+TEST(ScriptGenerator, EspeakOnlyWhenAsked) {
+  GeneratorOptions with;
+  with.espeak = true;
+  std::string on, off;
+  for (std::size_t i = 0; i < 4; ++i) {
+    on += ScriptGenerator(1, with).chunk(i, "x").script;
+    off += ScriptGenerator(1, {}).chunk(i, "x").script;
+  }
+  EXPECT_NE(on.find(" text=\""), std::string::npos);
+  EXPECT_EQ(off.find(" text=\""), std::string::npos);
+}
+
+TEST(ScriptGenerator, SpeechStartsAfterTheLeadIn) {
+  // An utterance before 0.1 s pops the lips (open finding, docs/reliability.md).
+  for (std::uint64_t seed = 1; seed < 40; ++seed) {
+    const std::string s = ScriptGenerator(seed, {}).chunk(0, "x").script;
+    const auto at = s.find("<PHONEME time=\"");
+    ASSERT_NE(at, std::string::npos);
+    EXPECT_GE(std::stod(s.substr(at + 15)), 0.1) << seed;
+  }
+}
+
 TEST(ScriptGenerator, PriorityFromTheSeed) {
   EXPECT_EQ(ScriptGenerator(8, {}).priority(), kDefaultPriority);
   bool other = false;
