@@ -246,10 +246,13 @@ class ChunkSource final : public firmware::PlanSource {
   std::uint64_t movement_count_ = 0, segment_count_ = 0, warnings_ = 0;
 };
 
-// Busy work the optimiser keeps (--inject-slowdown).
-void spin(Tick n) {
-  volatile std::uint32_t x = 0;
-  for (Tick i = 0; i < n; ++i) x = x + 1;
+// --inject-slowdown: the step that began at t0 takes 1 + k/1000 times as
+// long at tick k (7× after a simulated minute, whatever the build's speed).
+void slow_down(std::chrono::steady_clock::time_point t0, Tick k) {
+  const auto took = std::chrono::steady_clock::now() - t0;
+  const auto until = t0 + took * (1 + k / 1000);
+  while (std::chrono::steady_clock::now() < until) {
+  }
 }
 
 double median(std::vector<std::uint32_t> v) {
@@ -324,7 +327,7 @@ class Soak {
       const std::uint64_t allocations_before = allocations();
       const auto t0 = std::chrono::steady_clock::now();
       const Status s = engine->step();
-      if (options_.inject_slowdown) spin(ticks_);  // ~0.3 ns an iteration: +2 µs after a minute
+      if (options_.inject_slowdown) slow_down(t0, ticks_);
       const auto t1 = std::chrono::steady_clock::now();
       const std::uint64_t allocated = allocations() - allocations_before;
       ++steps_;
