@@ -246,11 +246,10 @@ class ChunkSource final : public firmware::PlanSource {
   std::uint64_t movement_count_ = 0, segment_count_ = 0, warnings_ = 0;
 };
 
-// --inject-slowdown: the step that began at t0 takes 1 + k/1000 times as
-// long at tick k (7× after a simulated minute, whatever the build's speed).
-void slow_down(std::chrono::steady_clock::time_point t0, Tick k) {
-  const auto took = std::chrono::steady_clock::now() - t0;
-  const auto until = t0 + took * (1 + k / 1000);
+// --inject-slowdown: the step at tick k takes 20·k ns longer (+120 µs after
+// a simulated minute: several times any build's own step time).
+void slow_down(Tick k) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::nanoseconds(20 * static_cast<std::int64_t>(k));
   while (std::chrono::steady_clock::now() < until) {
   }
 }
@@ -327,7 +326,7 @@ class Soak {
       const std::uint64_t allocations_before = allocations();
       const auto t0 = std::chrono::steady_clock::now();
       const Status s = engine->step();
-      if (options_.inject_slowdown) slow_down(t0, ticks_);
+      if (options_.inject_slowdown) slow_down(ticks_);
       const auto t1 = std::chrono::steady_clock::now();
       const std::uint64_t allocated = allocations() - allocations_before;
       ++steps_;
