@@ -83,6 +83,7 @@ add_subdirectory(hal)    # hardware outputs: HID protocol, emulators, servo and 
 add_subdirectory(board)  # board files and the hardware commands
 
 add_subdirectory(loop)
+add_subdirectory(soak)   # the soak hour (scripts/soak) and its short version
 
 mien_add_test(mien_lipsync_tests PREFIX "lipsync." SOURCES lipsync/corpus_test.cpp LIBS mien_frontend INCLUDES engine
   DEFINITIONS MIEN_LIPSYNC_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/lipsync/corpus.txt" MIEN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
