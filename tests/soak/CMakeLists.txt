@@ -3,19 +3,15 @@
 # soak.short runs two simulated minutes, scripts/soak the hour.
 add_library(mien_soak_lib STATIC invariants.cpp script_generator.cpp soak_runner.cpp tick_recorder.cpp)
 target_include_directories(mien_soak_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mien_soak_lib PUBLIC mien_frontend)
-target_compile_options(mien_soak_lib PRIVATE ${MIEN_WARNINGS})
+target_link_libraries(mien_soak_lib PUBLIC mien_frontend PRIVATE mien_warnings)
 
 # heap_probe.cpp replaces the global operator new: in the executable only.
-add_executable(mien_soak soak_main.cpp heap_probe.cpp ../engine/fatal_hook.cpp)
-target_link_libraries(mien_soak PRIVATE mien_soak_lib)
-target_compile_options(mien_soak PRIVATE ${MIEN_WARNINGS})
+add_executable(mien_soak soak_main.cpp heap_probe.cpp)
+target_link_libraries(mien_soak PRIVATE mien_warnings mien_test_fatal_hook mien_soak_lib)
 
-add_executable(mien_soak_tests invariants_test.cpp script_generator_test.cpp signed_combination_test.cpp open_findings_test.cpp heap_probe.cpp ../engine/fatal_hook.cpp)
-target_link_libraries(mien_soak_tests PRIVATE mien_soak_lib GTest::gtest_main)
-target_compile_options(mien_soak_tests PRIVATE ${MIEN_WARNINGS})
-target_compile_definitions(mien_soak_tests PRIVATE MIEN_SOAK_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
-gtest_discover_tests(mien_soak_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "soak.")
+mien_add_test(mien_soak_tests PREFIX "soak."
+  SOURCES invariants_test.cpp script_generator_test.cpp signed_combination_test.cpp open_findings_test.cpp heap_probe.cpp
+  LIBS mien_soak_lib DEFINITIONS MIEN_SOAK_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
 
 # Two simulated minutes (a few seconds); the time ratio is generous: two
 # tenths of 12 s of different random content on a shared machine.
