@@ -80,7 +80,16 @@ class Reader {
   template <typename T>
   bool integer(const toml::node& n, const char* key, std::int64_t lo, std::int64_t hi, T& out) {
     if (!n.is_integer()) {
-      error(n.source(), std::string(key) + " must be an integer, not " + type_name(n));
+      std::string hint;
+      const std::string_view name(key);
+      if (n.is_floating_point() && name.size() > 3 && name.substr(name.size() - 3) == "_us" &&
+          std::isfinite(n.as_floating_point()->get()) && n.as_floating_point()->get() * 1000 >= static_cast<double>(lo) &&
+          n.as_floating_point()->get() * 1000 <= static_cast<double>(hi))
+        hint = "; pulses are whole microseconds: did you mean " +
+               std::to_string(std::llround(n.as_floating_point()->get() * 1000)) + "?";
+      else if (n.is_floating_point() || n.is_string())
+        hint = "; write a whole number without quotes or a point";
+      error(n.source(), std::string(key) + " must be an integer, not " + type_name(n) + hint);
       return false;
     }
     const std::int64_t v = n.as_integer()->get();
@@ -172,7 +181,8 @@ void read_source(Reader& r, const toml::node& n, std::vector<Source>& out) {
          const auto names = param_names();
          const auto it = std::find(names.begin(), names.end(), name);
          if (it == names.end()) {
-           r.error(v.source(), "unknown parameter '" + name + "'" + did_you_mean(name, names));
+           r.error(v.source(), "unknown parameter '" + name + "'" + did_you_mean(name, names) +
+                                   "; parameters are the 40 columns of `mien frames` (masseter opens the jaw)");
            return;
          }
          s.param = static_cast<std::size_t>(it - names.begin());
@@ -322,6 +332,30 @@ const toml::table* as_table(Reader& r, const toml::node& v, const char* name) {
   return nullptr;
 }
 
+// What to change for the syntax errors a hand-edited board file has most:
+// a key written twice, quotes from a word processor, a UTF-16 or binary file.
+std::string parse_error_hint(const std::string& text, const toml::parse_error& e) {
+  const std::string_view what = e.description();
+  if (what.find("cannot redefine existing table") != std::string_view::npos)
+    return "; each [[servo]] is written with double brackets, and a [table] appears once";
+  if (what.find("cannot redefine existing") != std::string_view::npos)
+    return "; this key is set twice in its table: keep one";
+  // The line of the error: a typographic quote there is the likely cause.
+  std::size_t start = 0;
+  for (std::size_t line = 1; line < e.source().begin.line && start != std::string::npos; ++line) {
+    start = text.find('\n', start);
+    if (start != std::string::npos) ++start;
+  }
+  if (start != std::string::npos) {
+    const std::string_view line = std::string_view(text).substr(start, text.find('\n', start) - start);
+    for (const char* q : {"\xE2\x80\x9C", "\xE2\x80\x9D", "\xE2\x80\x98", "\xE2\x80\x99", "\xE2\x80\x9E", "\xC2\xAB", "\xC2\xBB"})
+      if (line.find(q) != std::string_view::npos)
+        return std::string("; ") + q + " is a typographic quote: write strings in straight quotes, name = \"jaw\"";
+  }
+  if (text.find('\0') != std::string::npos) return "; this is not a text file (a board file is TOML text)";
+  return "";
+}
+
 }  // namespace
 
 const char* transport_name(Transport t) {
@@ -335,10 +369,16 @@ std::vector<BoardDiagnostic> parse_board(const std::string& path, const std::str
   config = BoardConfig{};
   config.path = path;
   toml::table root;
+  // UTF-16: a byte-order mark, or ASCII with a NUL beside each character.
+  if (text.compare(0, 2, "\xFF\xFE") == 0 || text.compare(0, 2, "\xFE\xFF") == 0 ||
+      (text.size() >= 4 && (text[0] == '\0') != (text[1] == '\0') && (text[2] == '\0') != (text[3] == '\0'))) {
+    r.error(toml::source_region{}, "this board file is UTF-16; save it as UTF-8 (TOML files are UTF-8)");
+    return r.errors;
+  }
   try {
     root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
-    r.error(e.source(), std::string(e.description()));
+    r.error(e.source(), std::string(e.description()) + parse_error_hint(text, e));
     return r.errors;
   }
   const toml::node* servo_node = nullptr;

@@ -1,5 +1,6 @@
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,13 @@ Result<std::vector<Segment>> parse_phones(std::string_view text) {
     if (ms <= 0.0) {
       return error_at(text, dur_offset,
                       "duration must be > 0 ms, got '" + std::string(dur) + "'");
+    }
+    if (ms < 1.0) {  // seconds where milliseconds go: no phone is shorter than 1 ms
+      char meant[32];
+      std::snprintf(meant, sizeof meant, "%g", ms * 1000.0);
+      return error_at(text, dur_offset,
+                      "durations are in milliseconds, and " + std::string(dur) + " ms is shorter than any sound: did you mean '" +
+                          std::string(name) + ":" + meant + "'?");
     }
     // Strip leading stress marks.
     std::size_t stress = 0;

@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <utility>
 
@@ -165,6 +166,8 @@ class JsonReader {
       skip_space();
       if (i_ < s_.size() && s_[i_] == ',') {
         ++i_;
+        skip_space();
+        if (i_ < s_.size() && s_[i_] == ']') return err(pos(), "a comma before ']': remove the last comma (JSON has none there)");
         continue;
       }
       if (i_ < s_.size() && s_[i_] == ']') {
@@ -188,8 +191,10 @@ class JsonReader {
     while (true) {
       skip_space();
       if (i_ >= s_.size() || s_[i_] != '"') return err(pos(), "expected a quoted member name in an object");
+      const Pos key_at = pos();
       Result<std::string> key = string();
       if (!key) return key.error();
+      if (v.member(*key) != nullptr) return err(key_at, "\"" + *key + "\" appears twice in this object; keep one");
       skip_space();
       if (i_ >= s_.size() || s_[i_] != ':') return err(pos(), "expected ':' after the member name");
       ++i_;
@@ -243,6 +248,15 @@ Result<std::vector<Segment>> to_segments(const std::vector<Cue>& cues, Pos end_o
   double prev_end = cues.front().start;
   for (const Cue& c : cues) {
     constexpr double kEps = 1e-9;
+    // A mouth shape is a sound's: held for seconds only at rest (X).
+    constexpr double kLongestShape = 10;  // s
+    if (c.viseme != Viseme::sil && c.end - c.start > kLongestShape) {
+      char message[160];
+      std::snprintf(message, sizeof message,
+                    " cue lasts %g s; cue times are in seconds: if these are milliseconds, did you mean %g to %g?",
+                    c.end - c.start, c.start / 1000, c.end / 1000);
+      return err(c.at, "this " + c.shape + message);
+    }
     if (c.start < 0) return err(c.at, "a cue starts before 0 s");
     if (c.end < c.start) return err(c.at, "this cue ends before it starts");
     if (c.start < prev_end - kEps) return err(c.at, "this cue starts before the previous one ends");
@@ -275,7 +289,8 @@ Result<std::vector<Segment>> parse_json(std::string_view text) {
     const Json* value = c.member("value");
     for (const auto& [name, member] : {std::pair{"start", start}, std::pair{"end", end}}) {
       if (member == nullptr) return err(c.at, std::string("this mouth cue has no \"") + name + "\"");
-      if (member->kind != Json::Kind::number) return err(member->at, std::string("\"") + name + "\" must be seconds");
+      if (member->kind != Json::Kind::number)
+        return err(member->at, std::string("\"") + name + "\" must be a number of seconds, without quotes");
     }
     if (value == nullptr) return err(c.at, "this mouth cue has no \"value\"");
     if (value->kind != Json::Kind::string) return err(value->at, "\"value\" must be a shape letter such as \"A\"");

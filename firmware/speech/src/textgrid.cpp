@@ -175,7 +175,8 @@ class Reader {
     if (at != nullptr) *at = *r;
     double v = 0.0;
     if (r->kind != Tok::word || !parse_number(r->text, v)) {
-      return err(*r, std::string("malformed number for ") + what + ": '" + r->text + "'");
+      return err(*r, std::string("malformed number for ") + what + ": '" + r->text + "'" +
+                         (r->text.find(',') != std::string::npos ? "; the decimal separator is a point" : ""));
     }
     return v;
   }
@@ -267,6 +268,8 @@ std::string from_utf16(std::string_view s, bool big_endian) {
 }
 
 Result<TextGridPhones> parse_utf8(std::string_view text, const TextGridOptions& options) {
+  if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
+    return err(1, "the TextGrid is empty; export the alignment again (Praat: Save as text file)", 1);
   Reader rd(text);
   // Header: File type = "ooTextFile", Object class = "TextGrid".
   Result<Token> ft = rd.value("File type");
@@ -332,6 +335,14 @@ Result<TextGridPhones> parse_utf8(std::string_view text, const TextGridOptions& 
           iv.xmax = *b;
           iv.text = t->text;
           iv.text_at = *t;
+          // Every interval tier, not only the phones: the words drive the
+          // conversational signals, and a reversed word is a broken file too.
+          if (iv.xmax < iv.xmin)
+            return err(iv.at, "interval ends (xmax = " + std::to_string(iv.xmax) + ") before it starts (xmin = " +
+                                  std::to_string(iv.xmin) + "); swap them");
+          if (!tier.intervals.empty() && iv.xmin < tier.intervals.back().xmax - 1e-9)
+            return err(iv.at, "interval starts at " + std::to_string(iv.xmin) + ", before the previous one ends (" +
+                                  std::to_string(tier.intervals.back().xmax) + "); intervals of a tier follow each other");
           tier.intervals.push_back(std::move(iv));
         }
       } else if (cls->text == "TextTier") {
@@ -348,6 +359,14 @@ Result<TextGridPhones> parse_utf8(std::string_view text, const TextGridOptions& 
     }
   } else if (tiers_flag->text != "<absent>") {
     return err(*tiers_flag, "expected <exists> or <absent>, got '" + tiers_flag->text + "'");
+  }
+  // Anything after the last tier means a "size =" count smaller than what
+  // the file lists (the rest would be dropped without a word).
+  if (Result<Token> rest = rd.lexer().next(); !rest) {
+    return rest.error();
+  } else if (rest->kind != Tok::end) {
+    return err(*rest, "more in the file after the last tier: a \"size =\" (of the tiers or of a tier's intervals) "
+                      "is smaller than what the file lists; correct the count");
   }
 
   // The phone tier: the one asked for, else "phones", else one whose name contains "phone".
@@ -466,6 +485,11 @@ Result<TextGridPhones> parse_textgrid(std::string_view text, const TextGridOptio
       const std::string utf8 = from_utf16(text, b0 == 0xFE);
       return parse_utf8(utf8, options);
     }
+  }
+  // ASCII as UTF-16 without a byte-order mark: a NUL beside each character.
+  if (text.size() >= 4 && (text[0] == '\0') != (text[1] == '\0') && (text[2] == '\0') != (text[3] == '\0')) {
+    return err(1, "this TextGrid is UTF-16 without a byte-order mark; save it as UTF-8, or as UTF-16 with a BOM "
+                  "(as Praat does)", 1);
   }
   if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
       static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF) {

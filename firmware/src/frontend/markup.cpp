@@ -8,6 +8,8 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <optional>
+#include <string_view>
 
 #include <pugixml.hpp>
 
@@ -80,19 +82,93 @@ std::vector<Element> collect_elements(const pugi::xml_document& doc, const char*
   return elements;
 }
 
+// Quote marks a word processor or another language's typography puts where
+// the markup needs " or ' (“ ” ‘ ’ are read as straight quotes already).
+constexpr const char* kForeignQuotes[] = {"\xE2\x80\x9E", "\xE2\x80\x9A", "\xC2\xAB", "\xC2\xBB", "\xE2\x80\xB9",
+                                          "\xE2\x80\xBA", "\xE2\x80\xB3", "\xE2\x80\xB2", "\xEF\xBC\x82", "\xEF\xBC\x87"};
+
+// What to change for a markup error pugixml found at offset of text (the
+// original bytes): a quote it does not know, an apostrophe inside a value
+// quoted with ‘ ’, or the usual shape of a tag.
+std::string malformed_hint(const std::string& text, std::size_t offset) {
+  for (const char* q : kForeignQuotes)
+    if (text.compare(offset, std::strlen(q), q) == 0)
+      return "; " + std::string(q) + " is not a quote the markup reads: write attribute values in straight quotes, "
+             "channel=\"emotion\"";
+  const std::size_t line_start = text.rfind('\n', offset == 0 ? 0 : offset - 1);
+  const std::size_t from = line_start == std::string::npos ? 0 : line_start + 1;
+  const std::string line = text.substr(from, text.find('\n', from) - from);
+  if (line.find("\xE2\x80\x98") != std::string::npos || line.find("\xE2\x80\x99") != std::string::npos)
+    return "; \xE2\x80\x98 \xE2\x80\x99 work as ' ', so an apostrophe \xE2\x80\x99 inside a value ends it: quote that value "
+           "with straight double quotes, text=\"I\xE2\x80\x99m here\"";
+  return "; elements look like <MOVEMENT channel=\"emotion\" time=\"0\" duration=\"1\" .../>";
+}
+
+// A tag left open (<MOVEMENT ...> instead of <MOVEMENT .../>) makes pugixml
+// fail further on, at a closing tag or the end of the file. Tags never nest
+// in a script, so the first start tag that is not self-closing is where the
+// fix goes. text has its typographic quotes straightened.
+std::optional<std::size_t> first_open_tag(const std::string& text) {
+  std::size_t i = 0;
+  while ((i = text.find('<', i)) != std::string::npos) {
+    const auto skip_to = [&](const char* end) {
+      const std::size_t e = text.find(end, i);
+      return e == std::string::npos ? text.size() : e + std::strlen(end);
+    };
+    if (text.compare(i, 4, "<!--") == 0) i = skip_to("-->");
+    else if (text.compare(i, 2, "<?") == 0) i = skip_to("?>");
+    else if (text.compare(i, 2, "<!") == 0 || text.compare(i, 2, "</") == 0) i = skip_to(">");
+    else {
+      char quote = 0;
+      std::size_t k = i + 1;
+      for (; k < text.size(); ++k) {
+        const char c = text[k];
+        if (quote != 0) {
+          if (c == quote) quote = 0;
+        } else if (c == '"' || c == '\'') {
+          quote = c;
+        } else if (c == '>') {
+          break;
+        }
+      }
+      if (k >= text.size() || text[k - 1] != '/') return i;
+      i = k + 1;
+    }
+  }
+  return std::nullopt;
+}
+
 void parse(const std::string& path, const SourceMap& map, std::string& buffer, Script& script,
            std::vector<Diagnostic>& errors) {
   pugi::xml_document doc;
   const unsigned flags = (pugi::parse_default | pugi::parse_fragment) & ~pugi::parse_eol;
   const pugi::xml_parse_result res = doc.load_buffer_inplace(buffer.data(), buffer.size(), flags, pugi::encoding_utf8);
   if (!res) {
-    errors.push_back(map.error(static_cast<std::size_t>(res.offset),
-                               std::string("malformed markup: ") + res.description() +
-                                   "; elements look like <MOVEMENT channel=\"emotion\" time=\"0\" duration=\"1\" .../>"));
+    if (res.status == pugi::status_end_element_mismatch) {
+      std::string straightened = map.text();
+      straighten_quotes(straightened);
+      if (const auto open = first_open_tag(straightened)) {
+        std::size_t name_end = *open + 1;
+        while (name_end < straightened.size() && std::string_view(" \t\r\n/>").find(straightened[name_end]) == std::string_view::npos)
+          ++name_end;
+        const std::string name = straightened.substr(*open + 1, name_end - *open - 1);
+        errors.push_back(map.error(*open, "<" + name + "> is not closed: end it with /> (<" + name +
+                                              " ... />); tags do not nest"));
+        return;
+      }
+    }
+    errors.push_back(map.error(static_cast<std::size_t>(res.offset), std::string("malformed markup: ") +
+                                                                         res.description() +
+                                                                         malformed_hint(map.text(), static_cast<std::size_t>(res.offset))));
     return;
   }
   const char* base = buffer.data();
   const std::vector<Element> elements = collect_elements(doc, base, map, errors);
+  if (elements.empty() && errors.empty()) {
+    errors.push_back({{1, 1}, "the script has no tags (it is empty or only comments); write at least one, such as "
+                              "<MOVEMENT channel=\"emotion\" time=\"0\" duration=\"1\" zygomatic_major=\"0.5\"/>"});
+    return;
+  }
   MarkupContext context{path, script, {}, std::nullopt, 100};
   const auto is_config = [](const Element& e) { return e.reader->read == read_config; };
   for (const Element& e : elements)
@@ -113,8 +189,10 @@ ParseResult parse_script(const std::string& path, std::string text) {
   const std::string original = text;
   const SourceMap map(original);
   if (const auto bad = find_binary(original)) {
-    result.errors.push_back(map.error(*bad, "this is not a text script (a NUL, control or invalid UTF-8 byte); "
-                                            "scripts are UTF-8 markup"));
+    result.errors.push_back(map.error(*bad, looks_like_utf16(original)
+                                                ? "this script is UTF-16; save it as UTF-8 (scripts are UTF-8 markup)"
+                                                : "this is not a text script (a NUL, control or invalid UTF-8 byte); "
+                                                  "scripts are UTF-8 markup: save it as UTF-8"));
     return result;
   }
   straighten_quotes(text);
@@ -140,7 +218,7 @@ ParseResult load_script(const std::string& path) {
 
 std::string format_diagnostic(const std::string& path, const Diagnostic& d) {
   return (d.file.empty() ? path : d.file) + ":" + std::to_string(d.at.line) + ":" + std::to_string(d.at.column) +
-         ": error: " + d.message;
+         ": error: " + shorten_long_words(d.message);
 }
 
 }  // namespace mien::frontend

@@ -16,6 +16,7 @@ class SourceMap {
   // Offsets past the end map to the end.
   Position at(std::size_t offset) const;
   Diagnostic error(std::size_t offset, std::string message) const { return {at(offset), std::move(message)}; }
+  const std::string& text() const { return text_; }
 
  private:
   const std::string& text_;
@@ -25,6 +26,15 @@ class SourceMap {
 // The first byte that makes the file not text: NUL, a control character
 // other than tab/newline/return, or invalid UTF-8.
 std::optional<std::size_t> find_binary(const std::string& s);
+
+// UTF-16 (a byte-order mark, or NUL bytes in every other place of the
+// first characters): a script saved by an editor in the wrong encoding.
+bool looks_like_utf16(const std::string& s);
+
+// A message that quotes what the file says, with every run of more than 80
+// characters without a space cut to its start and its length: a 10 MB
+// attribute gives a one-line message, not a 10 MB one.
+std::string shorten_long_words(const std::string& message);
 
 // “ ” ‘ ’ (as copied from the paper's PDF) become straight quotes; every byte
 // offset stays where it was.

@@ -1,5 +1,9 @@
 // <MOVEMENT channel= time= duration= [onset= offset=] PARAM=.../>: one
 // atomic movement (paper §4) of any parameters on one channel.
+#include <iterator>
+#include <string>
+#include <vector>
+
 #include "tags.hpp"
 #include "timing.hpp"
 
@@ -16,7 +20,9 @@ struct MovementState {
 bool read_channel(const ElementReader& r, const pugi::xml_attribute& a, MovementState& s) {
   s.channel = channel_by_name(trim(a.value()));
   if (!s.channel) {
-    r.error(a, "unknown channel '" + std::string(a.value()) + "'; use one of " + channel_list());
+    std::vector<std::string> names(std::begin(kChannelNames), std::end(kChannelNames));
+    r.error(a, "unknown channel '" + std::string(a.value()) + "'; use one of " + channel_list() +
+                   suggest(trim(a.value()), names));
     return false;
   }
   return true;
@@ -47,7 +53,8 @@ std::optional<bool> read_parameter(const ElementReader& r, const pugi::xml_attri
     const double lo = is_signed(p) ? -1.0 : 0.0;
     if (*v < lo || *v > 1.0) {
       r.error(a, std::string(name) + "=\"" + a.value() + "\" is out of range: " +
-                     (is_signed(p) ? "angles are in [-1, 1]" : "contractions are in [0, 1]"));
+                     (is_signed(p) ? "angles are in [-1, 1], a fraction of their range (not degrees)"
+                                   : "contractions are in [0, 1]"));
       return false;
     }
     s.movement.target[p] = *v;

@@ -28,7 +28,7 @@ std::string unknown_attribute_message(const std::string& tag, const std::string&
 
 bool read_angle(const ElementReader& r, const pugi::xml_attribute& a, Param param,
                 std::array<double, kParamCount>& target) {
-  const auto v = r.number_in(a, r.tag() + " attribute", -1.0, 1.0, "angles are in [-1, 1]");
+  const auto v = r.number_in(a, r.tag() + " attribute", -1.0, 1.0, "angles are in [-1, 1], a fraction of their range (not degrees)");
   if (!v) return false;
   target[index(param)] = *v;
   return true;

@@ -1,0 +1,1 @@
+<GAZE time="0" duration="1" yaw="30"/>

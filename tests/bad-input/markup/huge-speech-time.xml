@@ -1,0 +1,1 @@
+<PHONEME time="1e9" phones="a:100"/>

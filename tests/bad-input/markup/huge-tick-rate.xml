@@ -1,0 +1,1 @@
+<CONFIG tick_hz="48000"/>

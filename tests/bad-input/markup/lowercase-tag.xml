@@ -1,0 +1,1 @@
+<movement channel="emotion" time="0" duration="1" zygomatic_major="0.5"/>

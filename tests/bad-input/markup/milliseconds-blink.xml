@@ -1,0 +1,1 @@
+<BLINK time="1" duration="300"/>

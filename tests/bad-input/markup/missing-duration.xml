@@ -1,0 +1,1 @@
+<CONVSIGNAL time="0.5" type="nod"/>

@@ -1,0 +1,1 @@
+<PHONEME time="0" voice="en-us"/>

@@ -1,0 +1,1 @@
+<PHONEME time="0" textgrid="take-01.TextGrid"/>

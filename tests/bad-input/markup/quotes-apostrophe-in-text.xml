@@ -1,0 +1,1 @@
+<PHONEME time=‘0’ text=‘I’m fine’/>

@@ -1,0 +1,2 @@
+Hello, I am the face.
+<BLINK time="0.5"/>

@@ -1,0 +1,2 @@
+<CONFIG tickhz="50"/>
+<BLINK time="0.5"/>

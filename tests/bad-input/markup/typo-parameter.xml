@@ -1,0 +1,2 @@
+<MOVEMENT channel="emotion" time="0" duration="1"
+          zygomatic_mayor="0.5"/>

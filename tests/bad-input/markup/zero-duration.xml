@@ -1,0 +1,1 @@
+<HEAD type="nod" time="1" duration="0"/>

@@ -1,0 +1,1 @@
+<PHONEME time="0.5" textgrid="truncated.TextGrid"/>
