@@ -290,7 +290,7 @@ Result<std::vector<Segment>> parse_json(std::string_view text) {
     for (const auto& [name, member] : {std::pair{"start", start}, std::pair{"end", end}}) {
       if (member == nullptr) return err(c.at, std::string("this mouth cue has no \"") + name + "\"");
       if (member->kind != Json::Kind::number)
-        return err(member->at, std::string("\"") + name + "\" must be a number of seconds, without quotes");
+        return err(member->at, std::string("\"") + name + "\" must be seconds, a number without quotes");
     }
     if (value == nullptr) return err(c.at, "this mouth cue has no \"value\"");
     if (value->kind != Json::Kind::string) return err(value->at, "\"value\" must be a shape letter such as \"A\"");

@@ -269,7 +269,7 @@ std::string from_utf16(std::string_view s, bool big_endian) {
 
 Result<TextGridPhones> parse_utf8(std::string_view text, const TextGridOptions& options) {
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
-    return err(1, "the TextGrid is empty; export the alignment again (Praat: Save as text file)", 1);
+    return err(1, "not a Praat TextGrid: the file is empty; export the alignment again (Praat: Save as text file)", 1);
   Reader rd(text);
   // Header: File type = "ooTextFile", Object class = "TextGrid".
   Result<Token> ft = rd.value("File type");

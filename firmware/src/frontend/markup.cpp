@@ -164,11 +164,6 @@ void parse(const std::string& path, const SourceMap& map, std::string& buffer, S
   }
   const char* base = buffer.data();
   const std::vector<Element> elements = collect_elements(doc, base, map, errors);
-  if (elements.empty() && errors.empty()) {
-    errors.push_back({{1, 1}, "the script has no tags (it is empty or only comments); write at least one, such as "
-                              "<MOVEMENT channel=\"emotion\" time=\"0\" duration=\"1\" zygomatic_major=\"0.5\"/>"});
-    return;
-  }
   MarkupContext context{path, script, {}, std::nullopt, 100};
   const auto is_config = [](const Element& e) { return e.reader->read == read_config; };
   for (const Element& e : elements)
@@ -193,6 +188,13 @@ ParseResult parse_script(const std::string& path, std::string text) {
                                                 ? "this script is UTF-16; save it as UTF-8 (scripts are UTF-8 markup)"
                                                 : "this is not a text script (a NUL, control or invalid UTF-8 byte); "
                                                   "scripts are UTF-8 markup: save it as UTF-8"));
+    return result;
+  }
+  // An empty file is a save that failed or the wrong file; a script whose
+  // tags are all commented out is deliberate (one rest frame).
+  if (trim(original).empty()) {
+    result.errors.push_back({{1, 1}, "the script is empty; write at least one tag, such as "
+                                     "<MOVEMENT channel=\"emotion\" time=\"0\" duration=\"1\" zygomatic_major=\"0.5\"/>"});
     return result;
   }
   straighten_quotes(text);

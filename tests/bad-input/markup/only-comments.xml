@@ -1,1 +1,0 @@
-<!-- <MOVEMENT channel="emotion" time="0" duration="1" zygomatic_major="0.5"/> -->
