@@ -434,15 +434,7 @@ Result<TextGridPhones> parse_utf8(std::string_view text, const TextGridOptions& 
   });
   constexpr double kEps = 1e-9;
   double prev_end = chosen->intervals.empty() ? 0.0 : chosen->intervals.front().xmin;
-  for (const RawInterval& iv : chosen->intervals) {
-    if (iv.xmax < iv.xmin) {
-      return err(iv.at, "interval ends (xmax = " + std::to_string(iv.xmax) + ") before it starts (xmin = " +
-                              std::to_string(iv.xmin) + ")");
-    }
-    if (iv.xmin < prev_end - kEps) {
-      return err(iv.at, "interval starts at " + std::to_string(iv.xmin) + ", before the previous one ends (" +
-                              std::to_string(prev_end) + ")");
-    }
+  for (const RawInterval& iv : chosen->intervals) {  // in order: checked as the tiers were read
     if (iv.xmax - iv.xmin <= kEps) continue;  // empty interval
     if (iv.xmin > prev_end + kEps) push(prev_end, iv.xmin, "_", "_", pause);  // a gap is silence
     const std::string label = trim(iv.text);

@@ -91,6 +91,7 @@ constexpr const char* kForeignQuotes[] = {"\xE2\x80\x9E", "\xE2\x80\x9A", "\xC2\
 // original bytes): a quote it does not know, an apostrophe inside a value
 // quoted with ‘ ’, or the usual shape of a tag.
 std::string malformed_hint(const std::string& text, std::size_t offset) {
+  offset = std::min(offset, text.size());
   for (const char* q : kForeignQuotes)
     if (text.compare(offset, std::strlen(q), q) == 0)
       return "; " + std::string(q) + " is not a quote the markup reads: write attribute values in straight quotes, "
