@@ -99,7 +99,9 @@ def main():
     ap.add_argument("--mien", required=True)
     ap.add_argument("--manifest", default=os.path.join(HERE, "manifest.tsv"))
     ap.add_argument("--emulator", default="")
-    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
+    # The cases are short processes that mostly wait (start-up, loading);
+    # twice the cores keeps both busy.
+    ap.add_argument("--jobs", type=int, default=2 * (os.cpu_count() or 2))
     ap.add_argument("--timeout", type=float, default=60)
     args = ap.parse_args()
     mien = shlex.split(args.emulator.replace(";", " ")) + [os.path.abspath(args.mien)]

@@ -13,6 +13,7 @@
 #include "mien/board/board.hpp"
 #include "mien/engine/params.hpp"
 #include "mien/firmware/did_you_mean.hpp"
+#include "mien/firmware/text_encoding.hpp"
 
 namespace mien::board {
 namespace {
@@ -369,9 +370,7 @@ std::vector<BoardDiagnostic> parse_board(const std::string& path, const std::str
   config = BoardConfig{};
   config.path = path;
   toml::table root;
-  // UTF-16: a byte-order mark, or ASCII with a NUL beside each character.
-  if (text.compare(0, 2, "\xFF\xFE") == 0 || text.compare(0, 2, "\xFE\xFF") == 0 ||
-      (text.size() >= 4 && (text[0] == '\0') != (text[1] == '\0') && (text[2] == '\0') != (text[3] == '\0'))) {
+  if (firmware::looks_like_utf16(text)) {
     r.error(toml::source_region{}, "this board file is UTF-16; save it as UTF-8 (TOML files are UTF-8)");
     return r.errors;
   }

@@ -14,6 +14,7 @@
 #include <pugixml.hpp>
 
 #include "markup/tags.hpp"
+#include "mien/firmware/text_encoding.hpp"
 #include "mien/frontend/plan.hpp"
 #include "mien/frontend/script.hpp"
 #include "names.hpp"
@@ -185,7 +186,7 @@ ParseResult parse_script(const std::string& path, std::string text) {
   const std::string original = text;
   const SourceMap map(original);
   if (const auto bad = find_binary(original)) {
-    result.errors.push_back(map.error(*bad, looks_like_utf16(original)
+    result.errors.push_back(map.error(*bad, firmware::looks_like_utf16(original)
                                                 ? "this script is UTF-16; save it as UTF-8 (scripts are UTF-8 markup)"
                                                 : "this is not a text script (a NUL, control or invalid UTF-8 byte); "
                                                   "scripts are UTF-8 markup: save it as UTF-8"));

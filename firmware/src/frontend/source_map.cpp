@@ -43,16 +43,6 @@ std::optional<std::size_t> find_binary(const std::string& s) {
   return std::nullopt;
 }
 
-bool looks_like_utf16(const std::string& s) {
-  if (s.size() >= 2 && ((s[0] == '\xFF' && s[1] == '\xFE') || (s[0] == '\xFE' && s[1] == '\xFF'))) return true;
-  const std::size_t n = std::min<std::size_t>(s.size() & ~std::size_t{1}, 64);
-  if (n < 4) return false;
-  std::size_t even_nul = 0, odd_nul = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (s[i] == '\0') ++(i % 2 == 0 ? even_nul : odd_nul);
-  return even_nul == n / 2 || odd_nul == n / 2;  // ASCII text as UTF-16 BE or LE
-}
-
 std::string shorten_long_words(const std::string& message) {
   constexpr std::size_t kLongest = 80, kKept = 40;
   std::string out;

@@ -27,10 +27,6 @@ class SourceMap {
 // other than tab/newline/return, or invalid UTF-8.
 std::optional<std::size_t> find_binary(const std::string& s);
 
-// UTF-16 (a byte-order mark, or NUL bytes in every other place of the
-// first characters): a script saved by an editor in the wrong encoding.
-bool looks_like_utf16(const std::string& s);
-
 // A message that quotes what the file says, with every run of more than 80
 // characters without a space cut to its start and its length: a 10 MB
 // attribute gives a one-line message, not a 10 MB one.
