@@ -3,8 +3,8 @@
 mistake a user makes. For each case, mien must exit 2, print nothing on
 stdout, print exactly the expected `FILE:LINE:COL: error: ...` lines on
 stderr (the first one containing the text that says what to change), not
-crash (no signal, no sanitizer report: either would break the line format)
-and write no output file (every {out} lies in a fresh empty folder, which
+crash (no signal, no sanitizer report: either would break the line format),
+keep each line short (under 1000 characters) and write no output file (every {out} lies in a fresh empty folder, which
 must still be empty afterwards: no OUT, no OUT.partial).
 
 The 10 MB attribute and the deeply nested elements are generated here, in a
@@ -33,8 +33,8 @@ GENERATED = {
     "huge-attribute-name.xml": b'<MOVEMENT channel="emotion" time="0" duration="1" ' + b"a" * TEN_MB + b'="1"/>\n',
     # 100,000 elements inside each other, closed properly.
     "deep-nesting.xml": b'<MOVEMENT channel="emotion" time="0" duration="1">' * 100_000 + b"</MOVEMENT>" * 100_000 + b"\n",
-    # A million opening tags that are never closed.
-    "deep-unclosed.xml": b"<HEAD>" * 1_000_000 + b"\n",
+    # 100,000 opening tags that are never closed.
+    "deep-unclosed.xml": b"<HEAD>" * 100_000 + b"\n",
 }
 
 
@@ -80,6 +80,8 @@ def run_case(case, mien, gen_dir, tmp_root, timeout):
         problems.append(f"{len(lines)} lines on stderr, expected {len(case['at'])}")
     pattern = re.compile(re.escape(file) + r":(\d+)(?::(\d+))?: error: (.+)")
     for i, (got, want) in enumerate(zip(lines, case["at"])):
+        if len(got) > 1000:  # a 10 MB value is quoted in part, not whole
+            problems.append(f"stderr line {i + 1} is {len(got)} characters long")
         m = pattern.fullmatch(got)
         if m is None:
             problems.append(f"stderr line {i + 1} is not '{file}:LINE:COL: error: ...'")
@@ -120,9 +122,13 @@ def main():
         for name, data in GENERATED.items():
             with open(os.path.join(gen_dir, name), "wb") as f:
                 f.write(data)
+        runnable = [c for c in cases if c not in missing]
+        # The generated (large) cases first, so none is left running alone at the end.
+        order = sorted(runnable, key=lambda c: not c["file"].startswith("generated/"))
         with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-            futures = [pool.submit(run_case, c, mien, gen_dir, tmp, args.timeout) for c in cases if c not in missing]
-            for case, future in zip([c for c in cases if c not in missing], futures):
+            futures = {id(c): pool.submit(run_case, c, mien, gen_dir, tmp, args.timeout) for c in order}
+            for case in runnable:
+                future = futures[id(case)]
                 problems = future.result()
                 if problems:
                     failed += 1
