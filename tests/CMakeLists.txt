@@ -54,6 +54,7 @@ target_link_libraries(mien_reference PUBLIC mien_engine)
 
 add_executable(mien_engine_tests
   engine/fixed_test.cpp
+  engine/q14_lanes_test.cpp
   engine/ring_rng_conflicts_test.cpp
   engine/engine_api_test.cpp
   engine/golden_test.cpp

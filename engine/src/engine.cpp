@@ -1,5 +1,7 @@
 #include "mien/engine/engine.hpp"
 
+#include "mien/engine/detail/q14_lanes.hpp"
+
 namespace mien {
 namespace {
 
@@ -12,14 +14,10 @@ inline q14 magnitude(q14 v) { return v < 0 ? -v : v; }
 //   rise (e < 0):  h + φ+(x, Do2)        = PV + e + e_rise − 1,            capped at PV
 //   fall (e >= 0): PV + φ−(x + x0, Dr1)  = PV + (1 + e)·e_fall − 1
 //                                        = PV + e_fall − 1 + e·e_fall,     floored at PV
-// (x0 = Dr1·(1 − log2(1 + e)) folds into the factor 1 + e.) Branch-free, and
-// the one product is int16 × int16, so the loops over 40 parameters
-// vectorise with plain SSE2 on x86.
-inline q14 transition(q14_storage pv, q14_storage excess, q14 e_rise, q14_storage e_fall) {
-  const q14 rise = pv + excess + e_rise - kOne;
-  const q14 fall = pv + e_fall - kOne + ((excess * e_fall + (1 << 13)) >> 14);
-  return excess < 0 ? (rise < pv ? rise : pv) : (fall > pv ? fall : static_cast<q14>(pv));
-}
+// (x0 = Dr1·(1 − log2(1 + e)) folds into the factor 1 + e.) Branch-free,
+// the one product int16 × int16; detail::transition_lane computes it in
+// 16-bit lanes (tests/engine/q14_lanes_test.cpp checks it against this
+// int32 form over the whole input ranges).
 
 // 2^(x/Do); beyond x = 2·Do every rise (at most 2, signed) has ended, and a
 // step (Do = 0) is done at once: 4 stands for "already there".
@@ -55,24 +53,34 @@ void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) 
     for (std::size_t p = 0; p < Count; ++p) out[p] = 0;
     return;
   }
+  // The loops use detail/q14_lanes.hpp: the same values as the transition and
+  // narrow(mul_q14()), in 16-bit lanes (8 per SSE2 register, not 4).
+  const q14_storage* __restrict target = s.target.data();
+  const q14_storage* __restrict excess = s.excess.data();
   const Tick release = s.end - s.offset;
   if (t > release) {
-    const q14 e = phi_offset(ratio_q16(t - release, s.recip_offset));
+    const q14_storage e = detail::lane_factor(static_cast<q14_storage>(phi_offset(ratio_q16(t - release, s.recip_offset))));  // [0, 1]
     if (s.overlap) {
+      const detail::TransitionFactors f = detail::transition_factors(s.rise_at_release, s.fall_at_release);
       for (std::size_t p = 0; p < Count; ++p)
-        out[p] = narrow(mul_q14(transition(s.target[p], s.excess[p], s.rise_at_release, s.fall_at_release), e));
+        out[p] = detail::mul_q14_lane(detail::transition_lane(target[p], excess[p], f), e);
     } else {
-      for (std::size_t p = 0; p < Count; ++p) out[p] = narrow(mul_q14(s.target[p], e));
+      for (std::size_t p = 0; p < Count; ++p) out[p] = detail::mul_q14_lane(target[p], e);
     }
   } else if (!s.overlap) {
-    const q14 e = x < s.onset ? phi_onset(ratio_q16(x, s.recip_onset)) : kOne;
-    for (std::size_t p = 0; p < Count; ++p) out[p] = narrow(mul_q14(s.target[p], e));
+    if (x >= s.onset) {  // the apex: PV itself (mul_q14(PV, 1) = PV)
+      for (std::size_t p = 0; p < Count; ++p) out[p] = target[p];
+      return;
+    }
+    const q14_storage e = detail::lane_factor(static_cast<q14_storage>(phi_onset(ratio_q16(x, s.recip_onset))));  // [0, 1]
+    for (std::size_t p = 0; p < Count; ++p) out[p] = detail::mul_q14_lane(target[p], e);
   } else {
     // At x = 0 both factors are 1 and the curve is h, except after a step
     // (Do2 = 0 or Dr1 = 0), which only takes effect from the next tick.
     const q14 e_rise = x == 0 ? kOne : rise_factor(x, s.onset, s.recip_onset);
     const q14_storage e_fall = x == 0 ? q14_storage{kOne} : fall_factor(x, s.prev_offset, s.recip_prev_offset);
-    for (std::size_t p = 0; p < Count; ++p) out[p] = narrow(transition(s.target[p], s.excess[p], e_rise, e_fall));
+    const detail::TransitionFactors f = detail::transition_factors(e_rise, e_fall);
+    for (std::size_t p = 0; p < Count; ++p) out[p] = detail::transition_lane(target[p], excess[p], f);
   }
 }
 

@@ -1,0 +1,70 @@
+// The in-channel curve arithmetic (engine/src/engine.cpp) written so that
+// every step stays in 16 bits: the loops over 40 parameters then run 8
+// lanes per 128-bit register (SSE2 pmulhw/pmullw/psubusw/pmaxsw, NEON alike)
+// instead of 4 lanes of 32-bit arithmetic that SSE2 has no min/max or
+// 32-bit multiply for. Each function returns exactly what the int32 formula
+// it replaces returns after narrowing to int16 (tests/engine/q14_lanes_test
+// compares them over the whole input ranges): additions and subtractions
+// agree modulo 2^16, and the products are split exactly (below).
+#pragma once
+#include <cstdint>
+
+#include "mien/engine/fixed.hpp"
+
+namespace mien::detail {
+
+// narrow(mul_q14(a, b)) = (int16)((a·b + 2^13) >> 14) for any int16 a, b.
+// With a·b = hi·2^16 + lo (hi the signed high half, lo the unsigned low
+// half), (a·b + 2^13) >> 14 = 4·hi + ((lo + 2^13) >> 14), and
+// (lo + 2^13) >> 14 = ((lo >> 1) + 2^12) >> 13, which cannot overflow 16 bits.
+inline q14_storage mul_q14_lane(q14_storage a, q14_storage b) {
+  // Each half written the way compilers recognise as one 16-bit multiply
+  // (pmulhw, pmullw): the high half of the int32 product, and the product
+  // of the unsigned 16-bit patterns modulo 2^16 (which is its low half).
+  const auto hi = static_cast<std::uint16_t>(static_cast<std::int16_t>((a * b) >> 16));
+  const auto lo = static_cast<std::uint16_t>(static_cast<std::uint32_t>(static_cast<std::uint16_t>(a)) *
+                                             static_cast<std::uint16_t>(b));
+  const auto round = static_cast<std::uint16_t>(static_cast<std::uint16_t>((lo >> 1) + 4096u) >> 13);
+  return static_cast<q14_storage>(static_cast<std::uint16_t>((hi << 2) + round));
+}
+
+// A per-tick factor with its value range hidden from the optimiser (an
+// empty asm that "may change" it): knowing a factor lies in [0, 1], GCC 12
+// widens the lanes' 16-bit multiplies to 32 bits (pmuludq and shuffles,
+// 3× the instructions) instead of using pmulhw. No code is emitted for it.
+inline q14_storage lane_factor(q14_storage v) {
+  asm("" : "+r"(v));
+  return v;
+}
+
+// The per-tick factors of a transition (see transition_lane), prepared once
+// per movement and tick.
+struct TransitionFactors {
+  std::uint16_t rise;  // e_rise − 1 as Q14, capped at 2 (2^15): >= every −(h − PV) of a rise
+  q14_storage fall;    // e_fall, Q14 in [0, 1]
+  q14_storage fall_minus_one;  // e_fall − 1, Q14 in [−1, 0]
+};
+
+// e_rise = 2^(x/Do) >= 1 (Q14, up to 4), e_fall = 2^(−x/Dr1) in [0, 1] (Q14).
+inline TransitionFactors transition_factors(q14 e_rise, q14_storage e_fall) {
+  const q14 rise = e_rise - kOne;  // >= 0: exp2_q14 of a non-negative exponent is >= 1
+  return {static_cast<std::uint16_t>(lane_factor(static_cast<q14_storage>(rise > 0x8000 ? 0x8000 : rise))),
+          lane_factor(e_fall), lane_factor(static_cast<q14_storage>(e_fall - kOne))};
+}
+
+// The transition of paper-notes §3 (engine.cpp's comment on it gives the
+// derivation) for one parameter, pv = PV and excess = h − PV (Q14):
+//   rise (excess < 0):  min(PV + excess + e_rise − 1, PV) = PV − max(−excess − (e_rise − 1), 0)
+//                       (an unsigned saturating subtraction: −excess <= 2^15 fits uint16)
+//   fall (excess >= 0): max(PV + e_fall − 1 + excess·e_fall, PV) = PV + max(e_fall − 1 + excess·e_fall, 0)
+//                       (e_fall − 1 + excess·e_fall lies in [−1, 2): int16)
+inline q14_storage transition_lane(q14_storage pv, q14_storage excess, const TransitionFactors& f) {
+  const auto neg_excess = static_cast<std::uint16_t>(-excess);
+  const auto short_of_pv = static_cast<std::uint16_t>(neg_excess > f.rise ? neg_excess - f.rise : 0);
+  const auto rise = static_cast<std::uint16_t>(static_cast<std::uint16_t>(pv) - short_of_pv);
+  const auto over = static_cast<q14_storage>(f.fall_minus_one + mul_q14_lane(excess, f.fall));
+  const auto fall = static_cast<std::uint16_t>(static_cast<std::uint16_t>(pv) + (over > 0 ? over : 0));
+  return static_cast<q14_storage>(excess < 0 ? rise : fall);
+}
+
+}  // namespace mien::detail
