@@ -12,3 +12,9 @@ target_link_libraries(mien_speech_cost PRIVATE mien_frontend)
 target_compile_options(mien_speech_cost PRIVATE ${MIEN_WARNINGS})
 add_test(NAME bench.speech_cost_runs
          COMMAND mien_speech_cost ${CMAKE_SOURCE_DIR}/examples/paragraph.txt ${CMAKE_SOURCE_DIR}/examples/paragraph.xml 1)
+# The worst tick (issue 12): adversarial plans, per-tick ns natively and
+# exact instructions per tick under callgrind (worst_tick.py).
+add_executable(mien_worst_tick worst_tick.cpp)
+target_link_libraries(mien_worst_tick PRIVATE mien_firmware)
+target_compile_options(mien_worst_tick PRIVATE ${MIEN_WARNINGS})
+add_test(NAME bench.worst_tick_runs COMMAND mien_worst_tick 1 1)
