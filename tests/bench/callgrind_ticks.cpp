@@ -1,7 +1,8 @@
 // Runs N ticks of the dense scenario inside mien_bench_run_ticks, so that
 // `valgrind --tool=callgrind --toggle-collect=mien_bench_run_ticks` counts
 // exactly the tick loop (feeding, step, draining the ring), not setup.
-// Usage: mien_callgrind_ticks [TICKS [speech]]   (default 3000, no speech)
+// Usage: mien_callgrind_ticks [TICKS [speech|speech+generators]]   (default 3000, no speech)
+// (speech+generators: dense_plan_with_generators and the same speech)
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -34,8 +35,10 @@ extern "C" __attribute__((noinline)) mien::firmware::RunResult mien_bench_run_ti
 
 int main(int argc, char** argv) {
   const mien::Tick ticks = argc > 1 ? std::atoi(argv[1]) : 3000;
-  const bool speech = argc > 2 && std::string(argv[2]) == "speech";
-  const auto plan = mien::bench::dense_plan(ticks + 200);
+  const std::string mode = argc > 2 ? argv[2] : "";
+  const bool speech = mode == "speech" || mode == "speech+generators";
+  const auto plan = mode == "speech+generators" ? mien::bench::dense_plan_with_generators(ticks + 200)
+                                                : mien::bench::dense_plan(ticks + 200);
   const auto segments = speech ? mien::bench::dense_speech(ticks + 200) : std::vector<mien::LipSegment>{};
   auto engine = std::make_unique<mien::Engine<>>();
   if (!mien::ok(engine->configure(mien::EngineConfig::at_rate(100)))) return 1;

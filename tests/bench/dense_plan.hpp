@@ -3,9 +3,11 @@
 // 1 s long, so every tick is in a transition, an apex or a release), and the
 // default conflict table blocking lower channels so Ψ← and Ψ→ are live.
 #pragma once
+#include <algorithm>
 #include <vector>
 
 #include "mien/engine/engine.hpp"
+#include "mien/engine/generators.hpp"
 #include "mien/engine/rng.hpp"
 
 namespace mien::bench {
@@ -46,6 +48,39 @@ inline std::vector<LipSegment> dense_speech(Tick ticks, std::uint64_t seed = 1) 
     t = s.end;
   }
   return segments;
+}
+
+// The generators' movements (blinks on the manipulator channel, idle gaze,
+// head drift) of a face speaking all along, up to tick end, appended.
+inline void add_generated(std::vector<MovementSpec>& plan, Tick end, std::uint64_t seed) {
+  class Speaking final : public PlanContext {
+   public:
+    bool speaking(Tick) const override { return true; }
+  };
+  static const Speaking context;
+  GeneratorConfig config;
+  config.seed = seed;
+  config.end = end;
+  Generators generators;
+  generators.configure(config, context);
+  for (MovementSpec m; generators.next(m);) plan.push_back(m);
+}
+
+inline bool generator_channel(Channel c) { return c == Channel::manipulator || c == Channel::gaze || c == Channel::head; }
+
+inline void sort_by_start(std::vector<MovementSpec>& plan) {
+  std::stable_sort(plan.begin(), plan.end(), [](const MovementSpec& a, const MovementSpec& b) { return a.start < b.start; });
+}
+
+// With the generators on: their three channels carry the generated
+// movements, the other three the dense chains above.
+inline std::vector<MovementSpec> dense_plan_with_generators(Tick ticks, std::uint64_t seed = 1) {
+  std::vector<MovementSpec> plan;
+  for (const MovementSpec& m : dense_plan(ticks, seed))
+    if (!generator_channel(m.channel)) plan.push_back(m);
+  add_generated(plan, ticks, seed);
+  sort_by_start(plan);
+  return plan;
 }
 
 }  // namespace mien::bench

@@ -35,7 +35,6 @@
 #include <vector>
 
 #include "dense_plan.hpp"
-#include "mien/engine/generators.hpp"
 #include "mien/firmware/app_engine.hpp"
 #include "mien/firmware/loop/feeder.hpp"
 #include "mien/firmware/loop/plan_source.hpp"
@@ -81,22 +80,13 @@ struct Plan {
   std::vector<mien::LipSegment> segments;
 };
 
-// The scripted plan's view for the generators: speaking all along, no
-// scripted movement on their channels.
-class AlwaysSpeaking final : public mien::PlanContext {
- public:
-  bool speaking(Tick) const override { return true; }
-};
-
 std::vector<mien::MovementSpec> chains(const Recipe& r, Tick gap, bool skip_generator_channels) {
   mien::Pcg32 rng(r.seed);
   std::vector<mien::MovementSpec> out;
   for (Tick start = 0; start < kPlanTicks; start += gap) {
     for (std::size_t c = 0; c < mien::kChannelCount; ++c) {
       const auto ch = static_cast<mien::Channel>(c);
-      if (skip_generator_channels &&
-          (ch == mien::Channel::manipulator || ch == mien::Channel::gaze || ch == mien::Channel::head))
-        continue;
+      if (skip_generator_channels && mien::bench::generator_channel(ch)) continue;
       mien::MovementSpec m;
       m.channel = ch;
       m.start = start + static_cast<Tick>(c % static_cast<std::size_t>(gap));
@@ -142,17 +132,8 @@ Plan build(const Recipe& r, Tick gap, std::int32_t phone_q8) {
   plan.config = mien::EngineConfig::at_rate(100);
   if (r.all_conflicts) plan.config.conflicts = {kAllPairs.pairs.data(), kAllPairs.pairs.size()};
   plan.movements = chains(r, gap, r.generators);
-  if (r.generators) {
-    static const AlwaysSpeaking context;
-    mien::GeneratorConfig g;
-    g.seed = r.seed;
-    g.end = kPlanTicks;
-    mien::Generators generators;
-    generators.configure(g, context);
-    for (mien::MovementSpec m; generators.next(m);) plan.movements.push_back(m);
-  }
-  std::stable_sort(plan.movements.begin(), plan.movements.end(),
-                   [](const mien::MovementSpec& a, const mien::MovementSpec& b) { return a.start < b.start; });
+  if (r.generators) mien::bench::add_generated(plan.movements, kPlanTicks, r.seed);
+  mien::bench::sort_by_start(plan.movements);
   if (r.speech) plan.segments = phones(r, phone_q8);
   return plan;
 }
@@ -178,13 +159,17 @@ std::int32_t smallest(std::int32_t lo, std::int32_t hi, Ok ok) {
 
 Plan densest(const Recipe& r, Engine& engine) {
   const Tick gap = r.gap > 0 ? r.gap : smallest(1, 40, [&](std::int32_t g) { return fits(build(r, g, 13 * 256), engine); });
-  const std::int32_t phone = r.phone_q8 != 0 ? r.phone_q8
+  const std::int32_t phone = r.phone_q8 != 0 || !r.speech ? r.phone_q8
                                              : smallest(1, 13 * 256, [&](std::int32_t q8) { return fits(build(r, gap, q8), engine); });
   Plan plan = build(r, gap, phone);
-  std::printf("plan %s: movements every %d ticks per channel, %zu movements, %zu phones (%s %.2f ms)%s%s\n",
-              r.name.c_str(), gap, plan.movements.size(), plan.segments.size(),
-              r.phone_q8 < 0 ? "50 to 130 ms, not" : (r.random_phones ? "drawn from" : "each"), phone > 0 ? phone * 10.0 / 256 : 50.0,
-              r.generators ? ", generators" : "", r.all_conflicts ? ", all muscle pairs conflict" : "");
+  char phones_text[64] = "no speech";
+  if (r.speech && r.phone_q8 < 0) std::snprintf(phones_text, sizeof phones_text, "%zu phones of 50-130 ms", plan.segments.size());
+  else if (r.speech)
+    std::snprintf(phones_text, sizeof phones_text, "%zu phones of %s%.2f ms", plan.segments.size(),
+                  r.random_phones ? "at least " : "", phone * 10.0 / 256);
+  std::printf("plan %s: movements every %d ticks per channel, %zu movements, %s%s%s\n", r.name.c_str(), gap,
+              plan.movements.size(), phones_text, r.generators ? ", generators" : "",
+              r.all_conflicts ? ", all muscle pairs conflict" : "");
   if (!fits(plan, engine)) {
     std::fprintf(stderr, "plan %s does not fit the engine\n", r.name.c_str());
     std::exit(1);
