@@ -221,6 +221,13 @@ int main(int argc, char** argv) {
     r.generators = false;
     r.all_conflicts = true;
     recipes.push_back(r);
+    // espeak-ng's fastest speech (450 words a minute: about 30 segments a
+    // second, firmware/app_engine.hpp) instead of the capacity's limit.
+    r.name = "all-slots+450wpm-phones+generators";
+    r.phone_q8 = 33 * 256 / 10;  // 33 ms at 100 Hz
+    r.generators = true;
+    r.all_conflicts = false;
+    recipes.push_back(r);
   }
   mien::Pcg32 pick(2026);
   for (int i = 0; i < random_plans; ++i) {
