@@ -53,8 +53,8 @@ void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) 
     for (std::size_t p = 0; p < Count; ++p) out[p] = 0;
     return;
   }
-  // The loops use detail/q14_lanes.hpp: the same values as the transition and
-  // narrow(mul_q14()), in 16-bit lanes (8 per SSE2 register, not 4).
+  // The loops use detail/q14_lanes.hpp: the transition and narrow(mul_q14()),
+  // in 16-bit lanes where the target has 128-bit vectors (8 per register).
   const q14_storage* __restrict target = s.target.data();
   const q14_storage* __restrict excess = s.excess.data();
   const Tick release = s.end - s.offset;
@@ -63,9 +63,9 @@ void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) 
     if (s.overlap) {
       const detail::TransitionFactors f = detail::transition_factors(s.rise_at_release, s.fall_at_release);
       for (std::size_t p = 0; p < Count; ++p)
-        out[p] = detail::mul_q14_lane(detail::transition_lane(target[p], excess[p], f), e);
+        out[p] = detail::scale_q14(detail::transition_q14(target[p], excess[p], f), e);
     } else {
-      for (std::size_t p = 0; p < Count; ++p) out[p] = detail::mul_q14_lane(target[p], e);
+      for (std::size_t p = 0; p < Count; ++p) out[p] = detail::scale_q14(target[p], e);
     }
   } else if (!s.overlap) {
     if (x >= s.onset) {  // the apex: PV itself (mul_q14(PV, 1) = PV)
@@ -73,14 +73,14 @@ void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) 
       return;
     }
     const q14_storage e = detail::lane_factor(static_cast<q14_storage>(phi_onset(ratio_q16(x, s.recip_onset))));  // [0, 1]
-    for (std::size_t p = 0; p < Count; ++p) out[p] = detail::mul_q14_lane(target[p], e);
+    for (std::size_t p = 0; p < Count; ++p) out[p] = detail::scale_q14(target[p], e);
   } else {
     // At x = 0 both factors are 1 and the curve is h, except after a step
     // (Do2 = 0 or Dr1 = 0), which only takes effect from the next tick.
     const q14 e_rise = x == 0 ? kOne : rise_factor(x, s.onset, s.recip_onset);
     const q14_storage e_fall = x == 0 ? q14_storage{kOne} : fall_factor(x, s.prev_offset, s.recip_prev_offset);
     const detail::TransitionFactors f = detail::transition_factors(e_rise, e_fall);
-    for (std::size_t p = 0; p < Count; ++p) out[p] = detail::transition_lane(target[p], excess[p], f);
+    for (std::size_t p = 0; p < Count; ++p) out[p] = detail::transition_q14(target[p], excess[p], f);
   }
 }
 

@@ -1,6 +1,7 @@
 // The engine's 16-bit lane arithmetic (engine/include/mien/engine/detail/
-// q14_lanes.hpp) against the int32 formulas it replaced: equal results over
-// the whole input ranges, so frames stay bit-identical on every target.
+// q14_lanes.hpp) against the int32 forms, which scalar targets such as the
+// Cortex-M4 compile instead: equal results over the whole input ranges, so
+// frames stay bit-identical on every target whichever form it uses.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -11,12 +12,9 @@
 namespace mien {
 namespace {
 
-// The int32 forms as the engine computed them before (engine.cpp's comment).
-q14_storage mul_q14_int32(q14 a, q14 b) { return static_cast<q14_storage>(mul_q14(a, b)); }
-q14 transition_int32(q14_storage pv, q14_storage excess, q14 e_rise, q14_storage e_fall) {
-  const q14 rise = pv + excess + e_rise - kOne;
-  const q14 fall = pv + e_fall - kOne + ((excess * e_fall + (1 << 13)) >> 14);
-  return excess < 0 ? (rise < pv ? rise : pv) : (fall > pv ? fall : static_cast<q14>(pv));
+q14_storage mul_q14_int32(q14 a, q14 b) { return detail::mul_q14_int32(static_cast<q14_storage>(a), static_cast<q14_storage>(b)); }
+q14_storage transition_int32(q14_storage pv, q14_storage excess, q14 e_rise, q14_storage e_fall) {
+  return detail::transition_int32(pv, excess, detail::transition_factors(e_rise, e_fall));
 }
 
 TEST(Q14Lanes, MulEqualsInt32ForAllOperands) {
@@ -46,7 +44,7 @@ TEST(Q14Lanes, TransitionEqualsInt32) {
         for (std::int32_t e = -32768; e <= 32767; ++e) {
           const auto pv16 = static_cast<q14_storage>(pv), e16 = static_cast<q14_storage>(e);
           mismatches += detail::transition_lane(pv16, e16, factors) !=
-                        static_cast<q14_storage>(transition_int32(pv16, e16, r, f));
+                        transition_int32(pv16, e16, r, f);
           ++checked;
         }
     }

@@ -13,6 +13,16 @@
 
 namespace mien::detail {
 
+// Only where the compiler has 128-bit integer vectors (x86-64's SSE2,
+// AArch64's NEON) are the 16-bit forms cheaper; a scalar core (the
+// Cortex-M4) keeps the int32 forms, which take fewer instructions there.
+// Both give the same values, so frames do not depend on the choice.
+#if defined(__SSE2__) || defined(__ARM_NEON)
+inline constexpr bool kSimdLanes = true;
+#else
+inline constexpr bool kSimdLanes = false;
+#endif
+
 // narrow(mul_q14(a, b)) = (int16)((a·b + 2^13) >> 14) for any int16 a, b.
 // With a·b = hi·2^16 + lo (hi the signed high half, lo the unsigned low
 // half), (a·b + 2^13) >> 14 = 4·hi + ((lo + 2^13) >> 14), and
@@ -40,6 +50,7 @@ inline q14_storage lane_factor(q14_storage v) {
 // The per-tick factors of a transition (see transition_lane), prepared once
 // per movement and tick.
 struct TransitionFactors {
+  q14 e_rise;          // 2^(x/Do), Q14 in [1, 4] (the int32 form's factor)
   std::uint16_t rise;  // e_rise − 1 as Q14, capped at 2 (2^15): >= every −(h − PV) of a rise
   q14_storage fall;    // e_fall, Q14 in [0, 1]
   q14_storage fall_minus_one;  // e_fall − 1, Q14 in [−1, 0]
@@ -48,7 +59,7 @@ struct TransitionFactors {
 // e_rise = 2^(x/Do) >= 1 (Q14, up to 4), e_fall = 2^(−x/Dr1) in [0, 1] (Q14).
 inline TransitionFactors transition_factors(q14 e_rise, q14_storage e_fall) {
   const q14 rise = e_rise - kOne;  // >= 0: exp2_q14 of a non-negative exponent is >= 1
-  return {static_cast<std::uint16_t>(lane_factor(static_cast<q14_storage>(rise > 0x8000 ? 0x8000 : rise))),
+  return {e_rise, static_cast<std::uint16_t>(lane_factor(static_cast<q14_storage>(rise > 0x8000 ? 0x8000 : rise))),
           lane_factor(e_fall), lane_factor(static_cast<q14_storage>(e_fall - kOne))};
 }
 
@@ -65,6 +76,24 @@ inline q14_storage transition_lane(q14_storage pv, q14_storage excess, const Tra
   const auto over = static_cast<q14_storage>(f.fall_minus_one + mul_q14_lane(excess, f.fall));
   const auto fall = static_cast<std::uint16_t>(static_cast<std::uint16_t>(pv) + (over > 0 ? over : 0));
   return static_cast<q14_storage>(excess < 0 ? rise : fall);
+}
+
+// The int32 forms (engine.cpp's comment on the transition derives it).
+inline q14_storage mul_q14_int32(q14_storage a, q14_storage b) { return static_cast<q14_storage>(mul_q14(a, b)); }
+inline q14_storage transition_int32(q14_storage pv, q14_storage excess, const TransitionFactors& f) {
+  const q14 rise = pv + excess + f.e_rise - kOne;
+  const q14 fall = pv + f.fall - kOne + ((excess * f.fall + (1 << 13)) >> 14);
+  return static_cast<q14_storage>(excess < 0 ? (rise < pv ? rise : pv) : (fall > pv ? fall : static_cast<q14>(pv)));
+}
+
+// What the engine's loops call: the form that is cheaper on this target.
+inline q14_storage scale_q14(q14_storage a, q14_storage b) {
+  if constexpr (kSimdLanes) return mul_q14_lane(a, b);
+  else return mul_q14_int32(a, b);
+}
+inline q14_storage transition_q14(q14_storage pv, q14_storage excess, const TransitionFactors& f) {
+  if constexpr (kSimdLanes) return transition_lane(pv, excess, f);
+  else return transition_int32(pv, excess, f);
 }
 
 }  // namespace mien::detail
