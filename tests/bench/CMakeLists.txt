@@ -10,3 +10,8 @@ add_executable(mien_speech_cost speech_cost.cpp)
 target_link_libraries(mien_speech_cost PRIVATE mien_warnings mien_frontend)
 add_test(NAME bench.speech_cost_runs
          COMMAND mien_speech_cost ${CMAKE_SOURCE_DIR}/examples/paragraph.txt ${CMAKE_SOURCE_DIR}/examples/paragraph.xml 1)
+# The worst tick (issue 12): adversarial plans, per-tick ns natively and
+# exact instructions per tick under callgrind (worst_tick.py).
+add_executable(mien_worst_tick worst_tick.cpp)
+target_link_libraries(mien_worst_tick PRIVATE mien_warnings mien_firmware)
+add_test(NAME bench.worst_tick_runs COMMAND mien_worst_tick 1 1)
