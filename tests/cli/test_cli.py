@@ -2,14 +2,15 @@
 """End-to-end tests of the `mien` CLI: the output contract and every class of
 bad input (exit 2, `FILE:LINE:COL: error: ...` on stderr, nothing on stdout).
 Prints 'N passed, N failed' and exits non-zero on any failure."""
-import argparse
 import os
 import re
-import shlex
-import subprocess
+import shutil
 import sys
 import tempfile
 import wave
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+import mien_cli  # noqa: E402
 
 NAMES = ("zygomatic_major_l zygomatic_major_r zygomatic_minor_l zygomatic_minor_r triangularis_l triangularis_r "
          "risorius_l risorius_r depressor_labii_l depressor_labii_r mentalis_l mentalis_r orbicularis_oris_funneler "
@@ -122,52 +123,22 @@ BAD = [
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--mien", required=True)
-    ap.add_argument("--cases", required=True)
-    ap.add_argument("--examples", required=True)
-    ap.add_argument("--emulator", default="")
-    args = ap.parse_args()
-    cmd = shlex.split(args.emulator.replace(";", " ")) + [args.mien]
-    passed = failed = 0
-
-    def check(name, cond, detail=""):
-        nonlocal passed, failed
-        if cond:
-            passed += 1
-            print("ok    " + name)
-        else:
-            failed += 1
-            print("FAIL  " + name + (": " + detail if detail else ""))
-
-    def run(*a, env=None):
-        return subprocess.run(cmd + list(a), capture_output=True, timeout=120, env=env)
+    args = mien_cli.arguments("cases", "examples")
+    run = mien_cli.Mien(args)
+    check = mien_cli.Checks()
 
     with tempfile.TemporaryDirectory() as tmp:
-        with open(os.path.join(tmp, "bad.TextGrid"), "w") as f:
-            f.write('File type = "ooTextFile"\nObject class = "TextGrid"\n\nxmin = zero\n')
-        with open(os.path.join(args.examples, "recorded", "hello.TextGrid")) as src, \
-                open(os.path.join(tmp, "good.TextGrid"), "w") as dst:
-            dst.write(src.read())
+        mien_cli.write(os.path.join(tmp, "bad.TextGrid"), 'File type = "ooTextFile"\nObject class = "TextGrid"\n\nxmin = zero\n')
+        shutil.copy(os.path.join(args.examples, "recorded", "hello.TextGrid"), os.path.join(tmp, "good.TextGrid"))
         for name, text, line, col, pattern in BAD:
-            path = os.path.join(tmp, name + ".xml")
-            with open(path, "wb") as f:
-                f.write(text if isinstance(text, bytes) else text.encode())
+            path = mien_cli.write(os.path.join(tmp, name + ".xml"), text)
             for fmt in ("csv", "hash"):
-                r = run("frames", path, "--format", fmt)
-                err = r.stderr.decode(errors="replace")
-                first = err.splitlines()[0] if err else ""
-                m = re.match(re.escape(path) + r":(\d+):(\d+): error: (.*)", first)
-                good = (r.returncode == 2 and r.stdout == b"" and m is not None and int(m.group(1)) == line
-                        and (col is None or int(m.group(2)) == col) and re.search(pattern, m.group(3)) is not None
-                        and all(re.match(re.escape(path) + r":\d+:\d+: error: ", ln) for ln in err.splitlines()))
-                check("bad input %s (%s)" % (name, fmt), good,
-                      "exit %d, stdout %d bytes, stderr %r" % (r.returncode, len(r.stdout), err[:300]))
+                good, detail = mien_cli.bad_input(run("frames", path, "--format", fmt), path, line, col, pattern)
+                check("bad input %s (%s)" % (name, fmt), good, detail)
 
         # Several problems: one line each.
-        path = os.path.join(tmp, "many.xml")
-        with open(path, "w") as f:
-            f.write(M + 'masseter="2"/>\n<MOVEMENT channel="x" time="0" duration="1"/>\n<NOPE/>\n')
+        path = mien_cli.write(os.path.join(tmp, "many.xml"),
+                              M + 'masseter="2"/>\n<MOVEMENT channel="x" time="0" duration="1"/>\n<NOPE/>\n')
         r = run("frames", path)
         lines = r.stderr.decode().splitlines()
         check("one line per problem", r.returncode == 2 and len(lines) == 3 and r.stdout == b"", repr(lines))
@@ -181,11 +152,10 @@ def main():
         check("unknown format exits 2", r.returncode == 2 and r.stdout == b"", r.stderr.decode())
 
         # The good path: header, rows, hash stability, typographic quotes.
-        path = os.path.join(tmp, "good.xml")
-        with open(path, "w") as f:
-            f.write('<CONFIG tick_hz="50" random_blinks="off" idle_motion="off" auto_signals="off"/>\n'
-                    '<MOVEMENT channel=\u201cemotion\u201d time=\u201c0.2\u201d duration=\u201c1\u201d '
-                    'zygomatic_major=\u201c0.6\u201d head_yaw="-0.5"/>\n')
+        path = mien_cli.write(os.path.join(tmp, "good.xml"),
+                              '<CONFIG tick_hz="50" random_blinks="off" idle_motion="off" auto_signals="off"/>\n'
+                              '<MOVEMENT channel=\u201cemotion\u201d time=\u201c0.2\u201d duration=\u201c1\u201d '
+                              'zygomatic_major=\u201c0.6\u201d head_yaw="-0.5"/>\n')
         r = run("frames", path, "--format", "csv")
         rows = r.stdout.decode().splitlines()
         check("csv header", rows and rows[0] == "tick,time," + ",".join(NAMES), rows[0][:100] if rows else "")
@@ -204,17 +174,12 @@ def main():
         h2 = run("frames", path, "--format", "hash").stdout
         check("hash is one stable token", h1 == h2 and re.fullmatch(rb"0x[0-9a-f]{16}\n", h1) is not None, repr(h1))
 
-        r = run("frames", path.replace("good", "empty"))
-        with open(os.path.join(tmp, "empty.xml"), "w") as f:
-            f.write("<!-- nothing -->\n")
-        r = run("frames", os.path.join(tmp, "empty.xml"))
+        r = run("frames", mien_cli.write(os.path.join(tmp, "empty.xml"), "<!-- nothing -->\n"))
         check("empty script: one rest frame", r.returncode == 0 and len(r.stdout.decode().splitlines()) == 2)
 
         # Issue 7: the generators are on by default; all off is the paper's equations alone.
         def columns(script, names):
-            p = os.path.join(tmp, "gen.xml")
-            with open(p, "w") as f:
-                f.write(script)
+            p = mien_cli.write(os.path.join(tmp, "gen.xml"), script)
             r = run("frames", p)
             rows = r.stdout.decode().splitlines()
             head = rows[0].split(",")
@@ -236,10 +201,9 @@ def main():
                   r.stderr.decode()[:200])
 
         # mien phonemes: the paper's example.
-        paper = os.path.join(tmp, "paper.xml")
-        with open(paper, "w") as f:
-            f.write('<PHONEME time=\u201c0.5\u201d text=\u201cOh really? I like it very much.\u201d />\n'
-                    '<EMOTIONDISPLAY time=\u201c0\u201d duration=\u201c2.0\u201d Surprise=\u201c0.7\u201d />\n')
+        paper = mien_cli.write(os.path.join(tmp, "paper.xml"),
+                               '<PHONEME time=\u201c0.5\u201d text=\u201cOh really? I like it very much.\u201d />\n'
+                               '<EMOTIONDISPLAY time=\u201c0\u201d duration=\u201c2.0\u201d Surprise=\u201c0.7\u201d />\n')
         r = run("phonemes", paper)
         rows = [ln.split("\t") for ln in r.stdout.decode().splitlines()]
         check("phonemes: header", r.returncode == 0 and rows and rows[0] == ["start", "end", "phoneme", "ipa", "viseme"],
@@ -265,9 +229,7 @@ def main():
               re.match(re.escape(paper) + r":1:1: error: .*espeak-ng-data", err[0]) is not None, repr(err))
 
         # Hand-written phones at time 0: the lead-in silence is cut at 0, no empty rows.
-        ph0 = os.path.join(tmp, "ph0.xml")
-        with open(ph0, "w") as f:
-            f.write('<PHONEME time="0" phones="h:80 @:60 l:70 oU:250"/>\n')
+        ph0 = mien_cli.write(os.path.join(tmp, "ph0.xml"), '<PHONEME time="0" phones="h:80 @:60 l:70 oU:250"/>\n')
         r = run("phonemes", ph0)
         rows0 = [ln.split("\t") for ln in r.stdout.decode().splitlines()[1:]]
         check("phonemes: phones keep their times, no empty segments",
@@ -298,13 +260,10 @@ def main():
 
         # A recording: the TextGrid's phones with a WAV of the same take.
         take = os.path.join(tmp, "take.wav")
-        phones_script = os.path.join(tmp, "take.xml")
-        with open(phones_script, "w") as f:
-            f.write('<PHONEME time="0" text="Hello world."/>\n')
+        phones_script = mien_cli.write(os.path.join(tmp, "take.xml"), '<PHONEME time="0" text="Hello world."/>\n')
         run("speak", phones_script, "-o", take)
-        rec = os.path.join(tmp, "rec.xml")
-        with open(rec, "w") as f:
-            f.write('<PHONEME time="1" textgrid="good.TextGrid" audio="take.wav"/>\n')
+        rec = mien_cli.write(os.path.join(tmp, "rec.xml"),
+                             '<PHONEME time="1" textgrid="good.TextGrid" audio="take.wav"/>\n')
         r = run("speak", rec, "-o", os.path.join(tmp, "rec.wav"))
         ok = r.returncode == 0
         if ok:
@@ -367,8 +326,7 @@ def main():
         r = run("trace", fig7)
         check("trace: --param is required", r.returncode == 2 and r.stdout == b"", r.stderr.decode())
 
-    print("%d passed, %d failed" % (passed, failed))
-    return 1 if failed else 0
+    return check.report()
 
 
 if __name__ == "__main__":

@@ -3,36 +3,18 @@
 compiles, its cue's frames equal the script's (csv and hash, byte for byte);
 bad cues and bad scripts follow the bad-input contract (exit 2, one error line
 naming the file, nothing on stdout, no output file)."""
-import argparse
 import os
-import shlex
-import subprocess
 import sys
 import tempfile
 
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("FAIL:", what)
-
-
-PREFIX = []  # the cross build's emulator (qemu-aarch64 ...), if any
-
-
-def run(mien, *args):
-    return subprocess.run([*PREFIX, mien, *args], capture_output=True)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+import mien_cli  # noqa: E402
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--mien", required=True)
-    ap.add_argument("--examples", required=True)
-    ap.add_argument("--emulator", default="")
-    a = ap.parse_args()
-    PREFIX.extend(shlex.split(a.emulator.replace(";", " ")))
+    a = mien_cli.arguments("examples")
+    mien = mien_cli.Mien(a)
+    check = mien_cli.Checks(verbose=False)
     tmp = tempfile.mkdtemp(prefix="mien-cue-cli-")
     # Two examples, one with speech: the gtest round trip (tests/cue/cue_test.cpp)
     # covers every example in-process; this checks the commands themselves.
@@ -40,16 +22,16 @@ def main():
     for name in examples:
         script = os.path.join(a.examples, name)
         cue = os.path.join(tmp, name + ".cue")
-        r = run(a.mien, "compile", script, "-o", cue)
-        check(r.returncode == 0 and r.stdout == b"", f"compile {name}: {r.returncode} {r.stderr[-300:]!r}")
-        check(not os.path.exists(cue + ".partial"), f"{name}: no partial left")
+        r = mien("compile", script, "-o", cue)
+        check(f"compile {name}", r.returncode == 0 and r.stdout == b"", f"{r.returncode} {r.stderr[-300:]!r}")
+        check(f"{name}: no partial left", not os.path.exists(cue + ".partial"))
         for fmt in ("csv", "hash"):
-            want = run(a.mien, "frames", script, "--format", fmt)
-            got = run(a.mien, "frames", cue, "--format", fmt)
-            check(got.returncode == 0, f"frames {name}.cue --format {fmt}: exit {got.returncode} {got.stderr!r}")
-            check(got.stdout == want.stdout and len(want.stdout) > 0, f"{name}: {fmt} of the cue differs from the script's")
+            want = mien("frames", script, "--format", fmt)
+            got = mien("frames", cue, "--format", fmt)
+            check(f"frames {name}.cue --format {fmt}", got.returncode == 0, f"exit {got.returncode} {got.stderr!r}")
+            check(f"{name}: {fmt} of the cue equals the script's", got.stdout == want.stdout and len(want.stdout) > 0)
 
-    good = open(os.path.join(tmp, examples[0] + ".cue"), "rb").read()
+    good = mien_cli.read_bytes(os.path.join(tmp, examples[0] + ".cue"))
     bad_cues = {
         "truncated": good[: len(good) // 2],
         "header-only": good[:64],
@@ -59,31 +41,24 @@ def main():
         "magic-only": b"MCUE",
     }
     for label, data in bad_cues.items():
-        path = os.path.join(tmp, label + ".cue")
-        open(path, "wb").write(data)
+        path = mien_cli.write(os.path.join(tmp, label + ".cue"), data)
         fmt = "csv" if label in ("truncated", "flipped") else "hash"
-        r = run(a.mien, "frames", path, "--format", fmt)
-        lines = r.stderr.decode().splitlines()
-        check(r.returncode == 2, f"bad cue {label}: exit {r.returncode}")
-        check(r.stdout == b"", f"bad cue {label}: stdout empty")
-        check(len(lines) == 1 and lines[0].startswith(path + ":1:1: error: cue: "), f"bad cue {label}: one line, got {lines}")
+        ok, detail = mien_cli.bad_input(mien("frames", path, "--format", fmt), path, 1, 1, r"^cue: ", count=1)
+        check(f"bad cue {label}: exit 2, one line at 1:1, nothing on stdout", ok, detail)
 
-    bad_script = os.path.join(tmp, "bad.xml")
-    open(bad_script, "w").write("<emotion type=\"nope\">x</emotion>\n")
+    bad_script = mien_cli.write(os.path.join(tmp, "bad.xml"), "<emotion type=\"nope\">x</emotion>\n")
     out = os.path.join(tmp, "bad.cue")
-    r = run(a.mien, "compile", bad_script, "-o", out)
-    check(r.returncode == 2 and r.stdout == b"" and not os.path.exists(out), f"compile bad script: {r.returncode}")
-    check(r.stderr.decode().startswith(bad_script + ":"), f"compile bad script names the file: {r.stderr!r}")
-    r = run(a.mien, "compile", os.path.join(a.examples, examples[0]), "-o", os.path.join(tmp, "no-such-dir", "x.cue"))
-    check(r.returncode == 1 and r.stdout == b"", f"compile to an unwritable place: exit {r.returncode}")
+    ok, detail = mien_cli.bad_input(mien("compile", bad_script, "-o", out), bad_script)
+    check("compile bad script: exit 2 naming the file, no output", ok and mien_cli.no_output(out), detail)
+    r = mien("compile", os.path.join(a.examples, examples[0]), "-o", os.path.join(tmp, "no-such-dir", "x.cue"))
+    check("compile to an unwritable place: exit 1", r.returncode == 1 and r.stdout == b"", r.returncode)
 
     # A cue compiles again to the same bytes (a cue is read wherever a script is).
     again = os.path.join(tmp, "again.cue")
-    r = run(a.mien, "compile", os.path.join(tmp, examples[0] + ".cue"), "-o", again)
-    check(r.returncode == 0 and open(again, "rb").read() == good, "cue -> cue is the identity")
+    r = mien("compile", os.path.join(tmp, examples[0] + ".cue"), "-o", again)
+    check("cue -> cue is the identity", r.returncode == 0 and mien_cli.read_bytes(again) == good)
 
-    print(f"{len(failures)} failure(s)")
-    return 1 if failures else 0
+    return check.report()
 
 
 if __name__ == "__main__":

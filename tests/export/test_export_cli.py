@@ -4,17 +4,17 @@ Live Link CSV layout, glTF / GLB structure (accessors, buffer lengths,
 animation samplers) and weights read back, output whole or absent, and
 TextGrid / Rhubarb problems reported as FILE:LINE:COL: error: with exit 2.
 Prints 'N passed, N failed' and exits non-zero on any failure."""
-import argparse
 import base64
 import json
 import os
 import re
-import shlex
 import shutil
 import struct
-import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+import mien_cli  # noqa: E402
 
 LIVE_LINK = ("Timecode,BlendShapeCount,EyeBlinkLeft,EyeLookDownLeft,EyeLookInLeft,EyeLookOutLeft,EyeLookUpLeft,"
              "EyeSquintLeft,EyeWideLeft,EyeBlinkRight,EyeLookDownRight,EyeLookInRight,EyeLookOutRight,EyeLookUpRight,"
@@ -94,32 +94,14 @@ def validate_gltf(doc, bin_data, check):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--mien", required=True)
-    ap.add_argument("--data", required=True)
-    ap.add_argument("--emulator", default="")
-    args = ap.parse_args()
-    cmd = shlex.split(args.emulator.replace(";", " ")) + [args.mien]
-    passed = failed = 0
-
-    def check(name, cond, detail=""):
-        nonlocal passed, failed
-        if cond:
-            passed += 1
-            print("ok    " + name)
-        else:
-            failed += 1
-            print("FAIL  " + name + (": " + detail if detail else ""))
-
-    def run(*a):
-        return subprocess.run(cmd + list(a), capture_output=True, timeout=120)
+    args = mien_cli.arguments("data")
+    run = mien_cli.Mien(args)
+    check = mien_cli.Checks()
 
     with tempfile.TemporaryDirectory() as tmp:
         for f in ("mfa3_english_ipa.TextGrid", "bob_me_wow.json", "bob_me_wow.tsv"):
             shutil.copy(os.path.join(args.data, f), tmp)
-        script = os.path.join(tmp, "take.xml")
-        with open(script, "w") as f:
-            f.write(SCRIPT)
+        script = mien_cli.write(os.path.join(tmp, "take.xml"), SCRIPT)
         frames = run("frames", script).stdout.decode().splitlines()
         n_frames = len(frames) - 1
 
@@ -187,30 +169,20 @@ def main():
               and len(rows) - 1 == n_frames, r.stderr.decode()[:200])
 
         # Rhubarb input exports too.
-        rh = os.path.join(tmp, "rhubarb.xml")
-        with open(rh, "w") as f:
-            f.write('<PHONEME time="0" rhubarb="bob_me_wow.tsv"/>\n')
+        rh = mien_cli.write(os.path.join(tmp, "rhubarb.xml"), '<PHONEME time="0" rhubarb="bob_me_wow.tsv"/>\n')
         r = run("export", rh, "--format", "livelink-csv", "-o", os.path.join(tmp, "rh.csv"))
         check("rhubarb: exports", r.returncode == 0, r.stderr.decode()[:300])
 
         # Bad input: FILE:LINE:COL: error:, exit 2, nothing on stdout, no file.
         def bad(name, files, markup, want_file, line, col, pattern):
             for fname, text in files.items():
-                with open(os.path.join(tmp, fname), "wb") as f:
-                    f.write(text if isinstance(text, bytes) else text.encode())
-            path = os.path.join(tmp, name + ".xml")
-            with open(path, "w") as f:
-                f.write(markup)
+                mien_cli.write(os.path.join(tmp, fname), text)
+            path = mien_cli.write(os.path.join(tmp, name + ".xml"), markup)
             where = os.path.join(tmp, want_file) if want_file else path
-            for argv in (["frames", path], ["export", path, "--format", "gltf", "-o", os.path.join(tmp, name + ".glb")]):
-                r = run(*argv)
-                err = r.stderr.decode(errors="replace")
-                m = re.match(re.escape(where) + r":(\d+):(\d+): error: (.*)", err)
-                good = (r.returncode == 2 and r.stdout == b"" and m is not None and int(m.group(1)) == line
-                        and int(m.group(2)) == col and re.search(pattern, m.group(3)) is not None
-                        and len(err.splitlines()) == 1 and not os.path.exists(os.path.join(tmp, name + ".glb"))
-                        and not os.path.exists(os.path.join(tmp, name + ".glb.partial")))
-                check("bad input %s (%s)" % (name, argv[0]), good, "exit %d, stderr %r" % (r.returncode, err[:300]))
+            glb = os.path.join(tmp, name + ".glb")
+            for argv in (["frames", path], ["export", path, "--format", "gltf", "-o", glb]):
+                good, detail = mien_cli.bad_input(run(*argv), where, line, col, pattern, count=1)
+                check("bad input %s (%s)" % (name, argv[0]), good and mien_cli.no_output(glb), detail)
 
         tg = open(os.path.join(args.data, "mfa3_english_ipa.TextGrid")).read()
         lines = tg.splitlines()
@@ -242,8 +214,7 @@ def main():
         r = run("export", script, "--format", "livelink-csv", "-o", os.path.join(tmp, "no-such-dir", "x.csv"))
         check("unwritable output: exit 1", r.returncode == 1 and b"cannot write" in r.stderr, r.stderr.decode()[:200])
 
-    print("%d passed, %d failed" % (passed, failed))
-    return 1 if failed else 0
+    return check.report()
 
 
 if __name__ == "__main__":
