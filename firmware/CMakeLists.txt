@@ -33,7 +33,7 @@ find_package(Threads REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 add_library(mien_board STATIC board/src/board_toml.cpp)
 target_include_directories(mien_board PUBLIC board/include)
-target_link_libraries(mien_board PUBLIC mien_engine PRIVATE mien_firmware PkgConfig::TOMLPP)
+target_link_libraries(mien_board PUBLIC mien_engine PRIVATE mien_firmware mien_hal_file PkgConfig::TOMLPP)
 target_compile_options(mien_board PRIVATE ${MIEN_WARNINGS})
 add_library(mien_output STATIC output/src/servo_map.cpp output/src/hid_link.cpp output/src/hid_writer.cpp
                                output/src/servo_output.cpp output/src/led_face.cpp output/src/max7219_driver.cpp

@@ -1,7 +1,9 @@
 # HAL: small interfaces (include/mien/hal) and one folder per backend, chosen
 # by the board: baremetal (semihosting) on bare-metal boards, file otherwise.
 add_library(mien_hal INTERFACE)
-target_include_directories(mien_hal INTERFACE include)
+# include/: the interfaces; core/include/: header-only helpers every backend
+# shares (number text without printf; frames kept in memory, hosted only).
+target_include_directories(mien_hal INTERFACE include core/include)
 target_link_libraries(mien_hal INTERFACE mien_engine)
 
 if(MIEN_BAREMETAL)

@@ -106,7 +106,7 @@ inline q14 clamp_param(std::size_t p, q14 v) {
 
 Status EngineCore::configure(const EngineConfig& config) {
   configured_ = false;
-  if (config.tick_hz == 0) return Status::invalid_config;
+  if (config.tick_hz < kMinTickHz || config.tick_hz > kMaxTickHz) return Status::invalid_config;
   if (config.threshold <= 0 || config.threshold >= kOne) return Status::invalid_config;
   std::uint32_t seen = 0;
   for (const Channel c : config.priority) {
@@ -119,7 +119,7 @@ Status EngineCore::configure(const EngineConfig& config) {
     const Tick on = config.dmin_onset[p];
     const Tick off = config.dmin_offset[p];
     if (on < 0 || on > kMaxDurationTicks || off < 0) return Status::invalid_config;
-    if (static_cast<std::size_t>(off) + 1 > lookahead_mask_ + 1) return Status::invalid_config;
+    if (off > max_dmin_offset_ticks(lookahead_mask_ + 1)) return Status::invalid_config;
     if (off > lookahead) lookahead = off;
     recip_dmin_onset_[p] = reciprocal_q31(on);
     recip_dmin_offset_[p] = reciprocal_q31(off);
@@ -161,7 +161,7 @@ Status EngineCore::add_movement(const MovementSpec& m) {
   const std::size_t c = index(m.channel);
   if (c >= kChannelCount) return Status::invalid_movement;
   if (m.end <= m.start || m.onset < 0 || m.offset < 0 || m.onset > kMaxDurationTicks ||
-      m.offset > kMaxDurationTicks || m.end > (1 << 30) ||
+      m.offset > kMaxDurationTicks || m.end > kMaxMovementEndTick ||
       static_cast<std::int64_t>(m.onset) + m.offset > static_cast<std::int64_t>(m.end) - m.start)
     return Status::invalid_movement;
   for (std::size_t p = 0; p < kParamCount; ++p) {

@@ -45,9 +45,6 @@ constexpr std::int32_t kMaxRadius = 2 * 256 * 1000; // 2 s at 1000 Hz, Q8 ticks 
 
 }  // namespace
 
-const char* const kVisemeNames[kVisemeCount] = {"sil", "PP", "FF", "TH", "DD", "kk", "CH", "SS",
-                                                "nn",  "RR", "aa", "E",  "ih", "oh", "ou"};
-
 const std::uint64_t kLipParamMask[kLipParamCount] = {
     bit(Param::orbicularis_oris_funneler),
     bit(Param::orbicularis_oris_pressor),

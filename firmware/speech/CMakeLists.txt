@@ -37,6 +37,8 @@ target_include_directories(mien_speech PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # espeak-ng is only used inside the sources; consumers just need to link it.
 target_include_directories(mien_speech SYSTEM PRIVATE ${MIEN_ESPEAK_NG_INCLUDE_DIR})
-target_link_libraries(mien_speech PRIVATE ${MIEN_ESPEAK_NG_LIBRARY})
+# The viseme set is the engine's (speech depends on the engine, never the
+# other way round); the ASCII text helpers are firmware's (mien/firmware/text.hpp).
+target_link_libraries(mien_speech PUBLIC mien_engine PRIVATE mien_firmware mien_hal_file ${MIEN_ESPEAK_NG_LIBRARY})
 target_compile_features(mien_speech PUBLIC cxx_std_20)
 target_compile_options(mien_speech PRIVATE ${MIEN_WARNINGS})

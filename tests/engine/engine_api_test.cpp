@@ -23,6 +23,15 @@ TEST(EngineApi, RejectsBadConfigurations) {
   EngineConfig c = EngineConfig::at_rate(100);
   c.tick_hz = 0;
   EXPECT_EQ(e.configure(c), Status::invalid_config);
+  // The tick rates are limits.hpp's, both ends included (Dmin− 1 tick, so
+  // 1000 Hz fits Engine<>'s lookahead).
+  const auto at = [](int hz) {
+    EngineConfig r = EngineConfig::at_rate(static_cast<std::uint16_t>(hz));
+    r.dmin_offset.fill(1);
+    return r;
+  };
+  for (const int hz : {int{kMinTickHz}, int{kMaxTickHz}}) EXPECT_EQ(e.configure(at(hz)), Status::ok) << hz;
+  for (const int hz : {kMinTickHz - 1, kMaxTickHz + 1}) EXPECT_EQ(e.configure(at(hz)), Status::invalid_config) << hz;
   c = EngineConfig::at_rate(100);
   c.priority[1] = c.priority[0];  // repeated channel
   EXPECT_EQ(e.configure(c), Status::invalid_config);

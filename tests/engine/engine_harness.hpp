@@ -10,7 +10,7 @@
 #include "mien/engine/engine.hpp"
 #include "mien/firmware/loop/plan_source.hpp"
 #include "mien/firmware/loop/tick_loop.hpp"
-#include "mien/hal/frame_sink.hpp"
+#include "mien/hal/memory_frame_sink.hpp"
 
 namespace mien::testing {
 
@@ -46,14 +46,7 @@ inline Tick last_tick_of(const std::vector<MovementSpec>& plan) {
   return t;
 }
 
-class CollectSink final : public hal::FrameSink {
- public:
-  bool write(const Frame& f) override {
-    frames.push_back(f);
-    return true;
-  }
-  std::vector<Frame> frames;
-};
+using CollectSink = hal::MemoryFrameSink;
 
 struct EngineRun {
   firmware::RunResult result;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "mien/engine/fixed.hpp"
+#include "mien/engine/limits.hpp"
 
 namespace mien {
 namespace {

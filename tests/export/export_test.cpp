@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/play_markup.hpp"
 #include "engine_harness.hpp"
 #include "mien/export/arkit.hpp"
 #include "mien/export/formats.hpp"
@@ -32,24 +33,8 @@ const char* const kLiveLinkHeader =
     "CheekSquintRight,NoseSneerLeft,NoseSneerRight,TongueOut,HeadYaw,HeadPitch,HeadRoll,LeftEyeYaw,LeftEyePitch,"
     "LeftEyeRoll,RightEyeYaw,RightEyePitch,RightEyeRoll";
 
-struct Take {
-  frontend::Script script;
-  frontend::SpeechResult speech;
-  std::vector<Frame> frames;
-};
-
-Take play(const std::string& markup) {
-  Take t;
-  auto parsed = frontend::parse_script("export.xml", markup);
-  EXPECT_TRUE(parsed.errors.empty()) << (parsed.errors.empty() ? "" : parsed.errors[0].message);
-  const auto errors = frontend::resolve_speech(parsed.script, {}, t.speech);
-  EXPECT_TRUE(errors.empty()) << (errors.empty() ? "" : errors[0].message);
-  t.script = std::move(parsed.script);
-  testing::CollectSink sink;
-  EXPECT_EQ(frontend::play(t.script, sink).status, Status::ok);
-  t.frames = std::move(sink.frames);
-  return t;
-}
+using testing::Take;
+Take play(const std::string& markup) { return testing::play_markup("export.xml", markup); }
 
 const Take& take() {
   static const Take t = play(

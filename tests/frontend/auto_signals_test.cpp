@@ -11,18 +11,11 @@
 #include <vector>
 
 #include "mien/frontend/session.hpp"
+#include "mien/hal/memory_frame_sink.hpp"
 
 namespace mien::frontend {
 namespace {
 
-class Collect final : public hal::FrameSink {
- public:
-  bool write(const Frame& f) override {
-    frames.push_back(f);
-    return true;
-  }
-  std::vector<Frame> frames;
-};
 
 struct Played {
   LoadedScript loaded;
@@ -35,7 +28,7 @@ Played run(const std::string& xml) {
   Played r;
   std::ostringstream err;
   EXPECT_EQ(load_for_run(path, {}, r.loaded, err), kExitOk) << err.str();
-  Collect sink;
+  hal::MemoryFrameSink sink;
   EXPECT_EQ(play(r.loaded.script, sink).status, Status::ok);
   r.frames = std::move(sink.frames);
   return r;

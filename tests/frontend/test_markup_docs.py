@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Every ```xml example in docs/markup.md is a whole script that `mien frames
 --format hash` plays (exit 0, one hash line); every tag the markup knows has
-at least one example. Prints 'N passed, N failed'."""
+at least one example; the tick_hz range it quotes is the engine's (limits.hpp). Prints 'N passed, N failed'."""
 import os
 import re
 import sys
@@ -20,6 +20,12 @@ def main():
     examples = re.findall(r"^```xml\n(.*?)^```", mien_cli.read_text(args.doc), re.S | re.M)
 
     check("examples found", len(examples) >= len(TAGS), str(len(examples)))
+    # The doc quotes the engine's tick-rate limits (engine/include/mien/engine/limits.hpp): the same numbers.
+    limits = mien_cli.read_text(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "engine",
+                                             "include", "mien", "engine", "limits.hpp"))
+    rate = [re.search(r"k%sTickHz = (\d+);" % end, limits) for end in ("Min", "Max")]
+    quoted = "%s..%s" % (rate[0].group(1), rate[1].group(1)) if all(rate) else "(limits.hpp not read)"
+    check("tick_hz range as in limits.hpp: " + quoted, quoted in mien_cli.read_text(args.doc))
     for tag in TAGS:
         check("an example of <%s>" % tag, any(re.search(r"<%s[\s/]" % tag, e) for e in examples))
     with tempfile.TemporaryDirectory() as tmp:

@@ -6,18 +6,16 @@
 #include <string>
 
 #include "mien/hal/hid_protocol.hpp"
+#include "mien/hal/number_text.hpp"
 
 namespace hidp = mien::hal::hidp;
 
 namespace {
 
+// The report's bytes as two lower-case hex digits each, no separators.
 std::string hex(const hidp::Report& r) {
-  static const char* d = "0123456789abcdef";
   std::string s;
-  for (auto b : r) {
-    s += d[b >> 4];
-    s += d[b & 15];
-  }
+  for (auto b : r) s += mien::hal::to_hex(b, 2).view().substr(2);  // without "0x"
   return s;
 }
 

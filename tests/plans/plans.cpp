@@ -5,6 +5,7 @@
 #include "mien/engine/rng.hpp"
 #include "mien/firmware/loop/plan_source.hpp"
 #include "mien/firmware/loop/tick_loop.hpp"
+#include "mien/hal/number_text.hpp"
 
 namespace mien::plans {
 namespace {
@@ -180,13 +181,8 @@ void sort_by_start(Plan& p) {
     }
 }
 
-void append(char*& out, const char* s) {
-  while (*s) *out++ = *s++;
-}
-
-void append_hex(char*& out, std::uint64_t v) {
-  append(out, "0x");
-  for (int shift = 60; shift >= 0; shift -= 4) *out++ = "0123456789abcdef"[(v >> shift) & 0xFu];
+void append(char*& out, std::string_view s) {
+  for (const char c : s) *out++ = c;
 }
 
 }  // namespace
@@ -227,7 +223,7 @@ int run_all(void (*write)(const char*)) {
     append(out, p.name);
     append(out, " ");
     if (ok(r.status) && r.frames == p.last + 1) {
-      append_hex(out, sink.hasher.value());
+      append(out, hal::to_hex(sink.hasher.value(), 16).view());
     } else {
       append(out, "FAILED ");
       append(out, status_name(r.status));

@@ -17,6 +17,7 @@
 #include "mien/speech/espeak.hpp"
 
 using namespace mien::speech;
+using mien::Viseme;  // the engine's viseme set (mien/engine/viseme.hpp)
 using V = Viseme;
 
 namespace {

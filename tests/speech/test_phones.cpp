@@ -4,6 +4,7 @@
 #include "mien/speech/phones.hpp"
 
 using namespace mien::speech;
+using mien::Viseme;  // the engine's viseme set (mien/engine/viseme.hpp)
 using V = Viseme;
 
 TEST(Phones, IssueExample) {

@@ -15,6 +15,7 @@
 #include <set>
 #include <string>
 
+#include "../support/play_markup.hpp"
 #include "engine_harness.hpp"
 #include "mien/frontend/script.hpp"
 #include "mien/frontend/session.hpp"
@@ -25,26 +26,9 @@ namespace {
 
 const std::string kData = MIEN_SPEECH_TEST_DATA;
 
-struct Take {
-  frontend::Script script;
-  frontend::SpeechResult speech;
-  std::vector<Frame> frames;
-};
-
+using testing::Take;
 // Parses the markup as if it were a file in the fixtures' folder and plays it.
-Take play(const std::string& markup) {
-  Take run;
-  auto parsed = frontend::parse_script(kData + "/recorded.xml", markup);
-  EXPECT_TRUE(parsed.errors.empty()) << (parsed.errors.empty() ? "" : parsed.errors[0].message);
-  const auto errors = frontend::resolve_speech(parsed.script, {}, run.speech);
-  EXPECT_TRUE(errors.empty()) << (errors.empty() ? "" : errors[0].file + ":" + std::to_string(errors[0].at.line) + ": " +
-                                                           errors[0].message);
-  run.script = std::move(parsed.script);
-  testing::CollectSink sink;
-  EXPECT_EQ(frontend::play(run.script, sink).status, Status::ok);
-  run.frames = std::move(sink.frames);
-  return run;
-}
+Take play(const std::string& markup) { return testing::play_markup(kData + "/recorded.xml", markup); }
 
 double at(const Take& r, double t, Param p) {
   const auto k = static_cast<std::size_t>(std::lround(t * r.script.config.tick_hz));

@@ -6,6 +6,7 @@
 #include "mien/speech/rhubarb.hpp"
 
 using namespace mien::speech;
+using mien::Viseme;  // the engine's viseme set (mien/engine/viseme.hpp)
 using V = Viseme;
 
 namespace {

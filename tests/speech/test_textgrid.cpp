@@ -13,6 +13,7 @@
 #include "mien/speech/textgrid.hpp"
 
 using namespace mien::speech;
+using mien::Viseme;  // the engine's viseme set (mien/engine/viseme.hpp)
 using V = Viseme;
 
 namespace {

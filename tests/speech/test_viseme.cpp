@@ -9,7 +9,9 @@
 #include "mien/speech/viseme.hpp"
 
 using namespace mien::speech;
+using mien::Viseme;  // the engine's viseme set (mien/engine/viseme.hpp)
 using V = Viseme;
+using mien::kVisemeCount;
 
 namespace {
 

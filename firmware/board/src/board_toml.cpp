@@ -5,12 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <functional>
-#include <sstream>
 #include <string_view>
 
 #include "mien/board/board.hpp"
+#include "mien/hal/whole_file.hpp"
+#include "mien/engine/limits.hpp"
 #include "mien/engine/params.hpp"
 #include "mien/firmware/did_you_mean.hpp"
 
@@ -353,7 +353,9 @@ std::vector<BoardDiagnostic> parse_board(const std::string& path, const std::str
       {"transport", true, [&](const toml::node& v) {
          if (r.choice(v, "transport", kTransports, config.transport)) transport_node = &v;
        }},
-      {"tick_hz", true, [&](const toml::node& v) { r.integer(v, "tick_hz", 1, 1000, config.tick_hz); }},
+      // The presentation rate: a subsample of the engine's frames, so any
+      // rate up to the engine's highest (a slow display may take 1 Hz).
+      {"tick_hz", true, [&](const toml::node& v) { r.integer(v, "tick_hz", 1, kMaxTickHz, config.tick_hz); }},
       {"sim", false, [&](const toml::node& v) {
          sim_node = &v;
          if (const auto* t = as_table(r, v, "sim")) read_sim(r, *t, config.sim);
@@ -396,11 +398,10 @@ std::vector<BoardDiagnostic> parse_board(const std::string& path, const std::str
 }
 
 std::vector<BoardDiagnostic> read_board(const std::string& path, BoardConfig& config) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {BoardDiagnostic{1, 1, "cannot read the board file"}};
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_board(path, text.str(), config);
+  std::string text, why;
+  if (hal::read_file_whole(path, text, why) != hal::FileRead::ok)
+    return {BoardDiagnostic{1, 1, "cannot read the board file: " + why}};
+  return parse_board(path, text, config);
 }
 
 std::string format_board_diagnostic(const std::string& path, const BoardDiagnostic& d) {

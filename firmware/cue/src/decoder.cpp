@@ -90,7 +90,7 @@ CueStatus Cue::read_config(const std::uint8_t* c, std::size_t size, std::size_t 
   if (size != config::size(pairs) || pairs > kMaxConflictPairs) return fail(CueStatus::bad_config, at + config::conflict_count);
   EngineConfig cfg;
   cfg.tick_hz = read_u16(c + config::tick_hz);
-  if (cfg.tick_hz == 0) return fail(CueStatus::bad_config, at + config::tick_hz);
+  if (cfg.tick_hz < kMinTickHz || cfg.tick_hz > kMaxTickHz) return fail(CueStatus::bad_config, at + config::tick_hz);
   cfg.threshold = read_i16(c + config::threshold);
   if (cfg.threshold <= 0 || cfg.threshold >= kOne) return fail(CueStatus::bad_config, at + config::threshold);
   flags_ = read_u32(c + config::flags);

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "mien/firmware/text.hpp"
 #include "mien/speech/espeak.hpp"
 #include "utf8.hpp"
 
@@ -84,11 +85,7 @@ static int mien_speech_synth_callback(short* wav, int numsamples, espeak_EVENT* 
 }
 }
 
-std::string lower(std::string_view s) {
-  std::string o;
-  for (char c : s) o.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
-  return o;
-}
+std::string lower(std::string_view s) { return firmware::ascii_lower(s); }
 
 Error make_error(std::string m) {
   Error e;

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "mien/firmware/text.hpp"
 #include "mien/speech/textgrid.hpp"
 #include "file_io.hpp"
 #include "utf8.hpp"
@@ -230,18 +231,8 @@ struct RawTier {
   std::vector<RawInterval> intervals;
 };
 
-std::string lower(std::string_view s) {
-  std::string o;
-  for (char c : s) o.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
-  return o;
-}
-
-std::string trim(std::string_view s) {
-  std::size_t a = 0, b = s.size();
-  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
-  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
-  return std::string(s.substr(a, b - a));
-}
+using firmware::trim;
+std::string lower(std::string_view s) { return firmware::ascii_lower(s); }
 
 // UTF-16 (with BOM) -> UTF-8.
 std::string from_utf16(std::string_view s, bool big_endian) {
@@ -409,7 +400,7 @@ Result<TextGridPhones> parse_utf8(std::string_view text, const TextGridOptions& 
   // ARPAbet tiers (MFA's english_us_arpa) write upper case and stress
   // digits (AA1, B); IPA tiers (english_mfa, spanish_mfa, ...) neither.
   const bool arpabet_tier = std::any_of(chosen->intervals.begin(), chosen->intervals.end(), [](const RawInterval& iv) {
-    const std::string l = trim(iv.text);
+    const std::string l(trim(iv.text));
     const bool upper = std::any_of(l.begin(), l.end(), [](char c) { return c >= 'A' && c <= 'Z'; });
     return upper || (!l.empty() && l.back() >= '0' && l.back() <= '2');
   });
@@ -426,7 +417,7 @@ Result<TextGridPhones> parse_utf8(std::string_view text, const TextGridOptions& 
     }
     if (iv.xmax - iv.xmin <= kEps) continue;  // empty interval
     if (iv.xmin > prev_end + kEps) push(prev_end, iv.xmin, "_", "_", pause);  // a gap is silence
-    const std::string label = trim(iv.text);
+    const std::string label(trim(iv.text));
     if (label.empty()) {
       push(iv.xmin, iv.xmax, "_", "_", pause);
     } else {

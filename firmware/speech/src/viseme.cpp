@@ -1,17 +1,15 @@
 // Viseme names, the English mnemonic table and the ARPAbet table.
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <string>
 
 #include "mien/speech/viseme.hpp"
 
+#include "mien/firmware/text.hpp"
+
 namespace mien::speech {
 
 namespace {
-
-constexpr std::array<std::string_view, kVisemeCount> kNames = {
-    "sil", "PP", "FF", "TH", "DD", "kk", "CH", "SS", "nn", "RR", "aa", "E", "ih", "oh", "ou"};
 
 using V = Viseme;
 constexpr PhoneVisemes S(V v) { return {PhoneKind::speech, v, std::nullopt, false}; }
@@ -183,13 +181,13 @@ struct ArpaTable {
 }  // namespace
 
 std::string_view viseme_name(Viseme v) noexcept {
-  const auto i = static_cast<std::size_t>(v);
-  return i < kNames.size() ? kNames[i] : std::string_view{"?"};
+  const std::size_t i = index(v);
+  return i < kVisemeCount ? kVisemeNames[i] : std::string_view{"?"};
 }
 
 std::optional<Viseme> viseme_from_name(std::string_view name) noexcept {
-  for (std::size_t i = 0; i < kNames.size(); ++i) {
-    if (kNames[i] == name) return static_cast<Viseme>(i);
+  for (std::size_t i = 0; i < kVisemeCount; ++i) {
+    if (kVisemeNames[i] == name) return static_cast<Viseme>(i);
   }
   return std::nullopt;
 }
@@ -212,8 +210,7 @@ PhoneVisemes visemes_for_mnemonic(std::string_view mnemonic) noexcept {
 const ArpabetInfo* find_arpabet(std::string_view label) noexcept {
   static const ArpaTable table;
   if (label.size() > 8) return nullptr;
-  std::string up;
-  for (char c : label) up.push_back(static_cast<char>(std::toupper(static_cast<unsigned char>(c))));
+  std::string up = firmware::ascii_upper(label);
   if (up == "SPN") return &table.rows[kArpaCount];
   auto find = [&](std::string_view key) -> const ArpabetInfo* {
     for (std::size_t k = 0; k < kArpaCount; ++k) {

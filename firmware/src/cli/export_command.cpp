@@ -7,22 +7,12 @@
 
 #include "mien/export/formats.hpp"
 #include "mien/frontend/session.hpp"
-#include "mien/hal/frame_sink.hpp"
+#include "mien/hal/memory_frame_sink.hpp"
 #include "mien/hal/whole_file.hpp"
 
 namespace mien::cli {
 namespace {
 
-// Keeps every frame: the exporters need the whole take (glTF's sampler
-// holds all times before any weight).
-class CollectFrames final : public hal::FrameSink {
- public:
-  bool write(const Frame& frame) override {
-    frames.push_back(frame);
-    return true;
-  }
-  std::vector<Frame> frames;
-};
 
 
 }  // namespace
@@ -45,7 +35,7 @@ int run_export(const ExportCommand& command, std::ostream& err) {
   }
   frontend::LoadedScript loaded;
   if (const int code = frontend::load_for_run(command.file, {}, loaded, err); code != frontend::kExitOk) return code;
-  CollectFrames sink;
+  hal::MemoryFrameSink sink;
   const firmware::RunResult r = frontend::play(loaded.script, sink);
   if (!ok(r.status)) {
     err << "mien: internal error: " << status_name(r.status) << " after validation\n";

@@ -1,12 +1,12 @@
 #include "mien/frontend/cue_script.hpp"
 
 #include <fstream>
-#include <iterator>
 #include <memory>
 #include <vector>
 
 #include "mien/firmware/cue/decoder.hpp"
 #include "mien/firmware/cue/format.hpp"
+#include "mien/hal/whole_file.hpp"
 
 namespace mien::frontend {
 namespace {
@@ -42,12 +42,12 @@ bool is_cue_file(const std::string& path) {
 }
 
 int load_cue_for_run(const std::string& path, LoadedScript& out, std::ostream& err) {
-  std::ifstream in(path, std::ios::binary);
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in && !in.eof()) {
-    err << path << ":1:1: error: cannot read the cue\n";
+  std::string text, why;
+  if (hal::read_file_whole(path, text, why) != hal::FileRead::ok) {
+    err << path << ":1:1: error: cannot read the cue: " << why << "\n";
     return kExitBadInput;
   }
+  const std::vector<std::uint8_t> bytes(text.begin(), text.end());
   auto cue = std::make_unique<cue::Cue>();
   const cue::CueStatus status = cue->open(bytes.data(), bytes.size(), cue::Capacities{});
   if (status != cue::CueStatus::ok) {

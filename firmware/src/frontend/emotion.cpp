@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cctype>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "mien/firmware/text.hpp"
 
 namespace mien::frontend {
 namespace {
@@ -110,8 +111,7 @@ constexpr double kRankWeight[kAreaCount] = {1.0, 0.9, 0.8};
 const char* const kEmotionNames[kEmotionCount] = {"happiness", "sadness", "surprise", "fear", "anger", "disgust"};
 
 std::optional<Emotion> emotion_by_name(std::string_view name) {
-  std::string lower(name);
-  for (auto& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  const std::string lower = firmware::ascii_lower(name);
   for (std::size_t e = 0; e < kEmotionCount; ++e)
     if (lower == kEmotionNames[e]) return static_cast<Emotion>(e);
   return std::nullopt;

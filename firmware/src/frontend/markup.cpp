@@ -4,16 +4,13 @@
 // reader (markup/tags.hpp); every problem is reported as FILE:LINE:COL with
 // what to change.
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <iterator>
 
 #include <pugixml.hpp>
 
 #include "markup/tags.hpp"
 #include "mien/frontend/plan.hpp"
 #include "mien/frontend/script.hpp"
+#include "mien/hal/whole_file.hpp"
 #include "names.hpp"
 #include "source_map.hpp"
 
@@ -125,15 +122,11 @@ ParseResult parse_script(const std::string& path, std::string text) {
 ParseResult load_script(const std::string& path) {
   ParseResult r;
   r.script.path = path;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    r.errors.push_back({{1, 1}, std::string("cannot open the script: ") + std::strerror(errno)});
-    return r;
-  }
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) {
-    r.errors.push_back({{1, 1}, "cannot read the script"});
-    return r;
+  std::string text, why;
+  switch (hal::read_file_whole(path, text, why)) {
+    case hal::FileRead::ok: break;
+    case hal::FileRead::cannot_open: r.errors.push_back({{1, 1}, "cannot open the script: " + why}); return r;
+    case hal::FileRead::cannot_read: r.errors.push_back({{1, 1}, "cannot read the script: " + why}); return r;
   }
   return parse_script(path, std::move(text));
 }

@@ -45,13 +45,6 @@ std::string suggest(std::string_view name, const std::vector<std::string>& candi
   return firmware::did_you_mean(name, candidates);
 }
 
-std::string_view trim(std::string_view s) {
-  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
-  while (!s.empty() && space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && space(s.back())) s.remove_suffix(1);
-  return s;
-}
-
 std::string format_number(double v) {
   std::ostringstream o;
   o << v;

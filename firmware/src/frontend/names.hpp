@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mien/engine/channel.hpp"
+#include "mien/firmware/text.hpp"
 
 namespace mien::frontend {
 
@@ -27,7 +28,7 @@ std::string channel_list();  // "manipulator|speech|..."
 // first of equally close ones), or "".
 std::string suggest(std::string_view name, const std::vector<std::string>& candidates);
 
-std::string_view trim(std::string_view s);
+using firmware::trim;  // mien/firmware/text.hpp
 
 // A number as messages print it (iostream's default: 0.3, 1e+06).
 std::string format_number(double v);

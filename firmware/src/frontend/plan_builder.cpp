@@ -9,19 +9,15 @@
 namespace mien::frontend {
 namespace {
 
-// The last tick a movement may end on: far below int32 overflow of the
-// engine's tick arithmetic (12 days at 1000 Hz).
-constexpr Tick kMaxPlanTick = 1 << 30;
-
 std::string seconds_text(Nanoseconds ns) { return format_number(ns_to_seconds(ns)); }
 std::string seconds_text(Tick ticks, int hz) { return format_number(ticks / static_cast<double>(hz)); }
 
 // One movement in ticks; a diagnostic when it does not fit the engine.
 std::optional<MovementSpec> to_ticks(const PlannedMovement& m, int hz, std::vector<Diagnostic>& errors) {
   const Nanoseconds end_ns = m.time + m.duration;  // both <= kMaxNanoseconds: no overflow
-  if (end_ns > kMaxNanoseconds || ns_to_ticks(end_ns, hz) >= kMaxPlanTick) {
+  if (end_ns > kMaxNanoseconds || ns_to_ticks(end_ns, hz) >= kMaxMovementEndTick) {
     errors.push_back({m.at, "movement ends too late (" + seconds_text(end_ns) + " s): the limit is " +
-                                seconds_text(kMaxPlanTick, hz) + " s at " + std::to_string(hz) + " ticks/s"});
+                                seconds_text(kMaxMovementEndTick, hz) + " s at " + std::to_string(hz) + " ticks/s"});
     return std::nullopt;
   }
   MovementSpec spec;

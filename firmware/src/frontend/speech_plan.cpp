@@ -25,11 +25,6 @@ Tick lips_at_rest_tick(const Script& script) {
   return static_cast<Tick>((static_cast<std::int64_t>(script.segments.back().end) + lips.radius() + 255) / 256);
 }
 
-// The engine's Viseme and the speech library's are the same list in the same
-// order (reference-data.md); the conversion is by value.
-static_assert(speech::kVisemeCount == kVisemeCount);
-Viseme to_engine(speech::Viseme v) { return static_cast<Viseme>(static_cast<std::uint8_t>(v)); }
-
 // Silence that opens and closes hand-written phones and TextGrids when they
 // do not: the mouth starts from and returns to rest.
 constexpr double kEdgeSilence = 0.1;  // s
@@ -232,11 +227,11 @@ std::vector<Diagnostic> resolve_speech(Script& script, const SpeechOptions& opti
       const std::int32_t a = q8(s.start_s);
       const std::int32_t b = q8(s.end_s);
       if (b <= a) continue;  // shorter than 1/256 tick, or cut at time 0
-      const auto half = [&](std::int32_t from, std::int32_t to, speech::Viseme v) {
+      const auto half = [&](std::int32_t from, std::int32_t to, Viseme v) {
         LipSegment ls;
         ls.start = from;
         ls.end = to;
-        ls.viseme = to_engine(v);
+        ls.viseme = v;
         ls.reduced = s.reduced;
         ls.utterance = static_cast<std::uint16_t>(u);
         script.segments.push_back(ls);

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "mien/hal/number_text.hpp"
+
 namespace mien::hal {
 namespace {
 
@@ -97,11 +99,6 @@ bool CsvFrameSink::write(const Frame& frame) {
   return std::fwrite(row, 1, size, out_) == size;
 }
 
-std::string format_hash(std::uint64_t h) {
-  static const char* digits = "0123456789abcdef";
-  std::string s = "0x";
-  for (int shift = 60; shift >= 0; shift -= 4) s += digits[(h >> shift) & 0xFu];
-  return s;
-}
+std::string format_hash(std::uint64_t h) { return std::string(to_hex(h, 16).view()); }
 
 }  // namespace mien::hal

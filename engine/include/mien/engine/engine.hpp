@@ -26,6 +26,7 @@
 #include "mien/engine/channel.hpp"
 #include "mien/engine/conflicts.hpp"
 #include "mien/engine/fixed.hpp"
+#include "mien/engine/limits.hpp"
 #include "mien/engine/lips.hpp"
 #include "mien/engine/observer.hpp"
 #include "mien/engine/params.hpp"
@@ -127,9 +128,10 @@ class EngineCore {
   EngineCore(const EngineCore&) = delete;
   EngineCore& operator=(const EngineCore&) = delete;
 
-  // Resets all state. Errors: invalid_config (tick_hz 0, threshold outside
-  // (0, 1), a Dmin outside [0, capacity], priority not a permutation, a
-  // conflict pair outside 1..19).
+  // Resets all state. Errors: invalid_config (tick_hz outside kMinTickHz..
+  // kMaxTickHz, threshold outside (0, 1), Dmin+ outside [0, kMaxDurationTicks],
+  // Dmin− outside [0, max_dmin_offset_ticks(lookahead capacity)], priority not
+  // a permutation, a conflict pair outside 1..19; limits.hpp).
   Status configure(const EngineConfig& config);
 
   // Errors: invalid_movement (end <= start, negative or too long durations,
@@ -236,15 +238,6 @@ class EngineCore {
   Pcg32 rng_{0};
   EngineObserver* observer_ = nullptr;
 };
-
-// Default capacities: 5 movements per channel held at once, lookahead for
-// Dmin− up to 63 ticks (0.63 s at 100 Hz), 16 frames produced ahead, 32
-// phoneme segments held (those within the dominance radius of the ticks
-// between emit and head: about a second of speech).
-inline constexpr std::size_t kDefaultSlotsPerChannel = 5;
-inline constexpr std::size_t kDefaultLookaheadCapacity = 64;
-inline constexpr std::size_t kDefaultRingFrames = 16;
-inline constexpr std::size_t kDefaultSegmentCapacity = 32;
 
 namespace detail {
 // Storage as a base constructed before EngineCore (see Engine).

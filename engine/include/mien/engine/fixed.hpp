@@ -22,9 +22,8 @@ inline constexpr std::int32_t kRatioOne = 1 << 16;  // ratios are Q16
 
 // round(2^31 / d), the reciprocal of a duration in ticks as Q31; 0 for d = 0.
 // Computed once when a movement is admitted, so the tick path multiplies.
-// Durations are limited to kMaxDurationTicks: the ratio error is then
-// <= d / 2^31 < 5e-4 of a unit even at the limit.
-inline constexpr Tick kMaxDurationTicks = 1 << 20;
+// Durations are limited to kMaxDurationTicks (limits.hpp): the ratio error
+// is then <= d / 2^31 < 5e-4 of a unit even at the limit.
 constexpr std::uint32_t reciprocal_q31(Tick d) {
   return d <= 0 ? 0u : static_cast<std::uint32_t>(((std::uint64_t{1} << 31) + static_cast<std::uint64_t>(d) / 2) /
                                                   static_cast<std::uint64_t>(d));

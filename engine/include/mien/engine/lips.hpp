@@ -24,15 +24,12 @@
 #include <cstdint>
 
 #include "mien/engine/fixed.hpp"
+#include "mien/engine/limits.hpp"
 #include "mien/engine/params.hpp"
 #include "mien/engine/status.hpp"
+#include "mien/engine/viseme.hpp"
 
 namespace mien {
-
-// MPEG-4 FAP 1 / Oculus 15 visemes (reference-data.md), in this order.
-enum class Viseme : std::uint8_t { sil, PP, FF, TH, DD, kk, CH, SS, nn, RR, aa, E, ih, oh, ou };
-inline constexpr std::size_t kVisemeCount = 15;
-extern const char* const kVisemeNames[kVisemeCount];
 
 // The lip parameters the dominance model drives; a paired one drives both sides.
 enum class LipParam : std::uint8_t {
@@ -79,8 +76,6 @@ struct VisemeTable {
 extern const VisemeTable kDefaultVisemes;
 
 using LipValues = std::array<q14_storage, kLipParamCount>;
-
-inline constexpr Tick kMaxLipTick = (1 << 23) - 1;  // Q8 ticks of it still fit int32
 
 // t as Q8 ticks, saturated at kMaxLipTick: past it no segment can exist.
 constexpr std::int32_t lip_time(Tick t) { return (t > kMaxLipTick ? kMaxLipTick : t) * 256; }

@@ -10,13 +10,11 @@
 namespace mien::frontend {
 namespace {
 
-// The tick rates a script may ask for: servos run at 50 Hz, displays refresh
-// at up to 240 Hz; below 10 Hz the default eyelid Dmin (80 ms) is not a tick.
-constexpr int kMinTickHz = 10;
-constexpr int kMaxTickHz = 1000;
-// Dmin+ is a φ+ duration (kMaxDurationTicks); Dmin− also needs the
-// lookahead ring of the application's engine.
-constexpr Tick kMaxDminOffsetTicks = static_cast<Tick>(firmware::kAppLookaheadCapacity - 1);
+// The tick rates a script may ask for are the engine's (kMinTickHz..
+// kMaxTickHz, mien/engine/limits.hpp). Dmin+ is a φ+ duration
+// (kMaxDurationTicks); Dmin− also needs the lookahead ring of the
+// application's engine.
+constexpr Tick kMaxDminOffsetTicks = max_dmin_offset_ticks(firmware::kAppLookaheadCapacity);
 
 struct DminSetting {
   std::uint64_t mask;

@@ -1,7 +1,7 @@
 // mien speech front-end: visemes and the phoneme -> viseme mappings.
 //
-// The viseme set is MPEG-4 FAP 1 / Oculus 15 (docs/reference-data.md,
-// "Visemes (channel 2)"). Three routes lead to it:
+// The viseme set is MPEG-4 FAP 1 / Oculus 15, the engine's. Three routes
+// lead to it:
 //   * IPA, as espeak-ng reports it with espeakINITIALIZE_PHONEME_IPA. This is
 //     the route used for synthesis, so every espeak-ng language gets lip sync
 //     without a table of its own;
@@ -16,15 +16,14 @@
 #include <span>
 #include <string_view>
 
+#include "mien/engine/viseme.hpp"
+
 namespace mien::speech {
 
-// Order and spelling as in reference-data.md. The numeric values are stable
-// (the engine's viseme table is indexed by them).
-enum class Viseme : std::uint8_t { sil, PP, FF, TH, DD, kk, CH, SS, nn, RR, aa, E, ih, oh, ou };
+// The viseme set is the engine's (mien/engine/viseme.hpp: mien::Viseme,
+// kVisemeCount, kVisemeNames), found unqualified from this namespace.
 
-inline constexpr std::size_t kVisemeCount = 15;
-
-// "sil", "PP", ..., "ou".
+// "sil", "PP", ..., "ou"; "?" for a value outside the enum.
 std::string_view viseme_name(Viseme v) noexcept;
 // Exact (case-sensitive) name -> viseme; nullopt for anything else.
 std::optional<Viseme> viseme_from_name(std::string_view name) noexcept;

@@ -27,9 +27,6 @@ constexpr Capacities capacities_of(const Engine<S, L, R, G>&) {
   return Capacities{S, L, G};
 }
 
-// The most conflict pairs a cue may list: every pair of Table 1's 19 muscles.
-inline constexpr std::size_t kMaxConflictPairs = 19 * 18 / 2;
-
 class Cue {
  public:
   Cue() = default;

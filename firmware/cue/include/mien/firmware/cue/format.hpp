@@ -33,7 +33,7 @@ inline constexpr std::size_t header_crc = 60;       // u32: CRC-32 of bytes 0..5
 
 // Config section (version 1) field offsets, from the section's start.
 namespace config {
-inline constexpr std::size_t tick_hz = 0;        // u16, 1..1000
+inline constexpr std::size_t tick_hz = 0;        // u16, kMinTickHz..kMaxTickHz (10..1000)
 inline constexpr std::size_t threshold = 2;      // i16, Q14, 1..16383
 inline constexpr std::size_t flags = 4;          // u32, kFlag* bits; others 0
 inline constexpr std::size_t seed = 8;           // u64

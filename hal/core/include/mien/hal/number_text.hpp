@@ -1,5 +1,6 @@
 // Decimal and hexadecimal text of 32/64-bit integers without printf: newlib's
 // stdio allocates, and bare-metal images are linked with the heap banned.
+// Freestanding, so the hosted sinks and tests format with the same code.
 #pragma once
 #include <array>
 #include <cstddef>
