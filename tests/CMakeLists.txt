@@ -44,6 +44,9 @@ add_subdirectory(sim)
 # host-clang and host-o0 check the round trip too.
 add_subdirectory(cue)
 
+# libFuzzer targets (clang: the host-clang preset), a few seconds each in ctest.
+add_subdirectory(fuzz)
+
 if(NOT MIEN_FULL_TESTS)
   return()
 endif()

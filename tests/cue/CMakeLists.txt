@@ -1,6 +1,6 @@
 # The cue format (firmware/cue): round trip through the hosted front-end,
 # corrupt cues, a deterministic random-mutation run; `mien compile` / `mien
-# frames FILE.cue` through the CLI; the libFuzzer target when built with clang.
+# frames FILE.cue` through the CLI (the libFuzzer target fuzz_cue: tests/fuzz).
 # On a bare-metal board: the cue player image, one per script, whose hash
 # under qemu must equal the host's.
 if(MIEN_BAREMETAL)
@@ -24,18 +24,4 @@ gtest_discover_tests(mien_cue_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "cue.")
 
 add_test(NAME cue.cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_cue_cli.py
          --mien $<TARGET_FILE:mien> --examples ${CMAKE_SOURCE_DIR}/examples --emulator "${MIEN_EMULATOR}")
-
-if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  # libFuzzer: build `fuzz_cue`, run e.g. `build/host-clang/bin/fuzz_cue -max_total_time=60 CORPUS_DIR tests/fuzz/cue`
-  # (seeds: compiled example cues).
-  # The decoder and the loop compiled into the target itself, so libFuzzer's
-  # coverage instrumentation sees them (the libraries are built without it).
-  add_executable(fuzz_cue fuzz_cue.cpp ../engine/fatal_hook.cpp
-    ${CMAKE_SOURCE_DIR}/firmware/cue/src/decoder.cpp ${CMAKE_SOURCE_DIR}/firmware/cue/src/crc32.cpp
-    ${CMAKE_SOURCE_DIR}/firmware/loop/src/plan_source.cpp ${CMAKE_SOURCE_DIR}/firmware/loop/src/feeder.cpp
-    ${CMAKE_SOURCE_DIR}/firmware/loop/src/tick_loop.cpp)
-  target_include_directories(fuzz_cue PRIVATE ${CMAKE_SOURCE_DIR}/firmware/cue/include ${CMAKE_SOURCE_DIR}/firmware/loop/include)
-  target_link_libraries(fuzz_cue PRIVATE mien_engine mien_hal)
-  target_compile_options(fuzz_cue PRIVATE ${MIEN_WARNINGS} -fsanitize=fuzzer,address,undefined)
-  target_link_options(fuzz_cue PRIVATE -fsanitize=fuzzer,address,undefined)
-endif()
+# The libFuzzer target fuzz_cue is in tests/fuzz.

@@ -19,14 +19,7 @@ target_compile_options(mien_hal_tests PRIVATE ${MIEN_WARNINGS})
 gtest_discover_tests(mien_hal_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "hal." DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 120)
 
-# libFuzzer target for the report decoder: only with clang (libFuzzer is clang's).
-if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  # The decoder compiled into the target (not linked from the library) so libFuzzer instruments it.
-  add_executable(fuzz_hid_report fuzz_hid_report.cpp ${CMAKE_SOURCE_DIR}/hal/hid/src/hid_protocol.cpp)
-  target_include_directories(fuzz_hid_report PRIVATE ${CMAKE_SOURCE_DIR}/hal/hid/include)
-  target_compile_options(fuzz_hid_report PRIVATE ${MIEN_WARNINGS} -fsanitize=fuzzer,address,undefined)
-  target_link_options(fuzz_hid_report PRIVATE -fsanitize=fuzzer,address,undefined)
-endif()
+# The libFuzzer target fuzz_hid_report (same body as hid_report_fuzz_test.cpp) is in tests/fuzz.
 
 # Not a test: the latency figure of docs/performance.md (real time, ~5 s).
 add_executable(mien_hid_latency hid_latency.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../engine/fatal_hook.cpp)

@@ -86,6 +86,10 @@ TEST(Phones, ErrorsCarryTheCharacterOffset) {
       {"   ", 0, "no phonemes"},
       {"oU:250 ɐ:10", 7, "unknown"},
       {"h:80 p:8é", 7, "bad duration"},
+      {"h:60000.5 @:60", 2, "longer than a minute"},
+      // found by fuzz_phones (tests/fuzz/regressions/phones): the huge
+      // duration left the next phoneme no length in the running sum.
+      {"h:89999999999999999999 @:60 l:70 oU:250", 2, "longer than a minute"},
   };
   for (const BadCase& c : cases) {
     Result<std::vector<Segment>> r = parse_phones(c.text);

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -149,6 +150,22 @@ TEST(Wav, FormatsAndStereoBecomeMonoInt16) {
     ASSERT_TRUE(r) << r.error().message;
     EXPECT_EQ(r->samples, (std::vector<std::int16_t>{16384, -32768, 32767}));
   }
+}
+
+// Found by fuzz_wav (tests/fuzz/regressions/wav): a NaN sample was converted
+// to int16 (undefined behaviour). NaN is silence; infinities clip, and +inf
+// and -inf on two channels average to NaN, so silence too.
+TEST(Wav, FloatNaNAndInfinitySamplesAreSilenceOrClipped) {
+  std::vector<std::uint8_t> d;
+  const float inf = std::numeric_limits<float>::infinity();
+  for (float f : {std::numeric_limits<float>::quiet_NaN(), 0.5f, inf, inf, -inf, -inf, inf, -inf}) {
+    std::uint32_t u;
+    std::memcpy(&u, &f, 4);
+    u32(d, u);
+  }
+  Result<Audio> r = parse_wav(make_wav(3, 2, 22050, 32, d), "nan");
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->samples, (std::vector<std::int16_t>{0, 32767, -32768, 0}));
 }
 
 TEST(Wav, DataChunkLongerThanTheFileIsClamped) {

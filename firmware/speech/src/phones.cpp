@@ -10,6 +10,11 @@ namespace mien::speech {
 
 namespace {
 
+// The longest phoneme or pause: a minute. Longer is a typo or seconds read as
+// milliseconds, and durations near 10^16 ms would swallow the ones after them
+// in the running sum (t_ms + 60 == t_ms): segments of no length.
+constexpr double kMaxPhoneMs = 60000.0;
+
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
 
 Error error_at(std::string_view text, std::size_t byte_offset, std::string message) {
@@ -58,6 +63,10 @@ Result<std::vector<Segment>> parse_phones(std::string_view text) {
     if (ms <= 0.0) {
       return error_at(text, dur_offset,
                       "duration must be > 0 ms, got '" + std::string(dur) + "'");
+    }
+    if (ms > kMaxPhoneMs) {
+      return error_at(text, dur_offset,
+                      "duration '" + std::string(dur) + "' ms is longer than a minute (60000 ms); durations are in milliseconds");
     }
     // Strip leading stress marks.
     std::size_t stress = 0;

@@ -66,7 +66,10 @@ double sample_value(const std::uint8_t* p, unsigned bits, bool is_float) {
   }
 }
 
+// Clipped to the int16 range; a NaN (a float file's corrupt sample, or +inf
+// and -inf averaged across channels) is silence: converting it is undefined.
 std::int16_t to_int16(double x) {
+  if (std::isnan(x)) return 0;
   const double r = std::nearbyint(x);
   if (r > 32767.0) return 32767;
   if (r < -32768.0) return -32768;
