@@ -1,5 +1,5 @@
 // Deterministic fuzzing of the report decoders (the libFuzzer target
-// fuzz_hid_report.cpp does the same with coverage guidance under clang): any
+// tests/fuzz/fuzz_hid_report.cpp does the same with coverage guidance under clang): any
 // bytes must decode without crashing, and whatever is accepted must be the
 // canonical encoding of what was decoded.
 #include <gtest/gtest.h>
