@@ -113,8 +113,9 @@ function(mien_add_fuzz_target input)
   endif()
 endfunction()
 
-# The paper's markup: parse, phones= speech, generated movements, rehearsal, play.
-mien_add_fuzz_target(markup SOURCES ../engine/fatal_hook.cpp LIBS mien_frontend)
+# The paper's markup: parse, phones= speech, generated movements, rehearsal,
+# play; then compiled to a cue and played again.
+mien_add_fuzz_target(markup SOURCES ../engine/fatal_hook.cpp LIBS mien_frontend mien_hal_file)
 # Praat TextGrids (long and short text, UTF-8 and UTF-16).
 mien_add_fuzz_target(textgrid LIBS mien_speech)
 # Rhubarb Lip Sync cues: JSON and TSV.

@@ -8,28 +8,32 @@
 // espeak-ng data; the file readers have their own targets. phones=
 // utterances go through the speech plan as in `mien frames`.
 // Findings beyond the sanitizers': a diagnostic without a line, column or
-// message, and a script the rehearsal admitted that then fails to play.
+// message; a script the rehearsal admitted that then fails to play; and
+// for a played script, `mien compile` then `mien frames FILE.cue`: the cue
+// must load and give the same frames (hash) as the script.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <unistd.h>
 
+#include "mien/firmware/cue/encoder.hpp"
 #include "mien/frontend/auto_signals.hpp"
+#include "mien/frontend/cue_script.hpp"
 #include "mien/frontend/generate.hpp"
 #include "mien/frontend/script.hpp"
 #include "mien/frontend/session.hpp"
 #include "mien/frontend/speech_plan.hpp"
+#include "mien/hal/file_sinks.hpp"
 #include "mien/hal/frame_sink.hpp"
 
 namespace {
 
 using namespace mien::frontend;
-
-class NullSink final : public mien::hal::FrameSink {
- public:
-  bool write(const mien::Frame&) override { return true; }
-};
 
 // Longest script played per input: 30 s at 100 Hz (bounded work per input;
 // longer scripts are parsed and rehearsed all the same).
@@ -38,6 +42,31 @@ constexpr mien::Tick kMaxPlayedTicks = 3000;
 void check(const std::vector<Diagnostic>& errors) {
   for (const Diagnostic& d : errors)
     if (d.at.line < 1 || d.at.column < 1 || d.message.empty()) std::abort();
+}
+
+[[noreturn]] void finding(const std::string& what) {
+  std::fprintf(stderr, "fuzz_markup: %s\n", what.c_str());
+  std::abort();
+}
+
+// The script compiled as `mien compile` does, the cue loaded from a file as
+// `mien frames FILE.cue` does: the same frames as the script's.
+void check_cue_round_trip(const Script& script, std::uint64_t script_hash) {
+  const mien::cue::CuePlan plan = cue_plan_of(script);
+  mien::cue::Needs needs;
+  if (!mien::ok(mien::cue::measure_needs(plan, needs))) finding("measure_needs refuses a plan the rehearsal admitted");
+  std::string error;
+  const std::vector<std::uint8_t> bytes = mien::cue::encode_cue(plan, needs, error);
+  if (!error.empty()) return;  // outside the cue format's range: `mien compile` says so (exit 2)
+  static const std::string path = "/tmp/fuzz_markup-" + std::to_string(::getpid()) + ".cue";
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  LoadedScript cue;
+  std::ostringstream err;
+  if (load_for_run(path, {}, cue, err) != kExitOk) finding("the compiled cue does not load: " + err.str());
+  mien::hal::HashFrameSink sink;
+  if (!mien::ok(play(cue.script, sink).status)) finding("the compiled cue does not play");
+  if (sink.value() != script_hash) finding("the compiled cue gives other frames than the script");
 }
 
 bool needs_espeak_or_files(const UtteranceSpec& u) {
@@ -61,7 +90,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   errors = dry_run(script);
   check(errors);
   if (!errors.empty() || script.last_tick > kMaxPlayedTicks) return 0;
-  NullSink sink;
-  if (!mien::ok(play(script, sink).status)) std::abort();  // admitted by the rehearsal, so it must play
+  mien::hal::HashFrameSink sink;
+  if (!mien::ok(play(script, sink).status)) finding("a script the rehearsal admitted does not play");
+  check_cue_round_trip(script, sink.value());
   return 0;
 }
