@@ -74,6 +74,19 @@ def main():
     r = run(a.mien, "compile", bad_script, "-o", out)
     check(r.returncode == 2 and r.stdout == b"" and not os.path.exists(out), f"compile bad script: {r.returncode}")
     check(r.stderr.decode().startswith(bad_script + ":"), f"compile bad script names the file: {r.stderr!r}")
+    # Plays on the host (whose engine looks 1023 ticks ahead) but not on a
+    # board (63): bad input for compile, not an internal error (fuzz_markup,
+    # tests/fuzz/regressions/markup/dmin-beyond-a-boards-lookahead.xml).
+    far = os.path.join(tmp, "far.xml")
+    open(far, "w").write('<CONFIG tick_hz="50" dmin_offset="5.4"/>\n'
+                         '<MOVEMENT channel="emotion" time="0" duration="3" masseter="0.2"/>\n')
+    check(run(a.mien, "frames", far, "--format", "hash").returncode == 0, "far.xml plays on the host")
+    out = os.path.join(tmp, "far.cue")
+    r = run(a.mien, "compile", far, "-o", out)
+    lines = r.stderr.decode().splitlines()
+    check(r.returncode == 2 and r.stdout == b"" and not os.path.exists(out), f"compile beyond a board's lookahead: {r.returncode}")
+    check(len(lines) == 1 and lines[0].startswith(far + ":1:1: error: cue: ") and "dmin_offset" in lines[0],
+          f"compile beyond a board's lookahead: one line naming dmin_offset, got {lines}")
     r = run(a.mien, "compile", os.path.join(a.examples, examples[0]), "-o", os.path.join(tmp, "no-such-dir", "x.cue"))
     check(r.returncode == 1 and r.stdout == b"", f"compile to an unwritable place: exit {r.returncode}")
 

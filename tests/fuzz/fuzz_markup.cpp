@@ -54,7 +54,13 @@ void check(const std::vector<Diagnostic>& errors) {
 void check_cue_round_trip(const Script& script, std::uint64_t script_hash) {
   const mien::cue::CuePlan plan = cue_plan_of(script);
   mien::cue::Needs needs;
-  if (!mien::ok(mien::cue::measure_needs(plan, needs))) finding("measure_needs refuses a plan the rehearsal admitted");
+  // The host's engine holds more than a board's: a plan may not fit the
+  // default engine the cue is measured on; `mien compile` reports that as
+  // bad input (invalid_config: Dmin- beyond its lookahead; capacity_exceeded).
+  // Anything else would be an internal error.
+  const mien::Status needed = mien::cue::measure_needs(plan, needs);
+  if (needed == mien::Status::invalid_config || needed == mien::Status::capacity_exceeded) return;
+  if (!mien::ok(needed)) finding(std::string("measure_needs: ") + mien::status_name(needed));
   std::string error;
   const std::vector<std::uint8_t> bytes = mien::cue::encode_cue(plan, needs, error);
   if (!error.empty()) return;  // outside the cue format's range: `mien compile` says so (exit 2)

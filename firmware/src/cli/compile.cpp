@@ -1,6 +1,8 @@
 #include "compile.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <string>
 #include <filesystem>
 #include <fstream>
 #include <system_error>
@@ -22,6 +24,22 @@ bool write_whole(const std::string& output, const std::vector<std::uint8_t>& byt
   return false;
 }
 
+// The host plays scripts on firmware::AppEngine, which holds more than the
+// default Engine<> a cue is measured on (a board's): a script that plays on
+// the host may not fit a board. Bad input for `mien compile`, not an
+// internal error (found by fuzz_markup: dmin_offset="5.4" at 50 Hz).
+std::string exceeds_board_message(Status s, const cue::CuePlan& plan) {
+  if (s == Status::capacity_exceeded)
+    return "the script holds more movements in one channel (a board holds " + std::to_string(kDefaultSlotsPerChannel) +
+           ") or phoneme segments (" + std::to_string(kDefaultSegmentCapacity) +
+           ") at once than a board's engine; spread the movements or the speech out";
+  Tick lookahead = 0;
+  for (const Tick t : plan.config.dmin_offset) lookahead = std::max(lookahead, t);
+  return "Dmin- of " + std::to_string(lookahead) + " ticks (dmin_offset) is more than a board's engine looks ahead (" +
+         std::to_string(kDefaultLookaheadCapacity - 1) + " ticks at " + std::to_string(plan.config.tick_hz) +
+         " Hz); lower dmin_offset in the CONFIG";
+}
+
 }  // namespace
 
 int command_compile(const std::string& path, const std::string& output, std::ostream& err) {
@@ -30,6 +48,10 @@ int command_compile(const std::string& path, const std::string& output, std::ost
   const cue::CuePlan plan = frontend::cue_plan_of(loaded.script);
   cue::Needs needs;
   if (const Status s = cue::measure_needs(plan, needs); !ok(s)) {
+    if (s == Status::invalid_config || s == Status::capacity_exceeded) {
+      err << path << ":1:1: error: cue: " << exceeds_board_message(s, plan) << '\n';
+      return frontend::kExitBadInput;
+    }
     err << "mien: internal error: " << status_name(s) << " after validation\n";
     return frontend::kExitFailure;
   }

@@ -1,0 +1,9 @@
+<!-- Every channel, a non-default configuration (rate, priority, threshold,
+     Dmin overrides, seed) and speech: for the Cortex-M4 cue player's hash
+     comparison (tests/cue/CMakeLists.txt), where the cue must carry all of it. -->
+<CONFIG tick_hz="50" seed="12345" threshold="0.02" priority="emotion,speech,head,gaze,manipulator,conversational"
+        dmin_onset="0.2" dmin_offset="5.4" dmin_offset.masseter="0.6"/>
+<MOVEMENT channel="manipulator" time="0.2" duration="1.5" onset="0.3" offset="0.4" corrugator_supercilii="0.7"/>
+<MOVEMENT channel="conversational" time="0.5" duration="2" onset="0.2" offset="0.5" frontalis_medialis="0.8"/>
+<MOVEMENT channel="emotion" time="0" duration="3" onset=".1" offset="0.15" orbicularis_oris_funneler="0.1" masseter="0.2"/>
+<PHONEME time="1.2" text="hello there"/>
