@@ -50,6 +50,16 @@ def main():
     out = os.path.join(tmp, "bad.cue")
     ok, detail = mien_cli.bad_input(mien("compile", bad_script, "-o", out), bad_script)
     check("compile bad script: exit 2 naming the file, no output", ok and mien_cli.no_output(out), detail)
+    # Plays on the host (whose engine looks 1023 ticks ahead) but not on a
+    # board (63): bad input for compile, not an internal error (fuzz_markup,
+    # tests/fuzz/regressions/markup/dmin-beyond-a-boards-lookahead.xml).
+    far = mien_cli.write(os.path.join(tmp, "far.xml"), '<CONFIG tick_hz="50" dmin_offset="5.4"/>\n'
+                         '<MOVEMENT channel="emotion" time="0" duration="3" masseter="0.2"/>\n')
+    check("far.xml plays on the host", mien("frames", far, "--format", "hash").returncode == 0, "")
+    out = os.path.join(tmp, "far.cue")
+    ok, detail = mien_cli.bad_input(mien("compile", far, "-o", out), far, 1, 1, r"^cue: .*dmin_offset", count=1)
+    check("compile beyond a board's lookahead: exit 2, one line naming dmin_offset, no output",
+          ok and mien_cli.no_output(out), detail)
     r = mien("compile", os.path.join(a.examples, examples[0]), "-o", os.path.join(tmp, "no-such-dir", "x.cue"))
     check("compile to an unwritable place: exit 1", r.returncode == 1 and r.stdout == b"", r.returncode)
 

@@ -9,15 +9,7 @@ mien_add_test(mien_hal_tests PREFIX "hal."
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/../support ${CMAKE_SOURCE_DIR}/firmware/src/cli
   PROPERTIES TIMEOUT 120)
 
-# libFuzzer target for the report decoder: only with clang (libFuzzer is clang's).
-if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  # The decoder compiled into the target (not linked from the library) so libFuzzer instruments it.
-  add_executable(fuzz_hid_report fuzz_hid_report.cpp ${CMAKE_SOURCE_DIR}/hal/hid/src/hid_protocol.cpp)
-  target_include_directories(fuzz_hid_report PRIVATE ${CMAKE_SOURCE_DIR}/hal/hid/include)
-  target_link_libraries(fuzz_hid_report PRIVATE mien_warnings)
-  target_compile_options(fuzz_hid_report PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_options(fuzz_hid_report PRIVATE -fsanitize=fuzzer,address,undefined)
-endif()
+# The libFuzzer target fuzz_hid_report (same body as hid_report_fuzz_test.cpp) is in tests/fuzz.
 
 # Not a test: the latency figure of docs/performance.md (real time, ~5 s).
 add_executable(mien_hid_latency hid_latency.cpp)
