@@ -91,6 +91,7 @@ add_subdirectory(hal)    # hardware outputs: HID protocol, emulators, servo and 
 add_subdirectory(board)  # board files and the hardware commands
 
 add_subdirectory(loop)
+add_subdirectory(errors)  # Result, MIEN_TRY, the hosted diagnostic, the exit codes
 
 add_executable(mien_lipsync_tests lipsync/corpus_test.cpp engine/fatal_hook.cpp)
 target_include_directories(mien_lipsync_tests PRIVATE engine)

@@ -38,10 +38,10 @@ frontend::LoadedScript load(const std::string& path) {
 
 std::vector<std::uint8_t> compile(const frontend::Script& script) {
   const cue::CuePlan plan = frontend::cue_plan_of(script);
-  cue::Needs needs;
-  EXPECT_EQ(cue::measure_needs(plan, needs), Status::ok);
+  const Result<cue::Needs> needs = cue::measure_needs(plan);
+  EXPECT_TRUE(needs.ok()) << status_name(needs.error());
   std::string error;
-  auto bytes = cue::encode_cue(plan, needs, error);
+  auto bytes = cue::encode_cue(plan, *needs, error);
   EXPECT_EQ(error, "");
   return bytes;
 }
@@ -120,11 +120,11 @@ cue::CuePlan sample_plan() {
 
 std::vector<std::uint8_t> sample_cue(cue::Needs* needs_out = nullptr) {
   const cue::CuePlan plan = sample_plan();
-  cue::Needs needs;
-  EXPECT_EQ(cue::measure_needs(plan, needs), Status::ok);
-  if (needs_out != nullptr) *needs_out = needs;
+  const Result<cue::Needs> needs = cue::measure_needs(plan);
+  EXPECT_TRUE(needs.ok()) << status_name(needs.error());
+  if (needs_out != nullptr) *needs_out = *needs;
   std::string error;
-  return cue::encode_cue(plan, needs, error);
+  return cue::encode_cue(plan, *needs, error);
 }
 
 // Rewrites both CRCs, so a test reaches the check after them.

@@ -1,5 +1,6 @@
 #include "mien/firmware/cue/decoder.hpp"
 
+#include "mien/engine/result.hpp"
 #include "mien/firmware/cue/crc32.hpp"
 
 namespace mien::cue {
@@ -37,18 +38,15 @@ CueStatus Cue::open(const std::uint8_t* data, std::size_t size, const Capacities
   for (std::size_t i = 0; i < 4; ++i)
     if (data[i] != kMagic[i]) return fail(CueStatus::bad_magic, i);
   data_ = data;
-  if (const CueStatus s = read_header(size, board); s != CueStatus::ok) return s;
+  MIEN_TRY(read_header(size, board));
   const std::uint8_t* payload = data + kHeaderSize;
   if (crc32(payload, payload_size_) != read_u32(data + header::payload_crc))
     return fail(CueStatus::payload_corrupt, header::payload_crc);
-  if (const CueStatus s = read_config(payload, config_size_, kHeaderSize); s != CueStatus::ok) return s;
+  MIEN_TRY(read_config(payload, config_size_, kHeaderSize));
   movements_ = payload + config_size_;
   segments_ = movements_ + movements_size_;
-  if (const CueStatus s = check_movements(movements_, movements_size_, kHeaderSize + config_size_); s != CueStatus::ok)
-    return s;
-  if (const CueStatus s = check_segments(segments_, segments_size_, kHeaderSize + config_size_ + movements_size_);
-      s != CueStatus::ok)
-    return s;
+  MIEN_TRY(check_movements(movements_, movements_size_, kHeaderSize + config_size_));
+  MIEN_TRY(check_segments(segments_, segments_size_, kHeaderSize + config_size_ + movements_size_));
   error_offset_ = 0;
   opened_ = true;
   return CueStatus::ok;

@@ -93,22 +93,22 @@ void write_segment(const LipSegment& s, Writer& w) {
 
 }  // namespace
 
-Status measure_needs(const CuePlan& plan, Needs& out) {
-  out = Needs{};
+Result<Needs> measure_needs(const CuePlan& plan) {
+  Needs out;
   auto engine = std::make_unique<Engine<>>();
-  if (const Status s = engine->configure(plan.config); !ok(s)) return s;
+  MIEN_TRY(engine->configure(plan.config));
   for (const Tick t : plan.config.dmin_offset) out.lookahead = std::max(out.lookahead, static_cast<std::size_t>(t));
   firmware::ArrayPlanSource source(plan.movements.data(), plan.movements.size(), plan.segments.data(),
                                    plan.segments.size());
   firmware::Feeder feeder(source);
   while (engine->next_emit_tick() <= plan.last_tick) {
-    if (const firmware::FeedResult f = feeder.admit(*engine); !ok(f.status)) return f.status;
+    MIEN_TRY(feeder.admit(*engine).status);
     for (std::size_t c = 0; c < kChannelCount; ++c)
       out.slots = std::max(out.slots, engine->movements_held(static_cast<Channel>(c)));
     out.segments = std::max(out.segments, engine->segments_held());
-    if (const Status s = engine->rehearse_step(); !ok(s)) return s;
+    MIEN_TRY(engine->rehearse_step());
   }
-  return Status::ok;
+  return out;
 }
 
 std::vector<std::uint8_t> encode_cue(const CuePlan& plan, const Needs& needs, std::string& error) {

@@ -28,13 +28,13 @@ int command_compile(const std::string& path, const std::string& output, std::ost
   frontend::LoadedScript loaded;
   if (const int code = frontend::load_for_run(path, {}, loaded, err); code != frontend::kExitOk) return code;
   const cue::CuePlan plan = frontend::cue_plan_of(loaded.script);
-  cue::Needs needs;
-  if (const Status s = cue::measure_needs(plan, needs); !ok(s)) {
-    err << "mien: internal error: " << status_name(s) << " after validation\n";
+  const Result<cue::Needs> needs = cue::measure_needs(plan);
+  if (!needs) {
+    err << "mien: internal error: " << status_name(needs.error()) << " after validation\n";
     return frontend::kExitFailure;
   }
   std::string error;
-  const std::vector<std::uint8_t> bytes = cue::encode_cue(plan, needs, error);
+  const std::vector<std::uint8_t> bytes = cue::encode_cue(plan, *needs, error);
   if (!error.empty()) {
     err << path << ":1:1: error: " << error << '\n';
     return frontend::kExitBadInput;

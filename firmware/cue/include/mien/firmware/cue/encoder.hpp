@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mien/engine/engine.hpp"
+#include "mien/engine/result.hpp"
 
 namespace mien::cue {
 
@@ -26,8 +27,8 @@ struct Needs {
 };
 
 // The capacities the plan needs, from a rehearsal on the default engine;
-// not ok if the default engine cannot play it.
-Status measure_needs(const CuePlan& plan, Needs& out);
+// the engine's Status if the default engine cannot play it.
+Result<Needs> measure_needs(const CuePlan& plan);
 
 // The cue's bytes. error: empty on success, else what does not fit the
 // format (a value out of the format's range).

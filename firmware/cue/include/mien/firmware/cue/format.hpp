@@ -90,6 +90,7 @@ enum class CueStatus : std::uint8_t {
   exceeds_board,     // needs more movements, segments or lookahead than this board holds
 };
 
+constexpr bool ok(CueStatus s) { return s == CueStatus::ok; }  // for MIEN_TRY (mien/engine/result.hpp)
 const char* cue_status_message(CueStatus s);
 
 // Little-endian reads and writes (no alignment assumed).
