@@ -14,6 +14,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(PUGIXML REQUIRED IMPORTED_TARGET pugixml)
 find_package(CLI11 CONFIG QUIET)
 
+# The hosted diagnostic and Expected<T> (mien/firmware/diagnostic.hpp,
+# docs/errors.md): header only, for every hosted reader of user input.
+add_library(mien_diagnostic INTERFACE)
+target_include_directories(mien_diagnostic INTERFACE include)
+target_link_libraries(mien_diagnostic INTERFACE mien_engine)
+
 add_subdirectory(speech)  # espeak-ng, visemes, phones, TextGrid, WAV (hosted)
 
 add_library(mien_frontend STATIC src/frontend/auto_signals.cpp src/frontend/emotion.cpp src/frontend/generate.cpp src/frontend/markup.cpp src/frontend/seconds.cpp src/frontend/speech_plan.cpp src/frontend/commands.cpp
@@ -33,7 +39,7 @@ find_package(Threads REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 add_library(mien_board STATIC board/src/board_toml.cpp)
 target_include_directories(mien_board PUBLIC board/include)
-target_link_libraries(mien_board PUBLIC mien_engine PRIVATE mien_firmware PkgConfig::TOMLPP)
+target_link_libraries(mien_board PUBLIC mien_engine mien_diagnostic PRIVATE mien_firmware PkgConfig::TOMLPP)
 target_compile_options(mien_board PRIVATE ${MIEN_WARNINGS})
 add_library(mien_output STATIC output/src/servo_map.cpp output/src/hid_link.cpp output/src/hid_writer.cpp
                                output/src/servo_output.cpp output/src/led_face.cpp output/src/max7219_driver.cpp

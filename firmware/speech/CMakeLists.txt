@@ -38,5 +38,6 @@ target_include_directories(mien_speech PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 # espeak-ng is only used inside the sources; consumers just need to link it.
 target_include_directories(mien_speech SYSTEM PRIVATE ${MIEN_ESPEAK_NG_INCLUDE_DIR})
 target_link_libraries(mien_speech PRIVATE ${MIEN_ESPEAK_NG_LIBRARY})
+target_link_libraries(mien_speech PUBLIC mien_diagnostic)
 target_compile_features(mien_speech PUBLIC cxx_std_20)
 target_compile_options(mien_speech PRIVATE ${MIEN_WARNINGS})

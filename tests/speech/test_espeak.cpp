@@ -17,6 +17,7 @@
 #include "mien/speech/espeak.hpp"
 
 using namespace mien::speech;
+using mien::Expected;
 using V = Viseme;
 
 namespace {
@@ -84,7 +85,7 @@ std::size_t count_viseme(const Synthesis& s, V v) {
 // The paper's sentence (section 2).
 TEST(Espeak, PapersSentenceEnUs) {
   REQUIRE_ESPEAK();
-  Result<Synthesis> r = synthesize("Oh really? I like it very much.", "en-us");
+  Expected<Synthesis> r = synthesize("Oh really? I like it very much.", "en-us");
   ASSERT_TRUE(r) << r.error().message;
   const Synthesis& s = *r;
   expect_well_formed(s, "paper");
@@ -134,7 +135,7 @@ TEST(Espeak, MnemonicsAlignWithIpa) {
   REQUIRE_ESPEAK();
   const std::vector<SynthRequest> rq = {{"Oh really? I like it very much.", "en-us", 0},
                                         {"Hello world.", "en-gb", 0}};
-  Result<std::vector<Synthesis>> r = synthesize_with_mnemonics(rq);
+  Expected<std::vector<Synthesis>> r = synthesize_with_mnemonics(rq);
   ASSERT_TRUE(r) << r.error().message;
   ASSERT_EQ(r->size(), 2u);
   const Synthesis& s = (*r)[0];
@@ -165,7 +166,7 @@ TEST(Espeak, MnemonicAndIpaRoutesAgreeOnRealSpeech) {
       "letter water butter. Button, bottle, little, rhythm. Boy toy joy, oil, file, fire, hour, tower, player. "
       "Yes, you use the usual university. Father, bath, dance, can't, aunt. Beautiful photograph, potato, loch.";
   const std::vector<SynthRequest> rq = {{text, "en-us", 0}, {text, "en-gb", 0}, {text, "en-gb-x-rp", 0}};
-  Result<std::vector<Synthesis>> r = synthesize_with_mnemonics(rq);
+  Expected<std::vector<Synthesis>> r = synthesize_with_mnemonics(rq);
   ASSERT_TRUE(r) << r.error().message;
   // (voice, mnemonic) pairs whose IPA differs on purpose from the British-based
   // mnemonic mapping: rhotic en-us vowels, the en-us unrounded LOT vowel, RP's
@@ -218,7 +219,7 @@ TEST(Espeak, EveryLanguageMapsThroughIpa) {
       {"nl", "Papa en mama wonen in een mooi huis bij de zee.", {V::PP, V::FF, V::SS, V::oh}},
   };
   for (const LangCase& c : cases) {
-    Result<Synthesis> r = synthesize(c.text, c.voice);
+    Expected<Synthesis> r = synthesize(c.text, c.voice);
     ASSERT_TRUE(r) << c.voice << ": " << r.error().message;
     expect_well_formed(*r, c.voice);
     std::size_t speech = 0;
@@ -244,14 +245,14 @@ TEST(Espeak, EveryLanguageMapsThroughIpa) {
 // no IPA symbol espeak-ng reports is unknown to the mapping.
 TEST(Espeak, NoUnknownIpaInAnyVoice) {
   REQUIRE_ESPEAK();
-  Result<std::vector<VoiceInfo>> voices = list_voices();
+  Expected<std::vector<VoiceInfo>> voices = list_voices();
   ASSERT_TRUE(voices) << voices.error().message;
   EXPECT_GT(voices->size(), 100u);
   std::map<std::string, std::string> unknown;
   SynthOptions o;
   o.keep_audio = false;
   for (const VoiceInfo& v : *voices) {
-    Result<Synthesis> r = synthesize("0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 30 100 1000 1234567.",
+    Expected<Synthesis> r = synthesize("0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 30 100 1000 1234567.",
                                      v.identifier, 0, o);
     ASSERT_TRUE(r) << v.identifier << ": " << r.error().message;
     expect_well_formed(*r, v.identifier);
@@ -266,14 +267,14 @@ TEST(Espeak, VoiceNames) {
   REQUIRE_ESPEAK();
   for (const char* name : {"en-us", "en-gb", "en-GB", "EN-US", "de", "fr", "es", "fi", "nl", "gmw/en-GB-x-rp",
                            "English (America)", "en-gb-x-rp", "fr-be", "pt-br"}) {
-    Status s = check_voice(name);
+    Expected<void> s = check_voice(name);
     EXPECT_TRUE(s) << name << ": " << (s ? "" : s.error().message);
   }
 }
 
 TEST(Espeak, UnknownVoiceIsAnError) {
   REQUIRE_ESPEAK();
-  Result<Synthesis> r = synthesize("Hello.", "xx-nowhere");
+  Expected<Synthesis> r = synthesize("Hello.", "xx-nowhere");
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("unknown espeak-ng voice 'xx-nowhere'"), std::string::npos) << r.error().message;
   EXPECT_NE(r.error().message.find("espeak-ng --voices"), std::string::npos) << r.error().message;
@@ -285,18 +286,18 @@ TEST(Espeak, UnknownVoiceIsAnError) {
 
 TEST(Espeak, RateAndOtherErrors) {
   REQUIRE_ESPEAK();
-  Result<Synthesis> slow = synthesize("I like it very much.", "en-us", 100);
-  Result<Synthesis> fast = synthesize("I like it very much.", "en-us", 300);
-  Result<Synthesis> normal = synthesize("I like it very much.", "en-us", 0);
+  Expected<Synthesis> slow = synthesize("I like it very much.", "en-us", 100);
+  Expected<Synthesis> fast = synthesize("I like it very much.", "en-us", 300);
+  Expected<Synthesis> normal = synthesize("I like it very much.", "en-us", 0);
   ASSERT_TRUE(slow && fast && normal);
   EXPECT_GT(slow->duration_s(), normal->duration_s() * 1.3);
   EXPECT_LT(fast->duration_s(), normal->duration_s() * 0.8);
   expect_well_formed(*fast, "fast");
-  Result<Synthesis> bad = synthesize("Hello.", "en-us", 20);
+  Expected<Synthesis> bad = synthesize("Hello.", "en-us", 20);
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.error().message.find("80..450"), std::string::npos) << bad.error().message;
   EXPECT_FALSE(synthesize("Hello.", "en-us", 1000));
-  Result<Synthesis> empty = synthesize("  \n", "en-us");
+  Expected<Synthesis> empty = synthesize("  \n", "en-us");
   ASSERT_FALSE(empty);
   EXPECT_NE(empty.error().message.find("empty text"), std::string::npos);
 }
@@ -307,13 +308,13 @@ TEST(Espeak, OptionsLeadInTailAndNoAudio) {
   o.lead_in_s = 0.2;
   o.end_pause = false;
   o.min_tail_s = 0.1;
-  Result<Synthesis> r = synthesize("Hello.", "en-us", 0, o);
+  Expected<Synthesis> r = synthesize("Hello.", "en-us", 0, o);
   ASSERT_TRUE(r) << r.error().message;
   expect_well_formed(*r, "options");
   EXPECT_NEAR(r->segments.front().end_s, 0.2, 1.0 / 22050);  // "Hello" has ~12 ms of its own; padded to 200
   EXPECT_GE(r->segments.back().duration_s(), 0.1 - 1e-9);
   o.keep_audio = false;
-  Result<Synthesis> q = synthesize("Hello.", "en-us", 0, o);
+  Expected<Synthesis> q = synthesize("Hello.", "en-us", 0, o);
   ASSERT_TRUE(q);
   EXPECT_TRUE(q->samples.empty());
   EXPECT_GT(q->sample_count, 0u);
@@ -325,7 +326,7 @@ TEST(Espeak, OptionsLeadInTailAndNoAudio) {
 // Phoneme input and a text that starts with a consonant.
 TEST(Espeak, PhonemeInputAndPauses) {
   REQUIRE_ESPEAK();
-  Result<Synthesis> r = synthesize("[[h@l'oU]] pop.", "en-us");
+  Expected<Synthesis> r = synthesize("[[h@l'oU]] pop.", "en-us");
   ASSERT_TRUE(r) << r.error().message;
   expect_well_formed(*r, "phoneme input");
   EXPECT_GT(count_viseme(*r, V::PP), 1u);
@@ -345,12 +346,12 @@ TEST(EspeakDeathTest, MissingDataNamesThePackage) {
   EXPECT_EXIT(
       {
         ::setenv("ESPEAK_DATA_PATH", dir.c_str(), 1);
-        Result<Synthesis> r = synthesize("Hello.", "en-us");
+        Expected<Synthesis> r = synthesize("Hello.", "en-us");
         if (r) std::_Exit(3);
         std::fprintf(stderr, "MESSAGE: %s\n", r.error().message.c_str());
         const bool names_package = r.error().message.find("espeak-ng-data") != std::string::npos;
         // A second call reports the same, without retrying.
-        Result<Synthesis> again = synthesize("Hello.", "en-us");
+        Expected<Synthesis> again = synthesize("Hello.", "en-us");
         std::_Exit(names_package && !again ? 0 : 4);
       },
       ::testing::ExitedWithCode(0), "MESSAGE: espeak-ng failed to initialise.*espeak-ng-data");

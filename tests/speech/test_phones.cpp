@@ -4,10 +4,11 @@
 #include "mien/speech/phones.hpp"
 
 using namespace mien::speech;
+using mien::Expected;
 using V = Viseme;
 
 TEST(Phones, IssueExample) {
-  Result<std::vector<Segment>> r = parse_phones("h:80 @:60 l:70 oU:250 _:100");
+  Expected<std::vector<Segment>> r = parse_phones("h:80 @:60 l:70 oU:250 _:100");
   ASSERT_TRUE(r) << r.error().message;
   const std::vector<Segment>& s = *r;
   ASSERT_EQ(s.size(), 5u);
@@ -38,7 +39,7 @@ TEST(Phones, IssueExample) {
 }
 
 TEST(Phones, ColonsStressWhitespaceDecimals) {
-  Result<std::vector<Segment>> r = parse_phones("  _:50\ti::120\n'oU:100 ,aI:80.5  _::30 ?:20 p:10 ");
+  Expected<std::vector<Segment>> r = parse_phones("  _:50\ti::120\n'oU:100 ,aI:80.5  _::30 ?:20 p:10 ");
   ASSERT_TRUE(r) << r.error().message;
   const std::vector<Segment>& s = *r;
   ASSERT_EQ(s.size(), 7u);
@@ -55,10 +56,10 @@ TEST(Phones, ColonsStressWhitespaceDecimals) {
 }
 
 TEST(Phones, GlottalBeforePauseTakesThePrevious) {
-  Result<std::vector<Segment>> r = parse_phones("aI:100 h:50 _:100");
+  Expected<std::vector<Segment>> r = parse_phones("aI:100 h:50 _:100");
   ASSERT_TRUE(r);
   EXPECT_EQ((*r)[1].viseme, V::ih);  // second half of aI
-  Result<std::vector<Segment>> alone = parse_phones("h:50");
+  Expected<std::vector<Segment>> alone = parse_phones("h:50");
   ASSERT_TRUE(alone);
   EXPECT_EQ((*alone)[0].viseme, V::sil);
 }
@@ -88,10 +89,10 @@ TEST(Phones, ErrorsCarryTheCharacterOffset) {
       {"h:80 p:8é", 7, "bad duration"},
   };
   for (const BadCase& c : cases) {
-    Result<std::vector<Segment>> r = parse_phones(c.text);
+    Expected<std::vector<Segment>> r = parse_phones(c.text);
     ASSERT_FALSE(r) << c.text;
-    EXPECT_EQ(r.error().offset, c.offset) << c.text << ": " << r.error().message;
+    EXPECT_EQ(r.error().at.column, static_cast<int>(c.offset) + 1) << c.text << ": " << r.error().message;
     EXPECT_NE(r.error().message.find(c.message_part), std::string::npos) << c.text << ": " << r.error().message;
-    EXPECT_EQ(r.error().line, 0u);
+    EXPECT_EQ(r.error().at.line, 1);  // the phones string is line 1
   }
 }

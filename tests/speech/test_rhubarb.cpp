@@ -6,6 +6,7 @@
 #include "mien/speech/rhubarb.hpp"
 
 using namespace mien::speech;
+using mien::Expected;
 using V = Viseme;
 
 namespace {
@@ -22,10 +23,10 @@ TEST(Rhubarb, ShapesMapToVisemes) {
 }
 
 TEST(Rhubarb, JsonAndTsvGiveTheSameSegments) {
-  Result<std::vector<Segment>> j = read_rhubarb(kData + "/bob_me_wow.json");
-  Result<std::vector<Segment>> t = read_rhubarb(kData + "/bob_me_wow.tsv");
-  ASSERT_TRUE(j) << j.error().message << " at " << j.error().line << ":" << j.error().column;
-  ASSERT_TRUE(t) << t.error().message << " at " << t.error().line << ":" << t.error().column;
+  Expected<std::vector<Segment>> j = read_rhubarb(kData + "/bob_me_wow.json");
+  Expected<std::vector<Segment>> t = read_rhubarb(kData + "/bob_me_wow.tsv");
+  ASSERT_TRUE(j) << j.error().message << " at " << j.error().at.line << ":" << j.error().at.column;
+  ASSERT_TRUE(t) << t.error().message << " at " << t.error().at.line << ":" << t.error().at.column;
   ASSERT_EQ(j->size(), 13u);
   ASSERT_EQ(t->size(), j->size());
   const V visemes[] = {V::sil, V::PP, V::aa, V::PP, V::sil, V::PP, V::E, V::SS, V::sil, V::ou, V::aa, V::ou, V::sil};
@@ -41,7 +42,7 @@ TEST(Rhubarb, JsonAndTsvGiveTheSameSegments) {
 }
 
 TEST(Rhubarb, PausesMergeAndGapsAreSilence) {
-  Result<std::vector<Segment>> r = parse_rhubarb(
+  Expected<std::vector<Segment>> r = parse_rhubarb(
       R"({"mouthCues": [{"start": 0, "end": 0.1, "value": "X"}, {"start": 0.1, "end": 0.2, "value": "X"},
           {"start": 0.3, "end": 0.4, "value": "A"}]})",
       RhubarbFormat::json);
@@ -84,13 +85,13 @@ TEST(Rhubarb, ErrorsGiveLineAndColumn) {
       {"empty cues", "{\"mouthCues\": []}", F::json, 1, 15, "no mouth cues"},
   };
   for (const BadCue& b : cases) {
-    Result<std::vector<Segment>> r = parse_rhubarb(b.text, b.format);
+    Expected<std::vector<Segment>> r = parse_rhubarb(b.text, b.format);
     ASSERT_FALSE(r) << b.name;
-    EXPECT_EQ(r.error().line, b.line) << b.name << ": " << r.error().message;
-    EXPECT_EQ(r.error().column, b.column) << b.name << ": " << r.error().message;
+    EXPECT_EQ(r.error().at.line, static_cast<int>(b.line)) << b.name << ": " << r.error().message;
+    EXPECT_EQ(r.error().at.column, static_cast<int>(b.column)) << b.name << ": " << r.error().message;
     EXPECT_NE(r.error().message.find(b.message), std::string::npos) << b.name << ": " << r.error().message;
   }
-  Result<std::vector<Segment>> missing = read_rhubarb(kData + "/no-such-cues.json");
+  Expected<std::vector<Segment>> missing = read_rhubarb(kData + "/no-such-cues.json");
   ASSERT_FALSE(missing);
-  EXPECT_EQ(missing.error().line, 0u);
+  EXPECT_EQ(missing.error().at.line, 0);
 }

@@ -13,6 +13,7 @@
 #include "mien/speech/textgrid.hpp"
 
 using namespace mien::speech;
+using mien::Expected;
 using V = Viseme;
 
 namespace {
@@ -74,14 +75,14 @@ void expect_hello(const TextGridPhones& t) {
 }  // namespace
 
 TEST(TextGrid, MfaLongFormat) {
-  Result<TextGridPhones> r = read_textgrid(kData + "/hello_mfa.TextGrid");
-  ASSERT_TRUE(r) << r.error().message << " line " << r.error().line;
+  Expected<TextGridPhones> r = read_textgrid(kData + "/hello_mfa.TextGrid");
+  ASSERT_TRUE(r) << r.error().message << " line " << r.error().at.line;
   expect_hello(*r);
 }
 
 TEST(TextGrid, ShortFormatGivesTheSame) {
-  Result<TextGridPhones> r = read_textgrid(kData + "/hello_short.TextGrid");
-  ASSERT_TRUE(r) << r.error().message << " line " << r.error().line;
+  Expected<TextGridPhones> r = read_textgrid(kData + "/hello_short.TextGrid");
+  ASSERT_TRUE(r) << r.error().message << " line " << r.error().at.line;
   expect_hello(*r);
 }
 
@@ -96,15 +97,15 @@ TEST(TextGrid, Utf16AndBom) {
     be.push_back(c);
   }
   for (const std::string& text : {le, be, "\xEF\xBB\xBF" + utf8, replace_once(utf8, "\n", "\r\n")}) {
-    Result<TextGridPhones> r = parse_textgrid(text);
-    ASSERT_TRUE(r) << r.error().message << " line " << r.error().line;
+    Expected<TextGridPhones> r = parse_textgrid(text);
+    ASSERT_TRUE(r) << r.error().message << " line " << r.error().at.line;
     expect_hello(*r);
   }
 }
 
 TEST(TextGrid, TierNamedLikePhonesPointTiersIpaLabels) {
-  Result<TextGridPhones> r = read_textgrid(kData + "/speakers.TextGrid");
-  ASSERT_TRUE(r) << r.error().message << " line " << r.error().line;
+  Expected<TextGridPhones> r = read_textgrid(kData + "/speakers.TextGrid");
+  ASSERT_TRUE(r) << r.error().message << " line " << r.error().at.line;
   EXPECT_EQ(r->tier_name, "Speaker1 - phones");
   const auto& s = r->segments;
   ASSERT_EQ(s.size(), 6u);
@@ -125,8 +126,8 @@ TEST(TextGrid, GapsAreSilenceAndPausesMerge) {
   // Make the W interval start later (gap 0.40-0.42) and the D one a pause.
   t = replace_once(t, "            xmin = 0.4 \n            xmax = 0.48 ", "            xmin = 0.42 \n            xmax = 0.48 ");
   t = replace_once(t, "text = \"D\"", "text = \"sp\"");
-  Result<TextGridPhones> r = parse_textgrid(t);
-  ASSERT_TRUE(r) << r.error().message << " line " << r.error().line;
+  Expected<TextGridPhones> r = parse_textgrid(t);
+  ASSERT_TRUE(r) << r.error().message << " line " << r.error().at.line;
   const auto& s = r->segments;
   ASSERT_EQ(s.size(), 10u);  // + gap, - the merged sp/""
   EXPECT_EQ(s[5].viseme, V::sil);
@@ -201,19 +202,19 @@ TEST(TextGrid, ErrorsGiveTheLine) {
     cases.push_back({"unknown tier class", t, line_of(t, "SomeTier"), "unknown tier class"});
   }
   for (const Bad& b : cases) {
-    Result<TextGridPhones> r = parse_textgrid(b.text);
+    Expected<TextGridPhones> r = parse_textgrid(b.text);
     ASSERT_FALSE(r) << b.name;
-    EXPECT_EQ(r.error().line, b.line) << b.name << ": " << r.error().message;
+    EXPECT_EQ(r.error().at.line, static_cast<int>(b.line)) << b.name << ": " << r.error().message;
     EXPECT_NE(r.error().message.find(b.message_part), std::string::npos) << b.name << ": " << r.error().message;
   }
 }
 
 TEST(TextGrid, UnreadableFile) {
-  Result<TextGridPhones> r = read_textgrid(kData + "/does-not-exist.TextGrid");
+  Expected<TextGridPhones> r = read_textgrid(kData + "/does-not-exist.TextGrid");
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error().line, 0u);
+  EXPECT_EQ(r.error().at.line, 0);
   EXPECT_NE(r.error().message.find("does-not-exist.TextGrid: cannot open"), std::string::npos) << r.error().message;
-  Result<TextGridPhones> d = read_textgrid(kData);
+  Expected<TextGridPhones> d = read_textgrid(kData);
   ASSERT_FALSE(d);
   EXPECT_NE(d.error().message.find("directory"), std::string::npos) << d.error().message;
 }
@@ -247,8 +248,8 @@ std::string to_utf16(const std::string& utf8, bool big_endian) {
 }  // namespace
 
 TEST(TextGridMfa, EnglishMfaIpaWithUtteranceWordAndPhoneTiers) {
-  Result<TextGridPhones> r = read_textgrid(kData + "/mfa3_english_ipa.TextGrid");
-  ASSERT_TRUE(r) << r.error().message << " line " << r.error().line;
+  Expected<TextGridPhones> r = read_textgrid(kData + "/mfa3_english_ipa.TextGrid");
+  ASSERT_TRUE(r) << r.error().message << " line " << r.error().at.line;
   EXPECT_EQ(r->tier_name, "phones");  // not "utterances" or "words"
   const auto& s = r->segments;
   // "" m ej b iː sp b ɑ b m uː v d "" spn f aj v f iː tʰ sil
@@ -294,8 +295,8 @@ TEST(TextGridMfa, IpaLabelsOfMfaModelsGoThroughTheIpaRoute) {
       {"ts", V::SS, {}}, {"ɕ", V::CH, {}},   {"ʑ", V::CH, {}},   {"ɕː", V::CH, {}},      {"ʋ", V::FF, {}},
       {"ɱ", V::FF, {}},  {"l̩", V::nn, {}},  {"s̪", V::SS, {}},  {"ʝ", V::ih, {}},       {"ʈʂ", V::CH, {}},
   };
-  Result<TextGridPhones> r = read_textgrid(kData + "/mfa_ipa_labels.TextGrid");
-  ASSERT_TRUE(r) << r.error().message << " line " << r.error().line;
+  Expected<TextGridPhones> r = read_textgrid(kData + "/mfa_ipa_labels.TextGrid");
+  ASSERT_TRUE(r) << r.error().message << " line " << r.error().at.line;
   const auto& s = r->segments;
   ASSERT_EQ(s.size(), std::size(cases) + 2);  // + the opening and closing silence
   for (std::size_t i = 0; i < std::size(cases); ++i) {
@@ -309,15 +310,15 @@ TEST(TextGridMfa, IpaLabelsOfMfaModelsGoThroughTheIpaRoute) {
 
 TEST(TextGridMfa, Utf16LeBeAndBomReadTheSameAsUtf8) {
   const std::string utf8 = slurp(kData + "/mfa_ipa_labels.TextGrid");
-  Result<TextGridPhones> ref = parse_textgrid(utf8);
+  Expected<TextGridPhones> ref = parse_textgrid(utf8);
   ASSERT_TRUE(ref);
   // Praat's own UTF-16 file (long format), and the short one re-encoded.
-  Result<TextGridPhones> praat = read_textgrid(kData + "/mfa_ipa_labels_utf16.TextGrid");
-  ASSERT_TRUE(praat) << praat.error().message << " line " << praat.error().line;
+  Expected<TextGridPhones> praat = read_textgrid(kData + "/mfa_ipa_labels_utf16.TextGrid");
+  ASSERT_TRUE(praat) << praat.error().message << " line " << praat.error().at.line;
   for (const std::string& text :
        {to_utf16(utf8, false), to_utf16(utf8, true), "\xEF\xBB\xBF" + utf8, replace_once(utf8, "\n", "\r\n")}) {
-    Result<TextGridPhones> r = parse_textgrid(text);
-    ASSERT_TRUE(r) << r.error().message << " line " << r.error().line;
+    Expected<TextGridPhones> r = parse_textgrid(text);
+    ASSERT_TRUE(r) << r.error().message << " line " << r.error().at.line;
     ASSERT_EQ(r->segments.size(), ref->segments.size());
     for (std::size_t i = 0; i < r->segments.size(); ++i) {
       EXPECT_EQ(r->segments[i].ipa, ref->segments[i].ipa) << i;
@@ -331,18 +332,18 @@ TEST(TextGridMfa, TierByName) {
   TextGridOptions o;
   o.tier = "words";  // not a phone tier, but asked for: its labels are read as phones
   const std::string text = slurp(kData + "/mfa3_english_ipa.TextGrid");
-  Result<TextGridPhones> w = parse_textgrid(text, o);
+  Expected<TextGridPhones> w = parse_textgrid(text, o);
   ASSERT_FALSE(w);  // "maybe" reads as IPA letters, but "<unk>" is no phone label
   EXPECT_NE(w.error().message.find("unknown phone label \"<unk>\""), std::string::npos) << w.error().message;
   o.tier = "phones";
-  Result<TextGridPhones> p = parse_textgrid(text, o);
+  Expected<TextGridPhones> p = parse_textgrid(text, o);
   ASSERT_TRUE(p);
   EXPECT_EQ(p->tier_name, "phones");
   o.tier = "Phones";  // exact names only
-  Result<TextGridPhones> miss = parse_textgrid(text, o);
+  Expected<TextGridPhones> miss = parse_textgrid(text, o);
   ASSERT_FALSE(miss);
-  EXPECT_TRUE(miss.error().option);
-  EXPECT_EQ(miss.error().line, 0u);
+  EXPECT_TRUE(miss.error().in_request);
+  EXPECT_EQ(miss.error().at.line, 0);
   EXPECT_NE(miss.error().message.find("no tier named \"Phones\""), std::string::npos) << miss.error().message;
 }
 
@@ -350,23 +351,23 @@ TEST(TextGridMfa, UnknownLabelAndBrokenFilesGiveLineAndColumn) {
   const std::string text = slurp(kData + "/mfa3_english_ipa.TextGrid");
   {
     const std::string t = replace_once(text, "text = \"aj\" ", "text = \"a\xE2\x82\xAC\" ");  // a€
-    Result<TextGridPhones> r = parse_textgrid(t);
+    Expected<TextGridPhones> r = parse_textgrid(t);
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error().line, line_of(t, "a\xE2\x82\xAC"));
-    EXPECT_EQ(r.error().column, 20u);  // the opening quote: 12 spaces, "text = "
+    EXPECT_EQ(r.error().at.line, static_cast<int>(line_of(t, "a\xE2\x82\xAC")));
+    EXPECT_EQ(r.error().at.column, 20);  // the opening quote: 12 spaces, "text = "
     EXPECT_NE(r.error().message.find("unknown phone label \"a\xE2\x82\xAC\""), std::string::npos);
     // The same in UTF-16: lines and columns count characters, not bytes.
-    Result<TextGridPhones> r16 = parse_textgrid(to_utf16(t, false));
+    Expected<TextGridPhones> r16 = parse_textgrid(to_utf16(t, false));
     ASSERT_FALSE(r16);
-    EXPECT_EQ(r16.error().line, r.error().line);
-    EXPECT_EQ(r16.error().column, r.error().column);
+    EXPECT_EQ(r16.error().at.line, r.error().at.line);
+    EXPECT_EQ(r16.error().at.column, r.error().at.column);
   }
   {
     const std::string t = replace_once(text, "xmax = 0.39 ", "xmax = 0.3ə9 ");
-    Result<TextGridPhones> r = parse_textgrid(t);
+    Expected<TextGridPhones> r = parse_textgrid(t);
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error().line, line_of(t, "0.3ə9"));
-    EXPECT_EQ(r.error().column, 20u);
+    EXPECT_EQ(r.error().at.line, static_cast<int>(line_of(t, "0.3ə9")));
+    EXPECT_EQ(r.error().at.column, 20);
     EXPECT_NE(r.error().message.find("malformed number"), std::string::npos);
   }
 }

@@ -12,6 +12,7 @@
 #include "mien/speech/wav.hpp"
 
 using namespace mien::speech;
+using mien::Expected;
 
 namespace {
 
@@ -81,10 +82,10 @@ TEST(Wav, RoundTrip16BitMono) {
   samples.push_back(-32768);
   samples.push_back(32767);
   const std::string path = temp_path("roundtrip.wav");
-  Status w = write_wav(path, samples, 22050);
+  Expected<void> w = write_wav(path, samples, 22050);
   ASSERT_TRUE(w) << w.error().message;
   EXPECT_EQ(std::filesystem::file_size(path), 44u + 2u * samples.size());
-  Result<Audio> r = read_wav(path);
+  Expected<Audio> r = read_wav(path);
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_EQ(r->sample_rate, 22050);
   EXPECT_EQ(r->samples, samples);
@@ -95,7 +96,7 @@ TEST(Wav, RoundTrip16BitMono) {
 TEST(Wav, EmptyAudioRoundTrips) {
   const std::string path = temp_path("empty.wav");
   ASSERT_TRUE(write_wav(path, {}, 16000));
-  Result<Audio> r = read_wav(path);
+  Expected<Audio> r = read_wav(path);
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_TRUE(r->samples.empty());
   EXPECT_EQ(r->sample_rate, 16000);
@@ -105,7 +106,7 @@ TEST(Wav, EmptyAudioRoundTrips) {
 TEST(Wav, FormatsAndStereoBecomeMonoInt16) {
   // 8-bit unsigned mono.
   {
-    Result<Audio> r = parse_wav(make_wav(1, 1, 8000, 8, {128, 255, 0}), "8bit");
+    Expected<Audio> r = parse_wav(make_wav(1, 1, 8000, 8, {128, 255, 0}), "8bit");
     ASSERT_TRUE(r) << r.error().message;
     EXPECT_EQ(r->samples, (std::vector<std::int16_t>{0, 32512, -32768}));
     EXPECT_EQ(r->sample_rate, 8000);
@@ -117,14 +118,14 @@ TEST(Wav, FormatsAndStereoBecomeMonoInt16) {
     u16(d, 3000);
     u16(d, 0xFFFF);  // -1
     u16(d, 0xFFFD);  // -3
-    Result<Audio> r = parse_wav(make_wav(1, 2, 44100, 16, d), "stereo");
+    Expected<Audio> r = parse_wav(make_wav(1, 2, 44100, 16, d), "stereo");
     ASSERT_TRUE(r) << r.error().message;
     EXPECT_EQ(r->samples, (std::vector<std::int16_t>{2000, -2}));
   }
   // 24-bit mono.
   {
     const std::vector<std::uint8_t> d = {0x00, 0x00, 0x40, 0x00, 0x00, 0xC0, 0x00, 0x01, 0x00};
-    Result<Audio> r = parse_wav(make_wav(1, 1, 48000, 24, d), "24bit");
+    Expected<Audio> r = parse_wav(make_wav(1, 1, 48000, 24, d), "24bit");
     ASSERT_TRUE(r) << r.error().message;
     EXPECT_EQ(r->samples, (std::vector<std::int16_t>{16384, -16384, 1}));
   }
@@ -133,7 +134,7 @@ TEST(Wav, FormatsAndStereoBecomeMonoInt16) {
     std::vector<std::uint8_t> d;
     u32(d, 0x40000000u);
     u32(d, 0x40000000u);
-    Result<Audio> r = parse_wav(make_wav(1, 2, 22050, 32, d, true, true), "32bit");
+    Expected<Audio> r = parse_wav(make_wav(1, 2, 22050, 32, d, true, true), "32bit");
     ASSERT_TRUE(r) << r.error().message;
     EXPECT_EQ(r->samples, (std::vector<std::int16_t>{16384}));
   }
@@ -145,7 +146,7 @@ TEST(Wav, FormatsAndStereoBecomeMonoInt16) {
       std::memcpy(&u, &f, 4);
       u32(d, u);
     }
-    Result<Audio> r = parse_wav(make_wav(3, 1, 22050, 32, d), "float");
+    Expected<Audio> r = parse_wav(make_wav(3, 1, 22050, 32, d), "float");
     ASSERT_TRUE(r) << r.error().message;
     EXPECT_EQ(r->samples, (std::vector<std::int16_t>{16384, -32768, 32767}));
   }
@@ -158,14 +159,14 @@ TEST(Wav, DataChunkLongerThanTheFileIsClamped) {
   std::vector<std::uint8_t> b = make_wav(1, 1, 22050, 16, d);
   // Streaming writers leave 0xFFFFFFFF in the data size.
   for (std::size_t k = b.size() - 8; k < b.size() - 4; ++k) b[k] = 0xFF;
-  Result<Audio> r = parse_wav(b, "stream");
+  Expected<Audio> r = parse_wav(b, "stream");
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_EQ(r->samples, (std::vector<std::int16_t>{7, 8}));
 }
 
 TEST(Wav, ClearErrors) {
   auto fails_with = [](const std::vector<std::uint8_t>& b, const std::string& part) {
-    Result<Audio> r = parse_wav(b, "x.wav");
+    Expected<Audio> r = parse_wav(b, "x.wav");
     ASSERT_FALSE(r) << part;
     EXPECT_NE(r.error().message.find("x.wav: "), std::string::npos) << r.error().message;
     EXPECT_NE(r.error().message.find(part), std::string::npos) << r.error().message;
@@ -190,13 +191,13 @@ TEST(Wav, ClearErrors) {
     b.resize(12 + 8 + 10);  // fmt chunk cut short
     fails_with(b, "truncated 'fmt ' chunk");
   }
-  Result<Audio> missing = read_wav(temp_path("no-such-file.wav"));
+  Expected<Audio> missing = read_wav(temp_path("no-such-file.wav"));
   ASSERT_FALSE(missing);
   EXPECT_NE(missing.error().message.find("cannot open"), std::string::npos) << missing.error().message;
-  Result<Audio> dir = read_wav(std::filesystem::temp_directory_path().string());
+  Expected<Audio> dir = read_wav(std::filesystem::temp_directory_path().string());
   ASSERT_FALSE(dir);
   EXPECT_NE(dir.error().message.find("directory"), std::string::npos) << dir.error().message;
-  Status bad_dir = write_wav("/nonexistent-dir/x.wav", std::vector<std::int16_t>{1, 2}, 22050);
+  Expected<void> bad_dir = write_wav("/nonexistent-dir/x.wav", std::vector<std::int16_t>{1, 2}, 22050);
   ASSERT_FALSE(bad_dir);
   EXPECT_NE(bad_dir.error().message.find("cannot open for writing"), std::string::npos);
 }

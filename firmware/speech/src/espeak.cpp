@@ -90,11 +90,7 @@ std::string lower(std::string_view s) {
   return o;
 }
 
-Error make_error(std::string m) {
-  Error e;
-  e.message = std::move(m);
-  return e;
-}
+Diagnostic make_error(std::string m) { return Diagnostic::unplaced(std::move(m)); }
 
 const char* const kVoiceHelp =
     " (run `espeak-ng --voices`, from the Debian package espeak-ng, to list the installed voices; names like "
@@ -106,7 +102,7 @@ class Engine {
 
   // Everything below is called with `mu` held.
 
-  Status ensure(bool ipa) {
+  Expected<void> ensure(bool ipa) {
     if (failed_) return make_error(init_error_);
     if (initialised_ && ipa == ipa_mode_) return {};
     const int options = espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_DONT_EXIT |
@@ -159,7 +155,7 @@ class Engine {
 
   int sample_rate() const { return sample_rate_; }
 
-  Status set_voice(std::string_view name) {
+  Expected<void> set_voice(std::string_view name) {
     if (name == voice_ && !voice_.empty()) return {};
     voice_.clear();
     const std::string n(name);
@@ -197,7 +193,7 @@ class Engine {
     return {};
   }
 
-  Status set_rate(int wpm) {
+  Expected<void> set_rate(int wpm) {
     const int r = wpm == 0 ? kDefaultRate : wpm;
     if (r < espeakRATE_MINIMUM || r > espeakRATE_MAXIMUM) {
       return make_error("speech rate " + std::to_string(wpm) + " words per minute is out of range (" +
@@ -212,7 +208,7 @@ class Engine {
     return {};
   }
 
-  Status run(std::string_view text, bool end_pause, Capture& cap) {
+  Expected<void> run(std::string_view text, bool end_pause, Capture& cap) {
     cap.sample_rate = sample_rate_;
     const std::string t(text);  // NUL-terminated copy
     unsigned flags = espeakCHARS_UTF8 | espeakPHONEMES;
@@ -241,7 +237,7 @@ bool blank(std::string_view s) {
   return std::all_of(s.begin(), s.end(), [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; });
 }
 
-Status check_options(const SynthOptions& o) {
+Expected<void> check_options(const SynthOptions& o) {
   if (!(o.lead_in_s >= 0.0) || o.lead_in_s > 60.0) return make_error("lead_in_s must be in [0, 60] seconds");
   if (!(o.min_tail_s >= 0.0) || o.min_tail_s > 60.0) return make_error("min_tail_s must be in [0, 60] seconds");
   return {};
@@ -258,7 +254,7 @@ std::size_t tail_samples(const SynthOptions& o, int sample_rate) {
 // With keep_audio, out.samples holds `reserve_front` zeros and then the audio
 // (build_segments trims the zeros to the lead-in actually needed), so the
 // audio is never moved or re-allocated after synthesis.
-Status synth_ipa(Engine& eng, std::string_view text, int rate_wpm, const SynthOptions& options, Synthesis& out,
+Expected<void> synth_ipa(Engine& eng, std::string_view text, int rate_wpm, const SynthOptions& options, Synthesis& out,
                  std::vector<RawPhone>& phones, std::size_t& reserve_front) {
   Capture cap;
   reserve_front = 0;
@@ -273,7 +269,7 @@ Status synth_ipa(Engine& eng, std::string_view text, int rate_wpm, const SynthOp
     out.samples.assign(reserve_front, std::int16_t{0});
     cap.audio = &out.samples;
   }
-  if (Status s = eng.run(text, options.end_pause, cap); !s) return s;
+  if (Expected<void> s = eng.run(text, options.end_pause, cap); !s) return s;
   out.sample_rate = eng.sample_rate();
   out.sample_count = cap.sample_count;
   phones = std::move(cap.phones);
@@ -339,19 +335,20 @@ void build_segments(const std::vector<RawPhone>& phones, const std::vector<std::
   lead.a = 0;
   lead.b = items.empty() ? total : items.front().a;
   push(lead);
-  std::size_t carry = kNoOffset;  // start of a marker waiting for the next phoneme
+  constexpr std::size_t kNoMarker = static_cast<std::size_t>(-1);
+  std::size_t carry = kNoMarker;  // start of a marker waiting for the next phoneme
   for (Item& it : items) {
     if (it.marker) {
-      if (carry == kNoOffset) carry = it.a;
+      if (carry == kNoMarker) carry = it.a;
       continue;
     }
-    if (carry != kNoOffset) {
+    if (carry != kNoMarker) {
       it.a = carry;
-      carry = kNoOffset;
+      carry = kNoMarker;
     }
     push(std::move(it));
   }
-  if (carry != kNoOffset) {
+  if (carry != kNoMarker) {
     if (!seq.empty()) seq.back().b = total;
     else {
       Item p;
@@ -449,26 +446,26 @@ std::string strip_mnemonic(std::string_view m) {
 
 }  // namespace
 
-Result<Synthesis> synthesize(std::string_view text, std::string_view voice, int rate_wpm,
+Expected<Synthesis> synthesize(std::string_view text, std::string_view voice, int rate_wpm,
                              const SynthOptions& options) {
-  if (Status s = check_options(options); !s) return s.error();
+  if (Expected<void> s = check_options(options); !s) return s.error();
   if (blank(text)) return make_error("empty text: nothing to synthesise");
   Engine& eng = engine();
   std::lock_guard<std::mutex> lock(eng.mu);
-  if (Status s = eng.ensure(true); !s) return s.error();
-  if (Status s = eng.set_voice(voice); !s) return s.error();
-  if (Status s = eng.set_rate(rate_wpm); !s) return s.error();
+  if (Expected<void> s = eng.ensure(true); !s) return s.error();
+  if (Expected<void> s = eng.set_voice(voice); !s) return s.error();
+  if (Expected<void> s = eng.set_rate(rate_wpm); !s) return s.error();
   Synthesis out;
   std::vector<RawPhone> phones;
   std::size_t front = 0;
-  if (Status s = synth_ipa(eng, text, rate_wpm, options, out, phones, front); !s) return s.error();
+  if (Expected<void> s = synth_ipa(eng, text, rate_wpm, options, out, phones, front); !s) return s.error();
   build_segments(phones, {}, options, front, out);
   return out;
 }
 
-Result<std::vector<Synthesis>> synthesize_with_mnemonics(std::span<const SynthRequest> requests,
+Expected<std::vector<Synthesis>> synthesize_with_mnemonics(std::span<const SynthRequest> requests,
                                                          const SynthOptions& options) {
-  if (Status s = check_options(options); !s) return s.error();
+  if (Expected<void> s = check_options(options); !s) return s.error();
   for (const SynthRequest& r : requests) {
     if (blank(r.text)) return make_error("empty text: nothing to synthesise");
   }
@@ -478,21 +475,21 @@ Result<std::vector<Synthesis>> synthesize_with_mnemonics(std::span<const SynthRe
   std::vector<std::vector<RawPhone>> ipa(requests.size());
   std::vector<std::size_t> front(requests.size(), 0);
   // All IPA runs first, exactly as synthesize() would do them.
-  if (Status s = eng.ensure(true); !s) return s.error();
+  if (Expected<void> s = eng.ensure(true); !s) return s.error();
   for (std::size_t k = 0; k < requests.size(); ++k) {
-    if (Status s = eng.set_voice(requests[k].voice); !s) return s.error();
-    if (Status s = eng.set_rate(requests[k].rate_wpm); !s) return s.error();
-    if (Status s = synth_ipa(eng, requests[k].text, requests[k].rate_wpm, options, out[k], ipa[k], front[k]); !s) {
+    if (Expected<void> s = eng.set_voice(requests[k].voice); !s) return s.error();
+    if (Expected<void> s = eng.set_rate(requests[k].rate_wpm); !s) return s.error();
+    if (Expected<void> s = synth_ipa(eng, requests[k].text, requests[k].rate_wpm, options, out[k], ipa[k], front[k]); !s) {
       return s.error();
     }
   }
   // Then the mnemonic runs, for labels only.
-  if (Status s = eng.ensure(false); !s) return s.error();
+  if (Expected<void> s = eng.ensure(false); !s) return s.error();
   for (std::size_t k = 0; k < requests.size(); ++k) {
-    if (Status s = eng.set_voice(requests[k].voice); !s) return s.error();
-    if (Status s = eng.set_rate(requests[k].rate_wpm); !s) return s.error();
+    if (Expected<void> s = eng.set_voice(requests[k].voice); !s) return s.error();
+    if (Expected<void> s = eng.set_rate(requests[k].rate_wpm); !s) return s.error();
     Capture cap;
-    if (Status s = eng.run(requests[k].text, options.end_pause, cap); !s) return s.error();
+    if (Expected<void> s = eng.run(requests[k].text, options.end_pause, cap); !s) return s.error();
     const std::vector<RawPhone>& a = ipa[k];
     const std::vector<RawPhone>& m = cap.phones;
     bool aligned = a.size() == m.size();
@@ -515,10 +512,10 @@ Result<std::vector<Synthesis>> synthesize_with_mnemonics(std::span<const SynthRe
   return out;
 }
 
-Result<std::vector<VoiceInfo>> list_voices() {
+Expected<std::vector<VoiceInfo>> list_voices() {
   Engine& eng = engine();
   std::lock_guard<std::mutex> lock(eng.mu);
-  if (Status s = eng.ensure(true); !s) return s.error();
+  if (Expected<void> s = eng.ensure(true); !s) return s.error();
   std::vector<VoiceInfo> out;
   const espeak_VOICE** voices = espeak_ListVoices(nullptr);
   for (int i = 0; voices != nullptr && voices[i] != nullptr; ++i) {
@@ -535,10 +532,10 @@ Result<std::vector<VoiceInfo>> list_voices() {
   return out;
 }
 
-Status check_voice(std::string_view voice) {
+Expected<void> check_voice(std::string_view voice) {
   Engine& eng = engine();
   std::lock_guard<std::mutex> lock(eng.mu);
-  if (Status s = eng.ensure(true); !s) return s;
+  if (Expected<void> s = eng.ensure(true); !s) return s;
   return eng.set_voice(voice);
 }
 

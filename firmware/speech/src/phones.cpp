@@ -12,16 +12,14 @@ namespace {
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
 
-Error error_at(std::string_view text, std::size_t byte_offset, std::string message) {
-  Error e;
-  e.message = std::move(message);
-  e.offset = detail::code_point_offset(text, byte_offset);
-  return e;
+// At line 1 of the phones string, column = 1 + the code-point offset.
+Diagnostic error_at(std::string_view text, std::size_t byte_offset, std::string message) {
+  return Diagnostic{{1, 1 + static_cast<int>(detail::code_point_offset(text, byte_offset))}, std::move(message)};
 }
 
 }  // namespace
 
-Result<std::vector<Segment>> parse_phones(std::string_view text) {
+Expected<std::vector<Segment>> parse_phones(std::string_view text) {
   std::vector<Segment> out;
   std::vector<PhoneKind> kinds;
   double t_ms = 0.0;

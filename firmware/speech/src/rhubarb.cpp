@@ -17,12 +17,8 @@ struct Pos {
   std::size_t line = 1, column = 1;
 };
 
-Error err(Pos at, std::string message) {
-  Error e;
-  e.message = std::move(message);
-  e.line = at.line;
-  e.column = at.column;
-  return e;
+Diagnostic err(Pos at, std::string message) {
+  return Diagnostic{{static_cast<int>(at.line), static_cast<int>(at.column)}, std::move(message)};
 }
 
 struct Json {
@@ -47,8 +43,8 @@ class JsonReader {
  public:
   explicit JsonReader(std::string_view s) : s_(s) {}
 
-  Result<Json> document() {
-    Result<Json> v = value(0);
+  Expected<Json> document() {
+    Expected<Json> v = value(0);
     if (!v) return v;
     skip_space();
     if (i_ < s_.size()) return err(pos(), "unexpected text after the JSON value");
@@ -75,7 +71,7 @@ class JsonReader {
     }
   }
 
-  Result<Json> value(int depth) {
+  Expected<Json> value(int depth) {
     skip_space();
     Json v;
     v.at = pos();
@@ -85,7 +81,7 @@ class JsonReader {
     if (c == '{') return object(depth);
     if (c == '[') return array(depth);
     if (c == '"') {
-      Result<std::string> t = string();
+      Expected<std::string> t = string();
       if (!t) return t.error();
       v.kind = Json::Kind::string;
       v.text = std::move(*t);
@@ -116,7 +112,7 @@ class JsonReader {
     return err(v.at, std::string("unexpected '") + c + "' (expected a JSON value)");
   }
 
-  Result<std::string> string() {
+  Expected<std::string> string() {
     const Pos at = pos();
     ++i_;  // "
     std::string out;
@@ -148,7 +144,7 @@ class JsonReader {
     return err(at, "unterminated string (missing closing \")");
   }
 
-  Result<Json> array(int depth) {
+  Expected<Json> array(int depth) {
     Json v;
     v.kind = Json::Kind::array;
     v.at = pos();
@@ -159,7 +155,7 @@ class JsonReader {
       return v;
     }
     while (true) {
-      Result<Json> item = value(depth + 1);
+      Expected<Json> item = value(depth + 1);
       if (!item) return item;
       v.items.push_back(std::move(*item));
       skip_space();
@@ -175,7 +171,7 @@ class JsonReader {
     }
   }
 
-  Result<Json> object(int depth) {
+  Expected<Json> object(int depth) {
     Json v;
     v.kind = Json::Kind::object;
     v.at = pos();
@@ -188,12 +184,12 @@ class JsonReader {
     while (true) {
       skip_space();
       if (i_ >= s_.size() || s_[i_] != '"') return err(pos(), "expected a quoted member name in an object");
-      Result<std::string> key = string();
+      Expected<std::string> key = string();
       if (!key) return key.error();
       skip_space();
       if (i_ >= s_.size() || s_[i_] != ':') return err(pos(), "expected ':' after the member name");
       ++i_;
-      Result<Json> item = value(depth + 1);
+      Expected<Json> item = value(depth + 1);
       if (!item) return item;
       v.keys.push_back(std::move(*key));
       v.values.push_back(std::move(*item));
@@ -224,7 +220,7 @@ struct Cue {
 };
 
 // Cues -> contiguous segments (gaps and X are pauses; consecutive pauses merge).
-Result<std::vector<Segment>> to_segments(const std::vector<Cue>& cues, Pos end_of_file) {
+Expected<std::vector<Segment>> to_segments(const std::vector<Cue>& cues, Pos end_of_file) {
   if (cues.empty()) return err(end_of_file, "no mouth cues");
   std::vector<Segment> out;
   const auto push = [&](double a, double b, Viseme v, const std::string& shape) {
@@ -254,14 +250,14 @@ Result<std::vector<Segment>> to_segments(const std::vector<Cue>& cues, Pos end_o
   return out;
 }
 
-Result<Viseme> shape_at(const std::string& shape, Pos at) {
+Expected<Viseme> shape_at(const std::string& shape, Pos at) {
   if (const auto v = rhubarb_viseme(shape)) return *v;
   return err(at, "unknown Rhubarb mouth shape \"" + shape + "\" (expected one of A B C D E F G H X)");
 }
 
-Result<std::vector<Segment>> parse_json(std::string_view text) {
+Expected<std::vector<Segment>> parse_json(std::string_view text) {
   JsonReader reader(text);
-  Result<Json> doc = reader.document();
+  Expected<Json> doc = reader.document();
   if (!doc) return doc.error();
   if (doc->kind != Json::Kind::object) return err(doc->at, "expected a JSON object with \"mouthCues\"");
   const Json* cues = doc->member("mouthCues");
@@ -279,14 +275,14 @@ Result<std::vector<Segment>> parse_json(std::string_view text) {
     }
     if (value == nullptr) return err(c.at, "this mouth cue has no \"value\"");
     if (value->kind != Json::Kind::string) return err(value->at, "\"value\" must be a shape letter such as \"A\"");
-    Result<Viseme> v = shape_at(value->text, value->at);
+    Expected<Viseme> v = shape_at(value->text, value->at);
     if (!v) return v.error();
     out.push_back({start->number, end->number, *v, value->text, c.at});
   }
   return to_segments(out, cues->at);
 }
 
-Result<std::vector<Segment>> parse_tsv(std::string_view text) {
+Expected<std::vector<Segment>> parse_tsv(std::string_view text) {
   std::vector<Cue> cues;
   std::size_t line = 0;
   std::size_t pos = 0;
@@ -312,7 +308,7 @@ Result<std::vector<Segment>> parse_tsv(std::string_view text) {
     std::string shape(l.substr(tab + 1));
     while (!shape.empty() && (shape.back() == ' ' || shape.back() == '\t')) shape.pop_back();
     const Pos shape_pos{line, tab + 2};
-    Result<Viseme> v = shape_at(shape, shape_pos);
+    Expected<Viseme> v = shape_at(shape, shape_pos);
     if (!v) return v.error();
     if (have_last && t < last_time) return err(at, "this cue starts before the previous one");
     if (!cues.empty()) cues.back().end = t;
@@ -345,17 +341,15 @@ std::optional<Viseme> rhubarb_viseme(std::string_view shape) noexcept {
   }
 }
 
-Result<std::vector<Segment>> parse_rhubarb(std::string_view text, RhubarbFormat format) {
+Expected<std::vector<Segment>> parse_rhubarb(std::string_view text, RhubarbFormat format) {
   if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   return format == RhubarbFormat::json ? parse_json(text) : parse_tsv(text);
 }
 
-Result<std::vector<Segment>> read_rhubarb(const std::string& path) {
+Expected<std::vector<Segment>> read_rhubarb(const std::string& path) {
   std::string text, why;
   if (!detail::read_whole_file(path, text, why)) {
-    Error e;
-    e.message = path + ": " + why;
-    return e;
+    return Diagnostic::unplaced(path + ": " + why);
   }
   std::string_view view = text;
   if (view.substr(0, 3) == "\xEF\xBB\xBF") view.remove_prefix(3);

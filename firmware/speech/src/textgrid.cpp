@@ -30,20 +30,17 @@ struct Token {
   std::size_t column = 0;  // 1-based, in characters (code points)
 };
 
-Error err(std::size_t line, std::string message, std::size_t column = 0) {
-  Error e;
-  e.message = std::move(message);
-  e.line = line;
-  e.column = column;
-  return e;
+// line 0: no place in the file; column 0: the line only.
+Diagnostic err(std::size_t line, std::string message, std::size_t column = 0) {
+  return Diagnostic{{static_cast<int>(line), static_cast<int>(column)}, std::move(message)};
 }
-Error err(const Token& at, std::string message) { return err(at.line, std::move(message), at.column); }
+Diagnostic err(const Token& at, std::string message) { return err(at.line, std::move(message), at.column); }
 
 class Lexer {
  public:
   explicit Lexer(std::string_view s) : s_(s) {}
 
-  Result<Token> next() {
+  Expected<Token> next() {
     skip_space_and_comments();
     Token t;
     t.line = line_;
@@ -147,10 +144,10 @@ class Reader {
   const Token& last_token() const { return last_; }
 
   // Next value token (string, flag, or word holding a number), skipping labels.
-  Result<Token> value(const char* what) {
+  Expected<Token> value(const char* what) {
     bool after_eq = false;
     while (true) {
-      Result<Token> r = lex_.next();
+      Expected<Token> r = lex_.next();
       if (!r) return r;
       Token t = std::move(r).value();
       last_ = t;
@@ -169,8 +166,8 @@ class Reader {
     }
   }
 
-  Result<double> number(const char* what, Token* at = nullptr) {
-    Result<Token> r = value(what);
+  Expected<double> number(const char* what, Token* at = nullptr) {
+    Expected<Token> r = value(what);
     if (!r) return r.error();
     if (at != nullptr) *at = *r;
     double v = 0.0;
@@ -180,9 +177,9 @@ class Reader {
     return v;
   }
 
-  Result<std::size_t> count(const char* what) {
+  Expected<std::size_t> count(const char* what) {
     Token at;
-    Result<double> r = number(what, &at);
+    Expected<double> r = number(what, &at);
     if (!r) return r.error();
     const double v = *r;
     if (v < 0.0 || v != std::floor(v) || v > 1e8) {
@@ -191,8 +188,8 @@ class Reader {
     return static_cast<std::size_t>(v);
   }
 
-  Result<Token> string(const char* what) {
-    Result<Token> r = value(what);
+  Expected<Token> string(const char* what) {
+    Expected<Token> r = value(what);
     if (!r) return r;
     if (r->kind != Tok::string) {
       return err(*r, std::string("expected a quoted string for ") + what + ", got '" + r->text + "'");
@@ -200,8 +197,8 @@ class Reader {
     return r;
   }
 
-  Result<Token> flag(const char* what) {
-    Result<Token> r = value(what);
+  Expected<Token> flag(const char* what) {
+    Expected<Token> r = value(what);
     if (!r) return r;
     if (r->kind != Tok::flag) return err(*r, std::string("expected ") + what + ", got '" + r->text + "'");
     return r;
@@ -266,10 +263,10 @@ std::string from_utf16(std::string_view s, bool big_endian) {
   return out;
 }
 
-Result<TextGridPhones> parse_utf8(std::string_view text, const TextGridOptions& options) {
+Expected<TextGridPhones> parse_utf8(std::string_view text, const TextGridOptions& options) {
   Reader rd(text);
   // Header: File type = "ooTextFile", Object class = "TextGrid".
-  Result<Token> ft = rd.value("File type");
+  Expected<Token> ft = rd.value("File type");
   if (!ft) return err(1, "not a Praat TextGrid (expected File type = \"ooTextFile\")", 1);
   if (ft->kind != Tok::string || (ft->text != "ooTextFile" && ft->text != "ooTextFile short")) {
     if (ft->kind == Tok::string && ft->text == "ooBinaryFile") {
@@ -277,7 +274,7 @@ Result<TextGridPhones> parse_utf8(std::string_view text, const TextGridOptions& 
     }
     return err(*ft, "not a Praat TextGrid (expected File type = \"ooTextFile\")");
   }
-  Result<Token> oc = rd.value("Object class");
+  Expected<Token> oc = rd.value("Object class");
   if (!oc) return oc.error();
   if (oc->kind != Tok::string || oc->text != "TextGrid") {
     return err(*oc, "not a TextGrid (Object class = \"" + oc->text + "\")");
@@ -285,48 +282,48 @@ Result<TextGridPhones> parse_utf8(std::string_view text, const TextGridOptions& 
   // Long or short format: the long one has a label before xmin.
   {
     Lexer probe = rd.lexer();
-    Result<Token> t = probe.next();
+    Expected<Token> t = probe.next();
     double ignored = 0.0;
     rd.set_long(t && t->kind == Tok::word && !parse_number(t->text, ignored));
   }
 
   TextGridPhones out;
-  Result<double> xmin = rd.number("xmin");
+  Expected<double> xmin = rd.number("xmin");
   if (!xmin) return xmin.error();
-  Result<double> xmax = rd.number("xmax");
+  Expected<double> xmax = rd.number("xmax");
   if (!xmax) return xmax.error();
   out.xmin = *xmin;
   out.xmax = *xmax;
-  Result<Token> tiers_flag = rd.flag("<exists> or <absent>");
+  Expected<Token> tiers_flag = rd.flag("<exists> or <absent>");
   if (!tiers_flag) return tiers_flag.error();
   std::vector<RawTier> tiers;
   Token size_at = *tiers_flag;
   if (tiers_flag->text == "<exists>") {
-    Result<std::size_t> n = rd.count("the number of tiers");
+    Expected<std::size_t> n = rd.count("the number of tiers");
     if (!n) return n.error();
     size_at = rd.last_token();
     for (std::size_t k = 0; k < *n; ++k) {
       RawTier tier;
-      Result<Token> cls = rd.string("tier class");
+      Expected<Token> cls = rd.string("tier class");
       if (!cls) return cls.error();
-      Result<Token> name = rd.string("tier name");
+      Expected<Token> name = rd.string("tier name");
       if (!name) return name.error();
       tier.name = name->text;
       tier.at = *name;
-      if (Result<double> r = rd.number("tier xmin"); !r) return r.error();
-      if (Result<double> r = rd.number("tier xmax"); !r) return r.error();
+      if (Expected<double> r = rd.number("tier xmin"); !r) return r.error();
+      if (Expected<double> r = rd.number("tier xmax"); !r) return r.error();
       if (cls->text == "IntervalTier") {
         tier.interval = true;
-        Result<std::size_t> m = rd.count("the number of intervals");
+        Expected<std::size_t> m = rd.count("the number of intervals");
         if (!m) return m.error();
         tier.intervals.reserve(std::min<std::size_t>(*m, 100000));
         for (std::size_t j = 0; j < *m; ++j) {
           RawInterval iv{};
-          Result<double> a = rd.number("interval xmin", &iv.at);
+          Expected<double> a = rd.number("interval xmin", &iv.at);
           if (!a) return a.error();
-          Result<double> b = rd.number("interval xmax");
+          Expected<double> b = rd.number("interval xmax");
           if (!b) return b.error();
-          Result<Token> t = rd.string("interval text");
+          Expected<Token> t = rd.string("interval text");
           if (!t) return t.error();
           iv.xmin = *a;
           iv.xmax = *b;
@@ -335,11 +332,11 @@ Result<TextGridPhones> parse_utf8(std::string_view text, const TextGridOptions& 
           tier.intervals.push_back(std::move(iv));
         }
       } else if (cls->text == "TextTier") {
-        Result<std::size_t> m = rd.count("the number of points");
+        Expected<std::size_t> m = rd.count("the number of points");
         if (!m) return m.error();
         for (std::size_t j = 0; j < *m; ++j) {
-          if (Result<double> r = rd.number("point time"); !r) return r.error();
-          if (Result<Token> r = rd.string("point mark"); !r) return r.error();
+          if (Expected<double> r = rd.number("point time"); !r) return r.error();
+          if (Expected<Token> r = rd.string("point mark"); !r) return r.error();
         }
       } else {
         return err(*cls, "unknown tier class \"" + cls->text + "\"");
@@ -359,10 +356,10 @@ Result<TextGridPhones> parse_utf8(std::string_view text, const TextGridOptions& 
     for (const RawTier& t : tiers)
       if (t.name == options.tier) chosen = &t;
     if (chosen == nullptr || !chosen->interval) {
-      Error e = err(0, (chosen == nullptr ? "no tier named \"" : "tier \"") + options.tier +
+      Diagnostic e = err(0, (chosen == nullptr ? "no tier named \"" : "tier \"") + options.tier +
                            (chosen == nullptr ? "\"" : "\" is a point tier, not an IntervalTier") +
                            " in this TextGrid; its tiers: " + names);
-      e.option = true;
+      e.in_request = true;
       return e;
     }
   }
@@ -458,7 +455,7 @@ Result<TextGridPhones> parse_utf8(std::string_view text, const TextGridOptions& 
 
 }  // namespace
 
-Result<TextGridPhones> parse_textgrid(std::string_view text, const TextGridOptions& options) {
+Expected<TextGridPhones> parse_textgrid(std::string_view text, const TextGridOptions& options) {
   if (text.size() >= 2) {
     const auto b0 = static_cast<unsigned char>(text[0]);
     const auto b1 = static_cast<unsigned char>(text[1]);
@@ -474,7 +471,7 @@ Result<TextGridPhones> parse_textgrid(std::string_view text, const TextGridOptio
   return parse_utf8(text, options);
 }
 
-Result<TextGridPhones> read_textgrid(const std::string& path, const TextGridOptions& options) {
+Expected<TextGridPhones> read_textgrid(const std::string& path, const TextGridOptions& options) {
   std::string text, why;
   if (!detail::read_whole_file(path, text, why)) return err(0, path + ": " + why);
   return parse_textgrid(text, options);

@@ -29,10 +29,8 @@ std::uint32_t get_u16(const std::uint8_t* p) {
 }
 std::uint32_t get_u32(const std::uint8_t* p) { return get_u16(p) | (get_u16(p + 2) << 16); }
 
-Error wav_error(const std::string& name, const std::string& what) {
-  Error e;
-  e.message = name + ": " + what;
-  return e;
+Diagnostic wav_error(const std::string& name, const std::string& what) {
+  return Diagnostic::unplaced(name + ": " + what);
 }
 
 // One sample, scaled to the int16 range as a double.
@@ -75,7 +73,7 @@ std::int16_t to_int16(double x) {
 
 }  // namespace
 
-Status write_wav(const std::string& path, std::span<const std::int16_t> samples, int sample_rate) {
+Expected<void> write_wav(const std::string& path, std::span<const std::int16_t> samples, int sample_rate) {
   if (sample_rate <= 0) return wav_error(path, "invalid sample rate " + std::to_string(sample_rate));
   const std::size_t data_bytes = samples.size() * 2;
   if (data_bytes > std::numeric_limits<std::uint32_t>::max() - 36u) {
@@ -107,7 +105,7 @@ Status write_wav(const std::string& path, std::span<const std::int16_t> samples,
   return {};
 }
 
-Result<Audio> parse_wav(std::span<const std::uint8_t> bytes, const std::string& name) {
+Expected<Audio> parse_wav(std::span<const std::uint8_t> bytes, const std::string& name) {
   const std::uint8_t* d = bytes.data();
   const std::size_t size = bytes.size();
   if (size < 12 || std::memcmp(d, "RIFF", 4) != 0 || std::memcmp(d + 8, "WAVE", 4) != 0) {
@@ -186,7 +184,7 @@ Result<Audio> parse_wav(std::span<const std::uint8_t> bytes, const std::string& 
   return a;
 }
 
-Result<Audio> read_wav(const std::string& path) {
+Expected<Audio> read_wav(const std::string& path) {
   std::string bytes, why;
   if (!detail::read_whole_file(path, bytes, why)) return wav_error(path, why);
   return parse_wav(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()),

@@ -138,9 +138,4 @@ ParseResult load_script(const std::string& path) {
   return parse_script(path, std::move(text));
 }
 
-std::string format_diagnostic(const std::string& path, const Diagnostic& d) {
-  return (d.file.empty() ? path : d.file) + ":" + std::to_string(d.at.line) + ":" + std::to_string(d.at.column) +
-         ": error: " + d.message;
-}
-
 }  // namespace mien::frontend

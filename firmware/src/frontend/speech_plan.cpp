@@ -72,22 +72,22 @@ std::vector<std::int16_t> resample(const std::vector<std::int16_t>& in, int from
 std::vector<Diagnostic> resolve_speech(Script& script, const SpeechOptions& options, SpeechResult& out) {
   std::vector<Diagnostic> errors;
   std::vector<Pending> pending;
-  const auto at_source = [](const UtteranceSpec& u, std::size_t offset, std::string message) {
-    return Diagnostic{{u.source_at.line, u.source_at.column + static_cast<int>(offset == speech::kNoOffset ? 0 : offset)},
-                      std::move(message)};
+  // columns: how far into the attribute's value (0: its start).
+  const auto at_source = [](const UtteranceSpec& u, int columns, std::string message) {
+    return Diagnostic{{u.source_at.line, u.source_at.column + columns}, std::move(message)};
   };
 
   // A problem inside a TextGrid or a cue file is reported at its own line
   // and column (FILE:LINE:COL: error:, naming the PHONEME that read it); one
   // the file cannot show (unreadable, a tier= that is not there) at the
   // PHONEME's attribute.
-  const auto in_file = [&](const UtteranceSpec& u, const std::string& path, const speech::Error& e,
+  const auto in_file = [&](const UtteranceSpec& u, const std::string& path, const Diagnostic& e,
                            const char* what) {
     const std::string from = " (read by the PHONEME at " + script.path + ":" + std::to_string(u.at.line) + ":" +
                              std::to_string(u.at.column) + ")";
-    if (e.option) return Diagnostic{u.tier_at, std::string(what) + " " + path + ": " + e.message};
-    if (e.line == 0) return at_source(u, speech::kNoOffset, std::string(what) + " " + e.message);
-    return Diagnostic{{static_cast<int>(e.line), static_cast<int>(e.column == 0 ? 1 : e.column)}, e.message + from, path};
+    if (e.in_request) return Diagnostic{u.tier_at, std::string(what) + " " + path + ": " + e.message};
+    if (e.at.line == 0) return at_source(u, 0, std::string(what) + " " + e.message);
+    return Diagnostic{{e.at.line, e.at.column == 0 ? 1 : e.at.column}, e.message + from, path};
   };
 
   // espeak-ng: check the voices, then synthesise every text (mnemonics need
@@ -121,7 +121,7 @@ std::vector<Diagnostic> resolve_speech(Script& script, const SpeechOptions& opti
       if (u.kind == UtteranceSpec::Kind::phones) {
         auto r = speech::parse_phones(u.source);
         if (!r) {
-          errors.push_back(at_source(u, r.error().offset, "phones: " + r.error().message));
+          errors.push_back(at_source(u, r.error().at.column - 1, "phones: " + r.error().message));
           continue;
         }
         p.segments = std::move(*r);

@@ -7,21 +7,13 @@
 #include <vector>
 
 #include "mien/engine/engine.hpp"
+#include "mien/firmware/diagnostic.hpp"
 
 namespace mien::frontend {
 
-// A place in a script: 1-based line, and column in characters (UTF-8
-// sequences count as one).
-struct Position {
-  int line = 1;
-  int column = 1;
-};
-
-struct Diagnostic {
-  Position at;
-  std::string message;
-  std::string file = {};  // the file the position is in when it is not the script (a TextGrid, Rhubarb cues)
-};
+// Positions and diagnostics are the project's one hosted pair
+// (mien/firmware/diagnostic.hpp): mien::Position, mien::Diagnostic, printed
+// by mien::format_diagnostic.
 
 struct SourcedMovement {
   MovementSpec spec;
@@ -88,7 +80,5 @@ ParseResult load_script(const std::string& path);
 // admission bookkeeping only), so capacity and ordering problems surface as
 // diagnostics before any frame is written.
 std::vector<Diagnostic> dry_run(const Script& script);
-
-std::string format_diagnostic(const std::string& path, const Diagnostic& d);
 
 }  // namespace mien::frontend

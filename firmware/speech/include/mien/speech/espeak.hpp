@@ -35,7 +35,7 @@
 #include <string_view>
 #include <vector>
 
-#include "mien/speech/result.hpp"
+#include "mien/firmware/diagnostic.hpp"
 #include "mien/speech/segment.hpp"
 
 namespace mien::speech {
@@ -83,7 +83,7 @@ struct Synthesis {
 //   rate_wpm: words per minute, 80..450; 0 = espeak-ng's default (175).
 // Errors: unknown voice, bad rate, empty text, espeak-ng failing to
 // initialise (names the Debian package espeak-ng-data).
-Result<Synthesis> synthesize(std::string_view text, std::string_view voice = "en-us",
+Expected<Synthesis> synthesize(std::string_view text, std::string_view voice = "en-us",
                              int rate_wpm = 0, const SynthOptions& options = {});
 
 struct SynthRequest {
@@ -97,7 +97,7 @@ struct SynthRequest {
 // synthesize() on the same requests in the same order), then runs espeak-ng
 // a second time per request in mnemonic mode to fill Segment::phoneme. The
 // two runs are checked to align 1:1; a mismatch is an error.
-Result<std::vector<Synthesis>> synthesize_with_mnemonics(std::span<const SynthRequest> requests,
+Expected<std::vector<Synthesis>> synthesize_with_mnemonics(std::span<const SynthRequest> requests,
                                                          const SynthOptions& options = {});
 
 struct VoiceInfo {
@@ -106,9 +106,9 @@ struct VoiceInfo {
   std::vector<std::string> languages;  // "en-us", "en"
 };
 // The installed (non-MBROLA) voices.
-Result<std::vector<VoiceInfo>> list_voices();
+Expected<std::vector<VoiceInfo>> list_voices();
 
 // Checks a voice name without synthesising (same rules and error as synthesize()).
-Status check_voice(std::string_view voice);
+Expected<void> check_voice(std::string_view voice);
 
 }  // namespace mien::speech

@@ -4,7 +4,7 @@
 #include <string_view>
 #include <vector>
 
-#include "mien/speech/result.hpp"
+#include "mien/firmware/diagnostic.hpp"
 #include "mien/speech/segment.hpp"
 
 namespace mien::speech {
@@ -17,8 +17,8 @@ namespace mien::speech {
 // other; `phoneme` is the mnemonic as written minus stress marks, `ipa` the
 // en-us IPA, h and ? take a neighbour's viseme.
 // Errors (unknown phoneme, missing/bad/<=0 duration, garbage, empty input)
-// carry Error::offset, the 0-based code-point offset of the offending item
-// (or of the bad duration) within `text`.
-Result<std::vector<Segment>> parse_phones(std::string_view text);
+// are at line 1, column 1 + the 0-based code-point offset of the offending
+// item (or of the bad duration) within `text`.
+Expected<std::vector<Segment>> parse_phones(std::string_view text);
 
 }  // namespace mien::speech

@@ -22,7 +22,7 @@
 #include <string_view>
 #include <vector>
 
-#include "mien/speech/result.hpp"
+#include "mien/firmware/diagnostic.hpp"
 #include "mien/speech/segment.hpp"
 
 namespace mien::speech {
@@ -34,13 +34,13 @@ enum class RhubarbFormat { tsv, json };
 
 // Segments in file time (seconds), contiguous; `phoneme` is the shape letter
 // ("_" for X), `ipa` empty. Consecutive X cues merge into one pause; a gap
-// between JSON cues is a pause. Errors carry Error::line and Error::column:
+// between JSON cues is a pause. Errors are at their line and column:
 // malformed JSON or TSV, a cue that ends before it starts or starts before
 // the previous one ends, an unknown shape, no cues.
-Result<std::vector<Segment>> parse_rhubarb(std::string_view text, RhubarbFormat format);
+Expected<std::vector<Segment>> parse_rhubarb(std::string_view text, RhubarbFormat format);
 
 // Reads the file: JSON when its first non-blank character is '{', else TSV.
-// An unreadable file is an error with line 0.
-Result<std::vector<Segment>> read_rhubarb(const std::string& path);
+// An unreadable file is an error at kNoPosition (line 0).
+Expected<std::vector<Segment>> read_rhubarb(const std::string& path);
 
 }  // namespace mien::speech

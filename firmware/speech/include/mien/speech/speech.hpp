@@ -3,7 +3,7 @@
 
 #include "mien/speech/espeak.hpp"
 #include "mien/speech/phones.hpp"
-#include "mien/speech/result.hpp"
+#include "mien/firmware/diagnostic.hpp"
 #include "mien/speech/segment.hpp"
 #include "mien/speech/textgrid.hpp"
 #include "mien/speech/viseme.hpp"

@@ -5,7 +5,7 @@
 #include <string_view>
 #include <vector>
 
-#include "mien/speech/result.hpp"
+#include "mien/firmware/diagnostic.hpp"
 #include "mien/speech/segment.hpp"
 
 namespace mien::speech {
@@ -43,13 +43,13 @@ struct TextGridOptions {
 // Labels that are not ARPAbet go through the IPA route (visemes_for_ipa),
 // as espeak-ng's phonemes do: MFA's IPA phone sets with diacritics and
 // length marks (d̪ tʰ aː), one-label affricates (tʃ dʒ ɟʝ), syllabic marks.
-// Errors carry Error::line and Error::column (1-based): not a TextGrid, malformed number or
+// Errors are at their line and column (1-based; column 0: line only): not a TextGrid, malformed number or
 // string, truncated file, no phone tier, interval ending before it starts,
 // intervals out of order, unknown label. A tier asked for by name that is
-// not there is an error with Error::option set (line 0).
-Result<TextGridPhones> parse_textgrid(std::string_view text, const TextGridOptions& options = {});
+// not there is an error with Diagnostic::in_request set (at kNoPosition).
+Expected<TextGridPhones> parse_textgrid(std::string_view text, const TextGridOptions& options = {});
 
 // Reads the file and parses it; an unreadable file is an error (line 0).
-Result<TextGridPhones> read_textgrid(const std::string& path, const TextGridOptions& options = {});
+Expected<TextGridPhones> read_textgrid(const std::string& path, const TextGridOptions& options = {});
 
 }  // namespace mien::speech

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "mien/speech/result.hpp"
+#include "mien/firmware/diagnostic.hpp"
 
 namespace mien::speech {
 
@@ -19,14 +19,14 @@ struct Audio {
 };
 
 // Writes a 16-bit PCM mono RIFF/WAVE file.
-Status write_wav(const std::string& path, std::span<const std::int16_t> samples, int sample_rate);
+Expected<void> write_wav(const std::string& path, std::span<const std::int16_t> samples, int sample_rate);
 
 // Reads a RIFF/WAVE file: PCM 8/16/24/32-bit integer or 32/64-bit float
 // (also WAVE_FORMAT_EXTENSIBLE), any channel count, mixed down to mono int16
 // (channel average). Errors name the file and what is wrong with it.
-Result<Audio> read_wav(const std::string& path);
+Expected<Audio> read_wav(const std::string& path);
 
 // The same on bytes already in memory (`name` is used in messages).
-Result<Audio> parse_wav(std::span<const std::uint8_t> bytes, const std::string& name);
+Expected<Audio> parse_wav(std::span<const std::uint8_t> bytes, const std::string& name);
 
 }  // namespace mien::speech
