@@ -16,6 +16,7 @@
 #include "mien/engine/engine.hpp"
 #include "mien/engine/frame_hash.hpp"
 #include "mien/firmware/cue/decoder.hpp"
+#include "mien/firmware/exit_codes.hpp"
 #include "mien/firmware/loop/feeder.hpp"
 #include "mien/firmware/loop/tick_loop.hpp"
 #include "mien/hal/number_text.hpp"
@@ -101,11 +102,11 @@ int main() {
     sh::write(" at byte ", sh::Stream::err);
     sh::write(to_decimal(g_cue.error_offset()), sh::Stream::err);
     sh::write("\n", sh::Stream::err);
-    return 2;
+    return mien::firmware::kExitBadInput;
   }
   if (!mien::ok(g_engine.configure(g_cue.config()))) {
     sh::write("engine refused the cue's configuration\n", sh::Stream::err);
-    return 3;
+    return mien::firmware::kExitFailure;
   }
 
   mien::cue::CueSource source(g_cue);
@@ -115,7 +116,7 @@ int main() {
     sh::write("run failed: ", sh::Stream::err);
     sh::write(mien::status_name(r.run.status), sh::Stream::err);
     sh::write("\n", sh::Stream::err);
-    return 4;
+    return mien::firmware::kExitFailure;
   }
   sh::write("hash ");
   sh::write(mien::hal::to_hex(sink.value(), 16));
@@ -134,5 +135,5 @@ int main() {
   line("stack_size", mien::hal::stack_size_bytes());
   line("engine_ram", sizeof(g_engine));
   line("cue_bytes", size);
-  return 0;
+  return mien::firmware::kExitOk;
 }

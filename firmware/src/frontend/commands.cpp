@@ -79,7 +79,7 @@ firmware::PacedResult play_paced(const Script& script, hal::FrameSink& sink, hal
 int command_frames(const std::string& path, const std::string& format, std::FILE* out, std::ostream& err) {
   Script script;
   SpeechResult speech;
-  int code = 0;
+  int code = kExitOk;
   if (!load(path, {}, script, speech, code, err)) return code;
 
   mien::firmware::RunResult r;
@@ -100,13 +100,13 @@ int command_frames(const std::string& path, const std::string& format, std::FILE
     err << "mien: cannot write the frames to stdout\n";
     return kExitFailure;
   }
-  return 0;
+  return kExitOk;
 }
 
 int command_phonemes(const std::string& path, std::FILE* out, std::ostream& err) {
   Script script;
   SpeechResult speech;
-  int code = 0;
+  int code = kExitOk;
   SpeechOptions options;
   options.mnemonics = true;
   if (!load(path, options, script, speech, code, err)) return code;
@@ -128,13 +128,13 @@ int command_phonemes(const std::string& path, std::FILE* out, std::ostream& err)
     err << "mien: cannot write to stdout\n";
     return kExitFailure;
   }
-  return 0;
+  return kExitOk;
 }
 
 int command_speak(const std::string& path, const std::string& output, std::ostream& err) {
   Script script;
   SpeechResult speech;
-  int code = 0;
+  int code = kExitOk;
   SpeechOptions options;
   options.audio = true;
   if (!load(path, options, script, speech, code, err)) return code;
@@ -153,7 +153,7 @@ int command_speak(const std::string& path, const std::string& output, std::ostre
     err << "mien: cannot write " << output << ": " << ec.message() << '\n';
     return kExitFailure;
   }
-  return 0;
+  return kExitOk;
 }
 
 

@@ -6,6 +6,7 @@
 #include <ostream>
 #include <string>
 
+#include "mien/firmware/exit_codes.hpp"
 #include "mien/firmware/loop/tick_loop.hpp"
 #include "mien/frontend/script.hpp"
 #include "mien/frontend/speech_plan.hpp"
@@ -14,9 +15,10 @@
 
 namespace mien::frontend {
 
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;   // could not write, or an internal error
-inline constexpr int kExitBadInput = 2;  // diagnostics on stderr, nothing written
+// The exit statuses (mien/firmware/exit_codes.hpp), by their front-end names.
+using firmware::kExitBadInput;
+using firmware::kExitFailure;
+using firmware::kExitOk;
 
 struct LoadedScript {
   Script script;
