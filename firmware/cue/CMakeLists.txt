@@ -7,6 +7,6 @@ target_compile_options(mien_cue PRIVATE ${MIEN_WARNINGS})  # -fno-exceptions -fn
 
 if(NOT MIEN_BAREMETAL)
   add_library(mien_cue_encoder STATIC src/encoder.cpp)
-  target_link_libraries(mien_cue_encoder PUBLIC mien_cue)
+  target_link_libraries(mien_cue_encoder PUBLIC mien_cue mien_diagnostic)
   target_compile_options(mien_cue_encoder PRIVATE ${MIEN_WARNINGS})
 endif()

@@ -12,18 +12,28 @@ namespace {
 
 std::string shipped(const std::string& name) { return std::string(MIEN_BOARDS_DIR) + "/" + name + "/board.toml"; }
 
+using BoardResult = Result<BoardConfig, Diagnostics>;
+
+// The problems a read found (none when it succeeded).
+Diagnostics errors_of(const BoardResult& r) { return r.ok() ? Diagnostics{} : r.error(); }
+
+// The board a read must have produced; every problem is a test failure.
+BoardConfig valid(const std::string& path, const BoardResult& r) {
+  for (const Diagnostic& e : errors_of(r)) ADD_FAILURE() << format_diagnostic(path, e);
+  return r.ok() ? *r : BoardConfig{};
+}
+
 TEST(BoardFile, ShippedBoardsValidate) {
   for (const char* name : {"sim", "hid-servo-head", "rpi-led-face", "rpi-arm64"}) {
-    BoardConfig b;
-    const auto errors = read_board(shipped(name), b);
-    for (const auto& e : errors) ADD_FAILURE() << format_board_diagnostic(shipped(name), e);
+    const BoardConfig b = valid(shipped(name), read_board(shipped(name)));
     EXPECT_EQ(b.name, name);
   }
 }
 
 TEST(BoardFile, ServoHeadHasTheSixteenServos) {
-  BoardConfig b;
-  ASSERT_TRUE(read_board(shipped("hid-servo-head"), b).empty());
+  const BoardResult r = read_board(shipped("hid-servo-head"));
+  ASSERT_TRUE(r.ok());
+  const BoardConfig& b = *r;
   EXPECT_EQ(b.transport, Transport::hid);
   ASSERT_EQ(b.servos.size(), 16u);
   const char* names[] = {"jaw", "upper_lip", "lower_lip", "lip_corner_left", "lip_corner_right", "pucker", "brow_left",
@@ -42,8 +52,9 @@ TEST(BoardFile, ServoHeadHasTheSixteenServos) {
 }
 
 TEST(BoardFile, LedFaceHasSixModulesAndThreeLines) {
-  BoardConfig b;
-  ASSERT_TRUE(read_board(shipped("rpi-led-face"), b).empty());
+  const BoardResult r = read_board(shipped("rpi-led-face"));
+  ASSERT_TRUE(r.ok());
+  const BoardConfig& b = *r;
   EXPECT_EQ(b.transport, Transport::led_gpio);
   EXPECT_EQ(b.led.chain.size(), 6u);
   EXPECT_EQ(b.led.din, "GPIO10");
@@ -72,15 +83,14 @@ sources = [ { param = "masseter", weight = 1.0 } ]
 
 // One error expected: at line:col, its message containing what.
 void expect_one(const std::string& text, int line, int column, const std::string& what) {
-  BoardConfig b;
-  const auto errors = parse_board("b.toml", text, b);
+  const Diagnostics errors = errors_of(parse_board("b.toml", text));
   ASSERT_EQ(errors.size(), 1u) << [&] {
     std::string s;
-    for (const auto& e : errors) s += format_board_diagnostic("b.toml", e) + "\n";
+    for (const auto& e : errors) s += format_diagnostic("b.toml", e) + "\n";
     return s;
   }();
-  EXPECT_EQ(errors[0].line, line) << errors[0].message;
-  EXPECT_EQ(errors[0].column, column) << errors[0].message;
+  EXPECT_EQ(errors[0].at.line, line) << errors[0].message;
+  EXPECT_EQ(errors[0].at.column, column) << errors[0].message;
   EXPECT_NE(errors[0].message.find(what), std::string::npos) << errors[0].message;
 }
 
@@ -91,8 +101,7 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 }
 
 TEST(BoardFile, TheBaseTextIsValid) {
-  BoardConfig b;
-  EXPECT_TRUE(parse_board("b.toml", kServoHead, b).empty());
+  const BoardConfig b = valid("b.toml", parse_board("b.toml", kServoHead));
   EXPECT_EQ(b.servos.size(), 1u);
 }
 
@@ -139,8 +148,7 @@ chain = ["left_eye", "right_eye", "mouth_0", "mouth_1", "mouth_2", "mouth_3"]
 )";
 
 TEST(BoardFile, LineNameMissing) {
-  BoardConfig b;
-  EXPECT_TRUE(parse_board("b.toml", kLed, b).empty());
+  EXPECT_TRUE(errors_of(parse_board("b.toml", kLed)).empty());
   expect_one(replace(kLed, "load = \"GPIO8\"\n", ""), 4, 1, "[led] needs load = ...");
   expect_one(replace(kLed, "load = \"GPIO8\"", "load = \"\""), 7, 8, "load is empty: name the GPIO line");
   expect_one(replace(kLed, "load = \"GPIO8\"", "load = \"GPIO10\""), 7, 8, "GPIO line 'GPIO10' is used twice (also at line 5)");
@@ -154,12 +162,11 @@ TEST(BoardFile, ChainProblems) {
 
 TEST(BoardFile, SectionsMustMatchTheTransport) {
   {
-    BoardConfig b;
-    const auto errors = parse_board("b.toml", replace(kLed, "transport = \"led-gpio\"", "transport = \"hid\""), b);
+    const Diagnostics errors = errors_of(parse_board("b.toml", replace(kLed, "transport = \"led-gpio\"", "transport = \"hid\"")));
     ASSERT_EQ(errors.size(), 3u);
-    EXPECT_EQ(format_board_diagnostic("b.toml", errors[0]), "b.toml:2:13: error: transport = \"hid\" needs [hid]");
-    EXPECT_EQ(format_board_diagnostic("b.toml", errors[1]), "b.toml:2:13: error: transport = \"hid\" needs [[servo]]");
-    EXPECT_EQ(format_board_diagnostic("b.toml", errors[2]),
+    EXPECT_EQ(format_diagnostic("b.toml", errors[0]), "b.toml:2:13: error: transport = \"hid\" needs [hid]");
+    EXPECT_EQ(format_diagnostic("b.toml", errors[1]), "b.toml:2:13: error: transport = \"hid\" needs [[servo]]");
+    EXPECT_EQ(format_diagnostic("b.toml", errors[2]),
               "b.toml:4:1: error: [led] belongs to transport = \"led-gpio\", but this board has transport = \"hid\"");
   }
   expect_one(std::string("name = \"s\"\ntransport = \"sim\"\ntick_hz = 100\n[hid]\nvendor_id = 1\nproduct_id = 2\n"), 4, 1,
@@ -169,27 +176,24 @@ TEST(BoardFile, SectionsMustMatchTheTransport) {
 }
 
 TEST(BoardFile, TomlSyntaxErrorHasItsPosition) {
-  BoardConfig b;
-  const auto errors = parse_board("b.toml", "name = \"x\"\ntick_hz = = 3\n", b);
+  const Diagnostics errors = errors_of(parse_board("b.toml", "name = \"x\"\ntick_hz = = 3\n"));
   ASSERT_EQ(errors.size(), 1u);
-  EXPECT_EQ(errors[0].line, 2);
-  EXPECT_EQ(format_board_diagnostic("b.toml", errors[0]).rfind("b.toml:2:", 0), 0u);
+  EXPECT_EQ(errors[0].at.line, 2);
+  EXPECT_EQ(format_diagnostic("b.toml", errors[0]).rfind("b.toml:2:", 0), 0u);
 }
 
 TEST(BoardFile, EveryProblemReportedNotJustTheFirst) {
   std::string text = replace(kServoHead, "channel = 0", "channel = -1");
   text = replace(text, "failsafe = \"neutral\"", "failsafe = \"drop\"");
   text = replace(text, "tick_hz = 50", "tick_hz = 0");
-  BoardConfig b;
-  EXPECT_EQ(parse_board("b.toml", text, b).size(), 3u);
+  EXPECT_EQ(errors_of(parse_board("b.toml", text)).size(), 3u);
 }
 
 TEST(BoardFile, UnreadableFile) {
-  BoardConfig b;
-  const auto errors = read_board("/nonexistent/board.toml", b);
+  const Diagnostics errors = errors_of(read_board("/nonexistent/board.toml"));
   ASSERT_EQ(errors.size(), 1u);
-  EXPECT_EQ(errors[0].line, 1);
-  EXPECT_EQ(errors[0].column, 1);
+  EXPECT_EQ(errors[0].at.line, 1);
+  EXPECT_EQ(errors[0].at.column, 1);
 }
 
 }  // namespace

@@ -40,10 +40,9 @@ std::vector<std::uint8_t> compile(const frontend::Script& script) {
   const cue::CuePlan plan = frontend::cue_plan_of(script);
   const Result<cue::Needs> needs = cue::measure_needs(plan);
   EXPECT_TRUE(needs.ok()) << status_name(needs.error());
-  std::string error;
-  auto bytes = cue::encode_cue(plan, *needs, error);
-  EXPECT_EQ(error, "");
-  return bytes;
+  auto bytes = cue::encode_cue(plan, *needs);
+  EXPECT_TRUE(bytes.ok()) << bytes.error().message;
+  return bytes.ok() ? std::move(bytes).value() : std::vector<std::uint8_t>{};
 }
 
 // The frames of a loaded script as CSV text and as the hash.
@@ -123,8 +122,9 @@ std::vector<std::uint8_t> sample_cue(cue::Needs* needs_out = nullptr) {
   const Result<cue::Needs> needs = cue::measure_needs(plan);
   EXPECT_TRUE(needs.ok()) << status_name(needs.error());
   if (needs_out != nullptr) *needs_out = *needs;
-  std::string error;
-  return cue::encode_cue(plan, *needs, error);
+  auto bytes = cue::encode_cue(plan, *needs);
+  EXPECT_TRUE(bytes.ok()) << bytes.error().message;
+  return bytes.ok() ? std::move(bytes).value() : std::vector<std::uint8_t>{};
 }
 
 // Rewrites both CRCs, so a test reaches the check after them.
@@ -365,9 +365,9 @@ TEST(CueLoad, APlanTheEngineRefusesIsBadInput) {
   cue::Needs needs;
   needs.slots = 2;
   needs.lookahead = 20;
-  std::string error;
-  const std::string path = write_temp(cue::encode_cue(plan, needs, error), "nested.cue");
-  ASSERT_EQ(error, "");
+  const auto bytes = cue::encode_cue(plan, needs);
+  ASSERT_TRUE(bytes.ok()) << bytes.error().message;
+  const std::string path = write_temp(*bytes, "nested.cue");
   frontend::LoadedScript loaded;
   std::ostringstream err;
   EXPECT_EQ(frontend::load_for_run(path, {}, loaded, err), frontend::kExitBadInput);

@@ -33,14 +33,12 @@ const char* type_name(const toml::node& n) {
 
 class Reader {
  public:
-  std::vector<BoardDiagnostic> errors;
+  Diagnostics errors;
 
   void error(const toml::source_region& at, std::string message) {
-    BoardDiagnostic d;
-    d.line = at.begin.line > 0 ? static_cast<int>(at.begin.line) : 1;
-    d.column = at.begin.column > 0 ? static_cast<int>(at.begin.column) : 1;
-    d.message = std::move(message);
-    errors.push_back(std::move(d));
+    errors.push_back({{at.begin.line > 0 ? static_cast<int>(at.begin.line) : 1,
+                       at.begin.column > 0 ? static_cast<int>(at.begin.column) : 1},
+                      std::move(message)});
   }
 
   // One key of a table: its reader is called with the node when present.
@@ -330,16 +328,17 @@ const char* transport_name(Transport t) {
   return "?";
 }
 
-std::vector<BoardDiagnostic> parse_board(const std::string& path, const std::string& text, BoardConfig& config) {
-  Reader r;
-  config = BoardConfig{};
+namespace {
+
+// Fills config from text; every problem goes to r.errors.
+void read_board_text(Reader& r, const std::string& path, const std::string& text, BoardConfig& config) {
   config.path = path;
   toml::table root;
   try {
     root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     r.error(e.source(), std::string(e.description()));
-    return r.errors;
+    return;
   }
   const toml::node* servo_node = nullptr;
   const toml::node* led_node = nullptr;
@@ -376,7 +375,7 @@ std::vector<BoardDiagnostic> parse_board(const std::string& path, const std::str
          if (config.servos.size() > 255) r.error(v.source(), "more than 255 servos");
        }},
   });
-  if (transport_node == nullptr) return r.errors;
+  if (transport_node == nullptr) return;
   // What each transport needs, and what it must not have.
   const Transport tr = config.transport;
   const auto needs = [&](const toml::node* n, Transport want, const char* section) {
@@ -392,19 +391,24 @@ std::vector<BoardDiagnostic> parse_board(const std::string& path, const std::str
   if (tr != Transport::sim && sim_node != nullptr)
     r.error(sim_node->source(), std::string("[sim] belongs to transport = \"sim\", but this board has transport = \"") +
                                     transport_name(tr) + "\"");
-  return r.errors;
 }
 
-std::vector<BoardDiagnostic> read_board(const std::string& path, BoardConfig& config) {
+}  // namespace
+
+Result<BoardConfig, Diagnostics> parse_board(const std::string& path, const std::string& text) {
+  Reader r;
+  BoardConfig config;
+  read_board_text(r, path, text, config);
+  if (!r.errors.empty()) return std::move(r.errors);
+  return config;
+}
+
+Result<BoardConfig, Diagnostics> read_board(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return {BoardDiagnostic{1, 1, "cannot read the board file"}};
+  if (!in) return Diagnostics{Diagnostic{{1, 1}, "cannot read the board file"}};
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_board(path, text.str(), config);
-}
-
-std::string format_board_diagnostic(const std::string& path, const BoardDiagnostic& d) {
-  return path + ":" + std::to_string(d.line) + ":" + std::to_string(d.column) + ": error: " + d.message;
+  return parse_board(path, text.str());
 }
 
 }  // namespace mien::board

@@ -40,16 +40,14 @@ void put_u16(std::vector<std::uint8_t>& b, std::size_t at, std::uint32_t v) {
   b[at + 1] = static_cast<std::uint8_t>(v >> 8);
 }
 
-bool write_config(const CuePlan& plan, Writer& w, std::string& error) {
+// What does not fit the format is about the plan as a whole: at 1:1 of the script.
+Diagnostic plan_error(std::string message) { return Diagnostic{{1, 1}, std::move(message)}; }
+
+Expected<void> write_config(const CuePlan& plan, Writer& w) {
   const EngineConfig& c = plan.config;
-  if (c.conflicts.count > 171 || (c.conflicts.count > 0 && c.conflicts.pairs == nullptr)) {
-    error = "more conflict pairs than Table 1 has";
-    return false;
-  }
-  if (c.visemes != &kDefaultVisemes) {
-    error = "the cue format stores only mien's default viseme table";
-    return false;
-  }
+  if (c.conflicts.count > 171 || (c.conflicts.count > 0 && c.conflicts.pairs == nullptr))
+    return plan_error("more conflict pairs than Table 1 has");
+  if (c.visemes != &kDefaultVisemes) return plan_error("the cue format stores only mien's default viseme table");
   w.u16(c.tick_hz);
   w.i16(c.threshold);
   w.u32(plan.flags);
@@ -64,7 +62,7 @@ bool write_config(const CuePlan& plan, Writer& w, std::string& error) {
     w.u8(c.conflicts.pairs[i].b);
   }
   w.zeros(config::reserved_size);
-  return true;
+  return {};
 }
 
 void write_movement(const MovementSpec& m, Writer& w) {
@@ -111,24 +109,19 @@ Result<Needs> measure_needs(const CuePlan& plan) {
   return out;
 }
 
-std::vector<std::uint8_t> encode_cue(const CuePlan& plan, const Needs& needs, std::string& error) {
-  error.clear();
-  if (needs.slots > 0xFFFF || needs.segments > 0xFFFF || needs.lookahead > 0xFFFF || plan.last_tick < 0) {
-    error = "the plan is out of the cue format's range";
-    return {};
-  }
+Expected<std::vector<std::uint8_t>> encode_cue(const CuePlan& plan, const Needs& needs) {
+  if (needs.slots > 0xFFFF || needs.segments > 0xFFFF || needs.lookahead > 0xFFFF || plan.last_tick < 0)
+    return plan_error("the plan is out of the cue format's range");
   Writer config_section;
-  if (!write_config(plan, config_section, error)) return {};
+  MIEN_TRY(write_config(plan, config_section));
   Writer movements;
   for (const MovementSpec& m : plan.movements) write_movement(m, movements);
   Writer segments;
   for (const LipSegment& s : plan.segments) write_segment(s, segments);
   const std::size_t payload =
       config_section.bytes.size() + movements.bytes.size() + segments.bytes.size();
-  if (payload > 0xFFFFFFF0u || plan.movements.size() > 0xFFFFFFFFu || plan.segments.size() > 0xFFFFFFFFu) {
-    error = "the plan is too large for a cue";
-    return {};
-  }
+  if (payload > 0xFFFFFFF0u || plan.movements.size() > 0xFFFFFFFFu || plan.segments.size() > 0xFFFFFFFFu)
+    return plan_error("the plan is too large for a cue");
 
   std::vector<std::uint8_t> out(kHeaderSize, 0);
   std::copy(std::begin(kMagic), std::end(kMagic), out.begin());

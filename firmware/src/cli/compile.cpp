@@ -33,13 +33,12 @@ int command_compile(const std::string& path, const std::string& output, std::ost
     err << "mien: internal error: " << status_name(needs.error()) << " after validation\n";
     return frontend::kExitFailure;
   }
-  std::string error;
-  const std::vector<std::uint8_t> bytes = cue::encode_cue(plan, *needs, error);
-  if (!error.empty()) {
-    err << path << ":1:1: error: " << error << '\n';
+  const Expected<std::vector<std::uint8_t>> bytes = cue::encode_cue(plan, *needs);
+  if (!bytes) {
+    err << format_diagnostic(path, bytes.error()) << '\n';
     return frontend::kExitBadInput;
   }
-  return write_whole(output, bytes, err) ? frontend::kExitOk : frontend::kExitFailure;
+  return write_whole(output, *bytes, err) ? frontend::kExitOk : frontend::kExitFailure;
 }
 
 }  // namespace mien::cli

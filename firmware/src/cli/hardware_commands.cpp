@@ -33,7 +33,7 @@ namespace {
 using frontend::kExitBadInput;
 using frontend::kExitFailure;
 using frontend::kExitOk;
-constexpr int kExitInterrupted = 130;  // 128 + SIGINT, as shells report it
+using firmware::kExitInterrupted;
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_interrupt(int) { g_stop.store(true); }
@@ -69,9 +69,13 @@ bool resolve_board(const std::string& b, std::string& path, std::ostream& err) {
 }
 
 bool load_board(const std::string& path, board::BoardConfig& config, std::ostream& err) {
-  const auto problems = board::read_board(path, config);
-  for (const auto& d : problems) err << board::format_board_diagnostic(path, d) << '\n';
-  return problems.empty();
+  auto board = board::read_board(path);
+  if (!board) {
+    for (const Diagnostic& d : board.error()) err << format_diagnostic(path, d) << '\n';
+    return false;
+  }
+  config = std::move(board).value();
+  return true;
 }
 
 // OUT.partial, renamed to OUT when the run succeeded.

@@ -45,14 +45,16 @@ int load_cue_for_run(const std::string& path, LoadedScript& out, std::ostream& e
   std::ifstream in(path, std::ios::binary);
   const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (!in && !in.eof()) {
-    err << path << ":1:1: error: cannot read the cue\n";
+    err << format_diagnostic(path, {{1, 1}, "cannot read the cue"}) << '\n';
     return kExitBadInput;
   }
   auto cue = std::make_unique<cue::Cue>();
   const cue::CueStatus status = cue->open(bytes.data(), bytes.size(), cue::Capacities{});
-  if (status != cue::CueStatus::ok) {
-    err << path << ":1:1: error: cue: " << cue::cue_status_message(status) << offset_note(cue->error_offset())
-        << "; compile it again with `mien compile`\n";
+  if (!ok(status)) {
+    err << format_diagnostic(path, {{1, 1},
+                                    std::string("cue: ") + cue::cue_status_message(status) +
+                                        offset_note(cue->error_offset()) + "; compile it again with `mien compile`"})
+        << '\n';
     return kExitBadInput;
   }
   Script& script = out.script;
@@ -78,7 +80,7 @@ int load_cue_for_run(const std::string& path, LoadedScript& out, std::ostream& e
   // The engine's own checks (order, nesting, capacity) on the decoded plan.
   const std::vector<Diagnostic> errors = dry_run(script);
   if (!errors.empty()) {
-    err << path << ":1:1: error: cue: the engine refuses its plan: " << errors.front().message << '\n';
+    err << format_diagnostic(path, {{1, 1}, "cue: the engine refuses its plan: " + errors.front().message}) << '\n';
     return kExitBadInput;
   }
   return kExitOk;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mien/engine/fixed.hpp"
+#include "mien/firmware/diagnostic.hpp"
 
 namespace mien::board {
 
@@ -81,17 +82,10 @@ struct BoardConfig {
   LedConfig led;              // transport led_gpio
 };
 
-struct BoardDiagnostic {
-  int line = 1, column = 1;
-  std::string message;
-};
-
-// Reads text (the bytes of path). Returns every problem; config is complete
-// only when the list is empty.
-std::vector<BoardDiagnostic> parse_board(const std::string& path, const std::string& text, BoardConfig& config);
+// Reads text (the bytes of path): the board, or every problem found (each
+// printed with mien::format_diagnostic as "FILE:LINE:COL: error: message").
+Result<BoardConfig, Diagnostics> parse_board(const std::string& path, const std::string& text);
 // Reads the file; an unreadable file is one diagnostic at 1:1.
-std::vector<BoardDiagnostic> read_board(const std::string& path, BoardConfig& config);
-// "FILE:LINE:COL: error: message"
-std::string format_board_diagnostic(const std::string& path, const BoardDiagnostic& d);
+Result<BoardConfig, Diagnostics> read_board(const std::string& path);
 
 }  // namespace mien::board

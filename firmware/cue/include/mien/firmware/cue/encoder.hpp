@@ -9,6 +9,7 @@
 
 #include "mien/engine/engine.hpp"
 #include "mien/engine/result.hpp"
+#include "mien/firmware/diagnostic.hpp"
 
 namespace mien::cue {
 
@@ -30,8 +31,8 @@ struct Needs {
 // the engine's Status if the default engine cannot play it.
 Result<Needs> measure_needs(const CuePlan& plan);
 
-// The cue's bytes. error: empty on success, else what does not fit the
-// format (a value out of the format's range).
-std::vector<std::uint8_t> encode_cue(const CuePlan& plan, const Needs& needs, std::string& error);
+// The cue's bytes, or what does not fit the format (a value out of the
+// format's range), at 1:1: it is about the plan as a whole.
+Expected<std::vector<std::uint8_t>> encode_cue(const CuePlan& plan, const Needs& needs);
 
 }  // namespace mien::cue
