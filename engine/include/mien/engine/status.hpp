@@ -1,4 +1,6 @@
-// Errors are values: every fallible engine call returns a Status.
+// Errors are values: every fallible engine call returns a Status, or a
+// Result<T> (result.hpp: a value or a Status, with MIEN_TRY) when it also
+// produces a value. docs/errors.md has the idiom.
 #pragma once
 #include <cstdint>
 
