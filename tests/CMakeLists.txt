@@ -88,6 +88,7 @@ add_subdirectory(board)  # board files and the hardware commands
 add_subdirectory(loop)
 add_subdirectory(soak)   # the soak hour (scripts/soak) and its short version
 add_subdirectory(bad-input)  # the bad-input corpus: exit 2 and the right line for each mistake
+add_subdirectory(errors)  # Result, MIEN_TRY, the hosted diagnostic, the exit codes
 
 mien_add_test(mien_lipsync_tests PREFIX "lipsync." SOURCES lipsync/corpus_test.cpp LIBS mien_frontend INCLUDES engine
   DEFINITIONS MIEN_LIPSYNC_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/lipsync/corpus.txt" MIEN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")

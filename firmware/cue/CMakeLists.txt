@@ -6,5 +6,5 @@ target_link_libraries(mien_cue PUBLIC mien_engine mien_firmware_loop PRIVATE mie
 
 if(NOT MIEN_BAREMETAL)
   add_library(mien_cue_encoder STATIC src/encoder.cpp)
-  target_link_libraries(mien_cue_encoder PUBLIC mien_cue PRIVATE mien_warnings)
+  target_link_libraries(mien_cue_encoder PUBLIC mien_cue mien_diagnostic PRIVATE mien_warnings)
 endif()

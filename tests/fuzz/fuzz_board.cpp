@@ -12,15 +12,16 @@
 #include "mien/board/board.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  mien::board::BoardConfig config;
-  const auto errors =
-      mien::board::parse_board("fuzz.toml", std::string(reinterpret_cast<const char*>(data), size), config);
-  for (const auto& d : errors) {
-    if (d.line < 1 || d.column < 1 || d.message.empty()) std::abort();
-    (void)mien::board::format_board_diagnostic("fuzz.toml", d);
+  const auto board = mien::board::parse_board("fuzz.toml", std::string(reinterpret_cast<const char*>(data), size));
+  if (!board) {
+    if (board.error().empty()) std::abort();
+    for (const auto& d : board.error()) {
+      if (d.at.line < 1 || d.at.column < 1 || d.message.empty()) std::abort();
+      (void)mien::format_diagnostic("fuzz.toml", d);
+    }
+    return 0;
   }
-  if (!errors.empty()) return 0;
-  for (const auto& s : config.servos)
+  for (const auto& s : board->servos)
     if (s.pulse_min_us >= s.pulse_max_us || s.pulse_neutral_us < s.pulse_min_us ||
         s.pulse_neutral_us > s.pulse_max_us)
       std::abort();

@@ -53,17 +53,19 @@ void check(const std::vector<Diagnostic>& errors) {
 // `mien frames FILE.cue` does: the same frames as the script's.
 void check_cue_round_trip(const Script& script, std::uint64_t script_hash) {
   const mien::cue::CuePlan plan = cue_plan_of(script);
-  mien::cue::Needs needs;
   // The host's engine holds more than a board's: a plan may not fit the
   // default engine the cue is measured on; `mien compile` reports that as
   // bad input (invalid_config: Dmin- beyond its lookahead; capacity_exceeded).
   // Anything else would be an internal error.
-  const mien::Status needed = mien::cue::measure_needs(plan, needs);
-  if (needed == mien::Status::invalid_config || needed == mien::Status::capacity_exceeded) return;
-  if (!mien::ok(needed)) finding(std::string("measure_needs: ") + mien::status_name(needed));
-  std::string error;
-  const std::vector<std::uint8_t> bytes = mien::cue::encode_cue(plan, needs, error);
-  if (!error.empty()) return;  // outside the cue format's range: `mien compile` says so (exit 2)
+  const mien::Result<mien::cue::Needs> needs = mien::cue::measure_needs(plan);
+  if (!needs) {
+    const mien::Status needed = needs.error();
+    if (needed == mien::Status::invalid_config || needed == mien::Status::capacity_exceeded) return;
+    finding(std::string("measure_needs: ") + mien::status_name(needed));
+  }
+  const mien::Expected<std::vector<std::uint8_t>> encoded = mien::cue::encode_cue(plan, *needs);
+  if (!encoded) return;  // outside the cue format's range: `mien compile` says so (exit 2)
+  const std::vector<std::uint8_t>& bytes = *encoded;
   static const std::string path = "/tmp/fuzz_markup-" + std::to_string(::getpid()) + ".cue";
   std::ofstream(path, std::ios::binary | std::ios::trunc)
       .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));

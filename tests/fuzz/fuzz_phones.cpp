@@ -14,8 +14,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   const auto r = mien::speech::parse_phones(text);
   if (!r) {
-    // offset counts code points, so it is at most the byte count.
-    if (r.error().message.empty() || (r.error().offset != mien::speech::kNoOffset && r.error().offset > size))
+    // Line 1, column 1 + the code-point offset: at most the byte count + 1.
+    const auto& at = r.error().at;
+    if (r.error().message.empty() || at.line != 1 || at.column < 1 || static_cast<std::size_t>(at.column) > size + 1)
       std::abort();
     return 0;
   }

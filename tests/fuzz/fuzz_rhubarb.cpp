@@ -12,9 +12,9 @@
 
 namespace {
 
-void check(const mien::speech::Result<std::vector<mien::speech::Segment>>& r) {
+void check(const mien::Expected<std::vector<mien::speech::Segment>>& r) {
   if (!r) {
-    if (r.error().message.empty() || r.error().line == 0) std::abort();
+    if (r.error().message.empty() || r.error().at.line < 1) std::abort();
     return;
   }
   for (const auto& s : *r)

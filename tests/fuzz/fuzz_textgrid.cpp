@@ -12,9 +12,9 @@
 
 namespace {
 
-void check(const mien::speech::Result<mien::speech::TextGridPhones>& r) {
+void check(const mien::Expected<mien::speech::TextGridPhones>& r) {
   if (!r) {
-    if (r.error().message.empty() || (r.error().line == 0 && !r.error().option)) std::abort();
+    if (r.error().message.empty() || (r.error().at.line < 1 && !r.error().in_request)) std::abort();
     return;
   }
   for (const auto& s : r->segments)

@@ -18,12 +18,8 @@ struct Pos {
   std::size_t line = 1, column = 1;
 };
 
-Error err(Pos at, std::string message) {
-  Error e;
-  e.message = std::move(message);
-  e.line = at.line;
-  e.column = at.column;
-  return e;
+Diagnostic err(Pos at, std::string message) {
+  return Diagnostic{{static_cast<int>(at.line), static_cast<int>(at.column)}, std::move(message)};
 }
 
 struct Json {
@@ -48,8 +44,8 @@ class JsonReader {
  public:
   explicit JsonReader(std::string_view s) : s_(s) {}
 
-  Result<Json> document() {
-    Result<Json> v = value(0);
+  Expected<Json> document() {
+    Expected<Json> v = value(0);
     if (!v) return v;
     skip_space();
     if (i_ < s_.size()) return err(pos(), "unexpected text after the JSON value");
@@ -76,7 +72,7 @@ class JsonReader {
     }
   }
 
-  Result<Json> value(int depth) {
+  Expected<Json> value(int depth) {
     skip_space();
     Json v;
     v.at = pos();
@@ -86,7 +82,7 @@ class JsonReader {
     if (c == '{') return object(depth);
     if (c == '[') return array(depth);
     if (c == '"') {
-      Result<std::string> t = string();
+      Expected<std::string> t = string();
       if (!t) return t.error();
       v.kind = Json::Kind::string;
       v.text = std::move(*t);
@@ -117,7 +113,7 @@ class JsonReader {
     return err(v.at, std::string("unexpected '") + c + "' (expected a JSON value)");
   }
 
-  Result<std::string> string() {
+  Expected<std::string> string() {
     const Pos at = pos();
     ++i_;  // "
     std::string out;
@@ -149,7 +145,7 @@ class JsonReader {
     return err(at, "unterminated string (missing closing \")");
   }
 
-  Result<Json> array(int depth) {
+  Expected<Json> array(int depth) {
     Json v;
     v.kind = Json::Kind::array;
     v.at = pos();
@@ -160,7 +156,7 @@ class JsonReader {
       return v;
     }
     while (true) {
-      Result<Json> item = value(depth + 1);
+      Expected<Json> item = value(depth + 1);
       if (!item) return item;
       v.items.push_back(std::move(*item));
       skip_space();
@@ -178,7 +174,7 @@ class JsonReader {
     }
   }
 
-  Result<Json> object(int depth) {
+  Expected<Json> object(int depth) {
     Json v;
     v.kind = Json::Kind::object;
     v.at = pos();
@@ -192,13 +188,13 @@ class JsonReader {
       skip_space();
       if (i_ >= s_.size() || s_[i_] != '"') return err(pos(), "expected a quoted member name in an object");
       const Pos key_at = pos();
-      Result<std::string> key = string();
+      Expected<std::string> key = string();
       if (!key) return key.error();
       if (v.member(*key) != nullptr) return err(key_at, "\"" + *key + "\" appears twice in this object; keep one");
       skip_space();
       if (i_ >= s_.size() || s_[i_] != ':') return err(pos(), "expected ':' after the member name");
       ++i_;
-      Result<Json> item = value(depth + 1);
+      Expected<Json> item = value(depth + 1);
       if (!item) return item;
       v.keys.push_back(std::move(*key));
       v.values.push_back(std::move(*item));
@@ -229,7 +225,7 @@ struct Cue {
 };
 
 // Cues -> contiguous segments (gaps and X are pauses; consecutive pauses merge).
-Result<std::vector<Segment>> to_segments(const std::vector<Cue>& cues, Pos end_of_file) {
+Expected<std::vector<Segment>> to_segments(const std::vector<Cue>& cues, Pos end_of_file) {
   if (cues.empty()) return err(end_of_file, "no mouth cues");
   std::vector<Segment> out;
   const auto push = [&](double a, double b, Viseme v, const std::string& shape) {
@@ -268,14 +264,14 @@ Result<std::vector<Segment>> to_segments(const std::vector<Cue>& cues, Pos end_o
   return out;
 }
 
-Result<Viseme> shape_at(const std::string& shape, Pos at) {
+Expected<Viseme> shape_at(const std::string& shape, Pos at) {
   if (const auto v = rhubarb_viseme(shape)) return *v;
   return err(at, "unknown Rhubarb mouth shape \"" + shape + "\" (expected one of A B C D E F G H X)");
 }
 
-Result<std::vector<Segment>> parse_json(std::string_view text) {
+Expected<std::vector<Segment>> parse_json(std::string_view text) {
   JsonReader reader(text);
-  Result<Json> doc = reader.document();
+  Expected<Json> doc = reader.document();
   if (!doc) return doc.error();
   if (doc->kind != Json::Kind::object) return err(doc->at, "expected a JSON object with \"mouthCues\"");
   const Json* cues = doc->member("mouthCues");
@@ -294,14 +290,14 @@ Result<std::vector<Segment>> parse_json(std::string_view text) {
     }
     if (value == nullptr) return err(c.at, "this mouth cue has no \"value\"");
     if (value->kind != Json::Kind::string) return err(value->at, "\"value\" must be a shape letter such as \"A\"");
-    Result<Viseme> v = shape_at(value->text, value->at);
+    Expected<Viseme> v = shape_at(value->text, value->at);
     if (!v) return v.error();
     out.push_back({start->number, end->number, *v, value->text, c.at});
   }
   return to_segments(out, cues->at);
 }
 
-Result<std::vector<Segment>> parse_tsv(std::string_view text) {
+Expected<std::vector<Segment>> parse_tsv(std::string_view text) {
   std::vector<Cue> cues;
   std::size_t line = 0;
   std::size_t pos = 0;
@@ -327,7 +323,7 @@ Result<std::vector<Segment>> parse_tsv(std::string_view text) {
     std::string shape(l.substr(tab + 1));
     while (!shape.empty() && (shape.back() == ' ' || shape.back() == '\t')) shape.pop_back();
     const Pos shape_pos{line, tab + 2};
-    Result<Viseme> v = shape_at(shape, shape_pos);
+    Expected<Viseme> v = shape_at(shape, shape_pos);
     if (!v) return v.error();
     if (have_last && t < last_time) return err(at, "this cue starts before the previous one");
     if (!cues.empty()) cues.back().end = t;
@@ -360,17 +356,15 @@ std::optional<Viseme> rhubarb_viseme(std::string_view shape) noexcept {
   }
 }
 
-Result<std::vector<Segment>> parse_rhubarb(std::string_view text, RhubarbFormat format) {
+Expected<std::vector<Segment>> parse_rhubarb(std::string_view text, RhubarbFormat format) {
   if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   return format == RhubarbFormat::json ? parse_json(text) : parse_tsv(text);
 }
 
-Result<std::vector<Segment>> read_rhubarb(const std::string& path) {
+Expected<std::vector<Segment>> read_rhubarb(const std::string& path) {
   std::string text, why;
   if (!detail::read_whole_file(path, text, why)) {
-    Error e;
-    e.message = path + ": " + why;
-    return e;
+    return Diagnostic::unplaced(path + ": " + why);
   }
   std::string_view view = text;
   if (view.substr(0, 3) == "\xEF\xBB\xBF") view.remove_prefix(3);

@@ -46,22 +46,22 @@ int command_compile(const std::string& path, const std::string& output, std::ost
   frontend::LoadedScript loaded;
   if (const int code = frontend::load_for_run(path, {}, loaded, err); code != frontend::kExitOk) return code;
   const cue::CuePlan plan = frontend::cue_plan_of(loaded.script);
-  cue::Needs needs;
-  if (const Status s = cue::measure_needs(plan, needs); !ok(s)) {
+  const Result<cue::Needs> needs = cue::measure_needs(plan);
+  if (!needs) {
+    const Status s = needs.error();
     if (s == Status::invalid_config || s == Status::capacity_exceeded) {
-      err << path << ":1:1: error: cue: " << exceeds_board_message(s, plan) << '\n';
+      err << format_diagnostic(path, {{1, 1}, "cue: " + exceeds_board_message(s, plan)}) << '\n';
       return frontend::kExitBadInput;
     }
     err << "mien: internal error: " << status_name(s) << " after validation\n";
     return frontend::kExitFailure;
   }
-  std::string error;
-  const std::vector<std::uint8_t> bytes = cue::encode_cue(plan, needs, error);
-  if (!error.empty()) {
-    err << path << ":1:1: error: " << error << '\n';
+  const Expected<std::vector<std::uint8_t>> bytes = cue::encode_cue(plan, *needs);
+  if (!bytes) {
+    err << format_diagnostic(path, bytes.error()) << '\n';
     return frontend::kExitBadInput;
   }
-  return write_whole(output, bytes, err) ? frontend::kExitOk : frontend::kExitFailure;
+  return write_whole(output, *bytes, err) ? frontend::kExitOk : frontend::kExitFailure;
 }
 
 }  // namespace mien::cli

@@ -43,25 +43,6 @@ std::optional<std::size_t> find_binary(const std::string& s) {
   return std::nullopt;
 }
 
-std::string shorten_long_words(const std::string& message) {
-  constexpr std::size_t kLongest = 80, kKept = 40;
-  std::string out;
-  std::size_t i = 0;
-  while (i < message.size()) {
-    std::size_t end = message.find(' ', i);
-    if (end == std::string::npos) end = message.size();
-    if (end - i > kLongest) {
-      out.append(message, i, kKept);
-      out += "... (" + std::to_string(end - i) + " characters)";
-    } else {
-      out.append(message, i, end - i);
-    }
-    if (end < message.size()) out += ' ';
-    i = end + 1;
-  }
-  return out;
-}
-
 // Each quote is three bytes; it becomes a straight quote padded with two
 // spaces on the side outside the value.
 void straighten_quotes(std::string& s) {

@@ -27,10 +27,6 @@ class SourceMap {
 // other than tab/newline/return, or invalid UTF-8.
 std::optional<std::size_t> find_binary(const std::string& s);
 
-// A message that quotes what the file says, with every run of more than 80
-// characters without a space cut to its start and its length: a 10 MB
-// attribute gives a one-line message, not a 10 MB one.
-std::string shorten_long_words(const std::string& message);
 
 // “ ” ‘ ’ (as copied from the paper's PDF) become straight quotes; every byte
 // offset stays where it was.
