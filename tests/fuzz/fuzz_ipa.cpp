@@ -12,8 +12,8 @@
 namespace {
 
 void check(const mien::speech::PhoneVisemes& v) {
-  if (static_cast<std::size_t>(v.first) >= mien::speech::kVisemeCount) std::abort();
-  if (v.second && static_cast<std::size_t>(*v.second) >= mien::speech::kVisemeCount) std::abort();
+  if (static_cast<std::size_t>(v.first) >= mien::kVisemeCount) std::abort();
+  if (v.second && static_cast<std::size_t>(*v.second) >= mien::kVisemeCount) std::abort();
 }
 
 }  // namespace

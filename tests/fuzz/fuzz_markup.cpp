@@ -34,6 +34,7 @@
 namespace {
 
 using namespace mien::frontend;
+using mien::Diagnostic;
 
 // Longest script played per input: 30 s at 100 Hz (bounded work per input;
 // longer scripts are parsed and rehearsed all the same).
