@@ -42,4 +42,29 @@ else()
   add_library(mien_hal_gpiod_fake STATIC gpiod/fake/src/fake_gpio_lines.cpp gpiod/fake/src/max7219_model.cpp)
   target_include_directories(mien_hal_gpiod_fake PUBLIC gpiod/fake/include)
   target_link_libraries(mien_hal_gpiod_fake PUBLIC mien_hal PRIVATE mien_warnings)
+
+  # Serial ports (libserialport): the Pololu Maestro's command port. Beside
+  # it: an in-memory port and a pseudo-terminal port, and the Maestro model.
+  pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)
+  add_library(mien_hal_serial STATIC serial/src/libserialport_port.cpp)
+  target_include_directories(mien_hal_serial PUBLIC serial/include)
+  target_link_libraries(mien_hal_serial PUBLIC mien_hal PRIVATE mien_warnings PkgConfig::SERIALPORT)
+  add_library(mien_hal_serial_fake STATIC serial/fake/src/memory_serial_port.cpp serial/fake/src/pty_serial_port.cpp
+                                          serial/fake/src/maestro_model.cpp)
+  target_include_directories(mien_hal_serial_fake PUBLIC serial/fake/include serial/include)
+  target_link_libraries(mien_hal_serial_fake PUBLIC mien_hal PRIVATE mien_warnings util)  # util: openpty
+  # I²C (Linux i2c-dev, I2C_RDWR) for the PCA9685; the fake bus and the PCA9685 model.
+  add_library(mien_hal_i2c STATIC i2c/src/i2c_dev_bus.cpp)
+  target_include_directories(mien_hal_i2c PUBLIC i2c/include)
+  target_link_libraries(mien_hal_i2c PUBLIC mien_hal PRIVATE mien_warnings)
+  add_library(mien_hal_i2c_fake STATIC i2c/fake/src/fake_i2c_bus.cpp i2c/fake/src/pca9685_model.cpp)
+  target_include_directories(mien_hal_i2c_fake PUBLIC i2c/fake/include i2c/include)
+  target_link_libraries(mien_hal_i2c_fake PUBLIC mien_hal PRIVATE mien_warnings)
+  # SPI (Linux spidev, SPI_IOC_MESSAGE) and the recording fake.
+  add_library(mien_hal_spi STATIC spi/src/spidev_bus.cpp)
+  target_include_directories(mien_hal_spi PUBLIC spi/include)
+  target_link_libraries(mien_hal_spi PUBLIC mien_hal PRIVATE mien_warnings)
+  add_library(mien_hal_spi_fake STATIC spi/fake/src/fake_spi_bus.cpp)
+  target_include_directories(mien_hal_spi_fake PUBLIC spi/fake/include)
+  target_link_libraries(mien_hal_spi_fake PUBLIC mien_hal PRIVATE mien_warnings)
 endif()

@@ -15,3 +15,12 @@ mien_add_test(mien_hal_tests PREFIX "hal."
 add_executable(mien_hid_latency hid_latency.cpp)
 target_include_directories(mien_hid_latency PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support ${CMAKE_SOURCE_DIR}/firmware/src/cli)
 target_link_libraries(mien_hid_latency PRIVATE mien_warnings mien_test_fatal_hook mien_output mien_hal_hid_fake mien_hal_host Threads::Threads)
+
+# The serial, I²C and SPI backends: the Maestro and PCA9685 models written
+# from the makers' documents, the in-memory and pty serial fakes, the fake
+# I²C bus and spidev, and the real backends' verdicts on nodes that are not
+# their devices (no hardware here).
+mien_add_test(mien_hal_bus_tests PREFIX "hal."
+  SOURCES maestro_test.cpp pca9685_test.cpp spi_test.cpp
+  LIBS mien_hal_serial mien_hal_serial_fake mien_hal_i2c mien_hal_i2c_fake mien_hal_spi mien_hal_spi_fake
+       mien_hal_gpiod_fake)
