@@ -68,7 +68,7 @@ transport = "hid"
 tick_hz = 50
 [hid]
 vendor_id = 0x1209
-product_id = 0x4d49
+product_id = 0x0001
 [[servo]]
 name = "jaw"
 channel = 0

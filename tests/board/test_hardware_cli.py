@@ -130,7 +130,7 @@ def main():
 
     # --require-hardware with no such device: exit 1, one line saying what was seen
     p = mien("stream", script, "--board", "hid-servo-head", "--require-hardware")
-    check("stream-require-hardware", p.returncode == 1 and b"no HID device 1209:4d49 found (seen: " in p.stderr,
+    check("stream-require-hardware", p.returncode == 1 and b"no HID device 1209:0001 found (seen: " in p.stderr,
           (p.returncode, p.stderr))
     # a bad board: exit 2 before anything happens
     p = mien("stream", script, "--board", bad)

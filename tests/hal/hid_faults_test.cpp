@@ -32,7 +32,7 @@ TEST(HidFaults, AbsentDeviceWaitsListsWhatWasSeenAndKeepsRunning) {
     ASSERT_TRUE(rig.out.write(frame_at(t, Param::masseter, 0.5)));  // the engine keeps going
     clock.advance_us(20000);
   }
-  EXPECT_EQ(count_lines(rig.text.str(), "mien: waiting for HID device 1209:4d49 (seen: none)"), 1);  // once, not per scan
+  EXPECT_EQ(count_lines(rig.text.str(), "mien: waiting for HID device 1209:0001 (seen: none)"), 1);  // once, not per scan
   EXPECT_EQ(rig.link.frames_sent(), 0u);
   EXPECT_EQ(rig.link.frames_dropped_disconnected(), 100u);
   // It appears: found at the next scan (every 500 ms), no restart needed.
@@ -56,7 +56,7 @@ TEST(HidFaults, RequireHardwareIsFatalWhenAbsent) {
   EXPECT_FALSE(rig.link.ensure_connected());
   EXPECT_TRUE(rig.link.fatal());
   EXPECT_FALSE(rig.out.write(frame_at(0, Param::masseter, 0.5)));
-  EXPECT_EQ(rig.text.str(), "mien: error: no HID device 1209:4d49 found (seen: none)\n");
+  EXPECT_EQ(rig.text.str(), "mien: error: no HID device 1209:0001 found (seen: none)\n");
 }
 
 TEST(HidFaults, PermissionDeniedNamesTheNodeAndTheUdevRule) {
@@ -73,7 +73,7 @@ TEST(HidFaults, PermissionDeniedNamesTheNodeAndTheUdevRule) {
   const std::string text = rig.text.str();
   EXPECT_EQ(count_lines(text, "\n"), 1) << text;  // one line, however often it retried
   EXPECT_NE(text.find("mien: cannot open /dev/hidraw7: permission denied"), std::string::npos);
-  EXPECT_NE(text.find("KERNEL==\"hidraw*\", ATTRS{idVendor}==\"1209\", ATTRS{idProduct}==\"4d49\", MODE=\"0660\", "
+  EXPECT_NE(text.find("KERNEL==\"hidraw*\", ATTRS{idVendor}==\"1209\", ATTRS{idProduct}==\"0001\", MODE=\"0660\", "
                       "GROUP=\"plugdev\""),
             std::string::npos);
   EXPECT_EQ(dev.opens(), 0);

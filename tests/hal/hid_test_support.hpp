@@ -20,7 +20,7 @@ inline board::BoardConfig small_head() {
   b.transport = board::Transport::hid;
   b.tick_hz = 50;
   b.hid.vendor_id = 0x1209;
-  b.hid.product_id = 0x4d49;
+  b.hid.product_id = 0x0001;
   board::Servo jaw;
   jaw.name = "jaw";
   jaw.channel = 0;
