@@ -1,6 +1,7 @@
 # The application: tick loop (all boards), hosted front-end and the CLI.
 add_subdirectory(loop)  # the tick loop: every board
 add_subdirectory(cue)   # the compiled cue format: decoder on every board, encoder hosted
+add_subdirectory(target/hid_device)  # the device side of HID v1: every board
 add_library(mien_firmware INTERFACE)
 target_include_directories(mien_firmware INTERFACE include)
 target_link_libraries(mien_firmware INTERFACE mien_engine mien_hal mien_firmware_loop)

@@ -82,6 +82,7 @@ target_link_libraries(mien_emotion_levels PRIVATE mien_warnings mien_test_fatal_
 
 add_subdirectory(frontend)
 
+add_subdirectory(firmware/target/hid_device)  # the device side of HID v1
 add_subdirectory(hal)    # hardware outputs: HID protocol, emulators, servo and LED stages
 add_subdirectory(board)  # board files and the hardware commands
 

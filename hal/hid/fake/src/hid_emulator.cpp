@@ -4,16 +4,30 @@
 #include <cstring>
 
 namespace mien::hal {
+namespace {
+
+hid_device::DeviceSettings settings_from(const hidp::DeviceInfo& info) {
+  hid_device::DeviceSettings s;
+  s.watchdog_ms = info.watchdog_ms;
+  s.protocol_minor = info.minor;
+  return s;
+}
+
+HidResult copy_report(const hidp::Report& r, std::uint8_t* buffer, std::size_t size) {
+  const std::size_t n = std::min(size, r.size());
+  std::memcpy(buffer, r.data(), n);
+  return {static_cast<int>(n), HidError::none};
+}
+
+}  // namespace
 
 HidEmulator::HidEmulator(Clock& clock, hidp::DeviceInfo info, std::string path, std::uint16_t vendor_id,
                          std::uint16_t product_id)
     : clock_(clock),
-      info_(info),
+      core_(settings_from(info), info.channels),
       path_(std::move(path)),
       vendor_id_(vendor_id),
-      product_id_(product_id),
-      channels_(info.channels, hidp::kFailsafeLimp),
-      failsafe_(info.channels, hidp::kFailsafeLimp) {}
+      product_id_(product_id) {}
 
 std::vector<HidDeviceInfo> HidEmulator::enumerate(std::uint16_t vendor_id, std::uint16_t product_id) {
   std::lock_guard lock(mutex_);
@@ -41,8 +55,7 @@ HidError HidEmulator::open(const std::string& path) {
   if (faults_.open_permission_denied) return HidError::permission_denied;
   open_ = true;
   ++opens_;
-  have_sequence_ = false;
-  pending_valid_ = false;
+  core_.on_bus_reset();  // a new host session, as after USB enumeration
   frames_since_open_ = 0;
   return HidError::none;
 }
@@ -66,65 +79,25 @@ HidResult HidEmulator::write(const std::uint8_t* report, std::size_t size) {
     --blocked_;
   }
   if (!open_ || !plugged_) return {-1, HidError::disconnected};
-  check_watchdog_locked();
   ++reports_;
-  hidp::OutputFragment f;
-  const hidp::DecodeError e = hidp::decode_output(report, size, f);
-  if (e != hidp::DecodeError::none) {
-    ++decode_errors_;
-    if (e == hidp::DecodeError::bad_crc && status_.crc_errors < 0xFFFF) ++status_.crc_errors;
-    return {static_cast<int>(size), HidError::none};  // the host cannot tell: interrupt OUT has no answer
-  }
-  if (f.first_channel + f.count > info_.channels) {
-    ++decode_errors_;
-    return {static_cast<int>(size), HidError::none};
-  }
-  if (!pending_valid_ || pending_sequence_ != f.sequence) {
-    pending_.assign(info_.channels, 0);
-    pending_sequence_ = f.sequence;
-    pending_valid_ = true;
-  }
-  for (std::size_t i = 0; i < f.count; ++i) pending_[f.first_channel + i] = f.values[i];
-  if ((f.flags & hidp::kFlagLast) != 0) {
-    apply_locked(f);
-    pending_valid_ = false;
-  }
+  const hid_device::Outcome o = core_.on_output_report(report, size, clock_.now_us());
+  if (o.verdict == hid_device::Verdict::frame_applied) record_frame_locked(o);
+  // Accepted or not, the host cannot tell: interrupt OUT has no answer.
   return {static_cast<int>(size), HidError::none};
 }
 
-void HidEmulator::apply_locked(const hidp::OutputFragment& last) {
-  if (have_sequence_) {
-    if (last.sequence == status_.last_sequence) {  // a repeat: not applied again
-      if (status_.sequence_errors < 0xFFFF) ++status_.sequence_errors;
-      return;
-    }
-    if (last.sequence != static_cast<std::uint16_t>(status_.last_sequence + 1) && status_.sequence_errors < 0xFFFF)
-      ++status_.sequence_errors;
-  }
-  have_sequence_ = true;
-  status_.last_sequence = last.sequence;
-  ++status_.frames_applied;
-  last_valid_us_ = clock_.now_us();
-  if ((last.flags & hidp::kFlagFailsafe) != 0) {
-    failsafe_ = pending_;
-    enter_failsafe_locked();
-  } else if ((last.flags & hidp::kFlagArm) != 0) {
-    status_.state = hidp::DeviceState::armed;
-    channels_ = pending_;
-  } else {
-    status_.state = hidp::DeviceState::disarmed;
-    std::fill(channels_.begin(), channels_.end(), hidp::kFailsafeLimp);
-  }
+void HidEmulator::record_frame_locked(const hid_device::Outcome& o) {
   EmulatedFrame ef;
-  ef.sequence = last.sequence;
-  ef.tick = last.tick;
-  ef.flags = last.flags;
-  ef.time_us = last_valid_us_;
-  ef.values = channels_;
+  ef.sequence = o.sequence;
+  ef.tick = o.tick;
+  ef.flags = o.flags;
+  ef.time_us = clock_.now_us();
+  ef.values.resize(core_.channel_count());
+  for (std::size_t c = 0; c < ef.values.size(); ++c) ef.values[c] = core_.output(c);
   frames_.push_back(std::move(ef));
   ++frames_since_open_;
   if (faults_.unplug_after_frames >= 0 && frames_since_open_ >= faults_.unplug_after_frames &&
-      (last.flags & hidp::kFlagFailsafe) == 0) {
+      (o.flags & hidp::kFlagFailsafe) == 0) {
     faults_.unplug_after_frames = -1;  // once
     plugged_ = false;
     open_ = false;
@@ -132,37 +105,26 @@ void HidEmulator::apply_locked(const hidp::OutputFragment& last) {
   }
 }
 
-void HidEmulator::enter_failsafe_locked() {
-  for (std::size_t c = 0; c < channels_.size(); ++c) {
-    const std::uint16_t fs = c < failsafe_.size() ? failsafe_[c] : hidp::kFailsafeLimp;
-    if (fs == hidp::kFailsafeHold) continue;
-    channels_[c] = fs;  // limp (0) or the pulse to go to
-  }
-  status_.state = hidp::DeviceState::failsafe;
-}
-
-void HidEmulator::check_watchdog_locked() {
-  if (info_.watchdog_ms == 0 || status_.state != hidp::DeviceState::armed) return;
-  const auto since = static_cast<std::int32_t>(clock_.now_us() - last_valid_us_);
-  if (since > static_cast<std::int32_t>(info_.watchdog_ms) * 1000) {
-    if (status_.watchdog_trips < 0xFFFF) ++status_.watchdog_trips;
-    enter_failsafe_locked();
-  }
-}
-
 void HidEmulator::poll_watchdog() {
   std::lock_guard lock(mutex_);
-  check_watchdog_locked();
+  core_.poll(clock_.now_us());
+}
+
+void HidEmulator::set_limits(std::size_t channel, hid_device::ChannelLimits limits) {
+  std::lock_guard lock(mutex_);
+  core_.set_limits(channel, limits);
 }
 
 HidResult HidEmulator::read(std::uint8_t* buffer, std::size_t size, int /*timeout_ms*/) {
   std::lock_guard lock(mutex_);
   if (!open_ || !plugged_) return {-1, HidError::disconnected};
-  check_watchdog_locked();
-  const hidp::Report r = hidp::encode_input(status_);
-  const std::size_t n = std::min(size, r.size());
-  std::memcpy(buffer, r.data(), n);
-  return {static_cast<int>(n), HidError::none};
+  // The IN endpoint holds one report, the newest the device queued (at its
+  // 10/s rate or on a state change). None queued: the read times out, as
+  // hid_read_timeout does, whatever the timeout (the fake clock does not
+  // move during a read, so nothing more can become due).
+  hidp::Report r;
+  if (!core_.next_input_report(r, clock_.now_us())) return {0, HidError::timeout};
+  return copy_report(r, buffer, size);
 }
 
 HidResult HidEmulator::get_feature(std::uint8_t* buffer, std::size_t size) {
@@ -170,12 +132,9 @@ HidResult HidEmulator::get_feature(std::uint8_t* buffer, std::size_t size) {
   if (!open_ || !plugged_) return {-1, HidError::disconnected};
   if (size < 1 || buffer[0] != hidp::kFeatureReportId) return {-1, HidError::io};
   ++feature_reads_;
-  hidp::DeviceInfo info = info_;
+  hidp::DeviceInfo info = core_.device_info();
   info.major = faults_.feature_major;
-  const hidp::Report r = hidp::encode_feature(info);
-  const std::size_t n = std::min(size, r.size());
-  std::memcpy(buffer, r.data(), n);
-  return {static_cast<int>(n), HidError::none};
+  return copy_report(hidp::encode_feature(info), buffer, size);
 }
 
 void HidEmulator::set_faults(const HidEmulatorFaults& f) {
@@ -203,12 +162,10 @@ void HidEmulator::replug() {
 }
 
 void HidEmulator::come_back_locked() {
-  // Powered from its own supply, the controller's watchdog fired while the
-  // USB link was down: the servos are at their failsafe positions.
-  if (status_.state == hidp::DeviceState::armed) {
-    if (status_.watchdog_trips < 0xFFFF) ++status_.watchdog_trips;
-    enter_failsafe_locked();
-  }
+  // Powered from its own supply, the controller kept its clock running
+  // while the USB link was down: if the host was silent for longer than
+  // the watchdog, the servos are at their failsafe positions by now.
+  core_.poll(clock_.now_us());
   plugged_ = true;
 }
 
@@ -223,11 +180,13 @@ std::vector<EmulatedFrame> HidEmulator::frames() const {
 }
 std::vector<std::uint16_t> HidEmulator::channels() const {
   std::lock_guard lock(mutex_);
-  return channels_;
+  std::vector<std::uint16_t> out(core_.channel_count());
+  for (std::size_t c = 0; c < out.size(); ++c) out[c] = core_.output(c);
+  return out;
 }
 hidp::InputStatus HidEmulator::status() const {
   std::lock_guard lock(mutex_);
-  return status_;
+  return core_.status();
 }
 std::size_t HidEmulator::reports_received() const {
   std::lock_guard lock(mutex_);
@@ -235,7 +194,7 @@ std::size_t HidEmulator::reports_received() const {
 }
 std::size_t HidEmulator::decode_errors() const {
   std::lock_guard lock(mutex_);
-  return decode_errors_;
+  return core_.refused_reports();
 }
 int HidEmulator::feature_reads() const {
   std::lock_guard lock(mutex_);

@@ -1,9 +1,10 @@
 // A mien HID protocol v1 device in software, for tests and `--capture`-free
-// runs without hardware: decodes every output report, checks its CRC and
-// sequence, assembles fragments into frames, applies them to its channels,
-// models the watchdog failsafe on a hal::Clock, answers the feature and
-// input reports, and plays scripted faults (EACCES at open, ENODEV after N
-// frames, a write that blocks until released).
+// runs without hardware. The device's behaviour (decoding, CRC and sequence
+// checks, frame assembly, its own limits, the watchdog failsafe, the status
+// and feature reports) is the device firmware's own core
+// (firmware/target/hid_device) run on a hal::Clock; this class adds the
+// USB side as hidapi shows it and scripted faults (EACCES at open, ENODEV
+// after N frames, a write that blocks until released).
 #pragma once
 #include <condition_variable>
 #include <cstdint>
@@ -14,6 +15,8 @@
 #include "mien/hal/clock.hpp"
 #include "mien/hal/hid_device.hpp"
 #include "mien/hal/hid_protocol.hpp"
+#include "mien/hid_device/device_core.hpp"
+#include "mien/hid_device/usb_descriptor.hpp"
 
 namespace mien::hal {
 
@@ -38,7 +41,8 @@ struct EmulatedFrame {
 class HidEmulator final : public HidDevice {
  public:
   HidEmulator(Clock& clock, hidp::DeviceInfo info, std::string path = "/dev/hidraw-emulated0",
-              std::uint16_t vendor_id = 0x1209, std::uint16_t product_id = 0x4d49);
+              std::uint16_t vendor_id = hid_device::kDevelopmentVendorId,
+              std::uint16_t product_id = hid_device::kDevelopmentProductId);
 
   std::vector<HidDeviceInfo> enumerate(std::uint16_t vendor_id, std::uint16_t product_id) override;
   HidError open(const std::string& path) override;
@@ -56,10 +60,12 @@ class HidEmulator final : public HidDevice {
   int blocked_writers() const;
   // Runs the watchdog against the clock now (the device's own timer).
   void poll_watchdog();
+  // The device's own limits for one channel (default 500–2500 µs).
+  void set_limits(std::size_t channel, hid_device::ChannelLimits limits);
 
   // What the device saw.
   std::vector<EmulatedFrame> frames() const;     // applied frames, in order
-  std::vector<std::uint16_t> channels() const;   // current outputs (0 = limp)
+  std::vector<std::uint16_t> channels() const;   // current outputs (0 = limp), clamped to the device's limits
   hidp::InputStatus status() const;
   std::size_t reports_received() const;
   std::size_t decode_errors() const;  // reports refused by the decoder, any reason
@@ -67,15 +73,13 @@ class HidEmulator final : public HidDevice {
   int feature_reads() const;  // device-info reports answered
 
  private:
-  void apply_locked(const hidp::OutputFragment& last_fragment);
-  void check_watchdog_locked();
-  void enter_failsafe_locked();
+  void record_frame_locked(const hid_device::Outcome& o);
   void come_back_locked();
 
   mutable std::mutex mutex_;
   std::condition_variable unblocked_;
   Clock& clock_;
-  hidp::DeviceInfo info_;
+  hid_device::DeviceCore<hidp::kMaxChannels> core_;
   std::string path_;
   std::uint16_t vendor_id_, product_id_;
   HidEmulatorFaults faults_;
@@ -85,17 +89,8 @@ class HidEmulator final : public HidDevice {
   int blocked_ = 0;
   int opens_ = 0;
   int feature_reads_ = 0;
-  bool have_sequence_ = false;
-  std::uint32_t last_valid_us_ = 0;
-  hidp::InputStatus status_;
-  std::vector<std::uint16_t> pending_;  // fragments of the frame being assembled
-  std::uint16_t pending_sequence_ = 0;
-  bool pending_valid_ = false;
-  std::vector<std::uint16_t> channels_;
-  std::vector<std::uint16_t> failsafe_;  // per channel: limp, hold or a pulse
   std::vector<EmulatedFrame> frames_;
   std::size_t reports_ = 0;
-  std::size_t decode_errors_ = 0;
   int frames_since_open_ = 0;
 };
 

@@ -1,0 +1,23 @@
+# The device side of HID v1 (firmware/target/hid_device): its unit tests,
+# and the HID emulator (built on it) replaying a capture of
+# `mien stream --board hid-servo-head` against the expected text. The
+# flipped run flips bit 5219 (report 10, byte 12: a value byte) on the way in.
+set(capture ${CMAKE_CURRENT_SOURCE_DIR}/capture.hid)
+set(flip_bit 5219)
+
+mien_add_test(mien_hid_device_tests PREFIX "hid_device." SOURCES device_core_test.cpp LIBS mien_hid_device)
+
+add_executable(mien_hid_device_replay replay_host.cpp)
+target_include_directories(mien_hid_device_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/support)
+target_link_libraries(mien_hid_device_replay PRIVATE mien_warnings mien_hal_hid_fake)
+# Byte for byte (cmp), as the qemu runner compares the image's output.
+add_test(NAME hid_device.emulator_replay_matches_expected
+  COMMAND bash -c "\"$1\" \"$2\" | cmp - \"$3\"" replay $<TARGET_FILE:mien_hid_device_replay> ${capture}
+          ${CMAKE_CURRENT_SOURCE_DIR}/replay.expected)
+add_test(NAME hid_device.emulator_flipped_bit_matches_expected
+  COMMAND bash -c "\"$1\" \"$2\" \"$3\" | cmp - \"$4\"" replay $<TARGET_FILE:mien_hid_device_replay> ${capture}
+          ${flip_bit} ${CMAKE_CURRENT_SOURCE_DIR}/replay-flipped.expected)
+# The flipped run's last status line says exactly one CRC error.
+add_test(NAME hid_device.flipped_bit_is_one_crc_error
+  COMMAND bash -c "\"$1\" \"$2\" \"$3\" | tail -n 2 | grep -q ' crc 1 '" replay
+          $<TARGET_FILE:mien_hid_device_replay> ${capture} ${flip_bit})
