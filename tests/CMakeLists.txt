@@ -16,6 +16,7 @@ if(MIEN_BAREMETAL)
   mien_add_m4_image(mien_plans_m4 SOURCES plans/run_plans_m4.cpp LIBS mien_test_plans mien_hal_baremetal)
   mien_add_qemu_test(engine.plans_match_host mien_plans_m4 EXPECTED_FILE ${CMAKE_CURRENT_SOURCE_DIR}/golden/plan-hashes.txt)
   add_subdirectory(cue)  # the cue player images against the host's hashes
+  add_subdirectory(firmware/target/hid_device)  # the HID device core against the emulator's output
   return()
 endif()
 

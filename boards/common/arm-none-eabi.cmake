@@ -21,7 +21,8 @@
 #   mien_add_qemu_test(<test-name> <image-target>
 #       [EXPECTED_FILE <file>]       # semihosted stdout must equal it byte for byte
 #       [EXPECTED_STATUS <n>]        # qemu exit status (default 0 = main returned 0)
-#       [TIMEOUT <seconds>])         # default 60; qemu is killed after it
+#       [TIMEOUT <seconds>]          # default 60; qemu is killed after it
+#       [ARGS <word>...])            # the image's semihosting command line
 #
 #   mien_add_m4_link_ban_test(<test-name>
 #       SOURCES <file>...            # an image that must NOT link
@@ -153,7 +154,7 @@ function(mien_add_m4_image target)
 endfunction()
 
 function(mien_add_qemu_test name image_target)
-  cmake_parse_arguments(PARSE_ARGV 2 arg "" "EXPECTED_FILE;EXPECTED_STATUS;TIMEOUT" "")
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "EXPECTED_FILE;EXPECTED_STATUS;TIMEOUT" "ARGS")
   if(arg_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "mien_add_qemu_test(${name}): unexpected arguments: ${arg_UNPARSED_ARGUMENTS}")
   endif()
@@ -170,6 +171,9 @@ function(mien_add_qemu_test name image_target)
     get_filename_component(expected ${arg_EXPECTED_FILE} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
     list(APPEND command --expect-stdout ${expected})
   endif()
+  foreach(word IN LISTS arg_ARGS)
+    list(APPEND command --arg ${word})
+  endforeach()
   add_test(NAME ${name} COMMAND ${command} $<TARGET_FILE:${image_target}>)
   # ctest's own limit is a backstop behind the runner's `timeout`.
   math(EXPR ctest_timeout "${timeout} + 30")

@@ -3,19 +3,22 @@
 # how it ended. Used by mien_add_qemu_test (board.cmake).
 #
 #   run-qemu.sh [--qemu PATH] [--machine NAME] [--timeout SECONDS]
-#               [--expect-status N] [--expect-stdout FILE] IMAGE.elf
+#               [--expect-status N] [--expect-stdout FILE] [--arg WORD]... IMAGE.elf
 #
 # Passes iff qemu's exit status is N (default 0: main returned 0 and the
 # startup ended with SYS_EXIT ApplicationExit) and, with --expect-stdout, the
 # image's semihosted stdout equals FILE byte for byte. The image's stderr
 # (fault and assert reports) and qemu's own messages are shown, not compared.
-# qemu is killed after SECONDS (default 60), so a hung image fails.
+# qemu is killed after SECONDS (default 60), so a hung image fails. Each
+# --arg is one word of the image's semihosting command line
+# (SYS_GET_CMDLINE), the first conventionally its name.
 set -u
 qemu=qemu-system-arm
 machine=mps2-an386
 seconds=60
 want_status=0
 want_stdout=
+semihosting_args=
 while [ $# -gt 1 ]; do
   case $1 in
     --qemu) qemu=$2; shift 2 ;;
@@ -23,6 +26,7 @@ while [ $# -gt 1 ]; do
     --timeout) seconds=$2; shift 2 ;;
     --expect-status) want_status=$2; shift 2 ;;
     --expect-stdout) want_stdout=$2; shift 2 ;;
+    --arg) semihosting_args="$semihosting_args,arg=$2"; shift 2 ;;
     *) echo "run-qemu.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -39,7 +43,7 @@ trap 'rm -rf "$work"' EXIT
 # to qemu's stderr; hal/baremetal writes stdout through a ":tt" handle, which
 # qemu maps to its own stdout.
 timeout --kill-after=5 "$seconds" "$qemu" -M "$machine" -nographic \
-  -semihosting-config enable=on,target=native -kernel "$image" \
+  -semihosting-config "enable=on,target=native$semihosting_args" -kernel "$image" \
   </dev/null >"$work/stdout" 2>"$work/stderr"
 status=$?
 

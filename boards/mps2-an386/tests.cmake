@@ -38,16 +38,18 @@ add_test(NAME m4_ram_budget_enforced
           m4_over_ram_budget_image "exceeds its RAM budget")
 set_tests_properties(m4_ram_budget_enforced PROPERTIES TIMEOUT 120 LABELS "m4;link-ban" RESOURCE_LOCK mien_build_tree)
 
-# No floating point in the tick path: the engine, the tick loop and the cue
-# decoder hold no FPU instruction and call no soft-float or libm routine
-# (-Wdouble-promotion and -Wfloat-conversion catch most at compile time; this
-# reads what the compiler actually emitted). The canary proves the check bites.
+# No floating point in the tick path: the engine, the tick loop, the cue
+# decoder and the HID device core hold no FPU instruction and call no
+# soft-float or libm routine (-Wdouble-promotion and -Wfloat-conversion
+# catch most at compile time; this reads what the compiler actually
+# emitted). The canary proves the check bites.
 find_program(MIEN_ARM_OBJDUMP arm-none-eabi-objdump REQUIRED)
 find_program(MIEN_ARM_NM arm-none-eabi-nm REQUIRED)
 set(float_check ${MIEN_COMMON_BOARD_DIR}/check-no-float.sh)
 add_test(NAME engine.m4_no_floating_point
   COMMAND ${float_check} ${MIEN_ARM_OBJDUMP} ${MIEN_ARM_NM}
-          $<TARGET_FILE:mien_engine> $<TARGET_FILE:mien_firmware_loop> $<TARGET_FILE:mien_cue>)
+          $<TARGET_FILE:mien_engine> $<TARGET_FILE:mien_firmware_loop> $<TARGET_FILE:mien_cue>
+          $<TARGET_FILE:mien_hid_device> $<TARGET_FILE:mien_hal_hid_protocol>)
 add_library(m4_float_canary STATIC ${board_dir}/canary/uses_float.cpp)
 target_link_libraries(m4_float_canary PRIVATE mien_warnings)
 add_test(NAME engine.m4_float_check_finds_fpu_instructions

@@ -8,7 +8,16 @@ namespace {
 
 // Operation numbers and reason codes from Arm's "Semihosting for AArch32 and
 // AArch64" (v2.0).
-enum class Op : std::uint32_t { open = 0x01, write = 0x05, exit = 0x18, exit_extended = 0x20 };
+enum class Op : std::uint32_t {
+  open = 0x01,
+  close = 0x02,
+  write = 0x05,
+  read = 0x06,
+  get_cmdline = 0x15,
+  exit = 0x18,
+  exit_extended = 0x20
+};
+constexpr std::uint32_t kOpenModeReadBinary = 1;  // "rb"
 constexpr std::uint32_t kApplicationExit = 0x20026;      // ADP_Stopped_ApplicationExit
 constexpr std::uint32_t kRunTimeErrorUnknown = 0x20023;  // ADP_Stopped_RunTimeErrorUnknown
 // SYS_OPEN modes for ":tt": "w" is the host's stdout, "a" its stderr.
@@ -65,6 +74,38 @@ void write(std::string_view text, Stream stream) {
     if (unwritten >= text.size()) return;  // host error: give up rather than spin
     text.remove_prefix(text.size() - unwritten);
   }
+}
+
+std::int32_t open_for_reading(const char* path) {
+  std::size_t length = 0;
+  while (path[length] != '\0') ++length;
+  const std::uint32_t block[3] = {static_cast<std::uint32_t>(address(path)), kOpenModeReadBinary,
+                                  static_cast<std::uint32_t>(length)};
+  return static_cast<std::int32_t>(call(Op::open, address(block)));
+}
+
+std::size_t read(std::int32_t handle, std::uint8_t* buffer, std::size_t size) {
+  const std::uint32_t block[3] = {static_cast<std::uint32_t>(handle), static_cast<std::uint32_t>(address(buffer)),
+                                  static_cast<std::uint32_t>(size)};
+  // SYS_READ returns the number of bytes it did NOT read.
+  const std::uint32_t unread = call(Op::read, address(block));
+  return unread >= size ? 0 : size - unread;
+}
+
+void close(std::int32_t handle) {
+  const std::uint32_t block[1] = {static_cast<std::uint32_t>(handle)};
+  call(Op::close, address(block));
+}
+
+std::size_t command_line(char* buffer, std::size_t size) {
+  if (size == 0) return 0;
+  // Block {buffer, size}; the host writes the string and its length back.
+  std::uint32_t block[2] = {static_cast<std::uint32_t>(address(buffer)), static_cast<std::uint32_t>(size)};
+  if (call(Op::get_cmdline, address(block)) != 0) {
+    buffer[0] = '\0';
+    return 0;
+  }
+  return block[1] < size ? block[1] : size - 1;
 }
 
 void exit(int code) {
