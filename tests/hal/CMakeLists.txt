@@ -23,4 +23,4 @@ target_link_libraries(mien_hid_latency PRIVATE mien_warnings mien_test_fatal_hoo
 mien_add_test(mien_hal_bus_tests PREFIX "hal."
   SOURCES maestro_test.cpp pca9685_test.cpp spi_test.cpp
   LIBS mien_hal_serial mien_hal_serial_fake mien_hal_i2c mien_hal_i2c_fake mien_hal_spi mien_hal_spi_fake
-       mien_hal_gpiod_fake)
+       mien_hal_gpiod_fake mien_hal_file)

@@ -4,8 +4,12 @@
 // same bytes through the in-memory port and a real pseudo-terminal.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
+#include "mien/hal/capture.hpp"
 #include "mien/hal/fake_serial_ports.hpp"
 #include "mien/hal/libserialport_port.hpp"
 #include "mien/hal/maestro_model.hpp"
@@ -181,6 +185,25 @@ TEST(SerialErrno, VerdictsDependOnWhetherTheNodeIsStillThere) {
   EXPECT_EQ(hal::serial_error_from_errno(ENODEV, true), hal::SerialError::absent);
   EXPECT_EQ(hal::serial_error_from_errno(EACCES, true), hal::SerialError::permission_denied);
   EXPECT_EQ(hal::serial_error_from_errno(EBUSY, true), hal::SerialError::busy);
+}
+
+TEST(SerialCapturePort, HoldsExactlyTheBytesWrittenAndAnswersNoErrors) {
+  char* bytes = nullptr;
+  std::size_t length = 0;
+  std::FILE* out = open_memstream(&bytes, &length);
+  ASSERT_NE(out, nullptr);
+  {
+    hal::SerialCapturePort port(out);
+    ASSERT_EQ(port.open("/dev/ttyACM0", 115200), hal::SerialError::none);
+    const auto c = mp::set_target(2, 6000);
+    ASSERT_TRUE(port.write(c.data(), c.size(), 100).ok());
+    std::uint8_t answer[2] = {0xFF, 0xFF};
+    EXPECT_TRUE(port.read(answer, 2, 100).ok());
+    EXPECT_EQ(answer[0] | answer[1], 0);
+  }
+  std::fclose(out);
+  EXPECT_EQ(std::string(bytes, length), std::string("\x84\x02\x70\x2E", 4));
+  std::free(bytes);
 }
 
 TEST(LibserialportPort, AMissingNodeAndANonSerialNodeAreAbsent) {

@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 
+#include "mien/hal/capture.hpp"
 #include "mien/hal/fake_i2c_bus.hpp"
 #include "mien/hal/i2c_dev_bus.hpp"
 #include "mien/hal/pca9685_model.hpp"
@@ -134,6 +138,30 @@ TEST(I2cDevBus, AMissingBusAndANonAdapterAreAbsent) {
   EXPECT_EQ(hal::i2c_error_from_errno(ENXIO), hal::I2cError::no_ack);
   EXPECT_EQ(hal::i2c_error_from_errno(EACCES), hal::I2cError::permission_denied);
   EXPECT_EQ(hal::i2c_error_from_errno(EAGAIN), hal::I2cError::transient);
+}
+
+TEST(I2cCaptureBus, OneHexLinePerWriteAddressFirst) {
+  char* text = nullptr;
+  std::size_t length = 0;
+  std::FILE* out = open_memstream(&text, &length);
+  ASSERT_NE(out, nullptr);
+  {
+    hal::I2cCaptureBus bus(out);
+    ASSERT_EQ(bus.open("/dev/i2c-1"), hal::I2cError::none);
+    write(bus, std::array<std::uint8_t, 2>{pp::kPreScale, pp::prescale_for(25000000, 50)});
+    write(bus, pp::channel_write(0, 307));
+    std::uint8_t back = 0xAA;
+    hal::I2cMessage read;
+    read.address = pp::kDefaultAddress;
+    read.read = true;
+    read.data = &back;
+    read.size = 1;
+    EXPECT_EQ(bus.transfer(&read, 1), hal::I2cError::none);
+    EXPECT_EQ(back, 0);
+  }
+  std::fclose(out);
+  EXPECT_EQ(std::string(text, length), "40 fe 79\n40 06 00 00 33 01\n");
+  std::free(text);
 }
 
 }  // namespace

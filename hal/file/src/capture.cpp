@@ -69,4 +69,52 @@ bool GpioCaptureLines::set(std::size_t line, bool high) {
   return true;
 }
 
+SerialError SerialCapturePort::open(const char* /*path*/, std::uint32_t /*baud*/) {
+  open_ = true;
+  return SerialError::none;
+}
+
+SerialResult SerialCapturePort::write(const std::uint8_t* data, std::size_t size, unsigned /*timeout_ms*/) {
+  if (!open_ || std::fwrite(data, 1, size, out_) != size) {
+    failed_ = true;
+    return {0, SerialError::transient};
+  }
+  return {size, SerialError::none};
+}
+
+SerialResult SerialCapturePort::read(std::uint8_t* buffer, std::size_t size, unsigned /*timeout_ms*/) {
+  if (!open_) return {0, SerialError::absent};
+  std::memset(buffer, 0, size);
+  return {size, SerialError::none};
+}
+
+I2cError I2cCaptureBus::open(const char* /*path*/) {
+  open_ = true;
+  return I2cError::none;
+}
+
+I2cError I2cCaptureBus::transfer(I2cMessage* messages, std::size_t count) {
+  if (!open_) return I2cError::absent;
+  static constexpr char kHex[] = "0123456789abcdef";
+  for (std::size_t i = 0; i < count; ++i) {
+    I2cMessage& m = messages[i];
+    if (m.read) {
+      std::memset(m.data, 0, m.size);
+      continue;
+    }
+    std::string line{kHex[m.address >> 4], kHex[m.address & 0x0Fu]};
+    for (std::size_t k = 0; k < m.size; ++k) {
+      line += ' ';
+      line += kHex[m.data[k] >> 4];
+      line += kHex[m.data[k] & 0x0Fu];
+    }
+    line += '\n';
+    if (std::fwrite(line.data(), 1, line.size(), out_) != line.size()) {
+      failed_ = true;
+      return I2cError::transient;
+    }
+  }
+  return I2cError::none;
+}
+
 }  // namespace mien::hal

@@ -4,6 +4,10 @@
 //         back to back, nothing else.
 //   GPIO: a text header line "MIENGPIO1 <name0> <name1> ...\n", then one byte
 //         per line change: (line index << 1) | level.
+//   Serial (Maestro): the bytes exactly as written to the port, nothing else.
+//   I²C (PCA9685): one text line per write message, the 7-bit address and
+//         the bytes (register pointer first) in two-digit lowercase hex,
+//         space-separated: "40 fe 79\n".
 // The file is opened by the caller (OUT.partial, renamed when the run ends).
 #pragma once
 #include <cstdio>
@@ -12,6 +16,8 @@
 
 #include "mien/hal/gpio_lines.hpp"
 #include "mien/hal/hid_device.hpp"
+#include "mien/hal/i2c_bus.hpp"
+#include "mien/hal/serial_port.hpp"
 
 namespace mien::hal {
 
@@ -51,6 +57,41 @@ class GpioCaptureLines final : public GpioLines {
   std::FILE* out_;
   std::size_t count_ = 0;
   std::size_t writes_ = 0;
+  bool failed_ = false;
+};
+
+// Reads are answered with zero bytes of value 0, in full: a device with
+// nothing to report (a Maestro's Get Errors: no errors), so a capture run
+// goes the same way as a run on a healthy device.
+class SerialCapturePort final : public SerialPort {
+ public:
+  explicit SerialCapturePort(std::FILE* out) : out_(out) {}
+  SerialError open(const char* path, std::uint32_t baud) override;
+  void close() override { open_ = false; }
+  bool is_open() const override { return open_; }
+  SerialResult write(const std::uint8_t* data, std::size_t size, unsigned timeout_ms) override;
+  SerialResult read(std::uint8_t* buffer, std::size_t size, unsigned timeout_ms) override;
+  bool failed() const { return failed_; }
+
+ private:
+  std::FILE* out_;
+  bool open_ = false;
+  bool failed_ = false;
+};
+
+// Read messages get zeros (and are not written: the file holds what mien sends).
+class I2cCaptureBus final : public I2cBus {
+ public:
+  explicit I2cCaptureBus(std::FILE* out) : out_(out) {}
+  I2cError open(const char* path) override;
+  void close() override { open_ = false; }
+  bool is_open() const override { return open_; }
+  I2cError transfer(I2cMessage* messages, std::size_t count) override;
+  bool failed() const { return failed_; }
+
+ private:
+  std::FILE* out_;
+  bool open_ = false;
   bool failed_ = false;
 };
 
