@@ -38,10 +38,10 @@ enable_testing()
 
 add_subdirectory(engine)
 add_subdirectory(hal)
-add_subdirectory(firmware)
 if(NOT MIEN_BAREMETAL)
-  add_subdirectory(sim)
+  add_subdirectory(sim)  # before firmware/: the CLI's render, plot and play use it
 endif()
+add_subdirectory(firmware)
 if(MIEN_TESTS)
   add_subdirectory(tests)
 endif()

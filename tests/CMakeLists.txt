@@ -2,8 +2,8 @@
 # checks, the CLI tests. Bare-metal boards: the engine's plans as qemu images.
 set(MIEN_EMULATOR ${CMAKE_CROSSCOMPILING_EMULATOR})
 
-add_library(mien_test_plans STATIC plans/plans.cpp)
-target_include_directories(mien_test_plans PUBLIC plans)
+add_library(mien_test_plans STATIC engine/plans/plans.cpp)
+target_include_directories(mien_test_plans PUBLIC engine/plans)
 target_link_libraries(mien_test_plans PUBLIC mien_firmware)
 # No -fno-rtti here: its sinks and sources are called from the tick loop's
 # library, and UBSan's vptr check (host-asan) rejects objects whose vtables
@@ -13,9 +13,9 @@ target_compile_options(mien_test_plans PRIVATE -fno-exceptions)
 
 if(MIEN_BAREMETAL)
   # The plans on the Cortex-M4 image must print exactly what the host prints.
-  mien_add_m4_image(mien_plans_m4 SOURCES plans/run_plans_m4.cpp LIBS mien_test_plans mien_hal_baremetal)
+  mien_add_m4_image(mien_plans_m4 SOURCES engine/plans/run_plans_m4.cpp LIBS mien_test_plans mien_hal_baremetal)
   mien_add_qemu_test(engine.plans_match_host mien_plans_m4 EXPECTED_FILE ${CMAKE_CURRENT_SOURCE_DIR}/golden/plan-hashes.txt)
-  add_subdirectory(cue)  # the cue player images against the host's hashes
+  add_subdirectory(firmware/target/cue)  # the cue player images against the host's hashes
   return()
 endif()
 
@@ -29,7 +29,7 @@ add_library(mien_test_fatal_hook OBJECT engine/fatal_hook.cpp)
 target_link_libraries(mien_test_fatal_hook PRIVATE mien_warnings)
 
 # Cross-architecture determinism: the same plans, the same hashes.
-add_executable(mien_plans plans/run_plans_hosted.cpp)
+add_executable(mien_plans engine/plans/run_plans_hosted.cpp)
 target_link_libraries(mien_plans PRIVATE mien_warnings mien_test_plans)
 add_test(NAME engine.plans_match_golden
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/compare-output.sh
@@ -37,17 +37,14 @@ add_test(NAME engine.plans_match_golden
 add_test(NAME cli.example_hashes_match_golden
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/check-example-hashes.sh
                  ${CMAKE_CURRENT_SOURCE_DIR}/golden/example-hashes.txt ${CMAKE_SOURCE_DIR} -- ${MIEN_EMULATOR} $<TARGET_FILE:mien>)
-add_test(NAME cli.contract
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py
-                 --mien $<TARGET_FILE:mien> --cases ${CMAKE_CURRENT_SOURCE_DIR}/cli --examples ${CMAKE_SOURCE_DIR}/examples
-                 --emulator "${MIEN_EMULATOR}")
 
 # The simulator (golden pixel hashes are a determinism check: before the cut).
 add_subdirectory(sim)
 
-# The cue format (and its fuzz target with clang) in every hosted preset:
-# host-clang and host-o0 check the round trip too.
-add_subdirectory(cue)
+# The cue format in every hosted preset: host-clang and host-o0 check the
+# round trip too. The CLI tests: cli.contract is a determinism check too.
+add_subdirectory(firmware/target/cue)
+add_subdirectory(firmware/cli)
 
 # libFuzzer targets (clang: the host-clang preset), a few seconds each in ctest.
 add_subdirectory(fuzz)
@@ -56,8 +53,8 @@ if(NOT MIEN_FULL_TESTS)
   return()
 endif()
 
-add_library(mien_reference STATIC reference/paper_reference.cpp)
-target_include_directories(mien_reference PUBLIC reference)
+add_library(mien_reference STATIC engine/reference/paper_reference.cpp)
+target_include_directories(mien_reference PUBLIC engine/reference)
 target_link_libraries(mien_reference PUBLIC mien_engine PRIVATE mien_warnings)
 
 mien_add_test(mien_engine_tests PREFIX "engine."
@@ -70,31 +67,23 @@ if(NOT MIEN_SANITIZE)
   mien_add_test(mien_alloc_tests PREFIX "alloc." SOURCES engine/alloc_test.cpp LIBS mien_firmware INCLUDES engine)
 endif()
 
-mien_add_test(mien_frontend_tests PREFIX "frontend."
-  SOURCES frontend/markup_test.cpp frontend/emotion_test.cpp frontend/auto_signals_test.cpp LIBS mien_frontend
-  DEFINITIONS MIEN_FRONTEND_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/frontend/data")
+# The firmware's rooms, each tested in the folder that mirrors it.
+add_subdirectory(firmware/target/loop)
+add_subdirectory(firmware/host/base)
+add_subdirectory(firmware/host/script)
+add_subdirectory(firmware/host/compose)
+add_subdirectory(firmware/host/speech)
+add_subdirectory(firmware/host/export)
+add_subdirectory(firmware/host/rig)
 
-add_subdirectory(speech)
-add_subdirectory(export)
+add_subdirectory(hal)    # HAL protocol models: the HID protocol and device emulator
 
-add_executable(mien_emotion_levels tools/emotion_levels.cpp)
-target_link_libraries(mien_emotion_levels PRIVATE mien_warnings mien_test_fatal_hook mien_frontend)
+# Not a test: the emotion rules' levels for docs/emotion.md's figure.
+add_executable(mien_emotion_levels support/tools/emotion_levels.cpp)
+target_link_libraries(mien_emotion_levels PRIVATE mien_warnings mien_test_fatal_hook mien_script)
 
-add_subdirectory(frontend)
-
-add_subdirectory(hal)    # hardware outputs: HID protocol, emulators, servo and LED stages
-add_subdirectory(board)  # board files and the hardware commands
-
-add_subdirectory(loop)
 add_subdirectory(soak)   # the soak hour (scripts/soak) and its short version
 add_subdirectory(bad-input)  # the bad-input corpus: exit 2 and the right line for each mistake
-add_subdirectory(errors)  # Result, MIEN_TRY, the hosted diagnostic, the exit codes
-
-mien_add_test(mien_lipsync_tests PREFIX "lipsync." SOURCES lipsync/corpus_test.cpp LIBS mien_frontend INCLUDES engine
-  DEFINITIONS MIEN_LIPSYNC_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/lipsync/corpus.txt" MIEN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
-
-mien_add_test(mien_corrections_tests PREFIX "corrections." SOURCES lipsync/corrections_test.cpp LIBS mien_frontend
-  INCLUDES engine DEFINITIONS MIEN_LIPSYNC_DATA="${CMAKE_CURRENT_SOURCE_DIR}/lipsync/data")
 
 if(MIEN_BENCH)
   add_subdirectory(bench)

@@ -7,7 +7,7 @@ target_link_libraries(mien_callgrind_ticks PRIVATE mien_warnings mien_firmware)
 add_test(NAME bench.callgrind_driver_runs COMMAND mien_callgrind_ticks 300)
 add_test(NAME bench.benchmark_runs COMMAND mien_engine_bench --benchmark_min_time=0.01)
 add_executable(mien_speech_cost speech_cost.cpp)
-target_link_libraries(mien_speech_cost PRIVATE mien_warnings mien_frontend)
+target_link_libraries(mien_speech_cost PRIVATE mien_warnings mien_cli)
 add_test(NAME bench.speech_cost_runs
          COMMAND mien_speech_cost ${CMAKE_SOURCE_DIR}/examples/paragraph.txt ${CMAKE_SOURCE_DIR}/examples/paragraph.xml 1)
 # The worst tick (issue 12): adversarial plans, per-tick ns natively and

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "dense_plan.hpp"
-#include "mien/firmware/loop/plan_source.hpp"
-#include "mien/firmware/loop/tick_loop.hpp"
+#include "mien/firmware/plan_source.hpp"
+#include "mien/firmware/tick_loop.hpp"
 
 namespace {
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "mien/frontend/commands.hpp"
+#include "commands/script.hpp"
 #include "mien/speech/espeak.hpp"
 
 extern "C" [[noreturn]] void mien_fatal(const char* what) {
@@ -34,7 +34,7 @@ extern "C" __attribute__((noinline)) int bench_synthesis_only(const std::string*
 
 extern "C" __attribute__((noinline)) int bench_whole_frames(const std::string* script, std::FILE* sink) {
   std::ostringstream err;
-  return mien::frontend::command_frames(*script, "csv", sink, err);
+  return mien::cli::command_frames(*script, "csv", sink, err);
 }
 
 int main(int argc, char** argv) {

@@ -36,9 +36,9 @@
 
 #include "dense_plan.hpp"
 #include "mien/firmware/app_engine.hpp"
-#include "mien/firmware/loop/feeder.hpp"
-#include "mien/firmware/loop/plan_source.hpp"
-#include "mien/firmware/loop/tick_loop.hpp"
+#include "mien/firmware/feeder.hpp"
+#include "mien/firmware/plan_source.hpp"
+#include "mien/firmware/tick_loop.hpp"
 
 namespace {
 

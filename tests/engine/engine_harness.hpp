@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "mien/engine/engine.hpp"
-#include "mien/firmware/loop/plan_source.hpp"
-#include "mien/firmware/loop/tick_loop.hpp"
+#include "mien/firmware/plan_source.hpp"
+#include "mien/firmware/tick_loop.hpp"
 #include "mien/hal/memory_frame_sink.hpp"
 
 namespace mien::testing {

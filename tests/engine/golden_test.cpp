@@ -1,5 +1,5 @@
 // Golden tests: the fixed-point engine against the float reference of the
-// paper's equations (tests/reference), within 1/1000 at every tick and
+// paper's equations (tests/engine/reference), within 1/1000 at every tick and
 // parameter, on scenarios like the paper's Figures 4, 5 and 6 and the cases
 // paper-notes §3 and §5 spell out.
 #include <gtest/gtest.h>

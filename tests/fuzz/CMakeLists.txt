@@ -18,8 +18,8 @@ set(MIEN_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-re
 # fuzz_twin_<library>: the same sources, include directories, options and
 # dependencies (the dependencies' twins where they have one), compiled with
 # MIEN_FUZZ_FLAGS. The twins are built only as the fuzz targets' dependencies.
-set(MIEN_FUZZ_TWINS mien_engine mien_hal mien_firmware_loop mien_firmware mien_cue mien_cue_encoder mien_hal_file
-                    mien_speech mien_frontend mien_board mien_hal_hid_protocol)
+set(MIEN_FUZZ_TWINS mien_engine mien_hal mien_firmware_loop mien_firmware mien_cue mien_base mien_hal_file
+                    mien_speech mien_script mien_compose mien_rig mien_hal_hid_protocol)
 
 # out = the list with every twinned library (plain or inside $<LINK_ONLY:>) replaced by its twin.
 function(mien_fuzz_twin_names out)
@@ -72,7 +72,7 @@ function(mien_fuzz_twin lib)
 endfunction()
 
 # pkg-config's imported targets are local to the folder that found them
-# (firmware/): the twins' private dependencies are found here again.
+# (firmware/host/script, firmware/host/rig): the twins' private dependencies are found here again.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PUGIXML REQUIRED IMPORTED_TARGET pugixml)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
@@ -115,7 +115,7 @@ endfunction()
 
 # The paper's markup: parse, phones= speech, generated movements, rehearsal,
 # play; then compiled to a cue and played again.
-mien_add_fuzz_target(markup SOURCES ../engine/fatal_hook.cpp LIBS mien_frontend mien_hal_file)
+mien_add_fuzz_target(markup SOURCES ../engine/fatal_hook.cpp LIBS mien_compose mien_hal_file)
 # Praat TextGrids (long and short text, UTF-8 and UTF-16).
 mien_add_fuzz_target(textgrid LIBS mien_speech)
 # Rhubarb Lip Sync cues: JSON and TSV.
@@ -127,9 +127,9 @@ mien_add_fuzz_target(ipa LIBS mien_speech)
 # WAV files (audio= recordings).
 mien_add_fuzz_target(wav LIBS mien_speech)
 # Board files (TOML).
-mien_add_fuzz_target(board LIBS mien_board mien_firmware)
+mien_add_fuzz_target(board LIBS mien_rig mien_firmware)
 # Time values ("1.5", "1500ms") of the markup and the CLI's --from/--to.
-mien_add_fuzz_target(seconds LIBS mien_frontend SOURCES ../engine/fatal_hook.cpp)
+mien_add_fuzz_target(seconds LIBS mien_compose SOURCES ../engine/fatal_hook.cpp)
 # Compiled cues: decoder, plan source and the tick loop through the engine.
 mien_add_fuzz_target(cue SOURCES ../engine/fatal_hook.cpp LIBS mien_cue mien_firmware)
 # HID reports: output, input and feature decoders (the body is shared with

@@ -1,4 +1,4 @@
-// libFuzzer target for board files (firmware/board/src/board_toml.cpp: TOML
+// libFuzzer target for board files (firmware/host/rig/src/board_toml.cpp: TOML
 // through toml++, then every key checked): any bytes give a board or
 // diagnostics, never a crash. Findings beyond the sanitizers': a diagnostic
 // without a line, column or message; a board accepted with a servo whose
@@ -9,10 +9,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "mien/board/board.hpp"
+#include "mien/rig/board.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const auto board = mien::board::parse_board("fuzz.toml", std::string(reinterpret_cast<const char*>(data), size));
+  const auto board = mien::rig::parse_board("fuzz.toml", std::string(reinterpret_cast<const char*>(data), size));
   if (!board) {
     if (board.error().empty()) std::abort();
     for (const auto& d : board.error()) {

@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <cstring>
 
-#include "mien/firmware/cue/crc32.hpp"
-#include "mien/firmware/cue/decoder.hpp"
-#include "mien/firmware/loop/tick_loop.hpp"
+#include "mien/cue/crc32.hpp"
+#include "mien/cue/decoder.hpp"
+#include "mien/firmware/tick_loop.hpp"
 
 namespace {
 

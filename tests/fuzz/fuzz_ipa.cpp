@@ -1,4 +1,4 @@
-// libFuzzer target for the IPA route to visemes (firmware/speech/src/ipa.cpp):
+// libFuzzer target for the IPA route to visemes (firmware/host/speech/src/ipa.cpp):
 // TextGrid labels that are not ARPAbet and espeak-ng's IPA phonemes, any
 // bytes (invalid UTF-8 included), never a crash or an out-of-range viseme;
 // and the English mnemonic table's lookup.

@@ -1,4 +1,4 @@
-// libFuzzer target for the paper's markup (firmware/src/frontend): any bytes
+// libFuzzer target for the paper's markup (firmware/host/script): any bytes
 // become a script or diagnostics, never a crash; a script that loads plays.
 // The path is load_for_run's (parse, speech, conversational signals,
 // generated movements, rehearsal) with one change: utterances that need
@@ -21,19 +21,21 @@
 #include <string>
 #include <unistd.h>
 
-#include "mien/firmware/cue/encoder.hpp"
-#include "mien/frontend/auto_signals.hpp"
-#include "mien/frontend/cue_script.hpp"
-#include "mien/frontend/generate.hpp"
-#include "mien/frontend/script.hpp"
-#include "mien/frontend/session.hpp"
-#include "mien/frontend/speech_plan.hpp"
+#include "mien/cue/encoder.hpp"
+#include "mien/compose/auto_signals.hpp"
+#include "mien/compose/cue_script.hpp"
+#include "mien/compose/generate.hpp"
+#include "mien/compose/rehearsal.hpp"
+#include "mien/script/script.hpp"
+#include "mien/compose/session.hpp"
+#include "mien/compose/speech_plan.hpp"
 #include "mien/hal/file_sinks.hpp"
 #include "mien/hal/frame_sink.hpp"
 
 namespace {
 
-using namespace mien::frontend;
+using namespace mien::script;
+using namespace mien::compose;
 using mien::Diagnostic;
 
 // Longest script played per input: 30 s at 100 Hz (bounded work per input;

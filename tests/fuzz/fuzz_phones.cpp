@@ -1,4 +1,4 @@
-// libFuzzer target for phones="MNEMONIC:MS ..." strings (firmware/speech/src/phones.cpp).
+// libFuzzer target for phones="MNEMONIC:MS ..." strings (firmware/host/speech/src/phones.cpp).
 // Findings beyond the sanitizers': an error without a message or with an
 // offset past the text; accepted segments that do not follow each other
 // from 0, or a phoneme longer than the parser's bound (a minute).

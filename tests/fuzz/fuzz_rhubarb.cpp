@@ -1,4 +1,4 @@
-// libFuzzer target for Rhubarb Lip Sync's mouth cues (firmware/speech/src/rhubarb.cpp):
+// libFuzzer target for Rhubarb Lip Sync's mouth cues (firmware/host/speech/src/rhubarb.cpp):
 // every input is read as JSON and as TSV. Findings beyond the sanitizers': an
 // error without a line or message; accepted cues that are not finite,
 // ordered intervals.

@@ -1,4 +1,4 @@
-// libFuzzer target for the Praat TextGrid reader (firmware/speech/src/textgrid.cpp):
+// libFuzzer target for the Praat TextGrid reader (firmware/host/speech/src/textgrid.cpp):
 // any bytes (long or short text format, UTF-8 or UTF-16) give phones or an
 // error, never a crash. Findings beyond the sanitizers': an error without a
 // line or message; accepted segments that are not finite, ordered intervals.

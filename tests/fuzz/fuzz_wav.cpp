@@ -1,4 +1,4 @@
-// libFuzzer target for the WAV reader (firmware/speech/src/wav.cpp: RIFF
+// libFuzzer target for the WAV reader (firmware/host/speech/src/wav.cpp: RIFF
 // chunks, PCM 8/16/24/32-bit, float 32/64, WAVE_FORMAT_EXTENSIBLE, any channel
 // count): any bytes give audio or an error that says what is wrong, never a
 // crash. Inputs larger than 1 MiB are skipped (the reader holds whole files).

@@ -1,17 +1,9 @@
-# HAL protocol models and the hardware output stages (issue 9): the HID
-find_package(Threads REQUIRED)
-# protocol, the HID device emulator and every fault, servo mapping on a fake
-# clock, the LED face decoded from GPIO edges, the report decoder fuzzed.
+# HAL protocol models (issue 9): the HID protocol, the HID device emulator
+# and every fault, the report decoder fuzzed.
 mien_add_test(mien_hal_tests PREFIX "hal."
   SOURCES hid_protocol_test.cpp hid_report_fuzz_test.cpp hid_emulator_test.cpp hid_faults_test.cpp
-          servo_map_test.cpp led_face_test.cpp
-  LIBS mien_output mien_hal_hid_fake mien_hal_gpiod_fake mien_hal_host Threads::Threads
-  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/../support ${CMAKE_SOURCE_DIR}/firmware/src/cli
+  LIBS mien_rig mien_hal_hid_fake mien_hal_host
+  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/../support
   PROPERTIES TIMEOUT 120)
 
 # The libFuzzer target fuzz_hid_report (same body as hid_report_fuzz_test.cpp) is in tests/fuzz.
-
-# Not a test: the latency figure of docs/performance.md (real time, ~5 s).
-add_executable(mien_hid_latency hid_latency.cpp)
-target_include_directories(mien_hid_latency PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support ${CMAKE_SOURCE_DIR}/firmware/src/cli)
-target_link_libraries(mien_hid_latency PRIVATE mien_warnings mien_test_fatal_hook mien_output mien_hal_hid_fake mien_hal_host Threads::Threads)

@@ -123,13 +123,13 @@ TEST(HidFaults, UnplugMidStreamReconnectsAndReArmsWithoutAJump) {
 TEST(HidFaults, WriteStallDropsFramesNeverQueues) {
   hal::SteadyClock clock;
   hal::HidEmulator dev(clock, emulated_info());
-  board::BoardConfig b = small_head();
+  rig::BoardConfig b = small_head();
   std::ostringstream text;
-  output::LinkLog log(text);
-  output::HidLink link(dev, clock, HostRig::options(b, false), output::failsafe_table(b.servos), log);
+  rig::LinkLog log(text);
+  rig::HidLink link(dev, clock, HostRig::options(b, false), rig::failsafe_table(b.servos), log);
   ASSERT_TRUE(link.ensure_connected());
-  output::HidWriter writer(link, log, true);
-  output::ServoOutput out(b, link, writer);
+  rig::HidWriter writer(link, log, true);
+  rig::ServoOutput out(b, link, writer);
   ASSERT_TRUE(out.write(frame_at(0, Param::masseter, 0.0)));
   // The failsafe table at connect and frame 0 written before the stall begins.
   for (int i = 0; i < 2000 && dev.reports_received() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));

@@ -12,9 +12,7 @@ endif()
 
 mien_add_test(mien_sim_tests PREFIX "sim." SOURCES render_test.cpp sim_sink_test.cpp plot_test.cpp LIBS mien_sim mien_hal_sim)
 
-add_test(NAME sim.cli_render_plot_play
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_sim_cli.py --mien $<TARGET_FILE:mien>
-                 --emulator "${MIEN_EMULATOR}")
+# render, plot and play through the CLI: tests/firmware/cli (cli.sim).
 
 if(MIEN_BENCH)
   add_executable(mien_sim_bench sim_bench.cpp)

@@ -3,7 +3,7 @@
 # soak.short runs two simulated minutes, scripts/soak the hour.
 add_library(mien_soak_lib STATIC invariants.cpp script_generator.cpp soak_runner.cpp tick_recorder.cpp)
 target_include_directories(mien_soak_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mien_soak_lib PUBLIC mien_frontend PRIVATE mien_warnings)
+target_link_libraries(mien_soak_lib PUBLIC mien_compose PRIVATE mien_warnings)
 
 # heap_probe.cpp replaces the global operator new: in the executable only.
 add_executable(mien_soak soak_main.cpp heap_probe.cpp)

@@ -15,7 +15,7 @@
 //    steps further in one tick than the curves under way allow (the bound
 //    below);
 //  * lips continuous: the lip parameters of the frame step at most 0.2 a
-//    tick at 100 Hz (tests/lipsync/corrections_test.cpp's bound).
+//    tick at 100 Hz (tests/firmware/host/compose/corrections_test.cpp's bound).
 //
 // The step bound. Every curve of paper-notes §2–§3 is a piece of 2^(x/D)
 // (scaled, shifted, or mirrored) over x in [0, D] ticks: the onset

@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "invariants.hpp"
-#include "mien/frontend/script.hpp"
-#include "mien/frontend/session.hpp"
-#include "mien/frontend/speech_plan.hpp"
+#include "mien/script/script.hpp"
+#include "mien/compose/session.hpp"
+#include "mien/compose/speech_plan.hpp"
 #include "mien/hal/frame_sink.hpp"
 
 namespace mien::soak {
@@ -29,13 +29,13 @@ class CollectSink final : public hal::FrameSink {
 // goes before time 0 and is cut there, so the lips cannot ramp from rest:
 // tick 0 is already 0.055 and the pressor rises 0.2065 in one tick.
 TEST(OpenFindings, DISABLED_UtteranceAtTimeZeroRampsFromRest) {
-  auto parsed = frontend::parse_script("t.xml", R"(<CONFIG random_blinks="off" idle_motion="off" auto_signals="off"/>
+  auto parsed = script::parse_script("t.xml", R"(<CONFIG random_blinks="off" idle_motion="off" auto_signals="off"/>
 <PHONEME time="0" phones="p:87 h:155 3::235 aI:248"/>)");
   ASSERT_TRUE(parsed.errors.empty());
-  frontend::SpeechResult speech;
-  ASSERT_TRUE(frontend::resolve_speech(parsed.script, {}, speech).empty());
+  compose::SpeechResult speech;
+  ASSERT_TRUE(compose::resolve_speech(parsed.script, {}, speech).empty());
   CollectSink sink;
-  ASSERT_EQ(frontend::play(parsed.script, sink).status, Status::ok);
+  ASSERT_EQ(compose::play(parsed.script, sink).status, Status::ok);
   const std::size_t p = index(Param::orbicularis_oris_pressor);
   double worst = std::fabs(sink.frames.at(0).value[p] / 16384.0);  // from rest
   for (std::size_t k = 1; k < sink.frames.size(); ++k)

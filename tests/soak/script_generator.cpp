@@ -16,7 +16,7 @@ namespace {
 constexpr int kHz = 100;
 // Onsets and offsets of movements that touch a lip parameter are at least
 // this long (ticks): the fastest such curve then moves 2·(1 − 2^(−1/10)) =
-// 0.134 a tick, inside the lips' 0.2 (tests/lipsync/corrections_test.cpp).
+// 0.134 a tick, inside the lips' 0.2 (tests/firmware/host/compose/corrections_test.cpp).
 constexpr int kLipRiseTicks = 10;
 
 class Draw {
@@ -286,7 +286,7 @@ void speech_movement_lane(Draw& d, int chunk_end, std::string& out) {
   }
 }
 
-// espeak-ng English mnemonics (firmware/speech/src/viseme.cpp).
+// espeak-ng English mnemonics (firmware/host/speech/src/viseme.cpp).
 constexpr std::array<const char*, 40> kMnemonics = {
     "I", "i:", "E", "a", "A:", "V", "O:", "U", "u:", "@", "eI", "aI", "OI", "oU", "aU", "3:", "p", "b", "m", "f",
     "v", "T", "D", "t", "d", "k", "g", "N", "tS", "dZ", "S", "Z", "s", "z", "n", "l", "r", "w", "j", "h"};

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "mien/frontend/session.hpp"
+#include "mien/compose/session.hpp"
 #include "script_generator.hpp"
 
 namespace mien::soak {
@@ -71,9 +71,9 @@ TEST(ScriptGenerator, ChunksAreValidScripts) {
       for (const GeneratedFile& f : c.files) std::ofstream(dir / f.name) << f.content;
       const fs::path script = dir / (stem + ".xml");
       std::ofstream(script) << c.script;
-      frontend::LoadedScript loaded;
+      compose::LoadedScript loaded;
       std::ostringstream err;
-      ASSERT_EQ(frontend::load_for_run(script.string(), {}, loaded, err), frontend::kExitOk) << err.str();
+      ASSERT_EQ(compose::load_for_run(script.string(), {}, loaded, err), firmware::kExitOk) << err.str();
       EXPECT_EQ(loaded.script.last_tick, 3000) << stem;
       EXPECT_FALSE(loaded.script.segments.empty()) << stem;
     }

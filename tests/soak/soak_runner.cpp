@@ -15,9 +15,9 @@
 #include "heap_probe.hpp"
 #include "invariants.hpp"
 #include "mien/firmware/app_engine.hpp"
-#include "mien/firmware/loop/feeder.hpp"
-#include "mien/firmware/loop/plan_source.hpp"
-#include "mien/frontend/session.hpp"
+#include "mien/firmware/feeder.hpp"
+#include "mien/firmware/plan_source.hpp"
+#include "mien/compose/session.hpp"
 #include "script_generator.hpp"
 #include "tick_recorder.hpp"
 
@@ -189,12 +189,12 @@ class ChunkSource final : public firmware::PlanSource {
     } else {
       info.path = options_.replay;
     }
-    frontend::LoadedScript loaded;
+    compose::LoadedScript loaded;
     std::ostringstream diagnostics;
-    if (frontend::load_for_run(info.path, {}, loaded, diagnostics) != frontend::kExitOk)
+    if (compose::load_for_run(info.path, {}, loaded, diagnostics) != firmware::kExitOk)
       return refused(info, "the front-end refused a generated script:\n" + diagnostics.str());
     warnings_ += loaded.script.warnings.size() + loaded.speech.warnings.size();
-    const frontend::Script& s = loaded.script;
+    const script::Script& s = loaded.script;
     if (loaded_ == 0) config_ = s.config;
     else if (!same_config(config_, s.config)) return refused(info, "its CONFIG differs from the first chunk's");
     if (s.config.tick_hz != kHz) return refused(info, "the soak runs at 100 Hz");
@@ -203,7 +203,7 @@ class ChunkSource final : public firmware::PlanSource {
     b.movements.clear();
     b.segments.clear();
     b.next_movement = b.next_segment = 0;
-    for (const frontend::SourcedMovement& m : s.movements) {
+    for (const script::SourcedMovement& m : s.movements) {
       MovementSpec spec = m.spec;
       spec.start += info.offset;
       spec.end += info.offset;
@@ -219,7 +219,7 @@ class ChunkSource final : public firmware::PlanSource {
     // The next chunk starts after this one's last tick and after its last
     // movement's end (a generated one may end after the script's last tick).
     Tick end = s.last_tick;
-    for (const frontend::SourcedMovement& m : s.movements) end = std::max(end, m.spec.end);
+    for (const script::SourcedMovement& m : s.movements) end = std::max(end, m.spec.end);
     next_offset_ = info.offset + end + 1;
     return true;
   }

@@ -1,6 +1,6 @@
 // The soak run: one application engine (firmware::AppEngine) plays a long
 // stream of generated script chunks back to back, each made ready the one
-// way every command does it (frontend::load_for_run: parse, speech,
+// way every command does it (compose::load_for_run: parse, speech,
 // automatic signals, generators, rehearsal) and fed just in time
 // (firmware::Feeder), while every emitted tick is checked (invariants.hpp),
 // the frame ring is drained at random moments and checked for order, the

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes worst-tick.xml: the worst-tick plan as a script, for the
-Cortex-M4 cue player (tests/cue: m4_cue_worst_tick) and `mien frames`.
+Cortex-M4 cue player (tests/firmware/target/cue: m4_cue_worst_tick) and `mien frames`.
 
 Every channel a chain of movements over all 40 parameters, a new one every
 GAP seconds (as close as the board engine's 5 slots per channel allow with

@@ -11,7 +11,7 @@
 //   MIEN_TRY(engine.configure(config));    // returns the Status from the enclosing function unless ok
 //
 // E is the engine's Status by default; hosted code uses the same template
-// with its diagnostic (mien/firmware/diagnostic.hpp: Expected<T> =
+// with its diagnostic (mien/diagnostic.hpp: Expected<T> =
 // Result<T, Diagnostic>), and the cue decoder with its CueStatus.
 //
 // Freestanding (DESIGN.md "Engine rules"): no heap, no exceptions, no

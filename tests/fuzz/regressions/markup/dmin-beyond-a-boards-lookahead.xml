@@ -1,6 +1,6 @@
 <!-- Every channel, a non-default configuration (rate, priority, threshold,
      Dmin overrides, seed) and speech: for the Cortex-M4 cue player's hash
-     comparison (tests/cue/CMakeLists.txt), where the cue must carry all of it. -->
+     comparison (tests/firmware/target/cue/CMakeLists.txt), where the cue must carry all of it. -->
 <CONFIG tick_hz="50" seed="12345" threshold="0.02" priority="emotion,speech,head,gaze,manipulator,conversational"
         dmin_onset="0.2" dmin_offset="5.4" dmin_offset.masseter="0.6"/>
 <MOVEMENT channel="manipulator" time="0.2" duration="1.5" onset="0.3" offset="0.4" corrugator_supercilii="0.7"/>

@@ -1,0 +1,20 @@
+# The `mien` command: argument parsing (CLI11), stdout and exit codes. The
+# commands are a library so the benchmarks and tests can call them in-process.
+find_package(CLI11 CONFIG REQUIRED)  # libcli11-dev
+find_package(Threads REQUIRED)
+
+add_library(mien_cli STATIC
+  commands/script.cpp commands/trace.cpp commands/compile.cpp commands/export.cpp commands/hardware.cpp
+  commands/sim_session.cpp commands/render.cpp commands/plot.cpp commands/play.cpp)
+target_include_directories(mien_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mien_cli PUBLIC mien_compose mien_export mien_rig mien_sim mien_hal_sim mien_hal_file
+                                      mien_hal_hid mien_hal_gpiod mien_hal_host Threads::Threads
+                               PRIVATE mien_warnings)
+target_compile_definitions(mien_cli PRIVATE MIEN_BOARDS_DIR="${CMAKE_SOURCE_DIR}/boards")
+if(TARGET mien_sim_window)  # SDL2: optional in cross builds
+  target_link_libraries(mien_cli PRIVATE mien_sim_window)
+  target_compile_definitions(mien_cli PRIVATE MIEN_HAVE_SDL2)
+endif()
+
+add_executable(mien main.cpp)
+target_link_libraries(mien PRIVATE mien_cli mien_warnings CLI11::CLI11)

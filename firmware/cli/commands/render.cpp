@@ -1,0 +1,184 @@
+// `mien render FILE -o DIR [--size WxH] [--fps N]`: DIR/frame_NNNNN.png per
+// frame, DIR/contact.png (frames labelled with their times), DIR/audio.wav
+// when the script speaks, DIR/video.mp4 through ffmpeg when it is on PATH.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <regex>
+#include <system_error>
+#include <unordered_set>
+
+#include "mien/sim/contact_sheet.hpp"
+#include "mien/sim/face_renderer.hpp"
+#include "mien/sim/png.hpp"
+#include "mien/sim/video.hpp"
+#include "mien/speech/wav.hpp"
+#include "commands/sim.hpp"
+
+namespace mien::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string frame_name(std::uint32_t index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05u.png", index);
+  return name;
+}
+
+// Renders each frame the sim backend shows and writes it as a PNG; keeps
+// the thumbnails the contact sheet needs.
+class PngDisplay final : public hal::SimDisplay {
+ public:
+  PngDisplay(const fs::path& dir, int width, int height, std::uint32_t total, std::vector<std::size_t> sheet,
+             std::ostream& err)
+      : dir_(dir), face_(width, height), total_(total), err_(err), progress_(::isatty(STDERR_FILENO) == 1) {
+    sheet_.insert(sheet.begin(), sheet.end());
+    thumb_factor_ = width >= 400 ? 3 : (width >= 200 ? 2 : 1);
+  }
+
+  bool show(const hal::SimFrame& frame) override {
+    sim::Params params;
+    for (std::size_t p = 0; p < params.size(); ++p) params[p] = frame.value[p];
+    const sim::Image& image = face_.render(params);
+    std::string error;
+    if (!sim::write_png((dir_ / frame_name(frame.index)).string(), image, error)) {
+      err_ << "mien: " << error << '\n';
+      return false;
+    }
+    if (sheet_.count(frame.index) != 0) thumbs_.push_back({sim::downscale(image, thumb_factor_), frame.time_s});
+    ++written_;
+    if (progress_) draw_progress();
+    return true;
+  }
+
+  void finish_progress() {
+    if (progress_) err_ << '\n';
+  }
+  const std::vector<sim::ContactFrame>& thumbnails() const { return thumbs_; }
+  std::uint32_t written() const { return written_; }
+
+ private:
+  void draw_progress() {
+    constexpr int kBar = 30;
+    const int filled = total_ == 0 ? kBar : static_cast<int>(static_cast<long>(written_) * kBar / total_);
+    err_ << "\rrender [" << std::string(static_cast<std::size_t>(filled), '#')
+         << std::string(static_cast<std::size_t>(kBar - filled), '.') << "] " << written_ << '/' << total_ << std::flush;
+  }
+
+  fs::path dir_;
+  sim::FaceRenderer face_;
+  std::uint32_t total_;
+  std::ostream& err_;
+  bool progress_;
+  int thumb_factor_ = 1;
+  std::unordered_set<std::size_t> sheet_;
+  std::vector<sim::ContactFrame> thumbs_;
+  std::uint32_t written_ = 0;
+};
+
+// Frames of an earlier render would join this one's video: remove them.
+void remove_old_frames(const fs::path& dir) {
+  static const std::regex kFrame("frame_[0-9]{5}\\.png");
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    if (std::regex_match(entry.path().filename().string(), kFrame)) fs::remove(entry.path(), ec);
+  }
+}
+
+bool write_audio(const fs::path& path, const compose::SpeechTrack& track, std::ostream& err) {
+  const std::string partial = path.string() + ".partial";
+  std::error_code ec;
+  if (const auto st = speech::write_wav(partial, track.samples, track.sample_rate); !st) {
+    fs::remove(partial, ec);
+    err << "mien: cannot write " << path.string() << ": " << st.error().message << '\n';
+    return false;
+  }
+  fs::rename(partial, path, ec);
+  if (ec) {
+    fs::remove(partial, ec);
+    err << "mien: cannot write " << path.string() << ": " << ec.message() << '\n';
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+RenderCommand::RenderCommand(CLI::App& app) {
+  sub_ = app.add_subcommand("render", "render the script's face to PNG frames, a contact sheet, audio and video");
+  sub_->add_option("FILE", file_, "script in the paper's markup")->required();
+  sub_->add_option("-o,--output", dir_, "directory to write into (created if missing)")->required();
+  sub_->add_option("--size", size_, "frame size WIDTHxHEIGHT (default 640x480)");
+  sub_->add_option("--fps", fps_, "frames per second (default: one frame per tick)")->check(CLI::Range(1u, 1000u));
+  sub_->add_option("--contact-frames", contact_frames_, "frames on the contact sheet (default 12)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{60}));
+}
+
+int RenderCommand::run(std::ostream& out, std::ostream& err) {
+  int width = 0, height = 0;
+  if (!parse_size(size_, width, height, err)) return firmware::kExitBadInput;
+  compose::LoadedScript loaded;
+  compose::SpeechOptions options;
+  options.audio = true;
+  if (const int code = compose::load_for_run(file_, options, loaded, err); code != firmware::kExitOk) return code;
+  const script::Script& script = loaded.script;
+  const unsigned fps = fps_ != 0 ? fps_ : script.config.tick_hz;
+
+  const fs::path dir(dir_);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    err << "mien: cannot create " << dir_ << ": " << (ec ? ec.message() : "not a directory") << '\n';
+    return firmware::kExitFailure;
+  }
+  remove_old_frames(dir);
+
+  std::uint32_t total = 0;
+  while (hal::SimFrameSink::tick_of(total, script.config.tick_hz, fps) <= script.last_tick) ++total;
+  PngDisplay display(dir, width, height, total, sim::contact_indices(total, contact_frames_), err);
+  hal::SimFrameSink sink(script.config.tick_hz, fps, display);
+  const firmware::RunResult r = compose::play(script, sink);
+  display.finish_progress();
+  if (r.sink_failed) return firmware::kExitFailure;
+  if (!ok(r.status)) {
+    err << "mien: internal error: the engine rejected a rehearsed plan\n";
+    return firmware::kExitFailure;
+  }
+
+  std::string error;
+  if (!sim::write_png((dir / "contact.png").string(), sim::contact_sheet(display.thumbnails(), 6), error)) {
+    err << "mien: " << error << '\n';
+    return firmware::kExitFailure;
+  }
+  const bool speaks = !loaded.speech.track.samples.empty();
+  fs::remove(dir / "audio.wav", ec);
+  if (speaks && !write_audio(dir / "audio.wav", loaded.speech.track, err)) return firmware::kExitFailure;
+
+  out << dir_ << ": " << display.written() << " frames (frame_00000.png ...) at " << fps << " fps, contact.png"
+      << (speaks ? ", audio.wav" : "");
+  const std::string ffmpeg = sim::find_on_path("ffmpeg");
+  fs::remove(dir / "video.mp4", ec);
+  if (ffmpeg.empty()) {
+    out << '\n';
+    err << "mien: ffmpeg is not on PATH: no video.mp4 (frames, contact.png" << (speaks ? " and audio.wav" : "")
+        << " are written)\n";
+    return firmware::kExitOk;
+  }
+  sim::VideoJob job;
+  job.ffmpeg = ffmpeg;
+  job.frame_pattern = (dir / "frame_%05d.png").string();
+  job.fps = static_cast<int>(fps);
+  job.audio = speaks ? (dir / "audio.wav").string() : "";
+  job.output = (dir / "video.mp4").string();
+  if (!sim::encode_video(job, error)) {
+    out << '\n';
+    err << "mien: no video.mp4: " << error << '\n';
+    return firmware::kExitFailure;
+  }
+  out << ", video.mp4\n";
+  return firmware::kExitOk;
+}
+
+}  // namespace mien::cli

@@ -1,0 +1,61 @@
+// The simulator's subcommands (render, plot, play): each registers its
+// options on the CLI app and runs when chosen. Exit codes as in
+// mien/compose/session.hpp.
+#pragma once
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "mien/compose/session.hpp"
+#include "mien/hal/sim_sink.hpp"
+
+namespace mien::cli {
+
+// "WxH" → width, height in [16, 8192]; false (with a message) otherwise.
+bool parse_size(const std::string& text, int& width, int& height, std::ostream& err);
+
+// The script's frames through the sim backend at fps (every tick when fps is
+// the tick rate). false: an internal error, reported on err.
+bool collect_frames(const script::Script& script, unsigned fps, std::vector<hal::SimFrame>& out, std::ostream& err);
+
+class RenderCommand {
+ public:
+  explicit RenderCommand(CLI::App& app);
+  bool chosen() const { return static_cast<bool>(*sub_); }
+  int run(std::ostream& out, std::ostream& err);
+
+ private:
+  CLI::App* sub_;
+  std::string file_, dir_, size_ = "640x480";
+  unsigned fps_ = 0;
+  std::size_t contact_frames_ = 12;
+};
+
+class PlotCommand {
+ public:
+  explicit PlotCommand(CLI::App& app);
+  bool chosen() const { return static_cast<bool>(*sub_); }
+  int run(std::ostream& err);
+
+ private:
+  CLI::App* sub_;
+  std::string file_, params_, output_, size_ = "900x420", trace_;
+};
+
+class PlayCommand {
+ public:
+  explicit PlayCommand(CLI::App& app);
+  bool chosen() const { return static_cast<bool>(*sub_); }
+  int run(std::ostream& out, std::ostream& err);
+
+ private:
+  CLI::App* sub_;
+  std::string file_, size_ = "640x480";
+  double quit_after_ = -1;
+  bool exit_at_end_ = false;
+  bool report_ = false;
+};
+
+}  // namespace mien::cli

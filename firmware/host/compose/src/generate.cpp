@@ -1,0 +1,82 @@
+#include "mien/compose/generate.hpp"
+
+#include <algorithm>
+#include <array>
+#include <utility>
+#include <vector>
+
+#include "mien/engine/generators.hpp"
+#include "mien/script/plan.hpp"
+
+namespace mien::compose {
+
+using script::merge_movements;
+
+using script::SourcedMovement;
+
+using script::Script;
+namespace {
+
+// The script as the generators see it: when it speaks, and where its
+// scripted movements are on each channel.
+class ScriptContext final : public PlanContext {
+ public:
+  explicit ScriptContext(const Script& script) {
+    for (const SourcedMovement& m : script.movements) spans_[index(m.spec.channel)].push_back({m.spec.start, m.spec.end});
+    // Speaking: the utterances' sounds, pauses under 0.3 s bridged (a word
+    // boundary is still speaking; a pause between sentences is not).
+    const std::int64_t bridge = 256LL * script.config.tick_hz * 3 / 10;  // Q8 ticks
+    for (const LipSegment& s : script.segments) {
+      if (s.viseme == Viseme::sil) continue;
+      if (!speaking_.empty() && s.start - speaking_.back().second <= bridge) speaking_.back().second = s.end;
+      else speaking_.push_back({s.start, s.end});
+    }
+  }
+
+  bool speaking(Tick t) const override {
+    const std::int64_t t8 = static_cast<std::int64_t>(t) * 256;
+    const auto it = std::upper_bound(speaking_.begin(), speaking_.end(), t8,
+                                     [](std::int64_t v, const auto& iv) { return v < iv.second; });
+    return it != speaking_.end() && it->first <= t8;
+  }
+
+  bool next_scripted(Channel c, Tick t, Tick& start, Tick& end) const override {
+    // A channel's movements start and end one after another (paper §5.2),
+    // so their ends are sorted too.
+    const auto& v = spans_[index(c)];
+    const auto it = std::upper_bound(v.begin(), v.end(), t, [](Tick x, const auto& span) { return x < span.second; });
+    if (it == v.end()) return false;
+    start = it->first;
+    end = it->second;
+    return true;
+  }
+
+ private:
+  std::array<std::vector<std::pair<Tick, Tick>>, kChannelCount> spans_;
+  std::vector<std::pair<std::int64_t, std::int64_t>> speaking_;  // Q8 ticks
+};
+
+}  // namespace
+
+void add_generated_movements(Script& script) {
+  if (!script.random_blinks && !script.idle_motion) return;
+  const ScriptContext context(script);
+  GeneratorConfig config;
+  config.blinks = script.random_blinks;
+  config.idle_motion = script.idle_motion;
+  config.seed = script.config.seed;
+  config.tick_hz = script.config.tick_hz;
+  config.end = script.last_tick + 1;
+  Generators generators;
+  generators.configure(config, context);
+  std::vector<SourcedMovement> generated;
+  for (MovementSpec m; generators.next(m);) {
+    SourcedMovement s;
+    s.spec = m;
+    s.at = {0, 0};  // generated: no line in the script
+    generated.push_back(s);
+  }
+  merge_movements(script, generated);
+}
+
+}  // namespace mien::compose

@@ -1,0 +1,79 @@
+// The hosted front-end: reads a script in the paper's flat markup (section 2)
+// and turns it into an engine configuration and a plan of movements in ticks.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mien/engine/engine.hpp"
+#include "mien/diagnostic.hpp"
+
+namespace mien::script {
+
+// Positions and diagnostics are the project's one hosted pair
+// (mien/diagnostic.hpp): mien::Position, mien::Diagnostic, printed
+// by mien::format_diagnostic.
+
+struct SourcedMovement {
+  MovementSpec spec;
+  Position at;  // the tag it came from
+};
+
+// One <PHONEME>: what the markup says; the speech front-end resolves it.
+struct UtteranceSpec {
+  enum class Kind { text, phones, textgrid, rhubarb };
+  Position at;               // the tag
+  double time = 0;           // s: when the utterance starts
+  Kind kind = Kind::text;
+  std::string source;        // the text, the phones, or the TextGrid / Rhubarb cues path
+  Position source_at;        // where that value starts
+  std::string voice;         // text: espeak-ng voice (default en-us)
+  Position voice_at;
+  int rate = 0;              // text: words per minute, 0 = espeak-ng's default
+  std::string audio;         // phones/textgrid/rhubarb: a WAV to play with it
+  Position audio_at;
+  std::string tier;          // textgrid: the phone tier's name (empty: "phones")
+  Position tier_at;
+};
+
+struct Script {
+  std::string path;
+  EngineConfig config = EngineConfig::at_rate(100);
+  // The generators (docs/generators.md): on unless the script's CONFIG
+  // turns them off.
+  bool random_blinks = true;
+  bool idle_motion = true;
+  bool auto_signals = true;
+  // Sorted by start tick (stable: file order among equal starts), all channels.
+  std::vector<SourcedMovement> movements;
+  Tick last_tick = 0;  // the last tick to output: the end of the last movement or utterance
+  std::vector<UtteranceSpec> utterances;  // in file order
+  // Filled by the speech front-end (speech_plan.hpp): the lip channel's
+  // segments in time order, and where each utterance's phonemes came from.
+  std::vector<LipSegment> segments;
+  std::vector<std::size_t> utterance_of_segment_id;  // LipSegment::utterance -> index into utterances
+
+  // The movements as the engine takes them (sorted by start).
+  std::vector<MovementSpec> movement_plan() const {
+    std::vector<MovementSpec> plan;
+    plan.reserve(movements.size());
+    for (const auto& m : movements) plan.push_back(m.spec);
+    return plan;
+  }
+  std::vector<std::string> warnings;
+};
+
+struct ParseResult {
+  Script script;
+  std::vector<Diagnostic> errors;  // empty on success
+};
+
+// Parses text (the file's bytes) named path. Never throws on bad input:
+// every problem becomes a Diagnostic.
+ParseResult parse_script(const std::string& path, std::string text);
+
+// Reads and parses a file; an unreadable file is a Diagnostic at 1:1.
+ParseResult load_script(const std::string& path);
+
+}  // namespace mien::script

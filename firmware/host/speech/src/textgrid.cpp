@@ -1,0 +1,486 @@
+// Praat TextGrid reader (long and short text formats).
+//
+// Both formats hold the same sequence of values (strings, numbers, <flags>);
+// the long one puts labels in front of them ("xmin = 0", "item [1]:",
+// "intervals: size = 3"). The reader walks the values in order and, in the
+// long format, skips the labels: a token after "=" is always a value, so a
+// malformed number is reported rather than skipped.
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "mien/text.hpp"
+#include "mien/speech/textgrid.hpp"
+#include "file_io.hpp"
+#include "utf8.hpp"
+
+namespace mien::speech {
+
+namespace {
+
+enum class Tok { string, flag, word, end };
+
+struct Token {
+  Tok kind = Tok::end;
+  std::string text;
+  std::size_t line = 0;
+  std::size_t column = 0;  // 1-based, in characters (code points)
+};
+
+// line 0: no place in the file; column 0: the line only.
+Diagnostic err(std::size_t line, std::string message, std::size_t column = 0) {
+  return Diagnostic{{static_cast<int>(line), static_cast<int>(column)}, std::move(message)};
+}
+Diagnostic err(const Token& at, std::string message) { return err(at.line, std::move(message), at.column); }
+
+class Lexer {
+ public:
+  explicit Lexer(std::string_view s) : s_(s) {}
+
+  Expected<Token> next() {
+    skip_space_and_comments();
+    Token t;
+    t.line = line_;
+    t.column = column_here();
+    if (i_ >= s_.size()) {
+      t.kind = Tok::end;
+      return t;
+    }
+    const char c = s_[i_];
+    if (c == '"') {
+      t.kind = Tok::string;
+      ++i_;
+      while (true) {
+        if (i_ >= s_.size()) return err(t, "unterminated string (missing closing \")");
+        const char d = s_[i_++];
+        if (d == '"') {
+          if (i_ < s_.size() && s_[i_] == '"') {  // "" is an escaped quote
+            t.text.push_back('"');
+            ++i_;
+            continue;
+          }
+          break;
+        }
+        if (d == '\n') {
+          ++line_;
+          line_start_ = i_;
+        }
+        t.text.push_back(d);
+      }
+      return t;
+    }
+    if (c == '<') {
+      t.kind = Tok::flag;
+      while (i_ < s_.size() && !is_space(s_[i_])) t.text.push_back(s_[i_++]);
+      return t;
+    }
+    t.kind = Tok::word;
+    while (i_ < s_.size() && !is_space(s_[i_]) && s_[i_] != '"') t.text.push_back(s_[i_++]);
+    return t;
+  }
+
+ private:
+  static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
+  void skip_space_and_comments() {
+    while (i_ < s_.size()) {
+      const char c = s_[i_];
+      if (c == '\n') {
+        ++line_;
+        ++i_;
+        line_start_ = i_;
+      } else if (is_space(c)) {
+        ++i_;
+      } else if (c == '!') {  // Praat comment (short format) up to the end of the line
+        while (i_ < s_.size() && s_[i_] != '\n') ++i_;
+      } else {
+        break;
+      }
+    }
+  }
+  std::size_t column_here() const {
+    std::size_t col = 1;
+    for (std::size_t k = line_start_; k < i_ && k < s_.size(); ++k)
+      if ((static_cast<unsigned char>(s_[k]) & 0xC0u) != 0x80u) ++col;
+    return col;
+  }
+  std::string_view s_;
+  std::size_t i_ = 0;
+  std::size_t line_ = 1;
+  std::size_t line_start_ = 0;  // byte offset of the current line's start
+};
+
+bool parse_number(const std::string& s, double& out) {
+  const char* first = s.data();
+  const char* last = s.data() + s.size();
+  const auto [ptr, ec] = std::from_chars(first, last, out);
+  return ec == std::errc() && ptr == last && std::isfinite(out);
+}
+
+// In the long format a string that swallowed the next "label =" lines lost
+// its closing quote (Praat strings may span lines, but not like this).
+bool looks_unterminated(const std::string& s) {
+  static const char* const kLabels[] = {"xmin =", "xmax =", "text =", "intervals [", "intervals:", "item [",
+                                        "name =", "class =", "number =", "mark =", "points ["};
+  std::size_t pos = s.find('\n');
+  while (pos != std::string::npos) {
+    std::size_t a = pos + 1;
+    while (a < s.size() && (s[a] == ' ' || s[a] == '\t' || s[a] == '\r')) ++a;
+    for (const char* label : kLabels) {
+      if (s.compare(a, std::strlen(label), label) == 0) return true;
+    }
+    pos = s.find('\n', a);
+  }
+  return false;
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string_view s) : lex_(s) {}
+
+  void set_long(bool v) { long_ = v; }
+  const Token& last_token() const { return last_; }
+
+  // Next value token (string, flag, or word holding a number), skipping labels.
+  Expected<Token> value(const char* what) {
+    bool after_eq = false;
+    while (true) {
+      Expected<Token> r = lex_.next();
+      if (!r) return r;
+      Token t = std::move(r).value();
+      last_ = t;
+      if (t.kind == Tok::end) return err(t, std::string("unexpected end of file (expected ") + what + ")");
+      if (t.kind == Tok::string && long_ && looks_unterminated(t.text)) {
+        return err(t, "unterminated string (missing closing \")");
+      }
+      if (t.kind != Tok::word || !long_ || after_eq) return t;
+      if (t.text == "=") {
+        after_eq = true;
+        continue;
+      }
+      double ignored = 0.0;
+      if (parse_number(t.text, ignored)) return t;  // a bare value without a label
+      // Otherwise a label ("xmin", "item", "[1]:", "intervals:") - skip it.
+    }
+  }
+
+  Expected<double> number(const char* what, Token* at = nullptr) {
+    Expected<Token> r = value(what);
+    if (!r) return r.error();
+    if (at != nullptr) *at = *r;
+    double v = 0.0;
+    if (r->kind != Tok::word || !parse_number(r->text, v)) {
+      return err(*r, std::string("malformed number for ") + what + ": '" + r->text + "'" +
+                         (r->text.find(',') != std::string::npos ? "; the decimal separator is a point" : ""));
+    }
+    return v;
+  }
+
+  Expected<std::size_t> count(const char* what) {
+    Token at;
+    Expected<double> r = number(what, &at);
+    if (!r) return r.error();
+    const double v = *r;
+    if (v < 0.0 || v != std::floor(v) || v > 1e8) {
+      return err(at, std::string("malformed count for ") + what + ": " + std::to_string(v));
+    }
+    return static_cast<std::size_t>(v);
+  }
+
+  Expected<Token> string(const char* what) {
+    Expected<Token> r = value(what);
+    if (!r) return r;
+    if (r->kind != Tok::string) {
+      return err(*r, std::string("expected a quoted string for ") + what + ", got '" + r->text + "'");
+    }
+    return r;
+  }
+
+  Expected<Token> flag(const char* what) {
+    Expected<Token> r = value(what);
+    if (!r) return r;
+    if (r->kind != Tok::flag) return err(*r, std::string("expected ") + what + ", got '" + r->text + "'");
+    return r;
+  }
+
+  // Peeks whether the next token is a label (long format) without consuming values.
+  Lexer& lexer() { return lex_; }
+
+ private:
+  Lexer lex_;
+  bool long_ = true;
+  Token last_;
+};
+
+struct RawInterval {
+  double xmin, xmax;
+  std::string text;
+  Token at;       // the interval's xmin
+  Token text_at;  // its text (the opening quote)
+};
+
+struct RawTier {
+  std::string name;
+  Token at;  // its name
+  bool interval = false;
+  std::vector<RawInterval> intervals;
+};
+
+std::string lower(std::string_view s) { return ascii_lower(s); }
+
+// UTF-16 (with BOM) -> UTF-8.
+std::string from_utf16(std::string_view s, bool big_endian) {
+  std::string out;
+  out.reserve(s.size() / 2);
+  auto unit = [&](std::size_t k) -> char32_t {
+    const auto b0 = static_cast<unsigned char>(s[k]);
+    const auto b1 = static_cast<unsigned char>(s[k + 1]);
+    return big_endian ? static_cast<char32_t>((b0 << 8) | b1) : static_cast<char32_t>((b1 << 8) | b0);
+  };
+  for (std::size_t k = 2; k + 1 < s.size(); k += 2) {
+    char32_t c = unit(k);
+    if (c >= 0xD800 && c <= 0xDBFF && k + 3 < s.size()) {
+      const char32_t lo = unit(k + 2);
+      if (lo >= 0xDC00 && lo <= 0xDFFF) {
+        c = 0x10000 + ((c - 0xD800) << 10) + (lo - 0xDC00);
+        k += 2;
+      }
+    }
+    detail::append_utf8(out, c);
+  }
+  return out;
+}
+
+Expected<TextGridPhones> parse_utf8(std::string_view text, const TextGridOptions& options) {
+  if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
+    return err(1, "not a Praat TextGrid: the file is empty; export the alignment again (Praat: Save as text file)", 1);
+  Reader rd(text);
+  // Header: File type = "ooTextFile", Object class = "TextGrid".
+  Expected<Token> ft = rd.value("File type");
+  if (!ft) return err(1, "not a Praat TextGrid (expected File type = \"ooTextFile\")", 1);
+  if (ft->kind != Tok::string || (ft->text != "ooTextFile" && ft->text != "ooTextFile short")) {
+    if (ft->kind == Tok::string && ft->text == "ooBinaryFile") {
+      return err(*ft, "binary TextGrid is not supported; save it as a text file in Praat");
+    }
+    return err(*ft, "not a Praat TextGrid (expected File type = \"ooTextFile\")");
+  }
+  Expected<Token> oc = rd.value("Object class");
+  if (!oc) return oc.error();
+  if (oc->kind != Tok::string || oc->text != "TextGrid") {
+    return err(*oc, "not a TextGrid (Object class = \"" + oc->text + "\")");
+  }
+  // Long or short format: the long one has a label before xmin.
+  {
+    Lexer probe = rd.lexer();
+    Expected<Token> t = probe.next();
+    double ignored = 0.0;
+    rd.set_long(t && t->kind == Tok::word && !parse_number(t->text, ignored));
+  }
+
+  TextGridPhones out;
+  Expected<double> xmin = rd.number("xmin");
+  if (!xmin) return xmin.error();
+  Expected<double> xmax = rd.number("xmax");
+  if (!xmax) return xmax.error();
+  out.xmin = *xmin;
+  out.xmax = *xmax;
+  Expected<Token> tiers_flag = rd.flag("<exists> or <absent>");
+  if (!tiers_flag) return tiers_flag.error();
+  std::vector<RawTier> tiers;
+  Token size_at = *tiers_flag;
+  if (tiers_flag->text == "<exists>") {
+    Expected<std::size_t> n = rd.count("the number of tiers");
+    if (!n) return n.error();
+    size_at = rd.last_token();
+    for (std::size_t k = 0; k < *n; ++k) {
+      RawTier tier;
+      Expected<Token> cls = rd.string("tier class");
+      if (!cls) return cls.error();
+      Expected<Token> name = rd.string("tier name");
+      if (!name) return name.error();
+      tier.name = name->text;
+      tier.at = *name;
+      if (Expected<double> r = rd.number("tier xmin"); !r) return r.error();
+      if (Expected<double> r = rd.number("tier xmax"); !r) return r.error();
+      if (cls->text == "IntervalTier") {
+        tier.interval = true;
+        Expected<std::size_t> m = rd.count("the number of intervals");
+        if (!m) return m.error();
+        tier.intervals.reserve(std::min<std::size_t>(*m, 100000));
+        for (std::size_t j = 0; j < *m; ++j) {
+          RawInterval iv{};
+          Expected<double> a = rd.number("interval xmin", &iv.at);
+          if (!a) return a.error();
+          Expected<double> b = rd.number("interval xmax");
+          if (!b) return b.error();
+          Expected<Token> t = rd.string("interval text");
+          if (!t) return t.error();
+          iv.xmin = *a;
+          iv.xmax = *b;
+          iv.text = t->text;
+          iv.text_at = *t;
+          // Every interval tier, not only the phones: the words drive the
+          // conversational signals, and a reversed word is a broken file too.
+          if (iv.xmax < iv.xmin)
+            return err(iv.at, "interval ends (xmax = " + std::to_string(iv.xmax) + ") before it starts (xmin = " +
+                                  std::to_string(iv.xmin) + "); swap them");
+          if (!tier.intervals.empty() && iv.xmin < tier.intervals.back().xmax - 1e-9)
+            return err(iv.at, "interval starts at " + std::to_string(iv.xmin) + ", before the previous one ends (" +
+                                  std::to_string(tier.intervals.back().xmax) + "); intervals of a tier follow each other");
+          tier.intervals.push_back(std::move(iv));
+        }
+      } else if (cls->text == "TextTier") {
+        Expected<std::size_t> m = rd.count("the number of points");
+        if (!m) return m.error();
+        for (std::size_t j = 0; j < *m; ++j) {
+          if (Expected<double> r = rd.number("point time"); !r) return r.error();
+          if (Expected<Token> r = rd.string("point mark"); !r) return r.error();
+        }
+      } else {
+        return err(*cls, "unknown tier class \"" + cls->text + "\"");
+      }
+      tiers.push_back(std::move(tier));
+    }
+  } else if (tiers_flag->text != "<absent>") {
+    return err(*tiers_flag, "expected <exists> or <absent>, got '" + tiers_flag->text + "'");
+  }
+  // Anything after the last tier means a "size =" count smaller than what
+  // the file lists (the rest would be dropped without a word).
+  if (Expected<Token> rest = rd.lexer().next(); !rest) {
+    return rest.error();
+  } else if (rest->kind != Tok::end) {
+    return err(*rest, "more in the file after the last tier: a \"size =\" (of the tiers or of a tier's intervals) "
+                      "is smaller than what the file lists; correct the count");
+  }
+
+  // The phone tier: the one asked for, else "phones", else one whose name contains "phone".
+  std::string names;
+  for (const RawTier& t : tiers) names += (names.empty() ? "\"" : ", \"") + t.name + "\"";
+  if (names.empty()) names = "none";
+  const RawTier* chosen = nullptr;
+  if (!options.tier.empty()) {
+    for (const RawTier& t : tiers)
+      if (t.name == options.tier) chosen = &t;
+    if (chosen == nullptr || !chosen->interval) {
+      Diagnostic e = err(0, (chosen == nullptr ? "no tier named \"" : "tier \"") + options.tier +
+                           (chosen == nullptr ? "\"" : "\" is a point tier, not an IntervalTier") +
+                           " in this TextGrid; its tiers: " + names);
+      e.in_request = true;
+      return e;
+    }
+  }
+  for (const RawTier& t : tiers) {
+    if (chosen == nullptr && t.interval && lower(t.name) == "phones") chosen = &t;
+  }
+  for (const RawTier& t : tiers) {
+    if (chosen == nullptr && t.interval && lower(t.name).find("phone") != std::string::npos) chosen = &t;
+  }
+  if (chosen == nullptr) {
+    return err(size_at, "no phone tier (an IntervalTier named \"phones\" or containing \"phone\"; or name it with "
+                        "tier= on the PHONEME); tiers: " + names);
+  }
+  out.tier_name = chosen->name;
+  // The words, for conversational signals: "words", else a tier containing "word".
+  const RawTier* words = nullptr;
+  for (const RawTier& t : tiers)
+    if (words == nullptr && &t != chosen && t.interval && lower(t.name) == "words") words = &t;
+  for (const RawTier& t : tiers)
+    if (words == nullptr && &t != chosen && t.interval && lower(t.name).find("word") != std::string::npos) words = &t;
+  if (words != nullptr)
+    for (const RawInterval& iv : words->intervals)
+      if (!iv.text.empty() && iv.xmax > iv.xmin) out.words.push_back({iv.xmin, iv.xmax, iv.text});
+
+  std::vector<PhoneKind> kinds;
+  auto push = [&](double a, double b, std::string phoneme, std::string ipa, const PhoneVisemes& v) {
+    // Consecutive pauses merge.
+    if (v.kind == PhoneKind::pause && !out.segments.empty() && kinds.back() == PhoneKind::pause) {
+      out.segments.back().end_s = b;
+      return;
+    }
+    Segment s;
+    s.start_s = a;
+    s.end_s = b;
+    s.phoneme = std::move(phoneme);
+    s.ipa = std::move(ipa);
+    s.viseme = v.kind == PhoneKind::pause ? Viseme::sil : v.first;
+    s.second_half = v.second;
+    s.reduced = v.reduced;
+    out.segments.push_back(std::move(s));
+    kinds.push_back(v.kind);
+  };
+  const PhoneVisemes pause{PhoneKind::pause, Viseme::sil, std::nullopt, false};
+  // ARPAbet tiers (MFA's english_us_arpa) write upper case and stress
+  // digits (AA1, B); IPA tiers (english_mfa, spanish_mfa, ...) neither.
+  const bool arpabet_tier = std::any_of(chosen->intervals.begin(), chosen->intervals.end(), [](const RawInterval& iv) {
+    const std::string l(trim(iv.text));
+    const bool upper = std::any_of(l.begin(), l.end(), [](char c) { return c >= 'A' && c <= 'Z'; });
+    return upper || (!l.empty() && l.back() >= '0' && l.back() <= '2');
+  });
+  constexpr double kEps = 1e-9;
+  double prev_end = chosen->intervals.empty() ? 0.0 : chosen->intervals.front().xmin;
+  for (const RawInterval& iv : chosen->intervals) {  // in order: checked as the tiers were read
+    if (iv.xmax - iv.xmin <= kEps) continue;  // empty interval
+    if (iv.xmin > prev_end + kEps) push(prev_end, iv.xmin, "_", "_", pause);  // a gap is silence
+    const std::string label(trim(iv.text));
+    if (label.empty()) {
+      push(iv.xmin, iv.xmax, "_", "_", pause);
+    } else {
+      const bool has_upper = std::any_of(label.begin(), label.end(),
+                                         [](char c) { return c >= 'A' && c <= 'Z'; });
+      // An IPA tier reads its labels as IPA first: lower-case "y", "ow",
+      // "r" are IPA (a rounded vowel, a diphthong, a trill) in MFA's IPA
+      // models, not ARPAbet's Y OW R. Pause labels are the same in both.
+      const ArpabetInfo* a = find_arpabet(label);
+      const bool pause_label = a != nullptr && (a->visemes.kind == PhoneKind::pause || lower(label) == "spn");
+      const PhoneVisemes ipa = has_upper ? PhoneVisemes{} : visemes_for_ipa(label);
+      if (a != nullptr && (arpabet_tier || pause_label || ipa.kind == PhoneKind::unknown)) {
+        const bool p = a->visemes.kind == PhoneKind::pause;
+        push(iv.xmin, iv.xmax, p ? "_" : std::string(a->mnemonic), p ? "_" : std::string(a->ipa), a->visemes);
+      } else {
+        const PhoneVisemes& v = ipa;
+        if (v.kind == PhoneKind::unknown) {
+          return err(iv.text_at, "unknown phone label \"" + label +
+                                     "\" (expected ARPAbet such as AA1 IY0, IPA such as tʃ aː d̪, or sil sp spn)");
+        }
+        push(iv.xmin, iv.xmax, v.kind == PhoneKind::pause ? "_" : "", label, v);
+      }
+    }
+    prev_end = iv.xmax;
+  }
+  resolve_neighbours(out.segments, kinds);
+  return out;
+}
+
+}  // namespace
+
+Expected<TextGridPhones> parse_textgrid(std::string_view text, const TextGridOptions& options) {
+  if (text.size() >= 2) {
+    const auto b0 = static_cast<unsigned char>(text[0]);
+    const auto b1 = static_cast<unsigned char>(text[1]);
+    if ((b0 == 0xFF && b1 == 0xFE) || (b0 == 0xFE && b1 == 0xFF)) {
+      const std::string utf8 = from_utf16(text, b0 == 0xFE);
+      return parse_utf8(utf8, options);
+    }
+  }
+  // ASCII as UTF-16 without a byte-order mark: a NUL beside each character.
+  if (text.size() >= 4 && (text[0] == '\0') != (text[1] == '\0') && (text[2] == '\0') != (text[3] == '\0')) {
+    return err(1, "this TextGrid is UTF-16 without a byte-order mark; save it as UTF-8, or as UTF-16 with a BOM "
+                  "(as Praat does)", 1);
+  }
+  if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
+      static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF) {
+    text.remove_prefix(3);
+  }
+  return parse_utf8(text, options);
+}
+
+Expected<TextGridPhones> read_textgrid(const std::string& path, const TextGridOptions& options) {
+  std::string text, why;
+  if (!detail::read_whole_file(path, text, why)) return err(0, path + ": " + why);
+  return parse_textgrid(text, options);
+}
+
+}  // namespace mien::speech

@@ -1,3 +1,0 @@
-# The tick loop (firmware/loop): pacing on a fake clock, feeding, the
-# run-to-end / rehearse / paced entry points.
-mien_add_test(mien_loop_tests PREFIX "loop." SOURCES pacing_test.cpp LIBS mien_firmware INCLUDES ../engine ../support)
