@@ -1,7 +1,9 @@
 # What every board runs, freestanding (no heap, no exceptions, no OS): the
-# paced tick loop, the cue format's decoder and, on bare metal, the player.
+# paced tick loop, the cue format's decoder, the device side of HID v1 and,
+# on bare metal, the player.
 add_subdirectory(loop)  # plan sources, feeder, run_paced, exit codes
 add_subdirectory(cue)   # the compiled cue: format and decoder
+add_subdirectory(hid_device)  # a HID servo controller's firmware core (the HID emulator is built on it)
 
 # engine + HAL interfaces + the loop: what a board's application links.
 add_library(mien_firmware INTERFACE)

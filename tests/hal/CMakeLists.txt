@@ -7,3 +7,12 @@ mien_add_test(mien_hal_tests PREFIX "hal."
   PROPERTIES TIMEOUT 120)
 
 # The libFuzzer target fuzz_hid_report (same body as hid_report_fuzz_test.cpp) is in tests/fuzz.
+
+# The serial, I²C and SPI backends: the Maestro and PCA9685 models written
+# from the makers' documents, the in-memory and pty serial fakes, the fake
+# I²C bus and spidev, and the real backends' verdicts on nodes that are not
+# their devices (no hardware here).
+mien_add_test(mien_hal_bus_tests PREFIX "hal."
+  SOURCES maestro_test.cpp pca9685_test.cpp spi_test.cpp
+  LIBS mien_hal_serial mien_hal_serial_fake mien_hal_i2c mien_hal_i2c_fake mien_hal_spi mien_hal_spi_fake
+       mien_hal_gpiod_fake mien_hal_file)

@@ -20,7 +20,7 @@ inline rig::BoardConfig small_head() {
   b.transport = rig::Transport::hid;
   b.tick_hz = 50;
   b.hid.vendor_id = 0x1209;
-  b.hid.product_id = 0x4d49;
+  b.hid.product_id = 0x0001;
   rig::Servo jaw;
   jaw.name = "jaw";
   jaw.channel = 0;
