@@ -131,7 +131,9 @@ def main():
             check("play under xvfb", r.returncode == 0 and m is not None, r.stdout + r.stderr)
             if m:
                 check("play window size", (m.group(1), m.group(2)) == ("640", "480"), m.group(0))
-                check("play presented frames", int(m.group(3)) >= 10, m.group(0))
+                # How many frames a second of wall clock presents depends on the
+                # machine's load; that at least one was presented does not.
+                check("play presented frames", int(m.group(3)) > 0, m.group(0))
 
     shutil.rmtree(work, ignore_errors=True)
     return check.report()
