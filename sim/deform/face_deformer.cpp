@@ -49,10 +49,18 @@ void FaceDeformer::add_linear(const LinearMuscle& m) {
     const double angular = math::cos(mu / omega * math::kPi / 2);
     const double radial =
         d < rs ? math::cos((1 - d / rs) * math::kPi / 2) : math::cos((d - rs) / (rf - rs) * math::kPi / 2);
-    double lip = 1;
+    // The skin over the eyeballs is the lids' (they slide over the globe):
+    // a muscle there would pull it off the globe, in front of a lid or
+    // behind the eyeball. Full effect from 1.5 eye radii out.
+    double free = 1;
+    for (const glm::vec3& c : mesh_.landmarks.eye_centre) {
+      const double r = glm::length(p - glm::dvec3(c)) / mesh_.landmarks.eye_radius;
+      free = std::fmin(free, math::smoothstep(1.1, 1.5, r));
+    }
+    double lip = free;
     const double side = mesh_.lip_side[v];
-    if (m.lips == LipFilter::upper && side < 0) lip = 1 + side;
-    if (m.lips == LipFilter::lower && side > 0) lip = 1 - side;
+    if (m.lips == LipFilter::upper && side < 0) lip *= 1 + side;
+    if (m.lips == LipFilter::lower && side > 0) lip *= 1 - side;
     const double amount = m.k * angular * radial * lip;
     if (amount <= 1e-6) continue;
     const glm::dvec3 towards = -to_p / d;  // towards V1

@@ -29,8 +29,31 @@ constexpr double kEyeX = 0.30, kEyeY = 0.115;
 constexpr double kEyeRadius = 0.122;
 constexpr double kMouthY = -0.52;
 constexpr double kMouthCornerX = 0.225;
-constexpr double kUpperLidRestDeg = 24.0;   // lid edges' elevation from the eye's forward axis
-constexpr double kLowerLidRestDeg = -30.0;
+// The lids (reference-data.md "The eye at rest"): the iris's edge is at 28°
+// from the eye's forward axis, so an upper margin at 19° in the middle of
+// the lid covers the top ~15 % of the iris (1.4 mm of 11.5) and a lower
+// margin at −27° meets its lower edge: no white above or below. The
+// margins meet at the corners (azimuth ±70°, elevation −3°), which with the
+// eyeball's curvature makes the almond of a 9.6 mm × 24 mm fissure.
+constexpr double kUpperLidRestDeg = 19.0;  // margin elevation in the lid's middle, degrees
+constexpr double kLowerLidRestDeg = -27.0;
+constexpr double kCanthusAzimuthDeg = 70.0, kCanthusElevationDeg = -3.0;
+// Radii as multiples of the eyeball's: the skin over the eye lies on the
+// globe at 1.02 (so the eyeball never pokes through it). A lid stands off
+// the eyeball at its margin (1.045 upper, 1.035 lower: in front of that
+// skin) and within 25° (upper) or 15° (lower) sinks to 1.012 or 1.008,
+// behind the skin: the rim by the margin is all of a lid that shows, and
+// where it slides under the skin it has the skin's colour and (on the same
+// globe) the skin's shading. The upper lid passes over the lower where they
+// meet.
+constexpr double kSkinOverEye = 1.02;
+constexpr double kUpperLidRadius = 1.045, kLowerLidRadius = 1.035;
+constexpr double kUpperLidTail = 1.012, kLowerLidTail = 1.008;
+// The skin over the opening between the lids is left out: an almond over
+// each eye from −36° to 46° elevation in the middle, meeting at ±72°
+// azimuth, a little beyond where the lids meet (±70°), so the lids always
+// cover its edge.
+constexpr double kOpeningAzimuthDeg = 72.0, kOpeningTopDeg = 46.0, kOpeningBottomDeg = -36.0;
 
 struct Vec {
   double x, y, z;
@@ -162,10 +185,76 @@ double front_relief(double x, double y) {
   return dz;
 }
 
+double skin_front_z(double x, double y) {
+  const ProfileAt pr = profile_at(y);
+  const double u = x / pr.half_width;
+  return pr.front * std::sqrt(1 - u * u) + front_relief(x, y);
+}
+
+// Eye centres sit 0.10 behind the unsculpted surface: the front of the
+// eyeball is then 2 mm in front of it, inside the socket, and the skin
+// folds from the brow ridge and the cheek over the globe.
+Vec eye_centre(int side) {
+  const double x = side == 0 ? kEyeX : -kEyeX;
+  const double base_z = skin_front_z(kEyeX, kEyeY) - front_relief(kEyeX, kEyeY);
+  return {x, kEyeY, base_z - 0.10};
+}
+
+// A point's direction from an eye centre: azimuth about the vertical and
+// elevation about the x axis, degrees (the inverse of eye_direction).
+struct EyeAngles {
+  double azimuth, elevation;
+  bool front;  // in front of the eye's centre
+};
+
+EyeAngles eye_angles(const Vec& c, double x, double y, double z) {
+  const double dx = x - c.x, dy = y - c.y, dz = z - c.z;
+  const double az = math::atan2(dx, std::sqrt(dy * dy + dz * dz)) * 180.0 / math::kPi;
+  const double el = math::atan2(dy, dz) * 180.0 / math::kPi;
+  return {az, el, dz > 0};
+}
+
+// Smooth maximum (a blend over about k where a and b cross).
+double smooth_max(double a, double b, double k) { return 0.5 * (a + b + std::sqrt((a - b) * (a - b) + k * k)); }
+
+// The skin's depth over the eyes: the sculpted surface, or the globe at
+// kSkinOverEye × the eye radius where that is further forward, blended so
+// the brow and the cheek fold smoothly onto the eyelids.
+double skin_over_eyes(double x, double y, double z) {
+  constexpr double kRadius = kSkinOverEye * kEyeRadius, kFold = 0.006;
+  for (int side = 0; side < 2; ++side) {
+    const Vec c = eye_centre(side);
+    const double r2 = (x - c.x) * (x - c.x) + (y - c.y) * (y - c.y);
+    // The socket behind the lids is pressed in further, so the globe (not
+    // the sculpted surface) is the skin over the whole opening of the lids.
+    z -= 0.12 * ellipse_bump(x, y, c.x, c.y, 1.5 * kRadius, 1.3 * kRadius);
+    if (r2 >= kRadius * kRadius) continue;
+    z = smooth_max(z, c.z + std::sqrt(kRadius * kRadius - r2), kFold);
+  }
+  return z;
+}
+
+// Whether a rest-pose skin point lies over the opening between the lids.
+bool over_eye_opening(const glm::vec3& p) {
+  for (int side = 0; side < 2; ++side) {
+    const Vec c = eye_centre(side);
+    const double dx = p.x - c.x, dy = p.y - c.y, dz = p.z - c.z;
+    if (dx * dx + dy * dy + dz * dz > 1.2 * 1.2 * kEyeRadius * kEyeRadius) continue;  // not on this globe
+    const EyeAngles a = eye_angles(c, p.x, p.y, p.z);
+    const double u = a.azimuth / kOpeningAzimuthDeg;
+    if (!a.front || u * u >= 1) continue;
+    const double shape = std::sqrt(1 - u * u);
+    if (a.elevation < kCanthusElevationDeg + (kOpeningTopDeg - kCanthusElevationDeg) * shape &&
+        a.elevation > kCanthusElevationDeg + (kOpeningBottomDeg - kCanthusElevationDeg) * shape)
+      return true;
+  }
+  return false;
+}
+
 // Skin colours.
 constexpr Vec kSkin{0.87, 0.67, 0.56};
 constexpr Vec kLip{0.70, 0.33, 0.34};
-constexpr Vec kBrow{0.24, 0.16, 0.11};
+constexpr Vec kBrow{0.15, 0.09, 0.06};  // dark enough to read at thumbnail size
 constexpr Vec kHair{0.22, 0.14, 0.09};
 constexpr Vec kCheekBlush{0.88, 0.58, 0.52};
 
@@ -194,9 +283,9 @@ Vec skin_albedo(double x, double y, double theta, bool front) {
     // Brows: arcs above the eyes, thick at the inner end.
     const double brow_y = 0.295 + 0.035 * (1 - ((ax - 0.29) / 0.2) * ((ax - 0.29) / 0.2));
     const double along = (ax - 0.29) / 0.21;
-    const double thick = 0.04 - 0.014 * math::clamp((ax - 0.12) / 0.36, 0.0, 1.0);
+    const double thick = 0.05 - 0.016 * math::clamp((ax - 0.12) / 0.36, 0.0, 1.0);
     const double across = (y - brow_y) / thick;
-    const double brow = math::clamp(2.2 * bump(along * along) * bump(across * across), 0.0, 1.0);
+    const double brow = math::clamp(3.0 * bump(along * along) * bump(across * across), 0.0, 1.0);
     c = mix(c, kBrow, brow);
   }
   const double hair = smoothstep(hairline(theta) - 0.05, hairline(theta) + 0.05, y);
@@ -266,6 +355,7 @@ void build_skin(Builder& b) {
       double z = (sc.cos >= 0 ? pr.front : pr.back) * sc.cos;
       const double front = smoothstep(0.15, 0.55, sc.cos);
       z += front * front_relief(x, y);
+      if (sc.cos > 0.3) z = skin_over_eyes(x, y, z);
       // Ears: flat lobes on the sides.
       const double ear = 0.09 * ellipse_bump(y, z, 0.05, -0.04, 0.17, 0.11) * smoothstep(0.6, 0.9, std::fabs(sc.sin));
       x += (x >= 0 ? ear : -ear);
@@ -293,7 +383,17 @@ void build_skin(Builder& b) {
         if (lower_lip[uj] != UINT32_MAX) a = lower_lip[uj];
         if (lower_lip[uk] != UINT32_MAX) d = lower_lip[uk];
       }
-      b.quad(a, bl, c, d);
+      const glm::vec3 centroid = 0.25f * (m.position[a] + m.position[bl] + m.position[c] + m.position[d]);
+      if (over_eye_opening(centroid)) continue;
+      // Split along mirrored diagonals on the two sides of the face, so the
+      // mesh (and where the lids and the skin over the eyes meet) is
+      // left-right symmetric.
+      if (j < kColumns / 2) {
+        b.triangle(a, bl, d);
+        b.triangle(bl, c, d);
+      } else {
+        b.quad(a, bl, c, d);
+      }
     }
   }
   b.orient_outward(first_index, [](const glm::vec3& c) {
@@ -312,8 +412,11 @@ void build_skin(Builder& b) {
     const double band = 0.12 * lateral;
     double w = smoothstep(-band, band, d);
     w *= 1 - smoothstep(0.42, 0.62, ax);
-    w *= smoothstep(0.0, 0.4, static_cast<double>(p.z));
-    w *= smoothstep(-1.25, -1.04, static_cast<double>(p.y));
+    // Under the chin the weight fades over the whole underside, from the
+    // chin's front to the throat, so a full opening stretches it evenly
+    // instead of folding a pouch below the chin.
+    w *= smoothstep(0.05, 0.62, static_cast<double>(p.z));
+    w *= smoothstep(-1.3, -0.98, static_cast<double>(p.y));
     m.jaw_weight[v] = static_cast<float>(w);
     m.head_weight[v] = static_cast<float>(smoothstep(-1.75, -1.05, static_cast<double>(p.y)));
     double side = 0;
@@ -373,29 +476,63 @@ void build_eyeball(Builder& b, const Vec& centre, Part part) {
   b.orient_outward(first_index, [c](const glm::vec3&) { return c; });
 }
 
+// A lid margin's elevation at an azimuth (degrees): the rest value in the
+// lid's middle, falling to the corner's elevation at ±kCanthusAzimuthDeg
+// (and staying there beyond, where the two lids overlap).
+double margin_elevation(double az_deg, bool upper) {
+  const double u = math::clamp(az_deg / kCanthusAzimuthDeg, -1.0, 1.0);
+  const double middle = upper ? kUpperLidRestDeg : kLowerLidRestDeg;
+  return kCanthusElevationDeg + (middle - kCanthusElevationDeg) * std::sqrt(1 - u * u);
+}
+
+Vec on_eye(const Vec& centre, double radius, double az_deg, double el_deg) {
+  const Vec d = eye_direction(az_deg, el_deg);
+  return {centre.x + radius * d.x, centre.y + radius * d.y, centre.z + radius * d.z};
+}
+
+constexpr int kLidAzimuths = 28;
+double lid_azimuth(int a) { return -84.0 + 168.0 * a / kLidAzimuths; }
+
+// A lid: a shell just outside the skin over the globe, from its margin
+// (tucked against the eyeball, where the lash line is) over the top (or
+// bottom) of the eye, where it slides under the skin of the brow or cheek.
+// Skin-coloured, so only the margin, the crease and the lashes show; the
+// upper lid's crease is a darker band 30–40° (8–10 mm) above its margin.
 void build_lid(Builder& b, const Vec& centre, Part part, bool upper) {
-  constexpr Vec kLidSkin{0.85, 0.62, 0.53};
-  constexpr Vec kLashLine{0.16, 0.10, 0.08};
-  constexpr double kLidRadius = kEyeRadius * 1.05;
-  constexpr int kAzimuths = 20, kBands = 14;
+  constexpr Vec kLidSkin = kSkin;
+  constexpr Vec kTarsus{0.86, 0.62, 0.54};  // the rim by the margin, a little pinker
+  constexpr Vec kCrease{0.60, 0.42, 0.36};
+  constexpr Vec kLashLine{0.10, 0.06, 0.05};
+  constexpr Vec kLowerRim{0.74, 0.50, 0.46};
+  constexpr int kBands = 28;
   FaceMesh& m = b.mesh();
   const std::size_t first_index = m.indices.size();
-  const double edge = upper ? kUpperLidRestDeg : kLowerLidRestDeg;
+  const double margin_radius = upper ? kUpperLidRadius : kLowerLidRadius;
+  const double tail_radius = upper ? kUpperLidTail : kLowerLidTail;
+  const double sink_end_deg = upper ? 25.0 : 15.0;
   const double away = upper ? 1.0 : -1.0;  // towards the lid's far side
   std::vector<std::uint32_t> prev, cur;
   for (int band = -1; band <= kBands; ++band) {
     cur.clear();
-    // band −1: the lid margin tucked against the eyeball, then the lid surface.
-    const double el = band < 0 ? edge - away * 0.5 : edge + away * 150.0 * band / kBands;
-    const double radius = band < 0 ? kEyeRadius * 1.003 : kLidRadius;
-    for (int a = 0; a <= kAzimuths; ++a) {
-      const double az = -82.0 + 164.0 * a / kAzimuths;
-      const Vec d = eye_direction(az, el);
-      const Vec p{centre.x + radius * d.x, centre.y + radius * d.y, centre.z + radius * d.z};
-      cur.push_back(b.vertex(p, band <= 0 ? kLashLine : kLidSkin, part));
+    for (int a = 0; a <= kLidAzimuths; ++a) {
+      const double az = lid_azimuth(a), edge = margin_elevation(az, upper);
+      // band −1: the margin against the eyeball; 0: the margin's front; then
+      // the lid, finely near the margin (the crease) and coarser beyond.
+      const double t = band < 0 ? 0.0 : static_cast<double>(band) / kBands;
+      const double el = band < 0 ? edge - away * 0.5 : edge + away * 150.0 * t * t * 0.6 + away * 60.0 * t;
+      const double above = std::fabs(el - edge);
+      Vec colour = kLidSkin;
+      if (band <= 0) colour = upper ? kLashLine : kLowerRim;
+      else {
+        colour = mix(kTarsus, kLidSkin, smoothstep(4.0, sink_end_deg, above));
+        if (upper) colour = mix(colour, kCrease, 0.6 * ellipse_bump(above, 0, 30.0, 0, 7.0, 1));
+      }
+      const double radius =
+          band < 0 ? 1.003 : margin_radius + (tail_radius - margin_radius) * smoothstep(3.0, sink_end_deg, above);
+      cur.push_back(b.vertex(on_eye(centre, radius * kEyeRadius, az, el), colour, part));
     }
     if (!prev.empty()) {
-      for (int a = 0; a < kAzimuths; ++a) {
+      for (int a = 0; a < kLidAzimuths; ++a) {
         const auto u = static_cast<std::size_t>(a), w = static_cast<std::size_t>(a + 1);
         b.quad(prev[u], cur[u], cur[w], prev[w]);
       }
@@ -404,6 +541,28 @@ void build_lid(Builder& b, const Vec& centre, Part part, bool upper) {
   }
   const glm::vec3 c = to_vec3(centre);
   b.orient_outward(first_index, [c](const glm::vec3&) { return c; });
+}
+
+// Upper lashes: a dark fringe from the margin, out and up, longest in the
+// middle (about 2 mm in projection); both windings, so both sides draw.
+void build_lashes(Builder& b, const Vec& centre, Part part) {
+  constexpr Vec kLash{0.06, 0.04, 0.035};
+  constexpr double kLength = 0.022;
+  const double root = kUpperLidRadius * kEyeRadius;
+  std::uint32_t prev_root = 0, prev_tip = 0;
+  for (int a = 0; a <= kLidAzimuths; ++a) {
+    const double az = lid_azimuth(a), edge = margin_elevation(az, true);
+    const double u = math::clamp(az / kCanthusAzimuthDeg, -1.0, 1.0);
+    const double length = kLength * (0.35 + 0.65 * (1 - u * u));
+    const std::uint32_t r = b.vertex(on_eye(centre, root, az, edge), kLash, part);
+    const std::uint32_t t = b.vertex(on_eye(centre, root + length, az, edge + 9.0), kLash, part);
+    if (a > 0) {
+      b.quad(prev_root, r, t, prev_tip);
+      b.quad(prev_root, prev_tip, t, r);
+    }
+    prev_root = r;
+    prev_tip = t;
+  }
 }
 
 // An ellipsoid (the mouth cavity) with outward-facing triangles.
@@ -460,29 +619,21 @@ void build_teeth(Builder& b, double front_z, double y_top, double y_bottom, Part
   b.orient_outward(first_index, [c](const glm::vec3& p) { return glm::vec3(c.x, p.y, c.z); });
 }
 
-double skin_front_z(double x, double y) {
-  const ProfileAt pr = profile_at(y);
-  const double u = x / pr.half_width;
-  return pr.front * std::sqrt(1 - u * u) + front_relief(x, y);
-}
-
 }  // namespace
 
 FaceMesh build_face_mesh() {
   FaceMesh m;
   Builder b(m);
   build_skin(b);
-  // Eye centres sit behind the unsculpted surface so the front of the
-  // eyeball shows through the socket.
-  const double base_eye_z = skin_front_z(kEyeX, kEyeY) - front_relief(kEyeX, kEyeY);
-  const double eye_z = base_eye_z - 0.10;
-  const Vec eye_l{kEyeX, kEyeY, eye_z}, eye_r{-kEyeX, kEyeY, eye_z};
+  const Vec eye_l = eye_centre(0), eye_r = eye_centre(1);
   build_eyeball(b, eye_l, Part::eye_l);
   build_eyeball(b, eye_r, Part::eye_r);
   build_lid(b, eye_l, Part::upper_lid_l, true);
   build_lid(b, eye_r, Part::upper_lid_r, true);
   build_lid(b, eye_l, Part::lower_lid_l, false);
   build_lid(b, eye_r, Part::lower_lid_r, false);
+  build_lashes(b, eye_l, Part::upper_lid_l);
+  build_lashes(b, eye_r, Part::upper_lid_r);
   const double lips_z = skin_front_z(0, kMouthY);
   build_cavity(b, {0, kMouthY - 0.03, lips_z - 0.36}, {0.27, 0.15, 0.22});
   build_teeth(b, lips_z - 0.075, kMouthY + 0.065, kMouthY - 0.004, Part::teeth_upper);

@@ -33,7 +33,7 @@ struct FaceLandmarks {
   float mouth_front_z = 0;   // z of the lips at the centre
   glm::vec3 nose_tip{};
   float chin_y = 0;
-  float upper_lid_rest_deg = 0;  // lid edges' elevation from the eye's forward axis at rest
+  float upper_lid_rest_deg = 0;  // lid margins' elevation from the eye's forward axis at rest, in the lids' middle (degrees)
   float lower_lid_rest_deg = 0;
 };
 
