@@ -26,10 +26,10 @@ std::string format_seconds(double seconds) {
   return text;
 }
 
-Image contact_sheet(const std::vector<ContactFrame>& frames, int columns) {
+Image labelled_sheet(const std::vector<LabelledFrame>& frames, int columns) {
   if (frames.empty() || columns <= 0) return Image(1, 1, {255, 255, 255});
   constexpr int kMargin = 8, kLabelScale = 2, kLabelGap = 4;
-  const int tw = frames.front().thumbnail.width, th = frames.front().thumbnail.height;
+  const int tw = frames.front().image.width, th = frames.front().image.height;
   const int count = static_cast<int>(frames.size());
   const int cols = count < columns ? count : columns;
   const int rows = (count + cols - 1) / cols;
@@ -38,12 +38,19 @@ Image contact_sheet(const std::vector<ContactFrame>& frames, int columns) {
   for (int i = 0; i < count; ++i) {
     const int x = kMargin + (i % cols) * (tw + kMargin);
     const int y = kMargin + (i / cols) * cell_h;
-    const ContactFrame& f = frames[static_cast<std::size_t>(i)];
-    blit(f.thumbnail, sheet, x, y);
-    const std::string label = format_seconds(f.time_s);
-    draw_text(sheet, x + (tw - text_width(label, kLabelScale)) / 2, y + th + kLabelGap, label, {20, 20, 20}, kLabelScale);
+    const LabelledFrame& f = frames[static_cast<std::size_t>(i)];
+    for (int py = 0; py < th && py < f.image.height; ++py)
+      for (int px = 0; px < tw && px < f.image.width; ++px) sheet.set(x + px, y + py, f.image.at(px, py));
+    draw_text(sheet, x + (tw - text_width(f.label, kLabelScale)) / 2, y + th + kLabelGap, f.label, {20, 20, 20}, kLabelScale);
   }
   return sheet;
+}
+
+Image contact_sheet(const std::vector<ContactFrame>& frames, int columns) {
+  std::vector<LabelledFrame> labelled;
+  labelled.reserve(frames.size());
+  for (const ContactFrame& f : frames) labelled.push_back({format_seconds(f.time_s), f.thumbnail});
+  return labelled_sheet(labelled, columns);
 }
 
 }  // namespace mien::sim

@@ -10,7 +10,13 @@ if(NOT MIEN_FULL_TESTS)
   return()
 endif()
 
-mien_add_test(mien_sim_tests PREFIX "sim." SOURCES render_test.cpp sim_sink_test.cpp plot_test.cpp LIBS mien_sim mien_hal_sim)
+mien_add_test(mien_sim_tests PREFIX "sim." SOURCES render_test.cpp sim_sink_test.cpp plot_test.cpp contact_sheet_test.cpp LIBS mien_sim mien_hal_sim)
+
+# The expression sheet (rest and the six emotion displays at their apex,
+# played through the front-end) and the tests of what each region shows.
+add_executable(mien_sim_expressions expression_sheet.cpp)
+target_link_libraries(mien_sim_expressions PRIVATE mien_warnings mien_test_fatal_hook mien_sim mien_hal_sim mien_frontend)
+mien_add_test(mien_sim_expression_tests PREFIX "sim." SOURCES expression_test.cpp LIBS mien_sim mien_hal_sim mien_frontend)
 
 add_test(NAME sim.cli_render_plot_play
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_sim_cli.py --mien $<TARGET_FILE:mien>

@@ -1,5 +1,6 @@
 // A contact sheet like the paper's Figure 7: frames in a grid, each
-// labelled with its time.
+// labelled with its time; or stills labelled with any text (an expression
+// sheet: "rest", "happiness", ...).
 #pragma once
 #include <cstddef>
 #include <string>
@@ -23,5 +24,15 @@ std::string format_seconds(double seconds);
 
 // The sheet: columns per row, white background, labels under each frame.
 Image contact_sheet(const std::vector<ContactFrame>& frames, int columns);
+
+struct LabelledFrame {
+  std::string label;  // the bitmap font's characters (bitmap_font.hpp)
+  Image image;
+};
+
+// Stills in a grid, columns per row, each with its label centred under it.
+// Every image takes the size of the first (larger ones are cropped, smaller
+// ones padded with white); no frames give a 1×1 white image.
+Image labelled_sheet(const std::vector<LabelledFrame>& frames, int columns);
 
 }  // namespace mien::sim

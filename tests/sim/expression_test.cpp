@@ -1,0 +1,137 @@
+// What each emotion display shows, region by region (Ekman & Friesen's
+// three areas, reference-data.md), measured on the face at the display's
+// apex (expressions.hpp: played through the front-end and the engine) at
+// 640×480: white above the iris from the rendered pixels; brows and mouth
+// corners from the posed mesh's vertices projected by the renderer's camera
+// (a vertex is where the skin is, whatever its shading). Screen y is down.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "expressions.hpp"
+#include "mien/sim/face_renderer.hpp"
+
+namespace mien::sim {
+namespace {
+
+constexpr int kWidth = 640, kHeight = 480;
+
+FaceRenderer& renderer() {
+  static FaceRenderer r(kWidth, kHeight);
+  return r;
+}
+
+// The front-most skin vertex within 0.03 head units of (x, y) at rest.
+std::uint32_t skin_vertex_near(float x, float y) {
+  const FaceMesh& m = renderer().mesh();
+  std::uint32_t best = 0;
+  float best_z = -1e9f;
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+    const glm::vec3 p = m.position[v];
+    if (m.part[v] != Part::skin || std::fabs(p.x - x) > 0.03f || std::fabs(p.y - y) > 0.03f) continue;
+    if (p.z > best_z) {
+      best_z = p.z;
+      best = static_cast<std::uint32_t>(v);
+    }
+  }
+  return best;
+}
+
+ScreenPoint projected(std::uint32_t v) { return renderer().rasterizer().project(renderer().posed().position[v]); }
+
+bool is_iris(Rgb p) { return p.b > p.r + 12 || (p.r + p.g + p.b < 200 && std::abs(p.r - p.g) < 12); }
+bool is_sclera(Rgb p) { return p.r > 140 && p.b * 100 > p.r * 85 && p.g * 100 > p.r * 85 && !is_iris(p); }
+
+// Sclera pixels directly above the iris, in the three columns through the
+// pupil's centre, summed over both eyes.
+int white_above_iris(const Image& img) {
+  int white = 0;
+  for (int eye = 0; eye < 2; ++eye) {
+    const glm::vec3 c = renderer().mesh().landmarks.eye_centre[eye];
+    const float r = renderer().mesh().landmarks.eye_radius;
+    const ScreenPoint centre = renderer().rasterizer().project(c + glm::vec3(0, 0, r));
+    const int cx = static_cast<int>(std::lround(centre.x)), cy = static_cast<int>(std::lround(centre.y));
+    for (int x = cx - 1; x <= cx + 1; ++x) {
+      int top = cy;  // the iris's topmost pixel in this column
+      while (top > cy - 40 && is_iris(img.at(x, top - 1))) --top;
+      for (int y = top - 1; y >= top - 8; --y) white += is_sclera(img.at(x, y));
+    }
+  }
+  return white;
+}
+
+struct Measures {
+  int white_above = 0;
+  double corner_y = 0;        // mean screen y of the mouth corners
+  double inner_brow_y = 0;    // mean screen y of the brows' inner ends
+  double outer_brow_y = 0;
+  double brow_gap = 0;        // screen x between the inner ends
+};
+
+Measures measure(const Params& params) {
+  const Image& img = renderer().render(params);
+  const FaceLandmarks& l = renderer().mesh().landmarks;
+  Measures m;
+  m.white_above = white_above_iris(img);
+  const float cx = l.mouth_corner_x;
+  m.corner_y = 0.5 * (projected(skin_vertex_near(cx, l.mouth_y)).y + projected(skin_vertex_near(-cx, l.mouth_y)).y);
+  const ScreenPoint inner_l = projected(skin_vertex_near(0.14f, 0.32f)), inner_r = projected(skin_vertex_near(-0.14f, 0.32f));
+  m.inner_brow_y = 0.5 * (inner_l.y + inner_r.y);
+  m.outer_brow_y = 0.5 * (projected(skin_vertex_near(0.42f, 0.32f)).y + projected(skin_vertex_near(-0.42f, 0.32f)).y);
+  m.brow_gap = inner_l.x - inner_r.x;
+  return m;
+}
+
+const std::map<std::string, Measures>& all() {
+  static const std::map<std::string, Measures> measures = [] {
+    std::map<std::string, Measures> out;
+    for (const auto& e : test::kExpressions) {
+      Params p{};
+      std::string error;
+      EXPECT_TRUE(test::expression_params(e, p, error)) << e.name << ": " << error;
+      out[e.name] = measure(p);
+    }
+    return out;
+  }();
+  return measures;
+}
+
+// Measured: surprise 18 px, fear 12 px of white; every other state 0.
+TEST(SimExpression, WhiteAboveTheIrisOnlyInSurpriseAndFear) {
+  for (const auto& [name, m] : all()) {
+    if (name == "surprise" || name == "fear")
+      EXPECT_GE(m.white_above, 6) << name << ": the raised upper lid shows white above the iris (px)";
+    else
+      EXPECT_LE(m.white_above, 1) << name << ": the upper lid covers the top of the iris (px of white)";
+  }
+}
+
+TEST(SimExpression, HappinessRaisesAndSadnessLowersTheMouthCorners) {
+  const double rest = all().at("rest").corner_y;
+  // Measured: happiness 9 px up, sadness 3.6 px down.
+  EXPECT_LT(all().at("happiness").corner_y, rest - 4.0) << "rest " << rest;
+  EXPECT_GT(all().at("sadness").corner_y, rest + 2.0) << "rest " << rest;
+}
+
+TEST(SimExpression, SadnessAndFearRaiseTheInnerBrows) {
+  const Measures& rest = all().at("rest");
+  // Measured: sadness 4.8 px, fear 5.6 px up; sadness's outer ends stay.
+  for (const char* name : {"sadness", "fear"}) {
+    EXPECT_LT(all().at(name).inner_brow_y, rest.inner_brow_y - 3.0) << name;
+  }
+  // Sadness's oblique line: the inner ends rise more than the outer.
+  const Measures& sad = all().at("sadness");
+  EXPECT_GT((rest.inner_brow_y - sad.inner_brow_y) - (rest.outer_brow_y - sad.outer_brow_y), 2.0);
+}
+
+TEST(SimExpression, AngerDrawsTheBrowsTogether) {
+  // Measured: the gap 27 px narrower, the inner ends 3 px lower.
+  const double rest = all().at("rest").brow_gap, anger = all().at("anger").brow_gap;
+  EXPECT_LT(anger, rest - 4.0) << "gap between the inner brows, px: rest " << rest << ", anger " << anger;
+  EXPECT_GT(all().at("anger").inner_brow_y, all().at("rest").inner_brow_y + 1.5) << "and lowers them";
+}
+
+}  // namespace
+}  // namespace mien::sim
