@@ -4,6 +4,7 @@
 // eyeballs, eyelids, a mouth cavity and teeth as separate parts. Everything
 // is computed in double with + − × ÷ sqrt and portable_math, so the mesh is
 // the same bits on every machine.
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -39,21 +40,22 @@ constexpr double kUpperLidRestDeg = 19.0;  // margin elevation in the lid's midd
 constexpr double kLowerLidRestDeg = -27.0;
 constexpr double kCanthusAzimuthDeg = 70.0, kCanthusElevationDeg = -3.0;
 // Radii as multiples of the eyeball's: the skin over the eye lies on the
-// globe at 1.02 (so the eyeball never pokes through it). A lid stands off
-// the eyeball at its margin (1.045 upper, 1.035 lower: in front of that
-// skin) and within 25° (upper) or 15° (lower) sinks to 1.012 or 1.008,
-// behind the skin: the rim by the margin is all of a lid that shows, and
-// where it slides under the skin it has the skin's colour and (on the same
-// globe) the skin's shading. The upper lid passes over the lower where they
-// meet.
-constexpr double kSkinOverEye = 1.02;
-constexpr double kUpperLidRadius = 1.045, kLowerLidRadius = 1.035;
+// globe at 1.04 (so the eyeball never pokes through it, and the skin's
+// flat triangles, which cut up to 0.02 inside the sphere where it is
+// oblique to the grid, stay outside the lids). A lid stands off the eyeball
+// at its margin (1.065 upper, 1.055 lower: in front of that skin) and
+// within 25° (upper) or 15° (lower) sinks to 1.012 or 1.008, behind the
+// skin: the rim by the margin is all of a lid that shows, and where it
+// slides under the skin it has the skin's colour and (on the same globe)
+// the skin's shading. The upper lid passes over the lower where they meet.
+constexpr double kSkinOverEye = 1.04;
+constexpr double kUpperLidRadius = 1.065, kLowerLidRadius = 1.055;
 constexpr double kUpperLidTail = 1.012, kLowerLidTail = 1.008;
 // The skin over the opening between the lids is left out: an almond over
-// each eye from −36° to 46° elevation in the middle, meeting at ±72°
+// each eye from −34° to 40° elevation in the middle, meeting at ±72°
 // azimuth, a little beyond where the lids meet (±70°), so the lids always
 // cover its edge.
-constexpr double kOpeningAzimuthDeg = 72.0, kOpeningTopDeg = 46.0, kOpeningBottomDeg = -36.0;
+constexpr double kOpeningAzimuthDeg = 72.0, kOpeningTopDeg = 40.0, kOpeningBottomDeg = -34.0;
 
 struct Vec {
   double x, y, z;
@@ -234,6 +236,10 @@ double skin_over_eyes(double x, double y, double z) {
   return z;
 }
 
+double opening_top(double az_deg);
+double opening_bottom(double az_deg);
+Vec eye_direction(double az_deg, double el_deg);
+
 // Whether a rest-pose skin point lies over the opening between the lids.
 bool over_eye_opening(const glm::vec3& p) {
   for (int side = 0; side < 2; ++side) {
@@ -241,14 +247,35 @@ bool over_eye_opening(const glm::vec3& p) {
     const double dx = p.x - c.x, dy = p.y - c.y, dz = p.z - c.z;
     if (dx * dx + dy * dy + dz * dz > 1.2 * 1.2 * kEyeRadius * kEyeRadius) continue;  // not on this globe
     const EyeAngles a = eye_angles(c, p.x, p.y, p.z);
-    const double u = a.azimuth / kOpeningAzimuthDeg;
-    if (!a.front || u * u >= 1) continue;
-    const double shape = std::sqrt(1 - u * u);
-    if (a.elevation < kCanthusElevationDeg + (kOpeningTopDeg - kCanthusElevationDeg) * shape &&
-        a.elevation > kCanthusElevationDeg + (kOpeningBottomDeg - kCanthusElevationDeg) * shape)
+    if (a.front && std::fabs(a.azimuth) < kOpeningAzimuthDeg && a.elevation < opening_top(a.azimuth) &&
+        a.elevation > opening_bottom(a.azimuth))
       return true;
   }
   return false;
+}
+
+// The opening's edge: elevation bounds at an azimuth (degrees).
+double opening_top(double az_deg) {
+  const double u = az_deg / kOpeningAzimuthDeg;
+  return kCanthusElevationDeg + (kOpeningTopDeg - kCanthusElevationDeg) * std::sqrt(std::fmax(0.0, 1 - u * u));
+}
+double opening_bottom(double az_deg) {
+  const double u = az_deg / kOpeningAzimuthDeg;
+  return kCanthusElevationDeg + (kOpeningBottomDeg - kCanthusElevationDeg) * std::sqrt(std::fmax(0.0, 1 - u * u));
+}
+
+// A skin point by an eye's opening moved onto the nearer edge of its almond,
+// on the skin over the globe (vertically, or to the corner beyond it).
+glm::vec3 onto_opening_edge(const glm::vec3& p) {
+  const int side = p.x >= 0 ? 0 : 1;
+  const Vec c = eye_centre(side);
+  const EyeAngles a = eye_angles(c, p.x, p.y, p.z);
+  const double limit = 0.98 * kOpeningAzimuthDeg;
+  const double az = math::clamp(a.azimuth, -limit, limit);
+  const double el = a.elevation > kCanthusElevationDeg ? opening_top(az) : opening_bottom(az);
+  const Vec d = eye_direction(az, el);
+  const double r = kSkinOverEye * kEyeRadius;
+  return to_vec3({c.x + r * d.x, c.y + r * d.y, c.z + r * d.z});
 }
 
 // Skin colours.
@@ -373,29 +400,45 @@ void build_skin(Builder& b) {
       }
     }
   }
-  // Quads; the one row below the mouth line takes the lower copies.
-  for (std::size_t r = 0; r + 1 < rows.size(); ++r) {
+  // Quads; the one row below the mouth line takes the lower copies. Those
+  // over an eye's opening are left out, and the vertices on the edge of
+  // what is left move onto the opening's almond (a smooth edge, not the
+  // grid's steps, where a closed lid meets the skin).
+  const auto corners = [&](std::size_t r, int j) {
+    const auto uj = static_cast<std::size_t>(j), uk = static_cast<std::size_t>((j + 1) % kColumns);
+    std::array<std::uint32_t, 4> q{grid[r * kColumns + uj], grid[(r + 1) * kColumns + uj],
+                                   grid[(r + 1) * kColumns + uk], grid[r * kColumns + uk]};
+    if (r == mouth_row) {
+      if (lower_lip[uj] != UINT32_MAX) q[0] = lower_lip[uj];
+      if (lower_lip[uk] != UINT32_MAX) q[3] = lower_lip[uk];
+    }
+    return q;
+  };
+  std::vector<bool> open(rows.size() * kColumns, false), in_open(m.position.size(), false),
+      in_kept(m.position.size(), false);
+  for (std::size_t r = 0; r + 1 < rows.size(); ++r)
     for (int j = 0; j < kColumns; ++j) {
-      const auto uj = static_cast<std::size_t>(j), uk = static_cast<std::size_t>((j + 1) % kColumns);
-      std::uint32_t a = grid[r * kColumns + uj], d = grid[r * kColumns + uk];
-      const std::uint32_t bl = grid[(r + 1) * kColumns + uj], c = grid[(r + 1) * kColumns + uk];
-      if (r == mouth_row) {
-        if (lower_lip[uj] != UINT32_MAX) a = lower_lip[uj];
-        if (lower_lip[uk] != UINT32_MAX) d = lower_lip[uk];
-      }
-      const glm::vec3 centroid = 0.25f * (m.position[a] + m.position[bl] + m.position[c] + m.position[d]);
-      if (over_eye_opening(centroid)) continue;
+      const auto q = corners(r, j);
+      const glm::vec3 centroid = 0.25f * (m.position[q[0]] + m.position[q[1]] + m.position[q[2]] + m.position[q[3]]);
+      open[r * kColumns + static_cast<std::size_t>(j)] = over_eye_opening(centroid);
+      for (const auto v : q) (over_eye_opening(centroid) ? in_open : in_kept)[v] = true;
+    }
+  for (std::size_t v = 0; v < m.position.size(); ++v)
+    if (in_open[v] && in_kept[v]) m.position[v] = onto_opening_edge(m.position[v]);
+  for (std::size_t r = 0; r + 1 < rows.size(); ++r)
+    for (int j = 0; j < kColumns; ++j) {
+      if (open[r * kColumns + static_cast<std::size_t>(j)]) continue;
+      const auto q = corners(r, j);
       // Split along mirrored diagonals on the two sides of the face, so the
       // mesh (and where the lids and the skin over the eyes meet) is
       // left-right symmetric.
       if (j < kColumns / 2) {
-        b.triangle(a, bl, d);
-        b.triangle(bl, c, d);
+        b.triangle(q[0], q[1], q[3]);
+        b.triangle(q[1], q[2], q[3]);
       } else {
-        b.quad(a, bl, c, d);
+        b.quad(q[0], q[1], q[2], q[3]);
       }
     }
-  }
   b.orient_outward(first_index, [](const glm::vec3& c) {
     return glm::vec3(0.0f, glm::clamp(c.y, -1.9f, 0.7f), c.y < -1.0f ? -0.03f : 0.0f);
   });
