@@ -26,6 +26,7 @@ std::size_t part_index(Part p) { return static_cast<std::size_t>(p); }
 FaceDeformer::FaceDeformer(const FaceMesh& mesh, const MuscleSet& muscles) : mesh_(mesh), muscles_(muscles) {
   for (const auto& m : muscles_.linear) add_linear(m);
   for (const auto& s : muscles_.sphincters) add_sphincter(s);
+  for (const auto& c : muscles_.creases) add_crease(c);
   for (std::size_t v = 0; v < mesh_.vertex_count(); ++v) {
     const auto uv = static_cast<std::uint32_t>(v);
     if (mesh_.jaw_weight[v] > 0) jaw_vertices_.push_back(uv);
@@ -80,6 +81,35 @@ void FaceDeformer::add_sphincter(const Sphincter& s) {
     const glm::dvec3 d(-s.squeeze_x * f * x, -s.squeeze_y * f * y, s.push_z * f);
     influences_[s.param].push_back({static_cast<std::uint32_t>(v), glm::vec3(d)});
   }
+}
+
+void FaceDeformer::add_crease(const Crease& c) {
+  const glm::dvec2 axis = c.to - c.from;
+  const double length2 = glm::dot(axis, axis);
+  for (std::size_t v = 0; v < mesh_.vertex_count(); ++v) {
+    if (mesh_.part[v] != Part::skin || mesh_.position[v].z < 0.3f) continue;  // the face's front only
+    const glm::dvec2 p(mesh_.position[v].x, mesh_.position[v].y);
+    const double t = length2 > 0 ? math::clamp(glm::dot(p - c.from, axis) / length2, 0.0, 1.0) : 0.0;
+    const glm::dvec2 off = p - (c.from + axis * t);
+    // Across: a soft line of half-width `width`; along: fading over each
+    // outer quarter, so a line ends in the skin rather than stopping.
+    const double across = math::bump(glm::dot(off, off) / (c.width * c.width));
+    const double along = math::smoothstep(0.0, 0.25, t) * math::smoothstep(1.0, 0.75, t);
+    const double depth = c.depth * across * along;
+    if (depth > 1e-3) creases_[c.param].push_back({static_cast<std::uint32_t>(v), static_cast<float>(depth)});
+  }
+}
+
+void FaceDeformer::apply_creases(const Params& params, DeformedFace& out) const {
+  out.shade.assign(mesh_.vertex_count(), 1.0f);
+  for (std::size_t p = 0; p < kMuscleParamCount; ++p) {
+    const float c = params[p];
+    if (c == 0.0f) continue;
+    for (const Darkening& d : creases_[p]) out.shade[d.vertex] -= c * d.depth;
+  }
+  // Lines that cross (frown lines over a forehead line) darken no further
+  // than the deepest crease.
+  for (float& s : out.shade) s = s < 0.35f ? 0.35f : s;
 }
 
 void FaceDeformer::deform(const Params& params, DeformedFace& out) const {
@@ -153,6 +183,7 @@ void FaceDeformer::deform(const Params& params, DeformedFace& out) const {
     for (std::size_t v = 0; v < pos.size(); ++v) pos[v] = blend_rotate(pos[v], head, pivot, mesh_.head_weight[v]);
   }
   compute_normals(out);
+  apply_creases(params, out);
 }
 
 void FaceDeformer::compute_normals(DeformedFace& out) const {

@@ -88,7 +88,8 @@ class Fields {
       int arity;
     } kKeys[] = {{"attach", 3}, {"insert", 3}, {"omega", 1}, {"rs", 1},     {"rf", 1},     {"k", 1},
                  {"lips", 1},   {"centre", 3}, {"radii", 2}, {"squeeze", 2}, {"push", 1},  {"pivot", 3},
-                 {"angle", 1},  {"upper", 1},  {"lower", 1}, {"axis", 1}};
+                 {"angle", 1},  {"upper", 1},  {"lower", 1}, {"axis", 1},  {"from", 2},   {"to", 2},
+                 {"width", 1},  {"depth", 1}};
     for (const auto& k : kKeys)
       if (key == k.key) return k.arity;
     return 0;
@@ -112,6 +113,25 @@ bool parse_axis(const std::string& word, Axis& out) {
 }
 
 glm::dvec3 mirrored(glm::dvec3 v) { return {-v.x, v.y, v.z}; }
+
+bool parse_crease(const Fields& f, std::size_t param, int side, MuscleSet& out, std::string& error) {
+  Crease c;
+  c.param = param;
+  if (!f.number("from", 0, c.from.x, error) || !f.number("from", 1, c.from.y, error) ||
+      !f.number("to", 0, c.to.x, error) || !f.number("to", 1, c.to.y, error) || !f.number("width", 0, c.width, error) ||
+      !f.number("depth", 0, c.depth, error))
+    return false;
+  if (!(c.width > 0 && c.depth > 0 && c.depth < 1)) {
+    error = "needs width > 0 and 0 < depth < 1";
+    return false;
+  }
+  if (side == 1) {
+    c.from.x = -c.from.x;
+    c.to.x = -c.to.x;
+  }
+  out.creases.push_back(c);
+  return true;
+}
 
 // One line after its kind and name; appends to out.
 bool parse_entry(const std::string& kind, const std::string& base, bool pair, const Fields& f, MuscleSet& out,
@@ -175,6 +195,8 @@ bool parse_entry(const std::string& kind, const std::string& base, bool pair, co
       }
       if (!f.number("upper", 0, e.upper_deg, error) || !f.number("lower", 0, e.lower_deg, error)) return false;
       out.eyelids.push_back(e);
+    } else if (kind == "crease") {
+      if (!parse_crease(f, param, side, out, error)) return false;
     } else if (kind == "gaze" || kind == "head") {
       Axis axis{};
       if (!parse_axis(f.word("axis"), axis)) {
@@ -191,7 +213,7 @@ bool parse_entry(const std::string& kind, const std::string& base, bool pair, co
         out.head.push_back(h);
       }
     } else {
-      error = "unknown kind '" + kind + "' (linear, sphincter, jaw, eyelid, gaze, head)";
+      error = "unknown kind '" + kind + "' (linear, sphincter, jaw, eyelid, crease, gaze, head)";
       return false;
     }
   }

@@ -76,7 +76,8 @@ void Rasterizer::shade(const FaceMesh& mesh, const DeformedFace& face) {
     if (part == Part::eye_l || part == Part::eye_r) spec = pow16(spec);  // wet: a small, sharp catchlight
     spec *= shininess(part);
     const float diffuse = lighting_.ambient + lighting_.key_strength * key + lighting_.fill_strength * fill;
-    const glm::vec3 c = mesh.albedo[v] * diffuse + glm::vec3(spec);
+    const float shade = face.shade.empty() ? 1.0f : face.shade[v];  // a crease takes light, shine too
+    const glm::vec3 c = mesh.albedo[v] * (diffuse * shade) + glm::vec3(spec * shade);
     ScreenVertex& s = screen_[v];
     const ScreenPoint sp = project(p);
     s.visible = sp.depth > 0.1f;

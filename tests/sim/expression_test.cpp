@@ -68,7 +68,21 @@ struct Measures {
   double inner_brow_y = 0;    // mean screen y of the brows' inner ends
   double outer_brow_y = 0;
   double brow_gap = 0;        // screen x between the inner ends
+  float forehead_shade = 1;   // least light left by creases on the forehead (1: no lines)
+  float glabella_shade = 1;   // between the brows
 };
+
+// The least crease shade over skin vertices in a rest-pose box (head units).
+float least_shade(float x0, float y0, float x1, float y1) {
+  const FaceMesh& m = renderer().mesh();
+  float least = 1;
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+    const glm::vec3 p = m.position[v];
+    if (m.part[v] == Part::skin && p.z > 0.3f && p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1)
+      least = std::fmin(least, renderer().posed().shade[v]);
+  }
+  return least;
+}
 
 Measures measure(const Params& params) {
   const Image& img = renderer().render(params);
@@ -81,6 +95,8 @@ Measures measure(const Params& params) {
   m.inner_brow_y = 0.5 * (inner_l.y + inner_r.y);
   m.outer_brow_y = 0.5 * (projected(skin_vertex_near(0.42f, 0.32f)).y + projected(skin_vertex_near(-0.42f, 0.32f)).y);
   m.brow_gap = inner_l.x - inner_r.x;
+  m.forehead_shade = least_shade(-0.3f, 0.42f, 0.3f, 0.66f);
+  m.glabella_shade = least_shade(-0.08f, 0.24f, 0.08f, 0.44f);
   return m;
 }
 
@@ -131,6 +147,17 @@ TEST(SimExpression, AngerDrawsTheBrowsTogether) {
   const double rest = all().at("rest").brow_gap, anger = all().at("anger").brow_gap;
   EXPECT_LT(anger, rest - 4.0) << "gap between the inner brows, px: rest " << rest << ", anger " << anger;
   EXPECT_GT(all().at("anger").inner_brow_y, all().at("rest").inner_brow_y + 1.5) << "and lowers them";
+}
+
+// Forehead lines when the brows are raised (surprise, fear, sadness's inner
+// brows), frown lines between them in anger; none at rest.
+TEST(SimExpression, CreasesShowWhereTheMusclesFold) {
+  for (const char* name : {"surprise", "fear", "sadness"})
+    EXPECT_LT(all().at(name).forehead_shade, 0.85f) << name << ": forehead lines";
+  EXPECT_LT(all().at("anger").glabella_shade, 0.7f) << "vertical lines between the brows";
+  EXPECT_EQ(all().at("rest").forehead_shade, 1.0f);
+  EXPECT_EQ(all().at("rest").glabella_shade, 1.0f);
+  EXPECT_EQ(all().at("happiness").glabella_shade, 1.0f);
 }
 
 }  // namespace

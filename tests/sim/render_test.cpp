@@ -132,6 +132,10 @@ TEST(SimMuscles, ErrorsNameTheLine) {
   EXPECT_NE(error.find("m.txt:1: error:"), std::string::npos) << error;
   EXPECT_FALSE(parse_muscles("linear masseter attach 0 0 0 insert 0 1 0 omega 30 rs 0.9 rf 0.5 k 1\n", "m.txt", set, error));
   EXPECT_NE(error.find("rs < rf"), std::string::npos) << error;
+  EXPECT_FALSE(parse_muscles("\n\ncrease corrugator_supercilii pair from 0 0 to 1 1 width 0.02 depth 1.5\n", "m.txt", set,
+                             error));
+  EXPECT_EQ(error.rfind("m.txt:3: error:", 0), 0u) << error;
+  EXPECT_NE(error.find("depth < 1"), std::string::npos) << error;
 }
 
 TEST(SimRender, EveryParameterChangesTheFace) {

@@ -21,6 +21,7 @@ using Params = std::array<float, kParamCount>;
 struct DeformedFace {
   std::vector<glm::vec3> position;
   std::vector<glm::vec3> normal;  // unit vertex normals (area-weighted face normals)
+  std::vector<float> shade;       // light left by the creases, in [0.35, 1] (1: none)
 };
 
 class FaceDeformer {
@@ -45,11 +46,18 @@ class FaceDeformer {
 
   void add_linear(const LinearMuscle& m);
   void add_sphincter(const Sphincter& s);
+  void add_crease(const Crease& c);
+  void apply_creases(const Params& params, DeformedFace& out) const;
   void compute_normals(DeformedFace& out) const;
 
   const FaceMesh& mesh_;
   MuscleSet muscles_;
   std::array<std::vector<Influence>, kParamCount> influences_;
+  struct Darkening {
+    std::uint32_t vertex;
+    float depth;  // at contraction 1
+  };
+  std::array<std::vector<Darkening>, kParamCount> creases_;
   std::vector<std::uint32_t> jaw_vertices_;
   std::array<RigidPart, kPartCount> parts_;
 };

@@ -44,6 +44,17 @@ struct EyelidMuscle {
   double lower_deg = 0;    // lower lid edge moves up
 };
 
+// A line the skin folds into when a muscle contracts (forehead lines, the
+// frown lines between the brows, crow's feet, the nose's wrinkles, the
+// nasolabial fold): shading only, drawn on the skin vertices near a segment
+// in the face's front view, which carry it as they move.
+struct Crease {
+  std::size_t param = 0;
+  glm::dvec2 from{}, to{};  // the segment's ends (x, y), head units, rest pose
+  double width = 0;         // half-width of the line, head units
+  double depth = 0;         // fraction of the light taken at contraction 1 on the line
+};
+
 enum class Axis { yaw, pitch, roll };
 
 struct GazeRotation {
@@ -64,6 +75,7 @@ struct MuscleSet {
   std::vector<Sphincter> sphincters;
   std::vector<JawRotation> jaws;
   std::vector<EyelidMuscle> eyelids;
+  std::vector<Crease> creases;
   std::vector<GazeRotation> gaze;
   std::vector<HeadRotation> head;
 };
