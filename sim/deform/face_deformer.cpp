@@ -113,6 +113,12 @@ void FaceDeformer::apply_creases(const Params& params, DeformedFace& out) const 
 }
 
 void FaceDeformer::deform(const Params& params, DeformedFace& out) const {
+  pose(params, out);
+  compute_normals(out);
+}
+
+void FaceDeformer::pose(const Params& params, DeformedFace& out) const {
+  out.normal.clear();
   out.position = mesh_.position;
   std::vector<glm::vec3>& pos = out.position;
 
@@ -182,7 +188,6 @@ void FaceDeformer::deform(const Params& params, DeformedFace& out) const {
   if (turned) {
     for (std::size_t v = 0; v < pos.size(); ++v) pos[v] = blend_rotate(pos[v], head, pivot, mesh_.head_weight[v]);
   }
-  compute_normals(out);
   apply_creases(params, out);
 }
 

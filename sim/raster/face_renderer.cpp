@@ -8,7 +8,7 @@ FaceRenderer::FaceRenderer(int width, int height, Lighting lighting)
     : mesh_(build_face_mesh()), deformer_(mesh_, default_muscles()), raster_(width, height, Camera{}, lighting) {}
 
 const Image& FaceRenderer::render(const Params& params) {
-  deformer_.deform(params, posed_);
+  deformer_.pose(params, posed_);  // the rasterizer computes the normals it needs
   raster_.render(mesh_, posed_, image_);
   return image_;
 }

@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
     const double t1 = thread_seconds();
     wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() / frames);
     if (!render_only)
-      for (const auto& p : sweep) face.deformer().deform(p, posed);
+      for (const auto& p : sweep) face.deformer().pose(p, posed);  // what render() poses with
     const double t2 = thread_seconds();
     full.push_back((t1 - t0) / frames);
     deform_only.push_back((t2 - t1) / frames);

@@ -30,6 +30,9 @@ class FaceDeformer {
 
   // Poses the face; out is resized on first use and reused after.
   void deform(const Params& params, DeformedFace& out) const;
+  // The same without the normals (out.normal left empty): the rasterizer
+  // computes those of the vertices it draws, about half of them.
+  void pose(const Params& params, DeformedFace& out) const;
 
   const FaceMesh& mesh() const { return mesh_; }
   // Skin vertices a parameter's muscles move (for tests and docs).

@@ -47,6 +47,9 @@ class Rasterizer {
   Rasterizer(int width, int height, Camera camera = {}, Lighting lighting = {});
 
   // Renders the posed face into out (resized to the rasterizer's size).
+  // Uses face.normal when it holds one per vertex; otherwise (a face posed
+  // by FaceDeformer::pose) computes the normals of the vertices it draws,
+  // the same values deform() would give.
   void render(const FaceMesh& mesh, const DeformedFace& face, Image& out);
 
   ScreenPoint project(const glm::vec3& p) const;
@@ -60,8 +63,12 @@ class Rasterizer {
     float r, g, b;    // shaded colour in [0, 255]
     bool visible;     // in front of the camera
   };
-  void shade(const FaceMesh& mesh, const DeformedFace& face);
-  void draw_triangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, Image& out);
+  void project_all(const DeformedFace& face);
+  void collect_front_faces(const FaceMesh& mesh);
+  void normals_of_drawn(const FaceMesh& mesh, const DeformedFace& face);
+  void light(const FaceMesh& mesh, const DeformedFace& face, const std::vector<glm::vec3>& normals);
+  bool faces_camera(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) const;
+  void draw_triangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, long long area, Image& out);
 
   int width_, height_;
   Camera camera_;
@@ -70,6 +77,11 @@ class Rasterizer {
   std::vector<float> depth_buffer_;  // 1/depth, 0 = empty (larger is nearer)
   std::vector<std::uint8_t> background_;
   std::vector<ScreenVertex> screen_;
+  // Per frame: the triangles (first index) that face the camera on screen,
+  // which vertices they use, and those vertices' normals when computed here.
+  std::vector<std::uint32_t> drawn_;
+  std::vector<std::uint8_t> used_;
+  std::vector<glm::vec3> normals_;
 };
 
 }  // namespace mien::sim
