@@ -547,7 +547,7 @@ void build_lid(Builder& b, const Vec& centre, Part part, bool upper) {
   constexpr Vec kCrease{0.60, 0.42, 0.36};
   constexpr Vec kLashLine{0.10, 0.06, 0.05};
   constexpr Vec kLowerRim{0.74, 0.50, 0.46};
-  constexpr int kBands = 28;
+  constexpr int kBands = 16;
   FaceMesh& m = b.mesh();
   const std::size_t first_index = m.indices.size();
   const double margin_radius = upper ? kUpperLidRadius : kLowerLidRadius;
