@@ -26,6 +26,7 @@ std::size_t part_index(Part p) { return static_cast<std::size_t>(p); }
 FaceDeformer::FaceDeformer(const FaceMesh& mesh, const MuscleSet& muscles) : mesh_(mesh), muscles_(muscles) {
   for (const auto& m : muscles_.linear) add_linear(m);
   for (const auto& s : muscles_.sphincters) add_sphincter(s);
+  for (const auto& c : muscles_.creases) add_crease(c);
   for (std::size_t v = 0; v < mesh_.vertex_count(); ++v) {
     const auto uv = static_cast<std::uint32_t>(v);
     if (mesh_.jaw_weight[v] > 0) jaw_vertices_.push_back(uv);
@@ -49,10 +50,18 @@ void FaceDeformer::add_linear(const LinearMuscle& m) {
     const double angular = math::cos(mu / omega * math::kPi / 2);
     const double radial =
         d < rs ? math::cos((1 - d / rs) * math::kPi / 2) : math::cos((d - rs) / (rf - rs) * math::kPi / 2);
-    double lip = 1;
+    // The skin over the eyeballs is the lids' (they slide over the globe):
+    // a muscle there would pull it off the globe, in front of a lid or
+    // behind the eyeball. Full effect from 1.5 eye radii out.
+    double free = 1;
+    for (const glm::vec3& c : mesh_.landmarks.eye_centre) {
+      const double r = glm::length(p - glm::dvec3(c)) / mesh_.landmarks.eye_radius;
+      free = std::fmin(free, math::smoothstep(1.1, 1.5, r));
+    }
+    double lip = free;
     const double side = mesh_.lip_side[v];
-    if (m.lips == LipFilter::upper && side < 0) lip = 1 + side;
-    if (m.lips == LipFilter::lower && side > 0) lip = 1 - side;
+    if (m.lips == LipFilter::upper && side < 0) lip *= 1 + side;
+    if (m.lips == LipFilter::lower && side > 0) lip *= 1 - side;
     const double amount = m.k * angular * radial * lip;
     if (amount <= 1e-6) continue;
     const glm::dvec3 towards = -to_p / d;  // towards V1
@@ -74,7 +83,42 @@ void FaceDeformer::add_sphincter(const Sphincter& s) {
   }
 }
 
+void FaceDeformer::add_crease(const Crease& c) {
+  const glm::dvec2 axis = c.to - c.from;
+  const double length2 = glm::dot(axis, axis);
+  for (std::size_t v = 0; v < mesh_.vertex_count(); ++v) {
+    if (mesh_.part[v] != Part::skin || mesh_.position[v].z < 0.3f) continue;  // the face's front only
+    const glm::dvec2 p(mesh_.position[v].x, mesh_.position[v].y);
+    const double t = length2 > 0 ? math::clamp(glm::dot(p - c.from, axis) / length2, 0.0, 1.0) : 0.0;
+    const glm::dvec2 off = p - (c.from + axis * t);
+    // Across: a soft line of half-width `width`; along: fading over each
+    // outer quarter, so a line ends in the skin rather than stopping.
+    const double across = math::bump(glm::dot(off, off) / (c.width * c.width));
+    const double along = math::smoothstep(0.0, 0.25, t) * math::smoothstep(1.0, 0.75, t);
+    const double depth = c.depth * across * along;
+    if (depth > 1e-3) creases_[c.param].push_back({static_cast<std::uint32_t>(v), static_cast<float>(depth)});
+  }
+}
+
+void FaceDeformer::apply_creases(const Params& params, DeformedFace& out) const {
+  out.shade.assign(mesh_.vertex_count(), 1.0f);
+  for (std::size_t p = 0; p < kMuscleParamCount; ++p) {
+    const float c = params[p];
+    if (c == 0.0f) continue;
+    for (const Darkening& d : creases_[p]) out.shade[d.vertex] -= c * d.depth;
+  }
+  // Lines that cross (frown lines over a forehead line) darken no further
+  // than the deepest crease.
+  for (float& s : out.shade) s = s < 0.35f ? 0.35f : s;
+}
+
 void FaceDeformer::deform(const Params& params, DeformedFace& out) const {
+  pose(params, out);
+  compute_normals(out);
+}
+
+void FaceDeformer::pose(const Params& params, DeformedFace& out) const {
+  out.normal.clear();
   out.position = mesh_.position;
   std::vector<glm::vec3>& pos = out.position;
 
@@ -144,7 +188,7 @@ void FaceDeformer::deform(const Params& params, DeformedFace& out) const {
   if (turned) {
     for (std::size_t v = 0; v < pos.size(); ++v) pos[v] = blend_rotate(pos[v], head, pivot, mesh_.head_weight[v]);
   }
-  compute_normals(out);
+  apply_creases(params, out);
 }
 
 void FaceDeformer::compute_normals(DeformedFace& out) const {
