@@ -76,7 +76,7 @@ void check_cue_round_trip(const Script& script, std::uint64_t script_hash) {
   std::ostringstream err;
   const int loaded = load_for_run(path, {}, cue, err);
   std::remove(path.c_str());  // one scratch file per input, none left behind
-  if (loaded != kExitOk) finding("the compiled cue does not load: " + err.str());
+  if (loaded != mien::firmware::kExitOk) finding("the compiled cue does not load: " + err.str());
   mien::hal::HashFrameSink sink;
   if (!mien::ok(play(cue.script, sink).status)) finding("the compiled cue does not play");
   if (sink.value() != script_hash) finding("the compiled cue gives other frames than the script");
