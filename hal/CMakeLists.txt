@@ -23,7 +23,7 @@ else()
   target_include_directories(mien_hal_sim PUBLIC sim/include)
   target_link_libraries(mien_hal_sim PUBLIC mien_hal PRIVATE mien_warnings)
 
-  # Hardware outputs (issue 9): the HID protocol (no I/O), hidapi, libgpiod,
+  # Hardware outputs: the HID protocol (no I/O), hidapi, libgpiod,
   # and the fakes beside them (the HID device emulator, the MAX7219 model).
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)

@@ -200,7 +200,7 @@ endfunction()
 #   build/host/bin/mien; scripts/test builds it first).
 set(MIEN_HOST_MIEN "${CMAKE_SOURCE_DIR}/build/host/bin/mien" CACHE FILEPATH
     "the host mien that compiles scripts into the cues bare-metal images embed")
-set(MIEN_PLAYER_FLASH_BUDGET 65536)  # issue 10: <= 64 KiB flash
+set(MIEN_PLAYER_FLASH_BUDGET 65536)  # <= 64 KiB flash: the smallest Cortex-M4 parts we target
 set(MIEN_PLAYER_RAM_BUDGET 24576)    # <= 24 KiB RAM, stack included
 set(MIEN_PLAYER_STACK 4096)
 

@@ -10,7 +10,7 @@ add_executable(mien_speech_cost speech_cost.cpp)
 target_link_libraries(mien_speech_cost PRIVATE mien_warnings mien_cli)
 add_test(NAME bench.speech_cost_runs
          COMMAND mien_speech_cost ${CMAKE_SOURCE_DIR}/examples/paragraph.txt ${CMAKE_SOURCE_DIR}/examples/paragraph.xml 1)
-# The worst tick (issue 12): adversarial plans, per-tick ns natively and
+# The worst tick (docs/performance.md): adversarial plans, per-tick ns natively and
 # exact instructions per tick under callgrind (worst_tick.py).
 add_executable(mien_worst_tick worst_tick.cpp)
 target_link_libraries(mien_worst_tick PRIVATE mien_warnings mien_firmware)

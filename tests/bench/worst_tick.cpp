@@ -1,5 +1,5 @@
 // The worst tick: adversarial scenarios searched for the most expensive
-// single tick (issue 12), on the application's engine (firmware::AppEngine:
+// single tick (the budget in docs/performance.md), on the application's engine (firmware::AppEngine:
 // 128 phoneme segments, the capacity the densest speech needs).
 //
 // Each scenario is a plan made to cost: every channel a chain of movements

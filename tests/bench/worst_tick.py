@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Exact instructions per tick of mien_worst_tick's scenarios (issue 12).
+"""Exact instructions per tick of mien_worst_tick's scenarios (docs/performance.md, "The worst tick").
 
 Runs the program under callgrind, collecting only inside
 mien_worst_tick_one() (one tick: admit + step + pop the frame); the program

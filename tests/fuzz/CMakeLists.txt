@@ -1,4 +1,4 @@
-# libFuzzer targets, one per parser or decoder of untrusted bytes (issue 12),
+# libFuzzer targets, one per parser or decoder of untrusted bytes (files, cues, HID reports),
 # each an executable fuzz_<input> with its seed corpus in tests/fuzz/<input>/
 # and the inputs of past findings in tests/fuzz/regressions/<input>/.
 # Clang only (libFuzzer is clang's): built in the host-clang preset.

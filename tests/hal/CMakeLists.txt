@@ -1,4 +1,4 @@
-# HAL protocol models (issue 9): the HID protocol, the HID device emulator
+# HAL protocol models: the HID protocol, the HID device emulator
 # and every fault, the report decoder fuzzed.
 mien_add_test(mien_hal_tests PREFIX "hal."
   SOURCES hid_protocol_test.cpp hid_report_fuzz_test.cpp hid_emulator_test.cpp hid_faults_test.cpp

@@ -1,5 +1,5 @@
 // Real-time pacing for `mien stream`: the one small place that decides when a
-// frame goes out (the lead replaces it with firmware/loop, issue 10). Frames
+// frame goes out (to be replaced by firmware/target/loop's run_paced, the one paced loop). Frames
 // come from compose::play() at the script's tick rate; this presents them at
 // the board's rate (sample and hold: the latest engine frame at or before
 // each board tick) on a hal::Clock, and stops when asked (Ctrl-C).

@@ -64,7 +64,7 @@ BAD = [
      r"not a text script"),
     ("tick-hz", '<CONFIG tick_hz="0"/>\n', 1, 9, r"tick_hz must be"),
     ("dmin-too-long", '<CONFIG dmin_offset="11"/>\n', 1, 9, r"dmin_offset of 11 s is 1100 ticks at 100 Hz; at most 1023 ticks"),
-    # Issue 6: every value range-checked, nothing wraps.
+    # Every value range-checked, nothing wraps (a huge seconds value must not wrap to a small tick count).
     ("dmin-offset-wraps", '<CONFIG dmin_offset="42949673"/>\n', 1, 9, r"too large"),
     ("dmin-onset-huge", '<CONFIG dmin_onset="20000"/>\n', 1, 9, r"dmin_onset of 20000 s is 2000000 ticks at 100 Hz; at most 1048576"),
     ("dmin-at-1000hz", '<CONFIG tick_hz="1000" dmin_offset.masseter="1.5"/>\n', 1, 24, r"1500 ticks at 1000 Hz; at most 1023 ticks \(1.023 s\)"),
@@ -73,7 +73,7 @@ BAD = [
     ("on-off", '<CONFIG random_blinks="maybe"/>\n', 1, 9, r"must be on or off"),
     ("second-config", '<CONFIG tick_hz="100"/>\n<CONFIG seed="3"/>\n', 2, 1, r"second <CONFIG>"),
     ("empty-number", M + 'masseter=""/>\n', 1, 76, r"finite number"),
-    # The speech channel (issue 3).
+    # The speech channel: voices, phones, TextGrids.
     ("unknown-voice", '<PHONEME time="0" text="Hello." voice="xx-nowhere"/>\n', 1, 40, r"voice"),
     ("unknown-phoneme", '<PHONEME time="0" phones="h:80 QQ:60 l:70"/>\n', 1, 32, r"phones: .*QQ|unknown"),
     ("zero-duration-phone", '<PHONEME time="0" phones="h:80 @:0"/>\n', 1, None, r"phones: "),
@@ -91,7 +91,7 @@ BAD = [
     ("phoneme-unknown-attribute", '<PHONEME time="0" txt="a"/>\n', 1, 19, r"unknown PHONEME attribute 'txt'.*text"),
     ("emotion-unknown", '<EMOTIONDISPLAY time="0" duration="2" Joy="0.5"/>\n', 1, 39, r"unknown EMOTIONDISPLAY .*Happiness"),
     ("emotion-range", '<EMOTIONDISPLAY time="0" duration="2" Surprise="1.5"/>\n', 1, 39, r"intensities are in \[0, 1\]"),
-    # Issue 7: BLINK, CONVSIGNAL, GAZE, HEAD.
+    # The generators' elements: BLINK, CONVSIGNAL, GAZE, HEAD.
     ("blink-no-time", '<BLINK duration="0.3"/>\n', 1, 1, r"BLINK needs time="),
     ("blink-too-long", '<BLINK time="0" duration="2"/>\n', 1, 1, r"a blink lasts at most 1 s"),
     ("blink-unknown-attribute", '<BLINK time="0" duraton="0.2"/>\n', 1, 17, r"unknown BLINK attribute 'duraton'.*did you mean 'duration'"),
@@ -177,7 +177,7 @@ def main():
         r = run("frames", mien_cli.write(os.path.join(tmp, "empty.xml"), "<!-- nothing -->\n"))
         check("empty script: one rest frame", r.returncode == 0 and len(r.stdout.decode().splitlines()) == 2)
 
-        # Issue 7: the generators are on by default; all off is the paper's equations alone.
+        # The generators are on by default; all off is the paper's equations alone.
         def columns(script, names):
             p = mien_cli.write(os.path.join(tmp, "gen.xml"), script)
             r = run("frames", p)

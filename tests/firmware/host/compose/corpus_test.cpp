@@ -1,6 +1,7 @@
-// Lip sync must not have the plain Cohen–Massaro model's weakness (issue 3,
-// paper-notes §4). On a corpus of sentences spoken by espeak-ng en-us at its
-// default rate, at the centre of every segment of a class:
+// Lip sync must not have the plain Cohen–Massaro model's weakness
+// (docs/paper-notes.md §4: neighbours with strong dominance keep bilabials
+// from closing and labiodentals from touching). On a corpus of sentences
+// spoken by espeak-ng en-us at its default rate, at the centre of every segment of a class:
 //   p b m:   orbicularis_oris_pressor >= 0.5 and masseter <= 0.15 (closed)
 //   f v:     orbicularis_oris_funneler >= 0.3 (labiodental, the paper's "v")
 //   u: w U oU (second half): orbicularis_oris_funneler >= 0.4 (rounded)

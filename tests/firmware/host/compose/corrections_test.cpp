@@ -1,4 +1,4 @@
-// The corrections of issue 6, each as the case an animator would see:
+// The corrections to the paper's model (docs/engine.md), each as the case an animator would see:
 // lips without pops (inside an utterance, at its edges, in long pauses and
 // long vowels), lips that close under every emotion, emotions that show
 // through speech, eyelids that recover after a blink, and the front-end's
@@ -120,7 +120,7 @@ TEST(LipsUnderEmotions, BilabialsCloseLabiodentalsTouchAndVowelsRoundUnderEveryE
       const std::string display = "<EMOTIONDISPLAY time=\"0\" duration=\"2\" " + std::string(emotion) + "=\"" +
                                   std::to_string(intensity) + "\"/>";
       const std::string what = std::string(emotion) + " " + std::to_string(intensity);
-      // The issue's case: a:150 m:100 a:150 from 0.5 s (m centred at 0.70 s).
+      // The reported case: a:150 m:100 a:150 from 0.5 s (m centred at 0.70 s).
       const Played m = play(R"(<PHONEME time="0.5" phones="a:150 m:100 a:150"/>)" + display);
       EXPECT_GE(at(m, 0.70, Param::orbicularis_oris_pressor), 0.5) << what;
       EXPECT_LE(at(m, 0.70, Param::masseter), 0.15) << what;

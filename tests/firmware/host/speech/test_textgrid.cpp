@@ -220,7 +220,7 @@ TEST(TextGrid, UnreadableFile) {
   EXPECT_NE(d.error().message.find("directory"), std::string::npos) << d.error().message;
 }
 
-// ---- Montreal Forced Aligner 2.x/3.x with IPA phone sets (issue 11) ----
+// ---- Montreal Forced Aligner 2.x/3.x with IPA phone sets ----
 
 namespace {
 

@@ -8,7 +8,7 @@ if(MIEN_BAREMETAL)
   mien_add_cue_image(m4_cue_all_channels SCRIPT scripts/all-channels.xml)                       # 6 channels, config, speech
   mien_add_cue_image(m4_cue_speech SCRIPT ${CMAKE_SOURCE_DIR}/examples/paper-figure7.xml)       # speech + emotions
   mien_add_cue_image(m4_cue_long SCRIPT ${CMAKE_SOURCE_DIR}/examples/paragraph.xml)             # 40 s of speech
-  mien_add_cue_image(m4_cue_worst_tick SCRIPT ${CMAKE_SOURCE_DIR}/tests/bench/scripts/worst-tick.xml)  # issue 12: every channel dense, 45 ms phones
+  mien_add_cue_image(m4_cue_worst_tick SCRIPT ${CMAKE_SOURCE_DIR}/tests/bench/scripts/worst-tick.xml)  # the worst tick: every channel dense, 45 ms phones
   # The comparison can fail: the demo image against another script's hash.
   add_test(NAME m4_cue_hash_check_fails_on_a_different_script
     COMMAND bash ${MIEN_COMMON_BOARD_DIR}/check-cue-image.sh --qemu ${MIEN_QEMU_SYSTEM_ARM} --machine ${MIEN_M4_QEMU_MACHINE}

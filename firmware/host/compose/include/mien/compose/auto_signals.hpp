@@ -1,4 +1,4 @@
-// Conversational signals from the words spoken (issue 7, auto_signals;
+// Conversational signals from the words spoken (auto_signals;
 // reference-data.md "Conversational signals"): a question raises the brows
 // towards its end; an exclamation raises them over its last word and nods
 // on it; a comma gives a small nod, a sentence end a small nod and a blink
