@@ -24,6 +24,7 @@
 #include "commands/compile.hpp"
 #include "commands/script.hpp"
 #include "commands/sim.hpp"
+#include "mien/firmware/exit_codes.hpp"
 
 extern "C" [[noreturn]] void mien_fatal(const char* what) {
   std::fprintf(stderr, "mien: fatal: %s\n", what);
@@ -31,7 +32,7 @@ extern "C" [[noreturn]] void mien_fatal(const char* what) {
 }
 
 int main(int argc, char** argv) {
-  constexpr int kExitBadInput = 2;
+  using mien::firmware::kExitBadInput;
   CLI::App app{"mien: facial movements from marked-up text (Bui, Heylen & Nijholt)", "mien"};
   app.set_version_flag("--version", "mien 0.1.0");
   app.require_subcommand(1);

@@ -1,4 +1,5 @@
 #include "commands/compile.hpp"
+#include "commands/internal_error.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -53,8 +54,7 @@ int command_compile(const std::string& path, const std::string& output, std::ost
       err << format_diagnostic(path, {{1, 1}, "cue: " + exceeds_board_message(s, plan)}) << '\n';
       return firmware::kExitBadInput;
     }
-    err << "mien: internal error: " << status_name(s) << " after validation\n";
-    return firmware::kExitFailure;
+    return report_internal_error(s, err);
   }
   const Expected<std::vector<std::uint8_t>> bytes = cue::encode_cue(plan, *needs);
   if (!bytes) {

@@ -1,4 +1,5 @@
 #include "commands/export.hpp"
+#include "commands/internal_error.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -38,8 +39,7 @@ int run_export(const ExportCommand& command, std::ostream& err) {
   hal::MemoryFrameSink sink;
   const firmware::RunResult r = compose::play(loaded.script, sink);
   if (!ok(r.status)) {
-    err << "mien: internal error: " << status_name(r.status) << " after validation\n";
-    return firmware::kExitFailure;
+    return report_internal_error(r.status, err);
   }
   const std::string bytes = exporter::write_format(*format, sink.frames, loaded.script.config.tick_hz);
   std::string why;

@@ -88,17 +88,8 @@ void remove_old_frames(const fs::path& dir) {
 }
 
 bool write_audio(const fs::path& path, const compose::SpeechTrack& track, std::ostream& err) {
-  const std::string partial = path.string() + ".partial";
-  std::error_code ec;
-  if (const auto st = speech::write_wav(partial, track.samples, track.sample_rate); !st) {
-    fs::remove(partial, ec);
-    err << "mien: cannot write " << path.string() << ": " << st.error().message << '\n';
-    return false;
-  }
-  fs::rename(partial, path, ec);
-  if (ec) {
-    fs::remove(partial, ec);
-    err << "mien: cannot write " << path.string() << ": " << ec.message() << '\n';
+  if (const auto st = speech::write_wav(path.string(), track.samples, track.sample_rate); !st) {
+    err << "mien: " << st.error().message << '\n';
     return false;
   }
   return true;

@@ -1,6 +1,7 @@
 // `mien frames`, `mien phonemes`, `mien speak`: a script (or cue) loaded
 // and played, its frames, segments or speech written.
 #include "commands/script.hpp"
+#include "commands/internal_error.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -51,8 +52,7 @@ int command_frames(const std::string& path, const std::string& format, std::FILE
     else r = play(script, sink);
   }
   if (!mien::ok(r.status)) {
-    err << "mien: internal error: " << mien::status_name(r.status) << " after validation\n";
-    return kExitFailure;
+    return report_internal_error(r.status, err);
   }
   if (r.sink_failed || std::fflush(out) != 0) {
     err << "mien: cannot write the frames to stdout\n";
@@ -96,19 +96,9 @@ int command_speak(const std::string& path, const std::string& output, std::ostre
   SpeechOptions options;
   options.audio = true;
   if (!load(path, options, script, speech, code, err)) return code;
-  // Written next to the target and renamed: never a half-written WAV.
-  const std::string partial = output + ".partial";
-  if (const auto st = speech::write_wav(partial, speech.track.samples, speech.track.sample_rate); !st) {
-    std::error_code ec;
-    std::filesystem::remove(partial, ec);
-    err << "mien: cannot write " << output << ": " << st.error().message << '\n';
-    return kExitFailure;
-  }
-  std::error_code ec;
-  std::filesystem::rename(partial, output, ec);
-  if (ec) {
-    std::filesystem::remove(partial, ec);
-    err << "mien: cannot write " << output << ": " << ec.message() << '\n';
+  // Written whole or not at all: never a half-written WAV.
+  if (const auto st = speech::write_wav(output, speech.track.samples, speech.track.sample_rate); !st) {
+    err << "mien: " << st.error().message << '\n';
     return kExitFailure;
   }
   return kExitOk;

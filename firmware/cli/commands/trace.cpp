@@ -11,6 +11,7 @@
 #include "mien/engine/conflicts.hpp"
 #include "mien/engine/observer.hpp"
 #include "commands/script.hpp"
+#include "commands/internal_error.hpp"
 #include "mien/script/seconds.hpp"
 #include "mien/compose/session.hpp"
 #include "mien/script/names.hpp"
@@ -204,8 +205,7 @@ int command_trace(const std::string& path, const TraceOptions& options, std::FIL
     return kExitFailure;
   }
   if (!mien::ok(r.status)) {
-    err << "mien: internal error: " << mien::status_name(r.status) << " after validation\n";
-    return kExitFailure;
+    return report_internal_error(r.status, err);
   }
   return kExitOk;
 }

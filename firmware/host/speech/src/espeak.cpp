@@ -17,6 +17,7 @@
 
 #include "mien/text.hpp"
 #include "mien/speech/espeak.hpp"
+#include "mien/speech_rate.hpp"
 #include "utf8.hpp"
 
 namespace mien::speech {
@@ -24,6 +25,8 @@ namespace mien::speech {
 namespace {
 
 constexpr int kDefaultRate = espeakRATE_NORMAL;  // 175 wpm, espeak-ng's default
+static_assert(kMinSpeechRateWpm == espeakRATE_MINIMUM && kMaxSpeechRateWpm == espeakRATE_MAXIMUM,
+              "mien/speech_rate.hpp must state espeak-ng's rate range");
 // An espeak-ng phoneme with no IPA name lasting at least this long is taken
 // as a pause; shorter ones (";" palatal off-glides, "@-" epenthetic schwas,
 // very short word-boundary pauses) take a neighbour's shape. Measured over
@@ -192,9 +195,9 @@ class Engine {
 
   Expected<void> set_rate(int wpm) {
     const int r = wpm == 0 ? kDefaultRate : wpm;
-    if (r < espeakRATE_MINIMUM || r > espeakRATE_MAXIMUM) {
+    if (r < kMinSpeechRateWpm || r > kMaxSpeechRateWpm) {
       return make_error("speech rate " + std::to_string(wpm) + " words per minute is out of range (" +
-                        std::to_string(espeakRATE_MINIMUM) + ".." + std::to_string(espeakRATE_MAXIMUM) +
+                        std::to_string(kMinSpeechRateWpm) + ".." + std::to_string(kMaxSpeechRateWpm) +
                         "; 0 = espeak-ng's default, " + std::to_string(kDefaultRate) + ")");
     }
     if (r == rate_) return {};

@@ -1,13 +1,12 @@
-#include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "mien/speech/wav.hpp"
 #include "file_io.hpp"
+#include "mien/hal/whole_file.hpp"
 
 namespace mien::speech {
 
@@ -76,11 +75,11 @@ std::int16_t to_int16(double x) {
 
 }  // namespace
 
-Expected<void> write_wav(const std::string& path, std::span<const std::int16_t> samples, int sample_rate) {
-  if (sample_rate <= 0) return wav_error(path, "invalid sample rate " + std::to_string(sample_rate));
+Expected<std::vector<std::uint8_t>> encode_wav(std::span<const std::int16_t> samples, int sample_rate) {
+  if (sample_rate <= 0) return Diagnostic::unplaced("invalid sample rate " + std::to_string(sample_rate));
   const std::size_t data_bytes = samples.size() * 2;
   if (data_bytes > std::numeric_limits<std::uint32_t>::max() - 36u) {
-    return wav_error(path, "too much audio for a WAV file (4 GiB limit)");
+    return Diagnostic::unplaced("too much audio for a WAV file (4 GiB limit)");
   }
   std::vector<std::uint8_t> b;
   b.reserve(44 + data_bytes);
@@ -99,12 +98,15 @@ Expected<void> write_wav(const std::string& path, std::span<const std::int16_t> 
   put_tag(b, "data");
   put_u32(b, static_cast<std::uint32_t>(data_bytes));
   for (std::int16_t s : samples) put_u16(b, static_cast<std::uint16_t>(s));
+  return b;
+}
 
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) return wav_error(path, std::string("cannot open for writing: ") + std::strerror(errno));
-  f.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
-  f.close();
-  if (!f) return wav_error(path, "write failed");
+Expected<void> write_wav(const std::string& path, std::span<const std::int16_t> samples, int sample_rate) {
+  const Expected<std::vector<std::uint8_t>> bytes = encode_wav(samples, sample_rate);
+  if (!bytes) return Diagnostic::unplaced("cannot write " + path + ": " + bytes.error().message);
+  std::string why;
+  if (!hal::write_file_whole(path, {reinterpret_cast<const char*>(bytes->data()), bytes->size()}, why))
+    return Diagnostic::unplaced(why);
   return {};
 }
 

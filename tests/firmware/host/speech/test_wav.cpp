@@ -216,5 +216,5 @@ TEST(Wav, ClearErrors) {
   EXPECT_NE(dir.error().message.find("directory"), std::string::npos) << dir.error().message;
   Expected<void> bad_dir = write_wav("/nonexistent-dir/x.wav", std::vector<std::int16_t>{1, 2}, 22050);
   ASSERT_FALSE(bad_dir);
-  EXPECT_NE(bad_dir.error().message.find("cannot open for writing"), std::string::npos);
+  EXPECT_EQ(bad_dir.error().message, "cannot write /nonexistent-dir/x.wav");
 }

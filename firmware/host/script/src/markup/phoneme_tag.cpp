@@ -3,7 +3,9 @@
 // [audio=]/>: one utterance each; the speech front-end (speech_plan.hpp)
 // resolves it.
 #include <cmath>
+#include <string>
 
+#include "mien/speech_rate.hpp"
 #include "tags.hpp"
 
 namespace mien::script {
@@ -70,8 +72,9 @@ bool read_voice(const ElementReader& r, const pugi::xml_attribute& a, PhonemeSta
 bool read_rate(const ElementReader& r, const pugi::xml_attribute& a, PhonemeState& s) {
   const auto v = r.number(a, "PHONEME attribute");
   if (!v) return false;
-  if (*v < 80 || *v > 450 || *v != std::floor(*v)) {
-    r.error(a, "rate is in words per minute, a whole number in 80..450 (espeak-ng's range)");
+  if (*v < kMinSpeechRateWpm || *v > kMaxSpeechRateWpm || *v != std::floor(*v)) {
+    r.error(a, "rate is in words per minute, a whole number in " + std::to_string(kMinSpeechRateWpm) + ".." +
+                   std::to_string(kMaxSpeechRateWpm) + " (espeak-ng's range)");
     return false;
   }
   s.utterance.rate = static_cast<int>(*v);

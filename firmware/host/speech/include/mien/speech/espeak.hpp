@@ -80,7 +80,7 @@ struct Synthesis {
 // sample_count / sample_rate.
 //   voice:    espeak-ng voice or language name: "en-us", "en-gb", "de", "fr",
 //             "es", "fi", "nl", "gmw/en-GB-x-rp", "English (America)" ...
-//   rate_wpm: words per minute, 80..450; 0 = espeak-ng's default (175).
+//   rate_wpm: words per minute, 80..450 (mien/speech_rate.hpp); 0 = espeak-ng's default (175).
 // Errors: unknown voice, bad rate, empty text, espeak-ng failing to
 // initialise (names the Debian package espeak-ng-data).
 Expected<Synthesis> synthesize(std::string_view text, std::string_view voice = "en-us",

@@ -18,7 +18,12 @@ struct Audio {
   }
 };
 
-// Writes a 16-bit PCM mono RIFF/WAVE file.
+// The bytes of a 16-bit PCM mono RIFF/WAVE file. Errors: a sample rate <= 0,
+// more than 4 GiB of samples.
+Expected<std::vector<std::uint8_t>> encode_wav(std::span<const std::int16_t> samples, int sample_rate);
+
+// encode_wav written whole or not at all (hal::write_file_whole: PATH.partial,
+// renamed). Errors start "cannot write PATH".
 Expected<void> write_wav(const std::string& path, std::span<const std::int16_t> samples, int sample_rate);
 
 // Reads a RIFF/WAVE file: PCM 8/16/24/32-bit integer or 32/64-bit float
