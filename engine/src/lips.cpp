@@ -270,4 +270,13 @@ void LipChannel::retire(Tick t) {
   }
 }
 
+Result<std::int32_t> lip_radius(const VisemeTable& table, std::uint16_t tick_hz) {
+  // configure() is the one computation of the radius; one segment is the
+  // smallest storage it takes.
+  LipSegment storage[1];
+  LipChannel channel;
+  if (const Status s = channel.configure(table, tick_hz, storage, 1); !ok(s)) return s;
+  return channel.radius();
+}
+
 }  // namespace mien

@@ -95,6 +95,27 @@ TEST(LipChannel, MatchesTheFloatReference) {
   }
 }
 
+TEST(LipChannel, LipRadiusIsAConfiguredChannelsRadius) {
+  static LipSegment storage[4];
+  for (const VisemeTable& table : {kDefaultVisemes, with_exponents()})
+    for (const std::uint16_t hz : {std::uint16_t{25}, std::uint16_t{50}, std::uint16_t{100}, std::uint16_t{240}}) {
+      LipChannel lips;
+      ASSERT_EQ(lips.configure(table, hz, storage, 4), Status::ok);
+      const Result<std::int32_t> r = lip_radius(table, hz);
+      ASSERT_TRUE(r.ok()) << hz;
+      EXPECT_EQ(*r, lips.radius()) << hz;
+      EXPECT_GT(*r, 0) << hz;
+    }
+  VisemeTable broken = kDefaultVisemes;
+  broken.rest_rate = 0;
+  const Result<std::int32_t> bad = lip_radius(broken, 100);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error(), Status::invalid_config);
+  const Result<std::int32_t> no_rate = lip_radius(kDefaultVisemes, 0);
+  ASSERT_FALSE(no_rate.ok());
+  EXPECT_EQ(no_rate.error(), Status::invalid_config);
+}
+
 TEST(LipChannel, RejectsOverlapAndOverflow) {
   static LipSegment storage[4];
   LipChannel lips;

@@ -26,6 +26,7 @@
 #include "mien/engine/fixed.hpp"
 #include "mien/engine/limits.hpp"
 #include "mien/engine/params.hpp"
+#include "mien/engine/result.hpp"
 #include "mien/engine/status.hpp"
 #include "mien/engine/viseme.hpp"
 
@@ -160,6 +161,12 @@ class LipChannel {
   std::array<std::array<std::array<std::uint16_t, 2>, kLipParamCount>, kVisemeCount> param_reach_{};  // whole ticks, rounded up
   std::int32_t log2_q8_tick_per_second_ = 0;            // log2(256·hz), Q16
 };
+
+// Q8 ticks: the radius() of a LipChannel configured with table at tick_hz,
+// for a host that needs it without a channel (the last segment's end plus
+// the radius is the first tick with the lips at rest). invalid_config as
+// configure() reports it.
+Result<std::int32_t> lip_radius(const VisemeTable& table, std::uint16_t tick_hz);
 
 // log2(x) for x >= 1 as Q16 (table + interpolation; error < 2e-5).
 std::int32_t log2_q16(std::uint32_t x);
