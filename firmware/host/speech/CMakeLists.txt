@@ -23,6 +23,7 @@ endif()
 
 add_library(mien_speech STATIC
   src/espeak.cpp
+  src/espeak_events.cpp
   src/ipa.cpp
   src/phones.cpp
   src/rhubarb.cpp

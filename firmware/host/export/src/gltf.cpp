@@ -91,57 +91,65 @@ std::string base64(const std::string& in) {
   return out;
 }
 
-}  // namespace
-
-std::string gltf(std::span<const Frame> frames, int tick_hz, const MorphMesh& mesh, bool binary) {
+// The one buffer and what glTF says of it: its views and accessors.
+struct Buffer {
   Bytes bin;
   std::vector<View> views;
   std::vector<Accessor> accessors;
-  const auto begin_view = [&] { return bin.data.size(); };
-  const auto end_view = [&](std::size_t start, int target) {
+
+  std::size_t begin_view() const { return bin.data.size(); }
+  // Closes the view that began at start (target 0: animation data), padded to 4.
+  std::size_t end_view(std::size_t start, int target) {
     views.push_back({start, bin.data.size() - start, target});
     bin.pad4('\0');
     return views.size() - 1;
-  };
+  }
+};
 
-  // Mesh.
-  std::size_t start = begin_view();
+// Positions, triangle indices, one VEC3 accessor per morph target.
+void add_mesh(const MorphMesh& mesh, Buffer& b) {
+  std::size_t start = b.begin_view();
   for (const auto& p : mesh.positions)
-    for (float c : p) bin.f32(c);
-  accessors.push_back({end_view(start, kArrayBuffer), kFloat, mesh.positions.size(), "VEC3",
-                       vec3_bound(mesh.positions, false), vec3_bound(mesh.positions, true)});
-  start = begin_view();
-  for (std::uint16_t i : mesh.triangles) bin.u16(i);
-  accessors.push_back({end_view(start, kElementArrayBuffer), kUnsignedShort, mesh.triangles.size(), "SCALAR", {}, {}});
+    for (float c : p) b.bin.f32(c);
+  b.accessors.push_back({b.end_view(start, kArrayBuffer), kFloat, mesh.positions.size(), "VEC3",
+                         vec3_bound(mesh.positions, false), vec3_bound(mesh.positions, true)});
+  start = b.begin_view();
+  for (std::uint16_t i : mesh.triangles) b.bin.u16(i);
+  b.accessors.push_back(
+      {b.end_view(start, kElementArrayBuffer), kUnsignedShort, mesh.triangles.size(), "SCALAR", {}, {}});
   for (const auto& target : mesh.targets) {
-    start = begin_view();
+    start = b.begin_view();
     for (const auto& d : target)
-      for (float c : d) bin.f32(c);
-    accessors.push_back(
-        {end_view(start, kArrayBuffer), kFloat, target.size(), "VEC3", vec3_bound(target, false), vec3_bound(target, true)});
+      for (float c : d) b.bin.f32(c);
+    b.accessors.push_back({b.end_view(start, kArrayBuffer), kFloat, target.size(), "VEC3", vec3_bound(target, false),
+                           vec3_bound(target, true)});
   }
-  // Animation (glTF accessors hold at least one element: none without frames).
-  const std::size_t first_anim = accessors.size();
-  if (!frames.empty()) {
-    start = begin_view();
-    float t_min = 0, t_max = 0;
-    for (std::size_t k = 0; k < frames.size(); ++k) {
-      const float t = static_cast<float>(tick_hz > 0 ? static_cast<double>(frames[k].tick) / tick_hz : 0.0);
-      if (k == 0) t_min = t;
-      t_max = std::max(t_max, t);
-      bin.f32(t);
-    }
-    std::string tmin = "[", tmax = "[";
-    append_number(tmin, t_min);
-    append_number(tmax, t_max);
-    accessors.push_back({end_view(start, 0), kFloat, frames.size(), "SCALAR", tmin + "]", tmax + "]"});
-    start = begin_view();
-    for (const Frame& f : frames)
-      for (float w : to_arkit(f, tick_hz).weight) bin.f32(w);
-    accessors.push_back({end_view(start, 0), kFloat, frames.size() * kBlendshapeCount, "SCALAR", {}, {}});
-  }
+}
 
-  // JSON.
+// The animation's times (s) and weights (frame-major). glTF accessors hold
+// at least one element: none without frames.
+void add_animation(std::span<const Frame> frames, int tick_hz, Buffer& b) {
+  if (frames.empty()) return;
+  std::size_t start = b.begin_view();
+  float t_min = 0, t_max = 0;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const float t = static_cast<float>(tick_hz > 0 ? static_cast<double>(frames[k].tick) / tick_hz : 0.0);
+    if (k == 0) t_min = t;
+    t_max = std::max(t_max, t);
+    b.bin.f32(t);
+  }
+  std::string tmin = "[", tmax = "[";
+  append_number(tmin, t_min);
+  append_number(tmax, t_max);
+  b.accessors.push_back({b.end_view(start, 0), kFloat, frames.size(), "SCALAR", tmin + "]", tmax + "]"});
+  start = b.begin_view();
+  for (const Frame& f : frames)
+    for (float w : to_arkit(f, tick_hz).weight) b.bin.f32(w);
+  b.accessors.push_back({b.end_view(start, 0), kFloat, frames.size() * kBlendshapeCount, "SCALAR", {}, {}});
+}
+
+// The scene, node, mesh (its 52 targets named as ARKit does) and animation.
+std::string scene_json(const MorphMesh& mesh, bool animated, std::size_t first_anim) {
   std::string j = "{\"asset\":{\"version\":\"2.0\",\"generator\":\"mien export\"},\"scene\":0,"
                   "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"name\":\"" + mesh.name + "\",\"mesh\":0}],";
   j += "\"meshes\":[{\"name\":\"" + mesh.name + "\",\"primitives\":[{\"attributes\":{\"POSITION\":0},\"indices\":1,"
@@ -158,24 +166,29 @@ std::string gltf(std::span<const Frame> frames, int tick_hz, const MorphMesh& me
     ((j += '"') += arkit_name(i)) += '"';
   }
   j += "]}}],";
-  if (!frames.empty()) {
+  if (animated) {
     j += "\"animations\":[{\"name\":\"mien\",\"samplers\":[{\"input\":" + std::to_string(first_anim) +
          ",\"output\":" + std::to_string(first_anim + 1) +
          ",\"interpolation\":\"LINEAR\"}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"weights\"}}]}],";
   }
-  j += "\"buffers\":[{\"byteLength\":" + std::to_string(bin.data.size());
-  if (!binary) j += ",\"uri\":\"data:application/octet-stream;base64," + base64(bin.data) + "\"";
+  return j;
+}
+
+// The buffer, its views and accessors, closing the JSON scene_json opened.
+void append_buffer_json(const Buffer& b, bool binary, std::string& j) {
+  j += "\"buffers\":[{\"byteLength\":" + std::to_string(b.bin.data.size());
+  if (!binary) j += ",\"uri\":\"data:application/octet-stream;base64," + base64(b.bin.data) + "\"";
   j += "}],\"bufferViews\":[";
-  for (std::size_t v = 0; v < views.size(); ++v) {
+  for (std::size_t v = 0; v < b.views.size(); ++v) {
     if (v) j += ',';
-    j += "{\"buffer\":0,\"byteOffset\":" + std::to_string(views[v].offset) +
-         ",\"byteLength\":" + std::to_string(views[v].length);
-    if (views[v].target) j += ",\"target\":" + std::to_string(views[v].target);
+    j += "{\"buffer\":0,\"byteOffset\":" + std::to_string(b.views[v].offset) +
+         ",\"byteLength\":" + std::to_string(b.views[v].length);
+    if (b.views[v].target) j += ",\"target\":" + std::to_string(b.views[v].target);
     j += '}';
   }
   j += "],\"accessors\":[";
-  for (std::size_t a = 0; a < accessors.size(); ++a) {
-    const Accessor& x = accessors[a];
+  for (std::size_t a = 0; a < b.accessors.size(); ++a) {
+    const Accessor& x = b.accessors[a];
     if (a) j += ',';
     j += "{\"bufferView\":" + std::to_string(x.view) + ",\"componentType\":" + std::to_string(x.component) +
          ",\"count\":" + std::to_string(x.count) + ",\"type\":\"" + x.type + "\"";
@@ -183,22 +196,36 @@ std::string gltf(std::span<const Frame> frames, int tick_hz, const MorphMesh& me
     j += '}';
   }
   j += "]}";
-  if (!binary) return j + "\n";
+}
 
-  // GLB: 12-byte header, JSON chunk (padded with spaces), BIN chunk (padded with zeros).
+// GLB: 12-byte header, JSON chunk (padded with spaces), BIN chunk (padded with zeros).
+std::string glb(std::string j, Bytes bin) {
   while (j.size() % 4 != 0) j.push_back(' ');
   bin.pad4('\0');
-  Bytes glb;
-  glb.u32(0x46546C67u);  // "glTF"
-  glb.u32(2);
-  glb.u32(static_cast<std::uint32_t>(12 + 8 + j.size() + 8 + bin.data.size()));
-  glb.u32(static_cast<std::uint32_t>(j.size()));
-  glb.u32(0x4E4F534Au);  // "JSON"
-  glb.data += j;
-  glb.u32(static_cast<std::uint32_t>(bin.data.size()));
-  glb.u32(0x004E4942u);  // "BIN"
-  glb.data += bin.data;
-  return glb.data;
+  Bytes out;
+  out.u32(0x46546C67u);  // "glTF"
+  out.u32(2);
+  out.u32(static_cast<std::uint32_t>(12 + 8 + j.size() + 8 + bin.data.size()));
+  out.u32(static_cast<std::uint32_t>(j.size()));
+  out.u32(0x4E4F534Au);  // "JSON"
+  out.data += j;
+  out.u32(static_cast<std::uint32_t>(bin.data.size()));
+  out.u32(0x004E4942u);  // "BIN"
+  out.data += bin.data;
+  return out.data;
+}
+
+}  // namespace
+
+std::string gltf(std::span<const Frame> frames, int tick_hz, const MorphMesh& mesh, bool binary) {
+  Buffer b;
+  add_mesh(mesh, b);
+  const std::size_t first_anim = b.accessors.size();
+  add_animation(frames, tick_hz, b);
+  std::string j = scene_json(mesh, !frames.empty(), first_anim);
+  append_buffer_json(b, binary, j);
+  if (!binary) return j + "\n";
+  return glb(std::move(j), std::move(b.bin));
 }
 
 }  // namespace mien::exporter

@@ -17,6 +17,7 @@
 
 #include "mien/text.hpp"
 #include "mien/speech/espeak.hpp"
+#include "mien/speech/espeak_events.hpp"
 #include "mien/speech_rate.hpp"
 #include "utf8.hpp"
 
@@ -27,17 +28,6 @@ namespace {
 constexpr int kDefaultRate = espeakRATE_NORMAL;  // 175 wpm, espeak-ng's default
 static_assert(kMinSpeechRateWpm == espeakRATE_MINIMUM && kMaxSpeechRateWpm == espeakRATE_MAXIMUM,
               "mien/speech_rate.hpp must state espeak-ng's rate range");
-// An espeak-ng phoneme with no IPA name lasting at least this long is taken
-// as a pause; shorter ones (";" palatal off-glides, "@-" epenthetic schwas,
-// very short word-boundary pauses) take a neighbour's shape. Measured over
-// all 131 voices: 94 % of such non-pauses are shorter, true pauses that are
-// shorter are mostly zero-length.
-constexpr double kEmptyIpaPauseS = 0.060;
-
-struct RawPhone {
-  std::size_t sample = 0;
-  std::string name;
-};
 
 // The exact sample of an event: `sample` (count_samples + position in the
 // current buffer) when it agrees with `audio_position` (the same in
@@ -52,7 +42,7 @@ std::size_t event_sample(const espeak_EVENT& e, int sample_rate) {
 struct Capture {
   std::vector<std::int16_t>* audio = nullptr;  // null: only count
   std::size_t sample_count = 0;
-  std::vector<RawPhone> phones;
+  std::vector<PhonemeEvent> phones;
   std::vector<Word> words;  // start_s holds the sample index until build_segments
   int sample_rate = 22050;
 };
@@ -77,7 +67,7 @@ static int mien_speech_synth_callback(short* wav, int numsamples, espeak_EVENT* 
       continue;
     }
     if (e->type != espeakEVENT_PHONEME) continue;
-    RawPhone p;
+    PhonemeEvent p;
     p.sample = event_sample(*e, cap->sample_rate);
     // id.string: up to 8 bytes, NUL-terminated only if shorter.
     const std::size_t len = strnlen(e->id.string, sizeof(e->id.string));
@@ -252,10 +242,10 @@ std::size_t tail_samples(const SynthOptions& o, int sample_rate) {
 
 // One synthesis in IPA mode (the engine must be in IPA mode, voice and rate set).
 // With keep_audio, out.samples holds `reserve_front` zeros and then the audio
-// (build_segments trims the zeros to the lead-in actually needed), so the
+// (pad_audio trims the zeros to the lead-in actually needed), so the
 // audio is never moved or re-allocated after synthesis.
 Expected<void> synth_ipa(Engine& eng, std::string_view text, int rate_wpm, const SynthOptions& options, Synthesis& out,
-                 std::vector<RawPhone>& phones, std::size_t& reserve_front) {
+                 std::vector<PhonemeEvent>& phones, std::size_t& reserve_front) {
   Capture cap;
   reserve_front = 0;
   if (options.keep_audio) {
@@ -277,163 +267,22 @@ Expected<void> synth_ipa(Engine& eng, std::string_view text, int rate_wpm, const
   return {};
 }
 
-struct Item {
-  std::size_t a = 0, b = 0;  // samples [a, b)
-  std::string ipa, mnemonic;
-  PhoneVisemes v;
-  bool marker = false;
-};
+// build_segments' padding on the audio: out.samples holds `reserve_front`
+// zeros and then the audio; keep pad.lead of the zeros, append pad.tail.
+void pad_audio(const SilencePadding& pad, std::size_t reserve_front, std::vector<std::int16_t>& samples) {
+  if (reserve_front >= pad.lead) {
+    samples.erase(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(reserve_front - pad.lead));
+  } else {
+    samples.insert(samples.begin(), pad.lead - reserve_front, std::int16_t{0});
+  }
+  samples.insert(samples.end(), pad.tail, std::int16_t{0});
+}
 
-// Raw phoneme events -> segments (see espeak.hpp). `mnemonics` is empty or
-// aligned 1:1 with `phones`.
-void build_segments(const std::vector<RawPhone>& phones, const std::vector<std::string>& mnemonics,
-                    const SynthOptions& options, std::size_t reserve_front, Synthesis& out) {
-  const std::size_t total = out.sample_count;
-  const double sr = out.sample_rate;
-  const auto empty_pause_samples = static_cast<std::size_t>(kEmptyIpaPauseS * sr);
-
-  // 1. Items with sample extents, classified.
-  std::vector<Item> items;
-  items.reserve(phones.size() + 2);
-  std::size_t prev = 0;
-  for (std::size_t i = 0; i < phones.size(); ++i) {
-    Item it;
-    it.a = std::clamp(phones[i].sample, prev, total);
-    prev = it.a;
-    it.ipa = phones[i].name;
-    if (!mnemonics.empty()) it.mnemonic = mnemonics[i];
-    items.push_back(std::move(it));
-  }
-  for (std::size_t i = 0; i < items.size(); ++i) items[i].b = i + 1 < items.size() ? items[i + 1].a : total;
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    Item& it = items[i];
-    if (!it.ipa.empty() && it.ipa.front() == '(') {
-      it.marker = true;  // language switch "(en)": its time goes to the next phoneme
-    } else if (it.ipa.empty()) {
-      const bool edge = i == 0 || i + 1 == items.size();
-      it.v.kind = (edge || it.b - it.a >= empty_pause_samples) ? PhoneKind::pause : PhoneKind::neighbour;
-    } else {
-      it.v = visemes_for_ipa(it.ipa);
-      if (it.v.kind == PhoneKind::unknown) it.v = PhoneVisemes{PhoneKind::neighbour, Viseme::sil, {}, false};
-    }
-  }
-
-  // 2. Leading silence before the first phoneme event, absorbed markers,
-  //    zero-length phonemes dropped, consecutive pauses merged.
-  std::vector<Item> seq;
-  seq.reserve(items.size() + 2);
-  auto push = [&](Item it) {
-    if (it.b <= it.a) return;
-    if (it.v.kind == PhoneKind::pause && !seq.empty() && seq.back().v.kind == PhoneKind::pause) {
-      seq.back().b = it.b;
-      return;
-    }
-    seq.push_back(std::move(it));
-  };
-  Item lead;
-  lead.v.kind = PhoneKind::pause;
-  lead.a = 0;
-  lead.b = items.empty() ? total : items.front().a;
-  push(lead);
-  constexpr std::size_t kNoMarker = static_cast<std::size_t>(-1);
-  std::size_t carry = kNoMarker;  // start of a marker waiting for the next phoneme
-  for (Item& it : items) {
-    if (it.marker) {
-      if (carry == kNoMarker) carry = it.a;
-      continue;
-    }
-    if (carry != kNoMarker) {
-      it.a = carry;
-      carry = kNoMarker;
-    }
-    push(std::move(it));
-  }
-  if (carry != kNoMarker) {
-    if (!seq.empty()) seq.back().b = total;
-    else {
-      Item p;
-      p.v.kind = PhoneKind::pause;
-      p.a = carry;
-      p.b = total;
-      push(p);
-    }
-  }
-
-  // 3. Lead-in: the first sound starts at >= lead_in (zeros in front).
-  const std::size_t lead_samples = lead_in_samples(options, out.sample_rate);
-  const std::size_t existing_lead = (!seq.empty() && seq.front().v.kind == PhoneKind::pause) ? seq.front().b : 0;
-  std::size_t pad = lead_samples > existing_lead ? lead_samples - existing_lead : 0;
-  if (existing_lead == 0 && pad == 0) pad = 1;  // every utterance opens with silence
-  if (pad > 0) {
-    for (Item& it : seq) {
-      it.a += pad;
-      it.b += pad;
-    }
-    Item p;
-    p.v.kind = PhoneKind::pause;
-    p.a = 0;
-    p.b = pad;
-    if (!seq.empty() && seq.front().v.kind == PhoneKind::pause) {
-      seq.front().a = 0;
-    } else {
-      seq.insert(seq.begin(), std::move(p));
-    }
-    out.sample_count += pad;
-  }
-  for (Word& w : out.words) w.start_s = (w.start_s + static_cast<double>(pad)) / out.sample_rate;
-  if (options.keep_audio) {
-    // out.samples = reserve_front zeros + audio; keep `pad` of the zeros.
-    if (reserve_front >= pad) {
-      out.samples.erase(out.samples.begin(), out.samples.begin() + static_cast<std::ptrdiff_t>(reserve_front - pad));
-    } else {
-      out.samples.insert(out.samples.begin(), pad - reserve_front, std::int16_t{0});
-    }
-  }
-
-  // 4. Closing silence of at least min_tail (zeros appended).
-  const std::size_t min_tail = tail_samples(options, out.sample_rate);
-  const std::size_t end = out.sample_count;
-  const std::size_t existing_tail =
-      (!seq.empty() && seq.back().v.kind == PhoneKind::pause) ? seq.back().b - seq.back().a : 0;
-  if (existing_tail < min_tail) {
-    const std::size_t extra = min_tail - existing_tail;
-    if (existing_tail > 0) {
-      seq.back().b += extra;
-    } else {
-      Item p;
-      p.v.kind = PhoneKind::pause;
-      p.a = end;
-      p.b = end + extra;
-      seq.push_back(std::move(p));
-    }
-    if (options.keep_audio) out.samples.insert(out.samples.end(), extra, std::int16_t{0});
-    out.sample_count += extra;
-  }
-
-  // 5. Segments.
-  out.segments.clear();
-  out.segments.reserve(seq.size());
-  std::vector<PhoneKind> kinds;
-  kinds.reserve(seq.size());
-  for (const Item& it : seq) {
-    Segment s;
-    s.start_s = static_cast<double>(it.a) / out.sample_rate;
-    s.end_s = static_cast<double>(it.b) / out.sample_rate;
-    if (it.v.kind == PhoneKind::pause) {
-      s.phoneme = "_";
-      s.ipa = "_";
-      s.viseme = Viseme::sil;
-    } else {
-      s.phoneme = it.mnemonic;
-      s.ipa = it.ipa;
-      s.viseme = it.v.first;
-      s.second_half = it.v.second;
-      s.reduced = it.v.reduced;
-    }
-    out.segments.push_back(std::move(s));
-    kinds.push_back(it.v.kind);
-  }
-  resolve_neighbours(out.segments, kinds);
+// The segments of one synthesis, and with keep_audio its audio padded to match.
+void finish(const std::vector<PhonemeEvent>& phones, const std::vector<std::string>& mnemonics,
+            const SynthOptions& options, std::size_t reserve_front, Synthesis& out) {
+  const SilencePadding pad = build_segments(phones, mnemonics, options, out);
+  if (options.keep_audio) pad_audio(pad, reserve_front, out.samples);
 }
 
 std::string strip_mnemonic(std::string_view m) {
@@ -456,10 +305,10 @@ Expected<Synthesis> synthesize(std::string_view text, std::string_view voice, in
   if (Expected<void> s = eng.set_voice(voice); !s) return s.error();
   if (Expected<void> s = eng.set_rate(rate_wpm); !s) return s.error();
   Synthesis out;
-  std::vector<RawPhone> phones;
+  std::vector<PhonemeEvent> phones;
   std::size_t front = 0;
   if (Expected<void> s = synth_ipa(eng, text, rate_wpm, options, out, phones, front); !s) return s.error();
-  build_segments(phones, {}, options, front, out);
+  finish(phones, {}, options, front, out);
   return out;
 }
 
@@ -472,7 +321,7 @@ Expected<std::vector<Synthesis>> synthesize_with_mnemonics(std::span<const Synth
   Engine& eng = engine();
   std::lock_guard<std::mutex> lock(eng.mu);
   std::vector<Synthesis> out(requests.size());
-  std::vector<std::vector<RawPhone>> ipa(requests.size());
+  std::vector<std::vector<PhonemeEvent>> ipa(requests.size());
   std::vector<std::size_t> front(requests.size(), 0);
   // All IPA runs first, exactly as synthesize() would do them.
   if (Expected<void> s = eng.ensure(true); !s) return s.error();
@@ -490,8 +339,8 @@ Expected<std::vector<Synthesis>> synthesize_with_mnemonics(std::span<const Synth
     if (Expected<void> s = eng.set_rate(requests[k].rate_wpm); !s) return s.error();
     Capture cap;
     if (Expected<void> s = eng.run(requests[k].text, options.end_pause, cap); !s) return s.error();
-    const std::vector<RawPhone>& a = ipa[k];
-    const std::vector<RawPhone>& m = cap.phones;
+    const std::vector<PhonemeEvent>& a = ipa[k];
+    const std::vector<PhonemeEvent>& m = cap.phones;
     bool aligned = a.size() == m.size();
     for (std::size_t i = 0; aligned && i < a.size(); ++i) {
       const bool m_pause = !m[i].name.empty() && m[i].name.front() == '_';
@@ -506,8 +355,8 @@ Expected<std::vector<Synthesis>> synthesize_with_mnemonics(std::span<const Synth
     }
     std::vector<std::string> names;
     names.reserve(m.size());
-    for (const RawPhone& p : m) names.push_back(strip_mnemonic(p.name));
-    build_segments(a, names, options, front[k], out[k]);
+    for (const PhonemeEvent& p : m) names.push_back(strip_mnemonic(p.name));
+    finish(a, names, options, front[k], out[k]);
   }
   return out;
 }

@@ -164,6 +164,80 @@ struct Elem {
   bool reduced;
 };
 
+// The vowels and consonants of one phoneme name (the first 8), and the marks
+// seen besides them.
+struct Scan {
+  Elem elems[8]{};
+  std::size_t n = 0;
+  bool glottal_seen = false, palatal_mod_seen = false, unknown_seen = false;
+};
+
+Scan scan(std::string_view ipa) noexcept {
+  Scan r;
+  std::size_t i = 0;
+  bool first = true;
+  while (i < ipa.size()) {
+    const char32_t c = detail::next_code_point(ipa, i);
+    const Sym s = classify(c, first);
+    first = false;
+    switch (s.cat) {
+      case Cat::vowel:
+      case Cat::consonant:
+        if (r.n < 8) r.elems[r.n++] = {s.v, s.cat, s.m, s.reduced};
+        break;
+      case Cat::glottal: r.glottal_seen = true; break;
+      case Cat::palatal_mod: r.palatal_mod_seen = true; break;
+      case Cat::rhotic_hook:
+        if (r.n > 0 && r.elems[r.n - 1].cat == Cat::vowel) r.elems[r.n - 1].v = Viseme::RR;
+        break;
+      case Cat::length:
+      case Cat::modifier: break;
+      case Cat::unknown: r.unknown_seen = true; break;
+    }
+  }
+  return r;
+}
+
+// No vowel or consonant: a bare mark.
+PhoneVisemes marks_only(const Scan& s) noexcept {
+  PhoneVisemes out;
+  if (s.unknown_seen) {
+    out.kind = PhoneKind::unknown;
+  } else if (s.palatal_mod_seen && !s.glottal_seen) {
+    out.kind = PhoneKind::speech;  // a bare ʲ: palatal off-glide, like j
+    out.first = Viseme::ih;
+  } else {
+    out.kind = PhoneKind::neighbour;  // h, ʔ, or a bare length/nasal mark
+  }
+  return out;
+}
+
+// One consonantal gesture: affricates and prenasalised stops count once.
+Viseme consonant_viseme(const Scan& s) noexcept {
+  if (s.n >= 2) {
+    const Elem& a = s.elems[0];
+    const Elem& b = s.elems[1];
+    if (a.m == Manner::stop && b.m == Manner::fricative) return b.v;  // tʃ ts pf tɬ
+    if (a.m == Manner::nasal && b.m == Manner::stop) return b.v;      // ᵐb ŋɡ nd
+  }
+  return s.elems[0].v;
+}
+
+// Vowel qualities (with consonants that are part of the phoneme, as in ɑːɹ,
+// əl, ja), consecutive equal visemes collapsed; of a triphthong, a trailing
+// reduced vowel dropped (aɪə -> aɪ), then the ends kept.
+void vowel_halves(const Scan& s, PhoneVisemes& out) noexcept {
+  Elem q[8];
+  std::size_t m = 0;
+  for (std::size_t k = 0; k < s.n; ++k) {
+    if (m > 0 && q[m - 1].v == s.elems[k].v) continue;
+    q[m++] = s.elems[k];
+  }
+  while (m > 2 && q[m - 1].cat == Cat::vowel && q[m - 1].reduced) --m;
+  out.first = q[0].v;
+  if (m >= 2) out.second = q[m - 1].v;
+}
+
 }  // namespace
 
 PhoneVisemes visemes_for_ipa(std::string_view ipa) noexcept {
@@ -177,82 +251,23 @@ PhoneVisemes visemes_for_ipa(std::string_view ipa) noexcept {
     out.kind = PhoneKind::neighbour;
     return out;
   }
-
-  Elem elems[8];
-  std::size_t n = 0;
-  std::size_t total = 0;  // elements seen, even beyond the 8 kept
-  bool glottal_seen = false, palatal_mod_seen = false, unknown_seen = false;
-  std::size_t i = 0;
-  bool first = true;
-  while (i < ipa.size()) {
-    const char32_t c = detail::next_code_point(ipa, i);
-    const Sym s = classify(c, first);
-    first = false;
-    switch (s.cat) {
-      case Cat::vowel:
-      case Cat::consonant:
-        ++total;
-        if (n < 8) elems[n++] = {s.v, s.cat, s.m, s.reduced};
-        break;
-      case Cat::glottal: glottal_seen = true; break;
-      case Cat::palatal_mod: palatal_mod_seen = true; break;
-      case Cat::rhotic_hook:
-        if (n > 0 && elems[n - 1].cat == Cat::vowel) elems[n - 1].v = Viseme::RR;
-        break;
-      case Cat::length:
-      case Cat::modifier: break;
-      case Cat::unknown: unknown_seen = true; break;
-    }
-  }
-  (void)total;
-
-  if (n == 0) {
-    if (unknown_seen) {
-      out.kind = PhoneKind::unknown;
-    } else if (palatal_mod_seen && !glottal_seen) {
-      out.kind = PhoneKind::speech;  // a bare ʲ: palatal off-glide, like j
-      out.first = Viseme::ih;
-    } else {
-      out.kind = PhoneKind::neighbour;  // h, ʔ, or a bare length/nasal mark
-    }
-    return out;
-  }
+  const Scan s = scan(ipa);
+  if (s.n == 0) return marks_only(s);
 
   bool any_vowel = false, all_vowels_reduced = true;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (elems[k].cat == Cat::vowel) {
+  for (std::size_t k = 0; k < s.n; ++k) {
+    if (s.elems[k].cat == Cat::vowel) {
       any_vowel = true;
-      all_vowels_reduced = all_vowels_reduced && elems[k].reduced;
+      all_vowels_reduced = all_vowels_reduced && s.elems[k].reduced;
     }
   }
-
-  out.kind = unknown_seen ? PhoneKind::unknown : PhoneKind::speech;
+  out.kind = s.unknown_seen ? PhoneKind::unknown : PhoneKind::speech;
   if (!any_vowel) {
-    // One consonantal gesture: affricates and prenasalised stops count once.
-    Viseme v = elems[0].v;
-    if (n >= 2) {
-      const Elem& a = elems[0];
-      const Elem& b = elems[1];
-      if (a.m == Manner::stop && b.m == Manner::fricative) v = b.v;      // tʃ ts pf tɬ
-      else if (a.m == Manner::nasal && b.m == Manner::stop) v = b.v;     // ᵐb ŋɡ nd
-    }
-    out.first = v;
+    out.first = consonant_viseme(s);
     return out;
   }
-
   out.reduced = all_vowels_reduced;
-  // Vowel qualities (with consonants that are part of the phoneme, as in ɑːɹ,
-  // əl, ja), consecutive equal visemes collapsed.
-  Elem q[8];
-  std::size_t m = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (m > 0 && q[m - 1].v == elems[k].v) continue;
-    q[m++] = elems[k];
-  }
-  // Triphthongs: drop a trailing reduced vowel (aɪə -> aɪ), then keep the ends.
-  while (m > 2 && q[m - 1].cat == Cat::vowel && q[m - 1].reduced) --m;
-  out.first = q[0].v;
-  if (m >= 2) out.second = q[m - 1].v;
+  vowel_halves(s, out);
   return out;
 }
 

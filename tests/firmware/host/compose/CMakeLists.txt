@@ -1,6 +1,6 @@
-# Composing the plan: auto signals; the lips over a corpus and the
+# Composing the plan: auto signals, the steps of resolve_speech; the lips over a corpus and the
 # corrections (closure, contact, rounding) through speech and the engine.
-mien_add_test(mien_compose_tests PREFIX "frontend." SOURCES auto_signals_test.cpp LIBS mien_compose
+mien_add_test(mien_compose_tests PREFIX "frontend." SOURCES auto_signals_test.cpp speech_parts_test.cpp LIBS mien_compose
   DEFINITIONS MIEN_COMPOSE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 mien_add_test(mien_lipsync_tests PREFIX "lipsync." SOURCES corpus_test.cpp LIBS mien_compose
