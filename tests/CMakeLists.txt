@@ -1,6 +1,17 @@
 # Test suites. Hosted boards: GoogleTest suites, the golden and determinism
 # checks, the CLI tests. Bare-metal boards: the engine's plans as qemu images.
 set(MIEN_EMULATOR ${CMAKE_CROSSCOMPILING_EMULATOR})
+# The slowest suites (cli.contract, engine.Golden.RandomDensePlans) run about
+# one case in MIEN_TEST_SAMPLE, chosen by a fixed hash: 4 under the
+# sanitizers, where they cost the most (docs/performance.md, "CI time"), so
+# scripts/test stays under 20 minutes; their whole sets are the *.full tests,
+# labelled long and left out of the normal run (ctest --preset host-asan-long,
+# scripts/long-tests). 1 (everything) in every other preset.
+if(MIEN_SANITIZE)
+  set(MIEN_TEST_SAMPLE 4)
+else()
+  set(MIEN_TEST_SAMPLE 1)
+endif()
 
 add_library(mien_test_plans STATIC engine/plans/plans.cpp)
 target_include_directories(mien_test_plans PUBLIC engine/plans)
@@ -60,7 +71,14 @@ target_link_libraries(mien_reference PUBLIC mien_engine PRIVATE mien_warnings)
 mien_add_test(mien_engine_tests PREFIX "engine."
   SOURCES engine/fixed_test.cpp engine/q14_lanes_test.cpp engine/ring_rng_conflicts_test.cpp engine/engine_api_test.cpp
           engine/golden_test.cpp engine/lips_test.cpp engine/generators_test.cpp
-  LIBS mien_reference mien_firmware INCLUDES engine)
+  LIBS mien_reference mien_firmware INCLUDES engine
+  PROPERTIES ENVIRONMENT "MIEN_TEST_SAMPLE=${MIEN_TEST_SAMPLE}")
+if(MIEN_SANITIZE)
+  # The whole set of random plans, for the long runs (scripts/long-tests).
+  add_test(NAME engine.Golden.RandomDensePlans.full
+           COMMAND mien_engine_tests --gtest_filter=Golden.RandomDensePlans)
+  set_tests_properties(engine.Golden.RandomDensePlans.full PROPERTIES LABELS long ENVIRONMENT "MIEN_TEST_SAMPLE=1")
+endif()
 
 if(NOT MIEN_SANITIZE)
   # Interposes malloc; ASan owns malloc in the sanitizer build.

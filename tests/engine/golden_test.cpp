@@ -4,7 +4,9 @@
 // paper-notes §3 and §5 spell out.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include "engine_harness.hpp"
@@ -236,12 +238,26 @@ std::vector<MovementSpec> random_plan(std::uint64_t seed, int per_channel) {
 }
 
 namespace {
+// N of MIEN_TEST_SAMPLE=N (the sanitizer preset's normal run sets it,
+// tests/CMakeLists.txt): about one plan in N; unset or 1, all of them (the
+// long runs, scripts/long-tests).
+std::uint64_t sample_every() {
+  const char* n = std::getenv("MIEN_TEST_SAMPLE");
+  const long v = n != nullptr ? std::strtol(n, nullptr, 10) : 1;
+  return v > 1 ? static_cast<std::uint64_t>(v) : 1;
+}
+
 TEST(Golden, RandomDensePlans) {
   // Plans whose output changes when ε moves by ±2e-4 are left out: there a
   // curve meets ε within fixed-point error at some tick, and the two models
   // may put the activation step on different ticks (paper_reference.hpp).
+  // A sampled run takes the seeds a fixed hash picks (the same every run),
+  // and compares 20/N plans.
+  const std::uint64_t every = sample_every();
+  const int wanted = every == 1 ? 20 : static_cast<int>(std::max<std::uint64_t>(1, 20 / every));
   int compared = 0;
-  for (std::uint64_t seed = 1; seed <= 200 && compared < 20; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 200 && compared < wanted; ++seed) {
+    if (every > 1 && ((seed * 0x9E3779B97F4A7C15ull) >> 40) % every != 0) continue;
     std::vector<MovementSpec> plan = random_plan(seed, 4);
     testing::sort_plan(plan);
     const Tick last = testing::last_tick_of(plan);
@@ -255,7 +271,7 @@ TEST(Golden, RandomDensePlans) {
     EXPECT_MATCHES_REFERENCE(kConfig, plan);
     ++compared;
   }
-  EXPECT_EQ(compared, 20);
+  EXPECT_EQ(compared, wanted);
 }
 
 }  // namespace

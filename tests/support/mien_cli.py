@@ -17,9 +17,26 @@ import re
 import shlex
 import shutil
 import subprocess
+import zlib
 
 # Seconds one mien command may take before the test fails instead of hanging.
 DEFAULT_TIMEOUT = 120
+
+
+def sample_every():
+    """N of MIEN_TEST_SAMPLE=N (the sanitizer preset's normal run sets it,
+    tests/firmware/cli/CMakeLists.txt): a slow suite then runs about one case
+    in N. Unset, empty or 1: every case (the long runs, scripts/long-tests)."""
+    n = os.environ.get("MIEN_TEST_SAMPLE", "")
+    return max(1, int(n)) if n else 1
+
+
+def sampled(items, key=str):
+    """The items a sampled run keeps: those whose key's CRC-32 is 0 modulo N,
+    the same ones every run and on every machine (not Python's salted hash);
+    all of them when N is 1."""
+    n = sample_every()
+    return [x for x in items if n == 1 or zlib.crc32(key(x).encode()) % n == 0]
 
 
 def arguments(*required, optional=()):

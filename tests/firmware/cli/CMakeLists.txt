@@ -9,6 +9,14 @@ function(mien_add_cli_test area)
 endfunction()
 
 mien_add_cli_test(contract --examples ${CMAKE_SOURCE_DIR}/examples)
+set_tests_properties(cli.contract PROPERTIES ENVIRONMENT "MIEN_TEST_SAMPLE=${MIEN_TEST_SAMPLE}")
+if(MIEN_SANITIZE)
+  # The whole contract, for the long runs (tests/CMakeLists.txt, MIEN_TEST_SAMPLE).
+  add_test(NAME cli.contract.full
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_contract.py
+                   --mien $<TARGET_FILE:mien> --emulator "${MIEN_EMULATOR}" --examples ${CMAKE_SOURCE_DIR}/examples)
+  set_tests_properties(cli.contract.full PROPERTIES LABELS long ENVIRONMENT "MIEN_TEST_SAMPLE=1")
+endif()
 mien_add_cli_test(cue --examples ${CMAKE_SOURCE_DIR}/examples)
 if(NOT MIEN_FULL_TESTS)
   return()

@@ -130,9 +130,12 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         mien_cli.write(os.path.join(tmp, "bad.TextGrid"), 'File type = "ooTextFile"\nObject class = "TextGrid"\n\nxmin = zero\n')
         shutil.copy(os.path.join(args.examples, "recorded", "hello.TextGrid"), os.path.join(tmp, "good.TextGrid"))
+        # Every case as CSV; the sampled run (MIEN_TEST_SAMPLE) checks the
+        # hash format on a sample of them, the same code path after parsing.
+        hashed = set(name for name, *_ in mien_cli.sampled(BAD, key=lambda case: case[0]))
         for name, text, line, col, pattern in BAD:
             path = mien_cli.write(os.path.join(tmp, name + ".xml"), text)
-            for fmt in ("csv", "hash"):
+            for fmt in ("csv", "hash") if name in hashed else ("csv",):
                 good, detail = mien_cli.bad_input(run("frames", path, "--format", fmt), path, line, col, pattern)
                 check("bad input %s (%s)" % (name, fmt), good, detail)
 
@@ -195,7 +198,7 @@ def main():
 
         examples = sorted(os.path.join(d, f) for d, _, fs in os.walk(args.examples) for f in fs if f.endswith(".xml"))
         check("examples found", len(examples) >= 5, str(examples))
-        for ex in examples:
+        for ex in mien_cli.sampled(examples, key=lambda ex: os.path.relpath(ex, args.examples)):
             r = run("frames", ex)
             check("example " + os.path.relpath(ex, args.examples), r.returncode == 0 and r.stdout.count(b"\n") > 1,
                   r.stderr.decode()[:200])
