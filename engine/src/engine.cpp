@@ -313,27 +313,12 @@ Status EngineCore::rehearse_step() {
   return Status::ok;
 }
 
-Status EngineCore::step() {
-  if (!configured_ || rehearsed_) return Status::not_configured;
-  const bool emits = head_ >= lookahead_;
-  if (emits && frames_->full()) return Status::ring_full;
-
-  // 1. Head tick h: which parameters are blocked in which channel. Only
-  // activations matter here, mostly known without a curve (head_activation);
-  // the lowest channel blocks nobody and is not looked at.
-  const Tick h = head_;
+// Head tick h: which parameters are blocked in which channel, into the
+// lookahead ring. Only activations matter here, mostly known without a curve
+// (head_activation); the lowest channel blocks nobody and is not looked at.
+void EngineCore::mark_head(Tick h) {
   LookaheadEntry& entry = lookahead_at(h);
-  std::uint8_t needed = 0;
-  entry.speaking = lips_.evaluate(h, entry.lips, &needed);
-  // The blend activates a lip parameter (and blocks what conflicts with it
-  // in lower channels) only where the sounds that use it drive the blend,
-  // not in the tails of their dominance: an emotion's lower face yields
-  // around those sounds and shows the rest of the time (docs/engine.md).
-  std::uint64_t lips_active = 0;
-  for (std::uint32_t m = needed; m != 0; m &= m - 1) {
-    const std::size_t g = lowest_bit(m);
-    if (magnitude(entry.lips[g]) > config_.threshold) lips_active |= kLipParamMask[g];
-  }
+  const std::uint64_t lips_active = lips_activation(h, entry);
   std::uint64_t blocked_below = 0;  // conflicts of everything activated in higher channels
   std::array<std::uint64_t, kChannelCount> active_in{};  // for the observer
   for (std::size_t r = 0; r < kChannelCount; ++r) {
@@ -353,21 +338,29 @@ Status EngineCore::step() {
     for (std::uint64_t m = fresh; m != 0; m &= m - 1) next_block_[c][lowest_bit(m)] = h;
     pending_[c] |= fresh;
   }
-  ++head_;
-  if (!emits) return Status::ok;
+}
 
-  // 2. Emit tick k = h − L: aF = 0 where blocked, else min(F, Ψ←, Ψ→);
-  // then the max over channels; a signed parameter is the largest positive
-  // value plus the most negative one (the largest magnitude where the
-  // channels agree in sign; where they disagree they offset each other, so
-  // the output stays continuous: picking the larger magnitude jumped from
-  // +a to −a when two opposite curves crossed, docs/reliability.md "Soak").
-  // Ψ is computed only where a block is near (recent_ / pending_ masks);
-  // everywhere else aF = F.
-  const Tick k = h - lookahead_;
-  const LookaheadEntry& at_k = lookahead_at(k);
+// The lip blend at h into entry, and the lip parameters it activates. The
+// blend activates a lip parameter (and blocks what conflicts with it in
+// lower channels) only where the sounds that use it drive the blend, not in
+// the tails of their dominance: an emotion's lower face yields around those
+// sounds and shows the rest of the time (docs/engine.md).
+std::uint64_t EngineCore::lips_activation(Tick h, LookaheadEntry& entry) const {
+  std::uint8_t needed = 0;
+  entry.speaking = lips_.evaluate(h, entry.lips, &needed);
+  std::uint64_t lips_active = 0;
+  for (std::uint32_t m = needed; m != 0; m &= m - 1) {
+    const std::size_t g = lowest_bit(m);
+    if (magnitude(entry.lips[g]) > config_.threshold) lips_active |= kLipParamMask[g];
+  }
+  return lips_active;
+}
+
+// Concatenation (paper §5.2) and the lip blend (§5.1): every channel's own
+// curve at k into vals; returns the mask of live channels (the others' rows
+// are not written).
+std::uint32_t EngineCore::channel_curves(Tick k, const LookaheadEntry& at_k, ChannelValues& vals) const {
   const std::size_t speech = index(Channel::speech);
-  ChannelValues vals;
   std::uint32_t live = evaluate_channels(k, vals);
   if (at_k.speaking) {
     if (((live >> speech) & 1u) == 0) vals[speech].fill(0);
@@ -375,47 +368,64 @@ Status EngineCore::step() {
     live |= 1u << speech;
   }
   if (observer_ != nullptr) observer_->on_channel_values(k, vals, live);
-  std::array<q14_storage, kParamCount> out{};                     // max(0, max over channels)
+  return live;
+}
+
+// Ψ← starts where a block ends: T← = k − 1 for what was blocked at k − 1.
+// Kept for every channel, live or not (a channel with nothing under way keeps
+// its recent_ bits; they are cleared lazily once it is live again).
+void EngineCore::track_block_ends(std::size_t c, Tick k, std::uint64_t blocked) {
+  const std::uint64_t released = blocked_prev_[c] & ~blocked;
+  for (std::uint64_t m = released; m != 0; m &= m - 1) last_block_[c][lowest_bit(m)] = k - 1;
+  recent_[c] |= released;
+  blocked_prev_[c] = blocked;
+}
+
+// The resolver (paper §6) on channel c's row v at k: aF = 0 where blocked,
+// else min(F, Ψ←, Ψ→). Ψ is computed only where a block is near (recent_ /
+// pending_ masks); everywhere else aF = F.
+void EngineCore::resolve_channel(std::size_t c, Tick k, std::uint64_t blocked, q14_storage* v) {
+  if (blocked != 0) clear_params(v, blocked);
+  for (std::uint64_t m = (recent_[c] | pending_[c]) & ~blocked; m != 0; m &= m - 1) {
+    const std::size_t p = lowest_bit(m);
+    const std::uint64_t b = std::uint64_t{1} << p;
+    q14 psi = kOne;
+    if ((recent_[c] & b) != 0) {
+      const Tick since = k - last_block_[c][p];
+      if (since < config_.dmin_onset[p]) psi = phi_onset(ratio_q16(since, recip_dmin_onset_[p]));  // Ψ←
+      else recent_[c] &= ~b;
+    }
+    if ((pending_[c] & b) != 0) {
+      // next_block_ goes stale while p stays blocked; look again once it is free.
+      if (next_block_[c][p] <= k) find_next_block(c, p, k);  // may find none: kNone, not pending
+      if ((pending_[c] & b) != 0) {
+        const Tick ahead = next_block_[c][p] - k;
+        if (ahead < config_.dmin_offset[p]) {
+          const q14 psi_ahead = phi_onset(ratio_q16(ahead, recip_dmin_offset_[p]));  // Ψ→ = φ−(Dmin− − d, Dmin−)
+          if (psi_ahead < psi) psi = psi_ahead;
+        }
+      }
+    }
+    if (magnitude(v[p]) > psi) v[p] = narrow(v[p] < 0 ? -psi : psi);
+  }
+}
+
+// The combination across channels, then the frame of tick k. A muscle is the
+// max over channels (and 0); a signed parameter is the largest positive value
+// plus the most negative one (the largest magnitude where the channels agree
+// in sign; where they disagree they offset each other, so the output stays
+// continuous: picking the larger magnitude jumped from +a to −a when two
+// opposite curves crossed, docs/reliability.md "Soak").
+Frame EngineCore::combine(Tick k, const ChannelValues& vals, std::uint32_t live) const {
+  std::array<q14_storage, kParamCount> out{};  // max(0, max over channels)
   // min(0, min over channels) of the last 8 parameters: the 5 signed ones
   // and 3 muscles (>= 0: their low stays 0), one SSE2 block like each 8 of out.
   std::array<q14_storage, 8> low{};
   static_assert(kParamCount - 8 <= kMuscleParamCount);
   for (const Channel ch : config_.priority) {
     const std::size_t c = index(ch);
-    q14_storage* v = vals[c].data();
-    const std::uint64_t blocked = at_k.blocked[c].get();
-    // Ψ← starts where a block ends: T← = k − 1 for what was blocked at k − 1.
-    const std::uint64_t released = blocked_prev_[c] & ~blocked;
-    for (std::uint64_t m = released; m != 0; m &= m - 1) last_block_[c][lowest_bit(m)] = k - 1;
-    recent_[c] |= released;
-    blocked_prev_[c] = blocked;
-    // A channel with nothing under way adds nothing; recent_ bits it keeps
-    // are cleared lazily once it is live again (last_block_ is kept).
     if (((live >> c) & 1u) == 0) continue;
-    if (blocked != 0) clear_params(v, blocked);
-    for (std::uint64_t m = (recent_[c] | pending_[c]) & ~blocked; m != 0; m &= m - 1) {
-      const std::size_t p = lowest_bit(m);
-      const std::uint64_t b = std::uint64_t{1} << p;
-      q14 psi = kOne;
-      if ((recent_[c] & b) != 0) {
-        const Tick since = k - last_block_[c][p];
-        if (since < config_.dmin_onset[p]) psi = phi_onset(ratio_q16(since, recip_dmin_onset_[p]));  // Ψ←
-        else recent_[c] &= ~b;
-      }
-      if ((pending_[c] & b) != 0) {
-        // next_block_ goes stale while p stays blocked; look again once it is free.
-        if (next_block_[c][p] <= k) find_next_block(c, p, k);  // may find none: kNone, not pending
-        if ((pending_[c] & b) != 0) {
-          const Tick ahead = next_block_[c][p] - k;
-          if (ahead < config_.dmin_offset[p]) {
-            const q14 psi_ahead = phi_onset(ratio_q16(ahead, recip_dmin_offset_[p]));  // Ψ→ = φ−(Dmin− − d, Dmin−)
-            if (psi_ahead < psi) psi = psi_ahead;
-          }
-        }
-      }
-      if (magnitude(v[p]) > psi) v[p] = narrow(v[p] < 0 ? -psi : psi);
-    }
-    // A plain max for all 40 and a min for the last 8 (SSE2, blocks of 8).
+    const q14_storage* v = vals[c].data();
     for (std::size_t p = 0; p < kParamCount; ++p) out[p] = v[p] > out[p] ? v[p] : out[p];
     for (std::size_t i = 0; i < 8; ++i) low[i] = v[kParamCount - 8 + i] < low[i] ? v[kParamCount - 8 + i] : low[i];
   }
@@ -424,6 +434,28 @@ Status EngineCore::step() {
   for (std::size_t p = 0; p < kParamCount - 8; ++p) frame.value[p] = narrow(clamp_param(p, out[p]));
   for (std::size_t p = kParamCount - 8; p < kParamCount; ++p)
     frame.value[p] = narrow(clamp_param(p, out[p] + low[p - (kParamCount - 8)]));
+  return frame;
+}
+
+Status EngineCore::step() {
+  if (!configured_ || rehearsed_) return Status::not_configured;
+  const bool emits = head_ >= lookahead_;
+  if (emits && frames_->full()) return Status::ring_full;
+  const Tick h = head_;
+  mark_head(h);
+  ++head_;
+  if (!emits) return Status::ok;
+
+  const Tick k = h - lookahead_;  // the emitted tick
+  const LookaheadEntry& at_k = lookahead_at(k);
+  ChannelValues vals;
+  const std::uint32_t live = channel_curves(k, at_k, vals);
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    const std::uint64_t blocked = at_k.blocked[c].get();
+    track_block_ends(c, k, blocked);
+    if (((live >> c) & 1u) != 0) resolve_channel(c, k, blocked, vals[c].data());
+  }
+  const Frame frame = combine(k, vals, live);
   if (observer_ != nullptr) observer_->on_emit(k, vals, live, frame);
   if (!frames_->push(frame)) mien_fatal("frame ring full after the check in step()");
   retire(k + 1);

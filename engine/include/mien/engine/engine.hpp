@@ -196,6 +196,15 @@ class EngineCore {
   // among the conflicting ones, mostly without evaluating a curve.
   std::uint64_t head_activation(std::size_t c, Tick h) const;
   void find_next_block(std::size_t c, std::size_t p, Tick after);
+  // The phases of step(): the head's block masks; the channels' own curves
+  // at the emitted tick (concatenation, lip blend); the resolver per
+  // channel; the combination across channels into the frame.
+  void mark_head(Tick h);
+  std::uint64_t lips_activation(Tick h, LookaheadEntry& entry) const;
+  std::uint32_t channel_curves(Tick k, const LookaheadEntry& at_k, ChannelValues& vals) const;
+  void track_block_ends(std::size_t c, Tick k, std::uint64_t blocked);
+  void resolve_channel(std::size_t c, Tick k, std::uint64_t blocked, q14_storage* v);
+  Frame combine(Tick k, const ChannelValues& vals, std::uint32_t live) const;
   void retire(Tick next_emit);
 
   LipSegment* segments_;
