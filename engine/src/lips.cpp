@@ -127,6 +127,7 @@ Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, Li
   rest_reach_ = reach_of([&](std::int32_t d) { return rest_dominance(d) == 0; });
   if (rest_reach_ < 0) return Status::invalid_config;
   radius_ = rest_reach_;
+  window_ = 0;
   for (std::size_t v = 0; v < kVisemeCount; ++v) {
     reach_[v] = 0;
     for (std::size_t g = 0; g < kLipParamCount; ++g)
@@ -136,8 +137,9 @@ Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, Li
         param_reach_[v][g][side] = static_cast<std::uint16_t>((r + 255) / 256);
         if (r > reach_[v]) reach_[v] = r;
       }
-    if (reach_[v] + half_apex_[v] > radius_) radius_ = reach_[v] + half_apex_[v];
+    if (reach_[v] + half_apex_[v] > window_) window_ = reach_[v] + half_apex_[v];
   }
+  if (window_ > radius_) radius_ = window_;
   return Status::ok;
 }
 
@@ -185,24 +187,38 @@ Status LipChannel::add(const LipSegment& s) {
   return Status::ok;
 }
 
-bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
-  out.fill(0);
-  if (needed != nullptr) *needed = 0;
-  const std::int64_t t8 = lip_time(t);
+std::size_t LipChannel::first_ending_after(std::int64_t t8) const {
+  // Segments are in time order and do not overlap: their ends increase too.
+  std::size_t lo = 0, hi = count_;
+  while (lo < hi) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if (at(mid).end > t8) hi = mid;
+    else lo = mid + 1;
+  }
+  return lo;
+}
+
+std::int64_t LipChannel::rest_depth(std::int64_t t8, std::size_t i) const {
   // Depth of t into the run of contiguous segments around it (0 outside
   // every run). A run's start retired from the store lies over radius_ >=
   // rest_reach_ back, and its end within rest_reach_ ahead is admitted
   // already (lip_horizon), so the held segments decide the rest exactly.
-  std::int64_t depth = 0;
-  std::size_t i = 0;
-  while (i < count_ && !(at(i).start <= t8 && t8 < at(i).end)) ++i;
-  if (i < count_) {
-    std::size_t first = i, last = i;
-    while (first > 0 && at(first - 1).end == at(first).start) --first;
-    while (last + 1 < count_ && at(last + 1).start == at(last).end) ++last;
-    const std::int64_t from_start = t8 - at(first).start, to_end = at(last).end - t8;
-    depth = from_start < to_end ? from_start : to_end;
-  }
+  // The walks stop rest_reach_ away: from there on the rest's D is 0 and
+  // the exact depth does not matter.
+  if (i == count_ || at(i).start > t8) return 0;
+  std::size_t first = i, last = i;
+  while (first > 0 && at(first - 1).end == at(first).start && at(first).start > t8 - rest_reach_) --first;
+  while (last + 1 < count_ && at(last + 1).start == at(last).end && at(last).end < t8 + rest_reach_) ++last;
+  const std::int64_t from_start = t8 - at(first).start, to_end = at(last).end - t8;
+  return from_start < to_end ? from_start : to_end;
+}
+
+bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
+  out.fill(0);
+  if (needed != nullptr) *needed = 0;
+  const std::int64_t t8 = lip_time(t);
+  const std::size_t here = first_ending_after(t8);
+  const std::int64_t depth = rest_depth(t8, here);
 
   // D as Q28 (up to 2^36 with α), D·T up to 2^50: 64-bit sums hold
   // thousands of segments.
@@ -210,7 +226,11 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
   std::array<std::uint64_t, kLipParamCount> sum_d{};
   std::array<std::uint64_t, kLipParamCount> sum_need{};  // D of the segments whose viseme uses g
   bool any = false;
-  for (std::size_t j = 0; j < count_; ++j) {
+  // Only the segments within window_ of t can have a dominance above the
+  // cut there (their apex lies within half_apex_ of their extent, their D is
+  // exactly 0 from reach_ on): the window starts at the first segment ending
+  // after t − window_ and ends before the first starting at t + window_ or later.
+  for (std::size_t j = first_ending_after(t8 - window_); j < count_ && at(j).start < t8 + window_; ++j) {
     const LipSegment& s = at(j);
     const std::size_t v = static_cast<std::size_t>(s.viseme);
     const std::int64_t centre = s.start + (s.end - s.start) / 2;

@@ -138,6 +138,11 @@ class LipChannel {
   std::uint64_t rest_dominance(std::int64_t depth) const;
   // Half the apex interval of segment s (Q8 ticks): Da/2, or the hold.
   std::int32_t half_apex(const LipSegment& s) const;
+  // The index of the first held segment ending after t8 (Q8 ticks); count_ if none.
+  std::size_t first_ending_after(std::int64_t t8) const;
+  // The depth of t8 into the run of contiguous segments around it, i the
+  // first segment ending after t8; 0 outside every run, exact below rest_reach_.
+  std::int64_t rest_depth(std::int64_t t8, std::size_t i) const;
 
   const VisemeTable* table_ = nullptr;
   LipSegment* storage_ = nullptr;
@@ -158,6 +163,7 @@ class LipChannel {
   // viseme and lip parameter, before / after the apex (whole ticks, a
   // rounded-up bound to skip work; the cut itself is exact).
   std::array<std::int32_t, kVisemeCount> reach_{};
+  std::int32_t window_ = 0;  // Q8 ticks: the largest reach_[v] + half_apex_[v], a segment's influence beyond its extent
   std::array<std::array<std::array<std::uint16_t, 2>, kLipParamCount>, kVisemeCount> param_reach_{};  // whole ticks, rounded up
   std::int32_t log2_q8_tick_per_second_ = 0;            // log2(256·hz), Q16
 };
