@@ -22,6 +22,7 @@ add_library(mien_sim STATIC
   mesh/muscle_file.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/muscle_text.cpp
   deform/face_deformer.cpp
+  deform/morph_targets.cpp
   raster/image.cpp
   raster/rasterizer.cpp
   raster/face_renderer.cpp

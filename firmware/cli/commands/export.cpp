@@ -5,18 +5,13 @@
 #include <system_error>
 #include <vector>
 
+#include "commands/face_morph.hpp"
 #include "mien/exporter/formats.hpp"
 #include "mien/compose/session.hpp"
 #include "mien/hal/memory_frame_sink.hpp"
 #include "mien/hal/whole_file.hpp"
 
 namespace mien::cli {
-namespace {
-
-
-
-}  // namespace
-
 void add_export_command(CLI::App& app, ExportCommand& command) {
   command.app = app.add_subcommand("export", "write the script's frames for an animation tool (docs/export.md)");
   command.app->add_option("FILE", command.file, "script in the paper's markup")->required();
@@ -41,7 +36,11 @@ int run_export(const ExportCommand& command, std::ostream& err) {
     err << "mien: internal error: " << status_name(r.status) << " after validation\n";
     return firmware::kExitFailure;
   }
-  const std::string bytes = exporter::write_format(*format, sink.frames, loaded.script.config.tick_hz);
+  const int hz = loaded.script.config.tick_hz;
+  const bool gltf = *format == exporter::Format::gltf || *format == exporter::Format::glb;
+  // glTF carries the simulator's face (its targets from the muscle model).
+  const std::string bytes = gltf ? exporter::gltf(sink.frames, hz, simulator_face_meshes(), *format == exporter::Format::glb)
+                                 : exporter::write_format(*format, sink.frames, hz);
   std::string why;
   if (!hal::write_file_whole(command.output, bytes, why)) {
     err << "mien: cannot write " << command.output << ": " << why << '\n';

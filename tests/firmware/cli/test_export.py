@@ -50,10 +50,16 @@ def validate_gltf(doc, bin_data, check):
     check("gltf: buffer views inside the buffer, 4-byte aligned", ok)
     ok = True
     for a in doc["accessors"]:
-        v = doc["bufferViews"][a["bufferView"]]
-        need = a["count"] * COMPONENT_SIZE[a["componentType"]] * TYPE_SIZE[a["type"]]
-        ok = ok and a["count"] >= 1 and need <= v["byteLength"] and a.get("byteOffset", 0) == 0
-    check("gltf: every accessor fits its view", ok)
+        ok = ok and a["count"] >= 1 and a.get("byteOffset", 0) == 0
+        if "bufferView" in a:  # else zeros (a target that does not move the mesh), maybe with sparse entries
+            need = a["count"] * COMPONENT_SIZE[a["componentType"]] * TYPE_SIZE[a["type"]]
+            ok = ok and need <= doc["bufferViews"][a["bufferView"]]["byteLength"]
+        sp = a.get("sparse")
+        if sp:
+            ok = ok and 1 <= sp["count"] <= a["count"] and sp["count"] * COMPONENT_SIZE[sp["indices"]["componentType"]] \
+                <= doc["bufferViews"][sp["indices"]["bufferView"]]["byteLength"] \
+                and sp["count"] * 12 <= doc["bufferViews"][sp["values"]["bufferView"]]["byteLength"]
+    check("gltf: every accessor fits its view (dense, sparse or zeros)", ok)
 
     def read(i):
         a = doc["accessors"][i]

@@ -43,6 +43,9 @@ std::string arkit_json(std::span<const Frame> frames, int tick_hz);
 // at every frame time. binary: a .glb; else a .gltf with the buffer embedded
 // as a data: URI.
 std::string gltf(std::span<const Frame> frames, int tick_hz, const MorphMesh& mesh, bool binary);
+// The same with several meshes, one node each (node i = meshes[i]); the
+// animation drives every node's weights from one sampler.
+std::string gltf(std::span<const Frame> frames, int tick_hz, std::span<const MorphMesh> meshes, bool binary);
 
 // CSV: time, then the 15 Oculus viseme weights (sil PP FF TH DD kk CH SS nn
 // RR aa E ih oh ou), one row per frame; each row sums to 1.

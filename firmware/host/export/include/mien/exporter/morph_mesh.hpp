@@ -1,8 +1,9 @@
 // A mesh with one morph target per ARKit blendshape, for the glTF export.
 //
-// The glTF writer takes any MorphMesh, so the face the simulator builds
-// (sim/mesh) can replace the built-in one without touching the writer:
-// positions in metres, y up, the face looking along +z (glTF's frame).
+// The glTF writer takes any MorphMeshes (one node each), so the face the
+// simulator builds (sim/ morph_parts, converted by the CLI) replaces the
+// built-in one without the exporter depending on sim: positions in metres,
+// y up, the face looking along +z (glTF's frame).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -17,7 +18,9 @@ struct MorphMesh {
   std::string name;
   std::vector<std::array<float, 3>> positions;  // m
   std::vector<std::uint16_t> triangles;         // 3 indices each, counter-clockwise seen from the front
-  // targets[i]: blendshape i's displacement of every vertex (m), as many as positions.
+  std::vector<std::array<float, 3>> colours;    // RGB in [0, 1] per vertex (glTF COLOR_0), or empty
+  // targets[i]: blendshape i's displacement of every vertex (m), as many as
+  // positions, or empty when blendshape i does not move this mesh.
   std::array<std::vector<std::array<float, 3>>, kBlendshapeCount> targets;
 };
 
