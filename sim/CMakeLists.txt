@@ -1,6 +1,6 @@
 # The host simulator: face mesh and muscles (mesh/), deformation (deform/),
 # software rasterizer (raster/), PNG/video/plot output (media/) and the live
-# window (window/). Depends on engine and hal only.
+# window (window/), board previews (preview/: LED modules, servo gauges). Depends on engine and hal only.
 find_path(MIEN_GLM_INCLUDE_DIR glm/glm.hpp PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH REQUIRED)
 # pkg-config finds the target's libpng in cross builds too (multiarch).
 find_package(PkgConfig REQUIRED)
@@ -31,6 +31,8 @@ add_library(mien_sim STATIC
   media/contact_sheet.cpp
   media/plot.cpp
   media/video.cpp
+  preview/led_preview.cpp
+  preview/servo_preview.cpp
 )
 target_include_directories(mien_sim PUBLIC include)
 target_include_directories(mien_sim SYSTEM PUBLIC ${MIEN_GLM_INCLUDE_DIR})

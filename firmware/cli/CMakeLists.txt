@@ -5,10 +5,10 @@ find_package(Threads REQUIRED)
 
 add_library(mien_cli STATIC
   commands/script.cpp commands/trace.cpp commands/compile.cpp commands/export.cpp commands/face_morph.cpp commands/hardware.cpp
-  commands/sim_session.cpp commands/render.cpp commands/plot.cpp commands/play.cpp)
+  commands/sim_session.cpp commands/render.cpp commands/render_board.cpp commands/render_stills.cpp commands/plot.cpp commands/play.cpp)
 target_include_directories(mien_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mien_cli PUBLIC mien_compose mien_export mien_rig mien_sim mien_hal_sim mien_hal_file
-                                      mien_hal_hid mien_hal_gpiod mien_hal_host Threads::Threads
+                                      mien_hal_hid mien_hal_gpiod mien_hal_gpiod_fake mien_hal_host Threads::Threads
                                PRIVATE mien_warnings)
 target_compile_definitions(mien_cli PRIVATE MIEN_BOARDS_DIR="${CMAKE_SOURCE_DIR}/boards")
 if(TARGET mien_sim_window)  # SDL2: optional in cross builds

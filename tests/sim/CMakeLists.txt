@@ -10,7 +10,7 @@ if(NOT MIEN_FULL_TESTS)
   return()
 endif()
 
-mien_add_test(mien_sim_tests PREFIX "sim." SOURCES render_test.cpp sim_sink_test.cpp plot_test.cpp morph_targets_test.cpp LIBS mien_sim mien_hal_sim)
+mien_add_test(mien_sim_tests PREFIX "sim." SOURCES render_test.cpp sim_sink_test.cpp plot_test.cpp morph_targets_test.cpp preview_test.cpp LIBS mien_sim mien_hal_sim)
 
 # render, plot and play through the CLI: tests/firmware/cli (cli.sim).
 

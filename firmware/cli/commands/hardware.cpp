@@ -45,6 +45,8 @@ std::string boards_dir() {
   return env != nullptr && env[0] != '\0' ? env : MIEN_BOARDS_DIR;
 }
 
+}  // namespace
+
 // A path to a board.toml, a folder holding one, or a board name: a build
 // target under boards/ or an attached rig under boards/rigs/.
 bool resolve_board(const std::string& b, std::string& path, std::ostream& err) {
@@ -85,6 +87,8 @@ bool load_board(const std::string& path, rig::BoardConfig& config, std::ostream&
   config = std::move(board).value();
   return true;
 }
+
+namespace {
 
 // OUT.partial, renamed to OUT when the run succeeded.
 class CaptureFile {

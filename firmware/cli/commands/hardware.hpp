@@ -3,9 +3,12 @@
 //   mien devices
 //   mien board check FILE
 #pragma once
+#include <ostream>
 #include <string>
 
 #include <CLI/CLI.hpp>
+
+#include "mien/rig/board.hpp"
 
 namespace mien::cli {
 
@@ -20,6 +23,12 @@ struct HardwareCommands {
   bool realtime = false;
   bool require_hardware = false;
 };
+
+// A board name (under boards/ or boards/rigs/), a folder holding a
+// board.toml, or its path -> the board.toml's path; false with one line on err.
+bool resolve_board(const std::string& name, std::string& path, std::ostream& err);
+// Reads and checks a board file; false with its diagnostics on err.
+bool load_board(const std::string& path, rig::BoardConfig& config, std::ostream& err);
 
 // Adds the subcommands; options land in commands (which must outlive parsing).
 void register_hardware_commands(CLI::App& app, HardwareCommands& commands);

@@ -14,6 +14,8 @@
 #include "mien/sim/png.hpp"
 #include "mien/sim/video.hpp"
 #include "mien/speech/wav.hpp"
+#include "commands/render_board.hpp"
+#include "commands/render_stills.hpp"
 #include "commands/sim.hpp"
 
 namespace mien::cli {
@@ -114,11 +116,19 @@ RenderCommand::RenderCommand(CLI::App& app) {
   sub_->add_option("--fps", fps_, "frames per second (default: one frame per tick)")->check(CLI::Range(1u, 1000u));
   sub_->add_option("--contact-frames", contact_frames_, "frames on the contact sheet (default 12)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{60}));
+  sub_->add_option("--board", board_, "preview a rig instead: rpi-led-face (LED modules), hid-servo-head (servo gauges)");
+  sub_->add_flag("--stills", stills_, "one labelled still per event at its apex, and DIR/sheet.png");
 }
 
 int RenderCommand::run(std::ostream& out, std::ostream& err) {
   int width = 0, height = 0;
   if (!parse_size(size_, width, height, err)) return firmware::kExitBadInput;
+  if (!board_.empty()) {
+    int code = 0;
+    if (!render_board_preview({board_, file_, dir_, width, height, contact_frames_, fps_ != 0}, out, err, code))
+      return code;
+  }
+  if (stills_) return render_stills({file_, dir_, width, height}, out, err);
   compose::LoadedScript loaded;
   compose::SpeechOptions options;
   options.audio = true;

@@ -31,6 +31,8 @@ class RenderCommand {
   std::string file_, dir_, size_ = "640x480";
   unsigned fps_ = 0;
   std::size_t contact_frames_ = 12;
+  std::string board_;   // --board: a rig's preview (render_board.hpp)
+  bool stills_ = false;  // --stills: one still per event (render_stills.hpp)
 };
 
 class PlotCommand {

@@ -17,4 +17,5 @@ mien_add_cli_test(hardware --boards ${CMAKE_SOURCE_DIR}/boards --examples ${CMAK
 mien_add_cli_test(export --data ${CMAKE_SOURCE_DIR}/tests/firmware/host/speech/data)
 mien_add_cli_test(sim)
 mien_add_cli_test(gltf)
+mien_add_cli_test(preview)
 mien_add_cli_test(markup_docs --doc ${CMAKE_SOURCE_DIR}/docs/markup.md)

@@ -1,0 +1,213 @@
+#include "commands/render_board.hpp"
+
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <regex>
+#include <system_error>
+#include <vector>
+
+#include "commands/hardware.hpp"
+#include "commands/stream_pacing.hpp"
+#include "mien/compose/session.hpp"
+#include "mien/hal/fake_gpio_lines.hpp"
+#include "mien/hal/max7219_model.hpp"
+#include "mien/hal/memory_frame_sink.hpp"
+#include "mien/rig/led_output.hpp"
+#include "mien/rig/servo_map.hpp"
+#include "mien/sim/contact_sheet.hpp"
+#include "mien/sim/led_preview.hpp"
+#include "mien/sim/png.hpp"
+#include "mien/sim/servo_preview.hpp"
+#include "mien/sim/video.hpp"
+#include "mien/speech/wav.hpp"
+
+namespace mien::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using firmware::kExitBadInput;
+using firmware::kExitFailure;
+using firmware::kExitOk;
+
+// Draws one presented frame.
+using Painter = std::function<sim::Image(const Frame&)>;
+
+// The LED face: the rig's LedOutput drives fake GPIO lines whose edges feed
+// the MAX7219 chain model; the picture is what the model's modules show.
+class LedPainter {
+ public:
+  LedPainter(const rig::BoardConfig& board, int width, int height)
+      : board_(board), lines_({board.led.din, board.led.clk, board.led.load}),
+        chain_(board.led.chain.size(), rig::Max7219Driver::kDin, rig::Max7219Driver::kClk, rig::Max7219Driver::kLoad),
+        output_(board, lines_), width_(width), height_(height) {
+    lines_.on_change([this](std::size_t line, bool high) { chain_.on_change(line, high); });
+  }
+  bool start(std::ostream& err) { return output_.start(err); }
+  sim::Image operator()(const Frame& frame) {
+    (void)output_.write(frame);
+    std::vector<sim::LedModuleImage> modules(chain_.size());
+    for (std::size_t m = 0; m < chain_.size(); ++m) {
+      modules[m].place = static_cast<sim::LedPlace>(static_cast<unsigned>(board_.led.chain[m]));
+      modules[m].chain_index = m;
+      modules[m].rows = chain_.visible(m);
+    }
+    return sim::draw_led_face(modules, width_, height_);
+  }
+
+ private:
+  const rig::BoardConfig& board_;
+  hal::FakeGpioLines lines_;
+  hal::Max7219Chain chain_;
+  rig::LedOutput output_;
+  int width_, height_;
+};
+
+// The servo head: the servo map's limited pulses, as ServoOutput sends them
+// (armed from the failsafe position, as on the stream's first connect).
+class ServoPainter {
+ public:
+  ServoPainter(const rig::BoardConfig& board, int width, int height)
+      : mapper_(board.servos, board.tick_hz), width_(width), height_(height) {
+    mapper_.rearm_from_failsafe();
+    for (const rig::Servo& s : board.servos)
+      gauges_.push_back({s.name, s.pulse_min_us, s.pulse_max_us, s.pulse_neutral_us, double(s.pulse_neutral_us)});
+  }
+  sim::Image operator()(const Frame& frame) {
+    mapper_.map(frame, pulses_);
+    for (std::size_t i = 0; i < gauges_.size(); ++i) gauges_[i].pulse_us = pulses_[i] / double(rig::kQusPerUs);
+    return sim::draw_servo_gauges(gauges_, width_, height_);
+  }
+
+ private:
+  rig::ServoMapper mapper_;
+  std::vector<std::uint16_t> pulses_;
+  std::vector<sim::ServoGauge> gauges_;
+  int width_, height_;
+};
+
+std::string frame_name(std::size_t index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05zu.png", index);
+  return name;
+}
+
+void remove_old_frames(const fs::path& dir) {
+  static const std::regex kFrame("frame_[0-9]{5}\\.png");
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    if (std::regex_match(entry.path().filename().string(), kFrame)) fs::remove(entry.path(), ec);
+}
+
+// The frames `mien stream` presents (board tick k shows the engine frame
+// at floor(k * script_hz / board_hz)), on simulated time.
+bool presented_frames(const compose::LoadedScript& loaded, unsigned board_hz, std::vector<Frame>& frames,
+                      std::ostream& err) {
+  hal::MemoryFrameSink memory;
+  SimulatedClock clock;
+  const std::atomic<bool> never{false};
+  PacedSink paced(memory, clock, loaded.script.config.tick_hz, board_hz, never);
+  const firmware::RunResult r = compose::play(loaded.script, paced);
+  if (!ok(r.status)) {
+    err << "mien: internal error: " << status_name(r.status) << " after validation\n";
+    return false;
+  }
+  frames = std::move(memory.frames);
+  return true;
+}
+
+int write_preview(const BoardPreviewOptions& o, const compose::LoadedScript& loaded, unsigned board_hz,
+                  const Painter& paint, std::ostream& out, std::ostream& err) {
+  std::vector<Frame> frames;
+  if (!presented_frames(loaded, board_hz, frames, err)) return kExitFailure;
+  const fs::path dir(o.dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    err << "mien: cannot create " << o.dir << ": " << (ec ? ec.message() : "not a directory") << '\n';
+    return kExitFailure;
+  }
+  remove_old_frames(dir);
+  const std::vector<std::size_t> sheet_at = sim::contact_indices(frames.size(), o.contact_frames);
+  std::vector<sim::ContactFrame> sheet;
+  const int thumb = o.width >= 400 ? 3 : (o.width >= 200 ? 2 : 1);
+  std::string error;
+  for (std::size_t i = 0, next = 0; i < frames.size(); ++i) {
+    const sim::Image image = paint(frames[i]);
+    if (!sim::write_png((dir / frame_name(i)).string(), image, error)) {
+      err << "mien: " << error << '\n';
+      return kExitFailure;
+    }
+    if (next < sheet_at.size() && sheet_at[next] == i) {
+      sheet.push_back({sim::downscale(image, thumb), double(frames[i].tick) / loaded.script.config.tick_hz});
+      ++next;
+    }
+  }
+  if (!sim::write_png((dir / "contact.png").string(), sim::contact_sheet(sheet, 6), error)) {
+    err << "mien: " << error << '\n';
+    return kExitFailure;
+  }
+  out << o.dir << ": " << frames.size() << " frames (frame_00000.png ...) at " << board_hz << " fps, contact.png";
+  fs::remove(dir / "video.mp4", ec);
+  const std::string ffmpeg = sim::find_on_path("ffmpeg");
+  if (ffmpeg.empty()) {
+    out << '\n';
+    err << "mien: ffmpeg is not on PATH: no video.mp4 (frames and contact.png are written)\n";
+    return kExitOk;
+  }
+  fs::remove(dir / "audio.wav", ec);
+  const bool speaks = !loaded.speech.track.samples.empty();
+  if (speaks && !speech::write_wav((dir / "audio.wav").string(), loaded.speech.track.samples,
+                                   loaded.speech.track.sample_rate)) {
+    err << "mien: cannot write " << (dir / "audio.wav").string() << '\n';
+    return kExitFailure;
+  }
+  sim::VideoJob job{ffmpeg, (dir / "frame_%05d.png").string(), static_cast<int>(board_hz),
+                    speaks ? (dir / "audio.wav").string() : "", (dir / "video.mp4").string()};
+  if (!sim::encode_video(job, error)) {
+    out << '\n';
+    err << "mien: no video.mp4: " << error << '\n';
+    return kExitFailure;
+  }
+  out << (speaks ? ", audio.wav" : "") << ", video.mp4\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+bool render_board_preview(const BoardPreviewOptions& o, std::ostream& out, std::ostream& err, int& code) {
+  std::string path;
+  rig::BoardConfig board;
+  code = kExitBadInput;
+  if (!resolve_board(o.board, path, err) || !load_board(path, board, err)) return false;
+  if (board.transport == rig::Transport::sim) return true;
+  if (board.transport != rig::Transport::led_gpio && board.transport != rig::Transport::hid) {
+    err << "mien: error: board '" << o.board << "' (transport " << rig::transport_name(board.transport)
+        << ") has no preview; `mien render --board` draws sim, led-gpio and hid boards\n";
+    return false;
+  }
+  if (o.fps_given) {
+    err << "mien: error: --fps does not apply to --board " << o.board << ": its frames are the board's "
+        << board.tick_hz << " Hz ticks\n";
+    return false;
+  }
+  compose::LoadedScript loaded;
+  compose::SpeechOptions speech;
+  speech.audio = true;
+  if ((code = compose::load_for_run(o.file, speech, loaded, err)) != kExitOk) return false;
+  if (board.transport == rig::Transport::hid) {
+    ServoPainter servos(board, o.width, o.height);
+    code = write_preview(o, loaded, board.tick_hz, std::ref(servos), out, err);
+    return false;
+  }
+  auto led = std::make_unique<LedPainter>(board, o.width, o.height);
+  if (!led->start(err)) {
+    code = kExitFailure;
+    return false;
+  }
+  code = write_preview(o, loaded, board.tick_hz, std::ref(*led), out, err);
+  return false;
+}
+
+}  // namespace mien::cli

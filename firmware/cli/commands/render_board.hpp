@@ -1,0 +1,27 @@
+// `mien render FILE --board NAME -o DIR`: a preview of what a rig shows,
+// from the same data `mien stream --board NAME` sends: the LED face's six
+// MAX7219 modules as the chip model decodes the driver's GPIO edges, or one
+// gauge per servo at the servo map's limited pulses. One picture per board
+// tick (the frames the stream presents), as PNG frames, a contact sheet
+// and a video (docs/simulator.md).
+#pragma once
+#include <cstddef>
+#include <ostream>
+#include <string>
+
+namespace mien::cli {
+
+struct BoardPreviewOptions {
+  std::string board;  // a name, a folder or a board.toml (resolve_board)
+  std::string file;   // the script
+  std::string dir;
+  int width = 640, height = 480;
+  std::size_t contact_frames = 12;
+  bool fps_given = false;  // --fps: frames are the board's ticks, so an error
+};
+
+// True when the board is the simulator (`mien render` draws the face as usual).
+// Otherwise writes nothing when false is returned; code is the exit status.
+bool render_board_preview(const BoardPreviewOptions& options, std::ostream& out, std::ostream& err, int& code);
+
+}  // namespace mien::cli
