@@ -55,9 +55,12 @@ class TargetBuilder {
       for (const MorphTerm& t : r.terms) {
         const Field& resp = response(t);
         const std::vector<float>& den = denominator_.at(response_key(t));
+        const float unmasked = unmasked_.at(response_key(t));
         for (std::size_t v = 0; v < n; ++v) {
-          if (den[v] <= 0) continue;
-          const float share = side_mask(r.side, pos[v].x) * std::fabs(t.weight) / den[v];
+          // Where no recipe of this parameter keeps the side (a left muscle's
+          // field reaching past the midline), its recipes share it unmasked.
+          const float share = den[v] > 0 ? side_mask(r.side, pos[v].x) * std::fabs(t.weight) / den[v]
+                                         : std::fabs(t.weight) / unmasked;
           out[v] += resp[v] * (share / total);
         }
       }
@@ -88,6 +91,7 @@ class TargetBuilder {
   void add_to_denominators(const MorphRecipe& r) {
     const auto& pos = deformer_.mesh().position;
     for (const MorphTerm& t : r.terms) {
+      unmasked_[response_key(t)] += std::fabs(t.weight);
       auto& den = denominator_[response_key(t)];
       den.resize(pos.size(), 0.0f);
       for (std::size_t v = 0; v < pos.size(); ++v) den[v] += side_mask(r.side, pos[v].x) * std::fabs(t.weight);
@@ -97,7 +101,8 @@ class TargetBuilder {
   const FaceDeformer& deformer_;
   std::span<const MorphRecipe> recipes_;
   std::map<std::size_t, Field> responses_;
-  std::map<std::size_t, std::vector<float>> denominator_;
+  std::map<std::size_t, std::vector<float>> denominator_;  // per vertex: sum of mask x |weight|
+  std::map<std::size_t, float> unmasked_;                  // sum of |weight|
 };
 
 // Which exported part a mesh part belongs to.

@@ -108,8 +108,12 @@ TEST_F(MorphTargets, LeftAndRightHalvesAddUpToTheWhole) {
   EXPECT_LT(worst(p, {{3, 1.0f}, {4, 1.0f}}), 1e-6);
   // The left target leaves the face's right side (x < -5 mm) alone.
   const MorphPart& face = (*parts_)[0];
-  for (std::size_t v = 0; v < face.position.size(); ++v)
-    if (face.position[v].x < -0.006f && !face.target[3].empty()) EXPECT_EQ(face.target[3][v], glm::vec3(0.0f));
+  ASSERT_FALSE(face.target[3].empty());
+  for (std::size_t v = 0; v < face.position.size(); ++v) {
+    if (face.position[v].x < -0.006f) {
+      EXPECT_EQ(face.target[3][v], glm::vec3(0.0f));
+    }
+  }
 }
 
 TEST_F(MorphTargets, TheCorrectiveMakesTheCombinationExact) {

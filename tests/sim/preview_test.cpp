@@ -3,6 +3,8 @@
 // layout gives, and a servo needle sits at the column of its pulse.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "mien/sim/led_preview.hpp"
 #include "mien/sim/servo_preview.hpp"
 
@@ -63,7 +65,7 @@ TEST(ServoPreview, NeedleAtThePulseNeutralMarkAtNeutral) {
     EXPECT_TRUE(same(img.at(n, bar.y1 + 4), kGaugeNeutral)) << i;
   }
   const GaugeBar jaw = gauge_bar(0, 3, 400, 240);
-  EXPECT_EQ(gauge_x(jaw, 1300, 1700, 1600), jaw.x0 + (jaw.x1 - jaw.x0) * 3 / 4);
+  EXPECT_EQ(gauge_x(jaw, 1300, 1700, 1600), jaw.x0 + static_cast<int>(std::lround(0.75 * (jaw.x1 - jaw.x0))));
   EXPECT_EQ(gauge_x(jaw, 1300, 1700, 1200), jaw.x0);  // clamped
 }
 

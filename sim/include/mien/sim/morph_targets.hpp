@@ -10,7 +10,8 @@
 // the target is the face where the weight reaches 1 with its parameters
 // moving together), times p_i's share at that vertex when p_i feeds several
 // recipes: share = m_b |w_b| / Σ_b' m_b' |w_b'| over the recipes fed by p_i
-// with the same sign, m the side mask. So a parameter's field is never
+// with the same sign, m the side mask (unmasked where none of those recipes
+// keeps the vertex's side). So a parameter's field is never
 // counted twice: rest + Σ weight_b × target_b = D(params) wherever the
 // deformation is linear and a recipe's parameters move together.
 // A corrective recipe (weight = min of its terms) gets the interaction:
