@@ -27,6 +27,7 @@ add_library(mien_sim STATIC
   raster/rasterizer.cpp
   raster/face_renderer.cpp
   media/png.cpp
+  media/png_pool.cpp
   media/bitmap_font.cpp
   media/contact_sheet.cpp
   media/plot.cpp
@@ -36,7 +37,8 @@ add_library(mien_sim STATIC
 )
 target_include_directories(mien_sim PUBLIC include)
 target_include_directories(mien_sim SYSTEM PUBLIC ${MIEN_GLM_INCLUDE_DIR})
-target_link_libraries(mien_sim PUBLIC mien_engine mien_hal mien_hal_sim PRIVATE mien_warnings mien_hal_file PkgConfig::LIBPNG)
+find_package(Threads REQUIRED)
+target_link_libraries(mien_sim PUBLIC mien_engine mien_hal mien_hal_sim Threads::Threads PRIVATE mien_warnings mien_hal_file PkgConfig::LIBPNG)
 target_compile_options(mien_sim PRIVATE ${MIEN_SIM_FP})
 
 # The live window: SDL2. Required on the host; a cross build without the

@@ -12,6 +12,7 @@
 #include "mien/sim/contact_sheet.hpp"
 #include "mien/sim/face_renderer.hpp"
 #include "mien/sim/png.hpp"
+#include "mien/sim/png_pool.hpp"
 #include "mien/sim/video.hpp"
 #include "mien/speech/wav.hpp"
 #include "commands/render_board.hpp"
@@ -29,8 +30,9 @@ std::string frame_name(std::uint32_t index) {
   return name;
 }
 
-// Renders each frame the sim backend shows and writes it as a PNG; keeps
-// the thumbnails the contact sheet needs.
+// Renders each frame the sim backend shows and hands it to the PNG pool
+// (encoded and written on other threads); keeps the thumbnails the contact
+// sheet needs.
 class PngDisplay final : public hal::SimDisplay {
  public:
   PngDisplay(const fs::path& dir, int width, int height, std::uint32_t total, std::vector<std::size_t> sheet,
@@ -44,19 +46,20 @@ class PngDisplay final : public hal::SimDisplay {
     sim::Params params;
     for (std::size_t p = 0; p < params.size(); ++p) params[p] = frame.value[p];
     const sim::Image& image = face_.render(params);
-    std::string error;
-    if (!sim::write_png((dir_ / frame_name(frame.index)).string(), image, error)) {
-      err_ << "mien: " << error << '\n';
-      return false;
-    }
+    if (!pool_.submit((dir_ / frame_name(frame.index)).string(), image)) return false;  // finish() says why
     if (sheet_.count(frame.index) != 0) thumbs_.push_back({sim::downscale(image, thumb_factor_), frame.time_s});
     ++written_;
     if (progress_) draw_progress();
     return true;
   }
 
-  void finish_progress() {
+  // Waits for the PNGs; false (reported on err) if one could not be written.
+  bool finish() {
     if (progress_) err_ << '\n';
+    std::string error;
+    if (pool_.finish(error)) return true;
+    err_ << "mien: " << error << '\n';
+    return false;
   }
   const std::vector<sim::ContactFrame>& thumbnails() const { return thumbs_; }
   std::uint32_t written() const { return written_; }
@@ -78,6 +81,7 @@ class PngDisplay final : public hal::SimDisplay {
   std::unordered_set<std::size_t> sheet_;
   std::vector<sim::ContactFrame> thumbs_;
   std::uint32_t written_ = 0;
+  sim::PngPool pool_{sim::PngPool::default_threads()};
 };
 
 // Frames of an earlier render would join this one's video: remove them.
@@ -150,8 +154,7 @@ int RenderCommand::run(std::ostream& out, std::ostream& err) {
   PngDisplay display(dir, width, height, total, sim::contact_indices(total, contact_frames_), err);
   hal::SimFrameSink sink(script.config.tick_hz, fps, display);
   const firmware::RunResult r = compose::play(script, sink);
-  display.finish_progress();
-  if (r.sink_failed) return firmware::kExitFailure;
+  if (!display.finish() || r.sink_failed) return firmware::kExitFailure;
   if (!ok(r.status)) {
     err << "mien: internal error: the engine rejected a rehearsed plan\n";
     return firmware::kExitFailure;
