@@ -45,7 +45,9 @@ bool encode_png(const Image& image, std::string& bytes, std::string& error) {
   png_set_write_fn(png, &bytes, append_bytes, no_flush);
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
                PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_set_compression_level(png, 6);
+  // zlib level 1 (deflate_fast): at level 6, zlib took 82 % of a render's
+  // CPU; level 1 takes a third of the time for files a third larger.
+  png_set_compression_level(png, 1);
   png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
   for (int y = 0; y < image.height; ++y)
     rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(image.rgb.data() + image.offset(0, y));
