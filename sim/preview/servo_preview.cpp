@@ -53,14 +53,16 @@ Image draw_servo_gauges(std::span<const ServoGauge> servos, int width, int heigh
     fill_rect(image, n - 1, bar.y1 + 2, n + 1, bar.y1 + 6, kGaugeNeutral);
     const int x = gauge_x(bar, s.min_us, s.max_us, s.pulse_us);
     fill_rect(image, x - 1, bar.y0 - 4, x + 1, bar.y1, kGaugeNeedle);
-    const int text_h = kGlyphHeight * scale;
-    draw_text(image, bar.x0, bar.y0 - 8 - text_h, s.name, kLabel, scale);
+    const int width_px = bar.x1 - bar.x0 + 1;
+    // Large text where it fits the bar, else small.
+    const int name_scale = text_width(s.name, scale) <= width_px ? scale : 1;
+    draw_text(image, bar.x0, bar.y0 - 8 - kGlyphHeight * name_scale, s.name, kLabel, name_scale);
     char pulse[32];
     std::snprintf(pulse, sizeof pulse, "%.0f us", s.pulse_us);
     draw_text(image, bar.x0, bar.y1 + 9, pulse, kLabel, scale);
     char range[48];
     std::snprintf(range, sizeof range, "%d-%d", s.min_us, s.max_us);
-    draw_text(image, bar.x1 - text_width(range, 1) + 1, bar.y1 + 9, range, kLabel, 1);
+    draw_text(image, bar.x0, bar.y1 + 12 + kGlyphHeight * scale, range, kLabel, 1);
   }
   return image;
 }

@@ -2,7 +2,8 @@
 // to four columns (servo i in row i / 4, column i % 4), each a horizontal
 // bar from pulse_min_us (left end) to pulse_max_us (right end) with a white
 // mark under the neutral pulse, a yellow needle at the commanded pulse, the
-// servo's name above and the pulse in µs ("1500 us") below. The caller
+// servo's name above and the pulse in µs ("1500 us") and the limits
+// ("1300-1700") below. The caller
 // passes the pulses (the servo map's, as `mien stream` sends them).
 #pragma once
 #include <cstddef>
