@@ -1,6 +1,6 @@
 # The host simulator: face mesh and muscles (mesh/), deformation (deform/),
 # software rasterizer (raster/), PNG/video/plot output (media/) and the live
-# window (window/). Depends on engine and hal only.
+# window (window/), board previews (preview/: LED modules, servo gauges). Depends on engine and hal only.
 find_path(MIEN_GLM_INCLUDE_DIR glm/glm.hpp PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH REQUIRED)
 # pkg-config finds the target's libpng in cross builds too (multiarch).
 find_package(PkgConfig REQUIRED)
@@ -22,18 +22,23 @@ add_library(mien_sim STATIC
   mesh/muscle_file.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/muscle_text.cpp
   deform/face_deformer.cpp
+  deform/morph_targets.cpp
   raster/image.cpp
   raster/rasterizer.cpp
   raster/face_renderer.cpp
   media/png.cpp
+  media/png_pool.cpp
   media/bitmap_font.cpp
   media/contact_sheet.cpp
   media/plot.cpp
   media/video.cpp
+  preview/led_preview.cpp
+  preview/servo_preview.cpp
 )
 target_include_directories(mien_sim PUBLIC include)
 target_include_directories(mien_sim SYSTEM PUBLIC ${MIEN_GLM_INCLUDE_DIR})
-target_link_libraries(mien_sim PUBLIC mien_engine mien_hal mien_hal_sim PRIVATE mien_warnings mien_hal_file PkgConfig::LIBPNG)
+find_package(Threads REQUIRED)
+target_link_libraries(mien_sim PUBLIC mien_engine mien_hal mien_hal_sim Threads::Threads PRIVATE mien_warnings mien_hal_file PkgConfig::LIBPNG)
 target_compile_options(mien_sim PRIVATE ${MIEN_SIM_FP})
 
 # The live window: SDL2. Required on the host; a cross build without the
