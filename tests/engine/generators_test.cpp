@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <map>
 #include <cmath>
 #include <memory>
 #include <numeric>
@@ -12,6 +14,7 @@
 
 #include "engine_harness.hpp"
 #include "mien/engine/generators.hpp"
+#include "mien/firmware/app_engine.hpp"
 
 namespace mien {
 namespace {
@@ -36,12 +39,12 @@ class FakeContext final : public PlanContext {
 };
 
 std::vector<MovementSpec> generate(const FakeContext& ctx, Tick end, std::uint64_t seed, bool blinks = true,
-                                   bool idle = true) {
+                                   bool idle = true, std::uint16_t hz = 100) {
   GeneratorConfig cfg;
   cfg.blinks = blinks;
   cfg.idle_motion = idle;
   cfg.seed = seed;
-  cfg.tick_hz = 100;
+  cfg.tick_hz = hz;
   cfg.end = end;
   auto g = std::make_unique<Generators>();
   g->configure(cfg, ctx);
@@ -129,12 +132,9 @@ TEST(Generators, SaccadesFollowTheMainSequenceBetweenFixationsWithinRange) {
     ASSERT_LE(std::fabs(yaw), 15.0 / 40 + 1e-4);
     ASSERT_LE(std::fabs(pitch), 10.0 / 30 + 1e-4);
     const double amplitude = std::hypot((yaw - prev_yaw) * 40, (pitch - prev_pitch) * 30);  // degrees
-    const double want_ms = 21 + 2.2 * amplitude;  // Carpenter 1988
-    EXPECT_NEAR(m.onset * 10.0, want_ms, 10.5) << "saccade " << i << " of " << amplitude << " degrees";
     large += amplitude > 10;
     if (i + 1 < gaze.size()) {
-      const Tick fixation = gaze[i + 1].start - m.start - m.onset;
-      EXPECT_GE(fixation, 15) << "a fixation between saccades";
+      EXPECT_GE(gaze[i + 1].start - m.start, 15) << "a fixation between saccades";
       EXPECT_GT(m.end, gaze[i + 1].start);  // a chain: the next one takes over
       EXPECT_LT(m.end, gaze[i + 1].end);
     }
@@ -173,7 +173,8 @@ TEST(Generators, IdleMotionAndBlinksYieldToScriptedMovements) {
   for (const auto& m : all) {
     for (const auto& s : ctx.scripted) {
       if (m.channel == s.channel) {
-        EXPECT_TRUE(m.end <= s.start || m.start >= s.end) << "generated on " << index(m.channel) << " at " << m.start;
+        EXPECT_TRUE(m.end <= s.start || m.start >= s.end)
+            << "generated on " << index(m.channel) << " at " << m.start << ".." << m.end << " onset " << m.onset;
       }
     }
   }
@@ -197,7 +198,6 @@ TEST(Generators, HeadDriftIsSlowAndSmall) {
     EXPECT_LE(std::abs(m.target[index(Param::head_pitch)]), 819);
     EXPECT_LE(std::abs(m.target[index(Param::head_yaw)]), 1311);
     EXPECT_LE(std::abs(m.target[index(Param::head_roll)]), 492);
-    EXPECT_GE(m.onset, 120);  // reached over 1.2 s or more
   }
   const auto run = testing::run_engine(EngineConfig::at_rate(100), head, 60000);
   ASSERT_EQ(run.result.status, Status::ok);
@@ -206,6 +206,197 @@ TEST(Generators, HeadDriftIsSlowAndSmall) {
     biggest_step = std::max(biggest_step, std::abs(run.frames[k].value[index(Param::head_yaw)] -
                                                    run.frames[k - 1].value[index(Param::head_yaw)]) / 16384.0);
   EXPECT_LT(biggest_step, 0.01) << "per tick";
+}
+
+// The channel's curve for a plan of one channel's movements.
+std::vector<Frame> frames_of(const std::vector<MovementSpec>& plan, Tick last, std::uint16_t hz = 100) {
+  const auto run = testing::run_engine<firmware::AppEngine>(EngineConfig::at_rate(hz), plan, last);  // Dmin at 1000 Hz
+  EXPECT_EQ(run.result.status, Status::ok);
+  if (run.frames.size() != static_cast<std::size_t>(last) + 1) ADD_FAILURE() << "frames missing";
+  return run.frames;
+}
+
+// Ticks from `from` until parameter p is within `tolerance` (Q14) of `target`.
+Tick reached_after(const std::vector<Frame>& f, Tick from, Param p, std::int32_t target, std::int32_t tolerance = 2) {
+  for (Tick t = from; t < static_cast<Tick>(f.size()); ++t)
+    if (std::abs(f[static_cast<std::size_t>(t)].value[index(p)] - target) <= tolerance) return t - from;
+  return -1;
+}
+
+// Paper §5.2 shortens a concatenated rise to ξ = Do·log2(1 + PV − h): a
+// chain plans onsets and offsets so the transition lasts what it asks.
+TEST(Generators, ChainTransitionsLastAsAsked) {
+  const std::uint8_t yaw = static_cast<std::uint8_t>(Param::head_yaw);
+  detail::Chain chain;
+  chain.reset(Channel::head, &yaw, 1, 1 << 20);
+  const std::int16_t a = testing::q(0.05), b = testing::q(0.10), c = testing::q(0.02), d = testing::q(-0.03);
+  std::vector<MovementSpec> plan;
+  const auto take = [&] {
+    for (MovementSpec m; chain.pop(m);) plan.push_back(m);
+  };
+  ASSERT_TRUE(chain.push(100, 150, &a, kMaxMovementEndTick));  // from rest
+  ASSERT_TRUE(chain.push(400, 150, &b, kMaxMovementEndTick));  // a rise of 0.05
+  take();
+  ASSERT_TRUE(chain.push(700, 120, &c, kMaxMovementEndTick));  // a fall of 0.08
+  take();
+  ASSERT_TRUE(chain.push(1000, 90, &d, kMaxMovementEndTick));  // a fall through 0
+  take();
+  chain.close(1300, 100, kMaxMovementEndTick);
+  take();
+  ASSERT_EQ(plan.size(), 5u);
+  const auto f = frames_of(plan, 1500);
+  const Tick rise0 = reached_after(f, 100, Param::head_yaw, a), rise = reached_after(f, 400, Param::head_yaw, b);
+  const Tick fall = reached_after(f, 700, Param::head_yaw, c), cross = reached_after(f, 1000, Param::head_yaw, d);
+  const Tick rest = reached_after(f, 1300, Param::head_yaw, 0, 1);
+  std::printf("transitions asked 150 150 120 90 100 ticks, took %d %d %d %d %d\n", rise0, rise, fall, cross, rest);
+  EXPECT_NEAR(rise0, 150, 3);
+  EXPECT_NEAR(rise, 150, 4);  // the paper's formula with Do = 150: 11 ticks
+  EXPECT_NEAR(fall, 120, 4);
+  EXPECT_NEAR(cross, 90, 4);
+  EXPECT_NEAR(rest, 100, 4);
+  EXPECT_EQ(f.back().value[index(Param::head_yaw)], 0);
+}
+
+// Main sequence (Carpenter 1988): 21 ms + 2.2 ms per degree; measured on
+// the frames at 1000 Hz, from a saccade's start until the eye is within
+// 2 % of its amplitude (0.05° at least) of the target.
+TEST(Generators, SaccadesLastTheMainSequenceOnTheFrames) {
+  FakeContext ctx;
+  const Tick end = 600000;  // 10 minutes at 1000 Hz
+  const auto gaze = on(generate(ctx, end, 5, false, true, 1000), Channel::gaze);
+  const auto f = frames_of(gaze, end - 1, 1000);
+  ASSERT_GT(gaze.size(), 200u);
+  std::vector<double> ratio;
+  double peak = 0;
+  for (std::size_t i = 1; i + 1 < gaze.size(); ++i) {
+    const MovementSpec& m = gaze[i];
+    const double y0 = f[static_cast<std::size_t>(m.start)].value[index(Param::eye_yaw)] * 40.0 / kOne;
+    const double p0 = f[static_cast<std::size_t>(m.start)].value[index(Param::eye_pitch)] * 30.0 / kOne;
+    const double y1 = m.target[index(Param::eye_yaw)] * 40.0 / kOne, p1 = m.target[index(Param::eye_pitch)] * 30.0 / kOne;
+    const double amplitude = std::hypot(y1 - y0, p1 - p0);
+    if (amplitude < 0.5) continue;  // the zero movement closing a chain, a jitter
+    const double tol = std::max(0.05, 0.02 * amplitude);
+    Tick t = m.start;
+    for (; t < gaze[i + 1].start; ++t) {
+      const double y = f[static_cast<std::size_t>(t)].value[index(Param::eye_yaw)] * 40.0 / kOne, p = f[static_cast<std::size_t>(t)].value[index(Param::eye_pitch)] * 30.0 / kOne;
+      if (std::hypot(y - y1, p - p1) <= tol) break;
+      if (t > m.start) {
+        const double py = f[static_cast<std::size_t>(t - 1)].value[index(Param::eye_yaw)] * 40.0 / kOne, pp = f[static_cast<std::size_t>(t - 1)].value[index(Param::eye_pitch)] * 30.0 / kOne;
+        peak = std::max(peak, std::hypot(y - py, p - pp) * 1000);
+      }
+    }
+    ratio.push_back((t - m.start) / (21 + 2.2 * amplitude));
+  }
+  std::sort(ratio.begin(), ratio.end());
+  std::printf("%zu saccades: duration / main sequence min %.2f median %.2f max %.2f; peak velocity %.0f deg/s\n",
+              ratio.size(), ratio.front(), ratio[ratio.size() / 2], ratio.back(), peak);
+  ASSERT_GT(ratio.size(), 100u);
+  EXPECT_GE(ratio.front(), 0.75);
+  EXPECT_LE(ratio.back(), 1.25);
+  EXPECT_LT(peak, 600);
+}
+
+// Idle head motion is continuous and slow: no frame-to-frame step above
+// 0.02 of a head parameter at 100 Hz, and still (no head parameter moving
+// by more than 1/16384 in a tick) in under 30 % of the frames.
+TEST(Generators, HeadDriftIsContinuous) {
+  FakeContext ctx;
+  const Tick end = 60000;
+  const auto head = on(generate(ctx, end, 11, false, true), Channel::head);
+  const auto f = frames_of(head, end - 1);
+  double biggest = 0;
+  std::size_t still = 0;
+  for (std::size_t k = 1; k < f.size(); ++k) {
+    int moving = 0;
+    for (Param p : {Param::head_pitch, Param::head_yaw, Param::head_roll}) {
+      const int d = std::abs(f[k].value[index(p)] - f[k - 1].value[index(p)]);
+      biggest = std::max(biggest, d / 16384.0);
+      moving = std::max(moving, d);
+    }
+    still += moving <= 1;
+  }
+  const double still_share = static_cast<double>(still) / static_cast<double>(f.size() - 1);
+  std::printf("head drift: largest step %.4f per tick, still in %.1f %% of frames\n", biggest, 100 * still_share);
+  EXPECT_LE(biggest, 0.02);
+  EXPECT_LT(still_share, 0.30);
+}
+
+// The random blinks and the script's own (sentence-end blinks from
+// auto_signals) share one budget: the rates stay the literature's and no
+// interval value piles up at a floor.
+TEST(Generators, BlinksShareOneBudgetWithScriptedBlinks) {
+  const Tick hour = 360000;
+  for (const bool talking : {true, false}) {
+    FakeContext ctx;
+    if (talking) ctx.speech = {{0, hour}};
+    Pcg32 rng(99, 1);
+    for (Tick t = 300; t + 40 < hour; t += 250 + static_cast<Tick>(rng.below(400)))  // a sentence every 2.5–6.5 s
+      ctx.scripted.push_back(testing::movement(Channel::manipulator, t / 100.0, 0.35, 0.12, 0.23,
+                                               {{Param::orbicularis_oculi_palpebralis_l, 1}, {Param::orbicularis_oculi_palpebralis_r, 1}}));
+    auto blinks = on(generate(ctx, hour, 7, true, false), Channel::manipulator);
+    const std::size_t random = blinks.size();
+    blinks.insert(blinks.end(), ctx.scripted.begin(), ctx.scripted.end());
+    testing::sort_plan(blinks);
+    std::map<Tick, int> counts;
+    for (std::size_t i = 1; i < blinks.size(); ++i) {
+      ASSERT_GT(blinks[i].start, blinks[i - 1].end) << "blinks overlap";
+      ++counts[blinks[i].start - blinks[i - 1].start];
+    }
+    int most = 0;
+    for (const auto& [interval, n] : counts) most = std::max(most, n);
+    const double per_minute = static_cast<double>(blinks.size()) * 6000.0 / hour,
+                 top = static_cast<double>(most) / static_cast<double>(blinks.size() - 1);
+    std::printf("%s: %.1f blinks/min (%zu random, %zu scripted); the commonest interval %.1f %% of them\n",
+                talking ? "speaking" : "listening", per_minute, random, ctx.scripted.size(), 100 * top);
+    EXPECT_GE(per_minute, talking ? 20 : 15);
+    EXPECT_LE(per_minute, talking ? 28 : 20);
+    EXPECT_LE(top, 0.05);
+  }
+}
+
+// The last frame is a face at rest: eyes open, gaze and head centred.
+TEST(Generators, ScriptsEndAtRest) {
+  FakeContext ctx;
+  ctx.speech = {{0, 330}};
+  int off = 0;
+  for (std::uint64_t seed = 0; seed < 60; ++seed) {
+    const Tick end = 330 + static_cast<Tick>(seed * 7);
+    const auto f = frames_of(generate(ctx, end, seed), end - 1);
+    const Frame& last = f.back();
+    int worst = 0;
+    for (std::size_t p = 0; p < kParamCount; ++p) worst = std::max(worst, std::abs(static_cast<int>(last.value[p])));
+    if (worst > 164) {  // 0.01
+      ++off;
+      for (std::size_t p = 0; p < kParamCount; ++p)
+        if (std::abs(static_cast<int>(last.value[p])) > 164) ADD_FAILURE() << "seed " << seed << " param " << p << " " << last.value[p];
+    }
+  }
+  EXPECT_EQ(off, 0) << "of 60 seeds, last frames not at rest";
+}
+
+// A manipulator channel busy end to end with chained scripted movements:
+// the generated ones fit around them or are left out, never nested.
+TEST(Generators, BusyChannelStaysValid) {
+  FakeContext ctx;
+  for (int i = 0; i < 400; ++i)  // 0.6 s each, the next from 0.5 s: chained, none nested
+    ctx.scripted.push_back(testing::movement(Channel::manipulator, i * 0.5, 0.6, 0.2, 0.2, {{Param::orbicularis_oculi_palpebralis_l, 0.3}}));
+  ctx.scripted.push_back(testing::movement(Channel::head, 30, 60, 0.5, 0.5, {{Param::head_pitch, 0.2}}));
+  ctx.scripted.push_back(testing::movement(Channel::gaze, 40, 0.4, 0.1, 0.1, {{Param::eye_yaw, 0.2}}));
+  auto plan = generate(ctx, 30000, 8);
+  const std::size_t blinks = on(plan, Channel::manipulator).size();
+  plan.insert(plan.end(), ctx.scripted.begin(), ctx.scripted.end());
+  testing::sort_plan(plan);
+  const auto run = testing::run_engine(EngineConfig::at_rate(100), plan, 30000);
+  EXPECT_EQ(run.result.status, Status::ok) << [&] {
+    const MovementSpec& m = plan.at(run.result.failed_index);
+    return std::to_string(index(m.channel)) + " " + std::to_string(m.start) + ".." + std::to_string(m.end);
+  }();
+  for (const auto& b : on(plan, Channel::manipulator)) {
+    if (b.target[index(Param::orbicularis_oculi_palpebralis_r)] != 0) {
+      EXPECT_GE(b.start, 20000) << "a random blink inside the busy span";
+    }
+  }
+  (void)blinks;
 }
 
 }  // namespace

@@ -21,32 +21,114 @@ Tick lognormal_ticks(Pcg32& rng, Tick median, std::int32_t sigma_log2_q16) {
   return t < 1 ? 1 : static_cast<Tick>(t > kMaxDurationTicks ? kMaxDurationTicks : t);
 }
 
-bool Chain::push(Tick start, Tick transition, const std::int16_t* values, const std::uint8_t* params, std::size_t n,
-                 MovementSpec& out) {
-  const bool done = pending_;
-  if (done) {
-    out = next_;
-    out.end = start + transition;  // releases over the next one's transition
-    out.offset = transition;
+Tick concatenated_duration(Tick transition, std::int32_t delta, Tick cap) {
+  if (transition < 1) transition = 1;
+  if (cap > kMaxDurationTicks) cap = kMaxDurationTicks;
+  const std::int32_t d = delta < 0 ? -delta : delta;
+  if (d == 0) return transition < cap ? transition : cap;
+  // log2(1 + d) as Q16: log2((kOne + d)·2^16) − 30, kOne + d < 2^16.
+  const std::int32_t l = log2_q16(static_cast<std::uint32_t>(kOne + d) << 16) - (30 << 16);
+  if (l <= 0) return cap;
+  const std::int64_t dur = (static_cast<std::int64_t>(transition) * 65536 + l / 2) / l;
+  if (dur > cap) return cap;
+  return dur < 1 ? 1 : static_cast<Tick>(dur);
+}
+
+void Chain::reset(Channel c, const std::uint8_t* params, std::size_t n, Tick cap) {
+  channel_ = c;
+  n_ = n > 3 ? 3 : n;
+  for (std::size_t i = 0; i < n_; ++i) params_[i] = params[i];
+  cap_ = cap;
+  pending_ = false;
+  last_end_ = 0;
+  queued_ = 0;
+}
+
+void Chain::enqueue(const MovementSpec& m) {
+  if (queued_ < 2) queue_[queued_++] = m;
+  last_end_ = m.end;
+}
+
+bool Chain::pop(MovementSpec& out) {
+  if (queued_ == 0) return false;
+  out = queue_[0];
+  queue_[0] = queue_[1];
+  --queued_;
+  return true;
+}
+
+// Completes the pending movement P for a next one from next_start: P falls
+// into it over its offset (the largest fall lasts `transition`), holds its
+// apex until then and ends after the movement emitted before it, by `limit`.
+void Chain::finish(Tick next_start, Tick transition, const std::int16_t* next_values, Tick limit) {
+  MovementSpec p = next_;
+  std::int32_t fall = 0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const std::int32_t f = values_[i] - next_values[i];
+    if (f > fall) fall = f;
+  }
+  Tick offset = fall > 0 ? concatenated_duration(transition, fall, cap_) : 1;
+  const Tick apex_end = p.start + p.onset > next_start ? p.start + p.onset : next_start;
+  Tick end = apex_end + offset;
+  if (end <= last_end_) end = last_end_ + 1;
+  if (end > limit) end = limit;  // near a horizon: a quicker fall
+  if (end <= next_start) end = next_start + 1;
+  const Tick span = end - p.start - p.onset;
+  if (offset > span) offset = span < 0 ? 0 : span;
+  p.end = end;
+  p.offset = offset;
+  enqueue(p);
+}
+
+bool Chain::push(Tick start, Tick transition, const std::int16_t* values, Tick horizon) {
+  if (transition > room(start, horizon) || (pending_ && start <= next_.start)) return false;
+  // Ends increase along the chain and stay within the horizon: the pending
+  // movement ends by horizon − 3, leaving a tick each for the new one and
+  // the one that closes the chain. No room for that: close instead.
+  if (pending_ && last_end_ + 1 > horizon - 3) return false;
+  Tick onset = transition;  // from rest: φ+ over the onset itself (paper §4)
+  if (pending_) {
+    finish(start, transition, values, horizon - 3);
+    std::int32_t rise = 0;
+    for (std::size_t i = 0; i < n_; ++i) {
+      const std::int32_t r = values[i] - values_[i];
+      if (r > rise) rise = r;
+    }
+    const Tick cap = cap_ < horizon - 3 - start ? cap_ : horizon - 3 - start;
+    onset = rise > 0 ? concatenated_duration(transition, rise, cap) : 1;
   }
   next_ = MovementSpec{};
   next_.channel = channel_;
   next_.start = start;
-  next_.onset = transition;
-  for (std::size_t i = 0; i < n; ++i) next_.target[params[i]] = values[i];
+  next_.onset = onset;
+  for (std::size_t i = 0; i < n_; ++i) {
+    next_.target[params_[i]] = values[i];
+    values_[i] = values[i];
+  }
   pending_ = true;
-  return done;
+  return true;
 }
 
-bool Chain::close(Tick end, Tick release, MovementSpec& out) {
-  if (!pending_) return false;
+void Chain::close(Tick start, Tick transition, Tick horizon) {
+  if (!pending_) return;
   pending_ = false;
-  out = next_;
-  if (end <= out.start + out.onset) return false;  // no room: the previous move's release ends it
-  out.end = end;
-  const Tick room = end - out.start - out.onset;
-  out.offset = release < room ? release : room;
-  return true;
+  if (start > horizon - 2) start = horizon - 2;
+  if (start <= next_.start) start = next_.start + 1;
+  const std::int16_t rest[3] = {0, 0, 0};
+  finish(start, transition, rest, horizon - 1);
+  std::int32_t rise = 0;  // from below rest: a rise paced by the onset
+  for (std::size_t i = 0; i < n_; ++i)
+    if (-values_[i] > rise) rise = -values_[i];
+  const Tick cap = cap_ < horizon - 1 - start ? cap_ : horizon - 1 - start;
+  MovementSpec z{};
+  z.channel = channel_;
+  z.start = start;
+  z.onset = rise > 0 ? concatenated_duration(transition, rise, cap < 1 ? 1 : cap) : 1;
+  z.offset = 0;
+  z.end = last_end_ + 1 > start + z.onset ? last_end_ + 1 : start + z.onset;
+  if (z.end <= start) z.end = start + 1;
+  if (z.onset > z.end - z.start) z.onset = z.end - z.start;
+  enqueue(z);
 }
 
 }  // namespace mien::detail

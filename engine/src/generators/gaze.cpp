@@ -31,6 +31,12 @@ std::int32_t hypot_tenths(std::int32_t a, std::int32_t b) {
   return x;
 }
 
+// Main sequence: 21 ms + 2.2 ms per degree (Carpenter 1988), in ticks.
+Tick saccade_ticks(std::int32_t amplitude_tenths, Tick hz) {
+  const Tick t = static_cast<Tick>(((210 + 22 * amplitude_tenths / 10) * hz + 5000) / 10000);
+  return t < 1 ? 1 : t;
+}
+
 }  // namespace
 
 void GazeGenerator::configure(const GeneratorConfig& config, const PlanContext& context, BlinkGenerator* blinks) {
@@ -38,19 +44,32 @@ void GazeGenerator::configure(const GeneratorConfig& config, const PlanContext& 
   context_ = &context;
   blinks_ = blinks;
   rng_.reseed(config.seed, 0x67617a65ULL);  // "gaze"
-  chain_.reset(Channel::gaze);
+  // A 0.5° saccade asks for an onset of ~6 s (concatenated_duration); 4 s
+  // keeps the chain's ends near and such a step 2/3 as long.
+  chain_.reset(Channel::gaze, kParams, 2, ms(4000, config.tick_hz));
   yaw_ = pitch_ = 0;
   next_saccade_ = config.idle_motion ? detail::uniform(rng_, ms(200, config.tick_hz), ms(900, config.tick_hz)) : config.end;
 }
 
-bool GazeGenerator::step(MovementSpec& out) {
+// Back to rest from the current fixation by `rest_by`, within `horizon`.
+void GazeGenerator::close(Tick s, Tick rest_by, Tick horizon) {
+  const Tick back = saccade_ticks(hypot_tenths(yaw_, pitch_), config_.tick_hz);
+  const Tick at = rest_by - back - 1;
+  chain_.close(at > s ? at : s, back, horizon);
+  yaw_ = pitch_ = 0;
+}
+
+void GazeGenerator::step() {
   const Tick hz = config_.tick_hz;
   const Tick margin = ms(200, config_.tick_hz);
   const Tick s = next_saccade_;
-  if (s >= config_.end) {
-    next_saccade_ = config_.end;
-    return chain_.close(s, ms(200, config_.tick_hz), out);
-  }
+  // Where the idle gaze must be back at rest: before the next scripted gaze
+  // movement (its chain over by then), or by the last frame.
+  Tick st = 0, en = 0;
+  const bool scripted = context_->next_scripted(Channel::gaze, s, st, en);
+  const bool yields = scripted && st - margin < config_.end - 1;
+  const Tick rest_by = yields ? st - margin : config_.end - 1;
+  const Tick horizon = yields ? st - margin : kMaxMovementEndTick;
   // The next fixation: mostly back near the partner's face (within 3°),
   // otherwise a look away of a few degrees in any direction.
   std::int32_t yaw, pitch;
@@ -63,37 +82,33 @@ bool GazeGenerator::step(MovementSpec& out) {
   }
   yaw = yaw < -kMaxYawTenths ? -kMaxYawTenths : (yaw > kMaxYawTenths ? kMaxYawTenths : yaw);
   pitch = pitch < -kMaxPitchTenths ? -kMaxPitchTenths : (pitch > kMaxPitchTenths ? kMaxPitchTenths : pitch);
-  const std::int32_t amplitude = hypot_tenths(yaw - yaw_, pitch - pitch_);  // tenths of a degree
-  // Main sequence: 21 ms + 2.2 ms per degree.
-  const Tick duration = static_cast<Tick>((210 + 22 * amplitude / 10) * hz / 10000);
-  const Tick transition = duration < 1 ? 1 : duration;
-  // The previous fixation releases over this saccade: a scripted gaze
-  // starting before that ends (plus a margin) takes over instead, and the
-  // idle chain starts again after it.
-  Tick st = 0, en = 0;
-  const bool scripted = context_->next_scripted(Channel::gaze, s, st, en);
-  if (scripted && st < s + transition + margin) {
-    next_saccade_ = en + margin;
-    yaw_ = pitch_ = 0;
-    return chain_.close(st > s ? st : s, ms(200, config_.tick_hz), out);
+  const Tick transition = saccade_ticks(hypot_tenths(yaw - yaw_, pitch - pitch_), hz);
+  const Tick back = saccade_ticks(hypot_tenths(yaw, pitch), hz);
+  const Tick least = transition + ms(150, config_.tick_hz);  // the shortest fixation
+  const std::int16_t values[2] = {to_q14(yaw, kEyeYawDegreesPerUnit), to_q14(pitch, kEyePitchDegreesPerUnit)};
+  if (s + least + back + 1 >= rest_by || !chain_.push(s, transition, values, horizon)) {
+    close(s, rest_by, horizon);
+    next_saccade_ = yields ? en + margin : config_.end;
+    return;
   }
-  if (amplitude >= kLargeTenths && blinks_ != nullptr && rng_.below(100) < 60) blinks_->request(s);
+  if (hypot_tenths(yaw - yaw_, pitch - pitch_) >= kLargeTenths && blinks_ != nullptr && rng_.below(100) < 60)
+    blinks_->request(s);
   yaw_ = yaw;
   pitch_ = pitch;
   const Tick median = ms(context_->speaking(s) ? 1000 : 1600, config_.tick_hz);
   Tick fixation = detail::lognormal_ticks(rng_, median, kFixationSigmaLog2Q16);
-  const Tick least = transition + ms(150, config_.tick_hz);
   if (fixation < least) fixation = least;
   next_saccade_ = s + fixation;
-  if (scripted && st < next_saccade_ + margin) next_saccade_ = st;  // closes there (next step)
-  const std::int16_t values[2] = {to_q14(yaw, kYawDegreesPerUnit), to_q14(pitch, kPitchDegreesPerUnit)};
-  return chain_.push(s, transition, values, kParams, 2, out);
+  // Back at rest by rest_by: the last fixation is cut short for it.
+  if (next_saccade_ > rest_by - back - 1) next_saccade_ = rest_by - back - 1 > s ? rest_by - back - 1 : s + 1;
 }
 
 bool GazeGenerator::next(MovementSpec& out) {
-  while (next_saccade_ < config_.end || chain_.pending())
-    if (step(out)) return true;
-  return false;
+  for (;;) {
+    if (chain_.pop(out)) return true;
+    if (next_saccade_ >= config_.end) return false;
+    step();
+  }
 }
 
 }  // namespace mien

@@ -32,7 +32,16 @@ bool Generators::next(MovementSpec& out) {
       best = g;
       best_start = ahead_[g].start;
     }
-  if (best == 2) return blinks_.next(out);  // false once it is past the end too
+  if (best == 2) {
+    if (blinks_.next(out)) return true;
+    for (std::size_t g = 0; g < 2; ++g)  // blinks are done: whatever is left
+      if (fill(g)) {
+        out = ahead_[g];
+        have_[g] = false;
+        return true;
+      }
+    return false;
+  }
   out = ahead_[best];
   have_[best] = false;
   return true;

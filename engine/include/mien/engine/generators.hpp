@@ -17,6 +17,7 @@
 #include "mien/engine/channel.hpp"
 #include "mien/engine/engine.hpp"
 #include "mien/engine/fixed.hpp"
+#include "mien/engine/limits.hpp"
 #include "mien/engine/rng.hpp"
 
 namespace mien {
@@ -57,31 +58,50 @@ Tick lognormal_ticks(Pcg32& rng, Tick median, std::int32_t sigma_log2_q16);
 // Uniform in [lo, hi] (Q14 or ticks).
 std::int32_t uniform(Pcg32& rng, std::int32_t lo, std::int32_t hi);
 
-// A chain of overlapping movements on one channel, each holding a target
-// until the next one takes over: movement i runs from its start to the
-// next one's start plus that one's transition, and releases over that
-// transition, so the engine's concatenation (paper §5.2) moves from target
-// to target along the next movement's onset.
+// The onset (or preceding offset) that makes a paper §5.2 transition of a
+// step `delta` (Q14, its magnitude) last `transition` ticks: the curve
+// reaches PV after ξ = D·log2(1 + |delta|), so D = transition / log2(1 +
+// |delta|), at most `cap` (a tiny step then ends sooner; it is tiny).
+Tick concatenated_duration(Tick transition, std::int32_t delta, Tick cap);
+
+// A chain of overlapping movements on one channel, each holding its targets
+// until the next one takes over along a transition that lasts as long as
+// asked (paper §5.2, planned with concatenated_duration): a rise into
+// movement i+1 is paced by its onset, a fall by movement i's offset. The
+// first movement (from rest) rises over its onset as §4 says. Ends increase
+// along the chain (no nesting) and stay within the horizon given, so the
+// chain is over before a scripted movement starts there.
 class Chain {
  public:
-  void reset(Channel c) {
-    channel_ = c;
-    pending_ = false;
-  }
-  // Starts a new target at `start` reached over `transition` ticks. If a
-  // previous target is pending, it is completed and returned in out.
-  bool push(Tick start, Tick transition, const std::int16_t* values, const std::uint8_t* params, std::size_t n,
-            MovementSpec& out);
-  // Ends the chain: the pending target releases to 0 by `end` (over up to
-  // `release` ticks). Returns it in out if there was one that still fits.
-  bool close(Tick end, Tick release, MovementSpec& out);
+  void reset(Channel c, const std::uint8_t* params, std::size_t n, Tick cap);
+  // A new target from `start`, reached `transition` ticks later; every
+  // movement of the chain ends by `horizon`. False (nothing pushed) if there
+  // is no room for it before the horizon: the caller closes instead.
+  bool push(Tick start, Tick transition, const std::int16_t* values, Tick horizon);
+  // Back to rest from `start` over `transition` ticks; the chain's last
+  // movement ends by `horizon` (kMaxMovementEndTick: anywhere).
+  void close(Tick start, Tick transition, Tick horizon);
+  // The next finished movement, in order of start.
+  bool pop(MovementSpec& out);
   bool pending() const { return pending_; }
-  Tick pending_start() const { return next_.start; }
+  bool queued() const { return queued_ > 0; }
+  // The longest transition push() can honour from `start` before `horizon`.
+  Tick room(Tick start, Tick horizon) const { return horizon - start - 4; }
 
  private:
+  void finish(Tick next_start, Tick transition, const std::int16_t* next_values, Tick limit);
+  void enqueue(const MovementSpec& m);
+
   Channel channel_ = Channel::gaze;
+  std::uint8_t params_[3]{};
+  std::size_t n_ = 0;
+  Tick cap_ = 0;
   bool pending_ = false;
-  MovementSpec next_{};
+  MovementSpec next_{};  // the pending movement: start, onset and targets set
+  std::int16_t values_[3]{};
+  Tick last_end_ = 0;  // the end of the last movement emitted
+  MovementSpec queue_[2]{};
+  std::size_t queued_ = 0;
 };
 
 }  // namespace detail
@@ -104,6 +124,7 @@ class BlinkGenerator {
 
  private:
   Tick draw_interval(Tick from);
+  Tick schedule(Tick from);
   Tick fit(Tick t) const;  // the earliest start >= t clear of scripted blinks
 
   GeneratorConfig config_{};
@@ -111,6 +132,7 @@ class BlinkGenerator {
   Pcg32 rng_{0};
   Tick close_ = 0, hold_ = 0, open_ = 0, refractory_ = 0;
   Tick median_listening_ = 0, median_speaking_ = 0;
+  Tick mean_listening_ = 0, mean_speaking_ = 0;
   Tick earliest_ = 0;    // the refractory period: no blink starts before it
   Tick candidate_ = 0;   // the next random blink
   Tick requested_ = -1;  // a requested blink, -1 if none
@@ -128,11 +150,11 @@ class GazeGenerator {
   bool next(MovementSpec& out);
   Tick peek_start() const { return next_saccade_; }
 
-  static constexpr std::int32_t kYawDegreesPerUnit = 40;    // eye_yaw 1.0
-  static constexpr std::int32_t kPitchDegreesPerUnit = 30;  // eye_pitch 1.0
+  // Degrees per unit: limits.hpp (kEyeYawDegreesPerUnit, kEyePitchDegreesPerUnit).
 
  private:
-  bool step(MovementSpec& out);
+  void step();
+  void close(Tick s, Tick rest_by, Tick horizon);
 
   GeneratorConfig config_{};
   const PlanContext* context_ = nullptr;
@@ -143,9 +165,10 @@ class GazeGenerator {
   std::int32_t yaw_ = 0, pitch_ = 0;  // current target, tenths of a degree
 };
 
-// Channel 6: slow head drift, a new small posture every 2.5–5 s reached
-// over 1.2–2 s (head_pitch ±0.05, head_yaw ±0.08, head_roll ±0.03). Scripted
-// head movements take over as for gaze.
+// Channel 6: continuous slow head drift, a new small posture every 2.5–5 s
+// reached just as the next one starts (head_pitch ±0.05, head_yaw ±0.08,
+// head_roll ±0.03). Scripted head movements take over as for gaze; the head
+// is back at rest by the last frame.
 class HeadDriftGenerator {
  public:
   void configure(const GeneratorConfig& config, const PlanContext& context);
@@ -153,13 +176,14 @@ class HeadDriftGenerator {
   Tick peek_start() const { return next_move_; }
 
  private:
-  bool step(MovementSpec& out);
+  void step();
 
   GeneratorConfig config_{};
   const PlanContext* context_ = nullptr;
   Pcg32 rng_{0};
   detail::Chain chain_;
   Tick next_move_ = 0;
+  std::int32_t current_[3]{};  // the posture last pushed (Q14)
 };
 
 // All generators of a script, merged in order of start.

@@ -52,4 +52,15 @@ inline constexpr std::size_t kDefaultLookaheadCapacity = 64;
 inline constexpr std::size_t kDefaultRingFrames = 16;
 inline constexpr std::size_t kDefaultSegmentCapacity = 32;
 
+// Degrees per unit of the eye and head parameters (1.0 = this many degrees
+// from straight ahead / upright): one scale for the generators, the
+// simulator, the boards and every exporter. The eyes' physiological range
+// is about ±45° yaw and ±35° pitch, a head turns about ±60°, nods ±40°
+// and tilts ±35°; a unit is a little under that.
+inline constexpr std::int32_t kEyeYawDegreesPerUnit = 40;
+inline constexpr std::int32_t kEyePitchDegreesPerUnit = 30;
+inline constexpr std::int32_t kHeadPitchDegreesPerUnit = 40;
+inline constexpr std::int32_t kHeadYawDegreesPerUnit = 40;
+inline constexpr std::int32_t kHeadRollDegreesPerUnit = 30;
+
 }  // namespace mien
