@@ -56,6 +56,46 @@ class ScriptContext final : public PlanContext {
   std::vector<std::pair<std::int64_t, std::int64_t>> speaking_;  // Q8 ticks
 };
 
+// A channel's movements must start one after another and end one after
+// another (paper §5.2). The generators keep clear of the script's, so this
+// drops nothing in practice; a generated movement that still breaks the
+// rule against its neighbours is left out (never an error: the script is
+// valid), and counted.
+std::size_t drop_misfits(std::vector<SourcedMovement>& movements, const std::vector<bool>& generated) {
+  std::vector<bool> keep(movements.size(), true);
+  std::array<std::ptrdiff_t, kChannelCount> tail;
+  tail.fill(-1);
+  for (std::size_t i = 0; i < movements.size(); ++i) {
+    const MovementSpec& m = movements[i].spec;
+    std::ptrdiff_t& t = tail[index(m.channel)];
+    if (t >= 0) {
+      const MovementSpec& prev = movements[static_cast<std::size_t>(t)].spec;
+      if (m.start == prev.start || m.end <= prev.end) {
+        if (generated[i]) {
+          keep[i] = false;
+          continue;
+        }
+        // A scripted movement the generated one before it would nest: drop that
+        // one, and look back at what it followed.
+        keep[static_cast<std::size_t>(t)] = false;
+        std::ptrdiff_t back = t - 1;
+        while (back >= 0 && (!keep[static_cast<std::size_t>(back)] || movements[static_cast<std::size_t>(back)].spec.channel != m.channel)) --back;
+        t = back;
+        --i;  // check m again against it
+        continue;
+      }
+    }
+    t = static_cast<std::ptrdiff_t>(i);
+  }
+  std::size_t dropped = 0, w = 0;
+  for (std::size_t i = 0; i < movements.size(); ++i) {
+    if (keep[i]) movements[w++] = movements[i];
+    else ++dropped;
+  }
+  movements.resize(w);
+  return dropped;
+}
+
 }  // namespace
 
 void add_generated_movements(Script& script) {
@@ -77,6 +117,13 @@ void add_generated_movements(Script& script) {
     generated.push_back(s);
   }
   merge_movements(script, generated);
+  std::vector<bool> is_generated;
+  is_generated.reserve(script.movements.size());
+  for (const SourcedMovement& m : script.movements) is_generated.push_back(m.at.line == 0);
+  const std::size_t dropped = drop_misfits(script.movements, is_generated);
+  if (dropped > 0)
+    script.notes.push_back(std::to_string(dropped) + " generated movement" + (dropped == 1 ? "" : "s") +
+                           " left out: no room beside the script's own on its channel");
 }
 
 }  // namespace mien::compose

@@ -43,7 +43,10 @@ std::vector<Diagnostic> dry_run(const Script& script) {
       what = "too many " + std::string(kChannelNames[index(m.spec.channel)]) + " movements at once: a channel holds " +
              std::to_string(engine->slots_per_channel()) +
              " (the one playing and those starting within the lookahead); spread them out or use another channel";
-    errors.push_back({m.at, what});
+    // A generated movement has no line (generate.cpp keeps them valid; this
+    // is a last resort): the diagnostic goes to the top of the file.
+    if (m.at.line == 0) errors.push_back({{1, 1}, "a generated movement (docs/generators.md): " + what});
+    else errors.push_back({m.at, what});
   } else {
     errors.push_back({{1, 1}, std::string("engine: ") + status_name(r.status)});
   }

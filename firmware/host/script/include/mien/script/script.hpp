@@ -62,6 +62,8 @@ struct Script {
     return plan;
   }
   std::vector<std::string> warnings;
+  // What a verbose run may tell: not problems (e.g. generated movements left out).
+  std::vector<std::string> notes;
 };
 
 struct ParseResult {
