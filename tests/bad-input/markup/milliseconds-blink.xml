@@ -1,1 +1,1 @@
-<BLINK time="1" duration="300"/>
+<BLINK time="1" duration="5000"/>

@@ -1,1 +1,1 @@
-<MOVEMENT channel="emotion" time="1500" duration="2000" zygomatic_major="0.5"/>
+<MOVEMENT channel="emotion" time="1.5" duration="20000" zygomatic_major="0.5"/>

@@ -166,10 +166,14 @@ void parse(const std::string& path, const SourceMap& map, std::string& buffer, S
   const std::vector<Element> elements = collect_elements(doc, base, map, errors);
   MarkupContext context{path, script, {}, std::nullopt, 100};
   const auto is_config = [](const Element& e) { return e.reader->read == read_config; };
+  std::vector<Diagnostic> warnings;
   for (const Element& e : elements)
-    if (is_config(e)) e.reader->read(ElementReader(e.node, base, map, errors), context);
+    if (is_config(e)) e.reader->read(ElementReader(e.node, base, map, errors, &warnings), context);
   for (const Element& e : elements)
-    if (!is_config(e)) e.reader->read(ElementReader(e.node, base, map, errors), context);
+    if (!is_config(e)) e.reader->read(ElementReader(e.node, base, map, errors, &warnings), context);
+  for (const Diagnostic& w : warnings)
+    script.warnings.push_back(path + ":" + std::to_string(w.at.line) + ":" + std::to_string(w.at.column) +
+                              ": warning: " + w.message);
   if (errors.empty()) build_plan(std::move(context.planned), context.tick_hz, script, errors);
   std::stable_sort(errors.begin(), errors.end(), [](const Diagnostic& a, const Diagnostic& b) {
     return a.at.line != b.at.line ? a.at.line < b.at.line : a.at.column < b.at.column;

@@ -82,3 +82,28 @@ TEST(Markup, DryRunFindsCapacityProblemsWithTheirLine) {
 
 }  // namespace
 }  // namespace mien::script
+
+namespace mien::script {
+namespace {
+
+// One rule for time=, duration=, onset=, offset=: a whole number of 100 or
+// more without a point may be milliseconds; up to an hour it is read as
+// seconds with a warning, beyond it is refused.
+TEST(Markup, MillisecondLookingTimesWarnUpToAnHourAndAreRefusedBeyond) {
+  const auto ok = parse_script("t.xml", R"(<MOVEMENT channel="emotion" time="0" duration="600" zygomatic_major="0.5"/>)");
+  ASSERT_TRUE(ok.errors.empty());
+  ASSERT_EQ(ok.script.warnings.size(), 1u);
+  EXPECT_NE(ok.script.warnings[0].find("t.xml:1:38: warning: duration=\"600\" is 600 s (10 min)"), std::string::npos)
+      << ok.script.warnings[0];
+  EXPECT_NE(ok.script.warnings[0].find("duration=\"0.6\""), std::string::npos);
+  const auto late = parse_script("t.xml", R"(<MOVEMENT channel="emotion" time="999999" duration="1" zygomatic_major="0.5"/>)");
+  ASSERT_EQ(late.errors.size(), 1u);
+  EXPECT_EQ(late.errors[0].at.column, 29);
+  EXPECT_NE(late.errors[0].message.find("did you mean time=\"999.999\""), std::string::npos) << late.errors[0].message;
+  const auto point = parse_script("t.xml", R"(<MOVEMENT channel="emotion" time="999999.0" duration="1" zygomatic_major="0.5"/>)");
+  EXPECT_TRUE(point.errors.empty());
+  EXPECT_TRUE(point.script.warnings.empty());
+}
+
+}  // namespace
+}  // namespace mien::script

@@ -21,8 +21,9 @@ namespace mien::script {
 
 class ElementReader {
  public:
-  ElementReader(const pugi::xml_node& node, const char* base, const SourceMap& map, std::vector<Diagnostic>& errors)
-      : node_(node), base_(base), map_(map), errors_(errors) {}
+  ElementReader(const pugi::xml_node& node, const char* base, const SourceMap& map, std::vector<Diagnostic>& errors,
+                std::vector<Diagnostic>* warnings = nullptr)
+      : node_(node), base_(base), map_(map), errors_(errors), warnings_(warnings) {}
 
   const pugi::xml_node& node() const { return node_; }
   std::string tag() const { return node_.name(); }
@@ -36,6 +37,10 @@ class ElementReader {
   void error(std::string message) const { errors_.push_back({position(), std::move(message)}); }
   void error(const pugi::xml_attribute& a, std::string message) const {
     errors_.push_back({position_of(a), std::move(message)});
+  }
+  // Not a problem, but worth a look ("FILE:LINE:COL: warning: ...").
+  void warning(const pugi::xml_attribute& a, std::string message) const {
+    if (warnings_ != nullptr) warnings_->push_back({position_of(a), std::move(message)});
   }
 
   // A finite decimal number, nothing else around it; `what` names it in
@@ -56,6 +61,7 @@ class ElementReader {
   const char* base_;
   const SourceMap& map_;
   std::vector<Diagnostic>& errors_;
+  std::vector<Diagnostic>* warnings_;
 };
 
 // One attribute a tag knows and what reads it into the tag's state; read

@@ -20,20 +20,36 @@ std::string as_seconds(std::string_view milliseconds) {
   return format_number(static_cast<double>(std::stoll(std::string(trim(milliseconds)))) / 1000.0);
 }
 
-// A duration, onset or offset in milliseconds: no facial movement lasts
-// minutes, and the rare one that does is written with a point (300.0).
-bool reject_milliseconds(const ElementReader& r, const pugi::xml_attribute& a) {
+// The longest time, duration, onset or offset read as seconds without a
+// word when it looks like milliseconds: an hour (a long show, a long
+// display). Beyond it the value is refused as milliseconds.
+constexpr double kPlausibleSeconds = 3600;
+
+// One rule for time=, duration=, onset= and offset=: a whole number of 100
+// or more, written without a point, may be milliseconds. Up to an hour it
+// is read as seconds with a warning naming the other reading; above, it is
+// refused (write N.0 to mean seconds). False when refused.
+bool check_milliseconds(const ElementReader& r, const pugi::xml_attribute& a) {
   const std::string_view name = a.name();
-  if ((name != "duration" && name != "onset" && name != "offset") || !looks_like_milliseconds(a.value())) return false;
-  std::string message = std::string(name) + "=\"" + std::string(trim(a.value())) + "\" is " +
-                        std::string(trim(a.value())) + " s; times are in seconds: did you mean " + std::string(name) +
-                        "=\"" + as_seconds(a.value()) + "\"";
-  const pugi::xml_attribute time = r.node().attribute("time");
-  if (time && looks_like_milliseconds(time.value()))
-    message += " (and time=\"" + as_seconds(time.value()) + "\")";
-  message += "? (write " + std::string(trim(a.value())) + ".0 if you mean seconds)";
-  r.error(a, message);
-  return true;
+  if (!looks_like_milliseconds(a.value())) return true;
+  const std::string value(trim(a.value()));
+  const double seconds = static_cast<double>(std::stoll(value));
+  const std::string other = std::string(name) + "=\"" + as_seconds(a.value()) + "\"";
+  if (seconds <= kPlausibleSeconds) {
+    r.warning(a, std::string(name) + "=\"" + value + "\" is " + value + " s (" + format_number(seconds / 60) +
+                     " min); if you meant milliseconds, write " + other + " (write " + value + ".0 to say seconds)");
+    return true;
+  }
+  r.error(a, std::string(name) + "=\"" + value + "\" is " + value + " s, over an hour: likely milliseconds; did you mean " +
+                 other + "? (write " + value + ".0 if you mean seconds)");
+  return false;
+}
+
+// " Or did you mean onset="0.3"?" when that attribute looks like milliseconds.
+std::string milliseconds_hint(const ElementReader& r, const char* name) {
+  const pugi::xml_attribute a = r.node().attribute(name);
+  if (!a || !looks_like_milliseconds(a.value())) return "";
+  return std::string(" Or did you mean ") + name + "=\"" + as_seconds(a.value()) + "\"?";
 }
 
 }  // namespace
@@ -50,7 +66,7 @@ bool read_timing_field(const ElementReader& r, const pugi::xml_attribute& a, std
     r.error(a, "duration must be greater than 0 s");
     return false;
   }
-  if (reject_milliseconds(r, a)) {
+  if (!check_milliseconds(r, a)) {
     slot.reset();
     return false;
   }
@@ -84,7 +100,8 @@ bool apply_timing(const ElementReader& r, const MovementTiming& timing, PlannedM
             format_number(ns_to_seconds(onset_alone ? m.onset : m.offset)) +
             " s) is longer than the whole movement (duration " + format_number(ns_to_seconds(duration)) +
             " s): onset and offset are the rise and the release within the duration; shorten it or lengthen the "
-            "duration (were duration and " + (onset_alone ? "onset" : "offset") + " swapped?)");
+            "duration (were duration and " + (onset_alone ? "onset" : "offset") + " swapped?" +
+            milliseconds_hint(r, onset_alone ? "onset" : "offset") + ")");
     return false;
   }
   if (m.onset + m.offset > m.duration) {
