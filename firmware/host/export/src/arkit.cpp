@@ -31,11 +31,11 @@ ArkitFrame to_arkit(const Frame& frame, int tick_hz) noexcept {
     }
     out.weight[i] = static_cast<float>(std::clamp(v, 0.0, 1.0));
   }
-  out.head = {static_cast<float>(param_value(frame, Param::head_yaw) * kHeadFullScaleRad),
-              static_cast<float>(param_value(frame, Param::head_pitch) * kHeadFullScaleRad),
-              static_cast<float>(param_value(frame, Param::head_roll) * kHeadFullScaleRad)};
-  out.left_eye = {static_cast<float>(param_value(frame, Param::eye_yaw) * kEyeFullScaleRad),
-                  static_cast<float>(param_value(frame, Param::eye_pitch) * kEyeFullScaleRad), 0.0f};
+  out.head = {static_cast<float>(param_value(frame, Param::head_yaw) * kHeadYawFullScaleRad),
+              static_cast<float>(param_value(frame, Param::head_pitch) * kHeadPitchFullScaleRad),
+              static_cast<float>(param_value(frame, Param::head_roll) * kHeadRollFullScaleRad)};
+  out.left_eye = {static_cast<float>(param_value(frame, Param::eye_yaw) * kEyeYawFullScaleRad),
+                  static_cast<float>(param_value(frame, Param::eye_pitch) * kEyePitchFullScaleRad), 0.0f};
   out.right_eye = out.left_eye;
   return out;
 }

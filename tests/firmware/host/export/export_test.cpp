@@ -110,7 +110,7 @@ TEST(LiveLinkCsv, BlendshapesFollowTheirMuscles) {
     EXPECT_NEAR(smile, exporter::param_value(f, Param::zygomatic_major_l), 1e-6) << k;
     EXPECT_NEAR(std::stod(cells[column("MouthSmileRight")]), exporter::param_value(f, Param::zygomatic_major_r), 1e-6);
     EXPECT_NEAR(std::stod(cells[column("HeadYaw")]),
-                exporter::param_value(f, Param::head_yaw) * exporter::kHeadFullScaleRad, 1e-6);
+                exporter::param_value(f, Param::head_yaw) * exporter::kHeadYawFullScaleRad, 1e-6);
     EXPECT_NEAR(std::stod(cells[column("EyeLookOutLeft")]),
                 std::clamp(exporter::param_value(f, Param::eye_yaw), 0.0, 1.0), 1e-6);
     EXPECT_NEAR(std::stod(cells[column("EyeLookDownLeft")]),

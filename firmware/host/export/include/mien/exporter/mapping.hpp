@@ -34,11 +34,14 @@ struct BlendshapeMapping {
 
 extern const std::array<BlendshapeMapping, kBlendshapeCount> kArkitMapping;
 
-// mien's eye and head angles are in [-1, 1]; these say what 1 is. mien does
-// not fix a physical angle; these are the ranges the exporters assume: the
-// eyes' comfortable range (about 30 degrees, where ARKit's eyeLook* reach 1)
-// and a head turn of 45 degrees.
-inline constexpr double kEyeFullScaleRad = 0.5235987755982988;   // 30 degrees
-inline constexpr double kHeadFullScaleRad = 0.7853981633974483;  // 45 degrees
+// mien's eye and head angles are in [-1, 1]; what 1 is, per parameter, is
+// the one table in mien/engine/limits.hpp (the generators, the simulator
+// and the boards use it too), here in radians.
+inline constexpr double kRadiansPerDegree = 0.017453292519943295;
+inline constexpr double kEyeYawFullScaleRad = kEyeYawDegreesPerUnit * kRadiansPerDegree;
+inline constexpr double kEyePitchFullScaleRad = kEyePitchDegreesPerUnit * kRadiansPerDegree;
+inline constexpr double kHeadYawFullScaleRad = kHeadYawDegreesPerUnit * kRadiansPerDegree;
+inline constexpr double kHeadPitchFullScaleRad = kHeadPitchDegreesPerUnit * kRadiansPerDegree;
+inline constexpr double kHeadRollFullScaleRad = kHeadRollDegreesPerUnit * kRadiansPerDegree;
 
 }  // namespace mien::exporter
