@@ -192,6 +192,17 @@ def main():
         rc, cols = columns('<CONFIG random_blinks="off" idle_motion="off" auto_signals="off"/>\n' + still,
                            ["orbicularis_oculi_palpebralis_l", "eye_yaw", "head_pitch"])
         check("generators off: nothing but the script", rc == 0 and all(max(map(abs, c)) == 0 for c in cols))
+        # A manipulator channel busy end to end (chained, none nested) with the
+        # blink generator on: valid, the generated blinks fit around it.
+        busy = "".join('<MOVEMENT channel="manipulator" time="%.1f" duration="0.6" onset="0.2" offset="0.2" '
+                       'orbicularis_oculi_palpebralis="0.3"/>\n' % (i * 0.5) for i in range(40))
+        r = run("frames", mien_cli.write(os.path.join(tmp, "busy.xml"), busy))
+        check("a busy manipulator channel stays valid with the generators on",
+              r.returncode == 0 and b":0:" not in r.stderr, r.stderr.decode()[-300:])
+        # The last frame is a face at rest (docs/generators.md, "The end is a face at rest").
+        rc, cols = columns(still, ["orbicularis_oculi_palpebralis_l", "eye_yaw", "eye_pitch", "head_pitch", "head_yaw",
+                                   "head_roll"])
+        check("the last frame is at rest", rc == 0 and all(abs(c[-1]) <= 0.01 for c in cols), str([c[-1] for c in cols]))
 
         examples = sorted(os.path.join(d, f) for d, _, fs in os.walk(args.examples) for f in fs if f.endswith(".xml"))
         check("examples found", len(examples) >= 5, str(examples))
