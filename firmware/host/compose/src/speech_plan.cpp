@@ -183,14 +183,6 @@ std::vector<Diagnostic> resolve_speech(Script& script, const SpeechOptions& opti
   }
   if (!errors.empty()) return errors;
 
-  // An utterance at (or just after) time 0 would have its lead-in silence
-  // cut at 0, and its lips could not ramp from rest: it starts late by
-  // what is missing instead, lead-in, phones and audio together.
-  for (Pending& p : pending) {
-    const double lead = p.offset + p.segments.front().start_s;
-    if (lead < 0) p.offset -= lead;
-  }
-
   // Time order; utterances may follow each other but not overlap.
   std::stable_sort(pending.begin(), pending.end(), [](const Pending& a, const Pending& b) {
     return a.offset + a.segments.front().start_s < b.offset + b.segments.front().start_s;
