@@ -399,5 +399,28 @@ TEST(Generators, BusyChannelStaysValid) {
   (void)blinks;
 }
 
+// Head drift giving way to scripted head movements (a nod every 1.5-4.5 s,
+// as narration's auto_signals make): no tick moves the head by more than
+// 0.02 at 100 Hz, across the hand-overs.
+TEST(Generators, HeadDriftYieldsSmoothly) {
+  FakeContext ctx;
+  Pcg32 rng(5, 2);
+  for (Tick t = 200; t + 100 < 30000; t += 150 + static_cast<Tick>(rng.below(300)))
+    ctx.scripted.push_back(testing::movement(Channel::head, t / 100.0, 0.5, 0.25, 0.25, {{Param::head_pitch, -0.06}}));
+  auto plan = on(generate(ctx, 30000, 12, false, true), Channel::head);
+  const std::size_t drift = plan.size();
+  plan.insert(plan.end(), ctx.scripted.begin(), ctx.scripted.end());
+  testing::sort_plan(plan);
+  const auto f = frames_of(plan, 29999);
+  double biggest = 0;
+  for (std::size_t k = 1; k < f.size(); ++k)
+    for (Param p : {Param::head_pitch, Param::head_yaw, Param::head_roll})
+      biggest = std::max(biggest, std::abs(f[k].value[index(p)] - f[k - 1].value[index(p)]) / 16384.0);
+  std::printf("head drift among %zu scripted nods: %zu drift movements, largest step %.4f per tick\n", ctx.scripted.size(),
+              drift, biggest);
+  EXPECT_GT(drift, 20u);
+  EXPECT_LE(biggest, 0.02);
+}
+
 }  // namespace
 }  // namespace mien

@@ -34,8 +34,9 @@ Tick concatenated_duration(Tick transition, std::int32_t delta, Tick cap) {
   return dur < 1 ? 1 : static_cast<Tick>(dur);
 }
 
-void Chain::reset(Channel c, const std::uint8_t* params, std::size_t n, Tick cap) {
+void Chain::reset(Channel c, const std::uint8_t* params, std::size_t n, Tick cap, Tick least_fall) {
   channel_ = c;
+  least_fall_ = least_fall;
   n_ = n > 3 ? 3 : n;
   for (std::size_t i = 0; i < n_; ++i) params_[i] = params[i];
   cap_ = cap;
@@ -94,7 +95,9 @@ bool Chain::push(Tick start, Tick transition, const std::int16_t* values, Tick h
       const std::int32_t r = values[i] - values_[i];
       if (r > rise) rise = r;
     }
-    const Tick cap = cap_ < horizon - 3 - start ? cap_ : horizon - 3 - start;
+    // Room left after the rise for a fall of least_fall before the horizon.
+    const Tick room_left = horizon - 3 - start - least_fall_;
+    const Tick cap = cap_ < room_left ? cap_ : (room_left < transition ? transition : room_left);
     onset = rise > 0 ? concatenated_duration(transition, rise, cap) : 1;
   }
   next_ = MovementSpec{};

@@ -22,13 +22,15 @@ void HeadDriftGenerator::configure(const GeneratorConfig& config, const PlanCont
   rng_.reseed(config.seed, 0x68656164ULL);  // "head"
   // A drift of 0.02 over 5 s asks for an onset of ~175 s
   // (concatenated_duration): the cap keeps that, ends stay within range.
-  chain_.reset(Channel::head, kParams, 3, ms(200000, config.tick_hz));
+  // Near a scripted head movement a fall keeps 0.5 s: ln2·1.16 / 0.5 s, at
+  // most 0.016 of a parameter per tick at 100 Hz.
+  chain_.reset(Channel::head, kParams, 3, ms(200000, config.tick_hz), ms(500, config.tick_hz));
   next_move_ = config.idle_motion ? detail::uniform(rng_, 0, ms(1500, config.tick_hz)) : config.end;
 }
 
 void HeadDriftGenerator::step() {
-  const Tick margin = ms(300, config_.tick_hz);
-  const Tick back = ms(1000, config_.tick_hz);  // the return to rest
+  const Tick margin = ms(150, config_.tick_hz);
+  const Tick back = ms(600, config_.tick_hz);  // the return to rest
   const Tick s = next_move_;
   Tick st = 0, en = 0;
   const bool scripted = context_->next_scripted(Channel::head, s, st, en);
@@ -49,11 +51,10 @@ void HeadDriftGenerator::step() {
       largest = d > largest ? d : (-d > largest ? -d : largest);
     }
   }
-  if (interval < ms(1000, config_.tick_hz) || !chain_.push(s, interval - 2, values, horizon)) {
-    // Before a scripted head movement the fall is paced by the room left
-    // (horizon): start it a few seconds ahead so it stays slow.
-    const Tick lead = yields ? ms(2500, config_.tick_hz) : back;
-    const Tick at = rest_by - lead - 1;
+  if (interval < ms(600, config_.tick_hz) || !chain_.push(s, interval - 2, values, horizon)) {
+    // Back at rest just before the horizon: before a scripted head movement
+    // the fall is paced by the room left, quicker than asked, and small.
+    const Tick at = rest_by - back - 1;
     chain_.close(at > s ? at : s, back, horizon);
     for (auto& v : current_) v = 0;
     next_move_ = yields ? en + margin : config_.end;

@@ -73,7 +73,9 @@ Tick concatenated_duration(Tick transition, std::int32_t delta, Tick cap);
 // chain is over before a scripted movement starts there.
 class Chain {
  public:
-  void reset(Channel c, const std::uint8_t* params, std::size_t n, Tick cap);
+  // cap: the longest onset or offset; least_fall: near a horizon, the
+  // shortest offset a fall keeps (ticks; a shorter one moves too fast).
+  void reset(Channel c, const std::uint8_t* params, std::size_t n, Tick cap, Tick least_fall = 1);
   // A new target from `start`, reached `transition` ticks later; every
   // movement of the chain ends by `horizon`. False (nothing pushed) if there
   // is no room for it before the horizon: the caller closes instead.
@@ -96,6 +98,7 @@ class Chain {
   std::uint8_t params_[3]{};
   std::size_t n_ = 0;
   Tick cap_ = 0;
+  Tick least_fall_ = 1;
   bool pending_ = false;
   MovementSpec next_{};  // the pending movement: start, onset and targets set
   std::int16_t values_[3]{};
