@@ -32,7 +32,11 @@ struct SignalShape {
 // Blinks (reference-data.md "Blinks"): closing ≈ 100 ms, reopening slower
 // (150–250 ms): a third of the duration to close, two thirds to open (0.1 +
 // 0.2 s at the default 0.3 s). Nod: down, then back up past rest a little
-// while the first movement releases, then rest: two overlapping movements.
+// while the first movement releases, then rest: two movements one after
+// the other, each with its own onset and offset. (Overlapping, the second
+// would concatenate (paper §5.2) and rise over Do·log2(1 + step): a snap of
+// 0.07 in one tick at 100 Hz; this way no tick moves the head by more than
+// 0.02 up to intensity 0.8 in a 0.5 s nod.)
 // Shake: left, right, left, each overlapping the one before. Amplitudes at
 // intensity 1 are a clear conversational gesture, not the joint's range
 // (head_pitch 0.25 of its range, ~10 degrees on a ±40 degree head).
@@ -53,7 +57,7 @@ constexpr SignalShape kShapes[] = {
     {SignalType::wink_r, "wink_r", SignalUse::convsignal, {Param::orbicularis_oculi_palpebralis_r}, 1, 1.0,
      {{{0, 1000, 250, 450, 1.0}}}, 1},
     {SignalType::nod, "nod", SignalUse::convsignal_and_head, {Param::head_pitch}, 1, 0.25,
-     {{{0, 600, 500, 500, -1.0}, {400, 1000, 400, 500, 0.3}}}, 2},
+     {{{0, 650, 500, 500, -1.0}, {650, 1000, 500, 500, 0.3}}}, 2},
     {SignalType::shake, "shake", SignalUse::convsignal_and_head, {Param::head_yaw}, 1, 0.3,
      {{{0, 450, 450, 450, 1.0}, {300, 750, 450, 450, -1.0}, {600, 1000, 450, 500, 0.6}}}, 3},
     {SignalType::tilt, "tilt", SignalUse::head, {Param::head_roll}, 1, 0.3, {{{0, 1000, 300, 300, 1.0}}}, 1},

@@ -33,12 +33,12 @@ void expect_chain(const std::vector<PlannedMovement>& plan) {
   }
 }
 
-TEST(Signals, NodGoesDownThenBackUpAsOverlappingMovements) {
+TEST(Signals, NodGoesDownThenBackUpAsTwoMovementsInTurn) {
   std::vector<PlannedMovement> plan;
   append_signal({SignalType::nod, kNsPerSecond, kNsPerSecond / 2, 0.8, 1}, Channel::head, {3, 1}, plan);
   ASSERT_EQ(plan.size(), 2u);
   expect_chain(plan);
-  EXPECT_LT(plan[1].time, plan[0].time + plan[0].duration);  // overlapping, not one after the other
+  EXPECT_EQ(plan[1].time, plan[0].time + plan[0].duration);  // one after the other: no §5.2 snap between them
   EXPECT_LT(plan[0].target[index(Param::head_pitch)], 0);    // down
   EXPECT_GT(plan[1].target[index(Param::head_pitch)], 0);    // back up
   EXPECT_DOUBLE_EQ(plan[0].target[index(Param::head_pitch)], -0.25 * 0.8);
@@ -126,6 +126,29 @@ TEST(Tags, ABlinkClosesTheEyesInTheFrames) {
   EXPECT_EQ(lid(60), kOne);  // closed after 0.1 s
   EXPECT_GT(lid(70), 0);     // still opening 0.2 s later
   EXPECT_EQ(lid(80), 0);
+}
+
+// A nod never moves the head by more than 0.02 in a tick at 100 Hz (the
+// auto_signals nods are 0.3..0.7; 0.8 is the limit of that promise): its two
+// parts follow each other instead of concatenating (a 0.07 snap before).
+TEST(Tags, ANodMovesTheHeadSmoothly) {
+  for (const char* intensity : {"0.3", "0.7", "0.8"}) {
+    const auto r = parse(std::string("<CONFIG random_blinks=\"off\" idle_motion=\"off\" auto_signals=\"off\"/>\n"
+                                     "<HEAD type=\"nod\" time=\"0.5\" duration=\"0.5\" intensity=\"") + intensity + "\"/>\n");
+    ASSERT_TRUE(r.errors.empty()) << r.errors[0].message;
+    ValueSink sink;
+    ASSERT_TRUE(ok(play(r.script, sink).status));
+    int worst = 0, lowest = 0, highest = 0;
+    for (std::size_t k = 1; k < sink.frames.size(); ++k) {
+      const int v = sink.frames[k].value[index(Param::head_pitch)];
+      worst = std::max(worst, std::abs(v - sink.frames[k - 1].value[index(Param::head_pitch)]));
+      lowest = std::min(lowest, v);
+      highest = std::max(highest, v);
+    }
+    EXPECT_LE(worst, 328) << "intensity " << intensity << ": a step of " << worst / 16384.0;  // 0.02
+    EXPECT_LT(lowest, 0) << "down";
+    EXPECT_GT(highest, 0) << "and up past rest";
+  }
 }
 
 TEST(Tags, ConvSignalGazeAndHeadLandOnTheirChannels) {
