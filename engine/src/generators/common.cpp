@@ -29,8 +29,11 @@ Tick concatenated_duration(Tick transition, std::int32_t delta, Tick cap) {
   // log2(1 + d) as Q16: log2((kOne + d)·2^16) − 30, kOne + d < 2^16.
   const std::int32_t l = log2_q16(static_cast<std::uint32_t>(kOne + d) << 16) - (30 << 16);
   if (l <= 0) return cap;
-  const std::int64_t dur = (static_cast<std::int64_t>(transition) * 65536 + l / 2) / l;
-  if (dur > cap) return cap;
+  // Unsigned 64-bit, like reciprocal_q31: the one division libgcc already
+  // brings to the Cortex-M4 image.
+  const std::uint64_t dur = (static_cast<std::uint64_t>(transition) * 65536u + static_cast<std::uint64_t>(l / 2)) /
+                            static_cast<std::uint64_t>(l);
+  if (dur > static_cast<std::uint64_t>(cap)) return cap;
   return dur < 1 ? 1 : static_cast<Tick>(dur);
 }
 
