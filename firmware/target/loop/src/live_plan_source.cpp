@@ -1,0 +1,134 @@
+#include "mien/firmware/live_plan_source.hpp"
+
+namespace mien::firmware {
+
+LiveCounters LivePlanSource::counters() const {
+  LiveCounters c;
+  c.late_movements = late_movements_.load(std::memory_order_relaxed);
+  c.late_segments = late_segments_.load(std::memory_order_relaxed);
+  c.cancelled = cancelled_.load(std::memory_order_relaxed);
+  c.refused = refused_.load(std::memory_order_relaxed);
+  return c;
+}
+
+bool LivePlanSource::insert_movement(const LiveItem& item) {
+  if (movement_count_ == kLivePendingMovements) return false;
+  std::size_t i = movement_count_;
+  for (; i > 0 && movements_[i - 1].spec.start > item.movement.start; --i) movements_[i] = movements_[i - 1];
+  movements_[i] = {item.movement, item.tag};
+  ++movement_count_;
+  return true;
+}
+
+bool LivePlanSource::insert_segment(const LiveItem& item) {
+  if (segment_count_ == kLivePendingSegments) return false;
+  std::size_t i = segment_count_;
+  for (; i > 0 && segments_[i - 1].segment.start > item.segment.start; --i) segments_[i] = segments_[i - 1];
+  segments_[i] = {item.segment, item.tag};
+  ++segment_count_;
+  return true;
+}
+
+void LivePlanSource::cancel(const LiveItem& item) {
+  std::uint32_t removed = 0;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < movement_count_; ++i) {
+    const PendingMovement& m = movements_[i];
+    if (m.tag >= item.tag && m.spec.start >= item.cancel_from) ++removed;
+    else movements_[kept++] = m;
+  }
+  movement_count_ = kept;
+  kept = 0;
+  const std::int64_t from8 = item.cancel_segments_from;
+  for (std::size_t i = 0; i < segment_count_; ++i) {
+    const PendingSegment& s = segments_[i];
+    if (s.tag >= item.tag && s.segment.start >= from8) ++removed;
+    else segments_[kept++] = s;
+  }
+  segment_count_ = kept;
+  cancelled_.fetch_add(removed, std::memory_order_relaxed);
+}
+
+// Pops while both stores have room for whatever the next item is.
+void LivePlanSource::drain() {
+  LiveItem item;
+  while (movement_count_ < kLivePendingMovements && segment_count_ < kLivePendingSegments && !queue_.empty() &&
+         queue_.pop(item)) {
+    switch (item.kind) {
+      case LiveItem::Kind::movement: insert_movement(item); break;
+      case LiveItem::Kind::segment: insert_segment(item); break;
+      case LiveItem::Kind::cancel: cancel(item); break;
+    }
+  }
+}
+
+// The engine's own admission rules (EngineCore::add_movement, add_segment):
+// what fails them now would stop the loop, so it is dropped and counted.
+void LivePlanSource::drop_late() {
+  const Tick head = engine_->next_head_tick();
+  head_.store(head, std::memory_order_release);
+  std::size_t late = 0;
+  while (late < movement_count_ && movements_[late].spec.start < head) ++late;
+  if (late > 0) {
+    for (std::size_t i = late; i < movement_count_; ++i) movements_[i - late] = movements_[i];
+    movement_count_ -= late;
+    late_movements_.fetch_add(static_cast<std::uint32_t>(late), std::memory_order_relaxed);
+  }
+  const std::int64_t evaluated = head > 0 ? engine_->lip_horizon() - 256 : -1;  // lip_time(head − 1) + radius
+  late = 0;
+  while (late < segment_count_ &&
+         (segments_[late].segment.start < evaluated || segments_[late].segment.start < last_segment_end_))
+    ++late;
+  if (late > 0) {
+    for (std::size_t i = late; i < segment_count_; ++i) segments_[i - late] = segments_[i];
+    segment_count_ -= late;
+    late_segments_.fetch_add(static_cast<std::uint32_t>(late), std::memory_order_relaxed);
+  }
+}
+
+// The movements due now that the engine would refuse: not after the last
+// one taken on their channel (start and end, paper §5.2), or no slot free.
+void LivePlanSource::drop_refused() {
+  const Tick head = engine_->next_head_tick();
+  while (movement_count_ > 0 && movements_[0].spec.start <= head) {
+    const MovementSpec& m = movements_[0].spec;
+    const std::size_t c = index(m.channel);
+    const bool in_order = !taken_[c] || (m.start > last_start_[c] && m.end > last_end_[c]);
+    if (in_order && engine_->movements_held(m.channel) < engine_->slots_per_channel()) return;
+    for (std::size_t i = 1; i < movement_count_; ++i) movements_[i - 1] = movements_[i];
+    --movement_count_;
+    refused_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+const MovementSpec* LivePlanSource::peek_movement() {
+  drain();
+  drop_late();
+  drop_refused();
+  return movement_count_ > 0 ? &movements_[0].spec : nullptr;
+}
+
+void LivePlanSource::take_movement() {
+  if (movement_count_ == 0) return;
+  const std::size_t c = index(movements_[0].spec.channel);
+  last_start_[c] = movements_[0].spec.start;
+  last_end_[c] = movements_[0].spec.end;
+  taken_[c] = true;
+  for (std::size_t i = 1; i < movement_count_; ++i) movements_[i - 1] = movements_[i];
+  --movement_count_;
+}
+
+const LipSegment* LivePlanSource::peek_segment() {
+  drain();
+  drop_late();
+  return segment_count_ > 0 ? &segments_[0].segment : nullptr;
+}
+
+void LivePlanSource::take_segment() {
+  if (segment_count_ == 0) return;
+  last_segment_end_ = segments_[0].segment.end;
+  for (std::size_t i = 1; i < segment_count_; ++i) segments_[i - 1] = segments_[i];
+  --segment_count_;
+}
+
+}  // namespace mien::firmware

@@ -1,0 +1,129 @@
+// The live plan source (firmware/target/loop/live_plan_source.hpp): items
+// pushed in any order reach the feeder sorted by start; cancel removes the
+// queued items of later tags from its tick on; what arrives too late for the
+// engine is dropped and counted instead of stopping the loop; and a plan
+// pushed live gives the frames of the same plan as arrays.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <vector>
+
+#include "mien/engine/frame_hash.hpp"
+#include "mien/firmware/app_engine.hpp"
+#include "mien/firmware/live_plan_source.hpp"
+#include "mien/firmware/tick_loop.hpp"
+
+namespace mien::firmware {
+namespace {
+
+MovementSpec smile(Tick start, Tick end, Channel c = Channel::emotion) {
+  MovementSpec m;
+  m.channel = c;
+  m.start = start;
+  m.end = end;
+  m.onset = (end - start) / 3;
+  m.offset = (end - start) / 3;
+  m.target[static_cast<std::size_t>(Param::zygomatic_major_l)] = 8000;
+  return m;
+}
+
+LiveItem movement_item(const MovementSpec& m, std::uint32_t tag) {
+  LiveItem i;
+  i.kind = LiveItem::Kind::movement;
+  i.tag = tag;
+  i.movement = m;
+  return i;
+}
+
+class HashSink final : public hal::FrameSink {
+ public:
+  bool write(const Frame& f) override {
+    hasher.add(f);
+    return true;
+  }
+  FrameHasher hasher;
+};
+
+TEST(LivePlanSource, HandsMovementsOverSortedByStart) {
+  auto engine = std::make_unique<AppEngine>();
+  ASSERT_TRUE(ok(engine->configure(EngineConfig::at_rate(100))));
+  auto source = std::make_unique<LivePlanSource>(*engine);
+  ASSERT_TRUE(source->push(movement_item(smile(50, 80), 1)));
+  ASSERT_TRUE(source->push(movement_item(smile(10, 40, Channel::gaze), 2)));
+  ASSERT_TRUE(source->push(movement_item(smile(30, 60, Channel::head), 3)));
+  std::vector<Tick> starts;
+  for (const MovementSpec* m = source->peek_movement(); m != nullptr; m = source->peek_movement()) {
+    starts.push_back(m->start);
+    source->take_movement();
+  }
+  EXPECT_EQ(starts, (std::vector<Tick>{10, 30, 50}));
+}
+
+TEST(LivePlanSource, CancelRemovesLaterTagsFromItsTick) {
+  auto engine = std::make_unique<AppEngine>();
+  ASSERT_TRUE(ok(engine->configure(EngineConfig::at_rate(100))));
+  auto source = std::make_unique<LivePlanSource>(*engine);
+  ASSERT_TRUE(source->push(movement_item(smile(10, 40), 1)));
+  ASSERT_TRUE(source->push(movement_item(smile(20, 70, Channel::gaze), 2)));
+  ASSERT_TRUE(source->push(movement_item(smile(60, 90), 2)));
+  ASSERT_TRUE(source->push(movement_item(smile(100, 130), 3)));
+  LiveItem cancel;
+  cancel.kind = LiveItem::Kind::cancel;
+  cancel.tag = 2;
+  cancel.cancel_from = 50;
+  cancel.cancel_segments_from = 50 * 256;
+  ASSERT_TRUE(source->push(cancel));
+  ASSERT_TRUE(source->push(movement_item(smile(200, 230), 4)));  // after the cancel: kept
+  std::vector<Tick> starts;
+  for (const MovementSpec* m = source->peek_movement(); m != nullptr; m = source->peek_movement()) {
+    starts.push_back(m->start);
+    source->take_movement();
+  }
+  EXPECT_EQ(starts, (std::vector<Tick>{10, 20, 200}));  // tag 1 kept, tag 2 before tick 50 kept
+  EXPECT_EQ(source->counters().cancelled, 2u);
+}
+
+TEST(LivePlanSource, DropsWhatIsTooLateAndCountsIt) {
+  auto engine = std::make_unique<AppEngine>();
+  ASSERT_TRUE(ok(engine->configure(EngineConfig::at_rate(100))));
+  auto source = std::make_unique<LivePlanSource>(*engine);
+  HashSink sink;
+  ASSERT_TRUE(ok(run_to_end(*engine, *source, 20, sink).status));  // head is now past tick 20
+  EXPECT_EQ(source->head(), engine->next_head_tick() - 1);  // published at the last peek, before that step
+  ASSERT_TRUE(source->push(movement_item(smile(5, 30), 1)));
+  LiveItem seg;
+  seg.kind = LiveItem::Kind::segment;
+  seg.segment.start = 256 * 10;
+  seg.segment.end = 256 * 12;
+  seg.segment.viseme = Viseme::aa;
+  ASSERT_TRUE(source->push(seg));
+  const Tick ahead = engine->next_head_tick() + 5;
+  ASSERT_TRUE(source->push(movement_item(smile(ahead, ahead + 30), 2)));
+  const RunResult r = run_to_end(*engine, *source, 80, sink);
+  EXPECT_TRUE(ok(r.status));
+  EXPECT_EQ(source->counters().late_movements, 1u);
+  EXPECT_EQ(source->counters().late_segments, 1u);
+}
+
+// The same plan, all pushed before tick 0 or fed from arrays: the same frames.
+TEST(LivePlanSource, GivesTheFramesOfTheSamePlanAsArrays) {
+  const std::vector<MovementSpec> plan = {smile(0, 60), smile(5, 40, Channel::gaze), smile(30, 120), smile(90, 150)};
+  auto a = std::make_unique<AppEngine>();
+  auto b = std::make_unique<AppEngine>();
+  ASSERT_TRUE(ok(a->configure(EngineConfig::at_rate(100))));
+  ASSERT_TRUE(ok(b->configure(EngineConfig::at_rate(100))));
+  ArrayPlanSource arrays(plan.data(), plan.size());
+  HashSink sink_a;
+  ASSERT_TRUE(ok(run_to_end(*a, arrays, 200, sink_a).status));
+
+  auto live = std::make_unique<LivePlanSource>(*b);
+  for (std::size_t i = plan.size(); i-- > 0;) ASSERT_TRUE(live->push(movement_item(plan[i], 1)));  // any order
+  HashSink sink_b;
+  // In pieces, as the session's replay drives it.
+  ASSERT_TRUE(ok(run_to_end(*b, *live, 70, sink_b).status));
+  ASSERT_TRUE(ok(run_to_end(*b, *live, 200, sink_b).status));
+  EXPECT_EQ(sink_a.hasher.value(), sink_b.hasher.value());
+}
+
+}  // namespace
+}  // namespace mien::firmware
