@@ -9,6 +9,7 @@
 //   mien play FILE                          the face live in a window, with its speech
 //   mien stream / devices / board check     hardware outputs (hardware_commands.hpp)
 //   mien compile FILE -o OUT.cue            the script as a compiled cue for a board
+//   mien serve --headless [--stdio]         a live face: NDJSON requests in, events out (docs/live.md)
 // FILE may be a compiled cue wherever a script is read.
 // Bad input: exit 2, one `FILE:LINE:COL: error: ...` line per problem on
 // stderr, nothing on stdout and no output file.
@@ -23,6 +24,9 @@
 #include "commands/hardware.hpp"
 #include "commands/compile.hpp"
 #include "commands/script.hpp"
+#ifdef MIEN_HAVE_LIVE
+#include "commands/serve.hpp"
+#endif
 #include "commands/sim.hpp"
 
 extern "C" [[noreturn]] void mien_fatal(const char* what) {
@@ -67,6 +71,11 @@ int main(int argc, char** argv) {
   compile->add_option("FILE", file, "script in the paper's markup")->required();
   compile->add_option("-o,--output", output, "the cue file to write")->required();
 
+#ifdef MIEN_HAVE_LIVE
+  mien::cli::ServeCommand serve;
+  mien::cli::add_serve_command(app, serve);
+#endif
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -91,5 +100,8 @@ int main(int argc, char** argv) {
   if (play.chosen()) return play.run(std::cout, std::cerr);
   if (const int code = mien::cli::run_hardware_commands(hardware); code >= 0) return code;
   if (*compile) return mien::cli::command_compile(file, output, std::cerr);
+#ifdef MIEN_HAVE_LIVE
+  if (*serve.app) return mien::cli::run_serve(serve, std::cerr);
+#endif
   return kExitBadInput;
 }

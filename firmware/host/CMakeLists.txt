@@ -14,3 +14,4 @@ add_subdirectory(script)   # markup readers, seconds, names, source map, plan bu
 add_subdirectory(compose)  # speech plan, auto signals, generators, rehearsal, cue encoder, sessions
 add_subdirectory(rig)      # board files and everything that turns one into a frame sink
 add_subdirectory(export)   # ARKit / Live Link / glTF / Oculus visemes
+add_subdirectory(live)     # the live session: protocol, session, runners (mien serve)

@@ -17,3 +17,6 @@ mien_add_cli_test(hardware --boards ${CMAKE_SOURCE_DIR}/boards --examples ${CMAK
 mien_add_cli_test(export --data ${CMAKE_SOURCE_DIR}/tests/firmware/host/speech/data)
 mien_add_cli_test(sim)
 mien_add_cli_test(markup_docs --doc ${CMAKE_SOURCE_DIR}/docs/markup.md)
+if(TARGET mien_live)
+  mien_add_cli_test(serve --doc ${CMAKE_SOURCE_DIR}/docs/live.md)
+endif()

@@ -1,0 +1,45 @@
+#include "commands/serve.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "mien/firmware/exit_codes.hpp"
+#include "mien/live/serve.hpp"
+
+namespace mien::cli {
+
+void add_serve_command(CLI::App& app, ServeCommand& c) {
+  c.app = app.add_subcommand("serve", "a live face: requests (say, markup, look, interrupt, state) in, events out, as NDJSON");
+  c.app->add_option("--board", c.board, "the board to play to (this build: sim, with --headless)");
+  c.app->add_flag("--stdio", c.stdio, "requests on stdin, events on stdout (the default)");
+  c.app->add_option("--listen", c.listen, "ADDRESS:PORT for TCP and WebSocket clients (not in this build)");
+  c.app->add_flag("--headless", c.headless, "no window: frames only to --frames and subscribers");
+  c.app->add_option("--record", c.record, "write every request with its tick to FILE, for --replay");
+  c.app->add_option("--replay", c.replay, "play a recorded session as fast as the engine goes (the same frames)");
+  c.app->add_option("--frames", c.frames, "write every frame shown to FILE as `mien frames` CSV");
+  c.app->add_option("--seed", c.seed, "the engine's random generators, as CONFIG seed");
+  c.app->add_option("--tick-hz", c.tick_hz, "ticks per second, as CONFIG tick_hz")->check(CLI::Range(10, 1000));
+  c.app->add_flag("--no-auto-signals", c.no_auto_signals, "no conversational signals from the words spoken");
+}
+
+int run_serve(const ServeCommand& c, std::ostream& err) {
+  if (!c.listen.empty()) {
+    err << "mien: error: --listen: TCP and WebSocket clients are not in this build yet; use --stdio\n";
+    return firmware::kExitBadInput;
+  }
+  if (c.board != "sim" || !c.headless) {
+    err << "mien: error: this build serves --board sim --headless only (the window and the rigs come next)\n";
+    return firmware::kExitBadInput;
+  }
+  live::ServeOptions options;
+  options.session.engine = EngineConfig::at_rate(static_cast<std::uint16_t>(c.tick_hz));
+  options.session.engine.seed = c.seed;
+  options.session.auto_signals = !c.no_auto_signals;
+  options.record = c.record;
+  options.frames = c.frames;
+  if (!c.replay.empty()) return live::serve_replay(options, c.replay, stdout, err);
+  return live::serve_live(options, STDIN_FILENO, stdout, err);
+}
+
+}  // namespace mien::cli

@@ -1,0 +1,31 @@
+// `mien serve`: one long-running engine that takes requests (say, markup,
+// look, interrupt, state) as NDJSON and answers with events (docs/live.md).
+#pragma once
+#include <cstdint>
+#include <ostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace mien::cli {
+
+struct ServeCommand {
+  CLI::App* app = nullptr;
+  std::string board = "sim";
+  bool stdio = false;
+  std::string listen;
+  bool headless = false;
+  std::string record;
+  std::string replay;
+  std::string frames;
+  std::uint64_t seed = 0;
+  int tick_hz = 100;
+  bool no_auto_signals = false;
+};
+
+void add_serve_command(CLI::App& app, ServeCommand& command);
+// Exit status: 0 after the input ends and everything queued has played;
+// 2 bad options or an unreadable recording; 1 could not write.
+int run_serve(const ServeCommand& command, std::ostream& err);
+
+}  // namespace mien::cli

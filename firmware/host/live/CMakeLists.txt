@@ -1,0 +1,14 @@
+# The live session (mien serve): the request protocol (NDJSON, nlohmann-json),
+# the session that turns requests into the live plan source's items, and the
+# runners (live on the paced loop, replay of a recorded session).
+find_package(nlohmann_json 3 CONFIG QUIET)  # nlohmann-json3-dev
+if(NOT nlohmann_json_FOUND)
+  message(STATUS "mien: nlohmann-json not found: no live session (mien serve) in this build")
+  return()
+endif()
+find_package(Threads REQUIRED)
+add_library(mien_live STATIC src/protocol.cpp src/session.cpp src/serve.cpp)
+target_include_directories(mien_live PUBLIC include)
+target_link_libraries(mien_live PUBLIC mien_compose mien_firmware nlohmann_json::nlohmann_json mien_hal_file mien_hal_host
+                                       Threads::Threads
+                                PRIVATE mien_warnings)

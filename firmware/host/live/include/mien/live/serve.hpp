@@ -1,0 +1,30 @@
+// The runners of `mien serve`: one long-running engine fed by a Session.
+//  * live: the paced tick loop (firmware::run_paced on the LivePlanSource)
+//    on its own thread, the session on the caller's, requests from a file
+//    descriptor (stdin), events to a FILE (stdout);
+//  * replay: a recorded session (--record) stepped as fast as the engine
+//    goes, each request handed over at its recorded tick, so the frames are
+//    the live run's bit for bit (docs/live.md, "Record and replay").
+#pragma once
+#include <cstdio>
+#include <ostream>
+#include <string>
+
+#include "mien/live/session.hpp"
+
+namespace mien::live {
+
+struct ServeOptions {
+  SessionOptions session;
+  std::string record;  // --record FILE: every request line with its tick
+  std::string frames;  // --frames FILE: every frame shown, as `mien frames` CSV
+};
+
+// Requests from in_fd until end of input, then until everything queued has
+// played. Returns the process exit status.
+int serve_live(const ServeOptions& options, int in_fd, std::FILE* out, std::ostream& err);
+
+// A recorded session from path; events to out, frames to options.frames.
+int serve_replay(const ServeOptions& options, const std::string& path, std::FILE* out, std::ostream& err);
+
+}  // namespace mien::live

@@ -1,0 +1,125 @@
+// The live session (docs/live.md): turns requests into plan items for the
+// tick side's LivePlanSource, and into events. Transport-agnostic: a runner
+// (serve.hpp) hands it lines with the tick they may start at, and tells it
+// which tick the output has shown, so events ("started", "word", "ended")
+// come out when the face shows them.
+//
+// Placement. A request's plan starts no earlier than `now`, the tick the
+// runner passes in: the engine's head plus a margin for the hand-over
+// (the Dmin− lookahead already lies between the head and what the output
+// shows). Speech starts no earlier than the engine's lip rule allows: a
+// segment must lie beyond the lip window of every evaluated tick. A say
+// while another is speaking queues after it; `after` waits for a request's end.
+//
+// Order. The engine takes each channel's movements one after another
+// (paper §5.2); the session checks each request against what it has queued,
+// so the engine never refuses an item: a movement that would nest in one
+// already queued is the request's error (markup) or left out (auto signals).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mien/engine/engine.hpp"
+#include "mien/firmware/live_plan_source.hpp"
+#include "mien/live/protocol.hpp"
+#include "mien/script/script.hpp"
+
+namespace mien::live {
+
+struct SessionOptions {
+  EngineConfig engine = EngineConfig::at_rate(100);
+  bool auto_signals = true;  // as a script's CONFIG auto_signals="on"
+};
+
+using EventFn = std::function<void(const Json&)>;
+// The runner's part of a state event (pace statistics, counters).
+using StateFn = std::function<void(Json&)>;
+// Every line the session takes, with its `now` tick (--record).
+using RecordFn = std::function<void(Tick, const std::string&)>;
+
+class Session {
+ public:
+  // lip_radius_q8: the engine's lip window (EngineCore::lip_horizon() − head·256).
+  Session(const SessionOptions& options, std::int32_t lip_radius_q8, firmware::LivePlanSource& source, EventFn emit);
+
+  void set_state(StateFn f) { state_ = std::move(f); }
+  void set_record(RecordFn f) { record_ = std::move(f); }
+
+  // One request line. now(): the earliest tick its plan may start at (the
+  // engine's head plus the hand-over), asked once, when the request is
+  // composed (after espeak-ng), and recorded with the line.
+  using NowFn = std::function<Tick()>;
+  void handle_line(const std::string& line, const NowFn& now);
+  // An error for a line that never became a request (too long, cut off).
+  void refuse_line(const std::string& message);
+  // Moves queued items into the source while its ring has room.
+  void pump();
+  // The output has shown every tick up to k: emits the events due.
+  void shown(Tick k);
+
+  // Nothing queued, playing or due: a runner may end.
+  bool idle() const { return scheduled_.empty() && outbox_.empty(); }
+  std::size_t requests() const { return count_; }
+
+ private:
+  struct Queued {
+    Tick start, end, offset;
+    std::uint32_t tag;
+  };
+  struct Placed;  // a composed request, before it is committed
+
+  static constexpr Tick kNotPlaced = -1;
+  Tick now();
+  std::optional<RequestError> dispatch(const Request& r);
+  std::optional<RequestError> say(const Request& r);
+  std::optional<RequestError> markup(const Request& r);
+  std::optional<RequestError> look(const Request& r);
+  std::optional<RequestError> interrupt(const Request& r);
+  void state(const Request& r);
+  // Markup text (times relative to the request's start) to a placed plan.
+  std::optional<RequestError> compose(const Request& r, const std::string& text, int column, script::Script& out,
+                                      Tick& base);
+  // arrived >= 0: ticks after base at which the request counts as ended (a held look).
+  std::optional<RequestError> commit(const Request& r, script::Script& s, Tick base, Tick arrived = -1);
+  std::optional<RequestError> after_tick(const Request& r, Tick& base) const;
+  void cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, bool release_emotions);
+  void schedule(Tick t, Json event, std::uint32_t tag) { scheduled_.emplace(t, Scheduled{std::move(event), tag}); }
+
+  struct Scheduled {
+    Json event;
+    std::uint32_t tag;
+  };
+  struct Known {
+    std::uint32_t tag;
+    Tick end;
+    Json id;
+  };
+
+  SessionOptions options_;
+  std::int32_t lip_radius_q8_;
+  firmware::LivePlanSource* source_;
+  EventFn emit_;
+  StateFn state_;
+  RecordFn record_;
+  std::size_t count_ = 0;
+  const NowFn* clock_ = nullptr;  // the line being handled's
+  Tick placed_ = kNotPlaced;
+  Tick shown_ = -1;
+  std::array<std::vector<Queued>, kChannelCount> channels_{};  // per channel, in start order
+  std::vector<std::pair<LipSegment, std::uint32_t>> segments_;  // queued speech, in time order
+  std::int32_t speech_end_q8_ = 0;
+  double look_yaw_ = 0, look_pitch_ = 0;  // the last look's target
+  std::vector<Json> words_;  // the request being composed: word events, ticks from its base
+  std::deque<firmware::LiveItem> outbox_;
+  std::multimap<Tick, Scheduled> scheduled_;
+  std::map<std::string, Known> ids_;      // by id (JSON text), for after=
+  std::map<std::uint32_t, Known> open_;   // requests not ended yet, by tag
+};
+
+}  // namespace mien::live

@@ -1,0 +1,221 @@
+#!/usr/bin/env python3
+"""`mien serve --headless --stdio`: every request kind end to end, word
+events against `mien phonemes`, barge-in (interrupted, lips back to rest
+without a jump), bad requests answered without ending the session, a flood,
+record/replay equality, a replay of requests all at tick 0 against the
+equivalent script, and every request example of docs/live.md. Frame checks
+use --replay (no wall clock); live runs are only checked for events.
+Prints 'N passed, N failed'."""
+import csv
+import io
+import json
+import os
+import re
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
+import mien_cli  # noqa: E402
+
+HZ = 100
+
+
+def serve(run, requests, *extra, raw=None):
+    """Runs a live session over stdin; returns (events, stderr, exit)."""
+    data = raw if raw is not None else "".join(json.dumps(r) + "\n" for r in requests).encode()
+    p = run.popen("serve", "--headless", "--stdio", *extra, stdin=-1, stdout=-1)
+    out, err = p.communicate(data, timeout=120)
+    events = [json.loads(line) for line in out.decode().splitlines() if line.strip()]
+    return events, err.decode(errors="replace"), p.returncode
+
+
+def of(events, kind, rid=None):
+    return [e for e in events if e.get("event") == kind and (rid is None or e.get("id") == rid)]
+
+
+def frames(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], [[float(v) for v in r] for r in rows[1:]]
+
+
+def summary(stderr):
+    m = re.search(r"mien serve: (\{.*\})", stderr)
+    return json.loads(m.group(1)) if m else {}
+
+
+def check_kinds(run, check, tmp):
+    events, err, code = serve(run, [
+        {"type": "say", "id": "a", "text": "Hello there.", "voice": "en-us", "emotion": {"happiness": 0.6}},
+        {"type": "markup", "id": "m", "markup": '<EMOTIONDISPLAY time="0" duration="0.5" surprise="0.5"/>', "after": "a"},
+        {"type": "look", "id": "l", "yaw": 0.3, "pitch": -0.1},
+        {"type": "state", "id": "s"},
+    ])
+    check("session ends with its input (exit 0)", code == 0, err[-300:])
+    for rid in ("a", "m", "l"):
+        check("%s: accepted, started, ended" % rid,
+              all(len(of(events, k, rid)) == 1 for k in ("accepted", "started", "ended")),
+              [e for e in events if e.get("id") == rid])
+    words = of(events, "word", "a")
+    check("say: a word event per word, in order", [w["text"] for w in words] == ["Hello", "there"], words)
+    check("say: words between started and ended",
+          all(of(events, "started", "a")[0]["tick"] <= w["tick"] <= of(events, "ended", "a")[0]["tick"] for w in words))
+    check("markup after=a starts when a ends",
+          of(events, "started", "m")[0]["tick"] >= of(events, "ended", "a")[0]["tick"])
+    m = of(events, "accepted", "m")[0]
+    check("markup: ends its duration after it starts", round((m["end"] - m["start"]) * HZ) == 50, m)
+    st = of(events, "state", "s")
+    check("state: tick, playing, queued, counters",
+          len(st) == 1 and all(k in st[0] for k in ("tick", "playing", "queued", "late_movements", "head")), st)
+    check("no errors or warnings", not of(events, "error") and not of(events, "warning"),
+          of(events, "error") + of(events, "warning"))
+
+    # Word times against `mien phonemes` of the same utterance: each word
+    # starts where one of its phonemes does ("Hello" at h, "there" at D).
+    script = mien_cli.write(os.path.join(tmp, "hello.xml"), '<PHONEME time="0" text="Hello there." voice="en-us"/>')
+    r = run("phonemes", script, text=True)
+    rows = [ln.split("\t") for ln in r.stdout.splitlines()[1:] if ln.strip()]
+    starts = {x[2]: float(x[0]) for x in rows}
+    check("word times = their first phoneme's start in `mien phonemes` (h, D)",
+          len(words) == 2 and "h" in starts and "D" in starts and abs(words[0]["time"] - starts["h"]) <= 0.001
+          and abs(words[1]["time"] - starts["D"]) <= 0.001, "phonemes %r, words %r" % (rows, words))
+
+
+def check_bad_requests(run, check):
+    big = '{"type":"say","text":"' + "a" * (1 << 20) + '"}'
+    lines = [b"not json", b'{"type":"sya","text":"x"}', b'{"type":"say","txet":"x","text":"Hi."}',
+             b'{"type":"say","text":5}', b'{"type":"markup","markup":"<EMOTIONDISPLAY time=\\"0\\" duration=\\"1\\" joy=\\"1\\"/>"}',
+             b'{"type":"say","text":"\xff"}', big.encode(), b'[1,2]', b'{"type":"look","yaw":3}',
+             b'{"type":"marks"}', b'{"type":"say","id":"ok","text":"Fine."}']
+    events, err, code = serve(run, None, raw=b"\n".join(lines) + b"\n")
+    errors = of(events, "error")
+    messages = [e["message"] for e in errors]
+    check("bad requests: session survives (exit 0)", code == 0, err[-300:])
+    check("bad requests: one error each", len(errors) == 9, messages)
+    check("errors read like the CLI's: request N: line 1:COL: error: ...",
+          all(re.match(r"request \d+: line 1:\d+: error: ", m) for m in messages), messages)
+    check("not JSON at its column", any(m.startswith("request 1: line 1:") and "not JSON" in m for m in messages), messages)
+    check("unknown type: did you mean", any("did you mean 'say'" in m for m in messages), messages)
+    w = of(events, "warning")
+    check("unknown field: a warning with a suggestion",
+          len(w) == 1 and "did you mean 'text'" in w[0]["message"] and w[0]["message"].startswith("request 3: line 1:22:"), w)
+    check("markup error at its column in the request",
+          any(m.startswith("request 5: line 1:") and "joy" in m for m in messages), messages)
+    check("invalid UTF-8 refused", any(m.startswith("request 6:") and "UTF-8" in m for m in messages), messages)
+    check("a request of more than 1 MB refused", any(m.startswith("request 7:") and "1048576" in m for m in messages), messages)
+    check("the good request after them plays", len(of(events, "ended", "ok")) == 1, events[-5:])
+
+    events, err, code = serve(run, None, raw=b"x" * (1 << 20) + b"y" * 1000 + b"\n" + b'{"type":"state"}\n')
+    check("a line without a newline after 1 MB: one error, then the next line",
+          code == 0 and len(of(events, "error")) == 1 and len(of(events, "state")) == 1, [e.get("message") for e in events])
+
+    n = 10000
+    events, err, code = serve(run, None, raw=b'{"type":"nope"}\n' * n + b'{"type":"say","id":"after","text":"Still here."}\n')
+    check("a flood of %d bad requests: %d errors, then a say plays" % (n, n),
+          code == 0 and len(of(events, "error")) == n and len(of(events, "ended", "after")) == 1, len(events))
+
+
+def lip_columns(header):
+    names = ("jaw", "orbicularis_oris", "masseter", "mentalis", "depressor_labii", "levator_labii", "risorius",
+             "buccinator", "lips")
+    return [i for i, h in enumerate(header) if any(n in h for n in names)]
+
+
+def check_interrupt_and_replay(run, check, tmp):
+    record = os.path.join(tmp, "session.ndjson")
+    live_frames = os.path.join(tmp, "live.csv")
+    events, err, code = serve(run, [
+        {"type": "say", "id": "long", "text": "This sentence is long enough to be cut off in the middle of a word, "
+                                              "and then some more words follow it."},
+        {"type": "say", "id": "queued", "text": "I never get said."},
+        {"type": "interrupt", "id": "stop"},
+        {"type": "say", "id": "next", "text": "Sorry."},
+    ], "--record", record, "--frames", live_frames)
+    check("interrupt: session ends (exit 0)", code == 0, err[-300:])
+    check("interrupt: the speaking request is interrupted", len(of(events, "interrupted", "long")) == 1, events[:8])
+    check("interrupt: the queued one too, and it never starts",
+          len(of(events, "interrupted", "queued")) == 1 and not of(events, "started", "queued"))
+    stop = of(events, "accepted", "stop")
+    late_words = [w for w in of(events, "word", "long") if stop and w["tick"] >= stop[0]["tick"]]
+    check("interrupt: no word of it from the interrupt on", stop and not late_words, late_words)
+    check("the say after the interrupt plays", len(of(events, "ended", "next")) == 1)
+
+    replay_a = os.path.join(tmp, "replay_a.csv")
+    replay_b = os.path.join(tmp, "replay_b.csv")
+    ra = run("serve", "--headless", "--replay", record, "--frames", replay_a, text=True)
+    rb = run("serve", "--headless", "--replay", record, "--frames", replay_b, text=True)
+    check("replay runs (exit 0)", ra.returncode == 0 and rb.returncode == 0, ra.stderr[-300:])
+    a, b = mien_cli.read_bytes(replay_a), mien_cli.read_bytes(replay_b)
+    check("replay: the same frames twice, bit for bit", a == b and len(a) > 0)
+    replayed_events = [json.loads(x) for x in ra.stdout.splitlines()]
+    check("replay: the same events as the live run, but for timing",
+          sorted(json.dumps(e, sort_keys=True) for e in replayed_events if e["event"] != "state") ==
+          sorted(json.dumps(e, sort_keys=True) for e in events if e["event"] != "state"))
+    s = summary(err)
+    pace = s.get("pace", {})
+    clean = s and pace.get("repeated_frames") == 0 and pace.get("late_frames") == 0 and \
+        s.get("late_movements") == 0 and s.get("late_segments") == 0
+    if clean:
+        check("replay = the live run's frames, bit for bit (the live run kept every deadline)",
+              mien_cli.read_bytes(live_frames) == a)
+    else:
+        print("note  live run missed deadlines (%r): live = replay frames not compared" % s)
+    header, rows = frames(replay_a)
+    cols = lip_columns(header)
+    worst = max((abs(rows[i][c] - rows[i - 1][c]) for i in range(1, len(rows)) for c in cols), default=1)
+    check("lips: no step over 0.2 a tick through the barge-in (%d columns), worst %.3f" % (len(cols), worst),
+          cols and worst <= 0.2)
+    final = [max(abs(rows[-1][c]) for c in cols)] if rows else [1]
+    check("lips at rest at the end", final[0] < 0.01, final)
+
+
+def check_script_equivalence(run, check, tmp):
+    """Requests all at tick 0 (a hand-written recording) = the script with the same tags."""
+    tags = ['<EMOTIONDISPLAY time="0.1" duration="1.5" happiness="0.8"/>',
+            '<CONVSIGNAL time="0.4" duration="0.8" type="brow_raise"/>', '<HEAD type="nod" time="0.9" duration="0.6"/>']
+    say = '<PHONEME time="0" text="Nice to meet you." voice="en-us"/>'
+    lines = [{"type": "markup", "markup": t} for t in tags] + [{"type": "say", "text": "Nice to meet you.", "voice": "en-us"}]
+    rec = mien_cli.write(os.path.join(tmp, "at0.ndjson"), "".join(json.dumps({"tick": 0, "line": json.dumps(l)}) + "\n" for l in lines))
+    script = mien_cli.write(os.path.join(tmp, "same.xml"),
+                            '<CONFIG random_blinks="off" idle_motion="off"/>\n' + "\n".join(tags) + "\n" + say + "\n")
+    out = os.path.join(tmp, "at0.csv")
+    r = run("serve", "--headless", "--replay", rec, "--frames", out, text=True)
+    s = run("frames", script, text=True)
+    check("equivalent script plays", s.returncode == 0 and r.returncode == 0, s.stderr + r.stderr)
+    live_rows = mien_cli.read_text(out).splitlines()
+    script_rows = s.stdout.splitlines()
+    n = min(len(live_rows), len(script_rows))
+    check("requests at tick 0 = the script, frame for frame (%d frames)" % n,
+          n > 100 and live_rows[:n] == script_rows[:n] and abs(len(live_rows) - len(script_rows)) <= 2,
+          next((i for i in range(n) if live_rows[i] != script_rows[i]), "lengths %d %d" % (len(live_rows), len(script_rows))))
+
+
+def check_docs(run, check, doc):
+    """Every ```json request block of docs/live.md runs without an error event."""
+    blocks = re.findall(r"^```json request\n(.*?)^```", mien_cli.read_text(doc), re.S | re.M)
+    check("docs/live.md has request examples", len(blocks) >= 5, len(blocks))
+    kinds = set()
+    for i, block in enumerate(blocks):
+        reqs = [json.loads(line) for line in block.splitlines() if line.strip()]
+        kinds.update(r["type"] for r in reqs)
+        events, err, code = serve(run, reqs)
+        check("docs example %d (%s) runs without errors" % (i, ", ".join(r["type"] for r in reqs)),
+              code == 0 and not of(events, "error"), of(events, "error")[:2] or err[-200:])
+    check("every request kind has an example", kinds >= {"say", "markup", "look", "interrupt", "state"}, kinds)
+
+
+def main():
+    args = mien_cli.arguments("doc")
+    run = mien_cli.Mien(args)
+    check = mien_cli.Checks()
+    with tempfile.TemporaryDirectory() as tmp:
+        check_kinds(run, check, tmp)
+        check_bad_requests(run, check)
+        check_interrupt_and_replay(run, check, tmp)
+        check_script_equivalence(run, check, tmp)
+    check_docs(run, check, args.doc)
+    return check.report()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
