@@ -75,6 +75,7 @@ add_subdirectory(firmware/host/compose)
 add_subdirectory(firmware/host/speech)
 add_subdirectory(firmware/host/export)
 add_subdirectory(firmware/host/rig)
+add_subdirectory(firmware/host/live)
 
 add_subdirectory(hal)    # HAL protocol models: the HID protocol and device emulator
 

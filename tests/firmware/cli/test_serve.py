@@ -169,6 +169,32 @@ def check_interrupt_and_replay(run, check, tmp):
     check("lips at rest at the end", final[0] < 0.01, final)
 
 
+def check_barge_in(run, check, tmp):
+    """A recorded session cut mid-word (interrupt at tick 120, speech under way): deterministic frames."""
+    lines = [(0, {"type": "say", "id": "talk", "text": "We were talking about something rather long and winding."}),
+             (120, {"type": "interrupt", "id": "stop"})]
+    rec = mien_cli.write(os.path.join(tmp, "barge.ndjson"),
+                         "".join(json.dumps({"tick": t, "line": json.dumps(l)}) + "\n" for t, l in lines))
+    out = os.path.join(tmp, "barge.csv")
+    r = run("serve", "--headless", "--replay", rec, "--frames", out, text=True)
+    events = [json.loads(x) for x in r.stdout.splitlines()]
+    check("barge-in replay runs", r.returncode == 0, r.stderr[-300:])
+    check("barge-in: interrupted at tick 120", [e.get("tick") for e in of(events, "interrupted", "talk")] == [120], events[-4:])
+    header, rows = frames(out)
+    cols = lip_columns(header)
+    speaking = max(rows[120][c] for c in cols) if len(rows) > 120 else 0
+    check("barge-in: the lips were moving at the interrupt (max %.2f)" % speaking, speaking > 0.05)
+    worst = max((abs(rows[i][c] - rows[i - 1][c]) for i in range(1, len(rows)) for c in cols), default=1)
+    check("barge-in: no lip step over 0.2 a tick, worst %.3f" % worst, worst <= 0.2)
+    quiet = next((i for i in range(120, len(rows)) if all(abs(rows[j][c]) < 0.01 for j in range(i, len(rows)) for c in cols)), None)
+    check("barge-in: lips at rest from tick %s on (speech cut after the lookahead and the lip window)" % quiet,
+          quiet is not None and quiet < 120 + 150 and len(rows) - quiet > 10, len(rows))
+    planned = of(events, "accepted", "talk")
+    end = round(planned[0]["end"] * HZ) if planned else 0
+    check("barge-in: the lips rest (tick %s) long before the utterance would have ended (tick %d)" % (quiet, end),
+          quiet is not None and quiet < end - 50)
+
+
 def check_script_equivalence(run, check, tmp):
     """Requests all at tick 0 (a hand-written recording) = the script with the same tags."""
     tags = ['<EMOTIONDISPLAY time="0.1" duration="1.5" happiness="0.8"/>',
@@ -212,6 +238,7 @@ def main():
         check_kinds(run, check, tmp)
         check_bad_requests(run, check)
         check_interrupt_and_replay(run, check, tmp)
+        check_barge_in(run, check, tmp)
         check_script_equivalence(run, check, tmp)
     check_docs(run, check, args.doc)
     return check.report()

@@ -289,6 +289,7 @@ std::optional<RequestError> Session::commit(const Request& r, script::Script& s,
     outbox_.push_back(item);
   }
   if (arrived >= 0) end = base + arrived;  // a held movement (look): ended when it has arrived
+  busy_until_ = std::max(busy_until_, end);
   const std::uint16_t hz = options_.engine.tick_hz;
   Json accepted = make_event("accepted", r.id);
   accepted["request"] = r.number;
@@ -398,6 +399,7 @@ void Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     item.movement = m;
     outbox_.push_back(item);
     q.push_back({m.start, m.end, 0, tag});
+    busy_until_ = std::max(busy_until_, m.end);
   }
   const bool cut = std::any_of(segments_.begin(), segments_.end(),
                                [&](const auto& s) { return s.second >= first_tag && s.first.start >= speech_at8; });
@@ -416,6 +418,7 @@ void Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     outbox_.push_back(rest);
     segments_.push_back({rest.segment, tag});
     speech_end_q8_ = rest.segment.end;
+    busy_until_ = std::max(busy_until_, (speech_end_q8_ + 255) / 256);
   }
   // Events: what was dropped never comes; a request cut short says so.
   std::map<std::uint32_t, bool> interrupted;

@@ -64,7 +64,7 @@ class Session {
   void shown(Tick k);
 
   // Nothing queued, playing or due: a runner may end.
-  bool idle() const { return scheduled_.empty() && outbox_.empty(); }
+  bool idle() const { return scheduled_.empty() && outbox_.empty() && shown_ >= busy_until_; }
   std::size_t requests() const { return count_; }
 
  private:
@@ -111,6 +111,7 @@ class Session {
   const NowFn* clock_ = nullptr;  // the line being handled's
   Tick placed_ = kNotPlaced;
   Tick shown_ = -1;
+  Tick busy_until_ = 0;  // the end of the last thing queued (a look: its arrival)
   std::array<std::vector<Queued>, kChannelCount> channels_{};  // per channel, in start order
   std::vector<std::pair<LipSegment, std::uint32_t>> segments_;  // queued speech, in time order
   std::int32_t speech_end_q8_ = 0;
