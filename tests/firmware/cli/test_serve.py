@@ -11,6 +11,7 @@ import io
 import json
 import os
 import re
+import subprocess
 import sys
 import tempfile
 
@@ -230,6 +231,20 @@ def check_docs(run, check, doc):
     check("every request kind has an example", kinds >= {"say", "markup", "look", "interrupt", "state"}, kinds)
 
 
+def check_clients(run, check, doc):
+    """examples/live/say.py (stdlib only) drives the server and prints its events."""
+    say = os.path.join(os.path.dirname(os.path.abspath(doc)), "..", "examples", "live", "say.py")
+    if run.emulated:
+        print("note  examples/live/say.py not run under an emulator")
+        return
+    r = subprocess.run([sys.executable, say, "Hello there.", "--emotion", "happiness=0.7", "--mien", run.argv[-1]],
+                       capture_output=True, text=True, timeout=120)
+    events = [json.loads(x) for x in r.stdout.splitlines() if x.startswith("{")]
+    check("examples/live/say.py: accepted, words, ended",
+          r.returncode == 0 and of(events, "accepted") and len(of(events, "word")) == 2 and of(events, "ended"),
+          r.stdout[-300:] + r.stderr[-300:])
+
+
 def main():
     args = mien_cli.arguments("doc")
     run = mien_cli.Mien(args)
@@ -241,6 +256,7 @@ def main():
         check_barge_in(run, check, tmp)
         check_script_equivalence(run, check, tmp)
     check_docs(run, check, args.doc)
+    check_clients(run, check, args.doc)
     return check.report()
 
 
