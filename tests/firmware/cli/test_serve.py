@@ -196,6 +196,28 @@ def check_barge_in(run, check, tmp):
           quiet is not None and quiet < end - 50)
 
 
+def check_bad_requests_leave_the_face(run, check, tmp):
+    """The same recording with bad requests between the good ones: the same frames."""
+    good = [(0, {"type": "say", "text": "Good morning."}),
+            (60, {"type": "markup", "markup": '<EMOTIONDISPLAY time="0" duration="1" happiness="0.7"/>'})]
+    bad = [(10, "{nope"), (20, json.dumps({"type": "markup", "markup": '<EMOTIONDISPLAY time="0" duration="0.2" joy="1"/>'})),
+           (30, json.dumps({"type": "look", "yaw": 7})), (40, json.dumps({"type": "markup", "markup": "<CONFIG seed=\"3\"/>"}))]
+
+    def play(lines, name):
+        rec = mien_cli.write(os.path.join(tmp, name + ".ndjson"), "".join(
+            json.dumps({"tick": t, "line": l if isinstance(l, str) else json.dumps(l)}) + "\n" for t, l in sorted(lines, key=lambda x: x[0])))
+        out = os.path.join(tmp, name + ".csv")
+        r = run("serve", "--headless", "--replay", rec, "--frames", out, text=True)
+        return r, mien_cli.read_bytes(out)
+
+    ra, a = play(good, "good")
+    rb, b = play(good + bad, "with_bad")
+    errors = [json.loads(x) for x in rb.stdout.splitlines() if '"error"' in x]
+    check("bad requests between good ones: %d errors, the same frames" % len(errors),
+          ra.returncode == 0 and rb.returncode == 0 and len(errors) == 4 and a == b and len(a) > 0,
+          (len(errors), len(a), len(b)))
+
+
 def check_script_equivalence(run, check, tmp):
     """Requests all at tick 0 (a hand-written recording) = the script with the same tags."""
     tags = ['<EMOTIONDISPLAY time="0.1" duration="1.5" happiness="0.8"/>',
@@ -254,6 +276,7 @@ def main():
         check_bad_requests(run, check)
         check_interrupt_and_replay(run, check, tmp)
         check_barge_in(run, check, tmp)
+        check_bad_requests_leave_the_face(run, check, tmp)
         check_script_equivalence(run, check, tmp)
     check_docs(run, check, args.doc)
     check_clients(run, check, args.doc)
