@@ -63,6 +63,8 @@ std::string code_points(const std::string& text, std::size_t begin, std::size_t 
 
 std::string id_key(const Json& id) { return id.dump(); }
 
+constexpr std::size_t kKeptIds = 1024;  // ids after= can name
+
 constexpr int kScripted = -1;  // SourcedMovement::at.line of a request's own movements (compose)
 
 constexpr const char* kChannelNames[kChannelCount] = {"manipulator", "speech", "conversational", "emotion", "gaze", "head"};
@@ -304,7 +306,14 @@ std::optional<RequestError> Session::commit(const Request& r, script::Script& s,
   ended["tick"] = end;
   schedule(end, std::move(ended), tag);
   open_[tag] = {tag, end, r.id};
-  if (!r.id.is_null()) ids_[id_key(r.id)] = {tag, end, r.id};
+  if (!r.id.is_null()) {
+    ids_[id_key(r.id)] = {tag, end, r.id};
+    // after= names a recent request; a long session keeps the newest
+    // kKeptIds ids, so its memory does not grow with its length.
+    if (ids_.size() > kKeptIds)
+      ids_.erase(std::min_element(ids_.begin(), ids_.end(),
+                                  [](const auto& a, const auto& b) { return a.second.tag < b.second.tag; }));
+  }
   pump();
   return std::nullopt;
 }
@@ -455,6 +464,7 @@ void Session::state(const Request& r) {
   e["late_movements"] = c.late_movements;
   e["late_segments"] = c.late_segments;
   e["cancelled_items"] = c.cancelled;
+  e["refused_items"] = c.refused;
   if (state_) state_(e);
   emit_(e);
 }
