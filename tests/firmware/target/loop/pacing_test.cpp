@@ -12,6 +12,7 @@
 #include "fake_clock.hpp"
 #include "mien/firmware/pacer.hpp"
 #include "mien/firmware/plan_source.hpp"
+#include "mien/firmware/rate_converter.hpp"
 #include "mien/firmware/tick_loop.hpp"
 
 namespace mien {
@@ -323,6 +324,69 @@ TEST(Feeder, AdmitsOnlyWhatTheHeadHasReached) {
   }
   EXPECT_EQ(feeder.movements_admitted(), plan.size());
   EXPECT_LE(admitted_max_ahead, 3u);
+}
+
+// The engine at 100 Hz, a 50 Hz board behind the rate converter, on a fake
+// clock near the 32-bit wrap: every other engine frame, one per 20 ms, on
+// time (the loop paces, the converter only chooses).
+TEST(RateConverter, PacedAtTheBoardRateOnAFakeClock) {
+  const auto plan = busy_plan();
+  test::FakeClock clock(0xFFFF0000u);
+  TimedSink board(clock);
+  firmware::RateConverter to_board(board, 100, 50);
+  auto engine = configured_engine();
+  firmware::ArrayPlanSource source(plan.data(), plan.size());
+  const auto r = firmware::run_paced(*engine, source, 199, to_board, clock);
+  ASSERT_EQ(r.run.status, Status::ok);
+  EXPECT_EQ(r.pace.deadline_misses, 0u);
+  ASSERT_EQ(board.frames.size(), 100u);
+  EXPECT_EQ(to_board.forwarded(), 100u);
+  const auto reference = reference_frames(plan, 199);
+  for (std::size_t i = 0; i < board.frames.size(); ++i) {
+    EXPECT_EQ(board.frames[i].tick, static_cast<Tick>(2 * i));
+    EXPECT_EQ(static_cast<std::uint32_t>(board.times[i] - 0xFFFF0000u), 20000u * i);
+    expect_same_values(board.frames[i], reference[2 * i]);
+  }
+}
+
+// Output tick j shows engine tick floor(j * engine_hz / output_hz), each
+// engine frame at most once, whichever rate is the faster.
+void expect_sample_and_hold(std::uint32_t engine_hz, std::uint32_t output_hz, Tick engine_ticks) {
+  hal::MemoryFrameSink out;
+  firmware::RateConverter convert(out, engine_hz, output_hz);
+  for (Tick t = 0; t < engine_ticks; ++t) {
+    Frame f;
+    f.tick = t;
+    ASSERT_TRUE(convert.write(f));
+  }
+  std::vector<Tick> expected;
+  for (std::uint64_t j = 0;; ++j) {
+    const auto t = static_cast<Tick>(j * engine_hz / output_hz);
+    if (t >= engine_ticks) break;
+    if (expected.empty() || expected.back() != t) expected.push_back(t);
+  }
+  std::vector<Tick> got;
+  for (const Frame& f : out.frames) got.push_back(f.tick);
+  EXPECT_EQ(got, expected) << engine_hz << " Hz to " << output_hz << " Hz";
+  EXPECT_EQ(convert.forwarded(), expected.size());
+}
+
+TEST(RateConverter, SampleAndHoldAtRatesThatDoNotDivide) {
+  expect_sample_and_hold(100, 30, 10000);   // 3.33 engine ticks per output tick
+  expect_sample_and_hold(1000, 60, 60000);
+  expect_sample_and_hold(100, 100, 500);    // the identity
+  expect_sample_and_hold(30, 100, 3000);    // the engine slower: each frame once
+  expect_sample_and_hold(7, 65535, 70);
+}
+
+TEST(RateConverter, PassesTheOutputsFailureOn) {
+  test::FakeClock clock;
+  TimedSink out(clock);
+  out.fail_tick = 4;
+  firmware::RateConverter convert(out, 100, 50);
+  Frame f;
+  for (f.tick = 0; f.tick < 4; ++f.tick) EXPECT_TRUE(convert.write(f));
+  EXPECT_FALSE(convert.write(f));  // tick 4 is shown, and fails
 }
 
 }  // namespace
