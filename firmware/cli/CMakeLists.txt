@@ -10,7 +10,6 @@ target_include_directories(mien_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mien_cli PUBLIC mien_compose mien_export mien_rig mien_sim mien_hal_sim mien_hal_file
                                       mien_hal_hid mien_hal_gpiod mien_hal_host Threads::Threads
                                PRIVATE mien_warnings)
-target_compile_definitions(mien_cli PRIVATE MIEN_BOARDS_DIR="${CMAKE_SOURCE_DIR}/boards")
 if(TARGET mien_sim_window)  # SDL2: optional in cross builds
   target_link_libraries(mien_cli PRIVATE mien_sim_window)
   target_compile_definitions(mien_cli PRIVATE MIEN_HAVE_SDL2)

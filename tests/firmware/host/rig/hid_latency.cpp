@@ -1,21 +1,24 @@
 // Latency of the HID path, engine tick to hid_write, measured with the
 // emulator in real time (docs/performance.md, "Hardware outputs"):
 //   build/host/bin/mien_hid_latency [frames]
-// Frames of a moving jaw are paced at the board's 50 Hz on the steady clock
-// (the stream's PacedSink), mapped by the servo stage, handed to the writer
-// thread and written to the emulator, which timestamps each frame as its last
-// fragment arrives. Latency = that time minus the tick's deadline.
+// Frames of a moving jaw, from the engine at the board's 50 Hz, paced on the
+// steady clock by the stream's loop (firmware::run_paced, through the rate
+// converter as `mien stream` runs it), mapped by the servo stage, handed to
+// the writer thread and written to the emulator, which timestamps each frame
+// as its last fragment arrives. Latency = that time minus the time the loop
+// released the tick (at or just after its deadline).
 #include <algorithm>
-#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <sstream>
 #include <vector>
 
+#include "engine_harness.hpp"
 #include "hid_test_support.hpp"
+#include "mien/firmware/rate_converter.hpp"
+#include "mien/firmware/tick_loop.hpp"
 #include "mien/hal/steady_clock.hpp"
-#include "commands/stream_pacing.hpp"
 
 namespace {
 
@@ -46,14 +49,17 @@ int main(int argc, char** argv) {
   rig::HidWriter writer(link, log, true);
   rig::ServoOutput out(b, link, writer);
   DeadlineProbe probe(out, clock);
-  std::atomic<bool> stop{false};
-  cli::PacedSink paced(probe, clock, b.tick_hz, b.tick_hz, stop);
-  for (Tick t = 0; t < frames; ++t) {
-    Frame f;
-    f.tick = t;
-    f.value[index(Param::masseter)] = static_cast<q14_storage>((t % 50) < 25 ? kOne : 0);
-    paced.write(f);
-  }
+  firmware::RateConverter to_board(probe, b.tick_hz, b.tick_hz);
+  // The jaw open for half a second of every second, without ramps.
+  std::vector<MovementSpec> plan;
+  const int hz = static_cast<int>(b.tick_hz);
+  for (int s = 0; s * hz < frames; ++s)
+    plan.push_back(testing::movement(Channel::manipulator, s, 0.5, 0, 0, {{Param::masseter, 1.0}}, hz));
+  auto engine = std::make_unique<Engine<>>();
+  if (!ok(engine->configure(EngineConfig::at_rate(static_cast<std::uint16_t>(b.tick_hz))))) return 1;
+  firmware::ArrayPlanSource source(plan.data(), plan.size());
+  const auto r = firmware::run_paced(*engine, source, frames - 1, to_board, clock);
+  if (!ok(r.run.status)) return 1;
   writer.finish(static_cast<std::uint32_t>(frames), 1000);
   std::vector<double> us;
   for (const auto& fr : dev.frames()) {

@@ -1,14 +1,16 @@
 // Parameters to servo pulses: soft limits, inversion, response curves, and
 // the rate and acceleration limiter, tick by tick and on a fake clock
-// through the stream's pacing.
+// through the stream's loop (run_paced, the rate converter to the board).
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
+#include <memory>
 
+#include "engine_harness.hpp"
 #include "hid_test_support.hpp"
+#include "mien/firmware/rate_converter.hpp"
+#include "mien/firmware/tick_loop.hpp"
 #include "mien/rig/servo_map.hpp"
-#include "commands/stream_pacing.hpp"
 
 namespace mien::test {
 namespace {
@@ -102,43 +104,23 @@ TEST(ServoMap, SlewAndAccelerationLimitsOnEveryTick) {
   EXPECT_GE(lim.velocity_q8(), v_before - lim.max_accel_q8());
 }
 
-// Identity sink for the pacing test: records when each frame went out.
-struct TimedSink final : hal::FrameSink {
-  explicit TimedSink(hal::Clock& c) : clock(c) {}
-  bool write(const Frame& f) override {
-    times.push_back(clock.now_us());
-    ticks.push_back(f.tick);
-    return true;
-  }
-  hal::Clock& clock;
-  std::vector<std::uint32_t> times;
-  std::vector<Tick> ticks;
-};
-
-TEST(ServoMap, PacedOnAFakeClockAtTheBoardRate) {
-  FakeClock clock(0xFFFF0000u);  // near the 32-bit wrap on purpose
-  TimedSink sink(clock);
-  std::atomic<bool> stop{false};
-  cli::PacedSink paced(sink, clock, 100, 50, stop);  // engine 100 Hz, board 50 Hz
-  for (Tick t = 0; t < 200; ++t) ASSERT_TRUE(paced.write(frame_at(t, Param::masseter, 0)));
-  ASSERT_EQ(sink.times.size(), 100u);
-  for (std::size_t i = 0; i < sink.ticks.size(); ++i) {
-    EXPECT_EQ(sink.ticks[i], static_cast<Tick>(2 * i));
-    EXPECT_EQ(static_cast<std::uint32_t>(sink.times[i] - 0xFFFF0000u), 20000u * i);
-  }
-  stop = true;
-  EXPECT_FALSE(paced.write(frame_at(200, Param::masseter, 0)));
-}
-
 TEST(ServoMap, EmulatedHeadObeysTheSpeedLimitInRealUnits) {
-  // The head through the pacing, the link and the emulator, all on one fake
-  // clock: the device's own timestamps show <= 2000 µs/s on the jaw.
+  // The head through the loop at 100 Hz, the rate converter to the board's
+  // 50 Hz, the link and the emulator, all on one fake clock: the device's
+  // own timestamps show <= 2000 µs/s on the jaw. The jaw opens fully for
+  // the first second (no onset or offset ramp), then closes.
   FakeClock clock;
   hal::HidEmulator dev(clock, emulated_info());
   HostRig rig(small_head(), dev, clock);
-  std::atomic<bool> stop{false};
-  cli::PacedSink paced(rig.out, clock, 100, 50, stop);
-  for (Tick t = 0; t < 200; ++t) ASSERT_TRUE(paced.write(frame_at(t, Param::masseter, t < 100 ? 1.0 : 0.0)));
+  const std::vector<MovementSpec> plan = {
+      testing::movement(Channel::manipulator, 0, 1.0, 0, 0, {{Param::masseter, 1.0}})};
+  auto engine = std::make_unique<Engine<>>();
+  ASSERT_EQ(engine->configure(EngineConfig::at_rate(100)), Status::ok);
+  firmware::ArrayPlanSource source(plan.data(), plan.size());
+  firmware::RateConverter to_board(rig.out, 100, 50);
+  const auto r = firmware::run_paced(*engine, source, 199, to_board, clock);
+  ASSERT_EQ(r.run.status, Status::ok);
+  ASSERT_FALSE(r.run.sink_failed);
   const auto frames = dev.frames();
   ASSERT_GT(frames.size(), 90u);
   for (std::size_t i = 2; i < frames.size(); ++i) {
