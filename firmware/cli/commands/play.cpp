@@ -1,5 +1,7 @@
-// `mien play FILE`: the face live in an SDL2 window, the speech audio's
-// clock choosing the frame (the wall clock without audio).
+// `mien play FILE`: the face live in an SDL2 window, with its speech. The
+// one paced loop (firmware::run_paced) runs on the window's clock (the
+// speech audio's, the wall clock without audio) and presents through the
+// sim backend at the sim board's frame rate.
 #include "commands/sim.hpp"
 
 #ifdef MIEN_HAVE_SDL2
@@ -8,21 +10,39 @@
 
 namespace mien::cli {
 
-using compose::play;
-
 PlayCommand::PlayCommand(CLI::App& app) {
   sub_ = app.add_subcommand("play", "show the script's face live in a window, with its speech");
   sub_->add_option("FILE", file_, "script in the paper's markup")->required();
-  sub_->add_option("--size", size_, "window size WIDTHxHEIGHT (default 640x480)");
+  size_option_ = sub_->add_option("--size", size_, "window size WIDTHxHEIGHT (default 640x480)");
   sub_->add_option("--quit-after", quit_after_, "close the window after this many seconds")
       ->check(CLI::PositiveNumber);
   sub_->add_flag("--exit-at-end", exit_at_end_, "close the window when the script ends");
   sub_->add_flag("--report", report_, "print the window size, frames presented and clock on exit");
 }
 
+#ifdef MIEN_HAVE_SDL2
+namespace {
+
+// Plays the script in the window until it closes; r restarts a run.
+void play_in_window(const script::Script& script, unsigned fps, sim::LiveWindow& window) {
+  for (;;) {
+    window.start();
+    hal::SimFrameSink sink(script.config.tick_hz, fps, window);
+    compose::play_paced(script, sink, window.clock());  // a rehearsed plan: only the window stops it
+    if (window.closing()) return;
+    if (window.restart_requested()) continue;
+    if (!window.hold()) return;
+  }
+}
+
+}  // namespace
+#endif
+
 int PlayCommand::run(std::ostream& out, std::ostream& err) {
-  int width = 0, height = 0;
-  if (!parse_size(size_, width, height, err)) return firmware::kExitBadInput;
+  SimDefaults defaults;
+  if (!sim_defaults(defaults, err)) return firmware::kExitBadInput;
+  int width = defaults.width, height = defaults.height;
+  if (*size_option_ && !parse_size(size_, width, height, err)) return firmware::kExitBadInput;
 #ifndef MIEN_HAVE_SDL2
   (void)out;
   err << "mien: play: this build has no SDL2 window (install libsdl2-dev and rebuild)\n";
@@ -32,29 +52,24 @@ int PlayCommand::run(std::ostream& out, std::ostream& err) {
   compose::SpeechOptions options;
   options.audio = true;
   if (const int code = compose::load_for_run(file_, options, loaded, err); code != firmware::kExitOk) return code;
-  std::vector<hal::SimFrame> frames;
-  if (!collect_frames(loaded.script, loaded.script.config.tick_hz, frames, err)) return firmware::kExitFailure;
-  sim::LiveScript live;
-  live.tick_hz = loaded.script.config.tick_hz;
-  for (const auto& f : frames) {
-    sim::Params p;
-    for (std::size_t i = 0; i < p.size(); ++i) p[i] = f.value[i];
-    live.frames.push_back(p);
-  }
-  live.samples = std::move(loaded.speech.track.samples);
-  live.sample_rate = loaded.speech.track.sample_rate;
-  sim::LiveWindowOptions window;
-  window.width = width;
-  window.height = height;
-  window.quit_after_s = quit_after_;
-  window.exit_at_end = exit_at_end_;
-  sim::LiveWindowReport report;
+  const script::Script& script = loaded.script;
+  const unsigned fps = defaults.fps != 0 ? defaults.fps : script.config.tick_hz;
+  sim::LiveWindowOptions window_options;
+  window_options.width = width;
+  window_options.height = height;
+  window_options.quit_after_s = quit_after_;
+  window_options.exit_at_end = exit_at_end_;
+  sim::LiveAudio audio{std::move(loaded.speech.track.samples), loaded.speech.track.sample_rate};
+  sim::LiveWindow window;
   std::string error;
-  if (!sim::run_live_window(live, window, report, error)) {
+  if (!window.open(window_options, std::move(audio), static_cast<double>(script.last_tick) / script.config.tick_hz,
+                   fps, error)) {
     err << "mien: " << error << '\n';
     return firmware::kExitFailure;
   }
+  play_in_window(script, fps, window);
   if (report_) {
+    const sim::LiveWindowReport& report = window.report();
     out << "mien play: window " << report.width << 'x' << report.height << ", " << report.frames_presented
         << " frames presented, clock: " << report.clock << '\n';
   }

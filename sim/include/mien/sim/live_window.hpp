@@ -1,13 +1,19 @@
 // `mien play`: the face in an SDL2 window in real time, with the speech
-// audio. The audio device's clock picks the frame shown (the samples it has
-// played so far); without audio (no speech, or no device, e.g. under Xvfb
-// in CI) the wall clock does. Keys: space pauses, r restarts, q/Esc quits.
+// audio. The window is a display for the sim backend (hal::SimFrameSink) and
+// a hal::Clock for firmware::run_paced: script time is the audio device's
+// play position (the samples it has played so far); without audio (no
+// speech, or no device, e.g. under Xvfb in CI) the wall clock. The loop
+// paces, the window shows; a frame whose successor is already due when it
+// arrives is not drawn (a slow renderer falls back to fewer frames, never
+// behind the clock). Keys: space pauses (the clock stands), r restarts, q/Esc quits.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "mien/sim/deform.hpp"
+#include "mien/hal/clock.hpp"
+#include "mien/hal/sim_sink.hpp"
 
 namespace mien::sim {
 
@@ -24,15 +30,38 @@ struct LiveWindowReport {
   std::string clock;  // "audio (DRIVER)" or "wall"
 };
 
-struct LiveScript {
-  std::vector<Params> frames;  // one per tick
-  unsigned tick_hz = 100;
+struct LiveAudio {
   std::vector<std::int16_t> samples;  // mono speech, may be empty
   int sample_rate = 22050;
 };
 
-// Runs the window until it is closed. false on failure (no display ...), with error.
-bool run_live_window(const LiveScript& script, const LiveWindowOptions& options, LiveWindowReport& report,
-                     std::string& error);
+class LiveWindow final : public hal::SimDisplay {
+ public:
+  LiveWindow();
+  ~LiveWindow();
+  LiveWindow(const LiveWindow&) = delete;
+  LiveWindow& operator=(const LiveWindow&) = delete;
+
+  // duration_s: the script's last tick in seconds; fps: display frames per
+  // second (hal::SimFrameSink's). false on failure (no display ...), with error.
+  bool open(const LiveWindowOptions& options, LiveAudio audio, double duration_s, unsigned fps, std::string& error);
+  // Script time, µs from the start of the current run.
+  hal::Clock& clock();
+  // Script time to 0, the audio from its start: call before each run.
+  void start();
+  // Draws the frame unless the next one is already due. false: the run must
+  // stop (quit or restart asked for).
+  bool show(const hal::SimFrame& frame) override;
+  // The run has ended: keeps the last frame up, handling keys, until the
+  // window closes (false) or r restarts it (true).
+  bool hold();
+  bool restart_requested() const;
+  bool closing() const;
+  const LiveWindowReport& report() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 }  // namespace mien::sim
