@@ -110,21 +110,23 @@ RenderCommand::RenderCommand(CLI::App& app) {
   sub_ = app.add_subcommand("render", "render the script's face to PNG frames, a contact sheet, audio and video");
   sub_->add_option("FILE", file_, "script in the paper's markup")->required();
   sub_->add_option("-o,--output", dir_, "directory to write into (created if missing)")->required();
-  sub_->add_option("--size", size_, "frame size WIDTHxHEIGHT (default 640x480)");
+  size_option_ = sub_->add_option("--size", size_, "frame size WIDTHxHEIGHT (default 640x480)");
   sub_->add_option("--fps", fps_, "frames per second (default: one frame per tick)")->check(CLI::Range(1u, 1000u));
   sub_->add_option("--contact-frames", contact_frames_, "frames on the contact sheet (default 12)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{60}));
 }
 
 int RenderCommand::run(std::ostream& out, std::ostream& err) {
-  int width = 0, height = 0;
-  if (!parse_size(size_, width, height, err)) return firmware::kExitBadInput;
+  SimDefaults defaults;  // the sim board's [sim]; flags override
+  if (!sim_defaults(defaults, err)) return firmware::kExitBadInput;
+  int width = defaults.width, height = defaults.height;
+  if (*size_option_ && !parse_size(size_, width, height, err)) return firmware::kExitBadInput;
   compose::LoadedScript loaded;
   compose::SpeechOptions options;
   options.audio = true;
   if (const int code = compose::load_for_run(file_, options, loaded, err); code != firmware::kExitOk) return code;
   const script::Script& script = loaded.script;
-  const unsigned fps = fps_ != 0 ? fps_ : script.config.tick_hz;
+  const unsigned fps = fps_ != 0 ? fps_ : defaults.fps != 0 ? defaults.fps : script.config.tick_hz;
 
   const fs::path dir(dir_);
   std::error_code ec;

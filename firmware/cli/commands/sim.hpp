@@ -20,6 +20,16 @@ bool parse_size(const std::string& text, int& width, int& height, std::ostream& 
 // the tick rate). false: an internal error, reported on err.
 bool collect_frames(const script::Script& script, unsigned fps, std::vector<hal::SimFrame>& out, std::ostream& err);
 
+// What the simulator's commands take when no flag says otherwise: the sim
+// board's [sim] table (boards/sim/board.toml). fps 0: one frame per tick.
+struct SimDefaults {
+  int width = 640, height = 480;
+  unsigned fps = 0;
+};
+// false: the sim board file is broken (its errors are on err). Without a
+// sim board at all the defaults above stand.
+bool sim_defaults(SimDefaults& out, std::ostream& err);
+
 class RenderCommand {
  public:
   explicit RenderCommand(CLI::App& app);
@@ -28,7 +38,8 @@ class RenderCommand {
 
  private:
   CLI::App* sub_;
-  std::string file_, dir_, size_ = "640x480";
+  std::string file_, dir_, size_;
+  CLI::Option* size_option_ = nullptr;
   unsigned fps_ = 0;
   std::size_t contact_frames_ = 12;
 };
@@ -52,7 +63,8 @@ class PlayCommand {
 
  private:
   CLI::App* sub_;
-  std::string file_, size_ = "640x480";
+  std::string file_, size_;
+  CLI::Option* size_option_ = nullptr;
   double quit_after_ = -1;
   bool exit_at_end_ = false;
   bool report_ = false;

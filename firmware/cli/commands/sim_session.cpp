@@ -2,8 +2,10 @@
 // backend (the same tick loop and FrameSink seam as every board).
 #include <cstdlib>
 #include <regex>
+#include <sstream>
 
 #include "commands/sim.hpp"
+#include "mien/rig/rig.hpp"
 
 namespace mien::cli {
 namespace {
@@ -42,6 +44,18 @@ bool collect_frames(const script::Script& script, unsigned fps, std::vector<hal:
     err << "mien: internal error: the engine rejected a rehearsed plan\n";
     return false;
   }
+  return true;
+}
+
+bool sim_defaults(SimDefaults& out, std::ostream& err) {
+  std::string path;
+  std::ostringstream not_found;  // no sim board: the built-in defaults, which are its values
+  if (!rig::find_board("sim", path, not_found)) return true;
+  rig::BoardConfig board;
+  if (!rig::load_board(path, board, err)) return false;
+  out.width = static_cast<int>(board.sim.width);
+  out.height = static_cast<int>(board.sim.height);
+  out.fps = board.sim.fps;
   return true;
 }
 
