@@ -207,12 +207,15 @@ void LiveWindow::start() {
 
 bool LiveWindow::show(const hal::SimFrame& frame) {
   State& s = *state_;
-  s.poll_events();
   if (s.stopping()) return false;
   s.last = frame;
   s.last_drawn = s.script_clock->now() < static_cast<double>(frame.index + 1) / s.fps;
-  if (s.last_drawn) s.present(frame);
-  return true;
+  if (!s.last_drawn) return true;
+  s.present(frame);
+  // Events once per frame drawn, not per frame skipped: pumping the X
+  // server can take longer than a tick, and would make every next frame late.
+  s.poll_events();
+  return !s.stopping();
 }
 
 bool LiveWindow::hold() {
