@@ -1,6 +1,5 @@
 #include "commands/render_board.hpp"
 
-#include <atomic>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -8,13 +7,14 @@
 #include <system_error>
 #include <vector>
 
-#include "commands/hardware.hpp"
-#include "commands/stream_pacing.hpp"
+#include "commands/internal_error.hpp"
 #include "mien/compose/session.hpp"
+#include "mien/firmware/rate_converter.hpp"
 #include "mien/hal/fake_gpio_lines.hpp"
 #include "mien/hal/max7219_model.hpp"
 #include "mien/hal/memory_frame_sink.hpp"
 #include "mien/rig/led_output.hpp"
+#include "mien/rig/rig.hpp"
 #include "mien/rig/servo_map.hpp"
 #include "mien/sim/contact_sheet.hpp"
 #include "mien/sim/led_preview.hpp"
@@ -101,16 +101,14 @@ void remove_old_frames(const fs::path& dir) {
 }
 
 // The frames `mien stream` presents (board tick k shows the engine frame
-// at floor(k * script_hz / board_hz)), on simulated time.
+// at floor(k * script_hz / board_hz): the rig's rate converter).
 bool presented_frames(const compose::LoadedScript& loaded, unsigned board_hz, std::vector<Frame>& frames,
                       std::ostream& err) {
   hal::MemoryFrameSink memory;
-  SimulatedClock clock;
-  const std::atomic<bool> never{false};
-  PacedSink paced(memory, clock, loaded.script.config.tick_hz, board_hz, never);
-  const firmware::RunResult r = compose::play(loaded.script, paced);
+  firmware::RateConverter converter(memory, loaded.script.config.tick_hz, board_hz);
+  const firmware::RunResult r = compose::play(loaded.script, converter);
   if (!ok(r.status)) {
-    err << "mien: internal error: " << status_name(r.status) << " after validation\n";
+    report_internal_error(r.status, err);
     return false;
   }
   frames = std::move(memory.frames);
@@ -180,7 +178,7 @@ bool render_board_preview(const BoardPreviewOptions& o, std::ostream& out, std::
   std::string path;
   rig::BoardConfig board;
   code = kExitBadInput;
-  if (!resolve_board(o.board, path, err) || !load_board(path, board, err)) return false;
+  if (!rig::find_board(o.board, path, err) || !rig::load_board(path, board, err)) return false;
   if (board.transport == rig::Transport::sim) return true;
   if (board.transport != rig::Transport::led_gpio && board.transport != rig::Transport::hid) {
     err << "mien: error: board '" << o.board << "' (transport " << rig::transport_name(board.transport)
