@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "mien/frontend/script.hpp"
-#include "mien/frontend/session.hpp"
-#include "mien/frontend/speech_plan.hpp"
+#include "mien/script/script.hpp"
+#include "mien/compose/session.hpp"
+#include "mien/compose/speech_plan.hpp"
 #include "mien/hal/memory_frame_sink.hpp"
 #include "mien/hal/sim_sink.hpp"
 #include "mien/sim/deform.hpp"
@@ -34,18 +34,18 @@ inline bool expression_params(const Expression& e, Params& out, std::string& err
   // Rest: a display of nothing long enough to give the same number of frames.
   markup += e.emotion ? std::string("<EMOTIONDISPLAY time=\"0\" duration=\"2\" ") + e.emotion + "=\"1.0\"/>\n"
                       : std::string("<MOVEMENT channel=\"emotion\" time=\"0\" duration=\"2\" masseter=\"0\"/>\n");
-  auto parsed = frontend::parse_script("expression.xml", markup);
+  auto parsed = script::parse_script("expression.xml", markup);
   if (!parsed.errors.empty()) {
     error = parsed.errors[0].message;
     return false;
   }
-  frontend::SpeechResult speech;
-  if (!frontend::resolve_speech(parsed.script, {}, speech).empty()) {
+  compose::SpeechResult speech;
+  if (!compose::resolve_speech(parsed.script, {}, speech).empty()) {
     error = "speech";
     return false;
   }
   hal::MemoryFrameSink sink;
-  if (frontend::play(parsed.script, sink).status != Status::ok || sink.frames.size() <= kApexTick) {
+  if (compose::play(parsed.script, sink).status != Status::ok || sink.frames.size() <= kApexTick) {
     error = "play";
     return false;
   }

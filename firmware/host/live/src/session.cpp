@@ -8,6 +8,7 @@
 #include "mien/compose/auto_signals.hpp"
 #include "mien/compose/speech_plan.hpp"
 #include "mien/engine/generators.hpp"
+#include "mien/engine/limits.hpp"
 #include "mien/script/plan.hpp"
 
 namespace mien::live {
@@ -330,8 +331,8 @@ std::optional<RequestError> Session::look(const Request& r) {
     if (std::fabs(get(name, 0)) > 1) return error_at(r, column_of_field(r.line, name), std::string("'") + name + "' is in [-1, 1]");
   if (share < 0 || share > 1) return error_at(r, column_of_field(r.line, "head"), "'head' (the head's share) is in [0, 1]");
   // A saccade's duration from the main sequence, as the gaze generator's: 21 ms + 2.2 ms a degree.
-  const double degrees = std::hypot((yaw - look_yaw_) * GazeGenerator::kYawDegreesPerUnit,
-                                    (pitch - look_pitch_) * GazeGenerator::kPitchDegreesPerUnit);
+  const double degrees = std::hypot((yaw - look_yaw_) * kEyeYawDegreesPerUnit,
+                                    (pitch - look_pitch_) * kEyePitchDegreesPerUnit);
   const double saccade = std::max(0.021 + 0.0022 * degrees, 1.0 / options_.engine.tick_hz);
   // Held for an hour: the next look starts later and so ends later (one channel, one movement after another).
   constexpr double kHold = 3600;
