@@ -116,6 +116,8 @@ Status EngineCore::configure(const EngineConfig& config) {
   configured_ = false;
   if (config.tick_hz < kMinTickHz || config.tick_hz > kMaxTickHz) return Status::invalid_config;
   if (config.threshold <= 0 || config.threshold >= kOne) return Status::invalid_config;
+  if (config.resolution != Resolution::paper && config.resolution != Resolution::graded) return Status::invalid_config;
+  if (config.full_activation <= 0 || config.full_activation > kOne) return Status::invalid_config;
   std::uint32_t seen = 0;
   for (const Channel c : config.priority) {
     if (index(c) >= kChannelCount) return Status::invalid_config;
@@ -131,6 +133,14 @@ Status EngineCore::configure(const EngineConfig& config) {
     if (off > lookahead) lookahead = off;
     recip_dmin_onset_[p] = reciprocal_q31(on);
     recip_dmin_offset_[p] = reciprocal_q31(off);
+    // Graded: graded_hold (a share of Dmin±) held at the level, the rest a φ+ ramp (the
+    // whole stays within Dmin−, so within the lookahead).
+    hold_onset_[p] = static_cast<Tick>((static_cast<std::int64_t>(on) * config.graded_hold) >> 8);
+    ramp_onset_[p] = on - hold_onset_[p];
+    hold_offset_[p] = static_cast<Tick>((static_cast<std::int64_t>(off) * config.graded_hold) >> 8);
+    ramp_offset_[p] = off - hold_offset_[p];
+    recip_ramp_onset_[p] = reciprocal_q31(ramp_onset_[p]);
+    recip_ramp_offset_[p] = reciprocal_q31(ramp_offset_[p]);
   }
   std::uint64_t conflicts[kParamCount];
   if (!expand_conflicts(config.conflicts, conflicts)) return Status::invalid_config;
@@ -155,6 +165,7 @@ Status EngineCore::configure(const EngineConfig& config) {
   count_.fill(0);
   for (auto& row : last_block_) row.fill(kNone);
   for (auto& row : next_block_) row.fill(kNone);
+  for (auto& row : last_level_) row.fill(0);
   pending_.fill(0);
   recent_.fill(0);
   blocked_prev_.fill(0);
@@ -332,6 +343,7 @@ void EngineCore::mark_head(Tick h) {
     active_in[c] = active;
     for (std::uint64_t m = active; m != 0; m &= m - 1) blocked_below |= conflicts_[lowest_bit(m)];
   }
+  if (config_.resolution == Resolution::graded) grade_head(h, active_in, entry);
   if (observer_ != nullptr) observer_->on_head(h, active_in, entry);
   for (std::size_t c = 0; c < kChannelCount; ++c) {
     const std::uint64_t fresh = entry.blocked[c].get() & ~pending_[c];  // no earlier block still ahead
@@ -410,6 +422,95 @@ void EngineCore::resolve_channel(std::size_t c, Tick k, std::uint64_t blocked, q
   }
 }
 
+// A level as stored in the lookahead ring (Q8 of 1, 255 = 1) as Q14.
+static inline q14 level_q14(std::uint8_t level) { return level == 255 ? kOne : static_cast<q14>(level) << 6; }
+
+void EngineCore::grade_head(Tick h, const std::array<std::uint64_t, kChannelCount>& active_in,
+                            LookaheadEntry& entry) const {
+  entry.level.fill(255);
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    if (active_in[c] == 0) continue;
+    // The channel's own value at h (the speech channel: movements and blend by max).
+    std::array<q14_storage, kParamCount> v{};
+    const MovementSlot* s = piece_at(c, h);
+    if (s != nullptr && h < s->end) evaluate_piece(*s, h, v.data());
+    if (c == index(Channel::speech) && entry.speaking) LipChannel::apply(entry.lips, v.data());
+    for (std::uint64_t m = active_in[c]; m != 0; m &= m - 1) {
+      const std::size_t q = lowest_bit(m);
+      const q14 a = magnitude(v[q]);
+      // 1 − a/full as Q8, rounded; 0 from full activation on.
+      const q14 full = config_.full_activation;
+      const std::uint8_t level = a >= full ? std::uint8_t{0} : static_cast<std::uint8_t>(255 - (a * 255 + full / 2) / full);
+      for (std::uint64_t n = conflicts_[q]; n != 0; n &= n - 1) {
+        const std::size_t p = lowest_bit(n);
+        const std::uint8_t here = p == index(Param::masseter) ? std::uint8_t{0} : level;
+        if (here < entry.level[p]) entry.level[p] = here;
+      }
+    }
+  }
+}
+
+// The ramp from ℓ takes (1 − ℓ) of its length: the ceiling's rate is
+// limited as Ψ's, whatever the depth (a shallow dip recovers sooner).
+q14 EngineCore::graded_ceiling(q14 level, Tick d, Tick hold, Tick ramp, std::uint32_t recip_ramp) const {
+  if (d <= hold || level >= kOne) return d <= hold ? level : kOne;
+  if (d - hold >= ramp) return kOne;
+  const std::int64_t r = (static_cast<std::int64_t>(ratio_q16(d - hold, recip_ramp)) << 14) / (kOne - level);  // Q16
+  if (r >= kRatioOne) return kOne;
+  return level + mul_q14(kOne - level, phi_onset(static_cast<std::int32_t>(r)));
+}
+
+// The ceiling of a blocked or nearly blocked parameter is the lowest that the
+// blocks around k set (graded_ceiling of each block's level and distance): the
+// one in the past that bounds it most (tracked as k advances), and those
+// ahead in the lookahead ring, scanned from the nearest until even a full
+// block at that distance would not set a lower one.
+void EngineCore::resolve_graded(std::size_t c, Tick k, const LookaheadEntry& at_k, q14_storage* v, bool live) {
+  const std::uint64_t blocked = at_k.blocked[c].get();
+  for (std::uint64_t m = blocked | recent_[c] | pending_[c]; m != 0; m &= m - 1) {
+    const std::size_t p = lowest_bit(m);
+    const std::uint64_t b = std::uint64_t{1} << p;
+    q14 ceiling = kOne;
+    if ((recent_[c] & b) != 0) {
+      const Tick since = k - last_block_[c][p];
+      if (since >= hold_onset_[p] + ramp_onset_[p]) recent_[c] &= ~b;
+      else ceiling = graded_ceiling(last_level_[c][p], since, hold_onset_[p], ramp_onset_[p], recip_ramp_onset_[p]);
+    }
+    if ((blocked & b) != 0) {
+      const q14 here = level_q14(at_k.level[p]);
+      if (here <= ceiling) {  // the block at k bounds the ceiling from now on
+        ceiling = here;
+        last_block_[c][p] = k;
+        last_level_[c][p] = static_cast<q14_storage>(here);
+        recent_[c] |= b;
+      }
+    }
+    // Only min(|v|, ceiling) matters: blocks ahead are looked at only while
+    // they could still set a ceiling below both (never for an idle channel).
+    const q14 need = live ? magnitude(v[p]) : 0;
+    if ((pending_[c] & b) != 0 && ceiling > 0 && need > 0) {
+      if (next_block_[c][p] <= k) find_next_block(c, p, k);  // may find none: kNone, not pending
+      if ((pending_[c] & b) != 0) {
+        // Beyond hold + ramp·log2(1 + bound) (rounded up, one tick spare)
+        // even a full block sets no ceiling below the bound.
+        const q14 bound = need < ceiling ? need : ceiling;
+        const std::int32_t log_q16 = log2_q16(static_cast<std::uint32_t>(kOne + bound)) - (14 << 16);
+        Tick reach = hold_offset_[p] + static_cast<Tick>((static_cast<std::int64_t>(ramp_offset_[p]) * log_q16 >> 16) + 2);
+        if (reach > hold_offset_[p] + ramp_offset_[p]) reach = hold_offset_[p] + ramp_offset_[p];
+        for (Tick j = next_block_[c][p]; j - k < reach && j < head_; ++j) {
+          const LookaheadEntry& e = lookahead_at(j);
+          if (!e.blocked[c].has(p)) continue;
+          const q14 level = level_q14(e.level[p]);
+          if (level >= (need < ceiling ? need : ceiling)) continue;  // sets nothing lower
+          const q14 there = graded_ceiling(level, j - k, hold_offset_[p], ramp_offset_[p], recip_ramp_offset_[p]);
+          if (there < ceiling) ceiling = there;
+        }
+      }
+    }
+    if (need > ceiling) v[p] = narrow(v[p] < 0 ? -ceiling : ceiling);
+  }
+}
+
 // The combination across channels, then the frame of tick k. A muscle is the
 // max over channels (and 0); a signed parameter is the largest positive value
 // plus the most negative one (the largest magnitude where the channels agree
@@ -451,9 +552,14 @@ Status EngineCore::step() {
   ChannelValues vals;
   const std::uint32_t live = channel_curves(k, at_k, vals);
   for (std::size_t c = 0; c < kChannelCount; ++c) {
+    const bool is_live = ((live >> c) & 1u) != 0;
+    if (config_.resolution == Resolution::graded) {
+      resolve_graded(c, k, at_k, vals[c].data(), is_live);
+      continue;
+    }
     const std::uint64_t blocked = at_k.blocked[c].get();
     track_block_ends(c, k, blocked);
-    if (((live >> c) & 1u) != 0) resolve_channel(c, k, blocked, vals[c].data());
+    if (is_live) resolve_channel(c, k, blocked, vals[c].data());
   }
   const Frame frame = combine(k, vals, live);
   if (observer_ != nullptr) observer_->on_emit(k, vals, live, frame);

@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
                                                 : mien::bench::dense_plan(ticks + 200);
   const auto segments = speech ? mien::bench::dense_speech(ticks + 200) : std::vector<mien::LipSegment>{};
   auto engine = std::make_unique<mien::Engine<>>();
-  if (!mien::ok(engine->configure(mien::EngineConfig::at_rate(100)))) return 1;
+  if (!mien::ok(engine->configure(mien::bench::bench_config()))) return 1;
   SumSink sink;
   mien::firmware::ArrayPlanSource source(plan.data(), plan.size(), segments.data(), segments.size());
   const auto r = mien_bench_run_ticks(*engine, &source, ticks - 1, &sink);

@@ -4,6 +4,8 @@
 // default conflict table blocking lower channels so Ψ← and Ψ→ are live.
 #pragma once
 #include <algorithm>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "mien/engine/engine.hpp"
@@ -64,6 +66,17 @@ inline void add_generated(std::vector<MovementSpec>& plan, Tick end, std::uint64
   Generators generators;
   generators.configure(config, context);
   for (MovementSpec m; generators.next(m);) plan.push_back(m);
+}
+
+// The engine configuration the benches measure: mien's defaults at 100 Hz,
+// with the conflict resolution MIEN_BENCH_RESOLUTION names ("graded" or
+// "paper"; otherwise the default, paper).
+inline EngineConfig bench_config() {
+  EngineConfig c = EngineConfig::at_rate(100);
+  const char* r = std::getenv("MIEN_BENCH_RESOLUTION");
+  if (r != nullptr && std::string(r) == "graded") c.resolution = Resolution::graded;
+  if (r != nullptr && std::string(r) == "paper") c.resolution = Resolution::paper;
+  return c;
 }
 
 inline bool generator_channel(Channel c) { return c == Channel::manipulator || c == Channel::gaze || c == Channel::head; }

@@ -129,7 +129,7 @@ std::vector<mien::LipSegment> phones(const Recipe& r, std::int32_t shortest_q8) 
 
 Plan build(const Recipe& r, Tick gap, std::int32_t phone_q8) {
   Plan plan;
-  plan.config = mien::EngineConfig::at_rate(100);
+  plan.config = mien::bench::bench_config();
   if (r.all_conflicts) plan.config.conflicts = {kAllPairs.pairs.data(), kAllPairs.pairs.size()};
   plan.movements = chains(r, gap, r.generators);
   if (r.generators) mien::bench::add_generated(plan.movements, kPlanTicks, r.seed);

@@ -135,17 +135,23 @@ TEST(LipChannel, InTheEngineSpeechTakesTheMaxWithMovementsAndBlocksTheSmile) {
   std::vector<MovementSpec> plan = {testing::movement(Channel::emotion, 0, 4, 0.5, 0.5, {{Param::zygomatic_major_l, 0.8}}),
                                     testing::movement(Channel::speech, 0.2, 0.5, 0.1, 0.1, {{Param::masseter, 0.9}})};
   testing::sort_plan(plan);
-  auto engine = std::make_unique<Engine<>>();
-  ASSERT_EQ(engine->configure(EngineConfig::at_rate(100)), Status::ok);
-  testing::CollectSink sink;
-  const auto r = testing::run_arrays(*engine, plan, segs, 400, sink);
-  ASSERT_EQ(r.status, Status::ok);
-  const auto& f = sink.frames;
-  EXPECT_GT(f[115].value[index(Param::orbicularis_oris_funneler)] / 16384.0, 0.5);
-  EXPECT_EQ(f[115].value[index(Param::zygomatic_major_l)], 0);                     // blocked
-  EXPECT_NEAR(f[300].value[index(Param::zygomatic_major_l)] / 16384.0, 0.8, 1e-3);  // after the utterance
-  EXPECT_NEAR(f[45].value[index(Param::masseter)] / 16384.0, 0.9, 1e-3);           // the movement wins the max
-  EXPECT_EQ(f[250].value[index(Param::orbicularis_oris_funneler)], 0);             // outside the utterance
+  for (const Resolution resolution : {Resolution::paper, Resolution::graded}) {
+    auto engine = std::make_unique<Engine<>>();
+    EngineConfig config = EngineConfig::at_rate(100);
+    config.resolution = resolution;
+    ASSERT_EQ(engine->configure(config), Status::ok);
+    testing::CollectSink sink;
+    const auto r = testing::run_arrays(*engine, plan, segs, 400, sink);
+    ASSERT_EQ(r.status, Status::ok);
+    const auto& f = sink.frames;
+    const double funneler = f[115].value[index(Param::orbicularis_oris_funneler)] / 16384.0;
+    EXPECT_GT(funneler, 0.5);
+    if (resolution == Resolution::paper) EXPECT_EQ(f[115].value[index(Param::zygomatic_major_l)], 0);  // blocked
+    else EXPECT_LE(f[115].value[index(Param::zygomatic_major_l)] / 16384.0, 1 - funneler + 0.01);   // lowered as far as needed
+    EXPECT_NEAR(f[300].value[index(Param::zygomatic_major_l)] / 16384.0, 0.8, 1e-3);  // after the utterance
+    EXPECT_NEAR(f[45].value[index(Param::masseter)] / 16384.0, 0.9, 1e-3);           // the movement wins the max
+    EXPECT_EQ(f[250].value[index(Param::orbicularis_oris_funneler)], 0);             // outside the utterance
+  }
 }
 
 TEST(LipChannel, ThePapersCasesUseTheFunneler) {

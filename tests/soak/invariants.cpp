@@ -114,10 +114,12 @@ void InvariantChecker::check_blocks(const TickRecord& r) {
   for (std::size_t rank = 0; rank < kChannelCount; ++rank) {
     const std::size_t c = index(config_.priority[rank]);
     const std::uint64_t blocked = r.blocked[c];
-    // The resolver's own masks: blocked means 0.
+    // The resolver's own masks: blocked means 0 (paper), at most the
+    // block's level (graded).
     for (std::uint64_t m = blocked; m != 0; m &= m - 1) {
       const auto p = static_cast<std::size_t>(__builtin_ctzll(m));
-      if (r.resolved[c][p] != 0)
+      const q14 level = config_.resolution == Resolution::paper ? 0 : r.level[p] == 255 ? kOne : q14{r.level[p]} << 6;
+      if ((r.resolved[c][p] < 0 ? -r.resolved[c][p] : r.resolved[c][p]) > level)
         fail(r.tick, describe(r.tick, c, p, "blocked parameter above zero", r.resolved[c][p] / kQ14));
     }
     // Recomputed from the channels' own values: every required block is there.

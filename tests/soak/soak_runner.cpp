@@ -57,7 +57,7 @@ struct ChunkBuffer {
 bool same_config(const EngineConfig& a, const EngineConfig& b) {
   return a.tick_hz == b.tick_hz && a.priority == b.priority && a.threshold == b.threshold &&
          a.dmin_onset == b.dmin_onset && a.dmin_offset == b.dmin_offset && a.conflicts.pairs == b.conflicts.pairs &&
-         a.conflicts.count == b.conflicts.count && a.visemes == b.visemes;
+         a.conflicts.count == b.conflicts.count && a.visemes == b.visemes && a.resolution == b.resolution;
 }
 
 bool write_file(const fs::path& path, const std::string& text) {

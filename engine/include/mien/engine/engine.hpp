@@ -47,8 +47,31 @@ struct MovementSpec {
   std::array<q14_storage, kParamCount> target{};  // PV_p, Q14; 0 where unused
 };
 
+// How a higher channel's activated muscle holds back a conflicting muscle of
+// a lower channel (paper §6; docs/engine.md "Across channels").
+enum class Resolution : std::uint8_t {
+  // The paper's rule: blocked (0) while the higher muscle is activated,
+  // min(F, Ψ←, Ψ→) around it.
+  paper,
+  // Lowered only as far as needed: to 1 − a/full_activation where the
+  // higher muscle's value is a (0 from a = full_activation on; the jaw
+  // always to 0), held for graded_hold of Dmin± around it and released
+  // toward 1 along φ+ over (1 − level) of the rest of Dmin±. Fully
+  // activated muscles still block fully.
+  graded,
+};
+
+// Graded resolution's defaults: the activation of a higher channel's muscle
+// at which it blocks a conflicting lower one fully (Q14, 1.0), and the share
+// of Dmin± a lowered level is held before it ramps (Q8 of Dmin, 0).
+inline constexpr q14 kFullActivation = kOne;
+inline constexpr std::uint8_t kGradedHoldQ8 = 0;
+
 struct EngineConfig {
   std::uint16_t tick_hz = 100;
+  Resolution resolution = Resolution::paper;
+  q14 full_activation = kFullActivation;    // graded: Q14, (0, 1]
+  std::uint8_t graded_hold = kGradedHoldQ8;  // graded: Q8 share of Dmin±, 0..255
   Priority priority = kDefaultPriority;  // high to low
   q14 threshold = 164;                   // activation ε, Q14 (164/16384 = 0.0100)
   std::array<Tick, kParamCount> dmin_onset{};   // Dmin+ per parameter, ticks
@@ -114,6 +137,11 @@ class ParamSet {
 // reused when the tick is emitted (it is the costliest part of a speaking tick).
 struct LookaheadEntry {
   std::array<ParamSet, kChannelCount> blocked;
+  // Graded resolution: per parameter, the level a blocked parameter is
+  // lowered to there (Q8 of 1: 0 = fully, 255 = not at all), the lowest its
+  // conflicting activations in higher channels ask for (one level for every
+  // channel blocked on the parameter: 40 bytes a tick, not 240).
+  std::array<std::uint8_t, kParamCount> level;
   LipValues lips;
   bool speaking;
 };
@@ -205,6 +233,14 @@ class EngineCore {
   void track_block_ends(std::size_t c, Tick k, std::uint64_t blocked);
   void resolve_channel(std::size_t c, Tick k, std::uint64_t blocked, q14_storage* v);
   Frame combine(Tick k, const ChannelValues& vals, std::uint32_t live) const;
+  // Graded resolution: the levels of the head tick (entry.level) from the
+  // values of the parameters activated in each channel (active_in, Q14).
+  void grade_head(Tick h, const std::array<std::uint64_t, kChannelCount>& active_in, LookaheadEntry& entry) const;
+  // Graded resolution on channel c at k; v is written only when live.
+  void resolve_graded(std::size_t c, Tick k, const LookaheadEntry& at_k, q14_storage* v, bool live);
+  // The ceiling (Q14) a level ℓ (Q14) at distance d (ticks) sets: ℓ + (1 − ℓ)·φ+
+  // of the distance beyond the hold, over the ramp.
+  q14 graded_ceiling(q14 level, Tick d, Tick hold, Tick ramp, std::uint32_t recip_ramp) const;
   void retire(Tick next_emit);
 
   LipSegment* segments_;
@@ -239,6 +275,12 @@ class EngineCore {
   std::array<std::uint64_t, kChannelCount> pending_{};  // next_block_ is set (a block ahead in the ring)
   std::array<std::uint64_t, kChannelCount> recent_{};   // last_block_ may be within Dmin+
   std::array<std::uint64_t, kChannelCount> blocked_prev_{};  // blocked at the previous emitted tick
+  // Graded resolution: the past block that bounds the ceiling now (its tick
+  // in last_block_, its level here, Q14), and per parameter the hold and
+  // ramp of Dmin+ (onset) and Dmin− (offset), ticks, with the ramps' reciprocals.
+  std::array<std::array<q14_storage, kParamCount>, kChannelCount> last_level_{};
+  std::array<Tick, kParamCount> hold_onset_{}, ramp_onset_{}, hold_offset_{}, ramp_offset_{};
+  std::array<std::uint32_t, kParamCount> recip_ramp_onset_{}, recip_ramp_offset_{};
   Pcg32 rng_{0};
   EngineObserver* observer_ = nullptr;
 };

@@ -7,5 +7,6 @@ mien_add_test(mien_lipsync_tests PREFIX "lipsync." SOURCES corpus_test.cpp LIBS 
   INCLUDES ${CMAKE_SOURCE_DIR}/tests/engine
   DEFINITIONS MIEN_LIPSYNC_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus.txt" MIEN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
 
-mien_add_test(mien_corrections_tests PREFIX "corrections." SOURCES corrections_test.cpp LIBS mien_compose
-  INCLUDES ${CMAKE_SOURCE_DIR}/tests/engine DEFINITIONS MIEN_LIPSYNC_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+mien_add_test(mien_corrections_tests PREFIX "corrections." SOURCES corrections_test.cpp graded_test.cpp LIBS mien_compose
+  INCLUDES ${CMAKE_SOURCE_DIR}/tests/engine
+  DEFINITIONS MIEN_LIPSYNC_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" MIEN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")

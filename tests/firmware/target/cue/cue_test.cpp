@@ -199,6 +199,25 @@ TEST(CueDecoder, DecodesWhatWasEncoded) {
   EXPECT_EQ(source.peek_segment(), nullptr);
 }
 
+// Flag bit 3 carries the resolution: clear for paper (the default, and every
+// cue written before the graded rule), set for graded.
+TEST(CueDecoder, TheResolutionRoundTripsInFlagBit3) {
+  for (const Resolution resolution : {Resolution::paper, Resolution::graded}) {
+    cue::CuePlan plan = sample_plan();
+    plan.config.resolution = resolution;
+    const Result<cue::Needs> needs = cue::measure_needs(plan);
+    ASSERT_TRUE(needs.ok()) << status_name(needs.error());
+    const auto bytes = cue::encode_cue(plan, *needs);
+    ASSERT_TRUE(bytes.ok()) << bytes.error().message;
+    const std::vector<std::uint8_t>& b = *bytes;
+    auto c = std::make_unique<cue::Cue>();
+    ASSERT_EQ(c->open(b.data(), b.size(), {}), CueStatus::ok);
+    EXPECT_EQ(c->config().resolution, resolution);
+    EXPECT_EQ((c->flags() & cue::kFlagGradedResolution) != 0, resolution == Resolution::graded);
+    EXPECT_EQ(c->flags() & ~cue::kFlagGradedResolution, plan.flags);
+  }
+}
+
 TEST(CueDecoder, TargetsAreStoredSparsely) {
   const auto bytes = sample_cue();
   // 8 movements of 2 targets: 18 + 2 * 3 bytes each, not 40 targets.

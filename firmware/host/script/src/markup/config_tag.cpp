@@ -1,5 +1,5 @@
 // <CONFIG tick_hz= seed= threshold= priority= dmin_onset[.PARAM]= dmin_offset[.PARAM]=
-//         random_blinks= idle_motion= auto_signals=/>: the engine's configuration.
+//         resolution= random_blinks= idle_motion= auto_signals=/>: the engine's configuration.
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -113,6 +113,18 @@ bool read_priority(const ElementReader& r, const pugi::xml_attribute& a, ConfigS
   return true;
 }
 
+// resolution="paper|graded": the conflict resolution (docs/engine.md).
+bool read_resolution(const ElementReader& r, const pugi::xml_attribute& a, ConfigState& s) {
+  const std::string_view v = trim(a.value());
+  if (v == "paper") s.context.script.config.resolution = Resolution::paper;
+  else if (v == "graded") s.context.script.config.resolution = Resolution::graded;
+  else {
+    r.error(a, "resolution must be 'paper' or 'graded', not '" + std::string(a.value()) + "'");
+    return false;
+  }
+  return true;
+}
+
 // The generators' switches (on by default; docs/generators.md).
 bool read_generator_switch(const ElementReader& r, const pugi::xml_attribute& a, ConfigState&, bool& flag) {
   const auto v = r.on_off(a);
@@ -134,6 +146,7 @@ constexpr AttributeHandler<ConfigState> kConfigAttributes[] = {
     {"tick_hz", read_tick_hz},           {"seed", read_seed},
     {"dmin_onset", read_dmin_onset},     {"dmin_offset", read_dmin_offset},
     {"threshold", read_threshold},       {"priority", read_priority},
+    {"resolution", read_resolution},
     {"random_blinks", read_random_blinks}, {"idle_motion", read_idle_motion},
     {"auto_signals", read_auto_signals},
 };

@@ -50,7 +50,10 @@ constexpr std::size_t size(std::size_t conflict_pairs) { return conflicts + 2 * 
 inline constexpr std::uint32_t kFlagRandomBlinks = 1u << 0;
 inline constexpr std::uint32_t kFlagIdleMotion = 1u << 1;
 inline constexpr std::uint32_t kFlagAutoSignals = 1u << 2;
-inline constexpr std::uint32_t kKnownFlags = kFlagRandomBlinks | kFlagIdleMotion | kFlagAutoSignals;
+// The engine's conflict resolution: set = graded, clear = paper. A cue
+// written before the graded rule existed has it clear and plays as it did.
+inline constexpr std::uint32_t kFlagGradedResolution = 1u << 3;
+inline constexpr std::uint32_t kKnownFlags = kFlagRandomBlinks | kFlagIdleMotion | kFlagAutoSignals | kFlagGradedResolution;
 
 // Movement record: 18 bytes + 3 per target.
 namespace movement {
