@@ -363,6 +363,37 @@ class Builder {
   FaceMesh& m_;
 };
 
+// Jaw weights, head weights and lip sides of the skin from the rest
+// positions; lower_lip holds the mouth row's lower copies (UINT32_MAX: none).
+void skin_weights(FaceMesh& m, const std::vector<std::uint32_t>& lower_lip) {
+  std::vector<bool> is_lower_copy(m.position.size(), false);
+  for (const auto v : lower_lip)
+    if (v != UINT32_MAX) is_lower_copy[v] = true;
+  for (std::size_t v = 0; v < m.position.size(); ++v) {
+    if (m.part[v] != Part::skin) continue;
+    const glm::vec3 p = m.position[v];
+    const double ax = std::fabs(p.x);
+    const double d = is_lower_copy[v] ? 0.001 : kMouthY - static_cast<double>(p.y);  // > 0 below the line
+    const double lateral = smoothstep(kMouthCornerX * 0.6, kMouthCornerX + 0.06, ax);
+    const double band = 0.12 * lateral;
+    double w = smoothstep(-band, band, d);
+    w *= 1 - smoothstep(0.42, 0.62, ax);
+    // Under the chin the weight fades over the whole underside, from the
+    // chin's front to the throat, so a full opening stretches it evenly
+    // instead of folding a pouch below the chin.
+    w *= smoothstep(0.05, 0.62, static_cast<double>(p.z));
+    w *= smoothstep(-1.3, -0.98, static_cast<double>(p.y));
+    m.jaw_weight[v] = static_cast<float>(w);
+    m.head_weight[v] = static_cast<float>(smoothstep(-1.75, -1.05, static_cast<double>(p.y)));
+    double side = 0;
+    if (d < 0 || (d == 0 && ax < kMouthCornerX)) side = 1;
+    if (d > 0) side = -1;
+    side *= (1 - smoothstep(kMouthCornerX, kMouthCornerX + 0.1, ax)) * smoothstep(0.2, 0.1, std::fabs(d)) *
+            (p.z > 0.4f ? 1.0 : 0.0);
+    m.lip_side[v] = static_cast<float>(side);
+  }
+}
+
 void build_skin(Builder& b) {
   FaceMesh& m = b.mesh();
   const std::vector<double> rows = row_heights();
@@ -442,33 +473,7 @@ void build_skin(Builder& b) {
   b.orient_outward(first_index, [](const glm::vec3& c) {
     return glm::vec3(0.0f, glm::clamp(c.y, -1.9f, 0.7f), c.y < -1.0f ? -0.03f : 0.0f);
   });
-  // Jaw weights, head weights and lip sides from the rest positions.
-  std::vector<bool> is_lower_copy(m.position.size(), false);
-  for (const auto v : lower_lip)
-    if (v != UINT32_MAX) is_lower_copy[v] = true;
-  for (std::size_t v = 0; v < m.position.size(); ++v) {
-    if (m.part[v] != Part::skin) continue;
-    const glm::vec3 p = m.position[v];
-    const double ax = std::fabs(p.x);
-    const double d = is_lower_copy[v] ? 0.001 : kMouthY - static_cast<double>(p.y);  // > 0 below the line
-    const double lateral = smoothstep(kMouthCornerX * 0.6, kMouthCornerX + 0.06, ax);
-    const double band = 0.12 * lateral;
-    double w = smoothstep(-band, band, d);
-    w *= 1 - smoothstep(0.42, 0.62, ax);
-    // Under the chin the weight fades over the whole underside, from the
-    // chin's front to the throat, so a full opening stretches it evenly
-    // instead of folding a pouch below the chin.
-    w *= smoothstep(0.05, 0.62, static_cast<double>(p.z));
-    w *= smoothstep(-1.3, -0.98, static_cast<double>(p.y));
-    m.jaw_weight[v] = static_cast<float>(w);
-    m.head_weight[v] = static_cast<float>(smoothstep(-1.75, -1.05, static_cast<double>(p.y)));
-    double side = 0;
-    if (d < 0 || (d == 0 && ax < kMouthCornerX)) side = 1;
-    if (d > 0) side = -1;
-    side *= (1 - smoothstep(kMouthCornerX, kMouthCornerX + 0.1, ax)) * smoothstep(0.2, 0.1, std::fabs(d)) *
-            (p.z > 0.4f ? 1.0 : 0.0);
-    m.lip_side[v] = static_cast<float>(side);
-  }
+  skin_weights(m, lower_lip);
 }
 
 // Direction in an eye's frame: azimuth about the vertical, then elevation

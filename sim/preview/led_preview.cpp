@@ -73,7 +73,8 @@ Image draw_led_face(std::span<const LedModuleImage> modules, int width, int heig
     fill_rect(image, x, y, x + 8 * p.pitch, y + 8 * p.pitch, kModuleBoard);
     for (int row = 0; row < 8; ++row) {
       for (int col = 0; col < 8; ++col) {
-        const bool lit = m.on && ((m.rows[static_cast<std::size_t>(row)] >> (7 - col)) & 1u) != 0;
+        const unsigned bits = m.rows[static_cast<std::size_t>(row)];
+        const bool lit = m.on && ((bits >> static_cast<unsigned>(7 - col)) & 1u) != 0;
         disc(image, led_centre(m.place, row, col, width, height), r, lit ? kLedLit : kLedUnlit);
       }
     }
