@@ -18,6 +18,7 @@ SpiError spi_error_from_errno(int e) {
     case EACCES:
     case EPERM: return SpiError::permission_denied;
     case EINVAL:
+    case ENOSYS:  // qemu-user answers the ioctls it does not emulate so
     case ENOTTY: return SpiError::unsupported;  // ENOTTY: the node is not a spidev
     default: return SpiError::transient;
   }

@@ -25,14 +25,16 @@ mien_add_test(mien_hid_device_tests PREFIX "hid_device." SOURCES device_core_tes
 add_executable(mien_hid_device_replay replay_host.cpp)
 target_include_directories(mien_hid_device_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/support)
 target_link_libraries(mien_hid_device_replay PRIVATE mien_warnings mien_hal_hid_fake)
-# Byte for byte (cmp), as the qemu runner compares the image's output.
+# Byte for byte (cmp), as the qemu runner compares the image's output; the
+# replay runs under the cross build's emulator where there is one.
 add_test(NAME hid_device.emulator_replay_matches_expected
-  COMMAND bash -c "\"$1\" \"$2\" | cmp - \"$3\"" replay $<TARGET_FILE:mien_hid_device_replay> ${capture}
-          ${CMAKE_CURRENT_SOURCE_DIR}/replay.expected)
+  COMMAND bash -c "expected=\$1; shift; \"\$@\" | cmp - \"\$expected\"" replay
+          ${CMAKE_CURRENT_SOURCE_DIR}/replay.expected ${MIEN_EMULATOR} $<TARGET_FILE:mien_hid_device_replay> ${capture})
 add_test(NAME hid_device.emulator_flipped_bit_matches_expected
-  COMMAND bash -c "\"$1\" \"$2\" \"$3\" | cmp - \"$4\"" replay $<TARGET_FILE:mien_hid_device_replay> ${capture}
-          ${flip_bit} ${CMAKE_CURRENT_SOURCE_DIR}/replay-flipped.expected)
+  COMMAND bash -c "expected=\$1; shift; \"\$@\" | cmp - \"\$expected\"" replay
+          ${CMAKE_CURRENT_SOURCE_DIR}/replay-flipped.expected ${MIEN_EMULATOR} $<TARGET_FILE:mien_hid_device_replay>
+          ${capture} ${flip_bit})
 # The flipped run's last status line says exactly one CRC error.
 add_test(NAME hid_device.flipped_bit_is_one_crc_error
-  COMMAND bash -c "\"$1\" \"$2\" \"$3\" | tail -n 2 | grep -q ' crc 1 '" replay
-          $<TARGET_FILE:mien_hid_device_replay> ${capture} ${flip_bit})
+  COMMAND bash -c "\"\$@\" | tail -n 2 | grep -q ' crc 1 '" replay
+          ${MIEN_EMULATOR} $<TARGET_FILE:mien_hid_device_replay> ${capture} ${flip_bit})
