@@ -87,15 +87,6 @@ const char* type_name(FieldType t) {
   return "";
 }
 
-RequestError error_at(const Request& r, int column, std::string message) {
-  RequestError e;
-  e.number = r.number;
-  e.id = r.id;
-  e.diagnostic.at = {1, column};
-  e.diagnostic.message = std::move(message);
-  return e;
-}
-
 // Types of the known fields; a warning with a suggestion for the others.
 Result<Request, RequestError> check_fields(Request r, const KindSpec& spec) {
   std::vector<std::string> names = {"type", "id"};
@@ -119,6 +110,15 @@ Result<Request, RequestError> check_fields(Request r, const KindSpec& spec) {
 }
 
 }  // namespace
+
+RequestError error_at(const Request& r, int column, std::string message) {
+  RequestError e;
+  e.number = r.number;
+  e.id = r.id;
+  e.diagnostic.at = {1, column};
+  e.diagnostic.message = std::move(message);
+  return e;
+}
 
 void on_bad_result_access(const RequestError& e, const char* what) {
   std::fprintf(stderr, "mien: internal error: %s (%s)\n", what, e.diagnostic.message.c_str());

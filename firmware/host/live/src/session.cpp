@@ -16,15 +16,6 @@ namespace {
 
 using firmware::LiveItem;
 
-RequestError error_at(const Request& r, int column, std::string message) {
-  RequestError e;
-  e.number = r.number;
-  e.id = r.id;
-  e.diagnostic.at = {1, column};
-  e.diagnostic.message = std::move(message);
-  return e;
-}
-
 std::string xml_escaped(const std::string& s) {
   std::string out;
   for (const char c : s) {

@@ -43,6 +43,9 @@ struct RequestError {
 // Reading the wrong side of a Result is a programming error (mien/engine/result.hpp).
 [[noreturn]] void on_bad_result_access(const RequestError& e, const char* what);
 
+// The error for request r, placed at line 1, this column of its raw line.
+RequestError error_at(const Request& r, int column, std::string message);
+
 // Parses and checks one line (without its newline). Fields are checked for
 // type and range here; what they mean (markup, text) is the session's.
 Result<Request, RequestError> parse_request(std::string_view line, std::size_t number);
