@@ -155,3 +155,23 @@ def bad_input(r, where, line=None, col=None, pattern=None, count=None):
           and (col is None or first[1] == col) and (pattern is None or re.search(pattern, first[2]) is not None)
           and (count is None or len(found) == count))
     return ok, "exit %d, stdout %d bytes, stderr %r" % (r.returncode, len(r.stdout), _text(r.stderr)[:300])
+
+
+def max7219_latches(changes):
+    """Replays a GPIO capture's changes (one byte each: line << 1 | level; line
+    0 DIN, 1 CLK, 2 LOAD) through six daisy-chained MAX7219 shift registers,
+    independently of the C++ model: yields the six 16-bit words each LOAD
+    rising edge latches (module 0 nearest DIN)."""
+    level = [0, 0, 0]
+    shift = [0] * 6
+    for byte in changes:
+        line, v = byte >> 1, byte & 1
+        if line == 1 and v and not level[1]:
+            carry = level[0]
+            for m in range(6):
+                out = shift[m] >> 15
+                shift[m] = ((shift[m] << 1) | carry) & 0xFFFF
+                carry = out
+        if line == 2 and v and not level[2]:
+            yield list(shift)
+        level[line] = v

@@ -29,26 +29,6 @@ def crc16(data):
     return c
 
 
-def latched(changes):
-    """Replays a GPIO capture's changes (one byte each: line << 1 | level; line
-    0 DIN, 1 CLK, 2 LOAD) through six daisy-chained MAX7219 shift registers,
-    independently of the C++ model: yields the six 16-bit words each LOAD
-    rising edge latches (module 0 nearest DIN)."""
-    level = [0, 0, 0]
-    shift = [0] * 6
-    for byte in changes:
-        line, v = byte >> 1, byte & 1
-        if line == 1 and v and not level[1]:
-            carry = level[0]
-            for m in range(6):
-                out = shift[m] >> 15
-                shift[m] = ((shift[m] << 1) | carry) & 0xFFFF
-                carry = out
-        if line == 2 and v and not level[2]:
-            yield list(shift)
-        level[line] = v
-
-
 def main():
     args = mien_cli.arguments("boards", "examples")
     mien = mien_cli.Mien(args, timeout=60)
@@ -118,7 +98,7 @@ def main():
     check("stream-led-header", header == b"MIENGPIO1 GPIO10 GPIO11 GPIO8", header)
     regs = [dict() for _ in range(6)]
     lit_max = 0
-    for words in latched(changes):
+    for words in mien_cli.max7219_latches(changes):
         for m in range(6):
             reg, d = (words[m] >> 8) & 15, words[m] & 255
             if reg:
@@ -161,7 +141,7 @@ def main():
             # the end of the capture: shutdown (register 0x0C = 0) latched into all six modules
             check("sigint-led-blanked", b"\n" in blob and len(blob) > 1000, len(blob))
             last = None
-            for last in latched(blob.partition(b"\n")[2]):
+            for last in mien_cli.max7219_latches(blob.partition(b"\n")[2]):
                 pass
             check("sigint-led-shutdown-last", last == [0x0C00] * 6, last)
 

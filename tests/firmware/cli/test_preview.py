@@ -83,25 +83,15 @@ def led_centre(place, row, col, w, h):
 def led_states(changes):
     """Replays GPIO edges (line << 1 | level) through six MAX7219s; yields the
     rows every module shows after each latch (shut-down modules dark)."""
-    level, shift = [0, 0, 0], [0] * 6
     rows, on = [[0] * 8 for _ in range(6)], [False] * 6
-    for byte in changes:
-        line, v = byte >> 1, byte & 1
-        if line == 1 and v and not level[1]:
-            carry = level[0]
-            for m in range(6):
-                out = shift[m] >> 15
-                shift[m] = ((shift[m] << 1) | carry) & 0xFFFF
-                carry = out
-        if line == 2 and v and not level[2]:
-            for m in range(6):
-                reg, d = (shift[m] >> 8) & 15, shift[m] & 255
-                if 1 <= reg <= 8:
-                    rows[m][reg - 1] = d
-                elif reg == 0x0C:
-                    on[m] = d & 1 == 1
-            yield tuple(tuple(rows[m]) if on[m] else (0,) * 8 for m in range(6))
-        level[line] = v
+    for shift in mien_cli.max7219_latches(changes):
+        for m in range(6):
+            reg, d = (shift[m] >> 8) & 15, shift[m] & 255
+            if 1 <= reg <= 8:
+                rows[m][reg - 1] = d
+            elif reg == 0x0C:
+                on[m] = d & 1 == 1
+        yield tuple(tuple(rows[m]) if on[m] else (0,) * 8 for m in range(6))
 
 
 def frames_in(d):
