@@ -6,37 +6,27 @@
 #pragma once
 #include <cstdint>
 
+#include "mien/firmware/exact_step.hpp"
+
 namespace mien::firmware {
 
 class OutputPacer {
  public:
   // hz: output ticks per second, 1..65535.
-  OutputPacer(std::uint32_t start_us, std::uint16_t hz)
-      : deadline_(start_us), hz_(hz == 0 ? 1u : hz), whole_us_(1000000u / hz_), remainder_step_(1000000u % hz_) {}
+  OutputPacer(std::uint32_t start_us, std::uint16_t hz) : deadline_(start_us, 1000000u, hz) {}
 
   // The deadline of the current tick (µs, modulo 2^32).
-  std::uint32_t deadline_us() const { return deadline_; }
+  std::uint32_t deadline_us() const { return deadline_.value(); }
   // The deadline of the tick after it.
-  std::uint32_t next_deadline_us() const { return deadline_ + whole_us_ + (remainder_ + remainder_step_ >= hz_ ? 1u : 0u); }
+  std::uint32_t next_deadline_us() const { return deadline_.next(); }
   // Moves to the next tick.
-  void advance() {
-    deadline_ += whole_us_;
-    remainder_ += remainder_step_;
-    if (remainder_ >= hz_) {
-      remainder_ -= hz_;
-      ++deadline_;
-    }
-  }
+  void advance() { deadline_.advance(); }
   // µs from the current tick's deadline to now_us: < 0 early, >= 0 due.
-  std::int32_t lateness_us(std::uint32_t now_us) const { return static_cast<std::int32_t>(now_us - deadline_); }
-  std::uint32_t period_us() const { return whole_us_; }  // rounded down
+  std::int32_t lateness_us(std::uint32_t now_us) const { return static_cast<std::int32_t>(now_us - deadline_.value()); }
+  std::uint32_t period_us() const { return deadline_.whole(); }  // rounded down
 
  private:
-  std::uint32_t deadline_;
-  std::uint32_t hz_;
-  std::uint32_t whole_us_;        // floor(10^6 / hz)
-  std::uint32_t remainder_step_;  // 10^6 mod hz, in 1/hz µs
-  std::uint32_t remainder_ = 0;   // in 1/hz µs, < hz
+  ExactStep<std::uint32_t> deadline_;  // µs, 10^6/hz per tick
 };
 
 }  // namespace mien::firmware
