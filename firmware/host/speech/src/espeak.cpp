@@ -58,7 +58,10 @@ static int mien_speech_synth_callback(short* wav, int numsamples, espeak_EVENT* 
     cap->sample_count += n;
   }
   for (espeak_EVENT* e = events; e->type != espeakEVENT_LIST_TERMINATED; ++e) {
-    if (e->type == espeakEVENT_WORD && e->text_position > 0) {
+    if (e->type == espeakEVENT_WORD) {
+      // A word event without text (espeak-ng sends one at the final stop
+      // once some other voices have been used in the process) is no word.
+      if (e->text_position <= 0 || e->length <= 0) continue;
       Word w;
       w.start_s = static_cast<double>(event_sample(*e, cap->sample_rate));
       w.text_begin = static_cast<std::size_t>(e->text_position - 1);  // 1-based, in characters
