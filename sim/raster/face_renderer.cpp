@@ -9,8 +9,7 @@ FaceRenderer::FaceRenderer(int width, int height, Lighting lighting)
 
 const Image& FaceRenderer::render(const Params& params) {
   deformer_.pose(params, posed_);  // the rasterizer computes the normals it needs
-  raster_.render(mesh_, posed_, image_);
-  return image_;
+  return raster_.render(mesh_, posed_);
 }
 
 }  // namespace mien::sim

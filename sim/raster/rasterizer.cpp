@@ -31,6 +31,13 @@ float pow16(float x) {
   return x * x;
 }
 
+// floor(v) for |v| < 2^31 (exact: truncation, one down for a negative
+// fraction), without the library call SSE2 code makes of std::floor.
+int floor_to_int(float v) {
+  const int t = static_cast<int>(v);
+  return static_cast<float>(t) > v ? t - 1 : t;
+}
+
 long long min3(long long a, long long b, long long c) { return std::min(a, std::min(b, c)); }
 long long max3(long long a, long long b, long long c) { return std::max(a, std::max(b, c)); }
 
@@ -40,7 +47,7 @@ Rasterizer::Rasterizer(int width, int height, Camera camera, Lighting lighting)
     : width_(width), height_(height), camera_(camera), lighting_(lighting),
       focal_(camera.focal_per_height * static_cast<float>(height)),
       depth_buffer_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height)),
-      background_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3) {
+      background_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3), image_(width, height) {
   lighting_.key = unit(lighting_.key);
   lighting_.fill = unit(lighting_.fill);
   // A soft vertical gradient, blue-grey.
@@ -56,6 +63,7 @@ Rasterizer::Rasterizer(int width, int height, Camera camera, Lighting lighting)
       background_[o + 2] = b;
     }
   }
+  image_.rgb = background_;
 }
 
 ScreenPoint Rasterizer::project(const glm::vec3& p) const {
@@ -66,105 +74,185 @@ ScreenPoint Rasterizer::project(const glm::vec3& p) const {
 }
 
 void Rasterizer::project_all(const DeformedFace& face) {
+  // Screen positions beyond ±2^22 pixels (far outside any image) would not
+  // fit the 1/256-pixel ints: such a vertex counts as not visible.
+  constexpr float kLimit = 4194304.0f * static_cast<float>(kSubpixel);
+  const float cx = 0.5f * static_cast<float>(width_), cy = 0.5f * static_cast<float>(height_);
   screen_.resize(face.position.size());
   for (std::size_t v = 0; v < face.position.size(); ++v) {
+    // project(), keeping its 1/depth.
+    const glm::vec3 p = face.position[v];
+    const float depth = camera_.position.z - p.z;
+    const float inv = 1.0f / depth;
+    const float x = cx + focal_ * (p.x - camera_.position.x) * inv;
+    const float y = cy - focal_ * (p.y - camera_.position.y) * inv;
+    const float sx = x * static_cast<float>(kSubpixel) + 0.5f;
+    const float sy = y * static_cast<float>(kSubpixel) + 0.5f;
     ScreenVertex& s = screen_[v];
-    const ScreenPoint sp = project(face.position[v]);
-    s.visible = sp.depth > 0.1f;
-    s.x = static_cast<long long>(std::floor(sp.x * static_cast<float>(kSubpixel) + 0.5f));
-    s.y = static_cast<long long>(std::floor(sp.y * static_cast<float>(kSubpixel) + 0.5f));
-    s.inv_depth = 1.0f / sp.depth;
+    s.visible = depth > 0.1f && std::fabs(sx) < kLimit && std::fabs(sy) < kLimit;
+    s.x = s.visible ? floor_to_int(sx) : 0;
+    s.y = s.visible ? floor_to_int(sy) : 0;
+    s.attr = Attributes{inv, 0.0f, 0.0f, 0.0f};
   }
 }
 
-// In front of the camera, facing it (counter-clockwise in the world is
-// clockwise on screen, y down: negative signed area) and overlapping the image.
-bool Rasterizer::faces_camera(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) const {
-  if (!a.visible || !b.visible || !c.visible) return false;
-  if ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x) >= 0) return false;
-  const long long w = static_cast<long long>(width_) * kSubpixel, h = static_cast<long long>(height_) * kSubpixel;
-  return max3(a.x, b.x, c.x) >= 0 && min3(a.x, b.x, c.x) < w && max3(a.y, b.y, c.y) >= 0 && min3(a.y, b.y, c.y) < h;
-}
-
+// The triangles in front of the camera, facing it (counter-clockwise in the
+// world is clockwise on screen, y down: negative signed area) and
+// overlapping the image; b and c swapped to counter-clockwise on screen.
 void Rasterizer::collect_front_faces(const FaceMesh& mesh) {
   const auto& idx = mesh.indices;
-  drawn_.clear();
+  const int w = width_ * static_cast<int>(kSubpixel), h = height_ * static_cast<int>(kSubpixel);
+  if (drawn_.size() < idx.size() / 3) drawn_.resize(idx.size() / 3);
   used_.assign(screen_.size(), 0);
+  std::size_t n = 0;
   for (std::size_t i = 0; i + 2 < idx.size(); i += 3) {
-    if (!faces_camera(screen_[idx[i]], screen_[idx[i + 1]], screen_[idx[i + 2]])) continue;
-    drawn_.push_back(static_cast<std::uint32_t>(i));
-    used_[idx[i]] = used_[idx[i + 1]] = used_[idx[i + 2]] = 1;
+    const std::uint32_t ia = idx[i], ib = idx[i + 1], ic = idx[i + 2];
+    const ScreenVertex &a = screen_[ia], &b = screen_[ib], &c = screen_[ic];
+    if (!(a.visible & b.visible & c.visible)) continue;
+    const long long cross =
+        static_cast<long long>(b.x - a.x) * (c.y - a.y) - static_cast<long long>(b.y - a.y) * (c.x - a.x);
+    if (cross >= 0) continue;
+    if (max3(a.x, b.x, c.x) < 0 || min3(a.x, b.x, c.x) >= w || max3(a.y, b.y, c.y) < 0 || min3(a.y, b.y, c.y) >= h)
+      continue;
+    drawn_[n++] = {ia, ic, ib, -cross};
+    used_[ia] = used_[ib] = used_[ic] = 1;
   }
+  drawn_count_ = n;
+}
+
+// Which triangles touch each vertex, in index order (built once per mesh).
+void Rasterizer::build_adjacency(const FaceMesh& mesh) {
+  const auto& idx = mesh.indices;
+  adjacency_mesh_ = &mesh;
+  adjacency_start_.assign(mesh.vertex_count() + 1, 0);
+  for (const std::uint32_t v : idx) ++adjacency_start_[v + 1];
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) adjacency_start_[v + 1] += adjacency_start_[v];
+  adjacency_.resize(idx.size());
+  std::vector<std::uint32_t> fill(adjacency_start_.begin(), adjacency_start_.end() - 1);
+  for (std::size_t i = 0; i < idx.size(); ++i) adjacency_[fill[idx[i]]++] = static_cast<std::uint32_t>(i / 3);
 }
 
 // The normals FaceDeformer::deform computes (area-weighted sums of face
-// normals in index order), for the vertices drawn only: a triangle counts
-// if it touches one, so each of those gets the same terms in the same order.
+// normals in index order, from zero), for the vertices drawn only: each face
+// normal once, then each vertex sums its triangles' in index order, so the
+// same terms in the same order give the same bits.
 void Rasterizer::normals_of_drawn(const FaceMesh& mesh, const DeformedFace& face) {
-  normals_.assign(face.position.size(), glm::vec3(0.0f));
+  if (adjacency_mesh_ != &mesh || adjacency_.size() != mesh.indices.size() ||
+      adjacency_start_.size() != mesh.vertex_count() + 1)
+    build_adjacency(mesh);
+  // Plain floats, not glm::vec3 temporaries (GCC spills those through the
+  // stack in mismatched pieces, a store-forwarding stall per vertex); the
+  // same operations in the same order as glm::cross and glm::dot.
   const auto& idx = mesh.indices;
-  for (std::size_t i = 0; i + 2 < idx.size(); i += 3) {
-    if (!(used_[idx[i]] | used_[idx[i + 1]] | used_[idx[i + 2]])) continue;
-    const glm::vec3 a = face.position[idx[i]], b = face.position[idx[i + 1]], c = face.position[idx[i + 2]];
-    const glm::vec3 n = glm::cross(b - a, c - a);
-    normals_[idx[i]] += n;
-    normals_[idx[i + 1]] += n;
-    normals_[idx[i + 2]] += n;
+  const glm::vec3* const pos = face.position.data();
+  face_normals_.resize(idx.size() / 3);
+  for (std::size_t t = 0; t < face_normals_.size(); ++t) {
+    const std::uint32_t ia = idx[3 * t], ib = idx[3 * t + 1], ic = idx[3 * t + 2];
+    if (!(used_[ia] | used_[ib] | used_[ic])) continue;
+    const float ax = pos[ia].x, ay = pos[ia].y, az = pos[ia].z;
+    const float ux = pos[ib].x - ax, uy = pos[ib].y - ay, uz = pos[ib].z - az;  // b − a
+    const float vx = pos[ic].x - ax, vy = pos[ic].y - ay, vz = pos[ic].z - az;  // c − a
+    float* n = &face_normals_[t].x;
+    n[0] = uy * vz - vy * uz;
+    n[1] = uz * vx - vz * ux;
+    n[2] = ux * vy - vx * uy;
   }
+  normals_.resize(face.position.size());
+  const std::uint32_t* const start = adjacency_start_.data();
+  const std::uint32_t* const adjacent = adjacency_.data();
+  const glm::vec3* const fn = face_normals_.data();
   for (std::size_t v = 0; v < normals_.size(); ++v) {
     if (!used_[v]) continue;
-    glm::vec3& n = normals_[v];
-    const float len2 = glm::dot(n, n);
-    n = len2 > 0 ? n / std::sqrt(len2) : glm::vec3(0, 0, 1);
+    float x = 0.0f, y = 0.0f, z = 0.0f;
+    for (std::uint32_t k = start[v]; k < start[v + 1]; ++k) {
+      const glm::vec3& f = fn[adjacent[k]];
+      x += f.x;
+      y += f.y;
+      z += f.z;
+    }
+    const float len2 = x * x + y * y + z * z;
+    float* n = &normals_[v].x;
+    if (len2 > 0) {
+      const float len = std::sqrt(len2);
+      n[0] = x / len;
+      n[1] = y / len;
+      n[2] = z / len;
+    } else {
+      n[0] = 0.0f;
+      n[1] = 0.0f;
+      n[2] = 1.0f;
+    }
   }
 }
 
-// Per-vertex lighting of the vertices drawn (the others are never read).
+// Per-vertex lighting of the vertices drawn (the others are never read), in
+// plain floats: the operations of glm's dot, normalize and vec3 arithmetic
+// in their order (the same bits), without its temporaries.
 void Rasterizer::light(const FaceMesh& mesh, const DeformedFace& face, const std::vector<glm::vec3>& normals) {
+  const bool creased = !face.shade.empty();
+  const glm::vec3 k = lighting_.key, f = lighting_.fill, eye = camera_.position;
+  auto dot = [](float ax, float ay, float az, const glm::vec3& b) { return ax * b.x + ay * b.y + az * b.z; };
   for (std::size_t v = 0; v < face.position.size(); ++v) {
     if (!used_[v]) continue;
-    const glm::vec3 p = face.position[v];
-    const glm::vec3 n = normals[v];
-    const glm::vec3 to_eye = unit(camera_.position - p);
-    const float key = std::max(0.0f, glm::dot(n, lighting_.key));
-    const float fill = std::max(0.0f, glm::dot(n, lighting_.fill));
-    const glm::vec3 half = unit(lighting_.key + to_eye);
+    const glm::vec3& p = face.position[v];
+    const float nx = normals[v].x, ny = normals[v].y, nz = normals[v].z;
+    float tx = eye.x - p.x, ty = eye.y - p.y, tz = eye.z - p.z;  // to the eye
+    const float tl = std::sqrt(tx * tx + ty * ty + tz * tz);
+    tx = tx / tl;
+    ty = ty / tl;
+    tz = tz / tl;
+    const float key = std::max(0.0f, dot(nx, ny, nz, k));
+    const float fill = std::max(0.0f, dot(nx, ny, nz, f));
+    float hx = k.x + tx, hy = k.y + ty, hz = k.z + tz;  // half vector
+    const float hl = std::sqrt(hx * hx + hy * hy + hz * hz);
+    hx = hx / hl;
+    hy = hy / hl;
+    hz = hz / hl;
     const Part part = mesh.part[v];
-    float spec = pow16(std::max(0.0f, glm::dot(n, half)));
+    float spec = pow16(std::max(0.0f, nx * hx + ny * hy + nz * hz));
     if (part == Part::eye_l || part == Part::eye_r) spec = pow16(spec);  // wet: a small, sharp catchlight
     spec *= shininess(part);
     const float diffuse = lighting_.ambient + lighting_.key_strength * key + lighting_.fill_strength * fill;
-    const float shade = face.shade.empty() ? 1.0f : face.shade[v];  // a crease takes light, shine too
-    const glm::vec3 c = mesh.albedo[v] * (diffuse * shade) + glm::vec3(spec * shade);
+    const float shade = creased ? face.shade[v] : 1.0f;  // a crease takes light, shine too
+    const float lit = diffuse * shade, shine = spec * shade;
+    const glm::vec3& albedo = mesh.albedo[v];
     ScreenVertex& s = screen_[v];
-    s.r = std::min(255.0f, c.x * 255.0f);
-    s.g = std::min(255.0f, c.y * 255.0f);
-    s.b = std::min(255.0f, c.z * 255.0f);
+    s.attr[1] = std::min(255.0f, (albedo.x * lit + shine) * 255.0f);
+    s.attr[2] = std::min(255.0f, (albedo.y * lit + shine) * 255.0f);
+    s.attr[3] = std::min(255.0f, (albedo.z * lit + shine) * 255.0f);
   }
 }
 
-void Rasterizer::render(const FaceMesh& mesh, const DeformedFace& face, Image& out) {
-  if (out.width != width_ || out.height != height_) out = Image(width_, height_);
-  std::memcpy(out.rgb.data(), background_.data(), background_.size());
-  std::fill(depth_buffer_.begin(), depth_buffer_.end(), 0.0f);
+// Background and empty depth where the last frame drew: the rest of the
+// image and the depth buffer are still empty.
+void Rasterizer::clear() {
+  const auto w = static_cast<std::size_t>(width_);
+  for (int y = dirty_.y0; y <= dirty_.y1; ++y) {
+    const std::size_t o = static_cast<std::size_t>(y) * w + static_cast<std::size_t>(dirty_.x0);
+    const auto n = static_cast<std::size_t>(dirty_.x1 - dirty_.x0 + 1);
+    std::memcpy(image_.rgb.data() + 3 * o, background_.data() + 3 * o, 3 * n);
+    std::fill_n(depth_buffer_.begin() + static_cast<std::ptrdiff_t>(o), n, 0.0f);
+  }
+  dirty_ = {width_, height_, -1, -1};  // empty: grown by each triangle drawn
+}
+
+const Image& Rasterizer::render(const FaceMesh& mesh, const DeformedFace& face) {
+  clear();
   project_all(face);
   collect_front_faces(mesh);
   const bool has_normals = face.normal.size() == face.position.size();
   if (!has_normals) normals_of_drawn(mesh, face);
   light(mesh, face, has_normals ? face.normal : normals_);
-  const auto& idx = mesh.indices;
-  for (const std::uint32_t i : drawn_) {
-    // Clockwise on screen as given (a front face, y down): swapped to
-    // counter-clockwise, the area positive.
-    const ScreenVertex &va = screen_[idx[i]], &vb = screen_[idx[i + 2]], &vc = screen_[idx[i + 1]];
-    draw_triangle(va, vb, vc, (vb.x - va.x) * (vc.y - va.y) - (vb.y - va.y) * (vc.x - va.x), out);
+  for (std::size_t i = 0; i < drawn_count_; ++i) {
+    const Triangle& t = drawn_[i];
+    draw_triangle(screen_[t.a], screen_[t.b], screen_[t.c], t.area);
   }
+  return image_;
 }
 
 // a, b, c counter-clockwise on screen (the front face's b and c swapped);
 // area: twice their area, > 0 (1/256-pixel units squared).
-void Rasterizer::draw_triangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, long long area,
-                               Image& out) {
+void Rasterizer::draw_triangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, long long area) {
   // The pixels whose centres (x·256 + 128) lie in the triangle's bounding
   // box, within the image: no other pixel can pass the edge test. (>> 8 is
   // floor division by 256, negative values included.)
@@ -173,48 +261,56 @@ void Rasterizer::draw_triangle(const ScreenVertex& a, const ScreenVertex& b, con
   const long long max_x = std::min<long long>(width_ - 1, (max3(a.x, b.x, c.x) - kHalf) >> 8);
   const long long min_y = std::max<long long>(0, -((kHalf - min3(a.y, b.y, c.y)) >> 8));
   const long long max_y = std::min<long long>(height_ - 1, (max3(a.y, b.y, c.y) - kHalf) >> 8);
-  if (min_x > max_x || min_y > max_y) return;  // no pixel centre (most of the small triangles)
+  if (min_x > max_x || min_y > max_y) return;  // no pixel centre (a sliver between them)
+  dirty_.x0 = std::min(dirty_.x0, static_cast<int>(min_x));
+  dirty_.y0 = std::min(dirty_.y0, static_cast<int>(min_y));
+  dirty_.x1 = std::max(dirty_.x1, static_cast<int>(max_x));
+  dirty_.y1 = std::max(dirty_.y1, static_cast<int>(max_y));
 
   // Edge function of edge (p, q) at s: (q − p) × (s − p); inside when all ≥ 0.
   // Top-left rule: pixels exactly on an edge belong to it only if it is a
   // top or left edge (bias −1 on the others).
   auto bias = [](const ScreenVertex& p, const ScreenVertex& q) {
-    const long long dx = q.x - p.x, dy = q.y - p.y;
+    const int dx = q.x - p.x, dy = q.y - p.y;
     const bool top_left = (dy < 0) || (dy == 0 && dx > 0);
     return top_left ? 0LL : -1LL;
   };
   const long long px0 = min_x * kSubpixel + kSubpixel / 2, py0 = min_y * kSubpixel + kSubpixel / 2;
   auto edge_at = [](const ScreenVertex& p, const ScreenVertex& q, long long sx, long long sy) {
-    return (q.x - p.x) * (sy - p.y) - (q.y - p.y) * (sx - p.x);
+    return static_cast<long long>(q.x - p.x) * (sy - p.y) - static_cast<long long>(q.y - p.y) * (sx - p.x);
   };
   long long e0_row = edge_at(b, c, px0, py0) + bias(b, c);  // weight of a
   long long e1_row = edge_at(c, a, px0, py0) + bias(c, a);  // weight of b
   long long e2_row = edge_at(a, b, px0, py0) + bias(a, b);  // weight of c
-  const long long e0_dx = -(c.y - b.y) * kSubpixel, e0_dy = (c.x - b.x) * kSubpixel;
-  const long long e1_dx = -(a.y - c.y) * kSubpixel, e1_dy = (a.x - c.x) * kSubpixel;
-  const long long e2_dx = -(b.y - a.y) * kSubpixel, e2_dy = (b.x - a.x) * kSubpixel;
+  const long long e0_dx = -static_cast<long long>(c.y - b.y) * kSubpixel, e0_dy = static_cast<long long>(c.x - b.x) * kSubpixel;
+  const long long e1_dx = -static_cast<long long>(a.y - c.y) * kSubpixel, e1_dy = static_cast<long long>(a.x - c.x) * kSubpixel;
+  const long long e2_dx = -static_cast<long long>(b.y - a.y) * kSubpixel, e2_dy = static_cast<long long>(b.x - a.x) * kSubpixel;
 
   // Attributes (1/depth, r, g, b) from the barycentric weights of the
   // pixels that pass the edge test only (most of a small triangle's box is
-  // outside it).
+  // outside it): a + l1 (b − a) + l2 (c − a), in this order, in all four
+  // lanes at once.
   const float inv_area = 1.0f / static_cast<float>(area);
-  const float dz1 = b.inv_depth - a.inv_depth, dz2 = c.inv_depth - a.inv_depth;
-  const float dr1 = b.r - a.r, dr2 = c.r - a.r;
-  const float dg1 = b.g - a.g, dg2 = c.g - a.g;
-  const float db1 = b.b - a.b, db2 = c.b - a.b;
+  const Attributes d1 = b.attr - a.attr, d2 = c.attr - a.attr;
+  const Attributes base = a.attr;
+  const Attributes half{0.0f, 0.5f, 0.5f, 0.5f};
   const auto w = static_cast<std::size_t>(width_);
+  float* const depth = depth_buffer_.data();
+  std::uint8_t* const rgb = image_.rgb.data();
   auto plot = [&](std::size_t pixel, long long e1, long long e2) {
     const float l1 = static_cast<float>(e1) * inv_area;
     const float l2 = static_cast<float>(e2) * inv_area;
-    const float z = a.inv_depth + l1 * dz1 + l2 * dz2;
-    if (z <= depth_buffer_[pixel]) return;
-    depth_buffer_[pixel] = z;
+    const Attributes v = base + d1 * l1 + d2 * l2;
+    if (v[0] <= depth[pixel]) return;
+    depth[pixel] = v[0];
     // Inside the triangle the colour lies between the vertices' (in
     // [0, 255]); + 0.5 rounds as the conversion truncates.
-    std::uint8_t* dst = out.rgb.data() + pixel * 3;
-    dst[0] = static_cast<std::uint8_t>(a.r + l1 * dr1 + l2 * dr2 + 0.5f);
-    dst[1] = static_cast<std::uint8_t>(a.g + l1 * dg1 + l2 * dg2 + 0.5f);
-    dst[2] = static_cast<std::uint8_t>(a.b + l1 * db1 + l2 * db2 + 0.5f);
+    using Lanes = int __attribute__((vector_size(16)));
+    const Lanes q = __builtin_convertvector(v + half, Lanes);
+    std::uint8_t* dst = rgb + pixel * 3;
+    dst[0] = static_cast<std::uint8_t>(q[1]);
+    dst[1] = static_cast<std::uint8_t>(q[2]);
+    dst[2] = static_cast<std::uint8_t>(q[3]);
   };
   // Each row's inside pixels are one run (the triangle is convex): a row
   // ends at the first outside pixel after its run. (Rows with pixels need

@@ -27,7 +27,6 @@ class FaceRenderer {
   FaceDeformer deformer_;
   Rasterizer raster_;
   DeformedFace posed_;
-  Image image_;
 };
 
 }  // namespace mien::sim

@@ -46,29 +46,42 @@ class Rasterizer {
  public:
   Rasterizer(int width, int height, Camera camera = {}, Lighting lighting = {});
 
-  // Renders the posed face into out (resized to the rasterizer's size).
+  // Renders the posed face; the image lives until the next call (each frame
+  // repaints only the rectangle the previous one drew).
   // Uses face.normal when it holds one per vertex; otherwise (a face posed
   // by FaceDeformer::pose) computes the normals of the vertices it draws,
   // the same values deform() would give.
-  void render(const FaceMesh& mesh, const DeformedFace& face, Image& out);
+  const Image& render(const FaceMesh& mesh, const DeformedFace& face);
 
   ScreenPoint project(const glm::vec3& p) const;
   int width() const { return width_; }
   int height() const { return height_; }
 
  private:
+  // Four floats in one SSE/NEON register (GCC and clang vector extension):
+  // the attributes a pixel interpolates, lane for lane as four scalars would.
+  using Attributes = float __attribute__((vector_size(16)));
   struct ScreenVertex {
-    long long x, y;   // 1/256 pixel
-    float inv_depth;  // 1 / depth: screen-linear
-    float r, g, b;    // shaded colour in [0, 255]
-    bool visible;     // in front of the camera
+    Attributes attr;  // 1 / depth (screen-linear), then the shaded r, g, b in [0, 255]
+    int x, y;         // 1/256 pixel (|x|, |y| < 2^31 / 256 checked in project_all)
+    bool visible;     // in front of the camera and within the fixed-point range
   };
+  // A front face: vertex indices counter-clockwise on screen, twice its
+  // area in 1/256-pixel units squared (> 0).
+  struct Triangle {
+    std::uint32_t a, b, c;
+    long long area;
+  };
+  struct Rect {
+    int x0, y0, x1, y1;  // inclusive; empty when x0 > x1
+  };
+  void clear();
   void project_all(const DeformedFace& face);
   void collect_front_faces(const FaceMesh& mesh);
+  void build_adjacency(const FaceMesh& mesh);
   void normals_of_drawn(const FaceMesh& mesh, const DeformedFace& face);
   void light(const FaceMesh& mesh, const DeformedFace& face, const std::vector<glm::vec3>& normals);
-  bool faces_camera(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) const;
-  void draw_triangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, long long area, Image& out);
+  void draw_triangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, long long area);
 
   int width_, height_;
   Camera camera_;
@@ -77,11 +90,20 @@ class Rasterizer {
   std::vector<float> depth_buffer_;  // 1/depth, 0 = empty (larger is nearer)
   std::vector<std::uint8_t> background_;
   std::vector<ScreenVertex> screen_;
-  // Per frame: the triangles (first index) that face the camera on screen,
-  // which vertices they use, and those vertices' normals when computed here.
-  std::vector<std::uint32_t> drawn_;
+  // Per frame: the triangles that face the camera on screen, which vertices
+  // they use, and those vertices' normals when computed here.
+  std::vector<Triangle> drawn_;  // the first drawn_count_ (sized once: no per-frame initialisation)
+  std::size_t drawn_count_ = 0;
   std::vector<std::uint8_t> used_;
+  std::vector<glm::vec3> face_normals_;  // per triangle: cross product, length 2 × area
   std::vector<glm::vec3> normals_;
+  // Per mesh: the triangles of each vertex, in index order (CSR).
+  const FaceMesh* adjacency_mesh_ = nullptr;
+  std::vector<std::uint32_t> adjacency_start_, adjacency_;
+  // The frame, and the rectangle its triangles covered (the next frame
+  // repaints only that).
+  Image image_;
+  Rect dirty_{0, 0, -1, -1};
 };
 
 }  // namespace mien::sim
