@@ -68,6 +68,7 @@ struct Measures {
   double inner_brow_y = 0;    // mean screen y of the brows' inner ends
   double outer_brow_y = 0;
   double brow_gap = 0;        // screen x between the inner ends
+  double chin_y = 0;          // screen y of the chin boss (the skin over the mentalis)
   float forehead_shade = 1;   // least light left by creases on the forehead (1: no lines)
   float glabella_shade = 1;   // between the brows
 };
@@ -95,6 +96,7 @@ Measures measure(const Params& params) {
   m.inner_brow_y = 0.5 * (inner_l.y + inner_r.y);
   m.outer_brow_y = 0.5 * (projected(skin_vertex_near(0.42f, 0.32f)).y + projected(skin_vertex_near(-0.42f, 0.32f)).y);
   m.brow_gap = inner_l.x - inner_r.x;
+  m.chin_y = projected(skin_vertex_near(0.0f, -0.82f)).y;
   m.forehead_shade = least_shade(-0.3f, 0.42f, 0.3f, 0.66f);
   m.glabella_shade = least_shade(-0.08f, 0.24f, 0.08f, 0.44f);
   return m;
@@ -129,6 +131,16 @@ TEST(SimExpression, HappinessRaisesAndSadnessLowersTheMouthCorners) {
   // Measured: happiness 9 px up, sadness 3.6 px down.
   EXPECT_LT(all().at("happiness").corner_y, rest - 4.0) << "rest " << rest;
   EXPECT_GT(all().at("sadness").corner_y, rest + 2.0) << "rest " << rest;
+}
+
+// Sadness raises the chin boss (AU17, mentalis; Ekman & Friesen); no other
+// display moves it up.
+TEST(SimExpression, SadnessRaisesTheChinBoss) {
+  const double rest = all().at("rest").chin_y;
+  // Measured: sadness 4.5 px up (1.9 px before mentalis's k went from 0.025 to 0.06).
+  EXPECT_LT(all().at("sadness").chin_y, rest - 2.0) << "rest " << rest << ", sadness " << all().at("sadness").chin_y;
+  for (const char* name : {"happiness", "surprise", "fear", "anger"})
+    EXPECT_GE(all().at(name).chin_y, rest - 0.5) << name;
 }
 
 TEST(SimExpression, SadnessAndFearRaiseTheInnerBrows) {

@@ -28,18 +28,19 @@ struct Prototype {
   std::vector<Level> muscles[kAreaCount];  // by Area
 };
 
-// EMFACS prototypes (reference-data.md: happiness 6+12, sadness 1+4+15,
+// EMFACS prototypes (reference-data.md: happiness 6+12, sadness 1+4+15 (+17),
 // surprise 1+2+5+26, fear 1+2+4+5+20+26, anger 4+5+7+23/24, disgust 9+15+16
 // with 10) through the FACS column of paper-notes §1; levels are mien's.
 const Prototype kPrototypes[kEmotionCount] = {
     /* happiness: the smile first, then the cheeks raise the lower lids (AU6) */
     {{lower_face, eyes, brows}, 2,
      {{}, {{Param::orbicularis_oculi_orbitalis_l, 0.7}}, {{Param::zygomatic_major_l, 1.0}, {Param::zygomatic_minor_l, 0.6}}}},
-    /* sadness: the inner brows first (AU1+4), then the mouth corners (AU15) */
+    /* sadness: the inner brows first (AU1+4), then the mouth corners down (AU15) with the chin boss
+       raised (AU17: Ekman & Friesen, "Unmasking the Face", on sadness's lower face) */
     {{brows, lower_face, eyes}, 2,
      {{{Param::frontalis_medialis_l, 0.8}, {Param::corrugator_supercilii_l, 0.6}, {Param::depressor_supercilii_l, 0.4}},
       {},
-      {{Param::triangularis_l, 0.8}}}},
+      {{Param::triangularis_l, 0.8}, {Param::mentalis_l, 0.6}}}},
     /* surprise: brows (AU1+2), then the eyes wide (AU5), then the jaw (AU26) */
     {{brows, eyes, lower_face}, 3,
      {{{Param::frontalis_medialis_l, 1.0}, {Param::frontalis_lateralis_l, 1.0}},
