@@ -132,18 +132,20 @@ TEST(HidFaults, WriteStallDropsFramesNeverQueues) {
   rig::ServoOutput out(b, link, writer);
   ASSERT_TRUE(out.write(frame_at(0, Param::masseter, 0.0)));
   // The failsafe table at connect and frame 0 written before the stall begins.
-  for (int i = 0; i < 2000 && dev.reports_received() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  // Waits for the writer thread's state, bounded (20 s) only so that a bug fails instead of hanging.
+  for (int i = 0; i < 20000 && dev.reports_received() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   ASSERT_EQ(dev.reports_received(), 2u);
   hal::HidEmulatorFaults f;
   f.block_writes = true;
   dev.set_faults(f);
   ASSERT_TRUE(out.write(frame_at(1, Param::masseter, 0.0)));  // the writer takes it and blocks
-  for (int i = 0; i < 200 && dev.blocked_writers() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  for (int i = 0; i < 20000 && dev.blocked_writers() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   ASSERT_EQ(dev.blocked_writers(), 1);
-  const auto start = std::chrono::steady_clock::now();
+  // submit never blocks on the stalled write: all 50 return while the write
+  // is still stuck (a blocking submit would never return before
+  // release_writes below), and what they did not keep is counted as dropped.
   for (Tick t = 2; t < 52; ++t) ASSERT_TRUE(out.write(frame_at(t, Param::masseter, 0.0)));
-  // submit never blocked on the stalled write
-  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(500));
+  EXPECT_EQ(dev.blocked_writers(), 1);       // still the one stalled write: nothing else reached the device
   EXPECT_EQ(writer.dropped_stalled(), 49u);  // 50 submitted while stuck: one kept in the slot
   const std::size_t before = dev.reports_received();
   dev.release_writes();

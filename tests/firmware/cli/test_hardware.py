@@ -128,7 +128,12 @@ def main():
     for board, name in (("rpi-led-face", "sigint.gpio"), ("hid-servo-head", "sigint.hid")):
         cap = os.path.join(tmp, name)
         proc = mien.popen("stream", para, "--board", board, "--capture", cap, "--realtime")
-        time.sleep(1.5)
+        # Interrupt once frames are being written (the capture's .partial has bytes), not after a
+        # fixed sleep: under load a fixed time can end before mien has even started streaming.
+        partial, waited = cap + ".partial", 0
+        while proc.poll() is None and waited < 600 and not (os.path.exists(partial) and os.path.getsize(partial) > 0):
+            time.sleep(0.05)
+            waited += 1
         proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=30)
         check(f"sigint-{board}-exit", proc.returncode == 130, (proc.returncode, err))
