@@ -13,16 +13,17 @@ mien_add_test(mien_soak_tests PREFIX "soak."
   SOURCES invariants_test.cpp script_generator_test.cpp signed_combination_test.cpp open_findings_test.cpp heap_probe.cpp
   LIBS mien_soak_lib DEFINITIONS MIEN_SOAK_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
 
-# Two simulated minutes (a few seconds); the time ratio is generous: two
-# tenths of 12 s of different random content on a shared machine.
+# Two simulated minutes (a few seconds). No wall-clock check here: tick
+# times depend on the machine's load (the hour-long soak, scripts/soak,
+# keeps the time ratio; docs/performance.md reports it).
 add_test(NAME soak.short
-         COMMAND mien_soak 2 --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR}/out/short --time-ratio 3)
+         COMMAND mien_soak 2 --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR}/out/short --time-ratio off)
 add_test(NAME soak.short_other_priority
-         COMMAND mien_soak 1 --seed 7 --out ${CMAKE_CURRENT_BINARY_DIR}/out/short7 --time-ratio 3)
+         COMMAND mien_soak 1 --seed 7 --out ${CMAKE_CURRENT_BINARY_DIR}/out/short7 --time-ratio off)
 
 # The heap and time checks can fail: a leak of 4 KiB a chunk and ticks that
-# get slower must each be reported (the exit status is 1 either way; the
-# message says which check caught it).
+# get slower (on a fake clock: deterministic) must each be reported (the
+# exit status is 1 either way; the message says which check caught it).
 add_test(NAME soak.detects_heap_growth
          COMMAND mien_soak 6 --seed 2 --out ${CMAKE_CURRENT_BINARY_DIR}/out/leak --inject-leak 4096)
 set_tests_properties(soak.detects_heap_growth PROPERTIES PASS_REGULAR_EXPRESSION "FAILED seed 2: the heap grew by")

@@ -1,6 +1,6 @@
 // mien_soak: the soak test's command line (scripts/soak runs it).
 //   mien_soak [MINUTES] [--seed N] [--out DIR] [--espeak] [--progress]
-//             [--chunk-seconds S] [--time-ratio R] [--heap-growth BYTES]
+//             [--chunk-seconds S] [--time-ratio R|off] [--heap-growth BYTES]
 //   mien_soak --replay CHUNK.xml     one saved chunk through the same checks
 #include <cstdio>
 #include <cstdlib>
@@ -16,7 +16,7 @@ namespace {
 int usage(const std::string& why) {
   std::cerr << "mien_soak: " << why << "\n"
             << "usage: mien_soak [MINUTES] [--seed N] [--out DIR] [--espeak] [--progress] [--chunk-seconds S]\n"
-            << "                 [--time-ratio R] [--heap-growth BYTES] | --replay CHUNK.xml\n";
+            << "                 [--time-ratio R|off] [--heap-growth BYTES] | --replay CHUNK.xml\n";
   return 2;
 }
 
@@ -77,8 +77,11 @@ int main(int argc, char** argv) {
     } else if (a == "--chunk-seconds") {
       if (!value(v) || v < 5 || v > 600) return usage("--chunk-seconds: 5..600");
       o.chunk_seconds = static_cast<int>(v);
+    } else if (a == "--time-ratio" && i + 1 < argc && std::string(argv[i + 1]) == "off") {
+      ++i;  // no wall-clock check (ctest's short runs: their tick times depend on the machine's load)
+      o.time_ratio_limit = 0;
     } else if (a == "--time-ratio") {
-      if (!value(v) || v < 1) return usage("--time-ratio: at least 1");
+      if (!value(v) || v < 1) return usage("--time-ratio: at least 1, or off");
       o.time_ratio_limit = v;
     } else if (a == "--inject-leak") {  // checks the heap check: leaks this many bytes a chunk
       if (!value(v)) return usage("--inject-leak: bytes");

@@ -246,13 +246,10 @@ class ChunkSource final : public firmware::PlanSource {
   std::uint64_t movement_count_ = 0, segment_count_ = 0, warnings_ = 0;
 };
 
-// --inject-slowdown: the step at tick k takes 20·k ns longer (+120 µs after
-// a simulated minute: several times any build's own step time).
-void slow_down(Tick k) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::nanoseconds(20 * static_cast<std::int64_t>(k));
-  while (std::chrono::steady_clock::now() < until) {
-  }
-}
+// --inject-slowdown: a fake clock in place of the wall clock, by which the
+// step at tick k takes 1 µs + 20·k ns (+120 µs after a simulated minute):
+// the time check must catch it whatever the machine's load.
+std::int64_t slowed_step_ns(Tick k) { return 1000 + 20 * static_cast<std::int64_t>(k); }
 
 double median(std::vector<std::uint32_t> v) {
   if (v.empty()) return 0;
@@ -326,8 +323,10 @@ class Soak {
       const std::uint64_t allocations_before = allocations();
       const auto t0 = std::chrono::steady_clock::now();
       const Status s = engine->step();
-      if (options_.inject_slowdown) slow_down(ticks_);
       const auto t1 = std::chrono::steady_clock::now();
+      const std::int64_t step_ns = options_.inject_slowdown
+                                       ? slowed_step_ns(ticks_)
+                                       : std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
       const std::uint64_t allocated = allocations() - allocations_before;
       ++steps_;
       if (allocated != 0)
@@ -343,8 +342,7 @@ class Soak {
       if (ring.size() > ring.capacity()) return fail_at(head, "frame ring holds more than its capacity");
       if (!recorder_.take_emitted()) continue;
       const TickRecord& r = recorder_.record();
-      step_ns_.push_back(static_cast<std::uint32_t>(
-          std::min<std::int64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count(), 0xFFFFFFFF)));
+      step_ns_.push_back(static_cast<std::uint32_t>(std::min<std::int64_t>(step_ns, 0xFFFFFFFF)));
       ring_checker_.emitted(r.frame);
       if (!checker_->check(r)) return fail_at(r.tick, "");
       ++ticks_;
@@ -480,7 +478,7 @@ class Soak {
                   static_cast<unsigned long long>(steps_));
     out_ << b;
     int status = 0;
-    if (ratio > options_.time_ratio_limit) {
+    if (options_.time_ratio_limit > 0 && ratio > options_.time_ratio_limit) {
       err_ << "soak: FAILED seed " << options_.seed << ": time per tick grew (ratio " << ratio << ")\n";
       status = 1;
     }

@@ -20,7 +20,7 @@ struct SoakOptions {
   bool espeak = false;         // also espeak-ng text= utterances (not repeatable within one process)
   bool progress = false;       // a line every simulated minute
   std::string replay;          // play this one script (a saved chunk) instead of generating
-  double time_ratio_limit = 2.0;     // last tenth's median tick time / first tenth's, at most
+  double time_ratio_limit = 2.0;     // last tenth's median tick time / first tenth's, at most (0: not checked)
   std::size_t heap_growth_limit = 16 * 1024;  // bytes the heap may grow over the run after warm-up
   // Faults on purpose, so the tests see the heap and time checks fail:
   std::size_t inject_leak_bytes = 0;  // leaked at every chunk
