@@ -25,7 +25,8 @@ namespace {
 
 // espeak_Initialize starts a thread. Under qemu-user 7.2 in some VMs
 // pthread_create never returns; probe in a child process and skip instead of
-// hanging the whole test run.
+// hanging the whole test run. The bound is long (30 s) so that a loaded
+// machine, where starting a thread is slow but works, never skips.
 bool threads_work() {
   static const bool ok = [] {
     const pid_t pid = ::fork();
@@ -35,7 +36,7 @@ bool threads_work() {
       t.join();
       ::_exit(0);
     }
-    for (int i = 0; i < 200; ++i) {  // 2 s
+    for (int i = 0; i < 3000; ++i) {  // 30 s
       int status = 0;
       if (::waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) && WEXITSTATUS(status) == 0;
       ::usleep(10000);
