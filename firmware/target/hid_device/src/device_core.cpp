@@ -20,8 +20,20 @@ DeviceCoreBase::DeviceCoreBase(Storage storage, std::size_t channels, DeviceSett
       limits_(storage.limits),
       channels_(channels),
       settings_(settings) {
-  // Power-up: no pulses, and limp is the failsafe until the host says otherwise.
+  power_up(0);
+}
+
+void DeviceCoreBase::power_up(std::uint32_t now_us) {
+  // No pulses, and limp is the failsafe until the host says otherwise.
   for (std::size_t c = 0; c < channels_; ++c) outputs_[c] = failsafe_[c] = pending_[c] = hidp::kFailsafeLimp;
+  status_ = hidp::InputStatus{};
+  have_sequence_ = false;
+  pending_valid_ = false;
+  pending_sequence_ = 0;
+  last_valid_us_ = now_us;
+  report_due_ = true;
+  last_report_us_ = now_us;
+  refused_ = 0;
 }
 
 void DeviceCoreBase::set_limits(std::size_t channel, ChannelLimits limits) {
@@ -92,7 +104,8 @@ Verdict DeviceCoreBase::apply(const hidp::OutputFragment& last, std::uint32_t no
     for (std::size_t c = 0; c < channels_; ++c) failsafe_[c] = pending_[c];
     enter_failsafe();
   } else if ((last.flags & hidp::kFlagArm) != 0) {
-    for (std::size_t c = 0; c < channels_; ++c) outputs_[c] = clamped(c, pending_[c]);
+    for (std::size_t c = 0; c < channels_; ++c)
+      if (pending_[c] != hidp::kNoChange) outputs_[c] = clamped(c, pending_[c]);
     set_state(hidp::DeviceState::armed);
   } else {
     for (std::size_t c = 0; c < channels_; ++c) outputs_[c] = hidp::kFailsafeLimp;

@@ -36,12 +36,38 @@ hid_device::Outcome send(DeviceCore<N>& d, const hidp::Report& r, std::uint32_t 
 TEST(HidDeviceCore, ClampsWhateverItIsSentToItsOwnLimits) {
   DeviceCore<4> d;
   d.set_limits(1, {1300 * 4, 1600 * 4});
-  EXPECT_EQ(send(d, frame(kArmed, 1, {100, 9000, 0xFFFF, 0}), 0).verdict, hid_device::Verdict::frame_applied);
+  EXPECT_EQ(send(d, frame(kArmed, 1, {100, 9000, 0xFFFE, 0}), 0).verdict, hid_device::Verdict::frame_applied);
   EXPECT_EQ(d.output(0), 500 * 4);   // the default range: 500–2500 µs
   EXPECT_EQ(d.output(1), 1600 * 4);  // this channel's own maximum
   EXPECT_EQ(d.output(2), 2500 * 4);
   EXPECT_EQ(d.output(3), 0);         // no pulse stays no pulse
   EXPECT_EQ(d.status().state, hidp::DeviceState::armed);
+}
+
+TEST(HidDeviceCore, NoChangeLeavesAChannelAsItIsUnclamped) {
+  DeviceCore<3> d;
+  send(d, frame(kArmed, 1, {6000, 7000, 0}), 0);
+  // 0xFFFF in an armed frame: channel 1 keeps 7000, channel 2 keeps no pulse.
+  EXPECT_EQ(send(d, frame(kArmed, 2, {6400, hidp::kNoChange, hidp::kNoChange}), 0).verdict,
+            hid_device::Verdict::frame_applied);
+  EXPECT_EQ(d.output(0), 6400);
+  EXPECT_EQ(d.output(1), 7000);
+  EXPECT_EQ(d.output(2), 0);  // not clamped up to 2500 µs
+  // And a pulse once more: applied again.
+  send(d, frame(kArmed, 3, {6400, 6800, 6000}), 0);
+  EXPECT_EQ(d.output(1), 6800);
+  EXPECT_EQ(d.output(2), 6000);
+}
+
+TEST(HidDeviceCore, PowerUpForgetsEverything) {
+  DeviceCore<2> d;
+  send(d, frame(kFailsafe, 1, {6000, hidp::kFailsafeHold}), 0);
+  send(d, frame(kArmed, 2, {6400, 6400}), 1000);
+  d.power_up(2000);
+  EXPECT_EQ(d.status().state, hidp::DeviceState::disarmed);
+  EXPECT_EQ(d.status().frames_applied, 0);
+  EXPECT_EQ(d.output(0), 0);
+  EXPECT_EQ(d.failsafe_entry(1), hidp::kFailsafeLimp);
 }
 
 TEST(HidDeviceCore, AppliesAFrameOnlyWhenItsLastFragmentArrives) {

@@ -28,6 +28,12 @@ inline constexpr std::uint8_t kKnownFlags = kFlagArm | kFlagLast | kFlagFailsafe
 // the device's own watchdog). Any other value is a pulse to go to.
 inline constexpr std::uint16_t kFailsafeLimp = 0x0000;  // stop pulsing
 inline constexpr std::uint16_t kFailsafeHold = 0xFFFF;  // keep the last pulse
+// Values in an armed frame: 0 = no pulse, 0xFFFF = no change (the channel
+// keeps whatever it outputs now: a channel the host's board does not use),
+// any other value a pulse in 0.25 µs. The same 0xFFFF as hold: in both
+// reports it leaves the channel as it is.
+inline constexpr std::uint16_t kNoPulse = 0x0000;
+inline constexpr std::uint16_t kNoChange = 0xFFFF;
 
 using Report = std::array<std::uint8_t, kReportSize>;
 

@@ -66,6 +66,10 @@ class DeviceCoreBase {
   // being assembled is dropped and sequence checking starts over; the
   // outputs and the failsafe table stay.
   void on_bus_reset();
+  // Power-up (also run by the constructor): outputs off, failsafe table
+  // limp, status counters zero, state disarmed. A brown-out or watchdog
+  // reset of the controller ends here too.
+  void power_up(std::uint32_t now_us);
 
   void set_limits(std::size_t channel, ChannelLimits limits);
   std::size_t channel_count() const { return channels_; }
