@@ -2,7 +2,8 @@
 # and every fault, the report decoder fuzzed.
 mien_add_test(mien_hal_tests PREFIX "hal."
   SOURCES hid_protocol_test.cpp hid_report_fuzz_test.cpp hid_emulator_test.cpp hid_faults_test.cpp
-  LIBS mien_rig mien_hal_hid_fake mien_hal_host
+          hid_reconnect_test.cpp
+  LIBS mien_rig mien_hal_hid_fake mien_hal_hid mien_hal_host
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/../support
   PROPERTIES TIMEOUT 120)
 

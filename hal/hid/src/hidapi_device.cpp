@@ -34,6 +34,12 @@ HidError from_errno(int e) {
 
 }  // namespace
 
+HidError classify_hid_failure(int error_number, bool node_present) {
+  const HidError e = from_errno(error_number);
+  if (e != HidError::io) return e;
+  return node_present ? HidError::io : HidError::disconnected;
+}
+
 HidapiDevice::HidapiDevice() { initialised_ = hid_init() == 0; }
 
 HidapiDevice::~HidapiDevice() {
@@ -68,6 +74,7 @@ HidError HidapiDevice::open(const std::string& path) {
   ::close(fd);
   handle_ = hid_open_path(path.c_str());
   if (handle_ == nullptr) return from_errno(errno);
+  path_ = path;
   return HidError::none;
 }
 
@@ -77,11 +84,14 @@ void HidapiDevice::close() {
 }
 
 HidResult HidapiDevice::failure() const {
+  const int e = errno;
+  // After an unplug hidapi returns -1 with errno often left at EIO or 0:
+  // whether /dev/hidrawN is still there tells a pulled cable from a
+  // transient error (udev removes the node with the device).
+  const bool present = !path_.empty() && ::access(path_.c_str(), F_OK) == 0;
   HidResult r;
   r.bytes = -1;
-  r.error = from_errno(errno);
-  // After an unplug hidapi returns -1 with errno often left at EIO or 0.
-  if (r.error == HidError::io) r.error = HidError::disconnected;
+  r.error = classify_hid_failure(e, present);
   return r;
 }
 
@@ -106,6 +116,14 @@ HidResult HidapiDevice::get_feature(std::uint8_t* buffer, std::size_t size) {
   if (handle_ == nullptr) return {-1, HidError::disconnected};
   errno = 0;
   const int n = hid_get_feature_report(handle_, buffer, size);
+  if (n < 0) return failure();
+  return {n, HidError::none};
+}
+
+HidResult HidapiDevice::get_input_report(std::uint8_t* buffer, std::size_t size) {
+  if (handle_ == nullptr) return {-1, HidError::disconnected};
+  errno = 0;
+  const int n = hid_get_input_report(handle_, buffer, size);
   if (n < 0) return failure();
   return {n, HidError::none};
 }

@@ -64,7 +64,10 @@ class HidBackend final : public RigBackend {
     std::ostringstream s;
     s << (stopped ? "stopped" : "streamed") << ": " << link_.frames_sent() << " frames sent, "
       << writer_->dropped_stalled() << " dropped by write stalls, " << link_.frames_dropped_disconnected()
-      << " dropped while disconnected, " << link_.reconnects() << " reconnects; failsafe "
+      << " dropped while disconnected, " << link_.reconnects() << " reconnects";
+    if (link_.resumes() > 0) s << " (" << link_.resumes() << " resumed after a glitch)";
+    if (link_.transient_errors() > 0) s << ", " << link_.transient_errors() << " transient write errors";
+    s << "; failsafe "
       << (failsafe_sent_ ? "sent"
           : link_.frames_sent() == 0 ? "not needed (never armed)"
                                      : "not sent (the device's watchdog takes over)");

@@ -83,6 +83,12 @@ SlewLimiter::SlewLimiter(const rig::Servo& servo, unsigned tick_hz) {
 void SlewLimiter::reset(std::uint16_t pulse_qus) {
   position_ = std::clamp<std::int64_t>(std::int64_t{pulse_qus} * 256, low_, high_);
   velocity_ = 0;
+  slow_ticks_left_ = 0;
+}
+
+void SlewLimiter::reset_slow(std::uint16_t pulse_qus, std::uint32_t slow_ticks) {
+  reset(pulse_qus);
+  slow_ticks_left_ = slow_ticks;
 }
 
 std::uint16_t SlewLimiter::position_qus() const { return static_cast<std::uint16_t>((position_ + 128) >> 8); }
@@ -91,15 +97,21 @@ std::uint16_t SlewLimiter::step(std::uint16_t target_qus) {
   const std::int64_t target = std::clamp<std::int64_t>(std::int64_t{target_qus} * 256, low_, high_);
   const std::int64_t d = target - position_;
   const std::int64_t dist = d < 0 ? -d : d;
+  // The slow re-arm ramp: a quarter of both limits (at least 1 Q8 qus).
+  const bool slow = slow_ticks_left_ > 0;
+  const std::int64_t vmax = slow ? std::max<std::int64_t>(1, vmax_ / 4) : vmax_;
+  const std::int64_t amax = slow ? std::max<std::int64_t>(1, amax_ / 4) : amax_;
   // The fastest speed that can still stop at the target, braking at amax
   // per tick: v + (v - a) + ... <= d, i.e. v <= (sqrt(a² + 8ad) - a) / 2.
-  const std::int64_t brake = (isqrt(amax_ * amax_ + 8 * amax_ * dist) - amax_) / 2;
-  const std::int64_t allowed = std::min(vmax_, brake);
+  const std::int64_t brake = (isqrt(amax * amax + 8 * amax * dist) - amax) / 2;
+  const std::int64_t allowed = std::min(vmax, brake);
   const std::int64_t wanted = d < 0 ? -allowed : allowed;
-  const std::int64_t dv = std::clamp(wanted - velocity_, -amax_, amax_);
+  const std::int64_t dv = std::clamp(wanted - velocity_, -amax, amax);
   velocity_ += dv;
   const std::int64_t speed = velocity_ < 0 ? -velocity_ : velocity_;
-  if (dist <= speed && speed <= amax_ && (d == 0 || (d < 0) == (velocity_ < 0))) {
+  if (slow) --slow_ticks_left_;
+  if (dist <= speed && speed <= amax && (d == 0 || (d < 0) == (velocity_ < 0))) {
+    slow_ticks_left_ = 0;  // arrived: the position is known from here on
     position_ = target;  // arrives this tick, slow enough to stop
     velocity_ = 0;
   } else {
@@ -112,18 +124,32 @@ std::uint16_t SlewLimiter::step(std::uint16_t target_qus) {
   return position_qus();
 }
 
-ServoMapper::ServoMapper(const std::vector<rig::Servo>& servos, unsigned tick_hz) : servos_(servos) {
+ServoMapper::ServoMapper(const std::vector<rig::Servo>& servos, unsigned tick_hz) : servos_(servos), tick_hz_(tick_hz) {
   limiters_.reserve(servos.size());
   for (const auto& s : servos) limiters_.emplace_back(s, tick_hz);
 }
 
-void ServoMapper::rearm_from_failsafe() {
+void ServoMapper::rearm(const RearmPlan& plan) {
   for (std::size_t i = 0; i < servos_.size(); ++i) {
-    if (servos_[i].failsafe == rig::Failsafe::neutral)
-      limiters_[i].reset(static_cast<std::uint16_t>(servos_[i].pulse_neutral_us * kQusPerUs));
-    else
-      limiters_[i].reset(limiters_[i].position_qus());
+    const rig::Servo& s = servos_[i];
+    const std::uint16_t neutral = static_cast<std::uint16_t>(s.pulse_neutral_us * kQusPerUs);
+    const std::uint16_t known = s.channel < plan.channel_pulses.size() ? plan.channel_pulses[s.channel] : 0;
+    const bool have = known != hal::hidp::kNoPulse && known != hal::hidp::kNoChange;
+    if (plan.resume && have) limiters_[i].reset(known);
+    else if (s.failsafe == rig::Failsafe::neutral) limiters_[i].reset(neutral);
+    else if (s.failsafe == rig::Failsafe::hold && plan.kept_power && have) limiters_[i].reset(known);
+    else limiters_[i].reset_slow(neutral, 2 * tick_hz_);  // where it is, nobody knows
   }
+}
+
+void ServoMapper::rearm_from_failsafe() {
+  RearmPlan plan;
+  plan.kept_power = true;
+  for (std::size_t i = 0; i < servos_.size(); ++i) {
+    if (plan.channel_pulses.size() <= servos_[i].channel) plan.channel_pulses.resize(servos_[i].channel + 1u, 0);
+    plan.channel_pulses[servos_[i].channel] = limiters_[i].position_qus();
+  }
+  rearm(plan);
 }
 
 void ServoMapper::map(const Frame& frame, std::vector<std::uint16_t>& pulses_qus) {

@@ -14,20 +14,22 @@ std::size_t channel_count(const std::vector<rig::Servo>& servos) {
 }  // namespace
 
 std::vector<std::uint16_t> failsafe_table(const std::vector<rig::Servo>& servos) {
-  std::vector<std::uint16_t> t(channel_count(servos), hal::hidp::kFailsafeLimp);
+  // Channels no servo uses: hold, i.e. left alone (what "no change" is in a frame).
+  std::vector<std::uint16_t> t(channel_count(servos), hal::hidp::kFailsafeHold);
   for (const auto& s : servos) t[s.channel] = failsafe_value(s);
   return t;
 }
 
 ServoOutput::ServoOutput(const rig::BoardConfig& board, HidLink& link, HidWriter& writer)
-    : mapper_(board.servos, board.tick_hz), link_(link), writer_(writer), channels_(channel_count(board.servos), 0) {}
+    : mapper_(board.servos, board.tick_hz), link_(link), writer_(writer),
+      channels_(channel_count(board.servos), hal::hidp::kNoChange) {}  // unused channels: "no change" in every frame
 
 bool ServoOutput::write(const Frame& frame) {
   if (link_.fatal()) return false;
   writer_.poll();
   const std::uint32_t generation = link_.generation();
   if (generation != generation_) {
-    mapper_.rearm_from_failsafe();
+    mapper_.rearm(link_.rearm_plan());
     generation_ = generation;
   }
   mapper_.map(frame, pulses_);

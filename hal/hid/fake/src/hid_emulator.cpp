@@ -79,6 +79,10 @@ HidResult HidEmulator::write(const std::uint8_t* report, std::size_t size) {
     --blocked_;
   }
   if (!open_ || !plugged_) return {-1, HidError::disconnected};
+  if (faults_.transient_write_errors > 0) {
+    --faults_.transient_write_errors;
+    return {-1, HidError::io};  // the report did not reach the device
+  }
   ++reports_;
   const hid_device::Outcome o = core_.on_output_report(report, size, clock_.now_us());
   if (o.verdict == hid_device::Verdict::frame_applied) record_frame_locked(o);
@@ -137,6 +141,14 @@ HidResult HidEmulator::get_feature(std::uint8_t* buffer, std::size_t size) {
   return copy_report(hidp::encode_feature(info), buffer, size);
 }
 
+HidResult HidEmulator::get_input_report(std::uint8_t* buffer, std::size_t size) {
+  std::lock_guard lock(mutex_);
+  if (!open_ || !plugged_) return {-1, HidError::disconnected};
+  if (size < 1 || buffer[0] != hidp::kInputReportId) return {-1, HidError::io};
+  core_.poll(clock_.now_us());
+  return copy_report(core_.status_report(), buffer, size);
+}
+
 void HidEmulator::set_faults(const HidEmulatorFaults& f) {
   std::lock_guard lock(mutex_);
   faults_ = f;
@@ -154,6 +166,14 @@ void HidEmulator::unplug() {
   plugged_ = false;
   open_ = false;
   enumerations_while_unplugged_ = 0;
+}
+
+void HidEmulator::power_loss() {
+  std::lock_guard lock(mutex_);
+  plugged_ = false;
+  open_ = false;
+  enumerations_while_unplugged_ = 0;
+  core_.power_up(clock_.now_us());
 }
 
 void HidEmulator::replug() {

@@ -50,6 +50,9 @@ class HidDevice {
   virtual HidResult read(std::uint8_t* buffer, std::size_t size, int timeout_ms) = 0;
   // buffer[0] = the feature report ID to get; the report comes back there.
   virtual HidResult get_feature(std::uint8_t* buffer, std::size_t size) = 0;
+  // buffer[0] = the input report ID to get: GET_REPORT(Input) on the
+  // control pipe, the device's state now (not a queued interrupt report).
+  virtual HidResult get_input_report(std::uint8_t* buffer, std::size_t size) = 0;
 
  protected:
   // Owned by value by whoever runs the output: never deleted through here.

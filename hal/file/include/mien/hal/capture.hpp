@@ -32,6 +32,8 @@ class HidCaptureDevice final : public HidDevice {
   HidResult write(const std::uint8_t* report, std::size_t size) override;
   HidResult read(std::uint8_t* buffer, std::size_t size, int timeout_ms) override;
   HidResult get_feature(std::uint8_t* buffer, std::size_t size) override;
+  // A file has no state to report: the host takes the fresh-device path.
+  HidResult get_input_report(std::uint8_t* /*buffer*/, std::size_t /*size*/) override { return {-1, HidError::io}; }
   bool failed() const { return failed_; }
 
   static constexpr const char* kPath = "capture";

@@ -20,11 +20,20 @@ class HidapiDevice final : public HidDevice {
   HidResult write(const std::uint8_t* report, std::size_t size) override;
   HidResult read(std::uint8_t* buffer, std::size_t size, int timeout_ms) override;
   HidResult get_feature(std::uint8_t* buffer, std::size_t size) override;
+  HidResult get_input_report(std::uint8_t* buffer, std::size_t size) override;
 
  private:
   HidResult failure() const;
   hid_device_* handle_ = nullptr;
+  std::string path_;  // of the open device: is its node still there after a failure?
   bool initialised_ = false;
 };
+
+// What a failed hidapi call means, from the errno hidraw left and whether
+// the device's node still exists: ENODEV, EPIPE, ESHUTDOWN or a vanished
+// node are a disconnect (the device is gone: close and re-enumerate); EIO,
+// EAGAIN, ETIMEDOUT, EINTR and the like with the node still present are a
+// transient I/O error (drop the report, keep the device open).
+HidError classify_hid_failure(int error_number, bool node_present);
 
 }  // namespace mien::hal

@@ -26,6 +26,7 @@ struct HidEmulatorFaults {
   int unplug_after_frames = -1;         // >= 0: after this many applied frames the device goes away (ENODEV)
   int replug_after_enumerations = 0;    // once unplugged: comes back after this many enumerate() calls (0 = never)
   bool block_writes = false;            // write() blocks until release_writes()
+  int transient_write_errors = 0;       // the next N writes fail with a transient I/O error (EIO, node still there)
   std::uint8_t feature_major = hidp::kProtocolMajor;  // what the feature report claims
 };
 
@@ -51,12 +52,17 @@ class HidEmulator final : public HidDevice {
   HidResult write(const std::uint8_t* report, std::size_t size) override;
   HidResult read(std::uint8_t* buffer, std::size_t size, int timeout_ms) override;
   HidResult get_feature(std::uint8_t* buffer, std::size_t size) override;
+  HidResult get_input_report(std::uint8_t* buffer, std::size_t size) override;
 
   // Scripting (any thread).
   void set_faults(const HidEmulatorFaults& f);
   void release_writes();     // unblocks a blocked write and stops blocking
   void unplug();             // as if the cable were pulled now
   void replug();             // back; its watchdog has put the servos at their failsafe positions
+  // The controller loses power (and USB with it): unplugged, and it comes
+  // back (replug, or replug_after_enumerations) freshly powered up: outputs
+  // off, failsafe table limp, counters zero, disarmed.
+  void power_loss();
   int blocked_writers() const;
   // Runs the watchdog against the clock now (the device's own timer).
   void poll_watchdog();
