@@ -64,7 +64,7 @@ else()
   target_include_directories(mien_hal_i2c_fake PUBLIC i2c/fake/include i2c/include)
   target_link_libraries(mien_hal_i2c_fake PUBLIC mien_hal PRIVATE mien_warnings)
   # SPI (Linux spidev, SPI_IOC_MESSAGE) and the recording fake.
-  add_library(mien_hal_spi STATIC spi/src/spidev_bus.cpp)
+  add_library(mien_hal_spi STATIC spi/src/spidev_bus.cpp spi/src/bitbang_spi_bus.cpp)
   target_include_directories(mien_hal_spi PUBLIC spi/include)
   target_link_libraries(mien_hal_spi PUBLIC mien_hal PRIVATE mien_warnings)
   add_library(mien_hal_spi_fake STATIC spi/fake/src/fake_spi_bus.cpp)

@@ -35,13 +35,19 @@ using firmware::kExitOk;
 using Painter = std::function<sim::Image(const Frame&)>;
 
 // The LED face: the rig's LedOutput drives fake GPIO lines whose edges feed
-// the MAX7219 chain model; the picture is what the model's modules show.
+// the MAX7219 chain model (an SPI board's as the pin changes its controller
+// makes); the picture is what the model's modules show.
+std::array<std::string, 3> led_pins(const rig::BoardConfig& b) {
+  if (b.led.bus == rig::LedBus::spi) return rig::spi_pin_names(b.led.spi_device);
+  return {b.led.din, b.led.clk, b.led.load};
+}
+
 class LedPainter {
  public:
   LedPainter(const rig::BoardConfig& board, int width, int height)
-      : board_(board), lines_({board.led.din, board.led.clk, board.led.load}),
-        chain_(board.led.chain.size(), rig::Max7219Driver::kDin, rig::Max7219Driver::kClk, rig::Max7219Driver::kLoad),
-        output_(board, lines_), width_(width), height_(height) {
+      : board_(board), lines_({led_pins(board)[0], led_pins(board)[1], led_pins(board)[2]}),
+        chain_(board.led.chain.size(), hal::BitbangSpiBus::kMosi, hal::BitbangSpiBus::kSclk, hal::BitbangSpiBus::kCs),
+        output_(board, lines_, led_pins(board)), width_(width), height_(height) {
     lines_.on_change([this](std::size_t line, bool high) { chain_.on_change(line, high); });
   }
   bool start(std::ostream& err) { return output_.start(err); }

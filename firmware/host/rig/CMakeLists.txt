@@ -9,5 +9,6 @@ add_library(mien_rig STATIC
   src/rig.cpp src/hid_backend.cpp src/led_backend.cpp src/csv_backend.cpp)
 target_include_directories(mien_rig PUBLIC include)
 target_link_libraries(mien_rig PUBLIC mien_engine mien_base mien_hal mien_hal_hid_protocol mien_firmware mien_hal_host
-                               PRIVATE mien_warnings mien_hal_file mien_hal_hid mien_hal_gpiod PkgConfig::TOMLPP)
+                               PRIVATE mien_warnings mien_hal_file mien_hal_hid mien_hal_gpiod PkgConfig::TOMLPP
+                       PUBLIC mien_hal_spi)  # LedOutput over spidev or bit-banged GPIO
 target_compile_definitions(mien_rig PRIVATE MIEN_BOARDS_DIR="${CMAKE_SOURCE_DIR}/boards")

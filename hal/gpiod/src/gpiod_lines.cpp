@@ -39,9 +39,11 @@ GpioError GpiodLines::request_outputs(const char* chip, const char* const* names
   }
   for (std::size_t i = 0; i < count; ++i) {
     gpiod_line* line = nullptr;
-    for (gpiod_chip* c : chips_) {
-      line = gpiod_chip_find_line(c, names[i]);
-      if (line != nullptr) break;
+    const char* alias = gpio_line_alias(names[i]);
+    for (const char* name : {names[i], alias}) {
+      for (gpiod_chip* c : chips_) {
+        if (name != nullptr && line == nullptr) line = gpiod_chip_find_line(c, name);
+      }
     }
     if (line == nullptr) {
       failed_index = i;

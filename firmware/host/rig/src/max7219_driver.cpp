@@ -2,27 +2,18 @@
 
 namespace mien::rig {
 
-bool Max7219Driver::set(std::size_t line, bool high) {
-  if (known_ && level_[line] == high) return true;
-  ++writes_;
-  level_[line] = high;
-  return lines_.set(line, high);
-}
-
-bool Max7219Driver::shift_word(std::uint8_t reg, std::uint8_t data) {
-  const auto word = static_cast<std::uint16_t>((reg << 8) | data);
-  for (int bit = 15; bit >= 0; --bit) {
-    if (!set(kDin, ((word >> bit) & 1u) != 0)) return false;
-    if (!set(kClk, true) || !set(kClk, false)) return false;
-  }
-  return true;
-}
-
 bool Max7219Driver::write_all(const std::vector<std::uint16_t>& words) {
-  if (!set(kLoad, false)) return false;
-  for (std::size_t m = modules_; m-- > 0;)
-    if (!shift_word(static_cast<std::uint8_t>(words[m] >> 8), static_cast<std::uint8_t>(words[m] & 0xFFu))) return false;
-  return set(kLoad, true);
+  std::vector<std::uint8_t> bytes;
+  bytes.reserve(2 * modules_);
+  for (std::size_t m = modules_; m-- > 0;) {
+    bytes.push_back(static_cast<std::uint8_t>(words[m] >> 8));
+    bytes.push_back(static_cast<std::uint8_t>(words[m] & 0xFFu));
+  }
+  hal::SpiSegment segment;
+  segment.tx = bytes.data();
+  segment.size = static_cast<std::uint32_t>(bytes.size());
+  ++transfers_;
+  return bus_.transfer(&segment, 1) == hal::SpiError::none;
 }
 
 bool Max7219Driver::write_register(std::uint8_t reg, std::uint8_t data) {
@@ -30,11 +21,7 @@ bool Max7219Driver::write_register(std::uint8_t reg, std::uint8_t data) {
 }
 
 bool Max7219Driver::init(std::uint8_t intensity) {
-  // The lines start low (request_outputs); force every level once.
-  known_ = false;
-  bool ok = set(kDin, false) && set(kClk, false) && set(kLoad, true);
-  known_ = true;
-  ok = ok && write_register(0x0F, 0x00)    // display test off
+  bool ok = write_register(0x0F, 0x00)    // display test off
        && write_register(0x09, 0x00)       // no BCD decode: raw rows
        && write_register(0x0B, 0x07)       // scan all eight rows
        && write_register(0x0A, static_cast<std::uint8_t>(intensity & 0x0Fu));

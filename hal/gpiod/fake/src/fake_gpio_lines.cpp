@@ -8,7 +8,11 @@ GpioError FakeGpioLines::request_outputs(const char* /*chip*/, const char* const
                                          const char* /*consumer*/, std::size_t& failed_index) {
   requested_.clear();
   for (std::size_t i = 0; i < count; ++i) {
-    if (std::find(existing_.begin(), existing_.end(), names[i]) == existing_.end()) {
+    const char* alias = gpio_line_alias(names[i]);
+    const auto exists = [&](const char* n) {
+      return n != nullptr && std::find(existing_.begin(), existing_.end(), n) != existing_.end();
+    };
+    if (!exists(names[i]) && !exists(alias)) {
       failed_index = i;
       requested_.clear();
       return GpioError::line_not_found;

@@ -52,4 +52,15 @@ std::array<std::uint8_t, 8> Max7219Chain::visible(std::size_t i) const {
   return out;
 }
 
+void Max7219Chain::on_spi_transfer(const std::vector<std::uint8_t>& bytes) {
+  on_change(load_, false);
+  for (const std::uint8_t byte : bytes)
+    for (int bit = 7; bit >= 0; --bit) {
+      on_change(din_, ((byte >> bit) & 1u) != 0);
+      on_change(clk_, true);
+      on_change(clk_, false);
+    }
+  on_change(load_, true);
+}
+
 }  // namespace mien::hal

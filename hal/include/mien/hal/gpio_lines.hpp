@@ -5,6 +5,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 namespace mien::hal {
 
@@ -29,10 +30,29 @@ inline const char* gpio_error_name(GpioError e) {
   return "?";
 }
 
+// The other name a Raspberry Pi kernel may give a header line: Pi 3/4
+// device trees name the SPI0, I²C1 and UART pins by function ("SPI_MOSI" on
+// BCM GPIO 10), newer kernels and the Pi 5 by number ("GPIO10"). A board
+// file may use either; the backends try the alias when the name is absent.
+// nullptr: no alias.
+inline const char* gpio_line_alias(const char* name) {
+  static const char* const kPairs[][2] = {
+      {"GPIO2", "SDA1"},       {"GPIO3", "SCL1"},      {"GPIO7", "SPI_CE1_N"}, {"GPIO8", "SPI_CE0_N"},
+      {"GPIO9", "SPI_MISO"},   {"GPIO10", "SPI_MOSI"}, {"GPIO11", "SPI_SCLK"}, {"GPIO14", "TXD1"},
+      {"GPIO15", "RXD1"},
+  };
+  for (const auto& pair : kPairs) {
+    if (std::strcmp(name, pair[0]) == 0) return pair[1];
+    if (std::strcmp(name, pair[1]) == 0) return pair[0];
+  }
+  return nullptr;
+}
+
 class GpioLines {
  public:
   // Requests lines names[0..count) as outputs, initially low. chip: a chip
-  // name ("gpiochip0") or nullptr/"" to search every chip. On failure
+  // name ("gpiochip0") or nullptr/"" to search every chip; a name that is
+  // not there is looked for under its gpio_line_alias. On failure
   // failed_index names the line that could not be had.
   virtual GpioError request_outputs(const char* chip, const char* const* names, std::size_t count,
                                     const char* consumer, std::size_t& failed_index) = 0;

@@ -5,7 +5,7 @@ find_package(Threads REQUIRED)
 mien_add_test(mien_board_tests PREFIX "board." SOURCES board_file_test.cpp LIBS mien_rig
               DEFINITIONS MIEN_BOARDS_DIR="${CMAKE_SOURCE_DIR}/boards")
 mien_add_test(mien_rig_tests PREFIX "rig." SOURCES servo_map_test.cpp led_face_test.cpp rig_test.cpp
-  LIBS mien_rig mien_firmware mien_hal_hid_fake mien_hal_gpiod_fake mien_hal_host Threads::Threads
+  LIBS mien_rig mien_firmware mien_hal_hid_fake mien_hal_gpiod_fake mien_hal_spi_fake mien_hal_host Threads::Threads
   INCLUDES ${CMAKE_SOURCE_DIR}/tests/support ${CMAKE_SOURCE_DIR}/tests/hal ${CMAKE_SOURCE_DIR}/tests/engine
   DEFINITIONS MIEN_BOARDS_DIR="${CMAKE_SOURCE_DIR}/boards"
   PROPERTIES TIMEOUT 120)

@@ -59,16 +59,18 @@ TEST(BoardFile, ServoHeadHasTheSixteenServos) {
   EXPECT_EQ(b.servos[4].sources[3].weight, -kOne);
 }
 
-TEST(BoardFile, LedFaceHasSixModulesAndThreeLines) {
+TEST(BoardFile, LedFaceHasSixModulesOnSpidev) {
   const BoardResult r = read_board(shipped("rpi-led-face"));
   ASSERT_TRUE(r.ok());
   const BoardConfig& b = *r;
   EXPECT_EQ(b.transport, Transport::led_gpio);
   EXPECT_EQ(b.led.chain.size(), 6u);
-  EXPECT_EQ(b.led.din, "GPIO10");
-  EXPECT_EQ(b.led.clk, "GPIO11");
-  EXPECT_EQ(b.led.load, "GPIO8");
-  EXPECT_TRUE(b.led.chip.empty());
+  EXPECT_EQ(b.led.bus, rig::LedBus::spi);
+  EXPECT_EQ(b.led.spi_device, "/dev/spidev0.0");
+  EXPECT_EQ(b.led.spi_speed_hz, 1000000u);
+  EXPECT_TRUE(b.led.din.empty());
+  ASSERT_EQ(b.led.orientation.size(), 6u);
+  EXPECT_EQ(b.led.orientation[0].rotate_deg, 0);
 }
 
 const char* kServoHead = R"(name = "t"
@@ -166,6 +168,45 @@ TEST(BoardFile, ChainProblems) {
   expect_one(replace(kLed, "\"mouth_3\"", "\"mouth_4\""), 8, 68, "is not one of");
   expect_one(replace(kLed, ", \"mouth_3\"", ""), 8, 9, "chain must list all six modules");
   expect_one(replace(kLed, "\"mouth_3\"", "\"mouth_2\""), 8, 68, "module 'mouth_2' appears twice");
+}
+
+TEST(BoardFile, LedBusSpiByDefaultGpioWhenLinesAreNamed) {
+  const BoardConfig gpio = valid("b.toml", parse_board("b.toml", kLed));
+  EXPECT_EQ(gpio.led.bus, rig::LedBus::gpio);
+  const std::string spi = replace(kLed, "din = \"GPIO10\"\nclk = \"GPIO11\"\nload = \"GPIO8\"\n", "");
+  const BoardConfig b = valid("b.toml", parse_board("b.toml", spi));
+  EXPECT_EQ(b.led.bus, rig::LedBus::spi);
+  EXPECT_EQ(b.led.spi_device, "/dev/spidev0.0");
+  const BoardConfig b1 =
+      valid("b.toml", parse_board("b.toml", replace(spi, "[led]\n", "[led]\ndevice = \"/dev/spidev0.1\"\nspeed_hz = 5000000\n")));
+  EXPECT_EQ(b1.led.spi_device, "/dev/spidev0.1");
+  EXPECT_EQ(b1.led.spi_speed_hz, 5000000u);
+  expect_one(replace(kLed, "[led]\n", "[led]\nbus = \"spi\"\n"), 7, 7, "GPIO lines belong to bus = \"gpio\"");  // clk: keys in order
+  expect_one(replace(kLed, "[led]\n", "[led]\ndevice = \"/dev/spidev0.0\"\n"), 5, 10, "device and speed_hz belong to bus = \"spi\"");
+  EXPECT_EQ(errors_of(parse_board("b.toml", replace(spi, "[led]\n", "[led]\nbus = \"gpio\"\n"))).size(), 3u);  // din, clk, load
+  expect_one(replace(spi, "[led]\n", "[led]\nbus = \"i2c\"\n"), 5, 7, "bus = \"i2c\" is not one of spi|gpio");
+  expect_one(replace(spi, "[led]\n", "[led]\nspeed_hz = 20000000\n"), 5, 12, "is out of range [10000, 10000000]");
+}
+
+TEST(BoardFile, LedOrientationPerModuleAndForAll) {
+  const std::string all = replace(kLed, "[led]\n", "[led]\norientation = 90\nmirror = true\n");
+  const BoardConfig b = valid("b.toml", parse_board("b.toml", all));
+  ASSERT_EQ(b.led.orientation.size(), 6u);
+  for (const auto& o : b.led.orientation) {
+    EXPECT_EQ(o.rotate_deg, 90);
+    EXPECT_TRUE(o.mirror);
+  }
+  const std::string one = replace(kLed, "\"mouth_0\"", "{ module = \"mouth_0\", orientation = 270 }");
+  const BoardConfig b2 = valid("b.toml", parse_board("b.toml", one));
+  EXPECT_EQ(b2.led.chain[2], rig::LedModule::mouth_0);
+  EXPECT_EQ(b2.led.orientation[2].rotate_deg, 270);
+  EXPECT_FALSE(b2.led.orientation[2].mirror);
+  EXPECT_EQ(b2.led.orientation[3].rotate_deg, 0);
+  expect_one(replace(kLed, "[led]\n", "[led]\norientation = 45\n"), 5, 15, "orientation = 45 is not one of 0|90|180|270");
+  expect_one(replace(kLed, "[led]\n", "[led]\norientation = \"90\"\n"), 5, 15, "orientation = a string is not one of");
+  expect_one(replace(kLed, "\"mouth_0\"", "{ module = \"mouth_0\", orientation = -90 }"), 8, 71, "is not one of 0|90|180|270");
+  expect_one(replace(kLed, "\"mouth_0\"", "{ module = \"mouth_0\", turn = 90 }"), 8, 57, "unknown key 'turn' in a chain module");
+  expect_one(replace(kLed, "\"mouth_0\"", "{ orientation = 90 }"), 8, 35, "a chain module needs module = ...");
 }
 
 TEST(BoardFile, SectionsMustMatchTheTransport) {

@@ -8,6 +8,7 @@
 
 #include "mien/rig/board.hpp"
 #include "mien/hal/fake_gpio_lines.hpp"
+#include "mien/hal/fake_spi_bus.hpp"
 #include "mien/hal/max7219_model.hpp"
 #include "mien/rig/led_output.hpp"
 
@@ -270,6 +271,133 @@ TEST(LedFace, GpioWritesPerFrame) {
   EXPECT_LE(full, 8u * (6u * 16u * 3u + 2u));
   EXPECT_GE(full, 4u * (6u * 16u * 2u + 2u));  // at least half the rows changed from blank
   std::printf("[ metric ] led_gpio_writes_full_frame=%zu bits_clocked=%zu\n", full, rig.chain.bits_clocked());
+}
+
+// The same board on spidev: the fake spidev's transfers go into a second
+// chain model, one transfer per register write (CS low ... CS high).
+struct SpiRig {
+  explicit SpiRig(rig::BoardConfig b) : board(std::move(b)), chain(6, 0, 1, 2), out(board, bus) {
+    board.led.bus = rig::LedBus::spi;
+    bus.on_transfer([this](const std::vector<std::uint8_t>& bytes) { chain.on_spi_transfer(bytes); });
+  }
+  rig::BoardConfig board;
+  hal::FakeSpiBus bus;
+  hal::Max7219Chain chain;
+  rig::LedOutput out;
+};
+
+std::vector<Frame> a_few_faces() {
+  return {with({}),
+          with({{Param::masseter, 1.0}, {Param::eye_yaw, 1.0}}),
+          with({{Param::zygomatic_major_l, 1.0}, {Param::zygomatic_major_r, 0.5}, {Param::frontalis_medialis_l, 1.0}}),
+          with({{Param::orbicularis_oculi_palpebralis_l, 1.0}, {Param::orbicularis_oris_funneler, 1.0}}),
+          with({{Param::masseter, 0.4}, {Param::eye_pitch, -1.0}, {Param::corrugator_supercilii_l, 1.0}})};
+}
+
+TEST(LedFaceSpi, TheSamePixelsAsTheGpioPathForTheSameFrames) {
+  Rig gpio;
+  SpiRig spi(led_board());
+  std::ostringstream err;
+  ASSERT_TRUE(gpio.out.start(err));
+  ASSERT_TRUE(spi.out.start(err)) << err.str();
+  EXPECT_EQ(spi.bus.config().speed_hz, 1000000u);
+  EXPECT_EQ(spi.bus.config().mode, 0);
+  for (const Frame& f : a_few_faces()) {
+    const std::size_t before = spi.bus.transfers().size();
+    ASSERT_TRUE(gpio.out.write(f));
+    ASSERT_TRUE(spi.out.write(f));
+    EXPECT_LE(spi.bus.transfers().size() - before, 8u);  // at most one transfer per row
+    for (std::size_t m = 0; m < 6; ++m) EXPECT_EQ(spi.chain.visible(m), gpio.chain.visible(m)) << "module " << m;
+    for (const auto& t : spi.bus.transfers()) EXPECT_EQ(t.size(), 12u);  // a 16-bit word per module
+  }
+  std::size_t lit = 0;
+  for (std::size_t m = 0; m < 6; ++m)
+    for (auto row : spi.chain.visible(m)) lit += std::bitset<8>(row).count();
+  EXPECT_GT(lit, 20u);  // not two blank pictures agreeing
+  spi.out.stop();
+  EXPECT_FALSE(spi.bus.is_open());
+  for (std::size_t m = 0; m < 6; ++m) EXPECT_TRUE(spi.chain.module(m).shutdown);
+}
+
+TEST(LedFaceSpi, AMissingSpidevSaysHowToEnableIt) {
+  SpiRig spi(led_board());
+  hal::FakeSpiFaults f;
+  f.absent = true;
+  spi.bus.set_faults(f);
+  std::ostringstream err;
+  EXPECT_FALSE(spi.out.start(err));
+  EXPECT_EQ(err.str(),
+            "mien: cannot open /dev/spidev0.0 (device in test-board.toml): no such SPI device; enable SPI "
+            "(dtparam=spi=on in /boot/firmware/config.txt, then reboot), or wire the chain to three GPIO lines with "
+            "bus = \"gpio\"\n");
+  f.absent = false;
+  f.permission_denied = true;
+  spi.bus.set_faults(f);
+  std::ostringstream err2;
+  EXPECT_FALSE(spi.out.start(err2));
+  EXPECT_NE(err2.str().find("permission denied; add yourself to the spi group"), std::string::npos) << err2.str();
+}
+
+// A picture with one lit pixel in the top-left corner and a bar down the
+// left column's top half: where each lands tells the turn.
+constexpr std::array<std::uint8_t, 8> kCorner = {0x80 | 0x40, 0x80, 0x80, 0x80, 0, 0, 0, 0};
+
+TEST(LedOrientation, TurnsClockwiseThenMirrors) {
+  using rig::orient;
+  EXPECT_EQ(orient(kCorner, {0, false}), kCorner);
+  // 90 clockwise: the left column becomes the top row, read from the right.
+  const std::array<std::uint8_t, 8> r90 = {0x0F, 0x01, 0, 0, 0, 0, 0, 0};
+  EXPECT_EQ(orient(kCorner, {90, false}), r90);
+  const std::array<std::uint8_t, 8> r180 = {0, 0, 0, 0, 0x01, 0x01, 0x01, 0x03};
+  EXPECT_EQ(orient(kCorner, {180, false}), r180);
+  const std::array<std::uint8_t, 8> r270 = {0, 0, 0, 0, 0, 0, 0x80, 0xF0};
+  EXPECT_EQ(orient(kCorner, {270, false}), r270);
+  const std::array<std::uint8_t, 8> mirrored = {0x01 | 0x02, 0x01, 0x01, 0x01, 0, 0, 0, 0};
+  EXPECT_EQ(orient(kCorner, {0, true}), mirrored);
+  const std::array<std::uint8_t, 8> r90m = {0xF0, 0x80, 0, 0, 0, 0, 0, 0};
+  EXPECT_EQ(orient(kCorner, {90, true}), r90m);
+  // Four quarter turns are none; 90 then 270 is none.
+  EXPECT_EQ(orient(orient(orient(orient(kCorner, {90, false}), {90, false}), {90, false}), {90, false}), kCorner);
+  EXPECT_EQ(orient(orient(kCorner, {90, false}), {270, false}), kCorner);
+}
+
+TEST(LedOrientation, EachModuleOfTheChainIsTurnedByItsOwn) {
+  rig::BoardConfig b = led_board();
+  b.led.orientation = {{0, false}, {180, false}, {90, false}, {90, false}, {90, true}, {270, false}};
+  SpiRig turned(b);
+  SpiRig upright(led_board());
+  std::ostringstream err;
+  ASSERT_TRUE(turned.out.start(err));
+  ASSERT_TRUE(upright.out.start(err));
+  const Frame f = with({{Param::masseter, 1.0}, {Param::eye_yaw, 1.0}, {Param::zygomatic_major_l, 1.0}});
+  ASSERT_TRUE(turned.out.write(f));
+  ASSERT_TRUE(upright.out.write(f));
+  bool some_differ = false;
+  for (std::size_t m = 0; m < 6; ++m) {
+    EXPECT_EQ(turned.chain.visible(m), rig::orient(upright.chain.visible(m), b.led.orientation[m])) << "module " << m;
+    some_differ = some_differ || turned.chain.visible(m) != upright.chain.visible(m);
+  }
+  EXPECT_TRUE(some_differ);
+}
+
+TEST(LedFace, PiLineNamesAreFoundEitherWay) {
+  // A Pi 3/4 kernel names BCM GPIO 10, 11, 8 by function; the board says GPIO10 ...
+  Rig rig;
+  hal::FakeGpioLines pi4({"SPI_MOSI", "SPI_SCLK", "SPI_CE0_N"});
+  rig::LedOutput out(rig.board, pi4);
+  std::ostringstream err;
+  EXPECT_TRUE(out.start(err)) << err.str();
+  EXPECT_GT(pi4.writes(), 0u);
+  // ... and the other way round: a board written for a Pi 4 on a Pi 5.
+  rig::BoardConfig b = led_board();
+  b.led.din = "SPI_MOSI";
+  b.led.clk = "SPI_SCLK";
+  b.led.load = "SPI_CE0_N";
+  hal::FakeGpioLines pi5({"GPIO10", "GPIO11", "GPIO8"});
+  rig::LedOutput out5(b, pi5);
+  EXPECT_TRUE(out5.start(err)) << err.str();
+  EXPECT_EQ(hal::gpio_line_alias("GPIO7"), std::string("SPI_CE1_N"));
+  EXPECT_EQ(hal::gpio_line_alias("GPIO17"), nullptr);
 }
 
 }  // namespace

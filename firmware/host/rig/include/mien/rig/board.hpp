@@ -58,11 +58,27 @@ struct HidConfig {
 // What one MAX7219 module of the chain shows.
 enum class LedModule : std::uint8_t { left_eye, right_eye, mouth_0, mouth_1, mouth_2, mouth_3 };
 
+// How a module's picture is turned before it is sent: clockwise by
+// rotate_deg (0, 90, 180, 270), then flipped left-right when mirror. FC-16
+// modules are wired turned 90° against the generic ones.
+struct LedOrientation {
+  std::uint16_t rotate_deg = 0;
+  bool mirror = false;
+};
+
+// How the chain is wired: the SPI controller's pins through spidev (the
+// default), or any three GPIO lines bit-banged through libgpiod.
+enum class LedBus : std::uint8_t { spi, gpio };
+
 struct LedConfig {
-  std::string chip;  // "" = search every chip for the line names
-  std::string din, clk, load;  // GPIO line names (gpiod_chip_find_line)
+  LedBus bus = LedBus::gpio;  // the board file's default is spi (board_toml.cpp), gpio when din/clk/load are named
+  std::string spi_device = "/dev/spidev0.0";  // bus spi
+  std::uint32_t spi_speed_hz = 1000000;       // bus spi; the MAX7219 takes up to 10 MHz
+  std::string chip;  // bus gpio: "" = search every chip for the line names
+  std::string din, clk, load;  // bus gpio: GPIO line names (gpiod_chip_find_line, or their Pi alias)
   std::uint8_t intensity = 4;  // MAX7219 register 0x0A, 0..15
   std::vector<LedModule> chain;  // from the module wired to DIN onwards; exactly the six
+  std::vector<LedOrientation> orientation;  // per chain module (missing: upright)
 };
 
 struct SimConfig {

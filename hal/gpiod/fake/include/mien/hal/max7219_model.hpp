@@ -28,6 +28,9 @@ class Max7219Chain {
  public:
   Max7219Chain(std::size_t modules, std::size_t din_line, std::size_t clk_line, std::size_t load_line);
   void on_change(std::size_t line, bool high);
+  // One SPI transfer as the chain sees it (mode 0, MSB first): LOAD/CS low,
+  // every bit on DIN clocked in on CLK's rising edge, LOAD/CS high.
+  void on_spi_transfer(const std::vector<std::uint8_t>& bytes);
   const Max7219State& module(std::size_t i) const { return modules_[i]; }
   std::size_t size() const { return modules_.size(); }
   std::size_t bits_clocked() const { return bits_; }
