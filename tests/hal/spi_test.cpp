@@ -3,6 +3,8 @@
 // spidev backend's verdicts on nodes that are not spidev.
 #include <gtest/gtest.h>
 
+#include "mien/hal/bitbang_spi_bus.hpp"
+#include "mien/hal/fake_gpio_lines.hpp"
 #include "mien/hal/fake_spi_bus.hpp"
 #include "mien/hal/max7219_model.hpp"
 #include "mien/hal/spidev_bus.hpp"
@@ -48,6 +50,37 @@ TEST(FakeSpiBus, RefusesSettingsTheControllerCannotDo) {
   c.speed_hz = 20000000;
   EXPECT_EQ(bus.open("/dev/spidev0.0", c), hal::SpiError::unsupported);
   EXPECT_EQ(bus.open("/dev/spidev9.9", hal::SpiConfig{}), hal::SpiError::absent);
+}
+
+TEST(BitbangSpiBus, ModeZeroOverThreeLinesLatchesWhatSpidevWould) {
+  hal::FakeGpioLines lines({"GPIO10", "GPIO11", "GPIO8"});
+  const char* names[3] = {"GPIO10", "GPIO11", "GPIO8"};
+  std::size_t failed = 0;
+  ASSERT_EQ(lines.request_outputs(nullptr, names, 3, "test", failed), hal::GpioError::none);
+  hal::Max7219Chain by_pins(2, 0, 1, 2), by_spidev(2, 0, 1, 2);
+  lines.on_change([&](std::size_t line, bool high) { by_pins.on_change(line, high); });
+  hal::BitbangSpiBus bus(lines);
+  hal::SpiConfig mode3;
+  mode3.mode = 3;
+  EXPECT_EQ(bus.open("", mode3), hal::SpiError::unsupported);  // the MAX7219 wants mode 0
+  ASSERT_EQ(bus.open("", hal::SpiConfig{}), hal::SpiError::none);
+  EXPECT_TRUE(lines.level(hal::BitbangSpiBus::kCs));  // idle: CS high
+  const std::uint8_t words[4] = {0x0A, 0x07, 0x03, 0x5A};
+  hal::SpiSegment s;
+  s.tx = words;
+  s.size = 4;
+  ASSERT_EQ(bus.transfer(&s, 1), hal::SpiError::none);
+  by_spidev.on_spi_transfer({0x0A, 0x07, 0x03, 0x5A});
+  for (std::size_t m = 0; m < 2; ++m) {
+    EXPECT_EQ(by_pins.module(m).rows, by_spidev.module(m).rows);
+    EXPECT_EQ(by_pins.module(m).intensity, by_spidev.module(m).intensity);
+  }
+  EXPECT_EQ(by_pins.module(1).intensity, 7);
+  EXPECT_EQ(by_pins.module(0).rows[2], 0x5A);
+  EXPECT_EQ(by_pins.loads(), 2u);  // open's CS high (a rising edge from the lines' low: a no-op word), the transfer
+  // 32 bits: two SCLK writes each, MOSI only when it changes, CS twice.
+  EXPECT_LE(bus.writes(), 3u + 32u * 3u + 2u);
+  EXPECT_GE(bus.writes(), 3u + 32u * 2u + 2u);
 }
 
 TEST(SpidevBus, AMissingNodeIsAbsentAndANonSpidevIsUnsupported) {

@@ -314,6 +314,15 @@ TEST(LedFaceSpi, TheSamePixelsAsTheGpioPathForTheSameFrames) {
   for (std::size_t m = 0; m < 6; ++m)
     for (auto row : spi.chain.visible(m)) lit += std::bitset<8>(row).count();
   EXPECT_GT(lit, 20u);  // not two blank pictures agreeing
+  // docs/performance.md, "Hardware outputs": a full redraw from blank on spidev.
+  SpiRig fresh(led_board());
+  ASSERT_TRUE(fresh.out.start(err));
+  const std::size_t at_start = fresh.bus.transfers().size();
+  ASSERT_TRUE(fresh.out.write(with({{Param::masseter, 1.0}, {Param::eye_yaw, 1.0}})));
+  const std::size_t full = fresh.bus.transfers().size() - at_start;
+  ASSERT_TRUE(fresh.out.write(with({{Param::masseter, 1.0}, {Param::eye_yaw, 1.0}})));
+  EXPECT_EQ(fresh.bus.transfers().size() - at_start, full) << "an unchanged frame sends nothing";
+  std::printf("[ metric ] led_spi_transfers_full_frame=%zu bytes=%zu init_transfers=%zu\n", full, 12 * full, at_start);
   spi.out.stop();
   EXPECT_FALSE(spi.bus.is_open());
   for (std::size_t m = 0; m < 6; ++m) EXPECT_TRUE(spi.chain.module(m).shutdown);

@@ -3,6 +3,7 @@
 // through the stream's loop (run_paced, the rate converter to the board).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <memory>
 
@@ -102,6 +103,56 @@ TEST(ServoMap, SlewAndAccelerationLimitsOnEveryTick) {
   lim.step(1300 * 4);
   EXPECT_GT(lim.velocity_q8(), 0);  // still moving up, slower
   EXPECT_GE(lim.velocity_q8(), v_before - lim.max_accel_q8());
+}
+
+TEST(ServoMap, ASlowStartIsAQuarterOfTheLimitsUntilTheTargetIsReached) {
+  rig::SlewLimiter normal(jaw(), 50), slow(jaw(), 50);  // 2000 µs/s, 50000 µs/s² at 50 Hz
+  normal.reset(1300 * 4);
+  slow.reset_slow(1300 * 4, 100);
+  EXPECT_TRUE(slow.slow());
+  std::int64_t top = 0;
+  for (int t = 0; t < 30; ++t) {
+    normal.step(1700 * 4);
+    slow.step(1700 * 4);
+    top = std::max<std::int64_t>(top, slow.velocity_q8());
+  }
+  EXPECT_EQ(top, slow.max_velocity_q8() / 4);  // 10 µs per tick instead of 40
+  EXPECT_EQ(normal.position_qus(), 1700 * 4);
+  EXPECT_LT(slow.position_qus(), 1700 * 4);
+  for (int t = 0; t < 40 && slow.slow(); ++t) slow.step(1700 * 4);
+  EXPECT_FALSE(slow.slow());  // arrived: full speed from here on
+  EXPECT_EQ(slow.position_qus(), 1700 * 4);
+  // And it ends after slow_ticks even when the target keeps running away.
+  rig::SlewLimiter chase(jaw(), 50);
+  chase.reset_slow(1300 * 4, 5);
+  for (int t = 0; t < 5; ++t) chase.step(static_cast<std::uint16_t>(t % 2 == 0 ? 1700 * 4 : 1300 * 4));
+  EXPECT_FALSE(chase.slow());
+}
+
+TEST(ServoMap, ReArmStartsEachServoWhereItIs) {
+  const rig::BoardConfig b = small_head();  // jaw neutral, neck hold, lid limp; channels 0, 1, 2
+  rig::ServoMapper m(b.servos, 50);
+  rig::RearmPlan plan;
+  plan.channel_pulses = {1650 * 4, 1900 * 4, 1600 * 4};
+  plan.resume = true;  // a glitch: all three where the device has them
+  m.rearm(plan);
+  EXPECT_EQ(m.position_qus(0), 1650 * 4);
+  EXPECT_EQ(m.position_qus(1), 1900 * 4);
+  EXPECT_EQ(m.position_qus(2), 1600 * 4);
+  EXPECT_FALSE(m.slow(2));
+  plan.resume = false;
+  plan.kept_power = true;  // after a watchdog trip
+  m.rearm(plan);
+  EXPECT_EQ(m.position_qus(0), 1300 * 4);  // its failsafe: neutral
+  EXPECT_EQ(m.position_qus(1), 1900 * 4);  // held
+  EXPECT_EQ(m.position_qus(2), 1300 * 4);  // limp: from neutral, never from 1600
+  EXPECT_TRUE(m.slow(2));
+  EXPECT_FALSE(m.slow(1));
+  plan.kept_power = false;  // a power loss: the held pulse is gone too
+  m.rearm(plan);
+  EXPECT_EQ(m.position_qus(1), 1500 * 4);
+  EXPECT_TRUE(m.slow(1));
+  EXPECT_FALSE(m.slow(0));
 }
 
 TEST(ServoMap, EmulatedHeadObeysTheSpeedLimitInRealUnits) {
