@@ -177,11 +177,11 @@ TEST(HidReconnect, ATransientIoErrorDropsTheFrameAndKeepsTheDeviceOpen) {
   FakeClock clock;
   hal::HidEmulator dev(clock, emulated_info(16, 250));
   HostRig rig(small_head(), dev, clock);
-  stream(rig, clock, 0, 10);
+  stream(rig, clock, 0, 4);  // every servo moving at full speed by then
   hal::HidEmulatorFaults f;
   f.transient_write_errors = 3;
   dev.set_faults(f);
-  stream(rig, clock, 10, 30);
+  stream(rig, clock, 4, 30);
   const std::string text = rig.text.str();
   EXPECT_EQ(count(text, "failed (I/O error) but the device is still there: frame dropped, retrying"), 1) << text;
   EXPECT_EQ(count(text, "work again after 3 failed; the device stayed open"), 1) << text;
@@ -192,6 +192,12 @@ TEST(HidReconnect, ATransientIoErrorDropsTheFrameAndKeepsTheDeviceOpen) {
   EXPECT_EQ(rig.link.frames_sent(), 27u);
   // The device saw a gap (three frames never arrived): sequence errors, said.
   EXPECT_NE(text.find("1 new sequence error"), std::string::npos) << text;
+  // No catch-up jump: after the dropped frames each servo moves one tick's
+  // maximum (40 µs = 160 qus) from where the device last put it.
+  const auto frames = armed_frames(dev);
+  for (std::size_t i = 1; i < frames.size(); ++i)
+    for (std::size_t c = 0; c < 3; ++c)
+      EXPECT_LE(std::abs(frames[i].values[c] - frames[i - 1].values[c]), 160) << "jump at " << i << " ch " << c;
 }
 
 TEST(HidReconnect, ALongStreakOfTransientErrorsCountsAsLost) {

@@ -246,6 +246,21 @@ bool HidLink::write_frame(const std::vector<std::uint16_t>& values, std::uint8_t
 void HidLink::transient_failure(hal::HidError e) {
   ++transient_errors_;
   ++transient_streak_;
+  // The device still shows the last frame that got through: the servo
+  // stage restarts from it, so the next frame is one tick's move, not a
+  // catch-up of every frame dropped.
+  const SentFrame& last = recent_[(recent_next_ + kRecentFrames - 1) % kRecentFrames];
+  if (last.valid) {
+    RearmPlan plan;
+    plan.resume = true;
+    plan.kept_power = true;
+    plan.channel_pulses = last.values;
+    {
+      std::lock_guard lock(plan_mutex_);
+      plan_ = plan;
+    }
+    ++generation_;
+  }
   if (transient_streak_ == 1)
     log_.line("mien: HID write to " + path_ + " failed (" + hal::hid_error_name(e) +
               ") but the device is still there: frame dropped, retrying");
