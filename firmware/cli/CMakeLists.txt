@@ -5,6 +5,7 @@ find_package(Threads REQUIRED)
 
 add_library(mien_cli STATIC
   commands/script.cpp commands/trace.cpp commands/compile.cpp commands/export.cpp commands/face_morph.cpp commands/hardware.cpp
+  commands/servo.cpp
   commands/sim_session.cpp commands/render.cpp commands/render_board.cpp commands/render_stills.cpp commands/plot.cpp commands/play.cpp)
 target_include_directories(mien_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mien_cli PUBLIC mien_compose mien_export mien_rig mien_sim mien_hal_sim mien_hal_file

@@ -8,6 +8,7 @@
 //   mien plot FILE --params a,b -o F.svg    parameter curves over time (SVG or PNG)
 //   mien play FILE                          the face live in a window, with its speech
 //   mien stream / devices / board check     hardware outputs (hardware_commands.hpp)
+//   mien servo set|sweep|center --board B   servos by hand, to build and calibrate a rig (servo.hpp)
 //   mien compile FILE -o OUT.cue            the script as a compiled cue for a board
 //   mien serve --headless [--stdio]         a live face: NDJSON requests in, events out (docs/live.md)
 // FILE may be a compiled cue wherever a script is read.
@@ -24,6 +25,7 @@
 #include "commands/hardware.hpp"
 #include "commands/compile.hpp"
 #include "commands/script.hpp"
+#include "commands/servo.hpp"
 #ifdef MIEN_HAVE_LIVE
 #include "commands/serve.hpp"
 #endif
@@ -68,6 +70,8 @@ int main(int argc, char** argv) {
 
   mien::cli::HardwareCommands hardware;  // stream, devices, board check
   mien::cli::register_hardware_commands(app, hardware);
+  mien::cli::ServoCommand servo;
+  mien::cli::add_servo_command(app, servo);
   CLI::App* compile = app.add_subcommand("compile", "compile a script into a cue (docs/cue-format.md) for a board");
   compile->add_option("FILE", file, "script in the paper's markup")->required();
   compile->add_option("-o,--output", output, "the cue file to write")->required();
@@ -100,6 +104,7 @@ int main(int argc, char** argv) {
   if (plot.chosen()) return plot.run(std::cerr);
   if (play.chosen()) return play.run(std::cout, std::cerr);
   if (const int code = mien::cli::run_hardware_commands(hardware); code >= 0) return code;
+  if (const int code = mien::cli::run_servo_command(servo); code >= 0) return code;
   if (*compile) return mien::cli::command_compile(file, output, std::cerr);
 #ifdef MIEN_HAVE_LIVE
   if (*serve.app) return mien::cli::run_serve(serve, std::cerr);

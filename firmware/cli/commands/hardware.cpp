@@ -86,7 +86,7 @@ int command_board_check(const std::string& path) {
   rig::BoardConfig b;
   if (!rig::load_board(path, b, std::cerr)) return kExitBadInput;
   std::string what;
-  if (b.transport == rig::Transport::hid) what = ", " + std::to_string(b.servos.size()) + " servos";
+  if (rig::drives_servos(b.transport)) what = ", " + std::to_string(b.servos.size()) + " servos";
   if (b.transport == rig::Transport::led_gpio) what = ", " + std::to_string(b.led.chain.size()) + " MAX7219 modules";
   std::printf("%s: ok: board '%s', transport %s, %u Hz%s\n", path.c_str(), b.name.c_str(),
               rig::transport_name(b.transport), b.tick_hz, what.c_str());

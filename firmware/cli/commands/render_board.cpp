@@ -180,9 +180,9 @@ bool render_board_preview(const BoardPreviewOptions& o, std::ostream& out, std::
   code = kExitBadInput;
   if (!rig::find_board(o.board, path, err) || !rig::load_board(path, board, err)) return false;
   if (board.transport == rig::Transport::sim) return true;
-  if (board.transport != rig::Transport::led_gpio && board.transport != rig::Transport::hid) {
+  if (board.transport != rig::Transport::led_gpio && !rig::drives_servos(board.transport)) {
     err << "mien: error: board '" << o.board << "' (transport " << rig::transport_name(board.transport)
-        << ") has no preview; `mien render --board` draws sim, led-gpio and hid boards\n";
+        << ") has no preview; `mien render --board` draws sim, led-gpio and servo (hid, maestro, pca9685) boards\n";
     return false;
   }
   if (o.fps_given) {
@@ -194,7 +194,7 @@ bool render_board_preview(const BoardPreviewOptions& o, std::ostream& out, std::
   compose::SpeechOptions speech;
   speech.audio = true;
   if ((code = compose::load_for_run(o.file, speech, loaded, err)) != kExitOk) return false;
-  if (board.transport == rig::Transport::hid) {
+  if (rig::drives_servos(board.transport)) {
     ServoPainter servos(board, o.width, o.height);
     code = write_preview(o, loaded, board.tick_hz, std::ref(servos), out, err);
     return false;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <string_view>
 
@@ -146,7 +147,7 @@ class Reader {
 
 const std::vector<std::pair<std::string, Transport>> kTransports = {
     {"sim", Transport::sim}, {"file", Transport::file}, {"hid", Transport::hid}, {"led-gpio", Transport::led_gpio},
-    {"semihosting", Transport::semihosting}};
+    {"semihosting", Transport::semihosting}, {"maestro", Transport::maestro}, {"pca9685", Transport::pca9685}};
 const std::vector<std::pair<std::string, Failsafe>> kFailsafes = {
     {"hold", Failsafe::hold}, {"neutral", Failsafe::neutral}, {"limp", Failsafe::limp}};
 const std::vector<std::pair<std::string, Curve>> kCurves = {
@@ -323,6 +324,82 @@ void read_hid(Reader& r, const toml::table& t, HidConfig& hid) {
   });
 }
 
+// The Maestro models by channel count: the Micro has 6, the Minis 12, 18, 24.
+void read_maestro(Reader& r, const toml::table& t, MaestroConfig& m) {
+  r.read_table(t, "[maestro]", {
+      {"port", true, [&](const toml::node& v) {
+         if (r.string(v, "port", m.port) && m.port.empty())
+           r.error(v.source(), "port is empty: name the Maestro's command port (e.g. \"/dev/ttyACM0\")");
+       }},
+      {"channels", true, [&](const toml::node& v) {
+         if (!r.integer(v, "channels", 0, 1000, m.channels)) return;
+         if (m.channels != 6 && m.channels != 12 && m.channels != 18 && m.channels != 24)
+           r.error(v.source(), "channels = " + std::to_string(m.channels) +
+                                   " is not a Maestro: write 6 (Micro Maestro), 12, 18 or 24 (Mini Maestro)");
+       }},
+      {"baud", false, [&](const toml::node& v) { r.integer(v, "baud", 1200, 250000, m.baud); }},
+  });
+}
+
+// A PCA9685's address pins give 0x40..0x7F; 0x78..0x7F are reserved I²C addresses.
+constexpr std::int64_t kPcaFirstAddress = 0x40, kPcaLastAddress = 0x77;
+// The oscillator: nominal 25 MHz, boards measure 25–27 MHz; outside
+// 23–28 MHz the value is a typo (a missing zero) rather than a calibration.
+constexpr std::int64_t kPcaOscMin = 23000000, kPcaOscMax = 28000000;
+
+void read_pca9685(Reader& r, const toml::table& t, Pca9685Config& p) {
+  r.read_table(t, "[pca9685]", {
+      {"bus", true, [&](const toml::node& v) {
+         if (r.string(v, "bus", p.bus) && p.bus.empty())
+           r.error(v.source(), "bus is empty: name the I2C bus (e.g. \"/dev/i2c-1\")");
+       }},
+      {"address", false, [&](const toml::node& v) {
+         std::int64_t a = 0;
+         if (!r.integer(v, "address", 0, 0xFFFF, a)) return;
+         if (a < kPcaFirstAddress || a > kPcaLastAddress) {
+           char text[96];
+           std::snprintf(text, sizeof text, "address = 0x%llx is out of range: a PCA9685 answers at 0x40..0x77 "
+                         "(0x40 with no jumper bridged)", static_cast<unsigned long long>(a));
+           r.error(v.source(), text);
+           return;
+         }
+         p.address = static_cast<std::uint8_t>(a);
+       }},
+      {"osc_hz", false, [&](const toml::node& v) {
+         std::int64_t hz = 0;
+         if (!r.integer(v, "osc_hz", 0, std::int64_t{1} << 40, hz)) return;
+         if (hz < kPcaOscMin || hz > kPcaOscMax) {
+           r.error(v.source(), "osc_hz = " + std::to_string(hz) +
+                                   " is outside 23000000..28000000: the PCA9685's oscillator is nominally 25000000 Hz "
+                                   "(measure yours, docs/boards.md)");
+           return;
+         }
+         p.osc_hz = static_cast<std::uint32_t>(hz);
+       }},
+      {"oe_line", false, [&](const toml::node& v) { r.string(v, "oe_line", p.oe_line); }},
+      {"oe_chip", false, [&](const toml::node& v) { r.string(v, "oe_chip", p.oe_chip); }},
+  });
+}
+
+// Each servo's channel against the controller's count, at the channel's own line:col.
+void check_channels(Reader& r, const BoardConfig& config, const std::vector<const toml::node*>& channel_nodes) {
+  std::size_t count = 0;
+  std::string what;
+  if (config.transport == Transport::maestro) {
+    count = config.maestro.channels;
+    what = "this Maestro ([maestro] channels = " + std::to_string(count) + ")";
+  } else if (config.transport == Transport::pca9685) {
+    count = 16;
+    what = "a PCA9685";
+  } else {
+    return;
+  }
+  for (std::size_t i = 0; i < config.servos.size() && i < channel_nodes.size(); ++i)
+    if (channel_nodes[i] != nullptr && config.servos[i].channel >= count)
+      r.error(channel_nodes[i]->source(), "channel " + std::to_string(config.servos[i].channel) + " is beyond " + what +
+                                              ": its channels are 0.." + std::to_string(count - 1));
+}
+
 // A section that must be a table ([name]) or an array of tables ([[name]]).
 const toml::table* as_table(Reader& r, const toml::node& v, const char* name) {
   if (v.is_table()) return v.as_table();
@@ -382,6 +459,9 @@ void read_board_text(Reader& r, const std::string& path, const std::string& text
   const toml::node* led_node = nullptr;
   const toml::node* hid_node = nullptr;
   const toml::node* sim_node = nullptr;
+  const toml::node* maestro_node = nullptr;
+  const toml::node* pca9685_node = nullptr;
+  const toml::node* tick_node = nullptr;
   const toml::node* transport_node = nullptr;
   std::vector<const toml::node*> channel_nodes;
   r.read_table(root, "the board file", {
@@ -392,7 +472,9 @@ void read_board_text(Reader& r, const std::string& path, const std::string& text
        }},
       // The presentation rate: a subsample of the engine's frames, so any
       // rate up to the engine's highest (a slow display may take 1 Hz).
-      {"tick_hz", true, [&](const toml::node& v) { r.integer(v, "tick_hz", 1, kMaxTickHz, config.tick_hz); }},
+      {"tick_hz", true, [&](const toml::node& v) {
+         if (r.integer(v, "tick_hz", 1, kMaxTickHz, config.tick_hz)) tick_node = &v;
+       }},
       {"sim", false, [&](const toml::node& v) {
          sim_node = &v;
          if (const auto* t = as_table(r, v, "sim")) read_sim(r, *t, config.sim);
@@ -400,6 +482,14 @@ void read_board_text(Reader& r, const std::string& path, const std::string& text
       {"hid", false, [&](const toml::node& v) {
          hid_node = &v;
          if (const auto* t = as_table(r, v, "hid")) read_hid(r, *t, config.hid);
+       }},
+      {"maestro", false, [&](const toml::node& v) {
+         maestro_node = &v;
+         if (const auto* t = as_table(r, v, "maestro")) read_maestro(r, *t, config.maestro);
+       }},
+      {"pca9685", false, [&](const toml::node& v) {
+         pca9685_node = &v;
+         if (const auto* t = as_table(r, v, "pca9685")) read_pca9685(r, *t, config.pca9685);
        }},
       {"led", false, [&](const toml::node& v) {
          led_node = &v;
@@ -426,7 +516,19 @@ void read_board_text(Reader& r, const std::string& path, const std::string& text
                                "\", but this board has transport = \"" + transport_name(tr) + "\"");
   };
   needs(hid_node, Transport::hid, "[hid]");
-  needs(servo_node, Transport::hid, "[[servo]]");
+  if (drives_servos(tr) && servo_node == nullptr)
+    r.error(transport_node->source(), std::string("transport = \"") + transport_name(tr) + "\" needs [[servo]]");
+  if (!drives_servos(tr) && servo_node != nullptr)
+    r.error(servo_node->source(), std::string("[[servo]] belongs to transport = \"hid\", \"maestro\" or \"pca9685\", "
+                                              "but this board has transport = \"") + transport_name(tr) + "\"");
+  needs(maestro_node, Transport::maestro, "[maestro]");
+  needs(pca9685_node, Transport::pca9685, "[pca9685]");
+  check_channels(r, config, channel_nodes);
+  // The PCA9685's PWM period is the board's tick: it must outlast the
+  // longest pulse (2500 µs: at most 400 Hz) and fit its prescaler (>= 24 Hz).
+  if (tr == Transport::pca9685 && tick_node != nullptr && (config.tick_hz < 24 || config.tick_hz > 400))
+    r.error(tick_node->source(), "tick_hz = " + std::to_string(config.tick_hz) +
+                                     " is the PCA9685's PWM rate here: servos want 24..400 Hz (50 is usual)");
   needs(led_node, Transport::led_gpio, "[led]");
   if (tr != Transport::sim && sim_node != nullptr)
     r.error(sim_node->source(), std::string("[sim] belongs to transport = \"sim\", but this board has transport = \"") +

@@ -34,6 +34,8 @@ BackendOpener opener_of(Transport t) {
   switch (t) {
     case Transport::hid: return open_hid_backend;
     case Transport::led_gpio: return open_led_backend;
+    case Transport::maestro: return open_maestro_backend;
+    case Transport::pca9685: return open_pca9685_backend;
     case Transport::sim:
     case Transport::file: return open_csv_backend;
     case Transport::semihosting: return nullptr;

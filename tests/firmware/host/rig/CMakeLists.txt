@@ -10,6 +10,13 @@ mien_add_test(mien_rig_tests PREFIX "rig." SOURCES servo_map_test.cpp led_face_t
   DEFINITIONS MIEN_BOARDS_DIR="${CMAKE_SOURCE_DIR}/boards"
   PROPERTIES TIMEOUT 120)
 
+# The Maestro and PCA9685 backends against the makers' protocol models
+# (tests/hal's, in hal/*/fake): a pty Maestro, the fake I²C bus.
+mien_add_test(mien_servo_link_tests PREFIX "rig." SOURCES maestro_link_test.cpp pca9685_link_test.cpp
+  LIBS mien_rig mien_hal_serial_fake mien_hal_i2c_fake mien_hal_gpiod_fake mien_hal_file
+  INCLUDES ${CMAKE_SOURCE_DIR}/tests/support
+  PROPERTIES TIMEOUT 60)
+
 # Not a test: the latency figure of docs/performance.md (real time, ~5 s).
 add_executable(mien_hid_latency hid_latency.cpp)
 target_include_directories(mien_hid_latency PRIVATE ${CMAKE_SOURCE_DIR}/tests/support ${CMAKE_SOURCE_DIR}/tests/hal ${CMAKE_SOURCE_DIR}/tests/engine)

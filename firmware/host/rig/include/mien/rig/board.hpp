@@ -14,8 +14,13 @@
 namespace mien::rig {
 
 // semihosting: a bare-metal board (boards/mps2-an386) that plays a cue from
-// its flash; the host cannot stream to it.
-enum class Transport : std::uint8_t { sim, file, hid, led_gpio, semihosting };
+// its flash; the host cannot stream to it. maestro: a Pololu Maestro's
+// command port (serial); pca9685: a PCA9685 PWM board on Linux I²C.
+enum class Transport : std::uint8_t { sim, file, hid, led_gpio, semihosting, maestro, pca9685 };
+// The transports that drive [[servo]] tables.
+constexpr bool drives_servos(Transport t) {
+  return t == Transport::hid || t == Transport::maestro || t == Transport::pca9685;
+}
 const char* transport_name(Transport t);
 
 // What a servo does when the link is lost or the host stops (Pololu Maestro's
@@ -55,6 +60,22 @@ struct HidConfig {
   std::string serial;  // "" = the first device with the ids
 };
 
+// A Pololu Maestro (transport "maestro"): its command port and model.
+struct MaestroConfig {
+  std::string port = "/dev/ttyACM0";  // the command port (USB Dual Port mode: the first of the two)
+  unsigned channels = 12;             // 6 (Micro), 12, 18 or 24 (Mini: Set Multiple Targets)
+  std::uint32_t baud = 115200;        // the TTL port's rate; the USB command port ignores it
+};
+
+// A PCA9685 board (transport "pca9685") on Linux I²C.
+struct Pca9685Config {
+  std::string bus = "/dev/i2c-1";
+  std::uint8_t address = 0x40;       // 7-bit; A0..A5 jumpers give 0x40..0x7F
+  std::uint32_t osc_hz = 25000000;   // this board's oscillator, calibrated (docs/boards.md)
+  std::string oe_line;               // GPIO line wired to OE (active low); "" = not wired
+  std::string oe_chip;               // "" = search every chip for oe_line
+};
+
 // What one MAX7219 module of the chain shows.
 enum class LedModule : std::uint8_t { left_eye, right_eye, mouth_0, mouth_1, mouth_2, mouth_3 };
 
@@ -78,7 +99,9 @@ struct BoardConfig {
   unsigned tick_hz = 100;
   SimConfig sim;
   HidConfig hid;
-  std::vector<Servo> servos;  // transport hid
+  MaestroConfig maestro;
+  Pca9685Config pca9685;
+  std::vector<Servo> servos;  // transports hid, maestro, pca9685
   LedConfig led;              // transport led_gpio
 };
 

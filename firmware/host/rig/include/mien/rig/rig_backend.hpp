@@ -61,6 +61,8 @@ using BackendOpener = std::unique_ptr<RigBackend> (*)(const BackendContext& cont
 
 std::unique_ptr<RigBackend> open_hid_backend(const BackendContext& context, int& exit_code);
 std::unique_ptr<RigBackend> open_led_backend(const BackendContext& context, int& exit_code);
+std::unique_ptr<RigBackend> open_maestro_backend(const BackendContext& context, int& exit_code);
+std::unique_ptr<RigBackend> open_pca9685_backend(const BackendContext& context, int& exit_code);
 // sim and file boards: CSV frames (stdout, or the capture).
 std::unique_ptr<RigBackend> open_csv_backend(const BackendContext& context, int& exit_code);
 
