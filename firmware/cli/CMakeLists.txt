@@ -9,7 +9,7 @@ add_library(mien_cli STATIC
   commands/sim_session.cpp commands/render.cpp commands/render_board.cpp commands/render_stills.cpp commands/plot.cpp commands/play.cpp)
 target_include_directories(mien_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mien_cli PUBLIC mien_compose mien_export mien_rig mien_sim mien_hal_sim mien_hal_file
-                                      mien_hal_hid mien_hal_gpiod mien_hal_gpiod_fake mien_hal_host Threads::Threads
+                                      mien_hal_hid mien_hal_gpiod mien_hal_gpiod_fake mien_hal_serial mien_hal_host Threads::Threads
                                PRIVATE mien_warnings)
 if(TARGET mien_live)  # nlohmann-json: mien serve
   target_sources(mien_cli PRIVATE commands/serve.cpp)

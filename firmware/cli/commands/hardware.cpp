@@ -1,12 +1,17 @@
 #include "commands/hardware.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
 #include "mien/compose/session.hpp"
 #include "mien/hal/gpiod_lines.hpp"
 #include "mien/hal/hidapi_device.hpp"
+#include "mien/hal/libserialport_port.hpp"
 #include "mien/rig/board.hpp"
 #include "mien/rig/rig.hpp"
 
@@ -44,6 +49,44 @@ std::string hex4(unsigned v) {
   return buf;
 }
 
+// Serial ports: a Maestro by its USB ids (its command port is the first of its two).
+std::string serial_listing() {
+  const auto ports = hal::list_serial_ports();
+  std::string text, others;
+  for (const auto& p : ports) {
+    const std::string model = hal::maestro_model_name(p.vendor_id, p.product_id);
+    const bool usb = p.vendor_id != 0 || p.product_id != 0;
+    const bool can_open = ::access(p.path.c_str(), R_OK | W_OK) == 0;
+    const std::string line =
+        "  " + p.path + "  " + (usb ? hex4(p.vendor_id) + ":" + hex4(p.product_id) : std::string("(not USB)")) + "  " +
+        (model.empty() ? (p.description.empty() ? "?" : p.description) : "Pololu " + model) +
+        (p.serial.empty() ? "" : "  serial " + p.serial) +
+        "  can open: " + (can_open ? "yes" : "no (permission denied: 'sudo usermod -aG dialout $USER')") + "\n";
+    (model.empty() ? others : text) += line;
+  }
+  std::string out = text.empty() ? "no Maestro serial ports found\n"
+                                  : "Maestro serial ports (transport maestro; its command port is the first of its two):\n" +
+                                        text;
+  if (!others.empty()) out += "other serial ports:\n" + others;
+  return out;
+}
+
+// /dev/<prefix>* nodes (I2C buses, SPI devices), sorted, with whether this user may open them.
+std::string bus_listing(const std::string& prefix, const std::string& what, const std::string& hint) {
+  std::vector<std::string> nodes;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/dev", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) == 0) nodes.push_back(e.path().string());
+  }
+  std::sort(nodes.begin(), nodes.end());
+  if (nodes.empty()) return "no " + what + " found (" + hint + ")\n";
+  std::string text = what + ":\n";
+  for (const auto& n : nodes)
+    text += "  " + n + "  can open: " + (::access(n.c_str(), R_OK | W_OK) == 0 ? "yes" : "no (permission denied)") + "\n";
+  return text;
+}
+
 int command_devices() {
   hal::HidapiDevice hid;
   const auto devices = hid.enumerate(0, 0);
@@ -78,6 +121,8 @@ int command_devices() {
       text += "\n";
     }
   }
+  text += serial_listing() + bus_listing("i2c-", "I2C buses", "i2c-dev not loaded, or I2C not enabled") +
+          bus_listing("spidev", "SPI devices", "SPI not enabled");
   std::fwrite(text.data(), 1, text.size(), stdout);
   return std::fflush(stdout) == 0 ? kExitOk : kExitFailure;
 }
@@ -103,7 +148,7 @@ void register_hardware_commands(CLI::App& app, HardwareCommands& c) {
                        "write what would go to the hardware to this file instead (HID reports or GPIO changes)");
   c.stream->add_flag("--realtime", c.realtime, "pace a capture in real time (default: simulated time)");
   c.stream->add_flag("--require-hardware", c.require_hardware, "exit 1 if the device is absent instead of waiting");
-  c.devices = app.add_subcommand("devices", "list HID devices and GPIO chips with their named lines");
+  c.devices = app.add_subcommand("devices", "list HID devices, GPIO chips with their named lines, Maestro serial ports, I2C buses and SPI devices");
   c.board = app.add_subcommand("board", "board files");
   c.board_check = c.board->add_subcommand("check", "validate a board.toml");
   c.board_check->add_option("FILE", c.file, "the board.toml")->required();

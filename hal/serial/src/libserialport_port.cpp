@@ -67,4 +67,44 @@ SerialResult LibserialportPort::read(std::uint8_t* buffer, std::size_t size, uns
   return {got, serial_path_exists(path_.c_str()) ? SerialError::timeout : SerialError::absent};
 }
 
+std::vector<SerialPortListing> list_serial_ports() {
+  std::vector<SerialPortListing> out;
+  sp_port** ports = nullptr;
+  if (sp_list_ports(&ports) != SP_OK) return out;
+  for (sp_port** p = ports; *p != nullptr; ++p) {
+    SerialPortListing l;
+    const char* name = sp_get_port_name(*p);
+    l.path = name != nullptr ? name : "";
+    if (sp_get_port_transport(*p) == SP_TRANSPORT_USB) {
+      int vid = 0, pid = 0;
+      if (sp_get_port_usb_vid_pid(*p, &vid, &pid) == SP_OK) {
+        l.vendor_id = static_cast<std::uint16_t>(vid);
+        l.product_id = static_cast<std::uint16_t>(pid);
+      }
+      const char* product = sp_get_port_usb_product(*p);
+      const char* serial = sp_get_port_usb_serial(*p);
+      l.description = product != nullptr ? product : "";
+      l.serial = serial != nullptr ? serial : "";
+    }
+    if (l.description.empty()) {
+      const char* d = sp_get_port_description(*p);
+      l.description = d != nullptr ? d : "";
+    }
+    out.push_back(std::move(l));
+  }
+  sp_free_port_list(ports);
+  return out;
+}
+
+const char* maestro_model_name(std::uint16_t vendor_id, std::uint16_t product_id) {
+  if (vendor_id != 0x1FFB) return "";
+  switch (product_id) {
+    case 0x0089: return "Micro Maestro 6";
+    case 0x008A: return "Mini Maestro 12";
+    case 0x008B: return "Mini Maestro 18";
+    case 0x008C: return "Mini Maestro 24";
+    default: return "";
+  }
+}
+
 }  // namespace mien::hal

@@ -3,7 +3,9 @@
 // (/sys/class/tty/<name>), so it opens real serial devices only, not ptys:
 // the tests drive the pty fake through the same errno verdicts instead.
 #pragma once
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "mien/hal/serial_port.hpp"
 
@@ -29,5 +31,18 @@ class LibserialportPort final : public SerialPort {
   sp_port* port_ = nullptr;
   std::string path_;
 };
+
+// For `mien devices`: every serial port libserialport sees, with its USB ids
+// (0 when not USB). A Pololu Maestro is 1ffb:0089 (Micro 6), 008a (Mini 12),
+// 008b (Mini 18), 008c (Mini 24); it has two ports, the command port first.
+struct SerialPortListing {
+  std::string path;         // /dev/ttyACM0
+  std::string description;  // the USB product string, when there is one
+  std::uint16_t vendor_id = 0, product_id = 0;
+  std::string serial;       // the USB serial number
+};
+std::vector<SerialPortListing> list_serial_ports();
+// "Micro Maestro 6", "Mini Maestro 12", …, or "" when the ids are not a Maestro's.
+const char* maestro_model_name(std::uint16_t vendor_id, std::uint16_t product_id);
 
 }  // namespace mien::hal
