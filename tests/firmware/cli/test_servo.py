@@ -100,6 +100,11 @@ def main():
     tmp = tempfile.mkdtemp(prefix="mien-servo-")
     script = os.path.join(args.examples, "demo.xml")
 
+    for name, says in (("maestro-head", b"transport maestro, 50 Hz, 12 servos"),
+                       ("pca9685-head", b"transport pca9685, 50 Hz, 16 servos")):
+        p = mien("board", "check", os.path.join(args.boards, "rigs", name, "board.toml"))
+        check(f"board-check-{name}", p.returncode == 0 and says in p.stdout, (p.stdout, p.stderr))
+
     # stream --capture, Maestro: only valid packets; speed and acceleration unlimited on the device (the host
     # limits); jaw (ch 0, 1300..1700 us) in its limits and within its speed; the failsafe last
     cap = os.path.join(tmp, "head.maestro")
