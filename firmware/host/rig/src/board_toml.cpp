@@ -400,6 +400,42 @@ void check_channels(Reader& r, const BoardConfig& config, const std::vector<cons
                                               ": its channels are 0.." + std::to_string(count - 1));
 }
 
+// The servo transports' sections: [[servo]] for all three, [maestro] and
+// [pca9685] for their own, the channels within the controller's count, the
+// PCA9685's PWM rate.
+struct ServoNodes {
+  const toml::node* transport;
+  const toml::node* servo;
+  const toml::node* maestro;
+  const toml::node* pca9685;
+  const toml::node* tick;
+};
+
+void check_servo_transport(Reader& r, const BoardConfig& config, const ServoNodes& n,
+                           const std::vector<const toml::node*>& channel_nodes) {
+  const Transport tr = config.transport;
+  const std::string name = transport_name(tr);
+  if (drives_servos(tr) && n.servo == nullptr)
+    r.error(n.transport->source(), "transport = \"" + name + "\" needs [[servo]]");
+  if (!drives_servos(tr) && n.servo != nullptr)
+    r.error(n.servo->source(), "[[servo]] belongs to transport = \"hid\", \"maestro\" or \"pca9685\", but this board "
+                               "has transport = \"" + name + "\"");
+  const std::pair<const toml::node*, Transport> own[] = {{n.maestro, Transport::maestro}, {n.pca9685, Transport::pca9685}};
+  for (const auto& [node, want] : own) {
+    const std::string section = std::string("[") + transport_name(want) + "]";
+    if (tr == want && node == nullptr) r.error(n.transport->source(), "transport = \"" + name + "\" needs " + section);
+    if (tr != want && node != nullptr)
+      r.error(node->source(), section + " belongs to transport = \"" + transport_name(want) +
+                                  "\", but this board has transport = \"" + name + "\"");
+  }
+  check_channels(r, config, channel_nodes);
+  // The PCA9685's PWM period is the board's tick: it must outlast the
+  // longest pulse (2500 µs: at most 400 Hz) and fit its prescaler (>= 24 Hz).
+  if (tr == Transport::pca9685 && n.tick != nullptr && (config.tick_hz < 24 || config.tick_hz > 400))
+    r.error(n.tick->source(), "tick_hz = " + std::to_string(config.tick_hz) +
+                                  " is the PCA9685's PWM rate here: servos want 24..400 Hz (50 is usual)");
+}
+
 // A section that must be a table ([name]) or an array of tables ([[name]]).
 const toml::table* as_table(Reader& r, const toml::node& v, const char* name) {
   if (v.is_table()) return v.as_table();
@@ -516,19 +552,7 @@ void read_board_text(Reader& r, const std::string& path, const std::string& text
                                "\", but this board has transport = \"" + transport_name(tr) + "\"");
   };
   needs(hid_node, Transport::hid, "[hid]");
-  if (drives_servos(tr) && servo_node == nullptr)
-    r.error(transport_node->source(), std::string("transport = \"") + transport_name(tr) + "\" needs [[servo]]");
-  if (!drives_servos(tr) && servo_node != nullptr)
-    r.error(servo_node->source(), std::string("[[servo]] belongs to transport = \"hid\", \"maestro\" or \"pca9685\", "
-                                              "but this board has transport = \"") + transport_name(tr) + "\"");
-  needs(maestro_node, Transport::maestro, "[maestro]");
-  needs(pca9685_node, Transport::pca9685, "[pca9685]");
-  check_channels(r, config, channel_nodes);
-  // The PCA9685's PWM period is the board's tick: it must outlast the
-  // longest pulse (2500 µs: at most 400 Hz) and fit its prescaler (>= 24 Hz).
-  if (tr == Transport::pca9685 && tick_node != nullptr && (config.tick_hz < 24 || config.tick_hz > 400))
-    r.error(tick_node->source(), "tick_hz = " + std::to_string(config.tick_hz) +
-                                     " is the PCA9685's PWM rate here: servos want 24..400 Hz (50 is usual)");
+  check_servo_transport(r, config, {transport_node, servo_node, maestro_node, pca9685_node, tick_node}, channel_nodes);
   needs(led_node, Transport::led_gpio, "[led]");
   if (tr != Transport::sim && sim_node != nullptr)
     r.error(sim_node->source(), std::string("[sim] belongs to transport = \"sim\", but this board has transport = \"") +
