@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "mien/engine/limits.hpp"
 #include "mien/engine/params.hpp"
 #include "mien/sim/muscles.hpp"
 
@@ -203,8 +204,17 @@ bool parse_entry(const std::string& kind, const std::string& base, bool pair, co
         error = "axis must be yaw, pitch or roll";
         return false;
       }
-      double angle = 0;
-      if (!f.number("angle", 0, angle, error)) return false;
+      // One angle scale for the simulator, the generators, the boards and
+      // the exporters: engine/limits.hpp's degrees per unit, never the file's.
+      if (f.has("angle")) {
+        error = "'" + kind + "' takes no angle: the degrees per unit are engine/limits.hpp's";
+        return false;
+      }
+      const double angle = degrees_per_unit(static_cast<Param>(param));
+      if (angle == 0) {
+        error = "'" + kind + "' needs an eye or head parameter";
+        return false;
+      }
       if (kind == "gaze") {
         out.gaze.push_back(GazeRotation{param, axis, angle});
       } else {

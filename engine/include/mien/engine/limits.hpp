@@ -63,4 +63,17 @@ inline constexpr std::int32_t kHeadPitchDegreesPerUnit = 40;
 inline constexpr std::int32_t kHeadYawDegreesPerUnit = 40;
 inline constexpr std::int32_t kHeadRollDegreesPerUnit = 30;
 
+// The same table by parameter: degrees per unit of an eye or head
+// parameter, 0 for a muscle (a contraction, not an angle).
+constexpr std::int32_t degrees_per_unit(Param p) {
+  switch (p) {
+    case Param::eye_yaw: return kEyeYawDegreesPerUnit;
+    case Param::eye_pitch: return kEyePitchDegreesPerUnit;
+    case Param::head_pitch: return kHeadPitchDegreesPerUnit;
+    case Param::head_yaw: return kHeadYawDegreesPerUnit;
+    case Param::head_roll: return kHeadRollDegreesPerUnit;
+    default: return 0;
+  }
+}
+
 }  // namespace mien
