@@ -28,6 +28,7 @@
 #include "commands/serve.hpp"
 #endif
 #include "commands/sim.hpp"
+#include "mien/compose/session.hpp"
 #include "mien/firmware/exit_codes.hpp"
 
 extern "C" [[noreturn]] void mien_fatal(const char* what) {
@@ -40,6 +41,11 @@ int main(int argc, char** argv) {
   CLI::App app{"mien: facial movements from marked-up text (Bui, Heylen & Nijholt)", "mien"};
   app.set_version_flag("--version", "mien 0.1.0");
   app.require_subcommand(1);
+  // --verbose anywhere on the line (before or after the command's own
+  // options): the subcommands made below pass options they lack up to here.
+  bool verbose = false;
+  app.add_flag("--verbose", verbose, "also print notes, e.g. how many generated movements were dropped (FILE: note: ...)");
+  app.fallthrough();
 
   std::string file;
   std::string format = "csv";
@@ -89,6 +95,7 @@ int main(int argc, char** argv) {
     std::cerr << "mien: error: " << e.what() << "\nRun 'mien --help' for usage.\n";
     return kExitBadInput;
   }
+  mien::compose::set_verbose(verbose);
   static char buffer[1 << 16];
   std::setvbuf(stdout, buffer, _IOFBF, sizeof buffer);
   if (*frames) return mien::cli::command_frames(file, format, stdout, std::cerr);

@@ -31,6 +31,17 @@ def main():
             check(f"frames {name}.cue --format {fmt}", got.returncode == 0, f"exit {got.returncode} {got.stderr!r}")
             check(f"{name}: {fmt} of the cue equals the script's", got.stdout == want.stdout and len(want.stdout) > 0)
 
+    # --verbose anywhere on the line: the same frames; notes (FILE: note: ...,
+    # e.g. generated movements dropped) are all it adds, on stderr.
+    script = os.path.join(a.examples, examples[0])
+    plain = mien("frames", script, "--format", "hash")
+    for args in (("--verbose", "frames", script, "--format", "hash"), ("frames", script, "--verbose", "--format", "hash")):
+        r = mien(*args)
+        extra = [line for line in r.stderr.decode().splitlines() if line not in plain.stderr.decode().splitlines()]
+        check(f"{' '.join(args[:2])}: --verbose accepted, frames unchanged", r.returncode == 0 and r.stdout == plain.stdout,
+              f"{r.returncode} {r.stderr[-200:]!r}")
+        check("--verbose adds only note lines", all(": note: " in line and line.startswith(script) for line in extra), repr(extra))
+
     good = mien_cli.read_bytes(os.path.join(tmp, examples[0] + ".cue"))
     bad_cues = {
         "truncated": good[: len(good) // 2],

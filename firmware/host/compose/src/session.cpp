@@ -31,6 +31,15 @@ using firmware::kExitBadInput;
 using firmware::kExitOk;
 using script::ParseResult;
 
+namespace {
+bool verbose = false;  // set once by the CLI before any load
+}  // namespace
+
+void set_verbose(bool on) { verbose = on; }
+
+void print_notes(const std::string& path, const Script& script, std::ostream& err) {
+  for (const auto& n : script.notes) err << path << ": note: " << n << '\n';
+}
 
 int load_for_run(const std::string& path, const SpeechOptions& options, LoadedScript& out, std::ostream& err) {
   if (is_cue_file(path)) return load_cue_for_run(path, out, err);  // compiled: no speech to resolve
@@ -45,6 +54,7 @@ int load_for_run(const std::string& path, const SpeechOptions& options, LoadedSc
   }
   for (const auto& w : parsed.script.warnings) err << w << '\n';
   for (const auto& w : out.speech.warnings) err << w << '\n';
+  if (verbose) print_notes(path, parsed.script, err);
   out.script = std::move(parsed.script);
   return kExitOk;
 }

@@ -26,6 +26,13 @@ struct LoadedScript {
 // problem to err and returns firmware::kExitBadInput; warnings go to err as well.
 int load_for_run(const std::string& path, const SpeechOptions& options, LoadedScript& out, std::ostream& err);
 
+// Whether load_for_run also prints the script's notes (Script::notes: not
+// problems, e.g. generated movements dropped) as `FILE: note: ...` lines on
+// err. Off by default; the CLI's `--verbose` turns it on for the process.
+void set_verbose(bool on);
+// The notes as load_for_run prints them: one `FILE: note: ...` line each.
+void print_notes(const std::string& path, const script::Script& script, std::ostream& err);
+
 // Plays a loaded script from tick 0 to its last tick into sink, on an
 // engine configured from the script. A failure here after load_for_run is an
 // internal error (the rehearsal admitted the same plan). observer, when

@@ -62,7 +62,7 @@ struct Script {
     return plan;
   }
   std::vector<std::string> warnings;
-  // What a verbose run may tell: not problems (e.g. generated movements left out).
+  // What a verbose run may tell: not problems (e.g. generated movements dropped); printed by `--verbose`.
   std::vector<std::string> notes;
 };
 
