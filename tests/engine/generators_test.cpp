@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <cmath>
 #include <memory>
@@ -36,6 +37,15 @@ class FakeContext final : public PlanContext {
       }
     return false;
   }
+  std::vector<Frame> head;  // the head's frames, for the eyes' counter-rotation (empty: not known)
+  bool head_at(Tick t, std::int16_t* out) const override {
+    if (head.empty()) return false;
+    const Frame& f = head[static_cast<std::size_t>(std::min<Tick>(t, static_cast<Tick>(head.size()) - 1))];
+    out[0] = f.value[index(Param::head_pitch)];
+    out[1] = f.value[index(Param::head_yaw)];
+    out[2] = f.value[index(Param::head_roll)];
+    return true;
+  }
 };
 
 std::vector<MovementSpec> generate(const FakeContext& ctx, Tick end, std::uint64_t seed, bool blinks = true,
@@ -46,6 +56,7 @@ std::vector<MovementSpec> generate(const FakeContext& ctx, Tick end, std::uint64
   cfg.seed = seed;
   cfg.tick_hz = hz;
   cfg.end = end;
+  cfg.lookahead = hz * 3 / 10;  // the default Dmin− (300 ms)
   auto g = std::make_unique<Generators>();
   g->configure(cfg, ctx);
   std::vector<MovementSpec> out;
@@ -420,6 +431,99 @@ TEST(Generators, HeadDriftYieldsSmoothly) {
               drift, biggest);
   EXPECT_GT(drift, 20u);
   EXPECT_LE(biggest, 0.02);
+}
+
+}  // namespace
+}  // namespace mien
+
+namespace mien {
+namespace {
+
+// World gaze (degrees): the eyes' angle plus the head's, as the simulator draws them.
+double world_yaw(const Frame& e, const Frame& h) {
+  return (e.value[index(Param::eye_yaw)] * kEyeYawDegreesPerUnit + h.value[index(Param::head_yaw)] * kHeadYawDegreesPerUnit) /
+         static_cast<double>(kOne);
+}
+double world_pitch(const Frame& e, const Frame& h) {
+  return (e.value[index(Param::eye_pitch)] * kEyePitchDegreesPerUnit +
+          h.value[index(Param::head_pitch)] * kHeadPitchDegreesPerUnit) /
+         static_cast<double>(kOne);
+}
+
+// Vestibulo-ocular reflex: with the head drifting and nodding (100 scripted
+// nods), the eyes counter-rotate so the gaze stays on its target between
+// saccades. Measured as the retinal slip: how fast the world gaze moves
+// between saccades, against the same without the reflex.
+TEST(Generators, EyesCounterRotateAsTheHeadMoves) {
+  const Tick end = 60000;
+  FakeContext ctx;
+  for (int i = 0; i < 100; ++i) {  // a nod every 6 s: down 0.06 (2.4°) over 0.2 s, back over 0.3 s
+    MovementSpec m{};
+    m.channel = Channel::head;
+    m.start = 300 + 600 * i;
+    m.end = m.start + 50;
+    m.onset = 20;
+    m.offset = 30;
+    m.target[index(Param::head_pitch)] = testing::q(-0.06);
+    ctx.scripted.push_back(m);
+  }
+  auto head = on(generate(ctx, end, 21, false, true), Channel::head);
+  head.insert(head.end(), ctx.scripted.begin(), ctx.scripted.end());
+  std::sort(head.begin(), head.end(), [](const auto& a, const auto& b) { return a.start < b.start; });
+  const auto h = frames_of(head, end - 1);
+  // Over every half second free of saccades (the eyes turning faster than
+  // 30°/s in the head): how far the world gaze moved, per second (one Q14
+  // step a tick is 0.24°/s of quantisation: hence windows, not ticks).
+  const auto slip = [&](const std::vector<Frame>& eyes, double& head_speed) {
+    const std::size_t w = 50;
+    std::vector<std::size_t> saccades(eyes.size() + 1, 0);  // prefix count of saccade ticks
+    for (std::size_t k = 1; k < eyes.size(); ++k) {
+      const double ey = (eyes[k].value[index(Param::eye_yaw)] - eyes[k - 1].value[index(Param::eye_yaw)]) * 40.0 / kOne;
+      const double ep = (eyes[k].value[index(Param::eye_pitch)] - eyes[k - 1].value[index(Param::eye_pitch)]) * 30.0 / kOne;
+      saccades[k + 1] = saccades[k] + (std::hypot(ey, ep) * 100 > 30);
+    }
+    double world = 0, moved = 0;
+    std::size_t n = 0;
+    for (std::size_t k = 0; k + w < eyes.size(); ++k) {
+      if (saccades[k + w + 1] != saccades[k + 1]) continue;
+      world += std::hypot(world_yaw(eyes[k + w], h[k + w]) - world_yaw(eyes[k], h[k]),
+                          world_pitch(eyes[k + w], h[k + w]) - world_pitch(eyes[k], h[k])) * 2;
+      moved += std::hypot(h[k + w].value[index(Param::head_yaw)] - h[k].value[index(Param::head_yaw)],
+                          h[k + w].value[index(Param::head_pitch)] - h[k].value[index(Param::head_pitch)]) * 80.0 / kOne;
+      ++n;
+    }
+    head_speed = moved / static_cast<double>(n);
+    return world / static_cast<double>(n);
+  };
+  double head_speed = 0, head_speed_vor = 0;
+  const double without = slip(frames_of(on(generate(ctx, end, 21, false, true), Channel::gaze), end - 1), head_speed);
+  ctx.head = h;
+  const auto gaze = on(generate(ctx, end, 21, false, true), Channel::gaze);
+  const auto e = frames_of(gaze, end - 1);
+  const double with = slip(e, head_speed_vor);
+  std::printf("retinal slip between saccades: %.3f deg/s without the reflex, %.3f with (the head moving %.3f deg/s); %zu gaze movements\n",
+              without, with, head_speed, gaze.size());
+  EXPECT_GT(without, 0.5 * head_speed) << "the test's head moves the gaze without the reflex";
+  EXPECT_LT(with, 0.25 * without);
+  // Every generated movement still fits the engine (five per channel at once, in order).
+  for (std::size_t i = 1; i < gaze.size(); ++i) EXPECT_GT(gaze[i].end, gaze[i - 1].end);
+}
+
+// Gaze on the partner's face (world gaze within 3.5° of straight ahead):
+// about 75 % of the time listening, 40 % speaking (Argyle & Cook 1976).
+TEST(Generators, GazeRestsOnThePartnerMostlyWhileListening) {
+  const Tick end = 60000;
+  for (const bool talking : {false, true}) {
+    FakeContext ctx;
+    if (talking) ctx.speech.push_back({0, end});
+    const auto f = frames_of(on(generate(ctx, end, 31, false, true), Channel::gaze), end - 1);
+    std::size_t on_partner = 0;
+    for (const Frame& x : f)
+      on_partner += std::hypot(x.value[index(Param::eye_yaw)] * 40.0 / kOne, x.value[index(Param::eye_pitch)] * 30.0 / kOne) <= 3.5;
+    const double share = static_cast<double>(on_partner) / static_cast<double>(f.size());
+    std::printf("gaze on the partner %.1f %% of the time %s\n", 100 * share, talking ? "speaking" : "listening");
+    EXPECT_NEAR(share, talking ? 0.40 : 0.75, 0.08);
+  }
 }
 
 }  // namespace

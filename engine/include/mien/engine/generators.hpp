@@ -33,6 +33,11 @@ class PlanContext {
   // Default: none. (Not pure: a bare-metal image then needs no
   // __cxa_pure_virtual.)
   virtual bool next_scripted(Channel, Tick, Tick&, Tick&) const { return false; }
+  // The head's posture at tick t (head_pitch, head_yaw, head_roll, Q14) as
+  // the frames will show it, for the eyes' counter-rotation (the
+  // vestibulo-ocular reflex); false if not known (then the idle gaze does
+  // not compensate). Default: not known.
+  virtual bool head_at(Tick, std::int16_t*) const { return false; }
 
  protected:
   PlanContext() = default;
@@ -47,6 +52,10 @@ struct GeneratorConfig {
   std::uint64_t seed = 0;
   std::uint16_t tick_hz = 100;
   Tick end = 0;  // no generated movement starts at or after this tick
+  // The engine's lookahead (the longest Dmin−, ticks): every movement
+  // starting within it is held at once, so the gaze's pursuit steps keep
+  // more than half of it apart (none when that exceeds 600 ms).
+  Tick lookahead = 0;
 };
 
 namespace detail {
@@ -143,10 +152,14 @@ class BlinkGenerator {
 
 // Channel 5: idle gaze. Fixations (log-normal, median 1.6 s listening, 1.0 s
 // speaking) joined by saccades whose duration follows the main sequence,
-// 21 ms + 2.2 ms per degree (Carpenter 1988); mostly small moves around the
-// partner's face and back, sometimes a larger look away. The eyes stay
-// within ±15° yaw and ±10° pitch. Scripted gaze movements take over: the
-// idle chain ends before them and starts again after them.
+// 21 ms + 2.2 ms per degree (Carpenter 1988); on the partner's face 75 % of
+// the fixations listening, 40 % speaking, otherwise a look away. Targets
+// are directions in the world (the head's frame at rest) within ±15° yaw
+// and ±10° pitch: where PlanContext::head_at knows the head, the eyes
+// counter-rotate as it moves (vestibulo-ocular reflex), in small pursuit
+// steps during each fixation, so the gaze stays on its target. Scripted
+// gaze movements take over: the idle chain ends before them and starts
+// again after them.
 class GazeGenerator {
  public:
   void configure(const GeneratorConfig& config, const PlanContext& context, BlinkGenerator* blinks);
@@ -157,7 +170,13 @@ class GazeGenerator {
 
  private:
   void step();
+  bool track();
   void close(Tick s, Tick rest_by, Tick horizon);
+  // The eye angles (Q14) that look at the world direction (yaw_, pitch_)
+  // with the head as it is at tick t.
+  void eyes_at(Tick t, std::int16_t* out) const;
+  bool straight(Tick t, const std::int16_t* to) const;
+  static std::int32_t apart(const std::int16_t* a, const std::int16_t* b);
 
   GeneratorConfig config_{};
   const PlanContext* context_ = nullptr;
@@ -165,7 +184,11 @@ class GazeGenerator {
   Pcg32 rng_{0};
   detail::Chain chain_;
   Tick next_saccade_ = 0;
-  std::int32_t yaw_ = 0, pitch_ = 0;  // current target, tenths of a degree
+  std::int32_t yaw_ = 0, pitch_ = 0;  // current target in the world, tenths of a degree
+  Tick tracked_ = 0;          // the eyes' last planned point of the fixation
+  Tick horizon_ = 0;          // the chain's horizon for this fixation
+  std::int16_t eyes_[2]{};    // the eye angles planned for tracked_ (Q14)
+  bool tracking_ = false;
 };
 
 // Channel 6: continuous slow head drift, a new small posture every 2.5–5 s

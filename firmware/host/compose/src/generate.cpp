@@ -2,10 +2,15 @@
 
 #include <algorithm>
 #include <array>
+#include <memory>
 #include <utility>
 #include <vector>
 
 #include "mien/engine/generators.hpp"
+#include "mien/firmware/app_engine.hpp"
+#include "mien/firmware/plan_source.hpp"
+#include "mien/firmware/tick_loop.hpp"
+#include "mien/hal/frame_sink.hpp"
 #include "mien/script/plan.hpp"
 
 namespace mien::compose {
@@ -40,6 +45,29 @@ class ScriptContext final : public PlanContext {
     return it != speaking_.end() && it->first <= t8;
   }
 
+  bool head_at(Tick t, std::int16_t* out) const override {
+    if (head_.empty() || t < 0) return false;
+    const auto& h = head_[static_cast<std::size_t>(std::min<Tick>(t, static_cast<Tick>(head_.size()) - 1))];
+    std::copy(h.begin(), h.end(), out);
+    return true;
+  }
+
+  // The head's frames under the script's movements and the generated ones
+  // (the gaze and the lips left out: they do not move it), for head_at.
+  void learn_head(const Script& script, const std::vector<SourcedMovement>& generated) {
+    std::vector<MovementSpec> plan;
+    for (const auto* list : {&script.movements, &generated})
+      for (const SourcedMovement& m : *list)
+        if (m.spec.channel != Channel::gaze) plan.push_back(m.spec);
+    std::stable_sort(plan.begin(), plan.end(), [](const MovementSpec& a, const MovementSpec& b) { return a.start < b.start; });
+    auto engine = std::make_unique<firmware::AppEngine>();  // ~52 KiB: not on the stack
+    if (!mien::ok(engine->configure(script.config))) return;
+    HeadSink sink;
+    firmware::ArrayPlanSource source(plan.data(), plan.size());
+    if (!mien::ok(firmware::run_to_end(*engine, source, script.last_tick, sink).status)) return;  // dry_run says why
+    head_ = std::move(sink.head);
+  }
+
   bool next_scripted(Channel c, Tick t, Tick& start, Tick& end) const override {
     // A channel's movements start and end one after another (paper §5.2),
     // so their ends are sorted too.
@@ -52,7 +80,15 @@ class ScriptContext final : public PlanContext {
   }
 
  private:
+  struct HeadSink final : hal::FrameSink {
+    std::vector<std::array<std::int16_t, 3>> head;
+    bool write(const Frame& f) override {
+      head.push_back({f.value[index(Param::head_pitch)], f.value[index(Param::head_yaw)], f.value[index(Param::head_roll)]});
+      return true;
+    }
+  };
   std::array<std::vector<std::pair<Tick, Tick>>, kChannelCount> spans_;
+  std::vector<std::array<std::int16_t, 3>> head_;  // per tick: head_pitch, head_yaw, head_roll (Q14)
   std::vector<std::pair<std::int64_t, std::int64_t>> speaking_;  // Q8 ticks
 };
 
@@ -100,21 +136,34 @@ std::size_t drop_misfits(std::vector<SourcedMovement>& movements, const std::vec
 
 void add_generated_movements(Script& script) {
   if (!script.random_blinks && !script.idle_motion) return;
-  const ScriptContext context(script);
+  ScriptContext context(script);
   GeneratorConfig config;
   config.blinks = script.random_blinks;
   config.idle_motion = script.idle_motion;
   config.seed = script.config.seed;
   config.tick_hz = script.config.tick_hz;
   config.end = script.last_tick + 1;
-  Generators generators;
-  generators.configure(config, context);
-  std::vector<SourcedMovement> generated;
-  for (MovementSpec m; generators.next(m);) {
-    SourcedMovement s;
-    s.spec = m;
-    s.at = {0, 0};  // generated: no line in the script
-    generated.push_back(s);
+  for (const Tick d : script.config.dmin_offset) config.lookahead = std::max(config.lookahead, d);
+  const auto generate = [&] {
+    Generators generators;
+    generators.configure(config, context);
+    std::vector<SourcedMovement> generated;
+    for (MovementSpec m; generators.next(m);) {
+      SourcedMovement s;
+      s.spec = m;
+      s.at = {0, 0};  // generated: no line in the script
+      generated.push_back(s);
+    }
+    return generated;
+  };
+  std::vector<SourcedMovement> generated = generate();
+  if (script.idle_motion) {
+    // Twice: the head (drift, nods, scripted turns) as the first pass moves
+    // it, then the gaze again counter-rotating against it. The head's
+    // generator draws the same movements both times (a stream of its own,
+    // blind to the gaze).
+    context.learn_head(script, generated);
+    generated = generate();
   }
   merge_movements(script, generated);
   std::vector<bool> is_generated;
@@ -123,7 +172,7 @@ void add_generated_movements(Script& script) {
   const std::size_t dropped = drop_misfits(script.movements, is_generated);
   if (dropped > 0)
     script.notes.push_back(std::to_string(dropped) + " generated movement" + (dropped == 1 ? "" : "s") +
-                           " left out: no room beside the script's own on its channel");
+                           " dropped: no room beside the script's own on its channel");
 }
 
 }  // namespace mien::compose
