@@ -285,6 +285,64 @@ void finish(const std::vector<PhonemeEvent>& phones, const std::vector<std::stri
   if (options.keep_audio) pad_audio(pad, reserve_front, out.samples);
 }
 
+// Byte offset of code point `index` in UTF-8 text (word events count characters).
+std::size_t byte_of_char(std::string_view text, std::size_t index) {
+  std::size_t i = 0;
+  for (std::size_t cp = 0; i < text.size() && cp < index; ++cp) {
+    ++i;
+    while (i < text.size() && (static_cast<unsigned char>(text[i]) & 0xC0u) == 0x80u) ++i;
+  }
+  return i;
+}
+
+// One word of a transcription ("p|r|'0|dZ|E|k|t"): its stress and where it is.
+void read_stress(std::string_view phonemes, Word& w) {
+  w.stress = 0;
+  w.stressed_phoneme = 0;
+  w.phoneme_count = 0;
+  std::size_t begin = 0;
+  while (begin <= phonemes.size()) {
+    std::size_t end = phonemes.find('|', begin);
+    if (end == std::string_view::npos) end = phonemes.size();
+    const std::string_view ph = phonemes.substr(begin, end - begin);
+    const int level = ph.find('\'') != std::string_view::npos ? 2 : (ph.find(',') != std::string_view::npos ? 1 : 0);
+    if (level > w.stress) {
+      w.stress = level;
+      w.stressed_phoneme = w.phoneme_count;
+    }
+    if (!ph.empty()) ++w.phoneme_count;
+    begin = end + 1;
+  }
+}
+
+// Fills Word::stress from espeak-ng's transcription of the same text with
+// the current voice, clause by clause (espeak_TextToPhonemes advances the
+// text one clause at a time): a clause's words pair with its transcribed
+// words in order when they are as many; otherwise they stay unknown.
+void mark_stress(std::string_view text, std::vector<Word>& words) {
+  const std::string t(text);
+  const void* at = t.c_str();
+  std::size_t next_word = 0;
+  while (at != nullptr) {
+    const std::size_t begin = static_cast<std::size_t>(static_cast<const char*>(at) - t.c_str());
+    const char* ph = espeak_TextToPhonemes(&at, espeakCHARS_UTF8, '|' << 8);  // phonemes split by '|'
+    const std::size_t end = at == nullptr ? t.size() : static_cast<std::size_t>(static_cast<const char*>(at) - t.c_str());
+    std::vector<std::string_view> spoken;
+    for (std::string_view rest = ph == nullptr ? "" : ph; !rest.empty();) {
+      const std::size_t sp = rest.find(' ');
+      if (sp != 0) spoken.push_back(rest.substr(0, sp));
+      if (sp == std::string_view::npos) break;
+      rest.remove_prefix(sp + 1);
+    }
+    std::vector<Word*> clause;  // the clause's words (an empty word event, as at the end, is none)
+    for (; next_word < words.size() && byte_of_char(text, words[next_word].text_begin) < end; ++next_word)
+      if (words[next_word].text_length > 0) clause.push_back(&words[next_word]);
+    if (clause.size() == spoken.size())
+      for (std::size_t k = 0; k < spoken.size(); ++k) read_stress(spoken[k], *clause[k]);
+    if (end <= begin) break;  // no progress: stop rather than loop
+  }
+}
+
 std::string strip_mnemonic(std::string_view m) {
   std::string o;
   for (char c : m) {
@@ -309,6 +367,7 @@ Expected<Synthesis> synthesize(std::string_view text, std::string_view voice, in
   std::size_t front = 0;
   if (Expected<void> s = synth_ipa(eng, text, rate_wpm, options, out, phones, front); !s) return s.error();
   finish(phones, {}, options, front, out);
+  mark_stress(text, out.words);
   return out;
 }
 
@@ -331,6 +390,7 @@ Expected<std::vector<Synthesis>> synthesize_with_mnemonics(std::span<const Synth
     if (Expected<void> s = synth_ipa(eng, requests[k].text, requests[k].rate_wpm, options, out[k], ipa[k], front[k]); !s) {
       return s.error();
     }
+    mark_stress(requests[k].text, out[k].words);  // as synthesize() does, between the runs
   }
   // Then the mnemonic runs, for labels only.
   if (Expected<void> s = eng.ensure(false); !s) return s.error();

@@ -60,6 +60,16 @@ struct Word {
   double start_s = 0.0;        // seconds from the start of the utterance (as segments)
   std::size_t text_begin = 0;  // in characters (code points) of the text, 0-based
   std::size_t text_length = 0; // in characters
+  // Lexical stress from espeak-ng's own transcription of the text
+  // (espeak_TextToPhonemes, the mnemonics `espeak-ng -x` prints with ' and ,
+  // before the stressed vowel): 2 primary, 1 secondary only, 0 unstressed
+  // (a function word), -1 unknown (the clause's words and transcription did
+  // not pair up, e.g. digits read as several words).
+  int stress = -1;
+  // Where the strongest stressed vowel is: its index among the word's
+  // phonemes, of phoneme_count (0 when stress <= 0).
+  std::size_t stressed_phoneme = 0;
+  std::size_t phoneme_count = 0;
 };
 
 struct Synthesis {
