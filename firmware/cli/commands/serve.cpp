@@ -3,17 +3,37 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <fstream>
 
 #include "mien/firmware/exit_codes.hpp"
 #include "mien/live/serve.hpp"
 
 namespace mien::cli {
+namespace {
+
+// The token: the file's first line, without its line end; at least 16 characters.
+bool read_token(const std::string& path, std::string& token, std::ostream& err) {
+  std::ifstream in(path);
+  if (!in || !std::getline(in, token)) {
+    err << path << ":1:1: error: cannot read the token\n";
+    return false;
+  }
+  while (!token.empty() && (token.back() == '\r' || token.back() == ' ' || token.back() == '\t')) token.pop_back();
+  if (token.size() < 16) {
+    err << path << ":1:1: error: a token needs at least 16 characters (e.g. head -c 24 /dev/urandom | base64)\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 void add_serve_command(CLI::App& app, ServeCommand& c) {
   c.app = app.add_subcommand("serve", "a live face: requests (say, markup, look, interrupt, state) in, events out, as NDJSON");
   c.app->add_option("--board", c.board, "the board to play to (this build: sim, with --headless)");
   c.app->add_flag("--stdio", c.stdio, "requests on stdin, events on stdout (the default)");
-  c.app->add_option("--listen", c.listen, "ADDRESS:PORT for TCP and WebSocket clients (not in this build)");
+  c.app->add_option("--listen", c.listen, "ADDRESS:PORT for TCP (NDJSON) and WebSocket clients; 127.0.0.1 unless --token");
+  c.app->add_option("--token", c.token, "FILE holding the secret each connection must send first (needed off loopback)");
   c.app->add_flag("--headless", c.headless, "no window: frames only to --frames and subscribers");
   c.app->add_option("--record", c.record, "write every request with its tick to FILE, for --replay");
   c.app->add_option("--replay", c.replay, "play a recorded session as fast as the engine goes (the same frames)");
@@ -24,8 +44,24 @@ void add_serve_command(CLI::App& app, ServeCommand& c) {
 }
 
 int run_serve(const ServeCommand& c, std::ostream& err) {
+  live::ListenOptions listen;
   if (!c.listen.empty()) {
-    err << "mien: error: --listen: TCP and WebSocket clients are not in this build yet; use --stdio\n";
+    std::string error;
+    if (c.stdio || !c.replay.empty()) {
+      err << "mien: error: --listen serves network clients; it goes with neither --stdio nor --replay\n";
+      return firmware::kExitBadInput;
+    }
+    if (!live::parse_listen(c.listen, listen, error)) {
+      err << "mien: error: " << error << "\n";
+      return firmware::kExitBadInput;
+    }
+    if (!c.token.empty() && !read_token(c.token, listen.token, err)) return firmware::kExitBadInput;
+    if (listen.token.empty() && !live::is_loopback(listen.address)) {
+      err << "mien: error: --listen " << c.listen << ": an address other than loopback needs --token FILE\n";
+      return firmware::kExitBadInput;
+    }
+  } else if (!c.token.empty()) {
+    err << "mien: error: --token goes with --listen\n";
     return firmware::kExitBadInput;
   }
   if (c.board != "sim" || !c.headless) {
@@ -39,6 +75,7 @@ int run_serve(const ServeCommand& c, std::ostream& err) {
   options.record = c.record;
   options.frames = c.frames;
   if (!c.replay.empty()) return live::serve_replay(options, c.replay, stdout, err);
+  if (!c.listen.empty()) return live::serve_listen(options, listen, err);
   return live::serve_live(options, STDIN_FILENO, stdout, err);
 }
 

@@ -14,6 +14,7 @@ struct ServeCommand {
   std::string board = "sim";
   bool stdio = false;
   std::string listen;
+  std::string token;
   bool headless = false;
   std::string record;
   std::string replay;

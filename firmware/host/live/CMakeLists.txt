@@ -7,8 +7,16 @@ if(NOT nlohmann_json_FOUND)
   return()
 endif()
 find_package(Threads REQUIRED)
-add_library(mien_live STATIC src/protocol.cpp src/session.cpp src/serve.cpp)
+# TCP and WebSocket clients (--listen): Boost.Asio and Boost.Beast, header
+# only (libboost-dev).
+find_package(Boost 1.74 QUIET)
+if(NOT Boost_FOUND)
+  message(STATUS "mien: Boost (libboost-dev) not found: no live session (mien serve) in this build")
+  return()
+endif()
+add_library(mien_live STATIC src/protocol.cpp src/session.cpp src/serve.cpp src/frame_stream.cpp src/net.cpp)
 target_include_directories(mien_live PUBLIC include)
-target_link_libraries(mien_live PUBLIC mien_compose mien_firmware nlohmann_json::nlohmann_json mien_hal_file mien_hal_host
+target_link_libraries(mien_live PUBLIC mien_compose mien_firmware mien_export nlohmann_json::nlohmann_json mien_hal_file mien_hal_host
+                                       Boost::boost
                                        Threads::Threads
                                 PRIVATE mien_warnings)

@@ -58,12 +58,13 @@ const std::vector<KindSpec>& kinds() {
       {"look", Kind::look, {{"yaw", FieldType::number}, {"pitch", FieldType::number}, {"head", FieldType::number}}},
       {"interrupt", Kind::interrupt, {{"after", FieldType::id}, {"release_emotions", FieldType::boolean}}},
       {"state", Kind::state, {}},
+      {"subscribe", Kind::subscribe, {{"rate", FieldType::number}, {"format", FieldType::string}}},
   };
   return table;
 }
 
 // Kinds the issue names that this build does not take yet (docs/live.md, "Not yet").
-constexpr std::array<const char*, 3> kNotYet = {"marks", "audio_started", "subscribe"};
+constexpr std::array<const char*, 2> kNotYet = {"marks", "audio_started"};
 
 bool has_type(const Json& v, FieldType t) {
   switch (t) {

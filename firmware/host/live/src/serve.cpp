@@ -1,10 +1,12 @@
 #include "mien/live/serve.hpp"
 
-#include <poll.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -14,7 +16,9 @@
 #include "mien/firmware/tick_loop.hpp"
 #include "mien/hal/file_sinks.hpp"
 #include "mien/hal/steady_clock.hpp"
+#include "mien/live/frame_stream.hpp"
 #include "mien/live/line_reader.hpp"
+#include "mien/live/net.hpp"
 
 namespace mien::live {
 namespace {
@@ -34,7 +38,9 @@ using LiveEngine = Engine<kDefaultSlotsPerChannel, firmware::kAppLookaheadCapaci
 Tick hand_over_ticks(std::uint16_t hz) { return std::max<Tick>(2, hz / 50); }
 
 // The output stage of a headless session: publishes the tick shown, writes
-// frames to a CSV when asked, and ends run_paced when the session stops.
+// frames to a CSV when asked, hands frames to the session thread for its
+// subscribers (a lock-free ring; full: dropped and counted, never waited
+// for), and ends run_paced when the session stops.
 class LiveSink final : public hal::FrameSink {
  public:
   explicit LiveSink(hal::CsvFrameSink* csv) : csv_(csv) {}
@@ -43,29 +49,94 @@ class LiveSink final : public hal::FrameSink {
     const Tick stop = stop_at_.load(std::memory_order_acquire);
     if (f.tick > stop) return false;
     if (csv_ != nullptr && !csv_->write(f)) return false;
+    if (tap_.load(std::memory_order_acquire) && !frames_.push(f)) dropped_.fetch_add(1, std::memory_order_relaxed);
     shown_.store(f.tick, std::memory_order_release);
     return f.tick < stop;
   }
   Tick shown() const { return shown_.load(std::memory_order_acquire); }
   void stop_after(Tick t) { stop_at_.store(t, std::memory_order_release); }
+  // Session side.
+  void tap(bool on) { tap_.store(on, std::memory_order_release); }
+  bool next_frame(Frame& f) { return !frames_.empty() && frames_.pop(f); }
+  std::uint64_t dropped_frames() const { return dropped_.load(std::memory_order_relaxed); }
 
  private:
   hal::CsvFrameSink* csv_;
   std::atomic<Tick> shown_{-1};
   std::atomic<Tick> stop_at_{kMaxMovementEndTick};
+  std::atomic<bool> tap_{false};
+  RingBuffer<Frame, 256> frames_{};  // 2.56 s at 100 Hz
+  std::atomic<std::uint64_t> dropped_{0};
 };
 
-class Output {
+// A replay's sink: the frame to the subscribers, then to the file or hash.
+class TapSink final : public hal::FrameSink {
  public:
-  explicit Output(std::FILE* out) : out_(out) {}
-  void operator()(const Json& e) {
-    const std::string line = event_line(e);
+  TapSink(hal::FrameSink& inner, std::function<void(const Frame&)> tap) : inner_(inner), tap_(std::move(tap)) {}
+  bool write(const Frame& f) override {
+    tap_(f);
+    return inner_.write(f);
+  }
+
+ private:
+  hal::FrameSink& inner_;
+  std::function<void(const Frame&)> tap_;
+};
+
+// Events to a FILE (stdout), one line each, flushed.
+class FileOutlet final : public Outlet {
+ public:
+  explicit FileOutlet(std::FILE* out) : out_(out) {}
+  void send(std::uint32_t, const std::string& line) override {
     std::fwrite(line.data(), 1, line.size(), out_);
     std::fflush(out_);
   }
 
  private:
   std::FILE* out_;
+};
+
+// The subscriptions, one a client (a new subscribe replaces its last).
+class Subscribers {
+ public:
+  void set(std::uint32_t client, const Json& id, int rate, bool arkit) {
+    if (rate == 0) subs_.erase(client);
+    else subs_[client] = {id, rate, arkit};
+  }
+  void drop(std::uint32_t client) { subs_.erase(client); }
+  bool any() const { return !subs_.empty(); }
+  void forward(const Frame& f, int tick_hz, Outlet& out) const {
+    for (const auto& [client, s] : subs_)
+      if (frame_due(f.tick, s.rate, tick_hz)) out.send(client, event_line(frame_event(f, tick_hz, s.arkit, s.id)));
+  }
+
+ private:
+  struct Sub {
+    Json id;
+    int rate;
+    bool arkit;
+  };
+  std::map<std::uint32_t, Sub> subs_;
+};
+
+// Which client an event goes to: the one that sent the request it is about.
+class Router {
+ public:
+  explicit Router(Outlet& out) : out_(&out) {}
+  std::uint32_t current = 0;  // the client whose line is being handled
+  void own(std::size_t request) { owner_[request] = current; }
+  void release(const Session& s, std::size_t request) {
+    if (!s.playing(request)) owner_.erase(request);
+  }
+  void operator()(const Json& e, std::size_t request) {
+    const auto o = owner_.find(request);
+    out_->send(o == owner_.end() ? current : o->second, event_line(e));
+    if (o != owner_.end() && (e["event"] == "ended" || e["event"] == "interrupted")) owner_.erase(o);
+  }
+
+ private:
+  Outlet* out_;
+  std::map<std::size_t, std::uint32_t> owner_;
 };
 
 struct Files {
@@ -112,9 +183,19 @@ void add_pace(Json& e, const firmware::PaceStats& p) {
                {"worst_step_us", p.worst_step_us}};
 }
 
-}  // namespace
+// The session thread's loop, whatever the transport: requests from the
+// inbox, events through the router, frames to the subscribers. Ends when
+// `over` says the input is over and everything queued has played.
+struct Transport {
+  Inbox* inbox;
+  Outlet* out;
+  std::function<bool(const Incoming&)> over;  // after each incoming (stdin's end), and with none (a signal)
+  std::function<void(Json&)> state;           // the transport's part of a state event
+  std::function<void()> ready;                // the engine runs: requests may come
+  bool keep_subscribers = false;              // stdin's end is no client leaving: its stream plays to the end
+};
 
-int serve_live(const ServeOptions& options, int in_fd, std::FILE* out, std::ostream& err) {
+int run_session(const ServeOptions& options, const Transport& t, std::ostream& err) {
   Files files;
   if (!files.open(options, err)) return kExitFailure;
   auto engine = std::make_unique<LiveEngine>();
@@ -129,35 +210,44 @@ int serve_live(const ServeOptions& options, int in_fd, std::FILE* out, std::ostr
   std::thread ticker([&] { result = firmware::run_paced(*engine, *source, kMaxMovementEndTick - 1, sink, clock); });
   while (sink.shown() < 0) std::this_thread::sleep_for(std::chrono::microseconds(200));  // primed: head() is live
 
-  Output emit(out);
-  Session session(options.session, lip_radius(*engine), *source, emit);
-  session.set_record([&](Tick t, const std::string& line) { files.record_line(t, line); });
+  const int hz = options.session.engine.tick_hz;
+  Router router(*t.out);
+  Subscribers subscribers;
+  Session session(options.session, lip_radius(*engine), *source, std::ref(router));
+  session.set_record([&](Tick tick, const std::string& line) { files.record_line(tick, line); });
+  session.set_subscribe([&](const Json& id, int rate, bool arkit) {
+    subscribers.set(router.current, id, rate, arkit);
+    sink.tap(subscribers.any());
+  });
   session.set_state([&](Json& e) {
     e["head"] = source->head();
     e["lookahead_ticks"] = engine->lookahead_ticks();
+    e["frames_dropped"] = sink.dropped_frames();
+    e["events_dropped"] = t.out->dropped(router.current);
+    if (t.state) t.state(e);
   });
   const Tick margin = hand_over_ticks(options.session.engine.tick_hz);
   const Session::NowFn now = [&] { return source->head() + margin; };
-  LineReader reader(kMaxRequestBytes);
-  bool open = true;
-  while (open || !session.idle()) {
-    if (open) {
-      pollfd p{in_fd, POLLIN, 0};
-      if (::poll(&p, 1, 2) > 0) {
-        char buffer[65536];
-        const ssize_t n = ::read(in_fd, buffer, sizeof buffer);
-        if (n <= 0) open = false;
-        else reader.feed(buffer, static_cast<std::size_t>(n));
-        if (!open) reader.finish();
-      }
-      session.shown(sink.shown());
-      for (LineReader::Line l; reader.next(l);) {
-        if (!l.error.empty()) session.refuse_line(l.error);
-        else if (!l.text.empty()) session.handle_line(l.text, now);
-      }
-    } else {
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  if (t.ready) t.ready();
+  std::vector<Incoming> batch;
+  bool over = false;
+  while (!over || !session.idle()) {
+    batch.clear();
+    t.inbox->take(batch, std::chrono::milliseconds(2));
+    session.shown(sink.shown());
+    for (Incoming& in : batch) {
+      router.current = in.client;
+      const std::size_t n = session.requests() + 1;
+      if (in.what == Incoming::What::closed && !t.keep_subscribers) subscribers.drop(in.client);
+      if (in.what != Incoming::What::closed) router.own(n);
+      if (in.what == Incoming::What::too_long) session.refuse_line(in.text);
+      if (in.what == Incoming::What::line) session.handle_line(in.text, now);
+      router.release(session, n);
+      over = over || t.over(in);
     }
+    over = over || t.over(Incoming{0, Incoming::What::line, {}});
+    sink.tap(subscribers.any());
+    for (Frame f; sink.next_frame(f);) subscribers.forward(f, hz, *t.out);
     session.pump();
     session.shown(sink.shown());
   }
@@ -171,8 +261,67 @@ int serve_live(const ServeOptions& options, int in_fd, std::FILE* out, std::ostr
   summary["late_movements"] = c.late_movements;
   summary["late_segments"] = c.late_segments;
   summary["refused_items"] = c.refused;
+  summary["frames_dropped"] = sink.dropped_frames();
   err << "mien serve: " << summary.dump() << "\n";
   return kExitOk;
+}
+
+// Lines of the stdin reader into the inbox, waiting while the session has
+// not taken enough of them (a flood waits in the pipe, not in memory).
+void pass_lines(LineReader& reader, Inbox& inbox) {
+  for (LineReader::Line l; reader.next(l);) {
+    while (inbox.pending(0) >= kInboxLinesPerClient) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (!l.error.empty()) inbox.push({0, Incoming::What::too_long, std::move(l.error)});
+    else if (!l.text.empty()) inbox.push({0, Incoming::What::line, std::move(l.text)});
+  }
+}
+
+}  // namespace
+
+int serve_live(const ServeOptions& options, int in_fd, std::FILE* out, std::ostream& err) {
+  Inbox inbox;
+  FileOutlet outlet(out);
+  std::thread reader([&] {
+    LineReader lines(kMaxRequestBytes);
+    char buffer[65536];
+    for (;;) {
+      const ssize_t n = ::read(in_fd, buffer, sizeof buffer);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
+      lines.feed(buffer, static_cast<std::size_t>(n));
+      pass_lines(lines, inbox);
+    }
+    lines.finish();
+    pass_lines(lines, inbox);
+    inbox.push({0, Incoming::What::closed, {}});
+  });
+  Transport t;
+  t.inbox = &inbox;
+  t.out = &outlet;
+  t.over = [](const Incoming& in) { return in.what == Incoming::What::closed; };
+  t.keep_subscribers = true;
+  const int status = run_session(options, t, err);
+  reader.join();
+  return status;
+}
+
+int serve_listen(const ServeOptions& options, const ListenOptions& listen, std::ostream& err) {
+  Inbox inbox;
+  std::string error;
+  std::unique_ptr<NetServer> server = NetServer::open(listen, inbox, error);
+  if (!server) {
+    err << "mien: error: " << error << "\n";
+    return kExitBadInput;
+  }
+  Transport t;
+  t.inbox = &inbox;
+  t.out = server.get();
+  t.over = [&](const Incoming&) { return server->stopping(); };
+  t.state = [&](Json& e) { e["clients"] = server->clients(); };
+  t.ready = [&] {
+    err << "mien serve: listening on " << listen.address << ":" << server->port() << std::endl;
+  };
+  return run_session(options, t, err);
 }
 
 int serve_replay(const ServeOptions& options, const std::string& path, std::FILE* out, std::ostream& err) {
@@ -187,9 +336,13 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
   if (!ok(engine->configure(options.session.engine))) return kExitBadInput;
   auto source = std::make_unique<firmware::LivePlanSource>(*engine);
   hal::HashFrameSink hash;
-  hal::FrameSink& sink = files.csv ? static_cast<hal::FrameSink&>(*files.csv) : hash;
-  Output emit(out);
-  Session session(options.session, lip_radius(*engine), *source, emit);
+  FileOutlet outlet(out);
+  Subscribers subscribers;
+  TapSink sink(files.csv ? static_cast<hal::FrameSink&>(*files.csv) : hash,
+               [&](const Frame& f) { subscribers.forward(f, options.session.engine.tick_hz, outlet); });
+  Session session(options.session, lip_radius(*engine), *source,
+                  [&](const Json& e, std::size_t) { outlet.send(0, event_line(e)); });
+  session.set_subscribe([&](const Json& id, int rate, bool arkit) { subscribers.set(0, id, rate, arkit); });
   // Steps until the engine's head is at `head` (nothing emitted past what
   // that leaves), pumping the session's items in on the way.
   const auto advance = [&](Tick last_frame) {
@@ -227,7 +380,7 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
   }
   while (!session.idle())
     if (!advance(engine->next_emit_tick())) return kExitFailure;
-  if (!files.csv) emit(Json{{"event", "frames"}, {"hash", hal::format_hash(hash.value())}});
+  if (!files.csv) outlet.send(0, event_line(Json{{"event", "frames"}, {"hash", hal::format_hash(hash.value())}}));
   return kExitOk;
 }
 

@@ -7,6 +7,7 @@
 
 #include "mien/compose/auto_signals.hpp"
 #include "mien/compose/speech_plan.hpp"
+#include "mien/did_you_mean.hpp"
 #include "mien/engine/generators.hpp"
 #include "mien/engine/limits.hpp"
 #include "mien/script/plan.hpp"
@@ -71,7 +72,7 @@ void Session::refuse_line(const std::string& message) {
   Json e = make_event("error", Json());
   e["request"] = count_;
   e["message"] = "request " + std::to_string(count_) + ": line 1:1: error: " + message;
-  emit_(e);
+  emit_(e, count_);
 }
 
 void Session::handle_line(const std::string& line, const NowFn& clock) {
@@ -89,7 +90,7 @@ void Session::handle_line(const std::string& line, const NowFn& clock) {
       Json e = make_event("warning", r.id);
       e["request"] = r.number;
       e["message"] = w;
-      emit_(e);
+      emit_(e, r.number);
     }
     error = dispatch(r);
   }
@@ -97,7 +98,7 @@ void Session::handle_line(const std::string& line, const NowFn& clock) {
     Json e = make_event("error", error->id);
     e["request"] = error->number;
     e["message"] = error->text();
-    emit_(e);
+    emit_(e, error->number);
   }
   if (record_) record_(now(), line);
   clock_ = nullptr;
@@ -115,6 +116,7 @@ std::optional<RequestError> Session::dispatch(const Request& r) {
     case Kind::look: return look(r);
     case Kind::interrupt: return interrupt(r);
     case Kind::state: state(r); return std::nullopt;
+    case Kind::subscribe: return subscribe(r);
   }
   return std::nullopt;
 }
@@ -290,7 +292,7 @@ std::optional<RequestError> Session::commit(const Request& r, script::Script& s,
   accepted["tick"] = first;
   accepted["start"] = seconds(first, hz);
   accepted["end"] = seconds(end, hz);
-  emit_(accepted);
+  emit_(accepted, r.number);
   Json started = make_event("started", r.id);
   started["tick"] = first;
   schedule(first, std::move(started), tag);
@@ -357,7 +359,7 @@ std::optional<RequestError> Session::interrupt(const Request& r) {
   Json e = make_event("accepted", r.id);
   e["request"] = r.number;
   e["tick"] = placed;
-  emit_(e);
+  emit_(e, r.number);
   pump();
   return std::nullopt;
 }
@@ -437,7 +439,7 @@ void Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     Json e = make_event("interrupted", open->second.id);
     e["request"] = t;
     e["tick"] = at;
-    emit_(e);
+    emit_(e, t);
     if (auto known = ids_.find(id_key(open->second.id)); known != ids_.end()) known->second.end = at;
     open_.erase(open);
   }
@@ -458,7 +460,30 @@ void Session::state(const Request& r) {
   e["cancelled_items"] = c.cancelled;
   e["refused_items"] = c.refused;
   if (state_) state_(e);
-  emit_(e);
+  emit_(e, r.number);
+}
+
+std::optional<RequestError> Session::subscribe(const Request& r) {
+  if (!subscribe_) return error_at(r, column_of_field(r.line, "type"), "this runner has no frame stream");
+  const std::uint16_t hz = options_.engine.tick_hz;
+  double rate = hz;
+  if (const auto v = r.body.find("rate"); v != r.body.end()) rate = v->get<double>();
+  if (rate < 0 || rate > hz || rate != std::floor(rate))
+    return error_at(r, column_of_field(r.line, "rate"),
+                    "'rate' is frames a second, a whole number in [0, " + std::to_string(hz) + "] (0 stops the stream)");
+  std::string format = "parameters";
+  if (const auto v = r.body.find("format"); v != r.body.end()) format = v->get<std::string>();
+  if (format != "parameters" && format != "arkit")
+    return error_at(r, column_of_field(r.line, "format"),
+                    "unknown frame format '" + format + "'" + did_you_mean(format, std::vector<std::string>{"parameters", "arkit"}));
+  subscribe_(r.id, static_cast<int>(rate), format == "arkit");
+  Json e = make_event("accepted", r.id);
+  e["request"] = r.number;
+  e["tick"] = shown_;
+  e["rate"] = static_cast<int>(rate);
+  e["format"] = format;
+  emit_(e, r.number);
+  return std::nullopt;
 }
 
 void Session::pump() {
@@ -472,7 +497,7 @@ void Session::shown(Tick k) {
     Scheduled s = std::move(scheduled_.begin()->second);
     scheduled_.erase(scheduled_.begin());
     if (s.event["event"] == "ended") open_.erase(s.tag);
-    emit_(s.event);
+    emit_(s.event, s.tag);
   }
   // What the session still needs of each channel: the last movement, and
   // those not over yet.

@@ -10,6 +10,7 @@
 #include <ostream>
 #include <string>
 
+#include "mien/live/net.hpp"
 #include "mien/live/session.hpp"
 
 namespace mien::live {
@@ -23,6 +24,11 @@ struct ServeOptions {
 // Requests from in_fd until end of input, then until everything queued has
 // played. Returns the process exit status.
 int serve_live(const ServeOptions& options, int in_fd, std::FILE* out, std::ostream& err);
+
+// TCP and WebSocket clients on listen's address until SIGINT or SIGTERM,
+// then until everything queued has played. The port chosen is printed on
+// err ("mien serve: listening on ADDRESS:PORT") once requests may come.
+int serve_listen(const ServeOptions& options, const ListenOptions& listen, std::ostream& err);
 
 // A recorded session from path; events to out, frames to options.frames.
 int serve_replay(const ServeOptions& options, const std::string& path, std::FILE* out, std::ostream& err);

@@ -37,11 +37,16 @@ struct SessionOptions {
   bool auto_signals = true;  // as a script's CONFIG auto_signals="on"
 };
 
-using EventFn = std::function<void(const Json&)>;
+// An event, and the number of the request it is about (the runner sends it
+// to the client that sent that request).
+using EventFn = std::function<void(const Json&, std::size_t request)>;
 // The runner's part of a state event (pace statistics, counters).
 using StateFn = std::function<void(Json&)>;
 // Every line the session takes, with its `now` tick (--record).
 using RecordFn = std::function<void(Tick, const std::string&)>;
+// A checked subscribe: the runner's frame stream for the requesting client
+// (rate: frames a second, 0 stops it; arkit: the 52 weights, else parameters).
+using SubscribeFn = std::function<void(const Json& id, int rate, bool arkit)>;
 
 class Session {
  public:
@@ -50,6 +55,7 @@ class Session {
 
   void set_state(StateFn f) { state_ = std::move(f); }
   void set_record(RecordFn f) { record_ = std::move(f); }
+  void set_subscribe(SubscribeFn f) { subscribe_ = std::move(f); }
 
   // One request line. now(): the earliest tick its plan may start at (the
   // engine's head plus the hand-over), asked once, when the request is
@@ -66,6 +72,8 @@ class Session {
   // Nothing queued, playing or due: a runner may end.
   bool idle() const { return scheduled_.empty() && outbox_.empty() && shown_ >= busy_until_; }
   std::size_t requests() const { return count_; }
+  // Request n was accepted and its last event has not come yet.
+  bool playing(std::size_t n) const { return open_.count(static_cast<std::uint32_t>(n)) > 0; }
 
  private:
   struct Queued {
@@ -82,6 +90,7 @@ class Session {
   std::optional<RequestError> look(const Request& r);
   std::optional<RequestError> interrupt(const Request& r);
   void state(const Request& r);
+  std::optional<RequestError> subscribe(const Request& r);
   // Markup text (times relative to the request's start) to a placed plan.
   std::optional<RequestError> compose(const Request& r, const std::string& text, int column, script::Script& out,
                                       Tick& base);
@@ -107,6 +116,7 @@ class Session {
   EventFn emit_;
   StateFn state_;
   RecordFn record_;
+  SubscribeFn subscribe_;
   std::size_t count_ = 0;
   const NowFn* clock_ = nullptr;  // the line being handled's
   Tick placed_ = kNotPlaced;
