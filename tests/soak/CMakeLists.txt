@@ -29,3 +29,13 @@ set_tests_properties(soak.detects_heap_growth PROPERTIES PASS_REGULAR_EXPRESSION
 add_test(NAME soak.detects_slower_ticks
          COMMAND mien_soak 1 --seed 2 --out ${CMAKE_CURRENT_BINARY_DIR}/out/slow --inject-slowdown)
 set_tests_properties(soak.detects_slower_ticks PROPERTIES PASS_REGULAR_EXPRESSION "FAILED seed 2: time per tick grew")
+
+# mien serve --listen under random requests from TCP and WebSocket clients
+# (tests/soak/serve_soak.py; scripts/soak --serve runs it for 10 minutes).
+# A few seconds here; the refused items it allows are the known race of an
+# interrupt placed on a stale head (docs/live.md, "Not yet").
+if(TARGET mien_live)
+  add_test(NAME soak.serve_short
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/serve_soak.py --mien $<TARGET_FILE:mien>
+                   --seconds 6 --allow-refused 5)
+endif()

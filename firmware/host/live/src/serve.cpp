@@ -176,6 +176,13 @@ std::int32_t lip_radius(const EngineCore& e) {
   return static_cast<std::int32_t>(e.lip_horizon() - static_cast<std::int64_t>(lip_time(e.next_head_tick())));
 }
 
+// The session's view of the engine's capacity (SessionOptions).
+SessionOptions with_engine(SessionOptions o, const EngineCore& e) {
+  o.slots_per_channel = e.slots_per_channel();
+  o.lookahead_ticks = e.lookahead_ticks();
+  return o;
+}
+
 void add_pace(Json& e, const firmware::PaceStats& p) {
   e["pace"] = {{"ticks", p.ticks},           {"deadline_misses", p.deadline_misses},
                {"repeated_frames", p.repeated_frames}, {"late_frames", p.late_frames},
@@ -213,7 +220,7 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
   const int hz = options.session.engine.tick_hz;
   Router router(*t.out);
   Subscribers subscribers;
-  Session session(options.session, lip_radius(*engine), *source, std::ref(router));
+  Session session(with_engine(options.session, *engine), lip_radius(*engine), *source, std::ref(router));
   session.set_record([&](Tick tick, const std::string& line) { files.record_line(tick, line); });
   session.set_subscribe([&](const Json& id, int rate, bool arkit) {
     subscribers.set(router.current, id, rate, arkit);
@@ -231,7 +238,8 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
   if (t.ready) t.ready();
   std::vector<Incoming> batch;
   bool over = false;
-  while (!over || !session.idle()) {
+  Tick deadline = kMaxMovementEndTick;  // a signal: what is queued gets 2 s more, not all it would take
+  while (!over || (!session.idle() && sink.shown() < deadline)) {
     batch.clear();
     t.inbox->take(batch, std::chrono::milliseconds(2));
     session.shown(sink.shown());
@@ -245,7 +253,10 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
       router.release(session, n);
       over = over || t.over(in);
     }
-    over = over || t.over(Incoming{0, Incoming::What::line, {}});
+    if (!over && t.over(Incoming{0, Incoming::What::line, {}})) {
+      over = true;
+      deadline = sink.shown() + 2 * hz;
+    }
     sink.tap(subscribers.any());
     for (Frame f; sink.next_frame(f);) subscribers.forward(f, hz, *t.out);
     session.pump();
@@ -340,7 +351,7 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
   Subscribers subscribers;
   TapSink sink(files.csv ? static_cast<hal::FrameSink&>(*files.csv) : hash,
                [&](const Frame& f) { subscribers.forward(f, options.session.engine.tick_hz, outlet); });
-  Session session(options.session, lip_radius(*engine), *source,
+  Session session(with_engine(options.session, *engine), lip_radius(*engine), *source,
                   [&](const Json& e, std::size_t) { outlet.send(0, event_line(e)); });
   session.set_subscribe([&](const Json& id, int rate, bool arkit) { subscribers.set(0, id, rate, arkit); });
   // Steps until the engine's head is at `head` (nothing emitted past what

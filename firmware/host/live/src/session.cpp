@@ -230,8 +230,36 @@ std::optional<RequestError> Session::compose(const Request& r, const std::string
   return std::nullopt;
 }
 
+// Movements the engine holds on a channel when one starting at `start` is
+// fed: it, those queued that start within the window before it (fed, not
+// started when it is), and the one playing before them. The window is the
+// lookahead plus the frame ring and a margin: when the feeder hands a
+// movement over, the engine's emit tick is that far behind its start.
+std::size_t Session::held_at(const std::vector<Queued>& queue, Tick start) const {
+  const Tick window = options_.lookahead_ticks + 8;
+  std::size_t held = 1;
+  for (auto q = queue.rbegin(); q != queue.rend(); ++q) {
+    ++held;
+    if (q->start <= start - window) break;
+  }
+  return held;
+}
+
 std::optional<RequestError> Session::commit(const Request& r, script::Script& s, Tick base, Tick arrived) {
   const auto tag = static_cast<std::uint32_t>(r.number);
+  // What waits for the engine must fit the source's pending stores with
+  // room to spare: a full store backs the ring up, and a cancel stuck
+  // behind it would come after the engine took what it cancels.
+  std::size_t movements = s.movements.size();
+  for (const auto& q : channels_) movements += static_cast<std::size_t>(std::count_if(q.begin(), q.end(), [&](const Queued& m) { return m.start >= base; }));
+  if (movements > firmware::kLivePendingMovements / 2 || segments_.size() + s.segments.size() > firmware::kLivePendingSegments / 2) {
+    words_.clear();
+    return error_at(r, 1, "too much is queued (" + std::to_string(segments_.size()) + " speech segments, " +
+                              std::to_string(movements) + " movements with this request; at most " +
+                              std::to_string(firmware::kLivePendingSegments / 2) + " and " +
+                              std::to_string(firmware::kLivePendingMovements / 2) +
+                              "): wait for an 'ended', or interrupt");
+  }
   // Each channel's order against what is queued (paper §5.2).
   auto channels = channels_;
   std::vector<MovementSpec> kept;
@@ -251,7 +279,17 @@ std::optional<RequestError> Session::commit(const Request& r, script::Script& s,
                           " s (session time): this one must start and end after it (paper §5.2); time it later, "
                           "use after=, or interrupt first");
     }
-    queue.push_back({spec.start, spec.end, spec.offset, tag});
+    if (held_at(queue, spec.start) > options_.slots_per_channel) {
+      if (m.at.line != kScripted) continue;
+      words_.clear();
+      return error_at(r, 1,
+                      std::string("the ") + kChannelNames[index(spec.channel)] + " channel would hold more than " +
+                          std::to_string(options_.slots_per_channel) + " movements at " +
+                          number_text(seconds(spec.start, options_.engine.tick_hz)) +
+                          " s (session time; the engine's slots a channel, each held from the lookahead before its "
+                          "start until the next starts): time it later or use after=");
+    }
+    queue.push_back({spec.start, spec.end, spec.offset, tag, arrived >= 0});
     kept.push_back(spec);
   }
   channels_ = std::move(channels);
@@ -386,8 +424,11 @@ void Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     std::erase_if(q, [&](const Queued& m) { return m.tag >= first_tag && m.start >= at; });
     if (q.empty() || q.back().end <= at || q.back().start >= at) continue;
     const Channel channel = static_cast<Channel>(c);
-    const bool theirs = q.back().tag >= first_tag && channel != Channel::gaze && channel != Channel::manipulator;
+    const bool theirs = q.back().tag >= first_tag && !q.back().held && channel != Channel::gaze &&
+                        channel != Channel::manipulator;
     if (!theirs && !(release_emotions && channel == Channel::emotion)) continue;
+    // No slot for the release (a burst of movements on the channel): it plays out instead.
+    if (held_at(q, at) > options_.slots_per_channel) continue;
     // Released: from where it is down to 0 over its own offset (the
     // concatenation of an overlapping movement, paper §5.2).
     MovementSpec m;
@@ -402,7 +443,9 @@ void Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     item.movement = m;
     outbox_.push_back(item);
     q.push_back({m.start, m.end, 0, tag});
-    busy_until_ = std::max(busy_until_, m.end);
+    // At 0 from start + onset on: what is left of it (to a long movement's
+    // end, for the channel's order) keeps no one waiting.
+    busy_until_ = std::max(busy_until_, m.start + m.onset);
   }
   const bool cut = std::any_of(segments_.begin(), segments_.end(),
                                [&](const auto& s) { return s.second >= first_tag && s.first.start >= speech_at8; });

@@ -35,6 +35,11 @@ namespace mien::live {
 struct SessionOptions {
   EngineConfig engine = EngineConfig::at_rate(100);
   bool auto_signals = true;  // as a script's CONFIG auto_signals="on"
+  // The engine's: a channel holds at most `slots` movements, a movement
+  // from when it is fed (about the Dmin− lookahead before its start) until
+  // the next one starts; the session refuses what would need more.
+  std::size_t slots_per_channel = kDefaultSlotsPerChannel;
+  Tick lookahead_ticks = 30;
 };
 
 // An event, and the number of the request it is about (the runner sends it
@@ -79,6 +84,7 @@ class Session {
   struct Queued {
     Tick start, end, offset;
     std::uint32_t tag;
+    bool held = false;  // a look's: held until the next look, never released by an interrupt
   };
   struct Placed;  // a composed request, before it is committed
 
@@ -97,6 +103,7 @@ class Session {
   // arrived >= 0: ticks after base at which the request counts as ended (a held look).
   std::optional<RequestError> commit(const Request& r, script::Script& s, Tick base, Tick arrived = -1);
   std::optional<RequestError> after_tick(const Request& r, Tick& base) const;
+  std::size_t held_at(const std::vector<Queued>& queue, Tick start) const;
   void cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, bool release_emotions);
   void schedule(Tick t, Json event, std::uint32_t tag) { scheduled_.emplace(t, Scheduled{std::move(event), tag}); }
 

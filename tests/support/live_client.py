@@ -1,0 +1,132 @@
+"""Clients of `mien serve --listen` for the tests and the soak: the server
+started on a free port, an NDJSON-over-TCP client and a WebSocket client
+(the RFC 6455 handshake and framing with the standard library)."""
+import base64
+import hashlib
+import json
+import os
+import re
+import signal
+import socket
+import struct
+
+TIMEOUT = 60  # s: a generous bound for a loaded machine; nothing here measures speed
+
+
+class Server:
+    def __init__(self, run, *extra):
+        self.p = run.popen("serve", "--headless", "--listen", "127.0.0.1:0", *extra, stdout=-1)
+        line = self.p.stderr.readline().decode()
+        m = re.search(r"listening on 127\.0\.0\.1:(\d+)", line)
+        self.port = int(m.group(1)) if m else None
+        self.first = line
+
+    def stop(self):
+        self.p.send_signal(signal.SIGTERM)
+        try:
+            _, err = self.p.communicate(timeout=TIMEOUT)
+        except Exception:
+            self.p.kill()
+            _, err = self.p.communicate()
+        return self.p.returncode, err.decode(errors="replace")
+
+
+class Tcp:
+    def __init__(self, port, rcvbuf=None):
+        self.s = socket.socket()
+        if rcvbuf:
+            self.s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, rcvbuf)
+        self.s.connect(("127.0.0.1", port))
+        self.s.settimeout(TIMEOUT)
+        self.buf = b""
+
+    def send(self, *requests):
+        self.s.sendall(b"".join((r if isinstance(r, bytes) else json.dumps(r).encode()) + b"\n" for r in requests))
+
+    def event(self):
+        """The next event, or None at the end of the connection."""
+        while b"\n" not in self.buf:
+            d = self.s.recv(65536)
+            if not d:
+                return None
+            self.buf += d
+        line, self.buf = self.buf.split(b"\n", 1)
+        return json.loads(line)
+
+    def until(self, pred):
+        seen = []
+        while True:
+            e = self.event()
+            if e is None:
+                return seen, None
+            seen.append(e)
+            if pred(e):
+                return seen, e
+
+    def close(self):
+        self.s.close()
+
+
+class Ws(Tcp):
+    """A WebSocket client: masked frames out, unmasked frames in."""
+
+    def __init__(self, port):
+        super().__init__(port)
+        key = base64.b64encode(os.urandom(16)).decode()
+        self.s.sendall(("GET /live HTTP/1.1\r\nHost: 127.0.0.1:%d\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+                        "Sec-WebSocket-Key: %s\r\nSec-WebSocket-Version: 13\r\n\r\n" % (port, key)).encode())
+        while b"\r\n\r\n" not in self.buf:
+            d = self.s.recv(4096)
+            if not d:
+                break
+            self.buf += d
+        head, _, self.buf = self.buf.partition(b"\r\n\r\n")
+        want = base64.b64encode(hashlib.sha1((key + "258EAFA5-E914-47DA-95CA-C5AB0DC85B11").encode()).digest())
+        self.handshake = head.startswith(b"HTTP/1.1 101") and want in head
+        self.head = head
+
+    def send_frame(self, payload, opcode=1):
+        mask = os.urandom(4)
+        n = len(payload)
+        head = bytes([0x80 | opcode])
+        if n < 126:
+            head += bytes([0x80 | n])
+        elif n < 65536:
+            head += bytes([0x80 | 126]) + struct.pack(">H", n)
+        else:
+            head += bytes([0x80 | 127]) + struct.pack(">Q", n)
+        self.s.sendall(head + mask + bytes(b ^ mask[i % 4] for i, b in enumerate(payload)))
+
+    def send(self, *requests):
+        for r in requests:
+            self.send_frame(r if isinstance(r, bytes) else json.dumps(r).encode())
+
+    def _need(self, n):
+        while len(self.buf) < n:
+            d = self.s.recv(65536)
+            if not d:
+                return False
+            self.buf += d
+        return True
+
+    def event(self):
+        while True:
+            if not self._need(2):
+                return None
+            opcode, n = self.buf[0] & 0x0F, self.buf[1] & 0x7F
+            at = 2
+            if n == 126:
+                if not self._need(4):
+                    return None
+                n, at = struct.unpack(">H", self.buf[2:4])[0], 4
+            elif n == 127:
+                if not self._need(10):
+                    return None
+                n, at = struct.unpack(">Q", self.buf[2:10])[0], 10
+            if not self._need(at + n):
+                return None
+            payload, self.buf = self.buf[at:at + n], self.buf[at + n:]
+            if opcode == 8:
+                return None
+            if opcode == 1:
+                return json.loads(payload)
