@@ -12,6 +12,7 @@ import json
 import os
 import re
 import socket
+import subprocess
 import sys
 import tempfile
 import threading
@@ -260,6 +261,17 @@ def check_subscribe_replay(run, check, tmp):
     check("subscribe: an unknown format, did you mean 'arkit'", len(errs) == 1 and "did you mean 'arkit'" in errs[0], errs)
 
 
+def check_say_client(server, check):
+    """examples/live/say.py --connect: the say over TCP, its events printed."""
+    say = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "examples", "live", "say.py")
+    r = subprocess.run([sys.executable, say, "Hello there.", "--connect", "127.0.0.1:%d" % server.port],
+                       capture_output=True, text=True, timeout=TIMEOUT)
+    events = [json.loads(x) for x in r.stdout.splitlines() if x.startswith("{")]
+    check("examples/live/say.py --connect: accepted, two words, ended",
+          r.returncode == 0 and of(events, "accepted") and len(of(events, "word")) == 2 and of(events, "ended"),
+          r.stdout[-300:] + r.stderr[-300:])
+
+
 def check_capacity(run, check, tmp):
     """Bursts the engine cannot hold are the requests' errors, never items the source drops (--replay: no wall clock)."""
     lines, t = [], 0
@@ -289,7 +301,7 @@ def main():
         server = Server(run)
         check("listens on 127.0.0.1, port printed", server.port is not None, server.first)
         if server.port is not None:
-            for part in (check_tcp, check_ws, check_slow_reader, check_cycles, check_ninth):
+            for part in (check_tcp, check_ws, check_slow_reader, check_cycles, check_ninth, check_say_client):
                 part(server, check)
         code, err = server.stop()
         check("SIGTERM: the server ends (exit 0) with its summary", code == 0 and "mien serve: {" in err, err[-300:])
