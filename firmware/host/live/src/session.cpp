@@ -232,11 +232,12 @@ std::optional<RequestError> Session::compose(const Request& r, const std::string
 
 // Movements the engine holds on a channel when one starting at `start` is
 // fed: it, those queued that start within the window before it (fed, not
-// started when it is), and the one playing before them. The window is the
-// lookahead plus the frame ring and a margin: when the feeder hands a
-// movement over, the engine's emit tick is that far behind its start.
+// started when it is), and the one playing before them. The feeder hands a
+// movement over when the head reaches its start, and the engine's next
+// emit tick is then the lookahead behind it (EngineCore::retire frees a slot
+// once the next movement's start is emitted); one tick more for safety.
 std::size_t Session::held_at(const std::vector<Queued>& queue, Tick start) const {
-  const Tick window = options_.lookahead_ticks + 8;
+  const Tick window = options_.lookahead_ticks + 1;
   std::size_t held = 1;
   for (auto q = queue.rbegin(); q != queue.rend(); ++q) {
     ++held;
