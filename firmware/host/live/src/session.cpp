@@ -246,21 +246,35 @@ std::size_t Session::held_at(const std::vector<Queued>& queue, Tick start) const
   return held;
 }
 
+// What waits for the engine must fit the source's pending stores with
+// room to spare: a full store backs the ring up, and a cancel stuck behind
+// it would come after the engine took what it cancels.
+std::optional<RequestError> Session::check_queue(const Request& r, const script::Script& s, Tick base) {
+  std::size_t movements = s.movements.size();
+  for (const auto& q : channels_)
+    movements += static_cast<std::size_t>(std::count_if(q.begin(), q.end(), [&](const Queued& m) { return m.start >= base; }));
+  if (movements <= firmware::kLivePendingMovements / 2 &&
+      segments_.size() + s.segments.size() <= firmware::kLivePendingSegments / 2)
+    return std::nullopt;
+  words_.clear();
+  return error_at(r, 1, "too much is queued (" + std::to_string(segments_.size()) + " speech segments, " +
+                            std::to_string(movements) + " movements with this request; at most " +
+                            std::to_string(firmware::kLivePendingSegments / 2) + " and " +
+                            std::to_string(firmware::kLivePendingMovements / 2) + "): wait for an 'ended', or interrupt");
+}
+
+RequestError Session::slot_error(const Request& r, const MovementSpec& m) const {
+  return error_at(r, 1,
+                  std::string("the ") + kChannelNames[index(m.channel)] + " channel would hold more than " +
+                      std::to_string(options_.slots_per_channel) + " movements at " +
+                      number_text(seconds(m.start, options_.engine.tick_hz)) +
+                      " s (session time; the engine's slots a channel, each held from the lookahead before its "
+                      "start until the next starts): time it later or use after=");
+}
+
 std::optional<RequestError> Session::commit(const Request& r, script::Script& s, Tick base, Tick arrived) {
   const auto tag = static_cast<std::uint32_t>(r.number);
-  // What waits for the engine must fit the source's pending stores with
-  // room to spare: a full store backs the ring up, and a cancel stuck
-  // behind it would come after the engine took what it cancels.
-  std::size_t movements = s.movements.size();
-  for (const auto& q : channels_) movements += static_cast<std::size_t>(std::count_if(q.begin(), q.end(), [&](const Queued& m) { return m.start >= base; }));
-  if (movements > firmware::kLivePendingMovements / 2 || segments_.size() + s.segments.size() > firmware::kLivePendingSegments / 2) {
-    words_.clear();
-    return error_at(r, 1, "too much is queued (" + std::to_string(segments_.size()) + " speech segments, " +
-                              std::to_string(movements) + " movements with this request; at most " +
-                              std::to_string(firmware::kLivePendingSegments / 2) + " and " +
-                              std::to_string(firmware::kLivePendingMovements / 2) +
-                              "): wait for an 'ended', or interrupt");
-  }
+  if (auto e = check_queue(r, s, base)) return e;
   // Each channel's order against what is queued (paper §5.2).
   auto channels = channels_;
   std::vector<MovementSpec> kept;
@@ -283,12 +297,7 @@ std::optional<RequestError> Session::commit(const Request& r, script::Script& s,
     if (held_at(queue, spec.start) > options_.slots_per_channel) {
       if (m.at.line != kScripted) continue;
       words_.clear();
-      return error_at(r, 1,
-                      std::string("the ") + kChannelNames[index(spec.channel)] + " channel would hold more than " +
-                          std::to_string(options_.slots_per_channel) + " movements at " +
-                          number_text(seconds(spec.start, options_.engine.tick_hz)) +
-                          " s (session time; the engine's slots a channel, each held from the lookahead before its "
-                          "start until the next starts): time it later or use after=");
+      return slot_error(r, spec);
     }
     queue.push_back({spec.start, spec.end, spec.offset, tag, arrived >= 0});
     kept.push_back(spec);

@@ -104,6 +104,8 @@ class Session {
   std::optional<RequestError> commit(const Request& r, script::Script& s, Tick base, Tick arrived = -1);
   std::optional<RequestError> after_tick(const Request& r, Tick& base) const;
   std::size_t held_at(const std::vector<Queued>& queue, Tick start) const;
+  std::optional<RequestError> check_queue(const Request& r, const script::Script& s, Tick base);
+  RequestError slot_error(const Request& r, const MovementSpec& m) const;
   void cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, bool release_emotions);
   void schedule(Tick t, Json event, std::uint32_t tag) { scheduled_.emplace(t, Scheduled{std::move(event), tag}); }
 
