@@ -7,6 +7,7 @@
 
 #include "mien/compose/auto_signals.hpp"
 #include "mien/compose/speech_plan.hpp"
+#include "mien/did_you_mean.hpp"
 #include "mien/engine/generators.hpp"
 #include "mien/engine/limits.hpp"
 #include "mien/script/plan.hpp"
@@ -71,7 +72,7 @@ void Session::refuse_line(const std::string& message) {
   Json e = make_event("error", Json());
   e["request"] = count_;
   e["message"] = "request " + std::to_string(count_) + ": line 1:1: error: " + message;
-  emit_(e);
+  emit_(e, count_);
 }
 
 void Session::handle_line(const std::string& line, const NowFn& clock) {
@@ -89,7 +90,7 @@ void Session::handle_line(const std::string& line, const NowFn& clock) {
       Json e = make_event("warning", r.id);
       e["request"] = r.number;
       e["message"] = w;
-      emit_(e);
+      emit_(e, r.number);
     }
     error = dispatch(r);
   }
@@ -97,7 +98,7 @@ void Session::handle_line(const std::string& line, const NowFn& clock) {
     Json e = make_event("error", error->id);
     e["request"] = error->number;
     e["message"] = error->text();
-    emit_(e);
+    emit_(e, error->number);
   }
   if (record_) record_(now(), line);
   clock_ = nullptr;
@@ -115,6 +116,7 @@ std::optional<RequestError> Session::dispatch(const Request& r) {
     case Kind::look: return look(r);
     case Kind::interrupt: return interrupt(r);
     case Kind::state: state(r); return std::nullopt;
+    case Kind::subscribe: return subscribe(r);
   }
   return std::nullopt;
 }
@@ -228,8 +230,51 @@ std::optional<RequestError> Session::compose(const Request& r, const std::string
   return std::nullopt;
 }
 
+// Movements the engine holds on a channel when one starting at `start` is
+// fed: it, those queued that start within the window before it (fed, not
+// started when it is), and the one playing before them. The feeder hands a
+// movement over when the head reaches its start, and the engine's next
+// emit tick is then the lookahead behind it (EngineCore::retire frees a slot
+// once the next movement's start is emitted); one tick more for safety.
+std::size_t Session::held_at(const std::vector<Queued>& queue, Tick start) const {
+  const Tick window = options_.lookahead_ticks + 1;
+  std::size_t held = 1;
+  for (auto q = queue.rbegin(); q != queue.rend(); ++q) {
+    ++held;
+    if (q->start <= start - window) break;
+  }
+  return held;
+}
+
+// What waits for the engine must fit the source's pending stores with
+// room to spare: a full store backs the ring up, and a cancel stuck behind
+// it would come after the engine took what it cancels.
+std::optional<RequestError> Session::check_queue(const Request& r, const script::Script& s, Tick base) {
+  std::size_t movements = s.movements.size();
+  for (const auto& q : channels_)
+    movements += static_cast<std::size_t>(std::count_if(q.begin(), q.end(), [&](const Queued& m) { return m.start >= base; }));
+  if (movements <= firmware::kLivePendingMovements / 2 &&
+      segments_.size() + s.segments.size() <= firmware::kLivePendingSegments / 2)
+    return std::nullopt;
+  words_.clear();
+  return error_at(r, 1, "too much is queued (" + std::to_string(segments_.size()) + " speech segments, " +
+                            std::to_string(movements) + " movements with this request; at most " +
+                            std::to_string(firmware::kLivePendingSegments / 2) + " and " +
+                            std::to_string(firmware::kLivePendingMovements / 2) + "): wait for an 'ended', or interrupt");
+}
+
+RequestError Session::slot_error(const Request& r, const MovementSpec& m) const {
+  return error_at(r, 1,
+                  std::string("the ") + kChannelNames[index(m.channel)] + " channel would hold more than " +
+                      std::to_string(options_.slots_per_channel) + " movements at " +
+                      number_text(seconds(m.start, options_.engine.tick_hz)) +
+                      " s (session time; the engine's slots a channel, each held from the lookahead before its "
+                      "start until the next starts): time it later or use after=");
+}
+
 std::optional<RequestError> Session::commit(const Request& r, script::Script& s, Tick base, Tick arrived) {
   const auto tag = static_cast<std::uint32_t>(r.number);
+  if (auto e = check_queue(r, s, base)) return e;
   // Each channel's order against what is queued (paper §5.2).
   auto channels = channels_;
   std::vector<MovementSpec> kept;
@@ -249,7 +294,12 @@ std::optional<RequestError> Session::commit(const Request& r, script::Script& s,
                           " s (session time): this one must start and end after it (paper §5.2); time it later, "
                           "use after=, or interrupt first");
     }
-    queue.push_back({spec.start, spec.end, spec.offset, tag});
+    if (held_at(queue, spec.start) > options_.slots_per_channel) {
+      if (m.at.line != kScripted) continue;
+      words_.clear();
+      return slot_error(r, spec);
+    }
+    queue.push_back({spec.start, spec.end, spec.offset, tag, arrived >= 0});
     kept.push_back(spec);
   }
   channels_ = std::move(channels);
@@ -290,7 +340,7 @@ std::optional<RequestError> Session::commit(const Request& r, script::Script& s,
   accepted["tick"] = first;
   accepted["start"] = seconds(first, hz);
   accepted["end"] = seconds(end, hz);
-  emit_(accepted);
+  emit_(accepted, r.number);
   Json started = make_event("started", r.id);
   started["tick"] = first;
   schedule(first, std::move(started), tag);
@@ -357,7 +407,7 @@ std::optional<RequestError> Session::interrupt(const Request& r) {
   Json e = make_event("accepted", r.id);
   e["request"] = r.number;
   e["tick"] = placed;
-  emit_(e);
+  emit_(e, r.number);
   pump();
   return std::nullopt;
 }
@@ -384,8 +434,11 @@ void Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     std::erase_if(q, [&](const Queued& m) { return m.tag >= first_tag && m.start >= at; });
     if (q.empty() || q.back().end <= at || q.back().start >= at) continue;
     const Channel channel = static_cast<Channel>(c);
-    const bool theirs = q.back().tag >= first_tag && channel != Channel::gaze && channel != Channel::manipulator;
+    const bool theirs = q.back().tag >= first_tag && !q.back().held && channel != Channel::gaze &&
+                        channel != Channel::manipulator;
     if (!theirs && !(release_emotions && channel == Channel::emotion)) continue;
+    // No slot for the release (a burst of movements on the channel): it plays out instead.
+    if (held_at(q, at) > options_.slots_per_channel) continue;
     // Released: from where it is down to 0 over its own offset (the
     // concatenation of an overlapping movement, paper §5.2).
     MovementSpec m;
@@ -400,7 +453,9 @@ void Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     item.movement = m;
     outbox_.push_back(item);
     q.push_back({m.start, m.end, 0, tag});
-    busy_until_ = std::max(busy_until_, m.end);
+    // At 0 from start + onset on: what is left of it (to a long movement's
+    // end, for the channel's order) keeps no one waiting.
+    busy_until_ = std::max(busy_until_, m.start + m.onset);
   }
   const bool cut = std::any_of(segments_.begin(), segments_.end(),
                                [&](const auto& s) { return s.second >= first_tag && s.first.start >= speech_at8; });
@@ -437,7 +492,7 @@ void Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     Json e = make_event("interrupted", open->second.id);
     e["request"] = t;
     e["tick"] = at;
-    emit_(e);
+    emit_(e, t);
     if (auto known = ids_.find(id_key(open->second.id)); known != ids_.end()) known->second.end = at;
     open_.erase(open);
   }
@@ -458,7 +513,30 @@ void Session::state(const Request& r) {
   e["cancelled_items"] = c.cancelled;
   e["refused_items"] = c.refused;
   if (state_) state_(e);
-  emit_(e);
+  emit_(e, r.number);
+}
+
+std::optional<RequestError> Session::subscribe(const Request& r) {
+  if (!subscribe_) return error_at(r, column_of_field(r.line, "type"), "this runner has no frame stream");
+  const std::uint16_t hz = options_.engine.tick_hz;
+  double rate = hz;
+  if (const auto v = r.body.find("rate"); v != r.body.end()) rate = v->get<double>();
+  if (rate < 0 || rate > hz || rate != std::floor(rate))
+    return error_at(r, column_of_field(r.line, "rate"),
+                    "'rate' is frames a second, a whole number in [0, " + std::to_string(hz) + "] (0 stops the stream)");
+  std::string format = "parameters";
+  if (const auto v = r.body.find("format"); v != r.body.end()) format = v->get<std::string>();
+  if (format != "parameters" && format != "arkit")
+    return error_at(r, column_of_field(r.line, "format"),
+                    "unknown frame format '" + format + "'" + did_you_mean(format, std::vector<std::string>{"parameters", "arkit"}));
+  subscribe_(r.id, static_cast<int>(rate), format == "arkit");
+  Json e = make_event("accepted", r.id);
+  e["request"] = r.number;
+  e["tick"] = shown_;
+  e["rate"] = static_cast<int>(rate);
+  e["format"] = format;
+  emit_(e, r.number);
+  return std::nullopt;
 }
 
 void Session::pump() {
@@ -472,7 +550,7 @@ void Session::shown(Tick k) {
     Scheduled s = std::move(scheduled_.begin()->second);
     scheduled_.erase(scheduled_.begin());
     if (s.event["event"] == "ended") open_.erase(s.tag);
-    emit_(s.event);
+    emit_(s.event, s.tag);
   }
   // What the session still needs of each channel: the last movement, and
   // those not over yet.

@@ -35,13 +35,23 @@ namespace mien::live {
 struct SessionOptions {
   EngineConfig engine = EngineConfig::at_rate(100);
   bool auto_signals = true;  // as a script's CONFIG auto_signals="on"
+  // The engine's: a channel holds at most `slots` movements, a movement
+  // from when it is fed (about the Dmin− lookahead before its start) until
+  // the next one starts; the session refuses what would need more.
+  std::size_t slots_per_channel = kDefaultSlotsPerChannel;
+  Tick lookahead_ticks = 30;
 };
 
-using EventFn = std::function<void(const Json&)>;
+// An event, and the number of the request it is about (the runner sends it
+// to the client that sent that request).
+using EventFn = std::function<void(const Json&, std::size_t request)>;
 // The runner's part of a state event (pace statistics, counters).
 using StateFn = std::function<void(Json&)>;
 // Every line the session takes, with its `now` tick (--record).
 using RecordFn = std::function<void(Tick, const std::string&)>;
+// A checked subscribe: the runner's frame stream for the requesting client
+// (rate: frames a second, 0 stops it; arkit: the 52 weights, else parameters).
+using SubscribeFn = std::function<void(const Json& id, int rate, bool arkit)>;
 
 class Session {
  public:
@@ -50,6 +60,7 @@ class Session {
 
   void set_state(StateFn f) { state_ = std::move(f); }
   void set_record(RecordFn f) { record_ = std::move(f); }
+  void set_subscribe(SubscribeFn f) { subscribe_ = std::move(f); }
 
   // One request line. now(): the earliest tick its plan may start at (the
   // engine's head plus the hand-over), asked once, when the request is
@@ -66,11 +77,14 @@ class Session {
   // Nothing queued, playing or due: a runner may end.
   bool idle() const { return scheduled_.empty() && outbox_.empty() && shown_ >= busy_until_; }
   std::size_t requests() const { return count_; }
+  // Request n was accepted and its last event has not come yet.
+  bool playing(std::size_t n) const { return open_.count(static_cast<std::uint32_t>(n)) > 0; }
 
  private:
   struct Queued {
     Tick start, end, offset;
     std::uint32_t tag;
+    bool held = false;  // a look's: held until the next look, never released by an interrupt
   };
   struct Placed;  // a composed request, before it is committed
 
@@ -82,12 +96,16 @@ class Session {
   std::optional<RequestError> look(const Request& r);
   std::optional<RequestError> interrupt(const Request& r);
   void state(const Request& r);
+  std::optional<RequestError> subscribe(const Request& r);
   // Markup text (times relative to the request's start) to a placed plan.
   std::optional<RequestError> compose(const Request& r, const std::string& text, int column, script::Script& out,
                                       Tick& base);
   // arrived >= 0: ticks after base at which the request counts as ended (a held look).
   std::optional<RequestError> commit(const Request& r, script::Script& s, Tick base, Tick arrived = -1);
   std::optional<RequestError> after_tick(const Request& r, Tick& base) const;
+  std::size_t held_at(const std::vector<Queued>& queue, Tick start) const;
+  std::optional<RequestError> check_queue(const Request& r, const script::Script& s, Tick base);
+  RequestError slot_error(const Request& r, const MovementSpec& m) const;
   void cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, bool release_emotions);
   void schedule(Tick t, Json event, std::uint32_t tag) { scheduled_.emplace(t, Scheduled{std::move(event), tag}); }
 
@@ -107,6 +125,7 @@ class Session {
   EventFn emit_;
   StateFn state_;
   RecordFn record_;
+  SubscribeFn subscribe_;
   std::size_t count_ = 0;
   const NowFn* clock_ = nullptr;  // the line being handled's
   Tick placed_ = kNotPlaced;
