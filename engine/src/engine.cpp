@@ -105,6 +105,8 @@ inline void clear_params(q14_storage* __restrict v, std::uint64_t set) {
   }
 }
 
+constexpr q14 kFlickerStep = kOne / 10;
+
 inline q14 clamp_param(std::size_t p, q14 v) {
   const q14 lo = is_signed(p) ? -kOne : 0;
   return v < lo ? lo : (v > kOne ? kOne : v);
@@ -117,7 +119,8 @@ Status EngineCore::configure(const EngineConfig& config) {
   if (config.tick_hz < kMinTickHz || config.tick_hz > kMaxTickHz) return Status::invalid_config;
   if (config.threshold <= 0 || config.threshold >= kOne) return Status::invalid_config;
   if (config.resolution != Resolution::paper && config.resolution != Resolution::graded) return Status::invalid_config;
-  if (config.full_activation <= 0 || config.full_activation > kOne) return Status::invalid_config;
+  if (config.full_activation <= 0 || config.full_activation > kOne || config.graded_release == 0)
+    return Status::invalid_config;
   std::uint32_t seen = 0;
   for (const Channel c : config.priority) {
     if (index(c) >= kChannelCount) return Status::invalid_config;
@@ -133,15 +136,16 @@ Status EngineCore::configure(const EngineConfig& config) {
     if (off > lookahead) lookahead = off;
     recip_dmin_onset_[p] = reciprocal_q31(on);
     recip_dmin_offset_[p] = reciprocal_q31(off);
-    // Graded: graded_hold (a share of Dmin±) held at the level, the rest a φ+ ramp (the
-    // whole stays within Dmin−, so within the lookahead).
-    hold_onset_[p] = static_cast<Tick>((static_cast<std::int64_t>(on) * config.graded_hold) >> 8);
-    ramp_onset_[p] = on - hold_onset_[p];
-    hold_offset_[p] = static_cast<Tick>((static_cast<std::int64_t>(off) * config.graded_hold) >> 8);
-    ramp_offset_[p] = off - hold_offset_[p];
-    recip_ramp_onset_[p] = reciprocal_q31(ramp_onset_[p]);
-    recip_ramp_offset_[p] = reciprocal_q31(ramp_offset_[p]);
+    // Graded: the ceiling falls by at most 1/Dmin− a tick (Q8, rounded up so
+    // that a full descent fits in Dmin−, so in the lookahead) and recovers by
+    // 1/(release/4 · Dmin+) a tick (Q14, rounded up).
+    descent_q8_[p] = static_cast<std::uint8_t>(off == 0 ? 255 : (255 + off - 1) / off);
+    const std::int64_t release = (static_cast<std::int64_t>(on) * config.graded_release + 3) / 4;
+    recovery_step_[p] = static_cast<q14_storage>(release <= 1 ? kOne : (kOne + release - 1) / release);
+    recovery_ticks_[p] = static_cast<Tick>((kOne + recovery_step_[p] - 1) / recovery_step_[p]);
   }
+  // The flicker window: 0.25 s (a rise and a fall of 0.1 within it is a flicker).
+  settle_ticks_ = static_cast<std::uint8_t>(config.tick_hz / 4 > 255 ? 255 : config.tick_hz / 4);
   std::uint64_t conflicts[kParamCount];
   if (!expand_conflicts(config.conflicts, conflicts)) return Status::invalid_config;
   conflicting_mask_ = 0;
@@ -165,7 +169,12 @@ Status EngineCore::configure(const EngineConfig& config) {
   count_.fill(0);
   for (auto& row : last_block_) row.fill(kNone);
   for (auto& row : next_block_) row.fill(kNone);
-  for (auto& row : last_level_) row.fill(0);
+  graded_ceiling_.fill(kOne);
+  settle_.fill(0);
+  dip_top_.fill(kOne);
+  dip_bottom_.fill(kOne);
+  head_prev_.fill(0);
+  ahead_.fill(0);
   pending_.fill(0);
   recent_.fill(0);
   blocked_prev_.fill(0);
@@ -343,7 +352,18 @@ void EngineCore::mark_head(Tick h) {
     active_in[c] = active;
     for (std::uint64_t m = active; m != 0; m &= m - 1) blocked_below |= conflicts_[lowest_bit(m)];
   }
-  if (config_.resolution == Resolution::graded) grade_head(h, active_in, entry);
+  if (config_.resolution == Resolution::graded) {
+    grade_head(h, active_in, entry);
+    if (observer_ != nullptr) observer_->on_head(h, active_in, entry);
+    for (std::size_t c = 0; c < kChannelCount; ++c) {  // block runs of c ending at h − 1
+      const std::uint64_t now = entry.blocked[c].get();
+      const std::uint64_t ended = head_prev_[c] & ~now;
+      for (std::uint64_t m = ended; m != 0; m &= m - 1) next_block_[c][lowest_bit(m)] = h - 1;
+      ahead_[c] |= ended;
+      head_prev_[c] = now;
+    }
+    return;
+  }
   if (observer_ != nullptr) observer_->on_head(h, active_in, entry);
   for (std::size_t c = 0; c < kChannelCount; ++c) {
     const std::uint64_t fresh = entry.blocked[c].get() & ~pending_[c];  // no earlier block still ahead
@@ -422,92 +442,152 @@ void EngineCore::resolve_channel(std::size_t c, Tick k, std::uint64_t blocked, q
   }
 }
 
-// A level as stored in the lookahead ring (Q8 of 1, 255 = 1) as Q14.
-static inline q14 level_q14(std::uint8_t level) { return level == 255 ? kOne : static_cast<q14>(level) << 6; }
-
-void EngineCore::grade_head(Tick h, const std::array<std::uint64_t, kChannelCount>& active_in,
-                            LookaheadEntry& entry) const {
-  entry.level.fill(255);
+// Graded: the level of every parameter a higher channel blocks at h, from
+// the strongest conflicting activation above it, into entry.ceiling; then
+// the ceiling it sets on the earlier ticks still in the ring, level +
+// descent × distance, walking back only while it lowers one: every ceiling
+// in the ring rises by at most the descent a tick toward the past (each is
+// such a ramp), so the first tick it lowers nowhere ends the walk.
+void EngineCore::grade_head(Tick h, const std::array<std::uint64_t, kChannelCount>& active_in, LookaheadEntry& entry) {
+  std::array<q14_storage, kParamCount> strongest{};  // per parameter, the largest activation over channels
+  std::uint64_t any = 0;
   for (std::size_t c = 0; c < kChannelCount; ++c) {
     if (active_in[c] == 0) continue;
-    // The channel's own value at h (the speech channel: movements and blend by max).
-    std::array<q14_storage, kParamCount> v{};
+    any |= active_in[c];
+    std::array<q14_storage, kParamCount> v{};  // the channel's own value at h (speech: movements and blend by max)
     const MovementSlot* s = piece_at(c, h);
     if (s != nullptr && h < s->end) evaluate_piece(*s, h, v.data());
     if (c == index(Channel::speech) && entry.speaking) LipChannel::apply(entry.lips, v.data());
-    for (std::uint64_t m = active_in[c]; m != 0; m &= m - 1) {
-      const std::size_t q = lowest_bit(m);
-      const q14 a = magnitude(v[q]);
-      // 1 − a/full as Q8, rounded; 0 from full activation on.
-      const q14 full = config_.full_activation;
-      const std::uint8_t level = a >= full ? std::uint8_t{0} : static_cast<std::uint8_t>(255 - (a * 255 + full / 2) / full);
-      for (std::uint64_t n = conflicts_[q]; n != 0; n &= n - 1) {
-        const std::size_t p = lowest_bit(n);
-        const std::uint8_t here = p == index(Param::masseter) ? std::uint8_t{0} : level;
-        if (here < entry.level[p]) entry.level[p] = here;
+    // Only the activated parameters count (the blend's tails do not block);
+    // conflicting parameters are muscles, >= 0.
+    for (std::size_t byte = 0; byte < kParamCount / 8; ++byte) {
+      const auto& keep = kByteKeepMasks.lanes[(active_in[c] >> (8 * byte)) & 0xFFu];
+      for (std::size_t i = 0; i < 8; ++i) {
+        const std::size_t p = 8 * byte + i;
+        const auto a = static_cast<q14_storage>(v[p] & ~keep[i]);
+        strongest[p] = a > strongest[p] ? a : strongest[p];
       }
     }
   }
+  std::array<std::uint8_t, kParamCount> level;
+  level.fill(255);
+  const q14 full = config_.full_activation;
+  for (std::uint64_t m = any; m != 0; m &= m - 1) {
+    const std::size_t q = lowest_bit(m);
+    const q14 a = strongest[q];
+    // 1 − (a/full)² as Q8: a weak need barely lowers, a full one fully.
+    const q14 r = a >= full ? kOne : static_cast<q14>((static_cast<std::int64_t>(a) << 14) / full);
+    const std::uint8_t l = static_cast<std::uint8_t>(255 - ((mul_q14(r, r) * 255 + (kOne / 2)) >> 14));
+    for (std::uint64_t n = conflicts_[q]; n != 0; n &= n - 1) {
+      const std::size_t p = lowest_bit(n);
+      // The jaw always yields fully: its conflicts are articulation (lips
+      // that close or touch the teeth need the jaw closed).
+      const std::uint8_t here = p == index(Param::masseter) ? std::uint8_t{0} : l;
+      level[p] = here < level[p] ? here : level[p];
+    }
+  }
+  entry.ceiling = level;
+  if (any == 0) return;
+  std::array<std::uint16_t, kParamCount> ramp;
+  for (std::size_t p = 0; p < kParamCount; ++p) ramp[p] = level[p];
+  for (Tick t = h - 1; t >= 0 && t >= h - lookahead_; --t) {
+    LookaheadEntry& e = lookahead_at(t);
+    std::uint8_t lowered = 0;
+    for (std::size_t p = 0; p < kParamCount; ++p) {
+      const std::uint16_t r = static_cast<std::uint16_t>(ramp[p] + descent_q8_[p]);
+      ramp[p] = r > 255 ? std::uint16_t{255} : r;
+      const std::uint8_t now = e.ceiling[p];
+      lowered |= static_cast<std::uint8_t>(ramp[p] < now);
+      e.ceiling[p] = ramp[p] < now ? static_cast<std::uint8_t>(ramp[p]) : now;
+    }
+    if (lowered == 0) break;
+  }
 }
 
-// The ramp from ℓ takes (1 − ℓ) of its length: the ceiling's rate is
-// limited as Ψ's, whatever the depth (a shallow dip recovers sooner).
-q14 EngineCore::graded_ceiling(q14 level, Tick d, Tick hold, Tick ramp, std::uint32_t recip_ramp) const {
-  if (d <= hold || level >= kOne) return d <= hold ? level : kOne;
-  if (d - hold >= ramp) return kOne;
-  const std::int64_t r = (static_cast<std::int64_t>(ratio_q16(d - hold, recip_ramp)) << 14) / (kOne - level);  // Q16
-  if (r >= kRatioOne) return kOne;
-  return level + mul_q14(kOne - level, phi_onset(static_cast<std::int32_t>(r)));
+// Graded at k: the shared ceiling. It is the ring's where that is lower;
+// else it comes back by the recovery step a tick, but not past the lowest
+// ceiling in view (k, head], so that it never rises only to fall again for
+// a block it can already see, and, within the flicker window after a fall
+// of 0.1 or more, not 0.1 past the bottom of that fall: no ceiling rises and
+// falls (or falls and rises) by 0.1 within 0.25 s.
+void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
+  // 40 bytes as 16 + 16 + 8 lanes (SSE2 on x86; scalar where there are no vectors).
+  using Lanes16 = std::uint8_t __attribute__((vector_size(16)));
+  using Lanes8 = std::uint8_t __attribute__((vector_size(8)));
+  static_assert(kParamCount == 40);
+  Lanes16 v0 = {}, v1 = {};
+  Lanes8 v2 = {};
+  v0 = ~v0, v1 = ~v1, v2 = ~v2;  // 255
+  for (Tick t = k + 1; t < head_; ++t) {
+    const std::uint8_t* c = lookahead_at(t).ceiling.data();
+    Lanes16 a0, a1;
+    Lanes8 a2;
+    __builtin_memcpy(&a0, c, 16);
+    __builtin_memcpy(&a1, c + 16, 16);
+    __builtin_memcpy(&a2, c + 32, 8);
+    v0 = a0 < v0 ? a0 : v0;
+    v1 = a1 < v1 ? a1 : v1;
+    v2 = a2 < v2 ? a2 : v2;
+  }
+  std::array<std::uint8_t, kParamCount> in_view;
+  __builtin_memcpy(in_view.data(), &v0, 16);
+  __builtin_memcpy(in_view.data() + 16, &v1, 16);
+  __builtin_memcpy(in_view.data() + 32, &v2, 8);
+  for (std::size_t p = 0; p < kParamCount; ++p) {
+    const q14 ring = at_k.ceiling[p] == 255 ? kOne : static_cast<q14>(at_k.ceiling[p]) << 6;
+    const q14 view = in_view[p] == 255 ? kOne : static_cast<q14>(in_view[p]) << 6;
+    const q14 now = graded_ceiling_[p];
+    const q14 back = now + recovery_step_[p];
+    const q14 cap = view > now ? view : now;
+    const q14 up = back > cap ? cap : back;
+    q14 next = ring < up ? ring : up;
+    if (next < now) {
+      dip_bottom_[p] = static_cast<q14_storage>(next);
+      if (dip_top_[p] - next >= kFlickerStep) settle_[p] = settle_ticks_;
+    } else if (next > now) {
+      if (settle_[p] > 0 && next >= dip_bottom_[p] + kFlickerStep) next = dip_bottom_[p] + kFlickerStep - 1;
+      // A new peak once free of a dip (a rise of a few Q8 steps, not the ring's rounding).
+      if (settle_[p] == 0 && next - dip_bottom_[p] > kOne / 64) dip_top_[p] = dip_bottom_[p] = static_cast<q14_storage>(next);
+      else if (next > dip_top_[p]) dip_top_[p] = static_cast<q14_storage>(next);
+    }
+    if (next >= now && settle_[p] > 0) --settle_[p];
+    graded_ceiling_[p] = static_cast<q14_storage>(next);
+  }
 }
 
-// The ceiling of a blocked or nearly blocked parameter is the lowest that the
-// blocks around k set (graded_ceiling of each block's level and distance): the
-// one in the past that bounds it most (tracked as k advances), and those
-// ahead in the lookahead ring, scanned from the nearest until even a full
-// block at that distance would not set a lower one.
-void EngineCore::resolve_graded(std::size_t c, Tick k, const LookaheadEntry& at_k, q14_storage* v, bool live) {
-  const std::uint64_t blocked = at_k.blocked[c].get();
-  for (std::uint64_t m = blocked | recent_[c] | pending_[c]; m != 0; m &= m - 1) {
-    const std::size_t p = lowest_bit(m);
-    const std::uint64_t b = std::uint64_t{1} << p;
-    q14 ceiling = kOne;
-    if ((recent_[c] & b) != 0) {
-      const Tick since = k - last_block_[c][p];
-      if (since >= hold_onset_[p] + ramp_onset_[p]) recent_[c] &= ~b;
-      else ceiling = graded_ceiling(last_level_[c][p], since, hold_onset_[p], ramp_onset_[p], recip_ramp_onset_[p]);
+// Graded at k: channel c is capped by the shared ceiling where c itself is
+// blocked at k, has a block between k and the head, or had one within a
+// recovery's length.
+void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValues& vals, std::uint32_t live) {
+  advance_graded_ceiling(k, at_k);
+  const LookaheadEntry& at_h = lookahead_at(head_ - 1);
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    const std::uint64_t blocked = at_k.blocked[c].get();
+    const std::uint64_t released = blocked_prev_[c] & ~blocked;
+    for (std::uint64_t m = released; m != 0; m &= m - 1) last_block_[c][lowest_bit(m)] = k - 1;
+    recent_[c] |= released;
+    blocked_prev_[c] = blocked;
+    for (std::uint64_t m = recent_[c] & ~blocked; m != 0; m &= m - 1) {
+      const std::size_t p = lowest_bit(m);
+      if (k - last_block_[c][p] > recovery_ticks_[p]) recent_[c] &= ~(std::uint64_t{1} << p);
     }
-    if ((blocked & b) != 0) {
-      const q14 here = level_q14(at_k.level[p]);
-      if (here <= ceiling) {  // the block at k bounds the ceiling from now on
-        ceiling = here;
-        last_block_[c][p] = k;
-        last_level_[c][p] = static_cast<q14_storage>(here);
-        recent_[c] |= b;
+    for (std::uint64_t m = ahead_[c]; m != 0; m &= m - 1) {
+      const std::size_t p = lowest_bit(m);
+      if (next_block_[c][p] < k) ahead_[c] &= ~(std::uint64_t{1} << p);
+    }
+    const std::uint64_t capped = blocked | at_h.blocked[c].get() | ahead_[c] | recent_[c];
+    if (((live >> c) & 1u) == 0 || capped == 0) continue;
+    q14_storage* __restrict v = vals[c].data();
+    const q14_storage* __restrict ceiling = graded_ceiling_.data();
+    for (std::size_t byte = 0; byte < kParamCount / 8; ++byte) {
+      const auto& keep = kByteKeepMasks.lanes[(capped >> (8 * byte)) & 0xFFu];
+      for (std::size_t i = 0; i < 8; ++i) {
+        const std::size_t p = 8 * byte + i;
+        // Conflicting parameters are muscles (>= 0); elsewhere the cap is 2^15 − 1.
+        const auto cap = static_cast<q14_storage>((ceiling[p] & ~keep[i]) | (0x7FFF & keep[i]));
+        v[p] = v[p] < cap ? v[p] : cap;
       }
     }
-    // Only min(|v|, ceiling) matters: blocks ahead are looked at only while
-    // they could still set a ceiling below both (never for an idle channel).
-    const q14 need = live ? magnitude(v[p]) : 0;
-    if ((pending_[c] & b) != 0 && ceiling > 0 && need > 0) {
-      if (next_block_[c][p] <= k) find_next_block(c, p, k);  // may find none: kNone, not pending
-      if ((pending_[c] & b) != 0) {
-        // Beyond hold + ramp·log2(1 + bound) (rounded up, one tick spare)
-        // even a full block sets no ceiling below the bound.
-        const q14 bound = need < ceiling ? need : ceiling;
-        const std::int32_t log_q16 = log2_q16(static_cast<std::uint32_t>(kOne + bound)) - (14 << 16);
-        Tick reach = hold_offset_[p] + static_cast<Tick>((static_cast<std::int64_t>(ramp_offset_[p]) * log_q16 >> 16) + 2);
-        if (reach > hold_offset_[p] + ramp_offset_[p]) reach = hold_offset_[p] + ramp_offset_[p];
-        for (Tick j = next_block_[c][p]; j - k < reach && j < head_; ++j) {
-          const LookaheadEntry& e = lookahead_at(j);
-          if (!e.blocked[c].has(p)) continue;
-          const q14 level = level_q14(e.level[p]);
-          if (level >= (need < ceiling ? need : ceiling)) continue;  // sets nothing lower
-          const q14 there = graded_ceiling(level, j - k, hold_offset_[p], ramp_offset_[p], recip_ramp_offset_[p]);
-          if (there < ceiling) ceiling = there;
-        }
-      }
-    }
-    if (need > ceiling) v[p] = narrow(v[p] < 0 ? -ceiling : ceiling);
   }
 }
 
@@ -551,15 +631,14 @@ Status EngineCore::step() {
   const LookaheadEntry& at_k = lookahead_at(k);
   ChannelValues vals;
   const std::uint32_t live = channel_curves(k, at_k, vals);
-  for (std::size_t c = 0; c < kChannelCount; ++c) {
-    const bool is_live = ((live >> c) & 1u) != 0;
-    if (config_.resolution == Resolution::graded) {
-      resolve_graded(c, k, at_k, vals[c].data(), is_live);
-      continue;
+  if (config_.resolution == Resolution::graded) {
+    resolve_graded(k, at_k, vals, live);
+  } else {
+    for (std::size_t c = 0; c < kChannelCount; ++c) {
+      const std::uint64_t blocked = at_k.blocked[c].get();
+      track_block_ends(c, k, blocked);
+      if (((live >> c) & 1u) != 0) resolve_channel(c, k, blocked, vals[c].data());
     }
-    const std::uint64_t blocked = at_k.blocked[c].get();
-    track_block_ends(c, k, blocked);
-    if (is_live) resolve_channel(c, k, blocked, vals[c].data());
   }
   const Frame frame = combine(k, vals, live);
   if (observer_ != nullptr) observer_->on_emit(k, vals, live, frame);

@@ -53,7 +53,13 @@ Comparison compare(const EngineConfig& config, const std::vector<MovementSpec>& 
     EXPECT_LE(cmp.max_error, kTolerance) << "worst at tick " << cmp.at_tick << ", " << kParamInfo[cmp.at_param].name; \
   } while (0)
 
-const EngineConfig kConfig = EngineConfig::at_rate(100);
+// The paper's rule, asked for explicitly: the reference is the paper's model.
+EngineConfig paper_at_rate(std::uint16_t hz) {
+  EngineConfig c = EngineConfig::at_rate(hz);
+  c.resolution = Resolution::paper;
+  return c;
+}
+const EngineConfig kConfig = paper_at_rate(100);
 
 TEST(Golden, Figure4SingleMovement) {
   // 7 s movement, 2 s onset, 3 s offset.
@@ -197,7 +203,7 @@ TEST(Golden, PerParameterDminOverridesAndZeroDmin) {
 
 TEST(Golden, TickRates) {
   for (const int hz : {25, 60, 200}) {
-    EngineConfig config = EngineConfig::at_rate(static_cast<std::uint16_t>(hz));
+    EngineConfig config = paper_at_rate(static_cast<std::uint16_t>(hz));
     const std::vector<MovementSpec> plan = {
         movement(C::emotion, 0, 4, 1, 1, {{P::zygomatic_minor_l, 0.8}}, hz),
         movement(C::emotion, 2, 3, 0.5, 1, {{P::zygomatic_minor_l, 0.4}}, hz),

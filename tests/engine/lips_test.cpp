@@ -127,6 +127,25 @@ TEST(LipChannel, RejectsOverlapAndOverflow) {
   EXPECT_EQ(lips.add({5000, 6000, Viseme::aa, false, 0}), Status::capacity_exceeded);
 }
 
+// Graded: a fully activated higher muscle still blocks fully
+// (a blink closes the lids of a surprised face), and the ceiling falls no
+// faster than 1/Dmin− a tick.
+TEST(GradedResolution, AFullyActivatedMuscleStillBlocksFully) {
+  std::vector<MovementSpec> plan = {
+      testing::movement(Channel::emotion, 0, 4, 0.3, 0.3, {{Param::levator_palpebrae_superioris_l, 1.0}}),
+      testing::movement(Channel::manipulator, 1.5, 0.3, 0.1, 0.1, {{Param::orbicularis_oculi_palpebralis_l, 1.0}})};
+  testing::sort_plan(plan);
+  EngineConfig config = EngineConfig::at_rate(100);
+  config.resolution = Resolution::graded;
+  const auto run = testing::run_engine(config, plan);
+  const auto lid = [&](std::size_t k) { return run.frames.at(k).value[index(Param::levator_palpebrae_superioris_l)]; };
+  EXPECT_EQ(lid(165), 0);  // the blink's apex
+  EXPECT_EQ(lid(100), kOne);
+  EXPECT_EQ(lid(300), kOne);
+  const Tick dmin = config.dmin_offset[index(Param::levator_palpebrae_superioris_l)];
+  for (std::size_t k = 100; k < 300; ++k) EXPECT_LE(lid(k) - lid(k + 1), (kOne + dmin - 1) / dmin + 64) << k;
+}
+
 TEST(LipChannel, InTheEngineSpeechTakesTheMaxWithMovementsAndBlocksTheSmile) {
   // "ou" rounds the lips; the funneler blocks an emotion channel's smile.
   std::vector<LipSegment> segs = {{0, 100 * 256, Viseme::sil, false, 0},
@@ -147,7 +166,7 @@ TEST(LipChannel, InTheEngineSpeechTakesTheMaxWithMovementsAndBlocksTheSmile) {
     const double funneler = f[115].value[index(Param::orbicularis_oris_funneler)] / 16384.0;
     EXPECT_GT(funneler, 0.5);
     if (resolution == Resolution::paper) EXPECT_EQ(f[115].value[index(Param::zygomatic_major_l)], 0);  // blocked
-    else EXPECT_LE(f[115].value[index(Param::zygomatic_major_l)] / 16384.0, 1 - funneler + 0.01);   // lowered as far as needed
+    else EXPECT_LE(f[115].value[index(Param::zygomatic_major_l)] / 16384.0, 1 - funneler * funneler + 0.01);  // as far as needed
     EXPECT_NEAR(f[300].value[index(Param::zygomatic_major_l)] / 16384.0, 0.8, 1e-3);  // after the utterance
     EXPECT_NEAR(f[45].value[index(Param::masseter)] / 16384.0, 0.9, 1e-3);           // the movement wins the max
     EXPECT_EQ(f[250].value[index(Param::orbicularis_oris_funneler)], 0);             // outside the utterance

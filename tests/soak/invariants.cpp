@@ -111,16 +111,33 @@ void InvariantChecker::check_blocks(const TickRecord& r) {
   }
   const std::size_t speech = index(Channel::speech);
   std::uint64_t required = 0;  // the conflicts of what the higher channels' own curves activate
+  // Graded: per parameter, the strongest conflicting activation in the
+  // channels above (recomputed from their own values; the blend's lip
+  // parameters left out, as for required), whose level bounds a block.
+  std::array<q14, kParamCount> strongest{};
   for (std::size_t rank = 0; rank < kChannelCount; ++rank) {
     const std::size_t c = index(config_.priority[rank]);
     const std::uint64_t blocked = r.blocked[c];
-    // The resolver's own masks: blocked means 0 (paper), at most the
-    // block's level (graded).
+    // The resolver's own masks: blocked means 0 (paper), at most the level
+    // the activations above ask for (graded) and the ring's ceiling there.
     for (std::uint64_t m = blocked; m != 0; m &= m - 1) {
       const auto p = static_cast<std::size_t>(__builtin_ctzll(m));
-      const q14 level = config_.resolution == Resolution::paper ? 0 : r.level[p] == 255 ? kOne : q14{r.level[p]} << 6;
+      q14 level = 0;
+      if (config_.resolution == Resolution::graded) {
+        const q14 full = config_.full_activation;
+        const q14 a = strongest[p];
+        const q14 ratio = a >= full ? kOne : (a << 14) / full;  // the level: 1 − (a/full)², Q8
+        const q14 q8 = p == index(Param::masseter) ? 0 : 255 - ((((ratio * ratio) >> 14) * 255 + kOne / 2) >> 14);
+        level = q8 == 255 ? kOne : q8 << 6;
+        const q14 ring = r.ceiling[p] == 255 ? kOne : q14{r.ceiling[p]} << 6;
+        if (ring > level)
+          fail(r.tick, describe(r.tick, c, p, "graded ceiling above the level the higher channels ask for", ring / kQ14));
+      }
       if ((r.resolved[c][p] < 0 ? -r.resolved[c][p] : r.resolved[c][p]) > level)
-        fail(r.tick, describe(r.tick, c, p, "blocked parameter above zero", r.resolved[c][p] / kQ14));
+        fail(r.tick, describe(r.tick, c, p,
+                              config_.resolution == Resolution::paper ? "blocked parameter above zero"
+                                                                       : "blocked parameter above its level",
+                              r.resolved[c][p] / kQ14));
     }
     // Recomputed from the channels' own values: every required block is there.
     for (std::uint64_t m = required & ~blocked; m != 0; m &= m - 1) {
@@ -133,6 +150,10 @@ void InvariantChecker::check_blocks(const TickRecord& r) {
       if (conflicts_[q] == 0 || magnitude(r.own[c][q]) <= config_.threshold) continue;
       if (c == speech && ((lip_mask_ >> q) & 1u) != 0) continue;  // the blend's "needed" rule: not visible here
       required |= conflicts_[q];
+      for (std::uint64_t n = conflicts_[q]; n != 0; n &= n - 1) {
+        const auto p = static_cast<std::size_t>(__builtin_ctzll(n));
+        strongest[p] = std::max(strongest[p], magnitude(r.own[c][q]));
+      }
     }
   }
 }

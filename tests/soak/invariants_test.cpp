@@ -114,6 +114,41 @@ TEST_F(CheckerTest, BlockedParameterAboveZeroFails) {
   EXPECT_TRUE(says("blocked parameter above zero"));
 }
 
+// Graded: a block lowers to 1 − (a/full)² of the strongest conflicting
+// activation above, recomputed from the channels' own values.
+TEST(GradedChecker, BlockedParameterAboveItsLevelFails) {
+  EngineConfig config = EngineConfig::at_rate(100);
+  config.resolution = Resolution::graded;
+  for (const q14 resolved : {q14{12000}, q14{13000}}) {  // level 1 − 0.5² = 0.75 = 12288
+    InvariantChecker checker(config);
+    MovementSpec m;
+    m.end = 1000;
+    m.onset = m.offset = 1;
+    for (const Channel c : {Channel::conversational, Channel::emotion}) {
+      m.channel = c;
+      checker.on_movement(m);
+    }
+    TickRecord r;
+    r.blocks_known = true;
+    r.ceiling.fill(0);
+    const std::size_t conv = index(Channel::conversational), emo = index(Channel::emotion);
+    r.own[conv][index(Param::zygomatic_major_l)] = r.resolved[conv][index(Param::zygomatic_major_l)] = 8192;
+    r.own[emo][index(Param::triangularis_l)] = 16000;
+    r.resolved[emo][index(Param::triangularis_l)] = static_cast<q14_storage>(resolved);
+    r.live = (1u << conv) | (1u << emo);
+    r.frame.value[index(Param::zygomatic_major_l)] = 8192;
+    r.frame.value[index(Param::triangularis_l)] = static_cast<q14_storage>(resolved);
+    std::uint64_t conflicts[kParamCount];
+    ASSERT_TRUE(expand_conflicts(kDefaultConflicts, conflicts));
+    for (const Channel below : {Channel::emotion, Channel::gaze, Channel::head})
+      r.blocked[index(below)] = conflicts[index(Param::zygomatic_major_l)];
+    checker.check(r);
+    bool above = false;
+    for (const Violation& v : checker.violations()) above |= v.what.find("above its level") != std::string::npos;
+    EXPECT_EQ(above, resolved > 12288) << resolved;
+  }
+}
+
 TEST_F(CheckerTest, MissingBlockBelowAnActiveConflictFails) {
   admit(Channel::conversational, 1);
   admit(Channel::emotion, 1);

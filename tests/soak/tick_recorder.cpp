@@ -17,7 +17,7 @@ void TickRecorder::on_head(Tick h, const std::array<std::uint64_t, kChannelCount
   HeadBlocks& b = heads_[static_cast<std::size_t>(h) % kRing];
   b.tick = h;
   for (std::size_t c = 0; c < kChannelCount; ++c) b.blocked[c] = entry.blocked[c].get();
-  b.level = entry.level;
+  b.ceiling = entry.ceiling;
 }
 
 void TickRecorder::on_channel_values(Tick k, const ChannelValues& own, std::uint32_t live) {
@@ -32,7 +32,7 @@ void TickRecorder::on_emit(Tick k, const ChannelValues& resolved, std::uint32_t 
   const HeadBlocks& b = heads_[static_cast<std::size_t>(k) % kRing];
   record_.blocks_known = b.tick == k;
   record_.blocked = b.blocked;
-  record_.level = b.level;
+  record_.ceiling = b.ceiling;
   record_.frame = frame;
   emitted_ = true;
 }

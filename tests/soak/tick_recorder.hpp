@@ -19,7 +19,7 @@ struct TickRecord {
   ChannelValues resolved{};  // the same after the resolver
   std::uint32_t live = 0;    // bit c: channel c had something under way
   std::array<std::uint64_t, kChannelCount> blocked{};  // the resolver's blocks at this tick, per channel
-  std::array<std::uint8_t, kParamCount> level{};       // graded resolution: what a block lowers to (Q8, 255 = 1)
+  std::array<std::uint8_t, kParamCount> ceiling{};     // graded resolution: the ring's ceiling (Q8, 255 = 1)
   bool blocks_known = false;  // the head recorded this tick's blocks (false: the lookahead lost it)
   Frame frame{};
 };
@@ -44,7 +44,7 @@ class TickRecorder final : public EngineObserver {
   struct HeadBlocks {
     Tick tick = -1;
     std::array<std::uint64_t, kChannelCount> blocked{};
-    std::array<std::uint8_t, kParamCount> level{};
+    std::array<std::uint8_t, kParamCount> ceiling{};
   };
   std::array<HeadBlocks, kRing> heads_{};
   TickRecord record_{};

@@ -122,11 +122,15 @@ class TraceWriter final : public EngineObserver, public hal::FrameSink {
     return "-";
   }
 
-  // "STATE\tBY": blocked outright at k, or limited by Ψ← (a block ended
+  // "STATE\tBY": blocked outright at k (graded: "lowered" where the level
+  // leaves it above 0), or limited by Ψ← (a block ended
   // less than Dmin+ ago) or Ψ→ (one starts within Dmin−), and by whom.
   std::string limit_of(Tick k, std::size_t c, bool is_live, q14 after) const {
     if (!is_live) return "-\t-";
-    if (blocked_at(k, c)) return "blocked\t" + blocker_at(k, c);
+    // The graded rule lowers a blocked parameter to a level rather than 0.
+    if (blocked_at(k, c))
+      return std::string(config_.resolution == Resolution::graded && after != 0 ? "lowered\t" : "blocked\t") +
+             blocker_at(k, c);
     const q14 own = own_[c];
     if ((after < 0 ? -after : after) >= (own < 0 ? -own : own)) return "-\t-";
     std::optional<Tick> behind, ahead;  // the blocks Ψ← and Ψ→ come from

@@ -53,25 +53,26 @@ enum class Resolution : std::uint8_t {
   // The paper's rule: blocked (0) while the higher muscle is activated,
   // min(F, Ψ←, Ψ→) around it.
   paper,
-  // Lowered only as far as needed: to 1 − a/full_activation where the
-  // higher muscle's value is a (0 from a = full_activation on; the jaw
-  // always to 0), held for graded_hold of Dmin± around it and released
-  // toward 1 along φ+ over (1 − level) of the rest of Dmin±. Fully
+  // Lowered only as far as needed: to the level 1 − (a/full_activation)²
+  // where the strongest conflicting higher muscle's value is a (0 from
+  // a = full_activation on; the jaw always to 0). The ceiling falls toward a
+  // level no faster than 1/Dmin− a tick, ahead of it, and comes back no
+  // faster than 1/(graded_release/4 · Dmin+) a tick after it. Fully
   // activated muscles still block fully.
   graded,
 };
 
 // Graded resolution's defaults: the activation of a higher channel's muscle
-// at which it blocks a conflicting lower one fully (Q14, 1.0), and the share
-// of Dmin± a lowered level is held before it ramps (Q8 of Dmin, 0).
+// at which it blocks a conflicting lower one fully (Q14, 1.0), and how long
+// a fully lowered ceiling takes to come back, in quarters of Dmin+ (4: Dmin+).
 inline constexpr q14 kFullActivation = kOne;
-inline constexpr std::uint8_t kGradedHoldQ8 = 0;
+inline constexpr std::uint8_t kGradedReleaseQuarters = 4;
 
 struct EngineConfig {
   std::uint16_t tick_hz = 100;
   Resolution resolution = Resolution::paper;
-  q14 full_activation = kFullActivation;    // graded: Q14, (0, 1]
-  std::uint8_t graded_hold = kGradedHoldQ8;  // graded: Q8 share of Dmin±, 0..255
+  q14 full_activation = kFullActivation;                   // graded: Q14, (0, 1]
+  std::uint8_t graded_release = kGradedReleaseQuarters;    // graded: quarters of Dmin+, 1..255
   Priority priority = kDefaultPriority;  // high to low
   q14 threshold = 164;                   // activation ε, Q14 (164/16384 = 0.0100)
   std::array<Tick, kParamCount> dmin_onset{};   // Dmin+ per parameter, ticks
@@ -137,11 +138,13 @@ class ParamSet {
 // reused when the tick is emitted (it is the costliest part of a speaking tick).
 struct LookaheadEntry {
   std::array<ParamSet, kChannelCount> blocked;
-  // Graded resolution: per parameter, the level a blocked parameter is
-  // lowered to there (Q8 of 1: 0 = fully, 255 = not at all), the lowest its
-  // conflicting activations in higher channels ask for (one level for every
-  // channel blocked on the parameter: 40 bytes a tick, not 240).
-  std::array<std::uint8_t, kParamCount> level;
+  // Graded resolution: per parameter, the ceiling the blocks at this tick
+  // and after it set there (Q8 of 1: 0 = fully lowered, 255 = not at all):
+  // the lowest over the blocks at j >= t of level_j + descent·(j − t), a
+  // level being what the strongest conflicting activation in a higher
+  // channel asks for. One ceiling for every channel blocked on the
+  // parameter (40 bytes a tick, not 240); at most the level at this tick.
+  std::array<std::uint8_t, kParamCount> ceiling;
   LipValues lips;
   bool speaking;
 };
@@ -233,14 +236,15 @@ class EngineCore {
   void track_block_ends(std::size_t c, Tick k, std::uint64_t blocked);
   void resolve_channel(std::size_t c, Tick k, std::uint64_t blocked, q14_storage* v);
   Frame combine(Tick k, const ChannelValues& vals, std::uint32_t live) const;
-  // Graded resolution: the levels of the head tick (entry.level) from the
-  // values of the parameters activated in each channel (active_in, Q14).
-  void grade_head(Tick h, const std::array<std::uint64_t, kChannelCount>& active_in, LookaheadEntry& entry) const;
-  // Graded resolution on channel c at k; v is written only when live.
-  void resolve_graded(std::size_t c, Tick k, const LookaheadEntry& at_k, q14_storage* v, bool live);
-  // The ceiling (Q14) a level ℓ (Q14) at distance d (ticks) sets: ℓ + (1 − ℓ)·φ+
-  // of the distance beyond the hold, over the ramp.
-  q14 graded_ceiling(q14 level, Tick d, Tick hold, Tick ramp, std::uint32_t recip_ramp) const;
+  // Graded resolution: the levels of the head tick from the values of the
+  // parameters activated in each channel (active_in), and the ceilings they
+  // set on the ticks before h still in the ring (entry.ceiling and back).
+  void grade_head(Tick h, const std::array<std::uint64_t, kChannelCount>& active_in, LookaheadEntry& entry);
+  // Graded resolution at k: the shared ceiling follows the ring's down and
+  // recovers at its rate; each channel's rows are capped where a block of
+  // its own is at k, ahead (up to the head) or recovering behind.
+  void resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValues& vals, std::uint32_t live);
+  void advance_graded_ceiling(Tick k, const LookaheadEntry& at_k);
   void retire(Tick next_emit);
 
   LipSegment* segments_;
@@ -275,12 +279,24 @@ class EngineCore {
   std::array<std::uint64_t, kChannelCount> pending_{};  // next_block_ is set (a block ahead in the ring)
   std::array<std::uint64_t, kChannelCount> recent_{};   // last_block_ may be within Dmin+
   std::array<std::uint64_t, kChannelCount> blocked_prev_{};  // blocked at the previous emitted tick
-  // Graded resolution: the past block that bounds the ceiling now (its tick
-  // in last_block_, its level here, Q14), and per parameter the hold and
-  // ramp of Dmin+ (onset) and Dmin− (offset), ticks, with the ramps' reciprocals.
-  std::array<std::array<q14_storage, kParamCount>, kChannelCount> last_level_{};
-  std::array<Tick, kParamCount> hold_onset_{}, ramp_onset_{}, hold_offset_{}, ramp_offset_{};
-  std::array<std::uint32_t, kParamCount> recip_ramp_onset_{}, recip_ramp_offset_{};
+  // Graded resolution: the ceiling applied at the emitted tick (Q14, per
+  // parameter, shared by the channels blocked on it); per parameter the
+  // descent (Q8 a tick), the recovery (Q14 a tick) and the ticks a recovery
+  // from 0 takes; per channel the head's blocks at the previous head tick
+  // and the parameters whose latest block run ended ahead of the emitted
+  // tick (its last tick in next_block_, which graded does not otherwise use).
+  std::array<q14_storage, kParamCount> graded_ceiling_{};
+  // Against flicker: per parameter, the ticks left in the window after a
+  // fall of 0.1 or more (settle_), the peak before the current fall and its
+  // bottom (Q14); the window's length in ticks.
+  std::array<std::uint8_t, kParamCount> settle_{};
+  std::array<q14_storage, kParamCount> dip_top_{}, dip_bottom_{};
+  std::uint8_t settle_ticks_ = 25;
+  std::array<std::uint8_t, kParamCount> descent_q8_{};
+  std::array<q14_storage, kParamCount> recovery_step_{};
+  std::array<Tick, kParamCount> recovery_ticks_{};
+  std::array<std::uint64_t, kChannelCount> head_prev_{};
+  std::array<std::uint64_t, kChannelCount> ahead_{};
   Pcg32 rng_{0};
   EngineObserver* observer_ = nullptr;
 };

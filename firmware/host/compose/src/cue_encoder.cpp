@@ -48,8 +48,8 @@ Expected<void> write_config(const CuePlan& plan, Writer& w) {
   if (c.conflicts.count > 171 || (c.conflicts.count > 0 && c.conflicts.pairs == nullptr))
     return plan_error("more conflict pairs than Table 1 has");
   if (c.visemes != &kDefaultVisemes) return plan_error("the cue format stores only mien's default viseme table");
-  if (c.full_activation != kFullActivation || c.graded_hold != kGradedHoldQ8)
-    return plan_error("the cue format stores only the graded resolution's default full activation and hold");
+  if (c.full_activation != kFullActivation || c.graded_release != kGradedReleaseQuarters)
+    return plan_error("the cue format stores only the graded resolution's default full activation and release");
   w.u16(c.tick_hz);
   w.i16(c.threshold);
   w.u32((plan.flags & ~kFlagGradedResolution) | (c.resolution == Resolution::graded ? kFlagGradedResolution : 0u));

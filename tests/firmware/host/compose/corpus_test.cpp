@@ -136,6 +136,7 @@ TEST_P(Figure7, SmileCombinesWithILikeItAndYieldsToV) {
   compose::SpeechResult speech;
   ASSERT_TRUE(compose::resolve_speech(parsed.script, options, speech).empty());
   parsed.script.random_blinks = parsed.script.idle_motion = parsed.script.auto_signals = GetParam();
+  parsed.script.config.resolution = Resolution::paper;  // the paper's figure, the paper's rule
   compose::add_generated_movements(parsed.script);
   const script::Script& script = parsed.script;
   if (GetParam()) {
