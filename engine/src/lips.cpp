@@ -134,9 +134,24 @@ Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, Li
       for (std::size_t side = 0; side < 2; ++side) {
         const std::int32_t r = reach_of([&](std::int32_t tau) { return dominance(v, g, side == 0, tau) == 0; });
         if (r < 0) return Status::invalid_config;
-        param_reach_[v][g][side] = static_cast<std::uint16_t>((r + 255) / 256);
         if (r > reach_[v]) reach_[v] = r;
       }
+    for (std::size_t side = 0; side < 2; ++side) {
+      SideRates& sr = side_rates_[v][side];
+      sr.count = 0;
+      for (std::size_t g = 0; g < kLipParamCount; ++g) {
+        std::uint8_t k = 0;
+        while (k < sr.count && sr.rate[k] != rate_[v][g][side]) ++k;
+        if (k == sr.count) sr.rate[sr.count++] = rate_[v][g][side];
+        sr.of_param[g] = k;
+      }
+    }
+    for (std::size_t g = 0; g < kLipParamCount; ++g) {
+      const Dominance& d = table.viseme[v].param[g];
+      terms_[v].magnitude[g] = d.magnitude;
+      terms_[v].target[g] = static_cast<std::uint64_t>(d.target);
+      terms_[v].need_mask[g] = static_cast<std::uint64_t>(d.target) >= kNeedTarget ? ~std::uint64_t{0} : 0;
+    }
     if (reach_[v] + half_apex_[v] > window_) window_ = reach_[v] + half_apex_[v];
   }
   if (window_ > radius_) radius_ = window_;
@@ -225,12 +240,15 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
   std::array<std::uint64_t, kLipParamCount> sum_dt{};
   std::array<std::uint64_t, kLipParamCount> sum_d{};
   std::array<std::uint64_t, kLipParamCount> sum_need{};  // D of the segments whose viseme uses g
-  bool any = false;
   // Only the segments within window_ of t can have a dominance above the
   // cut there (their apex lies within half_apex_ of their extent, their D is
   // exactly 0 from reach_ on): the window starts at the first segment ending
-  // after t − window_ and ends before the first starting at t + window_ or later.
-  for (std::size_t j = first_ending_after(t8 - window_); j < count_ && at(j).start < t8 + window_; ++j) {
+  // after t − window_ and ends before the first starting at t + window_ or
+  // later, and holds at most kLipBlendSide segments on each side of `here`.
+  std::size_t j = first_ending_after(t8 - window_);
+  if (here > kLipBlendSide && j < here - kLipBlendSide) j = here - kLipBlendSide;
+  const std::size_t past = here + kLipBlendSide + 1 < count_ ? here + kLipBlendSide + 1 : count_;
+  for (; j < past && at(j).start < t8 + window_; ++j) {
     const LipSegment& s = at(j);
     const std::size_t v = static_cast<std::size_t>(s.viseme);
     const std::int64_t centre = s.start + (s.end - s.start) / 2;
@@ -239,28 +257,25 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
     const std::int64_t tau64 = before ? centre - half - t8 : (t8 > centre + half ? t8 - centre - half : 0);
     if (tau64 >= reach_[v]) continue;
     const auto tau = static_cast<std::int32_t>(tau64);
-    const VisemeShape& shape = table_->viseme[v];
     const std::size_t side = before ? 0 : 1;
-    // Lip parameters of a viseme often share a rate (the "don't care" ones
-    // all do): the falloff is computed once per distinct rate.
-    std::int32_t last_rate = -1;
-    std::uint32_t e = 0;
+    const SideRates& sr = side_rates_[v][side];
+    std::array<std::uint64_t, kLipParamCount> e;
+    for (std::size_t k = 0; k < sr.count; ++k) e[k] = falloff(v, sr.rate[k], tau);
+    // D = α·e >> 8, halved for a reduced segment: one shift of 9 (the
+    // floor of a floor by 2^8 then 2 is the floor by 2^9). Past a rate's
+    // reach e is 0 and so are its parameters' terms.
+    const unsigned shift = s.reduced ? 9u : 8u;
+    const ParamTerms& pt = terms_[v];
     for (std::size_t g = 0; g < kLipParamCount; ++g) {
-      if (tau >= param_reach_[v][g][side] * 256) continue;
-      const std::int32_t rate = rate_[v][g][side];
-      if (rate != last_rate) {
-        e = falloff(v, rate, tau);
-        last_rate = rate;
-      }
-      std::uint64_t d = with_magnitude(e, shape.param[g].magnitude);
-      if (s.reduced) d >>= 1;
-      any |= d != 0;
+      const std::uint64_t d = (e[sr.of_param[g]] * pt.magnitude[g]) >> shift;
       sum_d[g] += d;
-      const auto target = static_cast<std::uint64_t>(shape.param[g].target);
-      sum_dt[g] += d * target;
-      if (target >= kNeedTarget) sum_need[g] += d;
+      sum_dt[g] += d * pt.target[g];
+      sum_need[g] += d & pt.need_mask[g];
     }
   }
+  // Every D is >= 0: some segment has a D above 0 where a sum is.
+  bool any = false;
+  for (std::size_t g = 0; g < kLipParamCount; ++g) any |= sum_d[g] != 0;
   if (!any) return false;
   const std::uint64_t rest = rest_dominance(depth);
   std::uint8_t need = 0;

@@ -93,6 +93,16 @@ struct LipSegment {
   std::uint16_t utterance = 0;
 };
 
+// The blend takes at most this many segments on each side of the one at (or
+// next after) the tick: the nearest, those with the largest dominance.
+// Speech whose phones average over 39 ms across any 12 in a row never has
+// more within the dominance's cut (0.43 s with the default table), so its
+// blend is exactly the model's; faster speech leaves out the farthest
+// (at espeak-ng's fastest rate, 33 ms phones, those over 0.36 s away, each
+// under 2^−10 of its α), and the cost of a tick stays bounded by 25
+// segments instead of every segment held (docs/speech.md, docs/performance.md).
+inline constexpr std::size_t kLipBlendSide = 12;
+
 // Fixed-capacity store of the segments near the ticks being computed, and
 // their evaluation. The engine owns one (its speech channel).
 class LipChannel {
@@ -159,12 +169,29 @@ class LipChannel {
   std::int32_t hold_margin_ = 0;                         // Q8 ticks
   std::int32_t rest_rate_ = 0;                           // like rate_ (c = 1)
   std::int32_t rest_reach_ = 0;                          // Q8 ticks: rest D is 0 at this depth
-  // How far from the apex D stays above 0: per viseme (Q8 ticks) and per
-  // viseme and lip parameter, before / after the apex (whole ticks, a
-  // rounded-up bound to skip work; the cut itself is exact).
+  // How far from the apex D stays above 0, per viseme (Q8 ticks): the
+  // largest over its lip parameters and sides.
   std::array<std::int32_t, kVisemeCount> reach_{};
   std::int32_t window_ = 0;  // Q8 ticks: the largest reach_[v] + half_apex_[v], a segment's influence beyond its extent
-  std::array<std::array<std::array<std::uint16_t, 2>, kLipParamCount>, kVisemeCount> param_reach_{};  // whole ticks, rounded up
+  // The lip parameters of a viseme that share a rate on one side of the
+  // apex share their falloff: per viseme and side, the distinct rates (as
+  // rate_) and which of them each lip parameter takes, so the blend
+  // computes one 2^−y per distinct rate (the "don't care" parameters all
+  // share one) and then every parameter without a branch.
+  struct SideRates {
+    std::array<std::int32_t, kLipParamCount> rate{};
+    std::array<std::uint8_t, kLipParamCount> of_param{};  // index into rate
+    std::uint8_t count = 0;
+  };
+  std::array<std::array<SideRates, 2>, kVisemeCount> side_rates_{};
+  // Per viseme and lip parameter: α (Q8), T (Q14), and all ones where the
+  // viseme uses the parameter (target >= 0.1), for the "needed" sums.
+  struct ParamTerms {
+    std::array<std::uint64_t, kLipParamCount> magnitude{};
+    std::array<std::uint64_t, kLipParamCount> target{};
+    std::array<std::uint64_t, kLipParamCount> need_mask{};
+  };
+  std::array<ParamTerms, kVisemeCount> terms_{};
   std::int32_t log2_q8_tick_per_second_ = 0;            // log2(256·hz), Q16
 };
 
