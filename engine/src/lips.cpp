@@ -126,7 +126,7 @@ Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, Li
   rest_rate_ = linear_rate(table.rest_rate, tick_hz);
   rest_reach_ = reach_of([&](std::int32_t d) { return rest_dominance(d) == 0; });
   if (rest_reach_ < 0) return Status::invalid_config;
-  radius_ = rest_reach_;
+  radius_ = 2 * rest_reach_;  // rest_depth() looks back that far
   window_ = 0;
   for (std::size_t v = 0; v < kVisemeCount; ++v) {
     reach_[v] = 0;
@@ -215,16 +215,24 @@ std::size_t LipChannel::first_ending_after(std::int64_t t8) const {
 
 std::int64_t LipChannel::rest_depth(std::int64_t t8, std::size_t i) const {
   // Depth of t into the run of contiguous segments around it (0 outside
-  // every run). A run's start retired from the store lies over radius_ >=
-  // rest_reach_ back, and its end within rest_reach_ ahead is admitted
-  // already (lip_horizon), so the held segments decide the rest exactly.
-  // The walks stop rest_reach_ away: from there on the rest's D is 0 and
-  // the exact depth does not matter.
+  // every run). A run that opens with a sound instead of a silence (an
+  // utterance at time 0, whose lead-in silence was cut there) counts its
+  // depth from the start at 2/3 speed: the rest face then fades at 2/3 of
+  // its rate there, taking the place of the missing lead-in, so the lips
+  // ramp from rest at most ~0.15 a tick at 100 Hz (docs/speech.md). A run's
+  // start retired from the store lies over radius_ >= 2·rest_reach_ back
+  // (more than the 1.5·rest_reach_ the slower depth needs), and its
+  // end within rest_reach_ ahead is admitted already (lip_horizon), so the
+  // held segments decide the rest exactly. The walks stop where the rest's
+  // D is 0 whatever the run's first segment: from there on the exact depth
+  // does not matter.
   if (i == count_ || at(i).start > t8) return 0;
   std::size_t first = i, last = i;
-  while (first > 0 && at(first - 1).end == at(first).start && at(first).start > t8 - rest_reach_) --first;
+  while (first > 0 && at(first - 1).end == at(first).start && at(first).start > t8 - 2 * rest_reach_) --first;
   while (last + 1 < count_ && at(last + 1).start == at(last).end && at(last).end < t8 + rest_reach_) ++last;
-  const std::int64_t from_start = t8 - at(first).start, to_end = at(last).end - t8;
+  std::int64_t from_start = t8 - at(first).start;
+  if (at(first).viseme != Viseme::sil) from_start = from_start * 2 / 3;
+  const std::int64_t to_end = at(last).end - t8;
   return from_start < to_end ? from_start : to_end;
 }
 

@@ -1,6 +1,6 @@
-// Soak findings not fixed yet (docs/reliability.md, "Soak"): each test
-// reproduces one and is disabled until it is fixed; run them with
-// --gtest_also_run_disabled_tests.
+// Soak findings (docs/reliability.md, "Soak"): each test reproduces one;
+// one not fixed yet is disabled until it is (run it with
+// --gtest_also_run_disabled_tests).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,9 +26,10 @@ class CollectSink final : public hal::FrameSink {
 
 // Seed 4, chunk 66 (found with --espeak; the utterance is phones=): an
 // utterance at time 0 that opens with a bilabial. Its 0.1 s lead-in silence
-// goes before time 0 and is cut there, so the lips cannot ramp from rest:
-// tick 0 is already 0.055 and the pressor rises 0.2065 in one tick.
-TEST(OpenFindings, DISABLED_UtteranceAtTimeZeroRampsFromRest) {
+// goes before time 0 and is cut there; the pressor rose 0.2065 in one tick
+// until the lip channel's rest face took the missing lead-in's place (a run
+// that opens with a sound counts its depth at half speed).
+TEST(OpenFindings, UtteranceAtTimeZeroRampsFromRest) {
   auto parsed = script::parse_script("t.xml", R"(<CONFIG random_blinks="off" idle_motion="off" auto_signals="off"/>
 <PHONEME time="0" phones="p:87 h:155 3::235 aI:248"/>)");
   ASSERT_TRUE(parsed.errors.empty());

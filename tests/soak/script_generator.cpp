@@ -360,11 +360,10 @@ int textgrid_utterance(Draw& d, std::string& content) {
 }
 
 void speech_lane(Draw& d, const GeneratorOptions& o, const std::string& stem, int chunk_end, GeneratedChunk& out) {
-  // Not before 0.1 s: the front-end opens an utterance with 0.1 s of
-  // silence before its time, cut at time 0, and a bilabial in the first
-  // 0.05 s of a script then closes the lips faster than 0.2 a tick
-  // (docs/reliability.md, "Soak": an open finding, seed 4 chunk 66).
-  int at = d.range(10, 200);
+  // One chunk in five speaks from time 0, where the utterance's lead-in
+  // silence is cut and the lips must still ramp from rest
+  // (docs/reliability.md, "Soak": seed 4 chunk 66).
+  int at = d.chance(20) ? 0 : d.range(1, 200);
   for (int u = 0;; ++u) {
     const int kind = d.range(1, 100);
     std::string tag;
