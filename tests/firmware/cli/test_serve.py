@@ -219,24 +219,39 @@ def check_bad_requests_leave_the_face(run, check, tmp):
 
 
 def check_script_equivalence(run, check, tmp):
-    """Requests all at tick 0 (a hand-written recording) = the script with the same tags."""
+    """Requests all at tick 0 (a hand-written recording) = the script with the same tags.
+
+    Two cases. Tags and a say, without auto signals: the engine's side. A say
+    alone, with them: the signals from its words. (Together they can differ:
+    a script's signals may come before a scripted movement on their channel,
+    while a live channel's queue only grows at its end, so there a signal
+    earlier than a queued movement is left out.)"""
     tags = ['<EMOTIONDISPLAY time="0.1" duration="1.5" happiness="0.8"/>',
             '<CONVSIGNAL time="0.4" duration="0.8" type="brow_raise"/>', '<HEAD type="nod" time="0.9" duration="0.6"/>']
     say = '<PHONEME time="0" text="Nice to meet you." voice="en-us"/>'
-    lines = [{"type": "markup", "markup": t} for t in tags] + [{"type": "say", "text": "Nice to meet you.", "voice": "en-us"}]
-    rec = mien_cli.write(os.path.join(tmp, "at0.ndjson"), "".join(json.dumps({"tick": 0, "line": json.dumps(l)}) + "\n" for l in lines))
-    script = mien_cli.write(os.path.join(tmp, "same.xml"),
-                            '<CONFIG random_blinks="off" idle_motion="off"/>\n' + "\n".join(tags) + "\n" + say + "\n")
-    out = os.path.join(tmp, "at0.csv")
-    r = run("serve", "--headless", "--replay", rec, "--frames", out, text=True)
-    s = run("frames", script, text=True)
-    check("equivalent script plays", s.returncode == 0 and r.returncode == 0, s.stderr + r.stderr)
-    live_rows = mien_cli.read_text(out).splitlines()
-    script_rows = s.stdout.splitlines()
-    n = min(len(live_rows), len(script_rows))
-    check("requests at tick 0 = the script, frame for frame (%d frames)" % n,
-          n > 100 and live_rows[:n] == script_rows[:n] and abs(len(live_rows) - len(script_rows)) <= 2,
-          next((i for i in range(n) if live_rows[i] != script_rows[i]), "lengths %d %d" % (len(live_rows), len(script_rows))))
+    say_request = {"type": "say", "text": "Nice to meet you.", "voice": "en-us"}
+    cases = [("tags and a say, no auto signals", [{"type": "markup", "markup": t} for t in tags] + [say_request],
+              ' auto_signals="off"', tags, ["--no-auto-signals"]),
+             ("a say with its auto signals", [say_request], "", [], [])]
+    for k, (name, lines, config, script_tags, flags) in enumerate(cases):
+        rec = mien_cli.write(os.path.join(tmp, "at0-%d.ndjson" % k),
+                             "".join(json.dumps({"tick": 0, "line": json.dumps(l)}) + "\n" for l in lines))
+        script = mien_cli.write(os.path.join(tmp, "same-%d.xml" % k), '<CONFIG random_blinks="off" idle_motion="off"%s/>\n'
+                                % config + "".join(t + "\n" for t in script_tags) + say + "\n")
+        out = os.path.join(tmp, "at0-%d.csv" % k)
+        r = run("serve", "--headless", *flags, "--replay", rec, "--frames", out, text=True)
+        s = run("frames", script, text=True)
+        check("%s: the equivalent script plays" % name, s.returncode == 0 and r.returncode == 0, s.stderr + r.stderr)
+        live_rows = mien_cli.read_text(out).splitlines()
+        script_rows = s.stdout.splitlines()
+        n = min(len(live_rows), len(script_rows))
+        # The longer may go on only at rest (a script runs to the end of its audio;
+        # columns 0 and 1 are tick and time).
+        tail = (live_rows if len(live_rows) > n else script_rows)[n:]
+        at_rest = all(abs(float(v)) <= 0.001 for row in tail for v in row.split(",")[2:])
+        check("%s: requests at tick 0 = the script, frame for frame (%d frames, then %d at rest)" % (name, n, len(tail)),
+              n > 100 and live_rows[:n] == script_rows[:n] and at_rest,
+              next((i for i in range(n) if live_rows[i] != script_rows[i]), "lengths %d %d" % (len(live_rows), len(script_rows))))
 
 
 def check_docs(run, check, doc):

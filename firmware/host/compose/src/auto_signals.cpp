@@ -202,12 +202,12 @@ std::vector<Planned> signals_of(const std::vector<SpokenWord>& words, Pcg32& rng
 
 }  // namespace
 
-void add_auto_signals(Script& script, const SpeechResult& speech) {
+void add_auto_signals(Script& script, const SpeechResult& speech, const TakenSpans& also_taken) {
   if (!script.auto_signals) return;
   const int hz = script.config.tick_hz;
   // Ticks taken on each channel: the script's own movements, then every
   // signal added; a signal that would overlap one is left out.
-  std::array<std::vector<std::pair<Tick, Tick>>, kChannelCount> taken;
+  TakenSpans taken = also_taken;
   for (const SourcedMovement& m : script.movements) taken[index(m.spec.channel)].push_back({m.spec.start, m.spec.end});
   std::vector<PlannedMovement> planned;
   Pcg32 rng(script.config.seed, 0x7369676e616c73ULL);  // "signals": a stream of its own

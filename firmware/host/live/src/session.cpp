@@ -192,7 +192,6 @@ std::optional<RequestError> Session::compose(const Request& r, const std::string
   out.config = options_.engine;
   // The request's own movements are its; what add_auto_signals adds may be left out (commit).
   for (script::SourcedMovement& m : out.movements) m.at.line = kScripted;
-  if (options_.auto_signals) compose::add_auto_signals(out, speech);
   // Placed now that espeak-ng is done: what it took delays the request, never makes it late.
   const Tick placed = now();
   base = placed;
@@ -205,6 +204,14 @@ std::optional<RequestError> Session::compose(const Request& r, const std::string
     const std::int64_t first = out.segments.front().start;
     const std::int64_t need = earliest - first;  // Q8 ticks the base must reach
     if (need > static_cast<std::int64_t>(base) * 256) base = static_cast<Tick>((need + 255) / 256);
+  }
+  // Signals after the base is known, around what the session has queued
+  // (in this request's ticks), as a script's avoid its scripted movements.
+  if (options_.auto_signals) {
+    compose::TakenSpans queued;
+    for (std::size_t c = 0; c < kChannelCount; ++c)
+      for (const Queued& q : channels_[c]) queued[c].push_back({q.start - base, q.end - base});
+    compose::add_auto_signals(out, speech, queued);
   }
   // Words for the events.
   const std::uint16_t hz = options_.engine.tick_hz;

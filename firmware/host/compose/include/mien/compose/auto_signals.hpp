@@ -7,13 +7,22 @@
 // the CONVSIGNAL and HEAD tags; scripted movements on a channel win: a
 // signal that would overlap one is left out.
 #pragma once
+#include <array>
+#include <utility>
+#include <vector>
+
 #include "mien/script/script.hpp"
 #include "mien/compose/speech_plan.hpp"
 
 namespace mien::compose {
 
+// Spans [start, end) in the script's ticks, per channel (index(Channel)).
+using TakenSpans = std::array<std::vector<std::pair<Tick, Tick>>, kChannelCount>;
+
 // Appends the signals of every text= utterance (espeak-ng's word events)
-// to script.movements when script.auto_signals is on.
-void add_auto_signals(script::Script& script, const SpeechResult& speech);
+// to script.movements when script.auto_signals is on. `also_taken`: spans
+// held by movements outside the script (a live session's queue, in the
+// script's ticks), which a signal avoids as it avoids the script's own.
+void add_auto_signals(script::Script& script, const SpeechResult& speech, const TakenSpans& also_taken = {});
 
 }  // namespace mien::compose
