@@ -27,7 +27,10 @@ class Draw {
   bool chance(int percent) { return range(1, 100) <= percent; }
   template <class T, std::size_t N>
   const T& pick(const std::array<T, N>& a) { return a[static_cast<std::size_t>(range(0, static_cast<int>(N) - 1))]; }
-  std::uint64_t bits64() { return (static_cast<std::uint64_t>(rng_.next()) << 32) | rng_.next(); }
+  std::uint64_t bits64() {  // high word first, in statements of their own (operand order is unspecified)
+    const std::uint64_t high = rng_.next();
+    return (high << 32) | rng_.next();
+  }
 
  private:
   Pcg32 rng_;

@@ -176,16 +176,22 @@ std::vector<Planned> signals_of(const std::vector<SpokenWord>& words, Pcg32& rng
       if (words[j].emphasised) nucleus = false;
     if (p == '?') {
       // The brows rise towards the question's end: over its last word and a little after.
+      // Each draw in a statement of its own: the order of a call's arguments
+      // is unspecified (GCC and clang differ), the stream's order must not be.
       const double from = std::max(words[sentence_first].start_s, w.start_s - draw(rng, 0.15, 0.35));
-      add(SignalType::brow_raise, Channel::conversational, from, w.end_s - from + draw(rng, 0.25, 0.45), draw(rng, 0.45, 0.75));
+      const double amplitude = draw(rng, 0.45, 0.75);
+      const double after = draw(rng, 0.25, 0.45);
+      add(SignalType::brow_raise, Channel::conversational, from, w.end_s - from + after, amplitude);
     } else if (p == '!') {
-      add(SignalType::brow_raise, Channel::conversational, w.start_s - draw(rng, 0.1, 0.25), w.end_s - w.start_s + 0.4,
-          draw(rng, 0.6, 0.9));
+      const double amplitude = draw(rng, 0.6, 0.9);
+      const double lead = draw(rng, 0.1, 0.25);
+      add(SignalType::brow_raise, Channel::conversational, w.start_s - lead, w.end_s - w.start_s + 0.4, amplitude);
     } else if (w.emphasised && --until_brows <= (nucleus ? 1 : 0)) {
       until_brows = static_cast<int>(rng.below(4)) + 4;  // the next after 4–7 emphasised words
       const double lead = draw(rng, 0.1, 0.3);
-      add(SignalType::brow_raise, Channel::conversational, w.start_s - lead, lead + w.end_s - w.start_s + draw(rng, 0.1, 0.4),
-          draw(rng, 0.3, 0.75));
+      const double amplitude = draw(rng, 0.3, 0.75);
+      const double after = draw(rng, 0.1, 0.4);
+      add(SignalType::brow_raise, Channel::conversational, w.start_s - lead, lead + w.end_s - w.start_s + after, amplitude);
     }
     if (p == '!' || (w.emphasised && chance(rng, nucleus ? 60 : 15))) {
       // A nod's lowest point is a third of the way in (signals.cpp's shape).

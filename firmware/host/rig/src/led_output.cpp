@@ -4,7 +4,7 @@ namespace mien::rig {
 
 std::array<std::uint8_t, 8> orient(const std::array<std::uint8_t, 8>& in, LedOrientation o) {
   // pixel(r, c): row r, column c (0 = left), bit 7 - c of rows[r].
-  const auto at = [&](unsigned r, unsigned c) { return ((in[r] >> (7u - c)) & 1u) != 0; };
+  const auto at = [&](unsigned r, unsigned c) { return ((static_cast<unsigned>(in[r]) >> (7u - c)) & 1u) != 0; };
   std::array<std::uint8_t, 8> out{};
   for (unsigned r = 0; r < 8; ++r)
     for (unsigned c = 0; c < 8; ++c) {
