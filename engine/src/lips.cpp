@@ -149,8 +149,8 @@ Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, Li
     for (std::size_t g = 0; g < kLipParamCount; ++g) {
       const Dominance& d = table.viseme[v].param[g];
       terms_[v].magnitude[g] = d.magnitude;
-      terms_[v].target[g] = static_cast<std::uint64_t>(d.target);
-      terms_[v].need_mask[g] = static_cast<std::uint64_t>(d.target) >= kNeedTarget ? ~std::uint64_t{0} : 0;
+      terms_[v].target[g] = static_cast<Term>(d.target);
+      terms_[v].need_mask[g] = static_cast<std::uint64_t>(d.target) >= kNeedTarget ? static_cast<Term>(~Term{0}) : Term{0};
     }
     if (reach_[v] + half_apex_[v] > window_) window_ = reach_[v] + half_apex_[v];
   }
@@ -278,7 +278,11 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
       const std::uint64_t d = (e[sr.of_param[g]] * pt.magnitude[g]) >> shift;
       sum_d[g] += d;
       sum_dt[g] += d * pt.target[g];
-      sum_need[g] += d & pt.need_mask[g];
+      if constexpr (detail::kSimdLanes) {
+        sum_need[g] += d & pt.need_mask[g];
+      } else {
+        sum_need[g] += pt.need_mask[g] != 0 ? d : 0;  // a 16-bit mask must not cut d
+      }
     }
   }
   // Every D is >= 0: some segment has a D above 0 where a sum is.

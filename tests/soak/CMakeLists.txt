@@ -35,8 +35,16 @@ set_tests_properties(soak.detects_slower_ticks PROPERTIES PASS_REGULAR_EXPRESSIO
 # (tests/soak/serve_soak.py; scripts/soak --serve runs it for 10 minutes).
 # A few seconds here; the refused items it allows are the known race of an
 # interrupt placed on a stale head (docs/live.md, "Not yet").
-if(TARGET mien_live)
+# The soak watches the server process's own memory, so it runs where mien
+# runs natively (a cross build's mien is tested by cli.serve and
+# cli.serve_net under the emulator); under ASan the quarantine keeps up to
+# 256 MB of freed memory resident, so there only a leak beyond that fails.
+if(TARGET mien_live AND NOT CMAKE_CROSSCOMPILING)
+  set(serve_soak_rss 16)
+  if(MIEN_SANITIZE)
+    set(serve_soak_rss 512)
+  endif()
   add_test(NAME soak.serve_short
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/serve_soak.py --mien $<TARGET_FILE:mien>
-                   --seconds 6 --allow-refused 5)
+                   --seconds 6 --allow-refused 5 --rss-growth ${serve_soak_rss})
 endif()

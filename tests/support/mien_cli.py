@@ -16,7 +16,9 @@ import os
 import re
 import shlex
 import shutil
+import signal
 import subprocess
+import time
 import zlib
 
 # Seconds one mien command may take before the test fails instead of hanging.
@@ -175,3 +177,15 @@ def max7219_latches(changes):
         if line == 2 and v and not level[2]:
             yield list(shift)
         level[line] = v
+
+
+def interrupt_once_streaming(proc, capture):
+    """Ctrl-C a `stream --capture CAPTURE` once frames are being written (the
+    capture's .partial has bytes), not after a fixed sleep: under load a fixed
+    time can end before mien has even installed its handler. Waits 30 s at most."""
+    partial = capture + ".partial"
+    for _ in range(600):
+        if proc.poll() is not None or (os.path.exists(partial) and os.path.getsize(partial) > 0):
+            break
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)

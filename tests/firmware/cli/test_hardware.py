@@ -4,10 +4,8 @@ devices`, `mien stream --capture` (HID reports and GPIO changes checked byte
 by byte here, independently of the C++ decoders) and `--require-hardware`.
 Prints 'N passed, N failed' and exits non-zero on any failure."""
 import os
-import signal
 import sys
 import tempfile
-import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 import mien_cli  # noqa: E402
@@ -128,13 +126,7 @@ def main():
     for board, name in (("rpi-led-face", "sigint.gpio"), ("hid-servo-head", "sigint.hid")):
         cap = os.path.join(tmp, name)
         proc = mien.popen("stream", para, "--board", board, "--capture", cap, "--realtime")
-        # Interrupt once frames are being written (the capture's .partial has bytes), not after a
-        # fixed sleep: under load a fixed time can end before mien has even started streaming.
-        partial, waited = cap + ".partial", 0
-        while proc.poll() is None and waited < 600 and not (os.path.exists(partial) and os.path.getsize(partial) > 0):
-            time.sleep(0.05)
-            waited += 1
-        proc.send_signal(signal.SIGINT)
+        mien_cli.interrupt_once_streaming(proc, cap)
         _, err = proc.communicate(timeout=30)
         check(f"sigint-{board}-exit", proc.returncode == 130, (proc.returncode, err))
         check(f"sigint-{board}-stopped", b"mien: stopped:" in err, err)

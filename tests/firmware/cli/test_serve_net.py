@@ -117,16 +117,20 @@ def check_slow_reader(server, check):
     _, st = other.until(lambda e: e.get("id") == "s")
     check("slow reader: another client is answered meanwhile", st is not None)
     slow.send({"type": "subscribe", "rate": 0})
-    deadline = time.time() + 2
+    deadline, drained = time.time() + 2, slow.buf
     while time.time() < deadline:  # drains what was queued
         slow.s.settimeout(0.5)
         try:
-            if not slow.s.recv(1 << 20):
-                break
+            d = slow.s.recv(1 << 20)
         except socket.timeout:
             break
+        if not d:
+            break
+        drained += d
     slow.s.settimeout(TIMEOUT)
-    slow.buf = b""
+    # Keep the unfinished last line: the drain can stop inside one, and its
+    # rest arrives with the next read.
+    slow.buf = drained[drained.rfind(b"\n") + 1:]
     slow.send({"type": "state", "id": "slow-state"})
     _, st = slow.until(lambda e: e.get("id") == "slow-state")
     check("slow reader: its dropped events are counted (%s)" % (st or {}).get("events_dropped"),

@@ -6,10 +6,8 @@ the PCA9685's registers from NXP's datasheet), for `mien stream` and for
 `mien servo set|sweep|center` on every servo transport (hid, maestro,
 pca9685). Prints 'N passed, N failed' and exits non-zero on any failure."""
 import os
-import signal
 import sys
 import tempfile
-import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 import mien_cli  # noqa: E402
@@ -221,8 +219,7 @@ def main():
     para = os.path.join(args.examples, "figure5-concatenation.xml")
     cap = os.path.join(tmp, "sigint.maestro")
     proc = mien.popen("stream", para, "--board", "maestro-head", "--capture", cap, "--realtime")
-    time.sleep(1.5)
-    proc.send_signal(signal.SIGINT)
+    mien_cli.interrupt_once_streaming(proc, cap)
     _, err = proc.communicate(timeout=30)
     packets = maestro_packets(mien_cli.read_bytes(cap)) or []
     check("sigint-maestro-exit", proc.returncode == 130 and b"mien: stopped:" in err, (proc.returncode, err))

@@ -22,7 +22,9 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
+#include "mien/engine/detail/q14_lanes.hpp"
 #include "mien/engine/fixed.hpp"
 #include "mien/engine/limits.hpp"
 #include "mien/engine/params.hpp"
@@ -186,10 +188,14 @@ class LipChannel {
   std::array<std::array<SideRates, 2>, kVisemeCount> side_rates_{};
   // Per viseme and lip parameter: α (Q8), T (Q14), and all ones where the
   // viseme uses the parameter (target >= 0.1), for the "needed" sums.
+  // 64-bit lanes where the blend's loop vectorises (hosts); 16 bits on a
+  // scalar core, where the 1,800 B of 64-bit terms would not fit the
+  // board's RAM (α is 1..65535, T is Q14 in 0..16384, the mask 0 or 1s).
+  using Term = std::conditional_t<detail::kSimdLanes, std::uint64_t, std::uint16_t>;
   struct ParamTerms {
-    std::array<std::uint64_t, kLipParamCount> magnitude{};
-    std::array<std::uint64_t, kLipParamCount> target{};
-    std::array<std::uint64_t, kLipParamCount> need_mask{};
+    std::array<Term, kLipParamCount> magnitude{};
+    std::array<Term, kLipParamCount> target{};
+    std::array<Term, kLipParamCount> need_mask{};  // all ones where needed, else 0
   };
   std::array<ParamTerms, kVisemeCount> terms_{};
   std::int32_t log2_q8_tick_per_second_ = 0;            // log2(256·hz), Q16
