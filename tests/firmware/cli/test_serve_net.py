@@ -112,10 +112,18 @@ def check_slow_reader(server, check):
     # ~13 MB of answers, unread: more than the server's queue (1 MB) and the sockets' buffers hold.
     slow.send(*([b'{"type":"state"}'] * 40000))
     other = Tcp(server.port)
-    time.sleep(1)  # not a speed test: the slow client's requests are taken meanwhile
-    other.send({"type": "state", "id": "s"})
-    _, st = other.until(lambda e: e.get("id") == "s")
-    check("slow reader: another client is answered meanwhile", st is not None)
+    # Not a speed test: the other client is answered while the slow one's
+    # requests are taken, and asks until all of them have been (60 s at most).
+    st, polls = None, 0
+    while polls < 300:
+        other.send({"type": "state", "id": "s%d" % polls})
+        _, st = other.until(lambda e, k=polls: e.get("id") == "s%d" % k)
+        if st is None or st["requests"] >= 40001:
+            break
+        polls += 1
+        time.sleep(0.2)
+    check("slow reader: another client is answered meanwhile, the slow one's 40,000 requests taken",
+          st is not None and st["requests"] >= 40001, st)
     slow.send({"type": "subscribe", "rate": 0})
     deadline, drained = time.time() + 2, slow.buf
     while time.time() < deadline:  # drains what was queued

@@ -519,6 +519,7 @@ void Session::state(const Request& r) {
   e["late_segments"] = c.late_segments;
   e["cancelled_items"] = c.cancelled;
   e["refused_items"] = c.refused;
+  e["requests"] = count_;
   if (state_) state_(e);
   emit_(e, r.number);
 }
