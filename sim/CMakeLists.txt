@@ -32,6 +32,7 @@ add_library(mien_sim STATIC
   media/contact_sheet.cpp
   media/plot.cpp
   media/video.cpp
+  media/video_pipe.cpp
   preview/led_preview.cpp
   preview/servo_preview.cpp
 )

@@ -1,6 +1,7 @@
 // `mien render FILE -o DIR [--size WxH] [--fps N]`: DIR/frame_NNNNN.png per
 // frame, DIR/contact.png (frames labelled with their times), DIR/audio.wav
-// when the script speaks, DIR/video.mp4 through ffmpeg when it is on PATH.
+// when the script speaks, DIR/video.mp4 through ffmpeg when it is on PATH
+// (fed the raw frames while they are rendered, the WAV written first).
 #include <unistd.h>
 
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include "mien/sim/png.hpp"
 #include "mien/sim/png_pool.hpp"
 #include "mien/sim/video.hpp"
+#include "mien/sim/video_pipe.hpp"
 #include "mien/speech/wav.hpp"
 #include "commands/render_board.hpp"
 #include "commands/render_stills.hpp"
@@ -31,13 +33,14 @@ std::string frame_name(std::uint32_t index) {
 }
 
 // Renders each frame the sim backend shows and hands it to the PNG pool
-// (encoded and written on other threads); keeps the thumbnails the contact
-// sheet needs.
+// (encoded and written on other threads) and, when there is one, to the
+// video pipe; keeps the thumbnails the contact sheet needs.
 class PngDisplay final : public hal::SimDisplay {
  public:
   PngDisplay(const fs::path& dir, int width, int height, std::uint32_t total, std::vector<std::size_t> sheet,
-             std::ostream& err)
-      : dir_(dir), face_(width, height), total_(total), err_(err), progress_(::isatty(STDERR_FILENO) == 1) {
+             sim::VideoPipe* video, std::ostream& err)
+      : dir_(dir), face_(width, height), total_(total), err_(err), progress_(::isatty(STDERR_FILENO) == 1),
+        video_(video) {
     sheet_.insert(sheet.begin(), sheet.end());
     thumb_factor_ = width >= 400 ? 3 : (width >= 200 ? 2 : 1);
   }
@@ -47,6 +50,7 @@ class PngDisplay final : public hal::SimDisplay {
     for (std::size_t p = 0; p < params.size(); ++p) params[p] = frame.value[p];
     const sim::Image& image = face_.render(params);
     if (!pool_.submit((dir_ / frame_name(frame.index)).string(), image)) return false;  // finish() says why
+    if (video_ != nullptr) video_->submit(image);
     if (sheet_.count(frame.index) != 0) thumbs_.push_back({sim::downscale(image, thumb_factor_), frame.time_s});
     ++written_;
     if (progress_) draw_progress();
@@ -77,6 +81,7 @@ class PngDisplay final : public hal::SimDisplay {
   std::uint32_t total_;
   std::ostream& err_;
   bool progress_;
+  sim::VideoPipe* video_;  // or nullptr: no video
   int thumb_factor_ = 1;
   std::unordered_set<std::size_t> sheet_;
   std::vector<sim::ContactFrame> thumbs_;
@@ -142,9 +147,25 @@ int RenderCommand::run(std::ostream& out, std::ostream& err) {
   }
   remove_old_frames(dir);
 
+  const bool speaks = !loaded.speech.track.samples.empty();
+  fs::remove(dir / "audio.wav", ec);
+  fs::remove(dir / "video.mp4", ec);
+  if (speaks && !write_audio(dir / "audio.wav", loaded.speech.track, err)) return firmware::kExitFailure;
+  // The video is encoded while the frames are rendered (ffmpeg reads the
+  // audio.wav written above).
+  const std::string ffmpeg = sim::find_on_path("ffmpeg");
+  sim::VideoPipe video;
+  std::string video_error;
+  const bool video_started =
+      !ffmpeg.empty() &&
+      video.start({ffmpeg, width, height, static_cast<int>(fps), speaks ? (dir / "audio.wav").string() : "",
+                   (dir / "video.mp4").string()},
+                  video_error);
+
   std::uint32_t total = 0;
   while (hal::SimFrameSink::tick_of(total, script.config.tick_hz, fps) <= script.last_tick) ++total;
-  PngDisplay display(dir, width, height, total, sim::contact_indices(total, contact_frames_), err);
+  PngDisplay display(dir, width, height, total, sim::contact_indices(total, contact_frames_),
+                     video_started ? &video : nullptr, err);
   hal::SimFrameSink sink(script.config.tick_hz, fps, display);
   const firmware::RunResult r = compose::play(script, sink);
   if (!display.finish() || r.sink_failed) return firmware::kExitFailure;
@@ -158,29 +179,18 @@ int RenderCommand::run(std::ostream& out, std::ostream& err) {
     err << "mien: " << error << '\n';
     return firmware::kExitFailure;
   }
-  const bool speaks = !loaded.speech.track.samples.empty();
-  fs::remove(dir / "audio.wav", ec);
-  if (speaks && !write_audio(dir / "audio.wav", loaded.speech.track, err)) return firmware::kExitFailure;
 
   out << dir_ << ": " << display.written() << " frames (frame_00000.png ...) at " << fps << " fps, contact.png"
       << (speaks ? ", audio.wav" : "");
-  const std::string ffmpeg = sim::find_on_path("ffmpeg");
-  fs::remove(dir / "video.mp4", ec);
   if (ffmpeg.empty()) {
     out << '\n';
     err << "mien: ffmpeg is not on PATH: no video.mp4 (frames, contact.png" << (speaks ? " and audio.wav" : "")
         << " are written)\n";
     return firmware::kExitOk;
   }
-  sim::VideoJob job;
-  job.ffmpeg = ffmpeg;
-  job.frame_pattern = (dir / "frame_%05d.png").string();
-  job.fps = static_cast<int>(fps);
-  job.audio = speaks ? (dir / "audio.wav").string() : "";
-  job.output = (dir / "video.mp4").string();
-  if (!sim::encode_video(job, error)) {
+  if (!video_started || !video.finish(video_error)) {
     out << '\n';
-    err << "mien: no video.mp4: " << error << '\n';
+    err << "mien: no video.mp4: " << video_error << '\n';
     return firmware::kExitFailure;
   }
   out << ", video.mp4\n";
