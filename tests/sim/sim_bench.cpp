@@ -8,7 +8,9 @@
 #include <chrono>
 #include <ctime>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <vector>
 
 #include "mien/sim/face_renderer.hpp"
@@ -43,6 +45,7 @@ int main(int argc, char** argv) {
   const int width = argc > 4 ? std::atoi(argv[3]) : 640;
   const int height = argc > 4 ? std::atoi(argv[4]) : 480;
   const bool render_only = argc > 5;
+  const bool hash_only = argc > 5 && std::strcmp(argv[5], "hash") == 0;
   std::size_t count = 0;
   const auto* poses = mien::sim::test::poses(count);
   std::vector<mien::sim::Params> sweep;
@@ -51,6 +54,13 @@ int main(int argc, char** argv) {
     sweep.push_back(blend(poses[i].params, poses[(i + 1) % count].params, static_cast<float>(f % 10) / 10.0f));
   }
   mien::sim::FaceRenderer face(width, height);
+  if (hash_only) {
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    for (const auto& p : sweep)
+      for (const std::uint8_t byte : face.render(p).rgb) h = (h ^ byte) * 0x100000001b3ull;
+    std::printf("%d frames %dx%d: pixels hash 0x%016llx\n", frames, width, height, static_cast<unsigned long long>(h));
+    return 0;
+  }
   mien::sim::DeformedFace posed;
   std::vector<double> full, deform_only, wall;
   unsigned long long checksum = 0;
