@@ -2,7 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#elif defined(__ARM_NEON)
+#include <arm_neon.h>
+#endif
 
 namespace mien::sim {
 namespace {
@@ -40,6 +47,123 @@ int floor_to_int(float v) {
 
 long long min3(long long a, long long b, long long c) { return std::min(a, std::min(b, c)); }
 long long max3(long long a, long long b, long long c) { return std::max(a, std::max(b, c)); }
+
+using Floats = float __attribute__((vector_size(16)));  // the rasterizer's Attributes
+using Ints = std::int32_t __attribute__((vector_size(16)));
+
+// One triangle's attribute interpolation and depth-tested write of a pixel
+// from its barycentric weights e1, e2 (edge functions, 1/256-pixel units
+// squared): a + l1 (b − a) + l2 (c − a), in this order, in all four lanes.
+struct Shader {
+  Floats base, d1, d2;
+  float inv_area;
+  float* depth;
+  std::uint8_t* rgb;
+
+  void plot(std::size_t pixel, long long e1, long long e2) const {
+    const float l1 = static_cast<float>(e1) * inv_area;
+    const float l2 = static_cast<float>(e2) * inv_area;
+    const Floats v = base + d1 * l1 + d2 * l2;
+    if (v[0] <= depth[pixel]) return;
+    depth[pixel] = v[0];
+    // Inside the triangle the colour lies between the vertices' (in
+    // [0, 255]); + 0.5 rounds as the conversion truncates.
+    const Floats half{0.0f, 0.5f, 0.5f, 0.5f};
+    const Ints q = __builtin_convertvector(v + half, Ints);
+    std::uint8_t* dst = rgb + pixel * 3;
+    dst[0] = static_cast<std::uint8_t>(q[1]);
+    dst[1] = static_cast<std::uint8_t>(q[2]);
+    dst[2] = static_cast<std::uint8_t>(q[3]);
+  }
+};
+
+// Bit i set for each lane i (of 4) whose value is negative: the sign bits
+// in one instruction where there is one (SSE2 movmskps, NEON's add across).
+unsigned negative_lanes(Ints v) {
+#if defined(__SSE2__)
+  return static_cast<unsigned>(_mm_movemask_ps(__builtin_bit_cast(__m128, v)));
+#elif defined(__ARM_NEON)
+  const uint32x4_t sign = vshrq_n_u32(__builtin_bit_cast(uint32x4_t, v), 31);
+  const int32x4_t place{0, 1, 2, 3};
+  return vaddvq_u32(vshlq_u32(sign, place));
+#else
+  const Ints bit{1, 2, 4, 8};
+  const Ints m = (v >> 31) & bit;
+  return static_cast<unsigned>(m[0] | m[1] | m[2] | m[3]);
+#endif
+}
+
+// The edge functions of one triangle at its box's pixel centres, for a box
+// at most 8 pixels wide and 16 high with vertices within 32 pixels of each
+// other: then every value fits 32 bits (|e| < 2 · 8192 · 10240 < 2^28, the
+// eighth column included), the same integers as the 64-bit stepping.
+// e*: at the box's top-left centre; *_dx, *_dy: per pixel right and down.
+struct SmallEdges {
+  std::int32_t e0, e1, e2, e0_dx, e1_dx, e2_dx, e0_dy, e1_dy, e2_dy;
+};
+
+// {0, d, 2d, 3d}, from masks (SSE2 has no 32-bit vector multiply).
+Ints steps(std::int32_t d) {
+  const Ints v = Ints{} + d;
+  return (v & Ints{0, -1, -1, -1}) + (v & Ints{0, 0, -1, -1}) + (v & Ints{0, 0, 0, -1});
+}
+
+// Up to 8 rows of the box from row `first`: which pixels are covered, as
+// one 64-bit mask (bit 8 · row + column), so they are visited in one loop
+// over its set bits instead of two data-dependent loops a row (each row's
+// skip to its run and the run's end were a mispredicted branch apiece);
+// and the weights e1, e2 of every pixel, at the same index. kWide: the box
+// has 5 to 8 columns (else 1 to 4: one vector a row).
+struct Coverage {
+  std::uint64_t mask;
+  alignas(16) std::int32_t e1[64], e2[64];
+};
+
+template <bool kWide>
+void cover(const SmallEdges& s, int first, int columns, int rows, Coverage& out) {
+  Ints l0 = (s.e0 + first * s.e0_dy) + steps(s.e0_dx), l1 = (s.e1 + first * s.e1_dy) + steps(s.e1_dx);
+  Ints l2 = (s.e2 + first * s.e2_dy) + steps(s.e2_dx);
+  Ints h0 = l0 + 4 * s.e0_dx, h1 = l1 + 4 * s.e1_dx, h2 = l2 + 4 * s.e2_dx;
+  const Ints d0 = Ints{} + s.e0_dy, d1 = Ints{} + s.e1_dy, d2 = Ints{} + s.e2_dy;
+  const unsigned row_mask = (1u << columns) - 1;
+  std::uint64_t mask = 0;
+  for (int r = 0; r < rows; ++r) {
+    unsigned outside = negative_lanes(l0 | l1 | l2);
+    std::memcpy(&out.e1[8 * r], &l1, sizeof l1);
+    std::memcpy(&out.e2[8 * r], &l2, sizeof l2);
+    l0 += d0;
+    l1 += d1;
+    l2 += d2;
+    if (kWide) {
+      outside |= negative_lanes(h0 | h1 | h2) << 4;
+      std::memcpy(&out.e1[8 * r + 4], &h1, sizeof h1);
+      std::memcpy(&out.e2[8 * r + 4], &h2, sizeof h2);
+      h0 += d0;
+      h1 += d1;
+      h2 += d2;
+    }
+    mask |= static_cast<std::uint64_t>(~outside & row_mask) << (8 * r);
+  }
+  out.mask = mask;
+}
+
+// The covered pixels of a small triangle's box (columns ≤ 8, rows ≤ 16)
+// whose top-left pixel is at origin in an image w pixels wide.
+void draw_small(const Shader& shader, const SmallEdges& s, std::size_t origin, std::size_t w, int columns, int rows) {
+  Coverage cov;
+  for (int first = 0; first < rows; first += 8) {
+    const int n = std::min(8, rows - first);
+    if (columns > 4)
+      cover<true>(s, first, columns, n, cov);
+    else
+      cover<false>(s, first, columns, n, cov);
+    const std::size_t chunk = origin + static_cast<std::size_t>(first) * w;
+    for (std::uint64_t mask = cov.mask; mask != 0; mask &= mask - 1) {
+      const auto bit = static_cast<unsigned>(__builtin_ctzll(mask));
+      shader.plot(chunk + (bit >> 3) * w + (bit & 7), cov.e1[bit], cov.e2[bit]);
+    }
+  }
+}
 
 }  // namespace
 
@@ -270,10 +394,12 @@ void Rasterizer::draw_triangle(const ScreenVertex& a, const ScreenVertex& b, con
   // Edge function of edge (p, q) at s: (q − p) × (s − p); inside when all ≥ 0.
   // Top-left rule: pixels exactly on an edge belong to it only if it is a
   // top or left edge (bias −1 on the others).
+  // (Bitwise & and |: no branch; the short-circuit form was one of the
+  // frame's most mispredicted branches.)
   auto bias = [](const ScreenVertex& p, const ScreenVertex& q) {
     const int dx = q.x - p.x, dy = q.y - p.y;
-    const bool top_left = (dy < 0) || (dy == 0 && dx > 0);
-    return top_left ? 0LL : -1LL;
+    const bool top_left = (dy < 0) | ((dy == 0) & (dx > 0));
+    return static_cast<long long>(top_left) - 1;
   };
   const long long px0 = min_x * kSubpixel + kSubpixel / 2, py0 = min_y * kSubpixel + kSubpixel / 2;
   auto edge_at = [](const ScreenVertex& p, const ScreenVertex& q, long long sx, long long sy) {
@@ -288,30 +414,20 @@ void Rasterizer::draw_triangle(const ScreenVertex& a, const ScreenVertex& b, con
 
   // Attributes (1/depth, r, g, b) from the barycentric weights of the
   // pixels that pass the edge test only (most of a small triangle's box is
-  // outside it): a + l1 (b − a) + l2 (c − a), in this order, in all four
-  // lanes at once.
-  const float inv_area = 1.0f / static_cast<float>(area);
-  const Attributes d1 = b.attr - a.attr, d2 = c.attr - a.attr;
-  const Attributes base = a.attr;
-  const Attributes half{0.0f, 0.5f, 0.5f, 0.5f};
+  // outside it).
+  const Shader shader{a.attr, b.attr - a.attr, c.attr - a.attr, 1.0f / static_cast<float>(area),
+                      depth_buffer_.data(), image_.rgb.data()};
   const auto w = static_cast<std::size_t>(width_);
-  float* const depth = depth_buffer_.data();
-  std::uint8_t* const rgb = image_.rgb.data();
-  auto plot = [&](std::size_t pixel, long long e1, long long e2) {
-    const float l1 = static_cast<float>(e1) * inv_area;
-    const float l2 = static_cast<float>(e2) * inv_area;
-    const Attributes v = base + d1 * l1 + d2 * l2;
-    if (v[0] <= depth[pixel]) return;
-    depth[pixel] = v[0];
-    // Inside the triangle the colour lies between the vertices' (in
-    // [0, 255]); + 0.5 rounds as the conversion truncates.
-    using Lanes = int __attribute__((vector_size(16)));
-    const Lanes q = __builtin_convertvector(v + half, Lanes);
-    std::uint8_t* dst = rgb + pixel * 3;
-    dst[0] = static_cast<std::uint8_t>(q[1]);
-    dst[1] = static_cast<std::uint8_t>(q[2]);
-    dst[2] = static_cast<std::uint8_t>(q[3]);
-  };
+  constexpr long long kNear = 32 * kSubpixel;  // the small path's vertex extent
+  if (max_x - min_x < 8 && max_y - min_y < 16 && max3(a.x, b.x, c.x) - min3(a.x, b.x, c.x) < kNear &&
+      max3(a.y, b.y, c.y) - min3(a.y, b.y, c.y) < kNear) {
+    auto i32 = [](long long v) { return static_cast<std::int32_t>(v); };
+    const SmallEdges s{i32(e0_row), i32(e1_row), i32(e2_row), i32(e0_dx), i32(e1_dx),
+                       i32(e2_dx),  i32(e0_dy), i32(e1_dy), i32(e2_dy)};
+    draw_small(shader, s, static_cast<std::size_t>(min_y) * w + static_cast<std::size_t>(min_x), w,
+               static_cast<int>(max_x - min_x + 1), static_cast<int>(max_y - min_y + 1));
+    return;
+  }
   // Each row's inside pixels are one run (the triangle is convex): a row
   // ends at the first outside pixel after its run. (Rows with pixels need
   // not be consecutive: a sliver can miss every pixel centre of a row.)
@@ -325,7 +441,7 @@ void Rasterizer::draw_triangle(const ScreenVertex& a, const ScreenVertex& b, con
       e2 += e2_dx;
     }
     for (; x <= max_x && (e0 | e1 | e2) >= 0; ++x) {
-      plot(row + static_cast<std::size_t>(x), e1, e2);
+      shader.plot(row + static_cast<std::size_t>(x), e1, e2);
       e1 += e1_dx;
       e2 += e2_dx;
       e0 += e0_dx;
