@@ -77,6 +77,23 @@ def main():
         check("video has audio and video streams", "Video:" in probe.stderr and "Audio:" in probe.stderr,
               probe.stderr[-400:])
 
+    # An ffmpeg that exits at once without reading a frame (the frames go to
+    # its stdin while they are rendered): the frames are still written, one
+    # line names the failure, exit 1, no video and no .partial left.
+    if not mien.emulated:
+        failing_bin = os.path.join(work, "failing-bin")
+        os.mkdir(failing_bin)
+        fake = mien_cli.write(os.path.join(failing_bin, "ffmpeg"), "#!/bin/sh\nexit 3\n")
+        os.chmod(fake, 0o755)
+        out4 = os.path.join(work, "out4")
+        r4 = run("render", script, "-o", out4, "--size", "96x72", "--fps", "10", env=dict(os.environ, PATH=failing_bin))
+        names = os.listdir(out4) if os.path.isdir(out4) else []
+        check("render failing ffmpeg", r4.returncode == 1 and "no video.mp4: ffmpeg failed (exit status 3)" in r4.stderr,
+              f"{r4.returncode} {r4.stderr}")
+        check("render failing ffmpeg keeps the frames", sorted(n for n in names if n.startswith("frame_")) == frames)
+        check("render failing ffmpeg leaves no video", "video.mp4" not in names and
+              not [n for n in names if n.endswith(".partial")], str(names))
+
     # Bad input: exit 2, nothing on stdout, nothing written.
     r = run("render", script, "-o", os.path.join(work, "bad"), "--size", "640by480")
     check("render bad size", r.returncode == 2 and r.stdout == "" and "--size" in r.stderr and
