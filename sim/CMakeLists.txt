@@ -19,6 +19,9 @@ set(MIEN_SIM_FP -ffp-contract=off)
 
 add_library(mien_sim STATIC
   mesh/face_mesh.cpp
+  mesh/face_skin.cpp
+  mesh/face_eyes.cpp
+  mesh/face_mouth.cpp
   mesh/muscle_file.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/muscle_text.cpp
   deform/face_deformer.cpp

@@ -1,7 +1,7 @@
 // The head's silhouette as data: at each height, the half-width and the
 // front and back depths of its cross-section (head units, 1 ≈ 10 cm).
 // Features (nose, lips, eye sockets ...) are sculpted on top of it in
-// face_mesh.cpp.
+// face_skin.cpp.
 #pragma once
 
 namespace mien::sim::profile {
