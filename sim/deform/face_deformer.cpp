@@ -21,6 +21,17 @@ glm::vec3 blend_rotate(const glm::vec3& p, const glm::mat3& r, const glm::vec3& 
 
 std::size_t part_index(Part p) { return static_cast<std::size_t>(p); }
 
+// The most a linear muscle moves a vertex, as a fraction of its distance
+// from the muscle's attachment.
+constexpr double kMaxPullOfDistance = 0.5;
+
+// Waters's falloff cos(u·π/2) with a zero slope at u = 1 too: × (1 − u⁴),
+// which leaves the middle of the zone nearly as it was (−6 % at u = ½).
+double soft_cosine(double u) {
+  const double u2 = u * u;
+  return math::cos(u * math::kPi / 2) * (1 - u2 * u2);
+}
+
 }  // namespace
 
 FaceDeformer::FaceDeformer(const FaceMesh& mesh, const MuscleSet& muscles) : mesh_(mesh), muscles_(muscles) {
@@ -47,9 +58,14 @@ void FaceDeformer::add_linear(const LinearMuscle& m) {
     if (d >= rf || d <= 0) continue;
     const double mu = math::atan2(glm::length(glm::cross(to_p, axis)), glm::dot(to_p, axis));
     if (mu >= omega) continue;
-    const double angular = math::cos(mu / omega * math::kPi / 2);
-    const double radial =
-        d < rs ? math::cos((1 - d / rs) * math::kPi / 2) : math::cos((d - rs) / (rf - rs) * math::kPi / 2);
+    // At the zone's edges (the cone's side at Ω, the sphere at Rf) Waters's
+    // cosine meets zero with a slope: a kink in the displacement, which the
+    // shading shows as a line across the skin. soft_cosine meets it flat.
+    const double angular = soft_cosine(mu / omega);
+    // Inside Rs the pull rises from V1 as sin² (Waters: sin), flat at V1, so
+    // the skin right by the attachment is not drawn into it.
+    const double rising = math::cos((1 - d / rs) * math::kPi / 2);
+    const double radial = d < rs ? rising * rising : soft_cosine((d - rs) / (rf - rs));
     // The skin over the eyeballs is the lids' (they slide over the globe):
     // a muscle there would pull it off the globe, in front of a lid or
     // behind the eyeball. Full effect from 1.5 eye radii out.
@@ -62,7 +78,15 @@ void FaceDeformer::add_linear(const LinearMuscle& m) {
     const double side = mesh_.lip_side[v];
     if (m.lips == LipFilter::upper && side < 0) lip *= 1 + side;
     if (m.lips == LipFilter::lower && side > 0) lip *= 1 - side;
-    const double amount = m.k * angular * radial * lip;
+    // Waters's field pulls a vertex at distance d from V1 by up to k·π/(2·rs)·d
+    // near V1, which for a short, strong muscle (mentalis, triangularis) is
+    // about d itself: the skin round the attachment collapses into a point
+    // or folds over it (a dent, a sharp crease). A soft limit keeps the pull
+    // under half the distance, so the skin there compresses at most to half
+    // and never folds; further out (pull ≪ d/2) the field is Waters's.
+    const double waters = m.k * angular * radial * lip;
+    const double ratio = waters / (kMaxPullOfDistance * d);
+    const double amount = waters / std::sqrt(1 + ratio * ratio);
     if (amount <= 1e-6) continue;
     const glm::dvec3 towards = -to_p / d;  // towards V1
     influences_[m.param].push_back({static_cast<std::uint32_t>(v), glm::vec3(towards * amount)});

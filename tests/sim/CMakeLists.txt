@@ -16,7 +16,7 @@ mien_add_test(mien_sim_tests PREFIX "sim." SOURCES render_test.cpp sim_sink_test
 # played through the front-end) and the tests of what each region shows.
 add_executable(mien_sim_expressions expression_sheet.cpp)
 target_link_libraries(mien_sim_expressions PRIVATE mien_warnings mien_test_fatal_hook mien_sim mien_hal_sim mien_compose)
-mien_add_test(mien_sim_expression_tests PREFIX "sim." SOURCES expression_test.cpp LIBS mien_sim mien_hal_sim mien_compose)
+mien_add_test(mien_sim_expression_tests PREFIX "sim." SOURCES expression_test.cpp smoothness_test.cpp LIBS mien_sim mien_hal_sim mien_compose)
 
 # render, plot and play through the CLI: tests/firmware/cli (cli.sim).
 

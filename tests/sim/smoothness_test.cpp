@@ -1,0 +1,169 @@
+// The skin stays smooth where the muscles move it: no fold under the lower
+// lip, no dent at the jawline where the triangularis is attached, a
+// hairline that stays a smooth curve when the frontalis raises the brows,
+// and a raised cheek without a band of shade across it. Measured on each
+// emotion display at its apex (expressions.hpp) at 640×480, from the posed
+// mesh (skin folds and dents) and the rendered pixels (shading).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "expressions.hpp"
+#include "mien/sim/face_renderer.hpp"
+
+namespace mien::sim {
+namespace {
+
+constexpr int kWidth = 640, kHeight = 480;
+
+FaceRenderer& renderer() {
+  static FaceRenderer r(kWidth, kHeight);
+  return r;
+}
+
+Params params_of(const char* name) {
+  for (const auto& e : test::kExpressions) {
+    if (std::string(e.name) != name) continue;
+    Params p{};
+    std::string error;
+    EXPECT_TRUE(test::expression_params(e, p, error)) << name << ": " << error;
+    return p;
+  }
+  ADD_FAILURE() << "no expression " << name;
+  return {};
+}
+
+struct Box {
+  float x0, y0, x1, y1;  // rest-pose head units, |x| (both sides of the face)
+  bool holds(const glm::vec3& p) const {
+    const float ax = std::fabs(p.x);
+    return ax >= x0 && ax <= x1 && p.y >= y0 && p.y <= y1;
+  }
+};
+
+// The least ratio of posed to rest front-view (x, y) area over the skin's
+// front triangles whose rest centroid lies in the box: 1 where the skin only
+// moves, ½ where it is squeezed to half, ≤ 0 where it folds over itself.
+double least_area_ratio(const Box& box) {
+  const FaceMesh& m = renderer().mesh();
+  const std::vector<glm::vec3>& posed = renderer().posed().position;
+  const auto area = [](glm::vec3 a, glm::vec3 b, glm::vec3 c) {
+    return static_cast<double>((b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y));
+  };
+  double least = 1e9;
+  for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) {
+    const std::uint32_t a = m.indices[i], b = m.indices[i + 1], c = m.indices[i + 2];
+    if (m.part[a] != Part::skin) continue;
+    const glm::vec3 centroid = (m.position[a] + m.position[b] + m.position[c]) / 3.0f;
+    if (centroid.z < 0.4f || !box.holds(centroid)) continue;
+    const double rest = area(m.position[a], m.position[b], m.position[c]);
+    // Triangles facing the viewer at rest only (normal within 60° of +z): the
+    // front view of one seen edge-on flips with any motion.
+    const glm::vec3 n = glm::cross(m.position[b] - m.position[a], m.position[c] - m.position[a]);
+    if (std::fabs(rest) < 0.5 * static_cast<double>(glm::length(n))) continue;
+    least = std::min(least, area(posed[a], posed[b], posed[c]) / rest);
+  }
+  return least;
+}
+
+// The hairline's steepest step: the skin vertices at the hair's edge on the
+// forehead (the albedo halfway between skin and hair), sorted across the
+// face; the largest change in their vertical displacement from one to the
+// next (at least 0.01 head units apart), per unit of x. 0 where the
+// hairline moves as a whole; a zigzag of peaks is ≈ 1.
+double hairline_steepest_step() {
+  const FaceMesh& m = renderer().mesh();
+  const std::vector<glm::vec3>& posed = renderer().posed().position;
+  struct Edge {
+    float x, dy;
+  };
+  std::vector<Edge> edge;
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+    const glm::vec3 p = m.position[v];
+    if (m.part[v] != Part::skin || p.y < 0.55f || p.z < 0.3f || std::fabs(p.x) > 0.6f) continue;
+    const float hair = (0.87f - m.albedo[v].x) / (0.87f - 0.22f);  // skin red 0.87, hair 0.22
+    if (hair > 0.1f && hair < 0.9f) edge.push_back({p.x, posed[v].y - p.y});
+  }
+  std::sort(edge.begin(), edge.end(), [](const Edge& a, const Edge& b) { return a.x < b.x; });
+  double steepest = 0;
+  for (std::size_t i = 0; i < edge.size(); ++i)
+    for (std::size_t j = i + 1; j < edge.size() && edge[j].x - edge[i].x < 0.05f; ++j) {
+      if (edge[j].x - edge[i].x < 0.01f) continue;
+      steepest = std::max(steepest, std::fabs(static_cast<double>(edge[j].dy - edge[i].dy)) /
+                                        static_cast<double>(edge[j].x - edge[i].x));
+    }
+  EXPECT_GT(edge.size(), 20u) << "hairline vertices found";
+  return steepest;
+}
+
+// The sharpest line of shade across the cheek: the largest vertical second
+// difference of pixel brightness (r + g + b, 2 px apart) in the cheeks' box
+// below the eyes, both sides. A soft bulge's shadow changes over many
+// pixels; a fold in the skin is a line a few pixels wide.
+int cheek_sharpest_line(const Image& img) {
+  int sharpest = 0;
+  for (const float side : {1.0f, -1.0f}) {
+    const ScreenPoint a = renderer().rasterizer().project(glm::vec3(side * 0.34f, -0.04f, 0.8f));
+    const ScreenPoint b = renderer().rasterizer().project(glm::vec3(side * 0.54f, -0.26f, 0.8f));
+    const int x0 = static_cast<int>(std::min(a.x, b.x)), x1 = static_cast<int>(std::max(a.x, b.x));
+    const int y0 = static_cast<int>(std::min(a.y, b.y)), y1 = static_cast<int>(std::max(a.y, b.y));
+    const auto luma = [&](int x, int y) {
+      const Rgb p = img.at(x, y);
+      return p.r + p.g + p.b;
+    };
+    for (int x = x0; x <= x1; ++x)
+      for (int y = y0 + 2; y <= y1 - 2; ++y)
+        sharpest = std::max(sharpest, std::abs(luma(x, y - 2) - 2 * luma(x, y) + luma(x, y + 2)));
+  }
+  return sharpest;
+}
+
+struct Smoothness {
+  double chin = 0, jaw = 0, hairline = 0;
+  int cheek = 0;
+};
+
+Smoothness measure(const char* name) {
+  const Image& img = renderer().render(params_of(name));
+  Smoothness s;
+  s.chin = least_area_ratio({0.0f, -0.86f, 0.2f, -0.6f});
+  s.jaw = least_area_ratio({0.2f, -1.0f, 0.5f, -0.8f});
+  s.hairline = hairline_steepest_step();
+  s.cheek = cheek_sharpest_line(img);
+  return s;
+}
+
+// Measured: under the lower lip the least ratio was 0.25 in sadness (the
+// mentalis drew the skin below the lip into a sharp fold at its
+// attachment), now 0.45; at the jawline −1.19 (the triangularis pulled the
+// skin round its attachment over itself: a dent), now 0.42. The jaw's
+// opening (surprise) leaves 0.65.
+TEST(SimSmoothness, NoFoldUnderTheLipNorDentAtTheJaw) {
+  for (const auto& e : test::kExpressions) {
+    const Smoothness s = measure(e.name);
+    EXPECT_GT(s.chin, 0.35) << e.name << ": least posed/rest skin area under the lower lip";
+    EXPECT_GT(s.jaw, 0.3) << e.name << ": least posed/rest skin area at the jawline";
+  }
+}
+
+// Measured: 1.26 in surprise, 1.13 in fear, 1.0 in sadness when the
+// frontalis, attached above the hairline, raised it in a peak over each of
+// its four parts; 0.0 now that they are attached at the hairline.
+TEST(SimSmoothness, TheHairlineStaysACurve) {
+  for (const char* name : {"rest", "surprise", "fear", "sadness"})
+    EXPECT_LT(measure(name).hairline, 0.3) << name << ": steepest step of the hairline's displacement";
+}
+
+// Measured: 131 in happiness when the zygomatic major's zone ended in a
+// kink and it pulled the cheek into an attachment deep under the
+// cheekbone (a dark band across the cheek), 52 now; 15 at rest.
+TEST(SimSmoothness, TheRaisedCheekHasNoBand) {
+  EXPECT_LT(measure("happiness").cheek, 75) << "sharpest line of shade across the cheek";
+  EXPECT_LT(measure("rest").cheek, 30);
+}
+
+}  // namespace
+}  // namespace mien::sim
