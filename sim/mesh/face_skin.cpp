@@ -169,9 +169,10 @@ void skin_weights(FaceMesh& m, const std::vector<std::uint32_t>& lower_lip) {
     double w = smoothstep(-band, band, d);
     w *= 1 - smoothstep(0.42, 0.62, ax);
     // Under the chin the weight fades over the whole underside, from the
-    // chin's front to the throat, so a full opening stretches it evenly
-    // instead of folding a pouch below the chin.
-    w *= smoothstep(0.05, 0.62, static_cast<double>(p.z));
+    // chin's front (z 0.62) to past the throat (−0.25): a full opening
+    // swings the chin back towards the throat by ~0.27, and a faster fade
+    // (from z 0.05) squeezed the skin between them into a pouch.
+    w *= smoothstep(-0.25, 0.62, static_cast<double>(p.z));
     w *= smoothstep(-1.3, -0.98, static_cast<double>(p.y));
     m.jaw_weight[v] = static_cast<float>(w);
     m.head_weight[v] = static_cast<float>(smoothstep(-1.75, -1.05, static_cast<double>(p.y)));

@@ -121,6 +121,30 @@ int cheek_sharpest_line(const Image& img) {
   return sharpest;
 }
 
+// The least ratio of posed to rest (3-D) area over the skin's triangles
+// under the chin (rest centroid below the jaw line, facing down): a full
+// opening swings the chin down and back towards the throat, squeezing the
+// skin between them: into a pouch (→ 0) where the jaw's weight falls too
+// fast.
+double least_under_chin_area_ratio() {
+  const FaceMesh& m = renderer().mesh();
+  const std::vector<glm::vec3>& posed = renderer().posed().position;
+  double least = 1e9;
+  for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) {
+    const std::uint32_t a = m.indices[i], b = m.indices[i + 1], c = m.indices[i + 2];
+    if (m.part[a] != Part::skin) continue;
+    const glm::vec3 centroid = (m.position[a] + m.position[b] + m.position[c]) / 3.0f;
+    const glm::vec3 n = glm::cross(m.position[b] - m.position[a], m.position[c] - m.position[a]);
+    const float rest = glm::length(n);
+    if (rest <= 0 || centroid.y > -0.9f || centroid.y < -1.4f || centroid.z < 0.1f || std::fabs(centroid.x) > 0.35f ||
+        n.y > -0.5f * rest)
+      continue;
+    const float posed_area = glm::length(glm::cross(posed[b] - posed[a], posed[c] - posed[a]));
+    least = std::min(least, static_cast<double>(posed_area / rest));
+  }
+  return least;
+}
+
 struct Smoothness {
   double chin = 0, jaw = 0, hairline = 0;
   int cheek = 0;
@@ -163,6 +187,18 @@ TEST(SimSmoothness, TheHairlineStaysACurve) {
 TEST(SimSmoothness, TheRaisedCheekHasNoBand) {
   EXPECT_LT(measure("happiness").cheek, 75) << "sharpest line of shade across the cheek";
   EXPECT_LT(measure("rest").cheek, 30);
+}
+
+// Measured: 0.003 when the jaw's weight under the chin faded out over
+// z 0.05–0.62 (the chin swung back onto a band of skin that stayed: a
+// pouch below the chin, seen from the side), 0.16 now that it fades from
+// z −0.25, over the whole underside to the throat.
+TEST(SimSmoothness, AFullJawStretchesTheUndersideOfTheChinWithoutAPouch) {
+  Params p{};
+  p[index(Param::masseter)] = 1.0f;
+  renderer().render(p);
+  const double least = least_under_chin_area_ratio();
+  EXPECT_GT(least, 0.1) << "least posed/rest area of the skin under the chin";
 }
 
 }  // namespace
