@@ -69,34 +69,57 @@ double least_area_ratio(const Box& box) {
   return least;
 }
 
-// The hairline's steepest step: the skin vertices at the hair's edge on the
-// forehead (the albedo halfway between skin and hair), sorted across the
-// face; the largest change in their vertical displacement from one to the
-// next (at least 0.01 head units apart), per unit of x. 0 where the
-// hairline moves as a whole; a zigzag of peaks is ≈ 1.
-double hairline_steepest_step() {
+// The steepest step of a line of skin across the face: the skin vertices
+// `on_line` picks (rest pose), sorted across the face; the largest change in
+// their vertical displacement from one to the next (at least 0.01 head
+// units apart), per unit of x. 0 where the line moves as a whole; a zigzag
+// of peaks over each muscle is ≈ 1.
+template <typename OnLine>
+double steepest_step(OnLine on_line, const char* what) {
   const FaceMesh& m = renderer().mesh();
   const std::vector<glm::vec3>& posed = renderer().posed().position;
-  struct Edge {
+  struct Point {
     float x, dy;
   };
-  std::vector<Edge> edge;
+  std::vector<Point> line;
   for (std::size_t v = 0; v < m.vertex_count(); ++v) {
     const glm::vec3 p = m.position[v];
-    if (m.part[v] != Part::skin || p.y < 0.55f || p.z < 0.3f || std::fabs(p.x) > 0.6f) continue;
-    const float hair = (0.87f - m.albedo[v].x) / (0.87f - 0.22f);  // skin red 0.87, hair 0.22
-    if (hair > 0.1f && hair < 0.9f) edge.push_back({p.x, posed[v].y - p.y});
+    if (m.part[v] == Part::skin && p.z > 0.3f && on_line(v)) line.push_back({p.x, posed[v].y - p.y});
   }
-  std::sort(edge.begin(), edge.end(), [](const Edge& a, const Edge& b) { return a.x < b.x; });
+  std::sort(line.begin(), line.end(), [](const Point& a, const Point& b) { return a.x < b.x; });
   double steepest = 0;
-  for (std::size_t i = 0; i < edge.size(); ++i)
-    for (std::size_t j = i + 1; j < edge.size() && edge[j].x - edge[i].x < 0.05f; ++j) {
-      if (edge[j].x - edge[i].x < 0.01f) continue;
-      steepest = std::max(steepest, std::fabs(static_cast<double>(edge[j].dy - edge[i].dy)) /
-                                        static_cast<double>(edge[j].x - edge[i].x));
+  for (std::size_t i = 0; i < line.size(); ++i)
+    for (std::size_t j = i + 1; j < line.size() && line[j].x - line[i].x < 0.05f; ++j) {
+      if (line[j].x - line[i].x < 0.01f) continue;
+      steepest = std::max(steepest, std::fabs(static_cast<double>(line[j].dy - line[i].dy)) /
+                                        static_cast<double>(line[j].x - line[i].x));
     }
-  EXPECT_GT(edge.size(), 20u) << "hairline vertices found";
+  EXPECT_GT(line.size(), 20u) << what << " vertices found";
   return steepest;
+}
+
+// The hairline: the forehead's vertices at the hair's edge (the albedo
+// halfway between skin, red 0.87, and hair, 0.22).
+double hairline_steepest_step() {
+  const FaceMesh& m = renderer().mesh();
+  return steepest_step(
+      [&](std::size_t v) {
+        const glm::vec3 p = m.position[v];
+        const float hair = (0.87f - m.albedo[v].x) / (0.87f - 0.22f);
+        return p.y >= 0.55f && std::fabs(p.x) <= 0.6f && hair > 0.1f && hair < 0.9f;
+      },
+      "hairline");
+}
+
+// The forehead's lowest line (the crease at y ≈ 0.45), between the temples.
+double forehead_line_steepest_step() {
+  const FaceMesh& m = renderer().mesh();
+  return steepest_step(
+      [&](std::size_t v) {
+        const glm::vec3 p = m.position[v];
+        return p.y >= 0.44f && p.y <= 0.47f && std::fabs(p.x) <= 0.4f;
+      },
+      "forehead line");
 }
 
 // The sharpest line of shade across the cheek: the largest vertical second
@@ -146,7 +169,7 @@ double least_under_chin_area_ratio() {
 }
 
 struct Smoothness {
-  double chin = 0, jaw = 0, hairline = 0;
+  double chin = 0, jaw = 0, hairline = 0, forehead = 0;
   int cheek = 0;
 };
 
@@ -156,6 +179,7 @@ Smoothness measure(const char* name) {
   s.chin = least_area_ratio({0.0f, -0.86f, 0.2f, -0.6f});
   s.jaw = least_area_ratio({0.2f, -1.0f, 0.5f, -0.8f});
   s.hairline = hairline_steepest_step();
+  s.forehead = forehead_line_steepest_step();
   s.cheek = cheek_sharpest_line(img);
   return s;
 }
@@ -179,6 +203,19 @@ TEST(SimSmoothness, NoFoldUnderTheLipNorDentAtTheJaw) {
 TEST(SimSmoothness, TheHairlineStaysACurve) {
   for (const char* name : {"rest", "surprise", "fear", "sadness"})
     EXPECT_LT(measure(name).hairline, 0.3) << name << ": steepest step of the hairline's displacement";
+}
+
+// The forehead's lines follow the skin: where the frontalis's parts meet
+// (medialis and lateralis) a narrow zone raised it in waves. Measured: 0.46
+// in surprise, 0.52 in fear, 0.64 in sadness with the first attachments;
+// 0.70, 0.63, 0.70 with the frontalis at the hairline and Ω 30° / 25°;
+// 0.32, 0.33, 0.46 with Ω 38° / 35° (and k 0.12 / 0.075). Sadness raises
+// the middle only, so its line rises from the sides by design.
+TEST(SimSmoothness, TheForeheadLinesRiseWithoutWaves) {
+  EXPECT_LT(measure("surprise").forehead, 0.45) << "steepest step of the forehead's lowest line";
+  EXPECT_LT(measure("fear").forehead, 0.45);
+  EXPECT_LT(measure("sadness").forehead, 0.6);
+  EXPECT_EQ(measure("rest").forehead, 0.0);
 }
 
 // Measured: 131 in happiness when the zygomatic major's zone ended in a
