@@ -21,10 +21,18 @@ if(NOT MIEN_ESPEAK_NG_INCLUDE_DIR OR NOT MIEN_ESPEAK_NG_LIBRARY)
                       "install the Debian package libespeak-ng-dev (for arm64: libespeak-ng-dev:arm64)")
 endif()
 
+# nlohmann-json (Debian nlohmann-json3-dev, header only, Multi-Arch: foreign):
+# the Rhubarb reader's JSON (json_reader.hpp), included by json_reader.cpp only.
+find_package(nlohmann_json 3 CONFIG QUIET)
+if(NOT nlohmann_json_FOUND)
+  message(FATAL_ERROR "mien_speech needs nlohmann-json 3 (its CMake config): install the Debian package nlohmann-json3-dev")
+endif()
+
 add_library(mien_speech STATIC
   src/espeak.cpp
   src/espeak_events.cpp
   src/ipa.cpp
+  src/json_reader.cpp
   src/phones.cpp
   src/rhubarb.cpp
   src/segment.cpp
@@ -40,6 +48,6 @@ target_include_directories(mien_speech PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_include_directories(mien_speech SYSTEM PRIVATE ${MIEN_ESPEAK_NG_INCLUDE_DIR})
 # The viseme set is the engine's (speech depends on the engine, never the
 # other way round); the ASCII text helpers are firmware's (mien/text.hpp).
-target_link_libraries(mien_speech PUBLIC mien_engine mien_base PRIVATE mien_hal_file ${MIEN_ESPEAK_NG_LIBRARY})
+target_link_libraries(mien_speech PUBLIC mien_engine mien_base PRIVATE mien_hal_file nlohmann_json::nlohmann_json ${MIEN_ESPEAK_NG_LIBRARY})
 target_compile_features(mien_speech PUBLIC cxx_std_20)
 target_link_libraries(mien_speech PRIVATE mien_warnings)

@@ -1,15 +1,14 @@
-// Rhubarb Lip Sync cues (rhubarb.hpp). The JSON reader is the small subset
-// of JSON Rhubarb writes (objects, arrays, strings, numbers, true/false/null),
-// complete enough to report any malformed input with its line and column.
+// Rhubarb Lip Sync cues (rhubarb.hpp). JSON through json_reader.hpp
+// (nlohmann-json with the line and column of every value); TSV by hand.
 #include "mien/speech/rhubarb.hpp"
 
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <utility>
 
 #include "file_io.hpp"
+#include "mien/speech/json_reader.hpp"
 
 namespace mien::speech {
 namespace {
@@ -21,201 +20,7 @@ struct Pos {
 Diagnostic err(Pos at, std::string message) {
   return Diagnostic{{static_cast<int>(at.line), static_cast<int>(at.column)}, std::move(message)};
 }
-
-struct Json {
-  enum class Kind { null, boolean, number, string, array, object } kind = Kind::null;
-  Pos at;
-  double number = 0;
-  std::string text;
-  std::vector<Json> items;          // array
-  // object, in file order: keys[i] names values[i] (two vectors: a pair
-  // would need Json complete here; a vector of it does not)
-  std::vector<std::string> keys;
-  std::vector<Json> values;
-
-  const Json* member(std::string_view name) const {
-    for (std::size_t i = 0; i < keys.size(); ++i)
-      if (keys[i] == name) return &values[i];
-    return nullptr;
-  }
-};
-
-class JsonReader {
- public:
-  explicit JsonReader(std::string_view s) : s_(s) {}
-
-  Expected<Json> document() {
-    Expected<Json> v = value(0);
-    if (!v) return v;
-    skip_space();
-    if (i_ < s_.size()) return err(pos(), "unexpected text after the JSON value");
-    return v;
-  }
-
- private:
-  static constexpr int kMaxDepth = 64;
-
-  Pos pos() const {
-    Pos p;
-    p.line = line_;
-    for (std::size_t k = line_start_; k < i_ && k < s_.size(); ++k)
-      if ((static_cast<unsigned char>(s_[k]) & 0xC0u) != 0x80u) ++p.column;
-    return p;
-  }
-  void skip_space() {
-    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\r' || s_[i_] == '\n')) {
-      if (s_[i_] == '\n') {
-        ++line_;
-        line_start_ = i_ + 1;
-      }
-      ++i_;
-    }
-  }
-
-  Expected<Json> value(int depth) {
-    skip_space();
-    Json v;
-    v.at = pos();
-    if (depth > kMaxDepth) return err(v.at, "JSON nested too deeply");
-    if (i_ >= s_.size()) return err(v.at, "unexpected end of file (expected a JSON value)");
-    const char c = s_[i_];
-    if (c == '{') return object(depth);
-    if (c == '[') return array(depth);
-    if (c == '"') {
-      Expected<std::string> t = string();
-      if (!t) return t.error();
-      v.kind = Json::Kind::string;
-      v.text = std::move(*t);
-      return v;
-    }
-    for (const char* word : {"true", "false", "null"}) {
-      const std::string_view w(word);
-      if (s_.substr(i_, w.size()) == w) {
-        i_ += w.size();
-        v.kind = w == "null" ? Json::Kind::null : Json::Kind::boolean;
-        return v;
-      }
-    }
-    if (c == '-' || (c >= '0' && c <= '9')) {
-      std::size_t end = i_;
-      while (end < s_.size() && (std::string_view("+-.eE").find(s_[end]) != std::string_view::npos ||
-                                 (s_[end] >= '0' && s_[end] <= '9')))
-        ++end;
-      double d = 0;
-      const auto [ptr, ec] = std::from_chars(s_.data() + i_, s_.data() + end, d);
-      if (ec != std::errc() || ptr != s_.data() + end || !std::isfinite(d))
-        return err(v.at, "malformed number '" + std::string(s_.substr(i_, end - i_)) + "'");
-      i_ = end;
-      v.kind = Json::Kind::number;
-      v.number = d;
-      return v;
-    }
-    return err(v.at, std::string("unexpected '") + c + "' (expected a JSON value)");
-  }
-
-  Expected<std::string> string() {
-    const Pos at = pos();
-    ++i_;  // "
-    std::string out;
-    while (i_ < s_.size()) {
-      const char c = s_[i_++];
-      if (c == '"') return out;
-      if (c == '\n') return err(at, "unterminated string (missing closing \")");
-      if (c != '\\') {
-        out.push_back(c);
-        continue;
-      }
-      if (i_ >= s_.size()) break;
-      const char e = s_[i_++];
-      switch (e) {
-        case '"': case '\\': case '/': out.push_back(e); break;
-        case 'b': out.push_back('\b'); break;
-        case 'f': out.push_back('\f'); break;
-        case 'n': out.push_back('\n'); break;
-        case 'r': out.push_back('\r'); break;
-        case 't': out.push_back('\t'); break;
-        case 'u':
-          // Kept as written: cue values and keys are ASCII; file names in the
-          // metadata are not used.
-          out += "\\u";
-          break;
-        default: return err(pos(), std::string("unknown escape '\\") + e + "' in a string");
-      }
-    }
-    return err(at, "unterminated string (missing closing \")");
-  }
-
-  Expected<Json> array(int depth) {
-    Json v;
-    v.kind = Json::Kind::array;
-    v.at = pos();
-    ++i_;
-    skip_space();
-    if (i_ < s_.size() && s_[i_] == ']') {
-      ++i_;
-      return v;
-    }
-    while (true) {
-      Expected<Json> item = value(depth + 1);
-      if (!item) return item;
-      v.items.push_back(std::move(*item));
-      skip_space();
-      if (i_ < s_.size() && s_[i_] == ',') {
-        ++i_;
-        skip_space();
-        if (i_ < s_.size() && s_[i_] == ']') return err(pos(), "a comma before ']': remove the last comma (JSON has none there)");
-        continue;
-      }
-      if (i_ < s_.size() && s_[i_] == ']') {
-        ++i_;
-        return v;
-      }
-      return err(pos(), "expected ',' or ']' in an array");
-    }
-  }
-
-  Expected<Json> object(int depth) {
-    Json v;
-    v.kind = Json::Kind::object;
-    v.at = pos();
-    ++i_;
-    skip_space();
-    if (i_ < s_.size() && s_[i_] == '}') {
-      ++i_;
-      return v;
-    }
-    while (true) {
-      skip_space();
-      if (i_ >= s_.size() || s_[i_] != '"') return err(pos(), "expected a quoted member name in an object");
-      const Pos key_at = pos();
-      Expected<std::string> key = string();
-      if (!key) return key.error();
-      if (v.member(*key) != nullptr) return err(key_at, "\"" + *key + "\" appears twice in this object; keep one");
-      skip_space();
-      if (i_ >= s_.size() || s_[i_] != ':') return err(pos(), "expected ':' after the member name");
-      ++i_;
-      Expected<Json> item = value(depth + 1);
-      if (!item) return item;
-      v.keys.push_back(std::move(*key));
-      v.values.push_back(std::move(*item));
-      skip_space();
-      if (i_ < s_.size() && s_[i_] == ',') {
-        ++i_;
-        continue;
-      }
-      if (i_ < s_.size() && s_[i_] == '}') {
-        ++i_;
-        return v;
-      }
-      return err(pos(), "expected ',' or '}' in an object");
-    }
-  }
-
-  std::string_view s_;
-  std::size_t i_ = 0;
-  std::size_t line_ = 1;
-  std::size_t line_start_ = 0;
-};
+Pos pos(Position p) { return {static_cast<std::size_t>(p.line), static_cast<std::size_t>(p.column)}; }
 
 struct Cue {
   double start, end;
@@ -269,32 +74,42 @@ Expected<Viseme> shape_at(const std::string& shape, Pos at) {
   return err(at, "unknown Rhubarb mouth shape \"" + shape + "\" (expected one of A B C D E F G H X)");
 }
 
-Expected<std::vector<Segment>> parse_json(std::string_view text) {
-  JsonReader reader(text);
-  Expected<Json> doc = reader.document();
-  if (!doc) return doc.error();
-  if (doc->kind != Json::Kind::object) return err(doc->at, "expected a JSON object with \"mouthCues\"");
-  const Json* cues = doc->member("mouthCues");
-  if (cues == nullptr) return err(doc->at, "no \"mouthCues\" in this JSON (is it Rhubarb's output?)");
-  if (cues->kind != Json::Kind::array) return err(cues->at, "\"mouthCues\" must be an array");
+}  // namespace
+
+Expected<std::vector<Segment>> rhubarb_cues(const JsonNode& doc_node) {
+  const JsonNode* doc = &doc_node;
+  using K = JsonNode::Kind;
+  if (doc->kind != K::object) return err(pos(doc->at), "expected a JSON object with \"mouthCues\"");
+  const JsonNode* cues = doc->member("mouthCues");
+  if (cues == nullptr) return err(pos(doc->at), "no \"mouthCues\" in this JSON (is it Rhubarb's output?)");
+  if (cues->kind != K::array) return err(pos(cues->at), "\"mouthCues\" must be an array");
   std::vector<Cue> out;
-  for (const Json& c : cues->items) {
-    if (c.kind != Json::Kind::object) return err(c.at, "a mouth cue must be an object {start, end, value}");
-    const Json* start = c.member("start");
-    const Json* end = c.member("end");
-    const Json* value = c.member("value");
+  for (const JsonNode& c : cues->items) {
+    const Pos at = pos(c.at);
+    if (c.kind != K::object) return err(at, "a mouth cue must be an object {start, end, value}");
+    const JsonNode* start = c.member("start");
+    const JsonNode* end = c.member("end");
+    const JsonNode* value = c.member("value");
     for (const auto& [name, member] : {std::pair{"start", start}, std::pair{"end", end}}) {
-      if (member == nullptr) return err(c.at, std::string("this mouth cue has no \"") + name + "\"");
-      if (member->kind != Json::Kind::number)
-        return err(member->at, std::string("\"") + name + "\" must be seconds, a number without quotes");
+      if (member == nullptr) return err(at, std::string("this mouth cue has no \"") + name + "\"");
+      if (member->kind != K::number)
+        return err(pos(member->at), std::string("\"") + name + "\" must be seconds, a number without quotes");
     }
-    if (value == nullptr) return err(c.at, "this mouth cue has no \"value\"");
-    if (value->kind != Json::Kind::string) return err(value->at, "\"value\" must be a shape letter such as \"A\"");
-    Expected<Viseme> v = shape_at(value->text, value->at);
+    if (value == nullptr) return err(at, "this mouth cue has no \"value\"");
+    if (value->kind != K::string) return err(pos(value->at), "\"value\" must be a shape letter such as \"A\"");
+    Expected<Viseme> v = shape_at(value->text, pos(value->at));
     if (!v) return v.error();
-    out.push_back({start->number, end->number, *v, value->text, c.at});
+    out.push_back({start->number, end->number, *v, value->text, at});
   }
-  return to_segments(out, cues->at);
+  return to_segments(out, pos(cues->at));
+}
+
+namespace {
+
+Expected<std::vector<Segment>> parse_json(std::string_view text) {
+  Expected<JsonNode> doc = read_json(text);
+  if (!doc) return doc.error();
+  return rhubarb_cues(*doc);
 }
 
 Expected<std::vector<Segment>> parse_tsv(std::string_view text) {

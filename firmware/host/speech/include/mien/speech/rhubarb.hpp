@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "mien/diagnostic.hpp"
+#include "mien/speech/json_reader.hpp"
 #include "mien/speech/segment.hpp"
 
 namespace mien::speech {
@@ -38,6 +39,10 @@ enum class RhubarbFormat { tsv, json };
 // malformed JSON or TSV, a cue that ends before it starts or starts before
 // the previous one ends, an unknown shape, no cues.
 Expected<std::vector<Segment>> parse_rhubarb(std::string_view text, RhubarbFormat format);
+
+// The same from Rhubarb's JSON already read (a live session's marks):
+// errors at the positions the document was read with.
+Expected<std::vector<Segment>> rhubarb_cues(const JsonNode& doc);
 
 // Reads the file: JSON when its first non-blank character is '{', else TSV.
 // An unreadable file is an error at kNoPosition (line 0).

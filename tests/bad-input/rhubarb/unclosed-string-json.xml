@@ -1,0 +1,1 @@
+<PHONEME time="0" rhubarb="unclosed-string.json"/>
