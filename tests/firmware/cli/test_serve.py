@@ -87,7 +87,7 @@ def check_bad_requests(run, check):
     lines = [b"not json", b'{"type":"sya","text":"x"}', b'{"type":"say","txet":"x","text":"Hi."}',
              b'{"type":"say","text":5}', b'{"type":"markup","markup":"<EMOTIONDISPLAY time=\\"0\\" duration=\\"1\\" joy=\\"1\\"/>"}',
              b'{"type":"say","text":"\xff"}', big.encode(), b'[1,2]', b'{"type":"look","yaw":3}',
-             b'{"type":"marks"}', b'{"type":"say","id":"ok","text":"Fine."}']
+             b'{"type":"marks","id":"m"}', b'{"type":"say","id":"ok","text":"Fine."}']
     events, err, code = serve(run, None, raw=b"\n".join(lines) + b"\n")
     errors = of(events, "error")
     messages = [e["message"] for e in errors]
@@ -254,6 +254,97 @@ def check_script_equivalence(run, check, tmp):
               next((i for i in range(n) if live_rows[i] != script_rows[i]), "lengths %d %d" % (len(live_rows), len(script_rows))))
 
 
+POLLY = [{"time": 0, "type": "sentence", "value": "Hello Bob."}, {"time": 6, "type": "word", "value": "Hello"},
+         {"time": 6, "type": "viseme", "value": "k"}, {"time": 60, "type": "viseme", "value": "E"},
+         {"time": 130, "type": "viseme", "value": "t"}, {"time": 190, "type": "viseme", "value": "o"},
+         {"time": 330, "type": "word", "value": "Bob"}, {"time": 330, "type": "viseme", "value": "p"},
+         {"time": 400, "type": "viseme", "value": "a"}, {"time": 560, "type": "viseme", "value": "p"},
+         {"time": 640, "type": "viseme", "value": "sil"}]
+CUES = {"mouthCues": [{"start": 0.0, "end": 0.3, "value": "X"}, {"start": 0.3, "end": 0.5, "value": "B"},
+                      {"start": 0.5, "end": 0.8, "value": "D"}, {"start": 0.8, "end": 0.9, "value": "A"},
+                      {"start": 0.9, "end": 1.3, "value": "C"}, {"start": 1.3, "end": 1.6, "value": "X"}]}
+DELAY = 36  # ticks the output shows behind a request's tick at 100 Hz: lookahead 30, frame ring 4, hand-over 2
+
+
+def check_marks(run, check, tmp):
+    """marks + audio_started: the events, the audio's tick from the client's clock, record/replay bit for bit."""
+    record = os.path.join(tmp, "marks.ndjson")
+    live = os.path.join(tmp, "marks_live.csv")
+    events, err, code = serve(run, [{"type": "marks", "id": "m", "marks": POLLY},
+                                    {"type": "audio_started", "marks": "m", "time": 101.0, "clock": 100.0}],
+                              "--record", record, "--frames", live)
+    check("marks: session ends (exit 0), no error or warning",
+          code == 0 and not of(events, "error") and not of(events, "warning"), events[:4] + [err[-200:]])
+    check("marks: accepted, started, ended once each",
+          all(len(of(events, k, "m")) == 1 for k in ("accepted", "started", "ended")), events)
+    recorded = [json.loads(x) for x in mien_cli.read_text(record).splitlines()]
+    audio = recorded[1]["tick"] - DELAY + 100 if len(recorded) > 2 else -1  # 1 s after the clock read
+    words = of(events, "word", "m")
+    check("marks: word events at the audio's tick + their time (audio at tick %d)" % audio,
+          [(w["index"], w["text"], w["time"], w["tick"]) for w in words] ==
+          [(0, "Hello", 0.006, audio + 1), (1, "Bob", 0.33, audio + 33)], words)
+    a, b = (os.path.join(tmp, "marks_replay_%s.csv" % k) for k in "ab")
+    ra = run("serve", "--headless", "--replay", record, "--frames", a, text=True)
+    rb = run("serve", "--headless", "--replay", record, "--frames", b, text=True)
+    check("marks: the recording replays to the same frames twice, and the same events",
+          ra.returncode == 0 and mien_cli.read_bytes(a) == mien_cli.read_bytes(b) and
+          sorted(ra.stdout.splitlines()) == sorted(json.dumps(e, separators=(",", ":")) for e in events),
+          ra.stderr[-300:])
+    s = summary(err)
+    if s and s.get("pace", {}).get("late_frames") == 0 and s.get("late_segments") == 0:
+        check("marks: replay = the live run's frames, bit for bit", mien_cli.read_bytes(live) == mien_cli.read_bytes(a))
+
+    # The visemes on their ticks: a Rhubarb cue list whose audio starts at
+    # tick 64 (a recording at tick 0: 0 - 36 + 100) against the script that
+    # plays the same cues from 0.64 s.
+    cues = mien_cli.write(os.path.join(tmp, "cues.json"), json.dumps(CUES))
+    rec = mien_cli.write(os.path.join(tmp, "cues.ndjson"), "".join(json.dumps({"tick": 0, "line": json.dumps(l)}) + "\n" for l in [
+        {"type": "marks", "id": "r", "marks": CUES}, {"type": "audio_started", "marks": "r", "time": 1.0, "clock": 0.0}]))
+    out = os.path.join(tmp, "cues.csv")
+    r = run("serve", "--headless", "--replay", rec, "--frames", out, text=True)
+    script = mien_cli.write(os.path.join(tmp, "cues.xml"), '<CONFIG random_blinks="off" idle_motion="off"/>\n'
+                            '<PHONEME time="0.64" rhubarb="%s"/>\n' % cues)
+    f = run("frames", script, text=True)
+    live_rows, script_rows = mien_cli.read_text(out).splitlines(), f.stdout.splitlines()
+    n = min(len(live_rows), len(script_rows))
+    started = [e.get("tick") for e in map(json.loads, r.stdout.splitlines()) if e.get("event") == "started"]
+    check("rhubarb marks: the audio at tick 64, the frames = the script's with the cues at 0.64 s (%d frames)" % n,
+          r.returncode == 0 and f.returncode == 0 and started == [64] and n > 150 and live_rows[:n] == script_rows[:n],
+          (started, next((i for i in range(n) if live_rows[i] != script_rows[i]), None), r.stderr[-200:] + f.stderr[-200:]))
+
+
+def check_bad_marks(run, check):
+    """Bad marks and audio_started: one error each at its place, the session goes on."""
+    short = [{"time": 0, "type": "viseme", "value": "a"}, {"time": 200, "type": "viseme", "value": "sil"}]
+    text = json.dumps(short[0]) + "\n" + '{"time":5,"type":"viseme" "value":"p"}'
+    reqs = [{"type": "marks", "id": "b1", "marks": [short[1], short[0]]},
+            {"type": "marks", "id": "b2", "marks": [{"time": 0, "type": "viseme", "value": "Q"}]},
+            {"type": "marks", "id": "b3", "marks": text},
+            {"type": "marks", "id": "b4", "marks": [{"type": "viseme", "value": "p"}]},
+            {"type": "marks", "marks": short},
+            {"type": "audio_started", "marks": "nope", "time": 1},
+            {"type": "marks", "id": "late", "marks": CUES},
+            {"type": "audio_started", "marks": "late", "time": 5.0},
+            {"type": "marks", "id": "ok", "marks": POLLY},
+            {"type": "audio_started", "marks": "ok", "time": 3.0, "clock": 0.0},
+            {"type": "audio_started", "marks": "ok", "time": 3.0, "clock": 0.0},
+            {"type": "marks", "id": "never", "marks": short},
+            {"type": "interrupt", "after": "ok"}]
+    events, err, code = serve(run, reqs)
+    errors = {e["request"]: e["message"] for e in of(events, "error")}
+    check("bad marks: the session goes on (exit 0), 7 errors", code == 0 and sorted(errors) == [1, 2, 3, 4, 5, 6, 11], errors)
+    says = {1: "before the previous one's", 2: 'unknown Polly viseme "Q"', 3: "line 2:27: error: expected ',' or '}'",
+            4: 'no "time"', 5: 'needs an "id"', 6: "no marks request with the id", 11: "started already"}
+    for n, text in says.items():
+        check("bad marks: request %d says %r" % (n, text), n in errors and text in errors[n] and
+              re.match(r"request %d: line \d+:\d+: error: " % n, errors[n]), errors.get(n))
+    check("good marks among them play", len(of(events, "ended", "ok")) == 1 and len(of(events, "word", "ok")) == 2)
+    w = of(events, "warning")
+    check("a late audio_started: a warning, the lips join later, the marks play",
+          len(w) == 1 and "into them" in w[0]["message"] and len(of(events, "ended", "late")) == 1, w)
+    check("marks never started: an interrupt drops them", len(of(events, "interrupted", "never")) == 1)
+
+
 def check_docs(run, check, doc):
     """Every ```json request block of docs/live.md runs without an error event."""
     blocks = re.findall(r"^```json request\n(.*?)^```", mien_cli.read_text(doc), re.S | re.M)
@@ -265,7 +356,11 @@ def check_docs(run, check, doc):
         events, err, code = serve(run, reqs)
         check("docs example %d (%s) runs without errors" % (i, ", ".join(r["type"] for r in reqs)),
               code == 0 and not of(events, "error"), of(events, "error")[:2] or err[-200:])
-    check("every request kind has an example", kinds >= {"say", "markup", "look", "interrupt", "state"}, kinds)
+        started = [r["marks"] for r in reqs if r["type"] == "audio_started"]
+        if started:
+            check("docs example %d: its marks play (ended)" % i, all(len(of(events, "ended", m)) == 1 for m in started), events[-3:])
+    check("every request kind has an example",
+          kinds >= {"say", "markup", "look", "interrupt", "state", "marks", "audio_started"}, kinds)
 
 
 def check_clients(run, check, doc):
@@ -293,6 +388,8 @@ def main():
         check_barge_in(run, check, tmp)
         check_bad_requests_leave_the_face(run, check, tmp)
         check_script_equivalence(run, check, tmp)
+        check_marks(run, check, tmp)
+    check_bad_marks(run, check)
     check_docs(run, check, args.doc)
     check_clients(run, check, args.doc)
     return check.report()

@@ -1,11 +1,11 @@
 #include "mien/live/protocol.hpp"
 
-#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <utility>
 
 #include "mien/did_you_mean.hpp"
+#include "mien/speech/json_reader.hpp"
 
 namespace mien::live {
 namespace {
@@ -36,7 +36,7 @@ std::size_t invalid_utf8_at(std::string_view s) {
   return std::string_view::npos;
 }
 
-enum class FieldType { string, number, boolean, object, id };
+enum class FieldType { string, number, boolean, object, id, value };
 
 struct Field {
   const char* name;
@@ -59,12 +59,12 @@ const std::vector<KindSpec>& kinds() {
       {"interrupt", Kind::interrupt, {{"after", FieldType::id}, {"release_emotions", FieldType::boolean}}},
       {"state", Kind::state, {}},
       {"subscribe", Kind::subscribe, {{"rate", FieldType::number}, {"format", FieldType::string}}},
+      {"marks", Kind::marks, {{"marks", FieldType::value}, {"format", FieldType::string}}},
+      {"audio_started", Kind::audio_started,
+       {{"marks", FieldType::id}, {"time", FieldType::number}, {"clock", FieldType::number}}},
   };
   return table;
 }
-
-// Kinds the issue names that this build does not take yet (docs/live.md, "Not yet").
-constexpr std::array<const char*, 2> kNotYet = {"marks", "audio_started"};
 
 bool has_type(const Json& v, FieldType t) {
   switch (t) {
@@ -73,6 +73,7 @@ bool has_type(const Json& v, FieldType t) {
     case FieldType::boolean: return v.is_boolean();
     case FieldType::object: return v.is_object();
     case FieldType::id: return v.is_string() || v.is_number_integer();
+    case FieldType::value: return true;  // checked by what reads it (marks)
   }
   return false;
 }
@@ -84,6 +85,7 @@ const char* type_name(FieldType t) {
     case FieldType::boolean: return "true or false";
     case FieldType::object: return "an object";
     case FieldType::id: return "a string or a whole number";
+    case FieldType::value: return "a JSON value";
   }
   return "";
 }
@@ -132,6 +134,26 @@ std::string RequestError::text() const {
 }
 
 int column_of_field(std::string_view line, std::string_view field) {
+  // Where the value starts, from a reading with positions (a search for the
+  // key's text would stop at the same text inside an earlier string). One
+  // line's fields are asked for one after another: it is read once.
+  thread_local std::string read_line;
+  thread_local std::vector<std::pair<std::string, int>> columns;
+  thread_local bool read_ok = false;
+  if (line != read_line) {
+    read_line = std::string(line);
+    columns.clear();
+    const Expected<speech::JsonNode> doc = speech::read_json(line);
+    read_ok = doc && doc->kind == speech::JsonNode::Kind::object;
+    if (read_ok)
+      for (std::size_t i = 0; i < doc->keys.size(); ++i) columns.emplace_back(doc->keys[i], doc->values[i].at.column);
+  }
+  if (read_ok) {
+    for (const auto& [key, column] : columns)
+      if (key == field) return column;
+    return 1;
+  }
+  // Not JSON, or a key twice (nlohmann keeps the last): the first place the key's text is.
   const std::string key = "\"" + std::string(field) + "\"";
   std::size_t at = line.find(key);
   if (at == std::string_view::npos) return 1;
@@ -178,10 +200,6 @@ Result<Request, RequestError> parse_request(std::string_view line, std::size_t n
     }
     names.emplace_back(k.name);
   }
-  for (const char* n : kNotYet)
-    if (r.type == n)
-      return error_at(r, column_of_field(line, "type"),
-                      "'" + r.type + "' requests are not implemented in this build (docs/live.md, \"Not yet\")");
   return error_at(r, column_of_field(line, "type"), "unknown request type '" + r.type + "'" + did_you_mean(r.type, names));
 }
 

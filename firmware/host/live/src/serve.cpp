@@ -31,7 +31,8 @@ using firmware::kExitOk;
 // only that far ahead of the output, so a request waits for the Dmin−
 // lookahead and 4 ticks, not 16 (docs/live.md, "Latency"). Frames are the
 // same whatever the ring's size.
-using LiveEngine = Engine<kDefaultSlotsPerChannel, firmware::kAppLookaheadCapacity, 4, firmware::kAppSegmentCapacity>;
+constexpr std::size_t kLiveFrameRing = 4;  // frames run_paced produces ahead of the output
+using LiveEngine = Engine<kDefaultSlotsPerChannel, firmware::kAppLookaheadCapacity, kLiveFrameRing, firmware::kAppSegmentCapacity>;
 
 // Ticks between the head the session reads and the first tick it may
 // place a request at: the hand-over through the queue (20 ms, at least 2).
@@ -180,6 +181,7 @@ std::int32_t lip_radius(const EngineCore& e) {
 SessionOptions with_engine(SessionOptions o, const EngineCore& e) {
   o.slots_per_channel = e.slots_per_channel();
   o.lookahead_ticks = e.lookahead_ticks();
+  o.output_delay_ticks = e.lookahead_ticks() + static_cast<Tick>(kLiveFrameRing) + hand_over_ticks(o.engine.tick_hz);
   return o;
 }
 

@@ -117,6 +117,8 @@ std::optional<RequestError> Session::dispatch(const Request& r) {
     case Kind::interrupt: return interrupt(r);
     case Kind::state: state(r); return std::nullopt;
     case Kind::subscribe: return subscribe(r);
+    case Kind::marks: return marks(r);
+    case Kind::audio_started: return audio_started(r);
   }
   return std::nullopt;
 }
@@ -411,6 +413,7 @@ std::optional<RequestError> Session::interrupt(const Request& r) {
   const auto release = r.body.find("release_emotions");
   const Tick placed = now();
   cancel_from(first_tag, placed, static_cast<std::uint32_t>(r.number), release != r.body.end() && release->get<bool>());
+  drop_waiting_marks(first_tag, placed);
   Json e = make_event("accepted", r.id);
   e["request"] = r.number;
   e["tick"] = placed;

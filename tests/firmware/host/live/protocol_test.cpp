@@ -52,8 +52,19 @@ TEST(Protocol, UnknownFieldsAreWarningsWithASuggestion) {
             "request 3: line 1:22: warning: unknown field 'txet' of a say request, ignored (did you mean 'text'?)");
 }
 
-TEST(Protocol, KindsNotInThisBuildSaySo) {
-  EXPECT_NE(error_of(R"({"type":"marks"})").find("not implemented in this build"), std::string::npos);
+TEST(Protocol, ColumnsAreTheValuesNotTheKeysTextInAString) {
+  EXPECT_EQ(column_of_field(R"({"type":"say","text":"say \"rate\": fast","rate":5})", "rate"), 50);
+  EXPECT_EQ(column_of_field(R"({"type": "say", "text": "é", "rate": 5})", "rate"), 38);  // characters, not bytes
+  EXPECT_EQ(column_of_field("not json \"rate\": 5", "rate"), 18);                     // by its text
+}
+
+TEST(Protocol, MarksAndAudioStartedFieldsAreChecked) {
+  EXPECT_EQ(error_of(R"({"type":"marks","id":"m","marks":[],"format":1})"),
+            "request 7: line 1:46: error: 'format' must be a string");
+  EXPECT_EQ(error_of(R"({"type":"audio_started","marks":"m","time":"now"})"),
+            "request 7: line 1:44: error: 'time' must be a number");
+  EXPECT_EQ(error_of(R"({"type":"audio_started","marks":1.5,"time":1})"),
+            "request 7: line 1:33: error: 'marks' must be a string or a whole number");
 }
 
 TEST(LineReader, SplitsLinesAndDropsAnOverlongOneToItsNewline) {

@@ -19,7 +19,7 @@ using Json = nlohmann::json;
 
 inline constexpr std::size_t kMaxRequestBytes = 1 << 20;  // a longer line is refused unread
 
-enum class Kind { say, markup, look, interrupt, state, subscribe };
+enum class Kind { say, markup, look, interrupt, state, subscribe, marks, audio_started };
 
 struct Request {
   std::size_t number = 0;  // 1-based, in the order the session received it

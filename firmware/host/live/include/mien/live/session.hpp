@@ -27,6 +27,7 @@
 
 #include "mien/engine/engine.hpp"
 #include "mien/firmware/live_plan_source.hpp"
+#include "mien/live/marks.hpp"
 #include "mien/live/protocol.hpp"
 #include "mien/script/script.hpp"
 
@@ -40,6 +41,9 @@ struct SessionOptions {
   // the next one starts; the session refuses what would need more.
   std::size_t slots_per_channel = kDefaultSlotsPerChannel;
   Tick lookahead_ticks = 30;
+  // Ticks the output shows behind `now` (the lookahead, the runner's frame
+  // ring, the hand-over): a client's clock maps to the tick shown (marks).
+  Tick output_delay_ticks = 36;
 };
 
 // An event, and the number of the request it is about (the runner sends it
@@ -78,7 +82,8 @@ class Session {
   bool idle() const { return scheduled_.empty() && outbox_.empty() && shown_ >= busy_until_; }
   std::size_t requests() const { return count_; }
   // Request n was accepted and its last event has not come yet.
-  bool playing(std::size_t n) const { return open_.count(static_cast<std::uint32_t>(n)) > 0; }
+  // (Or, marks, waits for its audio_started.)
+  bool playing(std::size_t n) const { return open_.count(static_cast<std::uint32_t>(n)) > 0 || waiting_marks(n); }
 
  private:
   struct Queued {
@@ -97,6 +102,12 @@ class Session {
   std::optional<RequestError> interrupt(const Request& r);
   void state(const Request& r);
   std::optional<RequestError> subscribe(const Request& r);
+  // marks and audio_started: session_marks.cpp.
+  std::optional<RequestError> marks(const Request& r);
+  std::optional<RequestError> audio_started(const Request& r);
+  std::optional<RequestError> play_marks(const Request& marks, MarkTimeline timeline, Tick base);
+  void drop_waiting_marks(std::uint32_t first_tag, Tick at);
+  bool waiting_marks(std::size_t n) const;
   // Markup text (times relative to the request's start) to a placed plan.
   std::optional<RequestError> compose(const Request& r, const std::string& text, int column, script::Script& out,
                                       Tick& base);
@@ -140,6 +151,12 @@ class Session {
   std::multimap<Tick, Scheduled> scheduled_;
   std::map<std::string, Known> ids_;      // by id (JSON text), for after=
   std::map<std::uint32_t, Known> open_;   // requests not ended yet, by tag
+  struct WaitingMarks {
+    Request request;
+    MarkTimeline timeline;
+  };
+  std::map<std::string, WaitingMarks> waiting_marks_;  // by id (JSON text), until their audio_started
+  std::map<std::string, Tick> started_marks_;          // by id: the tick their audio started at (the newest)
 };
 
 }  // namespace mien::live
