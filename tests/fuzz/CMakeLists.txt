@@ -71,11 +71,13 @@ function(mien_fuzz_twin lib)
   endif()
 endfunction()
 
-# pkg-config's imported targets are local to the folder that found them
-# (firmware/host/script, firmware/host/rig): the twins' private dependencies are found here again.
+# Imported targets are local to the folder that found them (pkg-config's
+# in firmware/host/script and rig, nlohmann-json's in speech): the twins'
+# private dependencies are found here again.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PUGIXML REQUIRED IMPORTED_TARGET pugixml)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(nlohmann_json 3 CONFIG REQUIRED)  # mien_speech's JSON reader (a config package's target is as local)
 
 foreach(lib IN LISTS MIEN_FUZZ_TWINS)
   mien_fuzz_twin(${lib})
