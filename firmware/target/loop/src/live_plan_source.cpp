@@ -29,12 +29,18 @@ bool LivePlanSource::insert_segment(const LiveItem& item) {
   return true;
 }
 
+bool LivePlanSource::cancels(const LiveItem& item, const PendingMovement& m) {
+  if (m.spec.start < item.cancel_from) return false;
+  if (item.idle_channels == 0) return m.tag >= item.tag;
+  return m.tag == kIdleTag && ((item.idle_channels >> index(m.spec.channel)) & 1u) != 0;
+}
+
 void LivePlanSource::cancel(const LiveItem& item) {
   std::uint32_t removed = 0;
   std::size_t kept = 0;
   for (std::size_t i = 0; i < movement_count_; ++i) {
     const PendingMovement& m = movements_[i];
-    if (m.tag >= item.tag && m.spec.start >= item.cancel_from) ++removed;
+    if (cancels(item, m)) ++removed;
     else movements_[kept++] = m;
   }
   movement_count_ = kept;
@@ -42,7 +48,7 @@ void LivePlanSource::cancel(const LiveItem& item) {
   const std::int64_t from8 = item.cancel_segments_from;
   for (std::size_t i = 0; i < segment_count_; ++i) {
     const PendingSegment& s = segments_[i];
-    if (s.tag >= item.tag && s.segment.start >= from8) ++removed;
+    if (item.idle_channels == 0 && s.tag >= item.tag && s.segment.start >= from8) ++removed;
     else segments_[kept++] = s;
   }
   segment_count_ = kept;
@@ -112,6 +118,7 @@ void LivePlanSource::take_movement() {
   if (movement_count_ == 0) return;
   const std::size_t c = index(movements_[0].spec.channel);
   last_start_[c] = movements_[0].spec.start;
+  taken_start_[c].store(last_start_[c], std::memory_order_release);
   last_end_[c] = movements_[0].spec.end;
   taken_[c] = true;
   for (std::size_t i = 1; i < movement_count_; ++i) movements_[i - 1] = movements_[i];

@@ -83,6 +83,31 @@ TEST(LivePlanSource, CancelRemovesLaterTagsFromItsTick) {
   EXPECT_EQ(source->counters().cancelled, 2u);
 }
 
+TEST(LivePlanSource, AnIdleCancelRemovesOnlyIdleItemsOnItsChannels) {
+  auto engine = std::make_unique<AppEngine>();
+  ASSERT_TRUE(ok(engine->configure(EngineConfig::at_rate(100))));
+  auto source = std::make_unique<LivePlanSource>(*engine);
+  ASSERT_TRUE(source->push(movement_item(smile(10, 40, Channel::gaze), kIdleTag)));
+  ASSERT_TRUE(source->push(movement_item(smile(60, 90, Channel::gaze), kIdleTag)));   // removed
+  ASSERT_TRUE(source->push(movement_item(smile(70, 95, Channel::head), kIdleTag)));   // another channel: kept
+  ASSERT_TRUE(source->push(movement_item(smile(80, 120, Channel::gaze), 5)));         // a request's: kept
+  LiveItem cancel;
+  cancel.kind = LiveItem::Kind::cancel;
+  cancel.tag = kIdleTag;
+  cancel.idle_channels = static_cast<std::uint8_t>(1u << index(Channel::gaze));
+  cancel.cancel_from = 50;
+  ASSERT_TRUE(source->push(cancel));
+  std::vector<Tick> starts;
+  for (const MovementSpec* m = source->peek_movement(); m != nullptr; m = source->peek_movement()) {
+    starts.push_back(m->start);
+    source->take_movement();
+  }
+  EXPECT_EQ(starts, (std::vector<Tick>{10, 70, 80}));
+  EXPECT_EQ(source->counters().cancelled, 1u);
+  EXPECT_EQ(source->taken_start(Channel::gaze), 80);  // published for the session's interrupts
+  EXPECT_EQ(source->taken_start(Channel::emotion), -1);
+}
+
 TEST(LivePlanSource, DropsWhatIsTooLateAndCountsIt) {
   auto engine = std::make_unique<AppEngine>();
   ASSERT_TRUE(ok(engine->configure(EngineConfig::at_rate(100))));

@@ -8,6 +8,9 @@
 // from the pending stores, the items of tags >= its tag that start at or
 // after its tick: queued requests are dropped, what the engine already
 // holds plays on (the session adds a release movement for a running one).
+// A cancel with a channel mask removes only the idle life's items (tag
+// kIdleTag) on those channels, from its tick on: the session's generated
+// blinks, gaze and head drift yield to a request that comes after them.
 //
 // Lateness and order: an item the engine would refuse (a movement starting
 // before the head, or not after the last one taken on its channel, or on a
@@ -30,13 +33,15 @@ namespace mien::firmware {
 struct LiveItem {
   enum class Kind : std::uint8_t { movement, segment, cancel };
   Kind kind = Kind::movement;
-  std::uint32_t tag = 0;    // request serial (cancel: the first tag it removes)
+  std::uint8_t idle_channels = 0;  // cancel: 0, or bit index(c) per channel whose idle items it removes
+  std::uint32_t tag = 0;    // request serial (cancel: the first tag it removes); kIdleTag: the idle life's
   Tick cancel_from = 0;     // cancel: movements starting at or after this tick
   std::int32_t cancel_segments_from = 0;  // cancel: segments starting at or after this, Q8 ticks
   MovementSpec movement{};  // kind movement
   LipSegment segment{};     // kind segment
 };
 
+inline constexpr std::uint32_t kIdleTag = 0;  // requests count from 1
 inline constexpr std::size_t kLiveQueueItems = 512;      // in flight from the session to the tick side
 inline constexpr std::size_t kLivePendingMovements = 256;  // admitted by the source, not yet by the engine
 inline constexpr std::size_t kLivePendingSegments = 512;
@@ -60,6 +65,9 @@ class LivePlanSource final : public PlanSource {
   // of the last peek, and the counters.
   Tick head() const { return head_.load(std::memory_order_acquire); }
   LiveCounters counters() const;
+  // The start of the last movement the engine took on channel c (-1: none
+  // yet): what an interrupt can no longer remove there, only release.
+  Tick taken_start(Channel c) const { return taken_start_[index(c)].load(std::memory_order_acquire); }
 
   // Tick side.
   const MovementSpec* peek_movement() override;
@@ -82,6 +90,7 @@ class LivePlanSource final : public PlanSource {
   bool insert_movement(const LiveItem& item);
   bool insert_segment(const LiveItem& item);
   void cancel(const LiveItem& item);
+  static bool cancels(const LiveItem& item, const PendingMovement& m);
   void drop_late();
   void drop_refused();
 
@@ -96,6 +105,7 @@ class LivePlanSource final : public PlanSource {
   std::atomic<std::uint32_t> late_segments_{0};
   std::atomic<std::uint32_t> cancelled_{0};
   std::atomic<std::uint32_t> refused_{0};
+  std::atomic<Tick> taken_start_[kChannelCount] = {-1, -1, -1, -1, -1, -1};  // last_start_, published
   Tick last_start_[kChannelCount] = {};   // of the last movement taken per channel
   Tick last_end_[kChannelCount] = {};
   bool taken_[kChannelCount] = {};
