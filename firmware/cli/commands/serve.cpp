@@ -41,6 +41,7 @@ void add_serve_command(CLI::App& app, ServeCommand& c) {
   c.app->add_option("--seed", c.seed, "the engine's random generators, as CONFIG seed");
   c.app->add_option("--tick-hz", c.tick_hz, "ticks per second, as CONFIG tick_hz")->check(CLI::Range(10, 1000));
   c.app->add_flag("--no-auto-signals", c.no_auto_signals, "no conversational signals from the words spoken");
+  c.app->add_flag("--no-idle", c.no_idle, "no blinks, gaze or head drift of the face's own between and around requests");
 }
 
 int run_serve(const ServeCommand& c, std::ostream& err) {
@@ -72,6 +73,7 @@ int run_serve(const ServeCommand& c, std::ostream& err) {
   options.session.engine = EngineConfig::at_rate(static_cast<std::uint16_t>(c.tick_hz));
   options.session.engine.seed = c.seed;
   options.session.auto_signals = !c.no_auto_signals;
+  options.session.idle_life = !c.no_idle;
   options.record = c.record;
   options.frames = c.frames;
   if (!c.replay.empty()) return live::serve_replay(options, c.replay, stdout, err);

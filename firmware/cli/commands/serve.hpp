@@ -22,6 +22,7 @@ struct ServeCommand {
   std::uint64_t seed = 0;
   int tick_hz = 100;
   bool no_auto_signals = false;
+  bool no_idle = false;
 };
 
 void add_serve_command(CLI::App& app, ServeCommand& command);

@@ -254,15 +254,73 @@ def check_script_equivalence(run, check, tmp):
               next((i for i in range(n) if live_rows[i] != script_rows[i]), "lengths %d %d" % (len(live_rows), len(script_rows))))
 
 
-def check_docs(run, check, doc):
-    """Every ```json request block of docs/live.md runs without an error event."""
+def replay(run, tmp, name, lines, *flags, idle_until=None):
+    """A hand-written recording: (tick, request) lines, and the idle life
+    planned every half second up to idle_until as a live run records it.
+    Returns (events, frames (header, rows), exit, stderr)."""
+    items = [(t, 1, json.dumps({"tick": t, "line": json.dumps(r)})) for t, r in lines]
+    if idle_until is not None:
+        items += [(t, 0, json.dumps({"tick": t, "idle": True})) for t in range(0, idle_until, HZ // 2)]
+        items.append((idle_until, 2, json.dumps({"end": idle_until})))
+    rec = mien_cli.write(os.path.join(tmp, name + ".ndjson"), "".join(x[2] + "\n" for x in sorted(items)))
+    out = os.path.join(tmp, name + ".csv")
+    r = run("serve", "--headless", *flags, "--replay", rec, "--frames", out, text=True)
+    events = [json.loads(x) for x in r.stdout.splitlines() if x.strip()]
+    return events, frames(out) if r.returncode == 0 else ([], []), r.returncode, r.stderr
+
+
+def check_idle_life(run, check, tmp):
+    """Between and around requests the face blinks, looks about and drifts (replayed: no wall clock)."""
+    events, (header, rows), code, err = replay(run, tmp, "idle", [], idle_until=60 * HZ)
+    check("idle: a minute of idle life replays", code == 0 and len(rows) >= 60 * HZ, err[-300:])
+    if not rows:
+        return
+    col = {n: i for i, n in enumerate(header)}
+    lid = col["orbicularis_oculi_palpebralis_l"]
+    blinks = sum(1 for i in range(1, len(rows)) if rows[i][lid] >= 0.5 > rows[i - 1][lid])
+    check("idle: %d blinks a minute listening (10..25; the generator's median 17)" % blinks, 10 <= blinks <= 25)
+    for name in ("eye_yaw", "eye_pitch", "head_pitch", "head_yaw", "head_roll"):
+        c = col[name]
+        still = longest = 0
+        for i in range(1, len(rows)):
+            still = still + 1 if rows[i][c] == rows[i - 1][c] else 0
+            longest = max(longest, still)
+        check("idle: %s moves (range %.3f), never still for more than 6 s (longest %d ticks)"
+              % (name, max(r[c] for r in rows) - min(r[c] for r in rows), longest),
+              max(r[c] for r in rows) - min(r[c] for r in rows) > 0.02 and longest < 6 * HZ)
+    worst = max(abs(rows[i][col[n]] - rows[i - 1][col[n]]) for i in range(1, len(rows))
+                for n in ("head_pitch", "head_yaw", "head_roll"))
+    check("idle: the head drifts, no step over 0.02 a tick (worst %.4f)" % worst, worst <= 0.02)
+
+    # Around requests: a look holds the gaze; a say plays; the idle life goes on after both.
+    lines = [(500, {"type": "look", "id": "l", "yaw": 0.4, "head": 0}),
+             (1500, {"type": "say", "id": "s", "text": "Hello there, how are you?"}),
+             (1600, {"type": "markup", "markup": '<HEAD type="nod" time="0" duration="0.5"/>'})]
+    events, (header, rows), code, err = replay(run, tmp, "idle-requests", lines, idle_until=40 * HZ)
+    check("idle with requests: no error, every request ends", code == 0 and not of(events, "error") and
+          len(of(events, "ended")) == 3, of(events, "error")[:2] or err[-300:])
+    if rows:
+        ey, hp = col["eye_yaw"], col["head_pitch"]
+        check("idle with requests: the look holds the gaze at its target (0.4) until the next look",
+              all(abs(r[ey] - 0.4) < 1e-3 for r in rows[600:4000]), [rows[i][ey] for i in (600, 2000, 3900)])
+        end = of(events, "ended", "s")[0]["tick"] if of(events, "ended", "s") else 4000
+        check("idle with requests: the head drifts on after the say (from tick %d)" % end,
+              len({round(r[hp], 4) for r in rows[end + 100:]}) > 20)
+    events, (header, rows), code, err = replay(run, tmp, "still", [], "--no-idle", idle_until=10 * HZ)
+    check("--no-idle: the face stays at rest", code == 0 and rows and
+          all(v == 0 for r in rows for v in r[2:]), err[-300:])
+
+
+def check_docs(run, check, tmp, doc):
+    """Every ```json request block of docs/live.md runs without an error event
+    (replayed, its lines 0.2 s apart: the session as live, without waiting for the clock)."""
     blocks = re.findall(r"^```json request\n(.*?)^```", mien_cli.read_text(doc), re.S | re.M)
     check("docs/live.md has request examples", len(blocks) >= 5, len(blocks))
     kinds = set()
     for i, block in enumerate(blocks):
         reqs = [json.loads(line) for line in block.splitlines() if line.strip()]
         kinds.update(r["type"] for r in reqs)
-        events, err, code = serve(run, reqs)
+        events, _, code, err = replay(run, tmp, "doc-%d" % i, [(20 * k, r) for k, r in enumerate(reqs)])
         check("docs example %d (%s) runs without errors" % (i, ", ".join(r["type"] for r in reqs)),
               code == 0 and not of(events, "error"), of(events, "error")[:2] or err[-200:])
     check("every request kind has an example", kinds >= {"say", "markup", "look", "interrupt", "state"}, kinds)
@@ -293,7 +351,8 @@ def main():
         check_barge_in(run, check, tmp)
         check_bad_requests_leave_the_face(run, check, tmp)
         check_script_equivalence(run, check, tmp)
-    check_docs(run, check, args.doc)
+        check_idle_life(run, check, tmp)
+        check_docs(run, check, tmp, args.doc)
     check_clients(run, check, args.doc)
     return check.report()
 

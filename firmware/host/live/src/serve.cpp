@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -36,6 +37,49 @@ using LiveEngine = Engine<kDefaultSlotsPerChannel, firmware::kAppLookaheadCapaci
 // Ticks between the head the session reads and the first tick it may
 // place a request at: the hand-over through the queue (20 ms, at least 2).
 Tick hand_over_ticks(std::uint16_t hz) { return std::max<Tick>(2, hz / 50); }
+
+// Where the session places what it queues (its `now`), robust to a starved
+// tick thread and a starved session thread. The head the source publishes
+// is stale while the tick thread is descheduled, and run_paced then catches
+// up in a burst; the head can never get beyond the output tick the clock
+// has reached plus the lookahead and the frame ring, so placing at the
+// greater of the two is never late for the tick side. The margin covers the
+// session's own hand-over (from placing to the source's store): 2 ticks,
+// plus the longest gap between two rounds of the session loop within the
+// last 5-10 s (a descheduled session thread), at most the lookahead. Only
+// the tick placed is recorded, so a replay is exact whatever the margin was.
+class Placement {
+ public:
+  Placement(const firmware::LivePlanSource& source, std::uint16_t hz, Tick ahead)
+      : source_(&source), hz_(hz), ahead_(ahead), start_(Steady::now()), last_(start_) {}
+  Tick now() const { return std::max(source_->head(), clock_head()) + margin(); }
+  // Each round of the session loop.
+  void round() {
+    const auto t = Steady::now();
+    worst_ = std::max(worst_, ticks(t - last_));
+    last_ = t;
+    if (t - window_ >= std::chrono::seconds(5)) {
+      previous_ = worst_;
+      worst_ = 0;
+      window_ = t;
+    }
+  }
+  Tick margin() const { return hand_over_ticks(hz_) + std::min(ahead_, std::max(worst_, previous_)); }
+
+ private:
+  using Steady = std::chrono::steady_clock;
+  Tick ticks(Steady::duration d) const {
+    return static_cast<Tick>(std::chrono::duration_cast<std::chrono::microseconds>(d).count() * hz_ / 1000000);
+  }
+  // The output tick the pacer is due at (frame 0 was shown at start_), plus
+  // the lookahead and the ring the producer may run ahead of it.
+  Tick clock_head() const { return ticks(Steady::now() - start_) + ahead_; }
+  const firmware::LivePlanSource* source_;
+  std::uint16_t hz_;
+  Tick ahead_;
+  Steady::time_point start_, last_, window_ = start_;
+  Tick worst_ = 0, previous_ = 0;  // ticks: the longest round in this window and the one before
+};
 
 // The output stage of a headless session: publishes the tick shown, writes
 // frames to a CSV when asked, hands frames to the session thread for its
@@ -170,6 +214,9 @@ struct Files {
     Json r = {{"tick", t}, {"line", line}};
     record << r.dump(-1, ' ', false, Json::error_handler_t::replace) << '\n';
   }
+  void record_idle(Tick t) {
+    if (record.is_open()) record << Json{{"tick", t}, {"idle", true}}.dump() << '\n';
+  }
 };
 
 std::int32_t lip_radius(const EngineCore& e) {
@@ -233,13 +280,22 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
     e["events_dropped"] = t.out->dropped(router.current);
     if (t.state) t.state(e);
   });
-  const Tick margin = hand_over_ticks(options.session.engine.tick_hz);
-  const Session::NowFn now = [&] { return source->head() + margin; };
+  Placement placement(*source, options.session.engine.tick_hz,
+                      engine->lookahead_ticks() + static_cast<Tick>(engine->frames().capacity()));
+  const Session::NowFn now = [&] { return placement.now(); };
   if (t.ready) t.ready();
   std::vector<Incoming> batch;
   bool over = false;
   Tick deadline = kMaxMovementEndTick;  // a signal: what is queued gets 2 s more, not all it would take
+  const auto live_idle = [&] {
+    if (const Tick at = now(); session.idle_due(at)) {
+      session.plan_idle(at);
+      files.record_idle(at);
+    }
+  };
   while (!over || (!session.idle() && sink.shown() < deadline)) {
+    placement.round();
+    live_idle();
     batch.clear();
     t.inbox->take(batch, std::chrono::milliseconds(2));
     session.shown(sink.shown());
@@ -373,13 +429,19 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
   std::string text;
   for (int line = 1; std::getline(in, text); ++line) {
     Json r = Json::parse(text, nullptr, false);
-    if (r.is_discarded() || !r.is_object() || !(r.contains("line") || r.contains("end"))) {
+    if (r.is_discarded() || !r.is_object() || !(r.contains("line") || r.contains("end") || r.contains("idle"))) {
       err << path << ":" << line << ":1: error: not a line of a recorded session ({\"tick\": N, \"line\": ...})\n";
       return kExitBadInput;
     }
     if (r.contains("end")) {
       if (!advance(r["end"].get<Tick>())) return kExitFailure;
       break;
+    }
+    if (r.contains("idle") && r.value("tick", Json()).is_number_integer()) {  // the idle life planned here (record_idle)
+      const Tick t = r["tick"].get<Tick>();
+      if (!advance(t - engine->lookahead_ticks() - 1)) return kExitFailure;
+      session.plan_idle(t);
+      continue;
     }
     if (!r["line"].is_string() || !r.value("tick", Json()).is_number_integer()) {
       err << path << ":" << line << ":1: error: a recorded request needs \"tick\" (a whole number) and \"line\" (a string)\n";

@@ -210,7 +210,8 @@ std::optional<RequestError> Session::compose(const Request& r, const std::string
   if (options_.auto_signals) {
     compose::TakenSpans queued;
     for (std::size_t c = 0; c < kChannelCount; ++c)
-      for (const Queued& q : channels_[c]) queued[c].push_back({q.start - base, q.end - base});
+      for (const Queued& q : channels_[c])
+        if (!q.idle) queued[c].push_back({q.start - base, q.end - base});  // the idle life yields to signals
     compose::add_auto_signals(out, speech, queued);
   }
   // Words for the events.
@@ -285,11 +286,28 @@ std::optional<RequestError> Session::commit(const Request& r, script::Script& s,
   // Each channel's order against what is queued (paper §5.2).
   auto channels = channels_;
   std::vector<MovementSpec> kept;
+  std::array<Tick, kChannelCount> yields;
+  yields.fill(kMaxMovementEndTick);
+  std::array<bool, kChannelCount> stretched{};
+  Tick last_end = base;  // the request's, as it was asked for
   for (const script::SourcedMovement& m : s.movements) {
     MovementSpec spec = m.spec;
     spec.start += base;
     spec.end += base;
     auto& queue = channels[index(spec.channel)];
+    yield_idle(queue, spec, yields);
+    // A running idle movement plays into it, which must end after it
+    // (paper §5.2; the idle chain's slow drift ends far ahead): held to
+    // that end, so are this request's next movements on the channel, and a
+    // rest after them falls as their own offsets would (stretch_rests).
+    bool& stretch = stretched[index(spec.channel)];
+    const Tick natural_end = spec.end;
+    if (!queue.empty() && (queue.back().idle || stretch) && spec.start > queue.back().start &&
+        spec.end <= queue.back().end) {
+      if (m.at.line != kScripted) continue;
+      spec.end = queue.back().end + 1;
+      stretch = true;
+    }
     if (!queue.empty() && (spec.start <= queue.back().start || spec.end <= queue.back().end)) {
       if (m.at.line != kScripted) continue;  // an auto signal: left out, as in a script
       const Queued& q = queue.back();
@@ -306,10 +324,13 @@ std::optional<RequestError> Session::commit(const Request& r, script::Script& s,
       words_.clear();
       return slot_error(r, spec);
     }
-    queue.push_back({spec.start, spec.end, spec.offset, tag, arrived >= 0});
+    queue.push_back({spec.start, spec.end, m.spec.offset, tag, arrived >= 0, false, natural_end});
     kept.push_back(spec);
+    last_end = std::max(last_end, natural_end);
   }
+  stretch_rests(channels, stretched, tag, kept);
   channels_ = std::move(channels);
+  cancel_idle(yields);
   for (Json& w : words_) {
     const Tick t = w["tick"].get<Tick>() + base;
     w["tick"] = t;
@@ -317,9 +338,8 @@ std::optional<RequestError> Session::commit(const Request& r, script::Script& s,
   }
   words_.clear();
   Tick first = kept.empty() ? base : kept.front().start;
-  Tick end = base;
+  Tick end = last_end;
   for (const MovementSpec& m : kept) {
-    end = std::max(end, m.end);
     LiveItem item;
     item.kind = LiveItem::Kind::movement;
     item.tag = tag;
@@ -401,7 +421,7 @@ std::optional<RequestError> Session::look(const Request& r) {
 }
 
 std::optional<RequestError> Session::interrupt(const Request& r) {
-  std::uint32_t first_tag = 0;
+  std::uint32_t first_tag = 1;  // requests count from 1: the idle life (kIdleTag) plays on
   if (const auto after = r.body.find("after"); after != r.body.end()) {
     const auto known = ids_.find(id_key(*after));
     if (known == ids_.end())
@@ -438,21 +458,24 @@ void Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
   outbox_.push_back(cancel);
   for (std::size_t c = 0; c < kChannelCount; ++c) {
     auto& q = channels_[c];
-    std::erase_if(q, [&](const Queued& m) { return m.tag >= first_tag && m.start >= at; });
-    if (q.empty() || q.back().end <= at || q.back().start >= at) continue;
     const Channel channel = static_cast<Channel>(c);
+    // What the engine took already (a tick thread that ran ahead of the
+    // head the session read) stays: released after it, not removed.
+    const Tick from = std::max(at, source_->taken_start(channel) + 1);
+    std::erase_if(q, [&](const Queued& m) { return m.tag >= first_tag && m.start >= from; });
+    if (q.empty() || q.back().end <= from || q.back().start >= from) continue;
     const bool theirs = q.back().tag >= first_tag && !q.back().held && channel != Channel::gaze &&
                         channel != Channel::manipulator;
     if (!theirs && !(release_emotions && channel == Channel::emotion)) continue;
     // No slot for the release (a burst of movements on the channel): it plays out instead.
-    if (held_at(q, at) > options_.slots_per_channel) continue;
+    if (held_at(q, from) > options_.slots_per_channel) continue;
     // Released: from where it is down to 0 over its own offset (the
     // concatenation of an overlapping movement, paper §5.2).
     MovementSpec m;
     m.channel = channel;
-    m.start = at;
+    m.start = from;
     m.onset = std::max<Tick>(1, q.back().offset);
-    m.end = std::max(at + m.onset + 1, q.back().end + 1);
+    m.end = std::max(from + m.onset + 1, q.back().end + 1);
     m.offset = 0;
     LiveItem item;
     item.kind = LiveItem::Kind::movement;
@@ -560,11 +583,15 @@ void Session::shown(Tick k) {
     if (s.event["event"] == "ended") open_.erase(s.tag);
     emit_(s.event, s.tag);
   }
-  // What the session still needs of each channel: the last movement, and
-  // those not over yet.
-  for (auto& q : channels_)
-    if (q.size() > 1) q.erase(q.begin(), q.begin() + static_cast<std::ptrdiff_t>(
-                                                     std::count_if(q.begin(), q.end() - 1, [&](const Queued& m) { return m.end < k; })));
+  // What the session still needs of each channel: the movements the engine
+  // may still hold. The engine frees a movement's slot when the next one's
+  // start is emitted, not when it ends (an ended movement still counts
+  // while a gap follows it), so those whose successor has started go.
+  for (auto& q : channels_) {
+    std::size_t retired = 0;
+    while (retired + 1 < q.size() && q[retired + 1].start <= k) ++retired;
+    q.erase(q.begin(), q.begin() + static_cast<std::ptrdiff_t>(retired));
+  }
   const std::int64_t k8 = static_cast<std::int64_t>(k) * 256;
   std::size_t over = 0;
   while (over + 1 < segments_.size() && segments_[over].first.end < k8) ++over;

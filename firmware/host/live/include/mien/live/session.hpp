@@ -21,11 +21,13 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "mien/engine/engine.hpp"
+#include "mien/engine/generators.hpp"
 #include "mien/firmware/live_plan_source.hpp"
 #include "mien/live/protocol.hpp"
 #include "mien/script/script.hpp"
@@ -40,6 +42,9 @@ struct SessionOptions {
   // the next one starts; the session refuses what would need more.
   std::size_t slots_per_channel = kDefaultSlotsPerChannel;
   Tick lookahead_ticks = 30;
+  // Idle life (plan_idle): random blinks, gaze and head drift of the
+  // engine's generators whenever serving, around what requests queue.
+  bool idle_life = true;
 };
 
 // An event, and the number of the request it is about (the runner sends it
@@ -74,6 +79,16 @@ class Session {
   // The output has shown every tick up to k: emits the events due.
   void shown(Tick k);
 
+  // Idle life (idle_life.cpp; docs/live.md, "Idle life"): the generators'
+  // movements over a rolling window, up to a second beyond now + the
+  // lookahead; due when less than half of it is left. A runner calls
+  // plan_idle(now) when due and records the call, so a replay makes the
+  // same ones at the same points (its frames then match bit for bit).
+  bool idle_due(Tick now) const {
+    return options_.idle_life && now + options_.lookahead_ticks + idle_window() / 2 >= idle_to_;
+  }
+  void plan_idle(Tick now);
+
   // Nothing queued, playing or due: a runner may end.
   bool idle() const { return scheduled_.empty() && outbox_.empty() && shown_ >= busy_until_; }
   std::size_t requests() const { return count_; }
@@ -85,7 +100,10 @@ class Session {
     Tick start, end, offset;
     std::uint32_t tag;
     bool held = false;  // a look's: held until the next look, never released by an interrupt
+    bool idle = false;  // the idle life's (tag kIdleTag): yields to what requests queue
+    Tick natural_end = 0;  // a request's, before a running idle movement stretched it (0: end)
   };
+  class IdleView;  // the session's queue as the generators see it (PlanContext)
   struct Placed;  // a composed request, before it is committed
 
   static constexpr Tick kNotPlaced = -1;
@@ -107,6 +125,14 @@ class Session {
   std::optional<RequestError> check_queue(const Request& r, const script::Script& s, Tick base);
   RequestError slot_error(const Request& r, const MovementSpec& m) const;
   void cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, bool release_emotions);
+  Tick idle_window() const { return options_.engine.tick_hz; }  // 1 s
+  void offer_idle(const MovementSpec& m, Tick now);
+  // Drops the idle movements queued on m's channel from m's start on
+  // (yields: the channels a request's movements use, for cancel_idle).
+  void yield_idle(std::vector<Queued>& queue, const MovementSpec& m, std::array<Tick, kChannelCount>& yields) const;
+  void cancel_idle(const std::array<Tick, kChannelCount>& yields);
+  void stretch_rests(std::array<std::vector<Queued>, kChannelCount>& channels, const std::array<bool, kChannelCount>& stretched,
+                     std::uint32_t tag, std::vector<MovementSpec>& kept) const;
   void schedule(Tick t, Json event, std::uint32_t tag) { scheduled_.emplace(t, Scheduled{std::move(event), tag}); }
 
   struct Scheduled {
@@ -140,6 +166,11 @@ class Session {
   std::multimap<Tick, Scheduled> scheduled_;
   std::map<std::string, Known> ids_;      // by id (JSON text), for after=
   std::map<std::uint32_t, Known> open_;   // requests not ended yet, by tag
+  std::shared_ptr<IdleView> idle_view_;
+  std::unique_ptr<Generators> idle_;  // one stream for the session, seeded from --seed
+  MovementSpec idle_next_{};          // drawn, not yet before the window's end
+  bool idle_have_ = false;
+  Tick idle_to_ = 0;                  // planned: every idle movement starting before this
 };
 
 }  // namespace mien::live
