@@ -456,6 +456,7 @@ void Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
   cancel.cancel_from = at;
   cancel.cancel_segments_from = static_cast<std::int32_t>(speech_at8);
   outbox_.push_back(cancel);
+  Tick released = at;  // the releases' falls are over
   for (std::size_t c = 0; c < kChannelCount; ++c) {
     auto& q = channels_[c];
     const Channel channel = static_cast<Channel>(c);
@@ -485,7 +486,7 @@ void Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     q.push_back({m.start, m.end, 0, tag});
     // At 0 from start + onset on: what is left of it (to a long movement's
     // end, for the channel's order) keeps no one waiting.
-    busy_until_ = std::max(busy_until_, m.start + m.onset);
+    released = std::max(released, m.start + m.onset);
   }
   const bool cut = std::any_of(segments_.begin(), segments_.end(),
                                [&](const auto& s) { return s.second >= first_tag && s.first.start >= speech_at8; });
@@ -526,6 +527,11 @@ void Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     if (auto known = ids_.find(id_key(open->second.id)); known != ids_.end()) known->second.end = at;
     open_.erase(open);
   }
+  // Busy until what is left has played (the requests kept, the releases,
+  // the speech up to its rest), not until what was dropped would have ended.
+  Tick busy = std::max(released, static_cast<Tick>((speech_end_q8_ + 255) / 256));
+  for (const auto& [t, known] : open_) busy = std::max(busy, known.end);
+  busy_until_ = busy;
 }
 
 void Session::state(const Request& r) {
