@@ -14,6 +14,7 @@ import re
 import subprocess
 import sys
 import tempfile
+import threading
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 import mien_cli  # noqa: E402
@@ -88,8 +89,13 @@ def check_bad_requests(run, check):
              b'{"type":"say","text":5}', b'{"type":"markup","markup":"<EMOTIONDISPLAY time=\\"0\\" duration=\\"1\\" joy=\\"1\\"/>"}',
              b'{"type":"say","text":"\xff"}', big.encode(), b'[1,2]', b'{"type":"look","yaw":3}',
              b'{"type":"marks"}', b'{"type":"say","id":"ok","text":"Fine."}']
-    events, err, code = serve(run, None, raw=b"\n".join(lines) + b"\n")
-    errors = of(events, "error")
+    # One session (each costs its speech in wall time): the bad lines, a
+    # line without a newline after 1 MB, then a flood of bad requests.
+    n = 10000
+    raw = b"\n".join(lines) + b"\n" + b"x" * (1 << 20) + b"y" * 1000 + b"\n" + b'{"type":"state"}\n' + \
+        b'{"type":"nope"}\n' * n + b'{"type":"say","id":"after","text":"Still here."}\n'
+    events, err, code = serve(run, None, raw=raw)
+    errors = [e for e in of(events, "error") if e["request"] <= len(lines)]
     messages = [e["message"] for e in errors]
     check("bad requests: session survives (exit 0)", code == 0, err[-300:])
     check("bad requests: one error each", len(errors) == 9, messages)
@@ -106,14 +112,13 @@ def check_bad_requests(run, check):
     check("a request of more than 1 MB refused", any(m.startswith("request 7:") and "1048576" in m for m in messages), messages)
     check("the good request after them plays", len(of(events, "ended", "ok")) == 1, events[-5:])
 
-    events, err, code = serve(run, None, raw=b"x" * (1 << 20) + b"y" * 1000 + b"\n" + b'{"type":"state"}\n')
+    k = len(lines) + 1  # the long line's request number
     check("a line without a newline after 1 MB: one error, then the next line",
-          code == 0 and len(of(events, "error")) == 1 and len(of(events, "state")) == 1, [e.get("message") for e in events])
-
-    n = 10000
-    events, err, code = serve(run, None, raw=b'{"type":"nope"}\n' * n + b'{"type":"say","id":"after","text":"Still here."}\n')
+          [e["request"] for e in of(events, "error") if k <= e["request"] <= k + 1] == [k] and
+          len(of(events, "state")) == 1, [e.get("message")[:80] for e in of(events, "error") if e["request"] == k])
+    flood = [e for e in of(events, "error") if e["request"] > k + 1]
     check("a flood of %d bad requests: %d errors, then a say plays" % (n, n),
-          code == 0 and len(of(events, "error")) == n and len(of(events, "ended", "after")) == 1, len(events))
+          len(flood) == n and len(of(events, "ended", "after")) == 1, len(flood))
 
 
 def lip_columns(header):
@@ -340,21 +345,48 @@ def check_clients(run, check, doc):
           r.stdout[-300:] + r.stderr[-300:])
 
 
+class Buffered(mien_cli.Checks):
+    """A group's checks, printed when the group is done (groups run at once)."""
+
+    def __init__(self):
+        super().__init__()
+        self.lines = []
+
+    def __call__(self, name, cond, detail=""):
+        self.lines.append(("ok    " + name) if cond else ("FAIL  " + name + (": " + str(detail) if detail != "" else "")))
+        if cond:
+            self.passed += 1
+        else:
+            self.failed.append(name)
+        return bool(cond)
+
+
 def main():
     args = mien_cli.arguments("doc")
     run = mien_cli.Mien(args)
-    check = mien_cli.Checks()
     with tempfile.TemporaryDirectory() as tmp:
-        check_kinds(run, check, tmp)
-        check_bad_requests(run, check)
-        check_interrupt_and_replay(run, check, tmp)
-        check_barge_in(run, check, tmp)
-        check_bad_requests_leave_the_face(run, check, tmp)
-        check_script_equivalence(run, check, tmp)
-        check_idle_life(run, check, tmp)
-        check_docs(run, check, tmp, args.doc)
-    check_clients(run, check, args.doc)
-    return check.report()
+        # The live sessions wait for the clock (their speech plays in real
+        # time), so they run side by side; the replays need no clock.
+        groups = [lambda c: check_kinds(run, c, tmp),
+                  lambda c: check_bad_requests(run, c),
+                  lambda c: check_interrupt_and_replay(run, c, tmp),
+                  lambda c: check_clients(run, c, args.doc),
+                  lambda c: (check_barge_in(run, c, tmp), check_bad_requests_leave_the_face(run, c, tmp),
+                             check_script_equivalence(run, c, tmp), check_idle_life(run, c, tmp),
+                             check_docs(run, c, tmp, args.doc))]
+        checks = [Buffered() for _ in groups]
+        threads = [threading.Thread(target=g, args=(c,)) for g, c in zip(groups, checks)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+    total = mien_cli.Checks()
+    for c in checks:
+        print("\n".join(c.lines))
+        total.passed += c.passed
+        total.failed += c.failed
+    # A group that raised has fewer checks: the count below says so.
+    return total.report() if sum(len(c.lines) for c in checks) >= 60 else (print("a group stopped early") or 1)
 
 
 if __name__ == "__main__":
