@@ -45,26 +45,28 @@ Tick hand_over_ticks(std::uint16_t hz) { return std::max<Tick>(2, hz / 50); }
 // has reached plus the lookahead and the frame ring, so placing at the
 // greater of the two is never late for the tick side. The margin covers the
 // session's own hand-over (from placing to the source's store): 2 ticks,
-// plus the longest gap between two rounds of the session loop within the
-// last 5-10 s (a descheduled session thread), at most the lookahead. Only
+// plus the longest recent gap between two rounds of the session loop (a
+// descheduled session thread; decaying, at most the lookahead); never
+// earlier than the tick placed last. Only
 // the tick placed is recorded, so a replay is exact whatever the margin was.
 class Placement {
  public:
   Placement(const firmware::LivePlanSource& source, std::uint16_t hz, Tick ahead)
       : source_(&source), hz_(hz), ahead_(ahead), start_(Steady::now()), last_(start_) {}
-  Tick now() const { return std::max(source_->head(), clock_head()) + margin(); }
+  // Never earlier than the last: a margin that shrinks again must not
+  // place a request before the one placed just before it.
+  Tick now() {
+    placed_ = std::max(placed_, std::max(source_->head(), clock_head()) + margin());
+    return placed_;
+  }
   // Each round of the session loop.
   void round() {
     const auto t = Steady::now();
-    worst_ = std::max(worst_, ticks(t - last_));
+    const auto gap = t - last_;
+    worst_ = std::max(worst_ > gap / 10 ? worst_ - gap / 10 : Steady::duration::zero(), gap);
     last_ = t;
-    if (t - window_ >= std::chrono::seconds(5)) {
-      previous_ = worst_;
-      worst_ = 0;
-      window_ = t;
-    }
   }
-  Tick margin() const { return hand_over_ticks(hz_) + std::min(ahead_, std::max(worst_, previous_)); }
+  Tick margin() const { return hand_over_ticks(hz_) + std::min(ahead_, ticks(worst_)); }
 
  private:
   using Steady = std::chrono::steady_clock;
@@ -77,8 +79,11 @@ class Placement {
   const firmware::LivePlanSource* source_;
   std::uint16_t hz_;
   Tick ahead_;
-  Steady::time_point start_, last_, window_ = start_;
-  Tick worst_ = 0, previous_ = 0;  // ticks: the longest round in this window and the one before
+  Steady::time_point start_, last_;
+  // The longest round seen, decaying by a tenth of the time since: the
+  // placement then still moves forward (0.9 tick a tick) as it shrinks.
+  Steady::duration worst_{};
+  Tick placed_ = 0;
 };
 
 // The output stage of a headless session: publishes the tick shown, writes
