@@ -14,6 +14,7 @@ import re
 import subprocess
 import sys
 import tempfile
+import threading
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 import mien_cli  # noqa: E402
@@ -88,8 +89,13 @@ def check_bad_requests(run, check):
              b'{"type":"say","text":5}', b'{"type":"markup","markup":"<EMOTIONDISPLAY time=\\"0\\" duration=\\"1\\" joy=\\"1\\"/>"}',
              b'{"type":"say","text":"\xff"}', big.encode(), b'[1,2]', b'{"type":"look","yaw":3}',
              b'{"type":"marks","id":"m"}', b'{"type":"say","id":"ok","text":"Fine."}']
-    events, err, code = serve(run, None, raw=b"\n".join(lines) + b"\n")
-    errors = of(events, "error")
+    # One session (each costs its speech in wall time): the bad lines, a
+    # line without a newline after 1 MB, then a flood of bad requests.
+    n = 10000
+    raw = b"\n".join(lines) + b"\n" + b"x" * (1 << 20) + b"y" * 1000 + b"\n" + b'{"type":"state"}\n' + \
+        b'{"type":"nope"}\n' * n + b'{"type":"say","id":"after","text":"Still here."}\n'
+    events, err, code = serve(run, None, raw=raw)
+    errors = [e for e in of(events, "error") if e["request"] <= len(lines)]
     messages = [e["message"] for e in errors]
     check("bad requests: session survives (exit 0)", code == 0, err[-300:])
     check("bad requests: one error each", len(errors) == 9, messages)
@@ -106,14 +112,13 @@ def check_bad_requests(run, check):
     check("a request of more than 1 MB refused", any(m.startswith("request 7:") and "1048576" in m for m in messages), messages)
     check("the good request after them plays", len(of(events, "ended", "ok")) == 1, events[-5:])
 
-    events, err, code = serve(run, None, raw=b"x" * (1 << 20) + b"y" * 1000 + b"\n" + b'{"type":"state"}\n')
+    k = len(lines) + 1  # the long line's request number
     check("a line without a newline after 1 MB: one error, then the next line",
-          code == 0 and len(of(events, "error")) == 1 and len(of(events, "state")) == 1, [e.get("message") for e in events])
-
-    n = 10000
-    events, err, code = serve(run, None, raw=b'{"type":"nope"}\n' * n + b'{"type":"say","id":"after","text":"Still here."}\n')
+          [e["request"] for e in of(events, "error") if k <= e["request"] <= k + 1] == [k] and
+          len(of(events, "state")) == 1, [e.get("message")[:80] for e in of(events, "error") if e["request"] == k])
+    flood = [e for e in of(events, "error") if e["request"] > k + 1]
     check("a flood of %d bad requests: %d errors, then a say plays" % (n, n),
-          code == 0 and len(of(events, "error")) == n and len(of(events, "ended", "after")) == 1, len(events))
+          len(flood) == n and len(of(events, "ended", "after")) == 1, len(flood))
 
 
 def lip_columns(header):
@@ -345,15 +350,73 @@ def check_bad_marks(run, check):
     check("marks never started: an interrupt drops them", len(of(events, "interrupted", "never")) == 1)
 
 
-def check_docs(run, check, doc):
-    """Every ```json request block of docs/live.md runs without an error event."""
+def replay(run, tmp, name, lines, *flags, idle_until=None):
+    """A hand-written recording: (tick, request) lines, and the idle life
+    planned every half second up to idle_until as a live run records it.
+    Returns (events, frames (header, rows), exit, stderr)."""
+    items = [(t, 1, json.dumps({"tick": t, "line": json.dumps(r)})) for t, r in lines]
+    if idle_until is not None:
+        items += [(t, 0, json.dumps({"tick": t, "idle": True})) for t in range(0, idle_until, HZ // 2)]
+        items.append((idle_until, 2, json.dumps({"end": idle_until})))
+    rec = mien_cli.write(os.path.join(tmp, name + ".ndjson"), "".join(x[2] + "\n" for x in sorted(items)))
+    out = os.path.join(tmp, name + ".csv")
+    r = run("serve", "--headless", *flags, "--replay", rec, "--frames", out, text=True)
+    events = [json.loads(x) for x in r.stdout.splitlines() if x.strip()]
+    return events, frames(out) if r.returncode == 0 else ([], []), r.returncode, r.stderr
+
+
+def check_idle_life(run, check, tmp):
+    """Between and around requests the face blinks, looks about and drifts (replayed: no wall clock)."""
+    events, (header, rows), code, err = replay(run, tmp, "idle", [], idle_until=60 * HZ)
+    check("idle: a minute of idle life replays", code == 0 and len(rows) >= 60 * HZ, err[-300:])
+    if not rows:
+        return
+    col = {n: i for i, n in enumerate(header)}
+    lid = col["orbicularis_oculi_palpebralis_l"]
+    blinks = sum(1 for i in range(1, len(rows)) if rows[i][lid] >= 0.5 > rows[i - 1][lid])
+    check("idle: %d blinks a minute listening (10..25; the generator's median 17)" % blinks, 10 <= blinks <= 25)
+    for name in ("eye_yaw", "eye_pitch", "head_pitch", "head_yaw", "head_roll"):
+        c = col[name]
+        still = longest = 0
+        for i in range(1, len(rows)):
+            still = still + 1 if rows[i][c] == rows[i - 1][c] else 0
+            longest = max(longest, still)
+        check("idle: %s moves (range %.3f), never still for more than 6 s (longest %d ticks)"
+              % (name, max(r[c] for r in rows) - min(r[c] for r in rows), longest),
+              max(r[c] for r in rows) - min(r[c] for r in rows) > 0.02 and longest < 6 * HZ)
+    worst = max(abs(rows[i][col[n]] - rows[i - 1][col[n]]) for i in range(1, len(rows))
+                for n in ("head_pitch", "head_yaw", "head_roll"))
+    check("idle: the head drifts, no step over 0.02 a tick (worst %.4f)" % worst, worst <= 0.02)
+
+    # Around requests: a look holds the gaze; a say plays; the idle life goes on after both.
+    lines = [(500, {"type": "look", "id": "l", "yaw": 0.4, "head": 0}),
+             (1500, {"type": "say", "id": "s", "text": "Hello there, how are you?"}),
+             (1600, {"type": "markup", "markup": '<HEAD type="nod" time="0" duration="0.5"/>'})]
+    events, (header, rows), code, err = replay(run, tmp, "idle-requests", lines, idle_until=40 * HZ)
+    check("idle with requests: no error, every request ends", code == 0 and not of(events, "error") and
+          len(of(events, "ended")) == 3, of(events, "error")[:2] or err[-300:])
+    if rows:
+        ey, hp = col["eye_yaw"], col["head_pitch"]
+        check("idle with requests: the look holds the gaze at its target (0.4) until the next look",
+              all(abs(r[ey] - 0.4) < 1e-3 for r in rows[600:4000]), [rows[i][ey] for i in (600, 2000, 3900)])
+        end = of(events, "ended", "s")[0]["tick"] if of(events, "ended", "s") else 4000
+        check("idle with requests: the head drifts on after the say (from tick %d)" % end,
+              len({round(r[hp], 4) for r in rows[end + 100:]}) > 20)
+    events, (header, rows), code, err = replay(run, tmp, "still", [], "--no-idle", idle_until=10 * HZ)
+    check("--no-idle: the face stays at rest", code == 0 and rows and
+          all(v == 0 for r in rows for v in r[2:]), err[-300:])
+
+
+def check_docs(run, check, tmp, doc):
+    """Every ```json request block of docs/live.md runs without an error event
+    (replayed, its lines 0.2 s apart: the session as live, without waiting for the clock)."""
     blocks = re.findall(r"^```json request\n(.*?)^```", mien_cli.read_text(doc), re.S | re.M)
     check("docs/live.md has request examples", len(blocks) >= 5, len(blocks))
     kinds = set()
     for i, block in enumerate(blocks):
         reqs = [json.loads(line) for line in block.splitlines() if line.strip()]
         kinds.update(r["type"] for r in reqs)
-        events, err, code = serve(run, reqs)
+        events, _, code, err = replay(run, tmp, "doc-%d" % i, [(20 * k, r) for k, r in enumerate(reqs)])
         check("docs example %d (%s) runs without errors" % (i, ", ".join(r["type"] for r in reqs)),
               code == 0 and not of(events, "error"), of(events, "error")[:2] or err[-200:])
         started = [r["marks"] for r in reqs if r["type"] == "audio_started"]
@@ -377,22 +440,49 @@ def check_clients(run, check, doc):
           r.stdout[-300:] + r.stderr[-300:])
 
 
+class Buffered(mien_cli.Checks):
+    """A group's checks, printed when the group is done (groups run at once)."""
+
+    def __init__(self):
+        super().__init__()
+        self.lines = []
+
+    def __call__(self, name, cond, detail=""):
+        self.lines.append(("ok    " + name) if cond else ("FAIL  " + name + (": " + str(detail) if detail != "" else "")))
+        if cond:
+            self.passed += 1
+        else:
+            self.failed.append(name)
+        return bool(cond)
+
+
 def main():
     args = mien_cli.arguments("doc")
     run = mien_cli.Mien(args)
-    check = mien_cli.Checks()
     with tempfile.TemporaryDirectory() as tmp:
-        check_kinds(run, check, tmp)
-        check_bad_requests(run, check)
-        check_interrupt_and_replay(run, check, tmp)
-        check_barge_in(run, check, tmp)
-        check_bad_requests_leave_the_face(run, check, tmp)
-        check_script_equivalence(run, check, tmp)
-        check_marks(run, check, tmp)
-    check_bad_marks(run, check)
-    check_docs(run, check, args.doc)
-    check_clients(run, check, args.doc)
-    return check.report()
+        # The live sessions wait for the clock (their speech plays in real
+        # time), so they run side by side; the replays need no clock.
+        groups = [lambda c: check_kinds(run, c, tmp),
+                  lambda c: check_bad_requests(run, c),
+                  lambda c: check_interrupt_and_replay(run, c, tmp),
+                  lambda c: check_clients(run, c, args.doc),
+                  lambda c: (check_barge_in(run, c, tmp), check_bad_requests_leave_the_face(run, c, tmp),
+                             check_script_equivalence(run, c, tmp), check_idle_life(run, c, tmp),
+                             check_docs(run, c, tmp, args.doc)),
+                  lambda c: (check_marks(run, c, tmp), check_bad_marks(run, c))]
+        checks = [Buffered() for _ in groups]
+        threads = [threading.Thread(target=g, args=(c,)) for g, c in zip(groups, checks)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+    total = mien_cli.Checks()
+    for c in checks:
+        print("\n".join(c.lines))
+        total.passed += c.passed
+        total.failed += c.failed
+    # A group that raised has fewer checks: the count below says so.
+    return total.report() if sum(len(c.lines) for c in checks) >= 60 else (print("a group stopped early") or 1)
 
 
 if __name__ == "__main__":
