@@ -22,6 +22,14 @@
 
 namespace mien {
 
+// A nod the idle head drift carries (the auto signals' nods): head_pitch
+// offsets from the drift's level, down to `down` (Q14, < 0) at `lowest`,
+// up to `up` at `highest`, back to the level at `end`; ticks, in order.
+struct HeadNod {
+  Tick start = 0, lowest = 0, highest = 0, end = 0;
+  std::int16_t down = 0, up = 0;
+};
+
 // What the generators ask of the scripted plan.
 class PlanContext {
  public:
@@ -38,6 +46,11 @@ class PlanContext {
   // vestibulo-ocular reflex); false if not known (then the idle gaze does
   // not compensate). Default: not known.
   virtual bool head_at(Tick, std::int16_t*) const { return false; }
+  // The first nod for the head drift to carry that starts at or after tick
+  // t: false if there is none. These are not scripted movements (no
+  // next_scripted span): the drift weaves them into its chain, as offsets on
+  // its level, so it carries on through them. Default: none.
+  virtual bool next_nod(Tick, HeadNod&) const { return false; }
 
  protected:
   PlanContext() = default;
@@ -193,23 +206,44 @@ class GazeGenerator {
 
 // Channel 6: continuous slow head drift, a new small posture every 2.5–5 s
 // reached just as the next one starts (head_pitch ±0.05, head_yaw ±0.08,
-// head_roll ±0.03). Scripted head movements take over as for gaze; the head
-// is back at rest by the last frame.
+// head_roll ±0.03). The nods PlanContext::next_nod gives ride on it: the
+// chain goes down and up from the drift's level, which keeps moving
+// towards its next posture meanwhile. Scripted head movements take over as
+// for gaze; the head is back at rest by the last frame.
 class HeadDriftGenerator {
  public:
   void configure(const GeneratorConfig& config, const PlanContext& context);
   bool next(MovementSpec& out);
   Tick peek_start() const { return next_move_; }
+  // How many of the context's nods the chain carried (the others: no room).
+  std::uint16_t nods_carried() const { return carried_; }
 
  private:
   void step();
+  bool carry(const HeadNod& n, Tick s, Tick horizon);
+  bool continue_nod(Tick horizon);
+  void draw_target(Tick s);
+  void level_at(Tick t, std::int16_t* out) const;
+  bool push(Tick start, Tick transition, const std::int16_t* values, Tick horizon);
 
   GeneratorConfig config_{};
   const PlanContext* context_ = nullptr;
   Pcg32 rng_{0};
   detail::Chain chain_;
   Tick next_move_ = 0;
-  std::int32_t current_[3]{};  // the posture last pushed (Q14)
+  std::int16_t current_[3]{};  // the posture last pushed (Q14)
+  // The drift's step under way: from `from_` at from_at_ to target_ at
+  // target_at_ (Q14, ticks); a nod inside it rides on the line between.
+  std::int16_t from_[3]{}, target_[3]{};
+  Tick from_at_ = 0, target_at_ = 0;
+  bool has_target_ = false;
+  Tick nod_from_ = 0;   // nods starting before this are done with
+  Tick free_from_ = 0;  // after a yield: the chain may start again from here
+  Tick starts_[4]{};    // the last four movement starts (the engine's slots)
+  HeadNod nod_{};       // the nod under way
+  Tick lead_at_ = 0;    // where the drift's lead into it starts
+  std::uint8_t nod_stage_ = 0;  // its next movement (0: none under way)
+  std::uint16_t carried_ = 0;
 };
 
 // All generators of a script, merged in order of start.
@@ -219,6 +253,7 @@ class Generators {
   // The next generated movement, any channel, in order of start; false
   // when every generator is done.
   bool next(MovementSpec& out);
+  std::uint16_t nods_carried() const { return head_.nods_carried(); }
 
  private:
   bool fill(std::size_t g);

@@ -235,6 +235,7 @@ void add_auto_signals(Script& script, const SpeechResult& speech, const TakenSpa
   signals.config = script.config;
   std::vector<Diagnostic> errors;
   build_plan(std::move(planned), hz, signals, errors);
+  for (SourcedMovement& m : signals.movements) m.on_drift = m.spec.channel == Channel::head;  // nods only
   merge_movements(script, signals.movements);
   script.last_tick = std::max(script.last_tick, signals.last_tick);
 }

@@ -68,6 +68,14 @@ class ScriptContext final : public PlanContext {
     head_ = std::move(sink.head);
   }
 
+  bool next_nod(Tick t, HeadNod& out) const override {
+    const auto it = std::lower_bound(nods_.begin(), nods_.end(), t, [](const HeadNod& n, Tick x) { return n.start < x; });
+    if (it == nods_.end()) return false;
+    out = *it;
+    return true;
+  }
+  void set_nods(std::vector<HeadNod> nods) { nods_ = std::move(nods); }
+
   bool next_scripted(Channel c, Tick t, Tick& start, Tick& end) const override {
     // A channel's movements start and end one after another (paper §5.2),
     // so their ends are sorted too.
@@ -90,7 +98,53 @@ class ScriptContext final : public PlanContext {
   std::array<std::vector<std::pair<Tick, Tick>>, kChannelCount> spans_;
   std::vector<std::array<std::int16_t, 3>> head_;  // per tick: head_pitch, head_yaw, head_roll (Q14)
   std::vector<std::pair<std::int64_t, std::int64_t>> speaking_;  // Q8 ticks
+  std::vector<HeadNod> nods_;  // by start
 };
+
+// The auto signals' nods (two movements each: down, then up past rest;
+// script/src/signals.cpp), taken out of the script for the head drift to
+// carry: key points in ticks and the two levels. A movement that does not
+// pair up stays in the script as it is.
+std::vector<HeadNod> take_nods(Script& script) {
+  std::vector<HeadNod> nods;
+  std::vector<SourcedMovement> kept;
+  const auto& v = script.movements;
+  std::ptrdiff_t first = -1;  // the nod's first part, waiting for its second
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].on_drift) {
+      kept.push_back(v[i]);
+      continue;
+    }
+    if (first >= 0) {
+      const MovementSpec& a = v[static_cast<std::size_t>(first)].spec;
+      const MovementSpec& b = v[i].spec;
+      HeadNod n;
+      n.start = a.start;
+      n.lowest = a.start + a.onset;
+      n.highest = b.start + b.onset;
+      n.end = b.end;
+      n.down = a.target[index(Param::head_pitch)];
+      n.up = b.target[index(Param::head_pitch)];
+      if (n.start < n.lowest && n.lowest < n.highest && n.highest < n.end && n.down < 0 && b.start >= a.end) {
+        nods.push_back(n);
+        first = -1;
+        continue;
+      }
+      kept.push_back(v[static_cast<std::size_t>(first)]);
+      kept.back().on_drift = false;
+    }
+    first = static_cast<std::ptrdiff_t>(i);
+  }
+  if (first >= 0) {
+    kept.push_back(v[static_cast<std::size_t>(first)]);
+    kept.back().on_drift = false;
+  }
+  if (!nods.empty()) {
+    std::stable_sort(kept.begin(), kept.end(), [](const SourcedMovement& a, const SourcedMovement& b) { return a.spec.start < b.spec.start; });
+    script.movements = std::move(kept);
+  }
+  return nods;
+}
 
 // A channel's movements must start one after another and end one after
 // another (paper §5.2). The generators keep clear of the script's, so this
@@ -136,7 +190,12 @@ std::size_t drop_misfits(std::vector<SourcedMovement>& movements, const std::vec
 
 void add_generated_movements(Script& script) {
   if (!script.random_blinks && !script.idle_motion) return;
+  // With idle motion the head drift carries the auto signals' nods: they
+  // come back as part of its chain.
+  std::vector<HeadNod> nods = script.idle_motion ? take_nods(script) : std::vector<HeadNod>{};
+  const std::size_t nod_count = nods.size();
   ScriptContext context(script);
+  context.set_nods(std::move(nods));
   GeneratorConfig config;
   config.blinks = script.random_blinks;
   config.idle_motion = script.idle_motion;
@@ -144,9 +203,11 @@ void add_generated_movements(Script& script) {
   config.tick_hz = script.config.tick_hz;
   config.end = script.last_tick + 1;
   for (const Tick d : script.config.dmin_offset) config.lookahead = std::max(config.lookahead, d);
+  std::size_t carried = 0;
   const auto generate = [&] {
     Generators generators;
     generators.configure(config, context);
+    carried = 0;
     std::vector<SourcedMovement> generated;
     for (MovementSpec m; generators.next(m);) {
       SourcedMovement s;
@@ -154,6 +215,7 @@ void add_generated_movements(Script& script) {
       s.at = {0, 0};  // generated: no line in the script
       generated.push_back(s);
     }
+    carried = generators.nods_carried();
     return generated;
   };
   std::vector<SourcedMovement> generated = generate();
@@ -165,6 +227,13 @@ void add_generated_movements(Script& script) {
     context.learn_head(script, generated);
     generated = generate();
   }
+  merge_generated(script, generated);
+  if (carried < nod_count)
+    script.notes.push_back(std::to_string(nod_count - carried) + " nod" + (nod_count - carried == 1 ? "" : "s") +
+                           " of the auto signals dropped: no room on the head's drift beside the script's head movements");
+}
+
+void merge_generated(Script& script, const std::vector<SourcedMovement>& generated) {
   merge_movements(script, generated);
   std::vector<bool> is_generated;
   is_generated.reserve(script.movements.size());

@@ -18,6 +18,9 @@ namespace mien::script {
 struct SourcedMovement {
   MovementSpec spec;
   Position at;  // the tag it came from
+  // A nod of the auto signals: with idle_motion on, the generators take it
+  // out and the head drift carries it (docs/generators.md).
+  bool on_drift = false;
 };
 
 // One <PHONEME>: what the markup says; the speech front-end resolves it.
