@@ -97,5 +97,23 @@ TEST(Narration, HeadDriftCarriesTheNods) {
   for (Param p : kHead) EXPECT_LE(std::fabs(f.back().value[index(p)] / 16384.0), 0.01);
 }
 
+// Scripts end at rest: over 60 seeds of one sentence with every generator
+// on, the last frame has no parameter above 0.01 (eyes open, gaze and head
+// centred).
+TEST(Narration, LastFrameAtRestOver60Seeds) {
+  int off = 0;
+  for (int seed = 0; seed < 60; ++seed) {
+    const std::string path = ::testing::TempDir() + "seed.xml";
+    std::ofstream(path) << "<CONFIG seed=\"" << seed
+                        << "\"/><PHONEME time=\"0\" text=\"We finished the whole project last week, and it went well.\"/>";
+    const Played r = run_file(path);
+    ASSERT_FALSE(r.frames.empty());
+    int worst = 0;
+    for (std::size_t p = 0; p < kParamCount; ++p) worst = std::max(worst, std::abs(static_cast<int>(r.frames.back().value[p])));
+    off += worst > 164;  // 0.01
+  }
+  EXPECT_EQ(off, 0) << "of 60 seeds, last frames not at rest";
+}
+
 }  // namespace
 }  // namespace mien::compose
