@@ -2,6 +2,7 @@
 # The cortex-m4 images link it with malloc/new/exception support banned.
 add_library(mien_engine STATIC
   src/engine.cpp
+  src/resolve.cpp
   src/fixed.cpp
   src/conflicts.cpp
   src/params.cpp

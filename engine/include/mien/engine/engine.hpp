@@ -245,6 +245,10 @@ class EngineCore {
   // its own is at k, ahead (up to the head) or recovering behind.
   void resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValues& vals, std::uint32_t live);
   void advance_graded_ceiling(Tick k, const LookaheadEntry& at_k);
+  // engine/src/resolve.cpp: the rates and reset of the resolver's state
+  // (configure), and the resolver at k by the configured rule (step).
+  void configure_resolution();
+  void resolve(Tick k, const LookaheadEntry& at_k, ChannelValues& vals, std::uint32_t live);
   void retire(Tick next_emit);
 
   LipSegment* segments_;
