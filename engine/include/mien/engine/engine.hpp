@@ -236,10 +236,14 @@ class EngineCore {
   void track_block_ends(std::size_t c, Tick k, std::uint64_t blocked);
   void resolve_channel(std::size_t c, Tick k, std::uint64_t blocked, q14_storage* v);
   Frame combine(Tick k, const ChannelValues& vals, std::uint32_t live) const;
-  // Graded resolution: the levels of the head tick from the values of the
-  // parameters activated in each channel (active_in), and the ceilings they
-  // set on the ticks before h still in the ring (entry.ceiling and back).
-  void grade_head(Tick h, const std::array<std::uint64_t, kChannelCount>& active_in, LookaheadEntry& entry);
+  // Graded resolution: the levels of the head tick from the strongest
+  // activation of each parameter in the set any over the higher channels,
+  // and the ceilings they set on the ticks before h still in the ring
+  // (entry.ceiling and back); graded_activation: one channel's activated
+  // set at the head, its values folded into strongest.
+  void grade_head(Tick h, const q14_storage* strongest, std::uint64_t any, LookaheadEntry& entry);
+  std::uint64_t graded_activation(std::size_t c, Tick h, const LookaheadEntry& entry, std::uint64_t lips_active,
+                                  q14_storage* strongest) const;
   // Graded resolution at k: the shared ceiling follows the ring's down and
   // recovers at its rate; each channel's rows are capped where a block of
   // its own is at k, ahead (up to the head) or recovering behind.
@@ -301,6 +305,10 @@ class EngineCore {
   std::array<Tick, kParamCount> recovery_ticks_{};
   std::array<std::uint64_t, kChannelCount> head_prev_{};
   std::array<std::uint64_t, kChannelCount> ahead_{};
+  // mark_head: per rank, the last activated set and the union of its conflicts.
+  std::array<std::uint64_t, kChannelCount - 1> memo_active_{};
+  std::array<std::uint64_t, kChannelCount - 1> memo_conflicts_{};
+  std::uint32_t full_recip_ = 0;  // graded: 2^30 / full_activation
   Pcg32 rng_{0};
   EngineObserver* observer_ = nullptr;
 };
