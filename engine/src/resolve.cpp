@@ -33,6 +33,8 @@ inline void clear_params(q14_storage* __restrict v, std::uint64_t set) {
 }
 
 constexpr q14 kFlickerStep = kOne / 10;
+// Graded: the level a strong (not full) need holds a conflicting muscle at, Q8 (0.55).
+constexpr q14 kStrongLevelQ8 = 140;
 
 // Explicit vectors (GCC/clang vector extensions): 8 int16 lanes, 16 and 8
 // bytes. SSE2 / NEON run them as one instruction each; a scalar core (the
@@ -335,10 +337,18 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
   for (std::uint64_t m = any; m != 0; m &= m - 1) {
     const std::size_t q = lowest_bit(m);
     const q14 a = strongest[q];
-    // 1 − (a/full)² as Q8: a weak need barely lowers, a full one fully;
+    // The level, Q8: max(1 − (a/full)², min(0.55, 3.5 · (1 − a/full))). A
+    // weak need lowers by its square (a funneler at 0.43, the "v" of Figure
+    // 7, leaves a smile 0.81); a strong one holds at 0.55 (a rounded vowel or
+    // bilabial at 0.8–0.84 leaves the smile above half: with the square alone
+    // it kept half its apex only 49.7 % of a sentence); from 0.84 on it falls
+    // linearly to 0 at full, where it blocks fully (a blink under surprise).
     // a/full = a · (2^30/full) / 2^16 (full_recip_, set by configure).
     const q14 r = a >= full ? kOne : static_cast<q14>((static_cast<std::uint64_t>(a) * full_recip_) >> 16);
-    const std::uint8_t l = static_cast<std::uint8_t>(255 - ((mul_q14(r, r) * 255 + (kOne / 2)) >> 14));
+    const q14 square = 255 - ((mul_q14(r, r) * 255 + (kOne / 2)) >> 14);
+    const q14 fall = (7 * 255 * (kOne - r) + kOne) >> 15;  // 3.5 · (1 − r), Q8, rounded
+    const q14 knee = fall < kStrongLevelQ8 ? fall : kStrongLevelQ8;
+    const std::uint8_t l = static_cast<std::uint8_t>(square > knee ? square : knee);
     for (std::uint64_t n = conflicts_[q]; n != 0; n &= n - 1) {
       const std::size_t p = lowest_bit(n);
       level[p] = l < level[p] ? l : level[p];

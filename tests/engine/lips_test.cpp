@@ -2,6 +2,7 @@
 // and its streaming contract.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -11,6 +12,10 @@
 
 namespace mien {
 namespace {
+
+// The graded rule's level for a conflicting activation a (full at 1):
+// max(1 − a², min(0.55, 3.5 · (1 − a))).
+double graded_level(double a) { return std::max(1 - a * a, std::min(0.55, 3.5 * (1 - a))); }
 
 TEST(LipMath, Log2AndWideExp2) {
   double worst = 0;
@@ -166,7 +171,7 @@ TEST(LipChannel, InTheEngineSpeechTakesTheMaxWithMovementsAndBlocksTheSmile) {
     const double funneler = f[115].value[index(Param::orbicularis_oris_funneler)] / 16384.0;
     EXPECT_GT(funneler, 0.5);
     if (resolution == Resolution::paper) EXPECT_EQ(f[115].value[index(Param::zygomatic_major_l)], 0);  // blocked
-    else EXPECT_LE(f[115].value[index(Param::zygomatic_major_l)] / 16384.0, 1 - funneler * funneler + 0.01);  // as far as needed
+    else EXPECT_LE(f[115].value[index(Param::zygomatic_major_l)] / 16384.0, graded_level(funneler) + 0.01);  // as far as needed
     EXPECT_NEAR(f[300].value[index(Param::zygomatic_major_l)] / 16384.0, 0.8, 1e-3);  // after the utterance
     EXPECT_NEAR(f[45].value[index(Param::masseter)] / 16384.0, 0.9, 1e-3);           // the movement wins the max
     EXPECT_EQ(f[250].value[index(Param::orbicularis_oris_funneler)], 0);             // outside the utterance

@@ -126,8 +126,12 @@ void InvariantChecker::check_blocks(const TickRecord& r) {
       if (config_.resolution == Resolution::graded) {
         const q14 full = config_.full_activation;
         const q14 a = strongest[p];
-        const q14 ratio = a >= full ? kOne : (a << 14) / full;  // the level: 1 − (a/full)², Q8
-        const q14 q8 = p == index(Param::masseter) ? 0 : 255 - ((((ratio * ratio) >> 14) * 255 + kOne / 2) >> 14);
+        const q14 ratio = a >= full ? kOne : (a << 14) / full;  // a/full, Q14
+        // max(1 − (a/full)², min(0.55, 3.5 · (1 − a/full))), Q8 (docs/engine.md)
+        const q14 square = 255 - ((((ratio * ratio + kOne / 2) >> 14) * 255 + kOne / 2) >> 14);
+        const q14 fall = (7 * 255 * (kOne - ratio) + kOne) >> 15;
+        const q14 knee = fall < 140 ? fall : 140;
+        const q14 q8 = p == index(Param::masseter) ? 0 : (square > knee ? square : knee);
         level = q8 == 255 ? kOne : q8 << 6;
         const q14 ring = r.ceiling[p] == 255 ? kOne : q14{r.ceiling[p]} << 6;
         if (ring > level)

@@ -17,6 +17,10 @@
 namespace mien {
 namespace {
 
+// The graded rule's level for a conflicting activation a (full at 1):
+// max(1 − a², min(0.55, 3.5 · (1 − a))).
+double graded_level(double a) { return std::max(1 - a * a, std::min(0.55, 3.5 * (1 - a))); }
+
 constexpr const char* kQuiet = R"(<CONFIG random_blinks="off" idle_motion="off" auto_signals="off" resolution=")";
 constexpr const char* kSentence = "I am so happy to see you again today, it really is wonderful.";
 
@@ -68,11 +72,10 @@ TEST(Graded, EmotionsShowThroughSpeechMostOfTheTime) {
     const double paper = shown_share("paper", c.emotion, c.muscle);
     std::printf("[ metric ] %s %s at half its apex or more: graded %.1f %%, paper %.1f %% of the speaking time\n",
                 c.emotion, kParamInfo[index(c.muscle)].name, 100 * graded, 100 * paper);
-    // Target 0.60: met by sadness and disgust; the smile reaches 0.497, held
-    // at 0.45 (it yields for five rounded or bilabial sounds and, against
+    // Target 0.60 for each (with a level of 1 − (a/full)² the smile reached
+    // only 0.497: it yields for five rounded or bilabial sounds and, against
     // flicker, stays down between those a quarter second apart; docs/engine.md).
-    const double target = c.muscle == Param::zygomatic_major_l ? 0.45 : 0.60;
-    EXPECT_GE(graded, target) << c.emotion << " " << kParamInfo[index(c.muscle)].name;
+    EXPECT_GE(graded, 0.60) << c.emotion << " " << kParamInfo[index(c.muscle)].name;
     EXPECT_GT(graded, paper + 0.2) << c.emotion << " " << kParamInfo[index(c.muscle)].name;
   }
 }
@@ -154,7 +157,7 @@ TEST(Graded, Figure7SmileYieldsBeforeVeryAndComesBackAfterTheSentence) {
   EXPECT_LT(smile(v_start), before - 0.1) << "it yields before the 'v'";
   const double funneler = value(t.frames.at(static_cast<std::size_t>(v_centre * 100 + 0.5)), Param::orbicularis_oris_funneler);
   EXPECT_GT(funneler, 0.3) << "the 'v' touches";
-  EXPECT_LE(smile(v_centre), 1 - funneler * funneler + 0.02) << "the funneler of 'v' holds it back as far as it needs";
+  EXPECT_LE(smile(v_centre), graded_level(funneler) + 0.02) << "the funneler of 'v' holds it back as far as it needs";
   // From the v to the sentence's end: how far the smile comes back between
   // the sounds of "very much" before it falls again: one dip, no return.
   double low = 1, back = 0;
