@@ -260,6 +260,13 @@ std::uint64_t EngineCore::graded_activation(std::size_t c, Tick h, const Lookahe
   if (row == nullptr || active == 0) return active;
   // Only the activated parameters count (the blend's tails do not block);
   // conflicting parameters are muscles, >= 0.
+  if constexpr (!detail::kSimdLanes) {  // a scalar core: the set bits only (lane code costs flash there)
+    for (std::uint64_t m = active; m != 0; m &= m - 1) {
+      const std::size_t p = lowest_bit(m);
+      strongest[p] = row[p] > strongest[p] ? row[p] : strongest[p];
+    }
+    return active;
+  }
   for (std::size_t b = 0; b < kParamCount / 8; ++b) {
     const Lanes16 a = load_lanes(row + 8 * b) & ~keep_lanes(active, b);
     const Lanes16 top = load_lanes(strongest + 8 * b);
@@ -360,6 +367,10 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
   if ((conflicts_[index(Param::masseter)] & any) != 0) level[index(Param::masseter)] = 0;
   entry.ceiling = level;
   if (any == 0) return;
+  if constexpr (!detail::kSimdLanes) {
+    walk_back_scalar(h, level.data());
+    return;
+  }
   // The walk in byte lanes: ramp + descent saturating at 255, the entry's
   // ceiling lowered to it where higher.
   ByteRow ramp = load_row(level.data());
@@ -386,6 +397,48 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
   }
 }
 
+// The walk of grade_head on a scalar core, one parameter at a time.
+void EngineCore::walk_back_scalar(Tick h, const std::uint8_t* level) {
+  std::array<std::uint16_t, kParamCount> ramp;
+  for (std::size_t p = 0; p < kParamCount; ++p) ramp[p] = level[p];
+  for (Tick t = h - 1; t >= 0 && t >= h - lookahead_; --t) {
+    LookaheadEntry& e = lookahead_at(t);
+    std::uint8_t lowered = 0;
+    for (std::size_t p = 0; p < kParamCount; ++p) {
+      const std::uint16_t r = static_cast<std::uint16_t>(ramp[p] + descent_q8_[p]);
+      ramp[p] = r > 255 ? std::uint16_t{255} : r;
+      const std::uint8_t now = e.ceiling[p];
+      lowered |= static_cast<std::uint8_t>(ramp[p] < now);
+      e.ceiling[p] = ramp[p] < now ? static_cast<std::uint8_t>(ramp[p]) : now;
+    }
+    if (lowered == 0) break;
+  }
+}
+
+// The recovery of advance_graded_ceiling on a scalar core, one parameter at
+// a time (the same values as the lanes).
+void EngineCore::recover_scalar(const LookaheadEntry& at_k, const std::uint8_t* in_view) {
+  for (std::size_t p = 0; p < kParamCount; ++p) {
+    const q14 ring = at_k.ceiling[p] == 255 ? kOne : static_cast<q14>(at_k.ceiling[p]) << 6;
+    const q14 view = in_view[p] == 255 ? kOne : static_cast<q14>(in_view[p]) << 6;
+    const q14 now = graded_ceiling_[p];
+    const q14 back = now + recovery_step_[p];
+    const q14 cap = view > now ? view : now;
+    const q14 up = back > cap ? cap : back;
+    q14 next = ring < up ? ring : up;
+    if (next < now) {
+      dip_bottom_[p] = static_cast<q14_storage>(next);
+      if (dip_top_[p] - next >= kFlickerStep) settle_[p] = settle_ticks_;
+    } else if (next > now) {
+      if (settle_[p] > 0 && next >= dip_bottom_[p] + kFlickerStep) next = dip_bottom_[p] + kFlickerStep - 1;
+      if (settle_[p] == 0 && next - dip_bottom_[p] > kOne / 64) dip_top_[p] = dip_bottom_[p] = static_cast<q14_storage>(next);
+      else if (next > dip_top_[p]) dip_top_[p] = static_cast<q14_storage>(next);
+    }
+    if (next >= now && settle_[p] > 0) --settle_[p];
+    graded_ceiling_[p] = static_cast<q14_storage>(next);
+  }
+}
+
 // Graded at k: the shared ceiling. It is the ring's where that is lower;
 // else it comes back by the recovery step a tick, but not past the lowest
 // ceiling in view (k, head], so that it never rises only to fall again for
@@ -403,6 +456,10 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
   }
   alignas(16) std::array<std::uint8_t, kParamCount> in_view;
   store_row(in_view.data(), view);
+  if constexpr (!detail::kSimdLanes) {
+    recover_scalar(at_k, in_view.data());
+    return;
+  }
   const Lanes16 one = splat(kOne);
   const Lanes16 flicker = splat(kFlickerStep);
   const Lanes16 peak_step = splat(kOne / 64);
@@ -466,6 +523,13 @@ void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValue
     const std::uint64_t capped = blocked | at_h.blocked[c].get() | ahead_[c] | recent_[c];
     if (((live >> c) & 1u) == 0 || capped == 0) continue;
     q14_storage* v = vals[c].data();
+    if constexpr (!detail::kSimdLanes) {
+      for (std::uint64_t m = capped; m != 0; m &= m - 1) {
+        const std::size_t p = lowest_bit(m);  // conflicting parameters are muscles (>= 0)
+        v[p] = v[p] < graded_ceiling_[p] ? v[p] : graded_ceiling_[p];
+      }
+      continue;
+    }
     for (std::size_t b = 0; b < kParamCount / 8; ++b) {
       // Conflicting parameters are muscles (>= 0); elsewhere the cap is 2^15 − 1.
       const Lanes16 keep = keep_lanes(capped, b);

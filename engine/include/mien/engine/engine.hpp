@@ -53,8 +53,9 @@ enum class Resolution : std::uint8_t {
   // The paper's rule: blocked (0) while the higher muscle is activated,
   // min(F, Ψ←, Ψ→) around it.
   paper,
-  // Lowered only as far as needed: to the level 1 − (a/full_activation)²
-  // where the strongest conflicting higher muscle's value is a (0 from
+  // Lowered only as far as needed: to the level
+  // max(1 − r², min(0.55, 3.5 · (1 − r))), r = a/full_activation, where the
+  // strongest conflicting higher muscle's value is a (0 from
   // a = full_activation on; the jaw always to 0). The ceiling falls toward a
   // level no faster than 1/Dmin− a tick, ahead of it, and comes back no
   // faster than 1/(graded_release/4 · Dmin+) a tick after it. Fully
@@ -249,6 +250,9 @@ class EngineCore {
   // its own is at k, ahead (up to the head) or recovering behind.
   void resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValues& vals, std::uint32_t live);
   void advance_graded_ceiling(Tick k, const LookaheadEntry& at_k);
+  // Their loops on a scalar core (where lane code costs flash).
+  void walk_back_scalar(Tick h, const std::uint8_t* level);
+  void recover_scalar(const LookaheadEntry& at_k, const std::uint8_t* in_view);
   // engine/src/resolve.cpp: the rates and reset of the resolver's state
   // (configure), and the resolver at k by the configured rule (step).
   void configure_resolution();
