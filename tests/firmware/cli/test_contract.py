@@ -326,6 +326,18 @@ def main():
               back and all(float(b["emotion_resolved"]) < float(b["emotion"]) for b in back) and
               any(b["final"] == "1.000000" and b["emotion_limit"] == "-" and int(b["tick"]) > int(back[-1]["tick"])
                   for b in body), str(back[:1]))
+        # The graded rule: from the v the smile is lowered, not to 0, by the speech channel.
+        fig7_graded = os.path.join(tmp, "figure7-graded.xml")
+        with open(fig7, encoding="utf-8") as src, open(fig7_graded, "w", encoding="utf-8") as dst:
+            dst.write(src.read().replace('<CONFIG resolution="paper"/>', '<CONFIG resolution="graded"/>'))
+        rows = [ln.split("\t") for ln in run("trace", fig7_graded, "--param", "zygomatic_major_l", "--from", "1.3",
+                                             "--to", "1.9").stdout.decode().splitlines()]
+        body = [dict(zip(rows[0], t)) for t in rows[1:]] if rows else []
+        lowered = [b for b in body if b["emotion_limit"] == "lowered"]
+        check("trace: graded lowers the smile at the v of 'very' partly, labelled 'lowered'",
+              lowered and lowered[0]["emotion_by"] == "speech:orbicularis_oris_funneler" and
+              all(b["emotion_by"].startswith("speech:") and 0 < float(b["final"]) < 1 for b in lowered),
+              str(body[20:21]))
         r = run("trace", fig7, "--param", "zygomatic_majr")
         check("trace: unknown --param exits 2 with a suggestion", r.returncode == 2 and r.stdout == b"" and
               b"did you mean 'zygomatic_major_l'" in r.stderr, r.stderr.decode())
