@@ -107,11 +107,6 @@ inline void clear_params(q14_storage* __restrict v, std::uint64_t set) {
 
 constexpr q14 kFlickerStep = kOne / 10;
 
-inline q14 clamp_param(std::size_t p, q14 v) {
-  const q14 lo = is_signed(p) ? -kOne : 0;
-  return v < lo ? lo : (v > kOne ? kOne : v);
-}
-
 }  // namespace
 
 Status EngineCore::configure(const EngineConfig& config) {
@@ -598,23 +593,56 @@ void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValue
 // continuous: picking the larger magnitude jumped from +a to −a when two
 // opposite curves crossed, docs/reliability.md "Soak").
 Frame EngineCore::combine(Tick k, const ChannelValues& vals, std::uint32_t live) const {
-  std::array<q14_storage, kParamCount> out{};  // max(0, max over channels)
+  // 40 parameters as 5 vectors of 8 int16 (SSE2 pmaxsw/pminsw on x86, NEON
+  // on arm64, element by element on a scalar core): the loops unrolled by
+  // hand, the channels taken from the live mask in any order (max and min
+  // commute, so the order of the channels does not change a value).
+  using Lanes = q14_storage __attribute__((vector_size(16)));
+  static_assert(kParamCount == 5 * 8);
+  Lanes hi0 = {}, hi1 = {}, hi2 = {}, hi3 = {}, hi4 = {};  // max(0, max over channels)
   // min(0, min over channels) of the last 8 parameters: the 5 signed ones
-  // and 3 muscles (>= 0: their low stays 0), one SSE2 block like each 8 of out.
-  std::array<q14_storage, 8> low{};
+  // and 3 muscles (>= 0: their low stays 0).
   static_assert(kParamCount - 8 <= kMuscleParamCount);
-  for (const Channel ch : config_.priority) {
-    const std::size_t c = index(ch);
-    if (((live >> c) & 1u) == 0) continue;
-    const q14_storage* v = vals[c].data();
-    for (std::size_t p = 0; p < kParamCount; ++p) out[p] = v[p] > out[p] ? v[p] : out[p];
-    for (std::size_t i = 0; i < 8; ++i) low[i] = v[kParamCount - 8 + i] < low[i] ? v[kParamCount - 8 + i] : low[i];
+  Lanes lo4 = {};
+  for (std::uint32_t m = live; m != 0; m &= m - 1) {
+    const q14_storage* v = vals[lowest_bit(m)].data();
+    Lanes a0, a1, a2, a3, a4;
+    __builtin_memcpy(&a0, v, 16);
+    __builtin_memcpy(&a1, v + 8, 16);
+    __builtin_memcpy(&a2, v + 16, 16);
+    __builtin_memcpy(&a3, v + 24, 16);
+    __builtin_memcpy(&a4, v + 32, 16);
+    hi0 = a0 > hi0 ? a0 : hi0;
+    hi1 = a1 > hi1 ? a1 : hi1;
+    hi2 = a2 > hi2 ? a2 : hi2;
+    hi3 = a3 > hi3 ? a3 : hi3;
+    hi4 = a4 > hi4 ? a4 : hi4;
+    lo4 = a4 < lo4 ? a4 : lo4;
   }
+  // The first 32 are muscles, >= 0 already: capped at 1. In the last 8 the
+  // sum hi + lo lies in [−2^15, 2^15) (hi >= 0 >= lo), then clamped to each
+  // parameter's range ([0, 1] or [−1, 1]).
+  constexpr Lanes one = {kOne, kOne, kOne, kOne, kOne, kOne, kOne, kOne};
+  constexpr Lanes floor4 = {
+      static_cast<q14_storage>(is_signed(32) ? -kOne : 0), static_cast<q14_storage>(is_signed(33) ? -kOne : 0),
+      static_cast<q14_storage>(is_signed(34) ? -kOne : 0), static_cast<q14_storage>(is_signed(35) ? -kOne : 0),
+      static_cast<q14_storage>(is_signed(36) ? -kOne : 0), static_cast<q14_storage>(is_signed(37) ? -kOne : 0),
+      static_cast<q14_storage>(is_signed(38) ? -kOne : 0), static_cast<q14_storage>(is_signed(39) ? -kOne : 0)};
+  hi0 = hi0 > one ? one : hi0;
+  hi1 = hi1 > one ? one : hi1;
+  hi2 = hi2 > one ? one : hi2;
+  hi3 = hi3 > one ? one : hi3;
+  Lanes s4 = hi4 + lo4;
+  s4 = s4 > one ? one : s4;
+  s4 = s4 < floor4 ? floor4 : s4;
   Frame frame;
   frame.tick = k;
-  for (std::size_t p = 0; p < kParamCount - 8; ++p) frame.value[p] = narrow(clamp_param(p, out[p]));
-  for (std::size_t p = kParamCount - 8; p < kParamCount; ++p)
-    frame.value[p] = narrow(clamp_param(p, out[p] + low[p - (kParamCount - 8)]));
+  q14_storage* out = frame.value.data();
+  __builtin_memcpy(out, &hi0, 16);
+  __builtin_memcpy(out + 8, &hi1, 16);
+  __builtin_memcpy(out + 16, &hi2, 16);
+  __builtin_memcpy(out + 24, &hi3, 16);
+  __builtin_memcpy(out + 32, &s4, 16);
   return frame;
 }
 
