@@ -239,6 +239,7 @@ std::int64_t LipChannel::rest_depth(std::int64_t t8, std::size_t i) const {
 bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
   out.fill(0);
   if (needed != nullptr) *needed = 0;
+  if (count_ == 0) return false;  // no speech held: no D anywhere
   const std::int64_t t8 = lip_time(t);
   const std::size_t here = first_ending_after(t8);
   const std::int64_t depth = rest_depth(t8, here);
