@@ -269,7 +269,13 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
     const std::size_t side = before ? 0 : 1;
     const SideRates& sr = side_rates_[v][side];
     std::array<std::uint64_t, kLipParamCount> e;
-    for (std::size_t k = 0; k < sr.count; ++k) e[k] = falloff(v, sr.rate[k], tau);
+    if (tau > 0 && table_->viseme[v].exponent == kExponentOne) {
+      // falloff()'s linear case, its test taken once per segment instead of once per rate.
+      for (std::size_t k = 0; k < sr.count; ++k)
+        e[k] = soft_exp2(static_cast<std::int64_t>((static_cast<std::uint64_t>(tau) * static_cast<std::uint32_t>(sr.rate[k])) >> 8));
+    } else {
+      for (std::size_t k = 0; k < sr.count; ++k) e[k] = falloff(v, sr.rate[k], tau);
+    }
     // D = α·e >> 8, halved for a reduced segment: one shift of 9 (the
     // floor of a floor by 2^8 then 2 is the floor by 2^9). Past a rate's
     // reach e is 0 and so are its parameters' terms.
