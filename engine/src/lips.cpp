@@ -281,6 +281,7 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
     // reach e is 0 and so are its parameters' terms.
     const unsigned shift = s.reduced ? 9u : 8u;
     const ParamTerms& pt = terms_[v];
+#pragma GCC unroll 5
     for (std::size_t g = 0; g < kLipParamCount; ++g) {
       const std::uint64_t d = (e[sr.of_param[g]] * pt.magnitude[g]) >> shift;
       sum_d[g] += d;
