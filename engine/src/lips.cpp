@@ -45,13 +45,36 @@ constexpr std::int32_t kMaxRadius = 2 * 256 * 1000; // 2 s at 1000 Hz, Q8 ticks 
 
 }  // namespace
 
-const std::uint64_t kLipParamMask[kLipParamCount] = {
+namespace {
+constexpr std::uint64_t kLipMasks[kLipParamCount] = {
     bit(Param::orbicularis_oris_funneler),
     bit(Param::orbicularis_oris_pressor),
     bit(Param::masseter),
     bit(Param::depressor_labii_l) | bit(Param::depressor_labii_r),
     bit(Param::levator_labii_superioris_l) | bit(Param::levator_labii_superioris_r),
 };
+
+// The (lip parameter, muscle) pairs of kLipMasks, for apply(): 7 fixed
+// pairs instead of a bit loop per lip parameter.
+struct LipTargets {
+  std::uint8_t count = 0;
+  std::array<std::uint8_t, 2 * kLipParamCount> lip{};
+  std::array<std::uint8_t, 2 * kLipParamCount> param{};
+  constexpr LipTargets() {
+    for (std::size_t g = 0; g < kLipParamCount; ++g)
+      for (std::size_t p = 0; p < kParamCount; ++p)
+        if (((kLipMasks[g] >> p) & 1u) != 0) {
+          lip[count] = static_cast<std::uint8_t>(g);
+          param[count] = static_cast<std::uint8_t>(p);
+          ++count;
+        }
+  }
+};
+constexpr LipTargets kLipTargets{};
+}  // namespace
+
+const std::uint64_t kLipParamMask[kLipParamCount] = {kLipMasks[0], kLipMasks[1], kLipMasks[2], kLipMasks[3],
+                                                     kLipMasks[4]};
 
 std::int32_t log2_q16(std::uint32_t x) {
   if (x == 0) return -(32 << 16);
@@ -309,11 +332,10 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
 }
 
 void LipChannel::apply(const LipValues& lips, q14_storage* out) {
-  for (std::size_t g = 0; g < kLipParamCount; ++g) {
-    for (std::uint64_t m = kLipParamMask[g]; m != 0; m &= m - 1) {
-      const auto p = static_cast<std::size_t>(__builtin_ctzll(m));
-      if (lips[g] > out[p]) out[p] = lips[g];
-    }
+  for (std::size_t i = 0; i < kLipTargets.count; ++i) {
+    const q14_storage v = lips[kLipTargets.lip[i]];
+    q14_storage& o = out[kLipTargets.param[i]];
+    o = v > o ? v : o;
   }
 }
 
