@@ -107,6 +107,81 @@ inline void clear_params(q14_storage* __restrict v, std::uint64_t set) {
 
 constexpr q14 kFlickerStep = kOne / 10;
 
+// Each parameter's lowest value (Q14): 0 for a muscle, −1 for a signed one.
+struct ParamFloors {
+  std::array<q14_storage, kParamCount> lo{};
+  constexpr ParamFloors() {
+    for (std::size_t p = 0; p < kParamCount; ++p) lo[p] = static_cast<q14_storage>(is_signed(p) ? -kOne : 0);
+  }
+};
+constexpr ParamFloors kParamFloors{};
+
+// Every target within its parameter's range, tested branch-free over all 40
+// (the loop vectorises; a movement's admission is a tick's largest single cost).
+inline bool targets_in_range(const q14_storage* __restrict target) {
+  int bad = 0;
+  for (std::size_t p = 0; p < kParamCount; ++p)
+    bad |= static_cast<int>(target[p] > kOne) | static_cast<int>(target[p] < kParamFloors.lo[p]);
+  return bad == 0;
+}
+
+// 4 parameters in 32-bit lanes (SSE2 / NEON; element by element on a scalar
+// core): GCC's -O2 vectoriser does not take loops that mix int16 and int32.
+using Lanes16x4 = std::int16_t __attribute__((vector_size(8)));
+using Lanes32x4 = std::int32_t __attribute__((vector_size(16)));
+
+inline Lanes32x4 load4(const q14_storage* v) {
+  Lanes16x4 x;
+  __builtin_memcpy(&x, v, sizeof x);
+  return __builtin_convertvector(x, Lanes32x4);
+}
+
+// Lanes 0 or −1 as 4 bits, lane i at bit i.
+inline std::uint64_t bits4(Lanes32x4 mask) {
+  const Lanes32x4 w = mask & Lanes32x4{1, 2, 4, 8};
+  return static_cast<std::uint64_t>(static_cast<std::uint32_t>(w[0] | w[1] | w[2] | w[3]));
+}
+
+// s.sure_active and s.ambiguous from its targets and excesses (MovementSlot
+// says what they mean), eps the activation threshold; branch-free, 4
+// parameters at a time.
+inline void classify_activation(MovementSlot& s, q14 eps) {
+  std::uint64_t sure = 0, ambiguous = 0;
+  const Lanes32x4 zero = {};
+  const Lanes32x4 above = zero + eps, below = zero - eps;
+  for (std::size_t p = 0; p < kParamCount; p += 4) {
+    const Lanes32x4 pv = load4(s.target.data() + p);
+    if (!s.overlap) {  // the apex: |PV| > eps
+      sure |= bits4((pv > above) | (pv < below)) << p;
+      continue;
+    }
+    // The transition runs between h_eff = PV + excess (its start as it is
+    // evaluated) and PV: lo = min(h_eff, PV), hi = max(h_eff, PV).
+    const Lanes32x4 excess = load4(s.excess.data() + p);
+    const Lanes32x4 lo = pv + (excess < zero ? excess : zero);
+    const Lanes32x4 hi = pv + (excess > zero ? excess : zero);
+    const Lanes32x4 is_sure = (lo > above) | (hi < below);
+    sure |= bits4(is_sure) << p;
+    ambiguous |= bits4(((lo < below) | (hi > above)) & ~is_sure) << p;
+  }
+  s.sure_active = sure;
+  s.ambiguous = ambiguous;
+}
+
+// The slot's PV and h − PV from the movement's targets and the channel's
+// curve h at its start (0 where nothing overlaps). h − PV spans [−2, 2];
+// +2 (a signed swing from 1 to −1) saturates to 32767/16384, 6e-5 short.
+inline void store_targets(MovementSlot& s, const q14_storage* target, const q14_storage* h) {
+  __builtin_memcpy(s.target.data(), target, sizeof s.target);
+  const Lanes32x4 top = Lanes32x4{} + 32767;
+  for (std::size_t p = 0; p < kParamCount; p += 4) {
+    Lanes32x4 excess = load4(h + p) - load4(target + p);
+    excess = excess > top ? top : excess;
+    const Lanes16x4 narrow = __builtin_convertvector(excess, Lanes16x4);
+    __builtin_memcpy(s.excess.data() + p, &narrow, sizeof narrow);
+  }
+}
+
 }  // namespace
 
 Status EngineCore::configure(const EngineConfig& config) {
@@ -187,10 +262,7 @@ Status EngineCore::add_movement(const MovementSpec& m) {
       m.offset > kMaxDurationTicks || m.end > kMaxMovementEndTick ||
       static_cast<std::int64_t>(m.onset) + m.offset > static_cast<std::int64_t>(m.end) - m.start)
     return Status::invalid_movement;
-  for (std::size_t p = 0; p < kParamCount; ++p) {
-    const q14 v = m.target[p];
-    if (v > kOne || v < (is_signed(p) ? -kOne : 0)) return Status::invalid_movement;
-  }
+  if (!targets_in_range(m.target.data())) return Status::invalid_movement;
   if (m.start < head_) return Status::late_movement;
 
   const MovementSlot* prev = nullptr;
@@ -221,32 +293,11 @@ Status EngineCore::add_movement(const MovementSpec& m) {
   s.recip_offset = reciprocal_q31(m.offset);
   s.recip_prev_offset = reciprocal_q31(prev_offset);
   s.overlap = overlap;
-  for (std::size_t p = 0; p < kParamCount; ++p) {
-    s.target[p] = m.target[p];
-    // h − PV spans [−2, 2]; +2 (a signed swing from 1 to −1) saturates to
-    // 32767/16384, 6e-5 short.
-    const q14 excess = h[p] - m.target[p];
-    s.excess[p] = static_cast<q14_storage>(excess > 32767 ? 32767 : excess);
-  }
+  store_targets(s, m.target.data(), h.data());
   const Tick at_release = m.end - m.offset - m.start;
   s.rise_at_release = rise_factor(at_release, s.onset, s.recip_onset);
   s.fall_at_release = fall_factor(at_release, s.prev_offset, s.recip_prev_offset);
-  s.sure_active = 0;
-  s.ambiguous = 0;
-  const q14 eps = config_.threshold;
-  for (std::size_t p = 0; p < kParamCount; ++p) {
-    const std::uint64_t b = std::uint64_t{1} << p;
-    const q14 pv = s.target[p];
-    if (!overlap) {
-      if (magnitude(pv) > eps) s.sure_active |= b;  // the apex
-      continue;
-    }
-    const q14 h_eff = pv + s.excess[p];  // the transition's start as it is evaluated
-    const q14 lo = h_eff < pv ? h_eff : pv;
-    const q14 hi = h_eff < pv ? pv : h_eff;
-    if (lo > eps || hi < -eps) s.sure_active |= b;
-    else if (lo < -eps || hi > eps) s.ambiguous |= b;
-  }
+  classify_activation(s, config_.threshold);
   ++count_[c];
   return Status::ok;
 }
