@@ -250,12 +250,30 @@ std::int64_t LipChannel::rest_depth(std::int64_t t8, std::size_t i) const {
   // D is 0 whatever the run's first segment: from there on the exact depth
   // does not matter.
   if (i == count_ || at(i).start > t8) return 0;
-  std::size_t first = i, last = i;
-  while (first > 0 && at(first - 1).end == at(first).start && at(first).start > t8 - 2 * rest_reach_) --first;
-  while (last + 1 < count_ && at(last + 1).start == at(last).end && at(last).end < t8 + rest_reach_) ++last;
-  std::int64_t from_start = t8 - at(first).start;
+  // The walks with the ring, its bounds and the edge reached in locals (at a
+  // segment per tick or faster they take dozens of steps: the worst ticks').
+  const LipSegment* const ring = storage_;
+  const std::size_t base = first_, mask = capacity_ - 1;
+  const std::int64_t back = t8 - 2 * rest_reach_, ahead = t8 + rest_reach_;
+  std::size_t first = i;
+  std::int32_t first_start = ring[(base + i) & mask].start;
+  while (first > 0 && first_start > back) {
+    const LipSegment& before = ring[(base + first - 1) & mask];
+    if (before.end != first_start) break;
+    --first;
+    first_start = before.start;
+  }
+  std::size_t last = i;
+  std::int32_t last_end = ring[(base + i) & mask].end;
+  while (last + 1 < count_ && last_end < ahead) {
+    const LipSegment& after = ring[(base + last + 1) & mask];
+    if (after.start != last_end) break;
+    ++last;
+    last_end = after.end;
+  }
+  std::int64_t from_start = t8 - first_start;
   if (at(first).viseme != Viseme::sil) from_start = from_start * 2 / 3;
-  const std::int64_t to_end = at(last).end - t8;
+  const std::int64_t to_end = last_end - t8;
   return from_start < to_end ? from_start : to_end;
 }
 
