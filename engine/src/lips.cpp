@@ -250,19 +250,16 @@ std::int64_t LipChannel::rest_depth(std::int64_t t8, std::size_t i) const {
   // D is 0 whatever the run's first segment: from there on the exact depth
   // does not matter.
   if (i == count_ || at(i).start > t8) return 0;
-  // The walks with the ring, its bounds and the edge reached in locals (at a
-  // segment per tick or faster they take dozens of steps: the worst ticks').
+  // The walks with the ring, their bounds and the edges reached in locals
+  // (at a phone per tick they take dozens of steps: the worst ticks'). The
+  // end first: the depth is min(from the start, to the end), and the walk
+  // back only needs to show the start at or beyond 1.5·min(rest_reach_, to
+  // the end) (the 2/3 speed then still reaches that far): beyond it the
+  // depth is the distance to the end, or at least rest_reach_, where the
+  // rest's D is 0, either way what the whole walk gives.
   const LipSegment* const ring = storage_;
   const std::size_t base = first_, mask = capacity_ - 1;
-  const std::int64_t back = t8 - 2 * rest_reach_, ahead = t8 + rest_reach_;
-  std::size_t first = i;
-  std::int32_t first_start = ring[(base + i) & mask].start;
-  while (first > 0 && first_start > back) {
-    const LipSegment& before = ring[(base + first - 1) & mask];
-    if (before.end != first_start) break;
-    --first;
-    first_start = before.start;
-  }
+  const std::int64_t ahead = t8 + rest_reach_;
   std::size_t last = i;
   std::int32_t last_end = ring[(base + i) & mask].end;
   while (last + 1 < count_ && last_end < ahead) {
@@ -271,9 +268,19 @@ std::int64_t LipChannel::rest_depth(std::int64_t t8, std::size_t i) const {
     ++last;
     last_end = after.end;
   }
+  const std::int64_t to_end = last_end - t8;  // > 0: segment i ends after t8
+  const std::int64_t needed = to_end < rest_reach_ ? to_end : rest_reach_;
+  const std::int64_t back = t8 - (3 * needed + 1) / 2;
+  std::size_t first = i;
+  std::int32_t first_start = ring[(base + i) & mask].start;
+  while (first > 0 && first_start > back) {
+    const LipSegment& before = ring[(base + first - 1) & mask];
+    if (before.end != first_start) break;
+    --first;
+    first_start = before.start;
+  }
   std::int64_t from_start = t8 - first_start;
   if (at(first).viseme != Viseme::sil) from_start = from_start * 2 / 3;
-  const std::int64_t to_end = last_end - t8;
   return from_start < to_end ? from_start : to_end;
 }
 
