@@ -136,50 +136,45 @@ inline Lanes32x4 load4(const q14_storage* v) {
   return __builtin_convertvector(x, Lanes32x4);
 }
 
-// Lanes 0 or −1 as 4 bits, lane i at bit i.
-inline std::uint64_t bits4(Lanes32x4 mask) {
-  const Lanes32x4 w = mask & Lanes32x4{1, 2, 4, 8};
-  return static_cast<std::uint64_t>(static_cast<std::uint32_t>(w[0] | w[1] | w[2] | w[3]));
+// Two masks of 4 lanes (0 or −1) as 8 bits: lane i of a at bit i, of b at bit 4 + i.
+inline std::uint32_t bits4x2(Lanes32x4 a, Lanes32x4 b) {
+  const Lanes32x4 w = (a & Lanes32x4{1, 2, 4, 8}) | (b & Lanes32x4{16, 32, 64, 128});
+  return static_cast<std::uint32_t>(w[0] | w[1] | w[2] | w[3]);
 }
 
-// s.sure_active and s.ambiguous from its targets and excesses (MovementSlot
-// says what they mean), eps the activation threshold; branch-free, 4
-// parameters at a time.
-inline void classify_activation(MovementSlot& s, q14 eps) {
-  std::uint64_t sure = 0, ambiguous = 0;
+// The slot's PV, h − PV, sure_active and ambiguous (MovementSlot says what
+// they mean) from the movement's targets, the channel's curve h at its start
+// (0 where nothing overlaps) and eps, the activation threshold; branch-free,
+// 4 parameters at a time. h − PV spans [−2, 2]; +2 (a signed swing from 1 to
+// −1) saturates to 32767/16384, 6e-5 short.
+inline void store_targets(MovementSlot& s, const q14_storage* target, const q14_storage* h, q14 eps) {
+  __builtin_memcpy(s.target.data(), target, sizeof s.target);
   const Lanes32x4 zero = {};
-  const Lanes32x4 above = zero + eps, below = zero - eps;
+  const Lanes32x4 top = zero + 32767, above = zero + eps, below = zero - eps;
+  std::uint64_t sure = 0, ambiguous = 0;
   for (std::size_t p = 0; p < kParamCount; p += 4) {
-    const Lanes32x4 pv = load4(s.target.data() + p);
-    if (!s.overlap) {  // the apex: |PV| > eps
-      sure |= bits4((pv > above) | (pv < below)) << p;
+    const Lanes32x4 pv = load4(target + p);
+    if (!s.overlap) {  // the apex: |PV| > eps; h = 0
+      const Lanes16x4 excess = __builtin_convertvector(zero - pv, Lanes16x4);
+      __builtin_memcpy(s.excess.data() + p, &excess, sizeof excess);
+      sure |= static_cast<std::uint64_t>(bits4x2((pv > above) | (pv < below), zero)) << p;
       continue;
     }
+    const Lanes32x4 wide = load4(h + p) - pv;
+    const Lanes16x4 narrow = __builtin_convertvector(wide > top ? top : wide, Lanes16x4);
+    __builtin_memcpy(s.excess.data() + p, &narrow, sizeof narrow);
     // The transition runs between h_eff = PV + excess (its start as it is
-    // evaluated) and PV: lo = min(h_eff, PV), hi = max(h_eff, PV).
-    const Lanes32x4 excess = load4(s.excess.data() + p);
+    // evaluated, with the stored excess) and PV: lo = min(h_eff, PV), hi = max.
+    const Lanes32x4 excess = __builtin_convertvector(narrow, Lanes32x4);
     const Lanes32x4 lo = pv + (excess < zero ? excess : zero);
     const Lanes32x4 hi = pv + (excess > zero ? excess : zero);
     const Lanes32x4 is_sure = (lo > above) | (hi < below);
-    sure |= bits4(is_sure) << p;
-    ambiguous |= bits4(((lo < below) | (hi > above)) & ~is_sure) << p;
+    const std::uint32_t b = bits4x2(is_sure, ((lo < below) | (hi > above)) & ~is_sure);
+    sure |= static_cast<std::uint64_t>(b & 15u) << p;
+    ambiguous |= static_cast<std::uint64_t>(b >> 4) << p;
   }
   s.sure_active = sure;
   s.ambiguous = ambiguous;
-}
-
-// The slot's PV and h − PV from the movement's targets and the channel's
-// curve h at its start (0 where nothing overlaps). h − PV spans [−2, 2];
-// +2 (a signed swing from 1 to −1) saturates to 32767/16384, 6e-5 short.
-inline void store_targets(MovementSlot& s, const q14_storage* target, const q14_storage* h) {
-  __builtin_memcpy(s.target.data(), target, sizeof s.target);
-  const Lanes32x4 top = Lanes32x4{} + 32767;
-  for (std::size_t p = 0; p < kParamCount; p += 4) {
-    Lanes32x4 excess = load4(h + p) - load4(target + p);
-    excess = excess > top ? top : excess;
-    const Lanes16x4 narrow = __builtin_convertvector(excess, Lanes16x4);
-    __builtin_memcpy(s.excess.data() + p, &narrow, sizeof narrow);
-  }
 }
 
 }  // namespace
@@ -293,11 +288,10 @@ Status EngineCore::add_movement(const MovementSpec& m) {
   s.recip_offset = reciprocal_q31(m.offset);
   s.recip_prev_offset = reciprocal_q31(prev_offset);
   s.overlap = overlap;
-  store_targets(s, m.target.data(), h.data());
+  store_targets(s, m.target.data(), h.data(), config_.threshold);
   const Tick at_release = m.end - m.offset - m.start;
   s.rise_at_release = rise_factor(at_release, s.onset, s.recip_onset);
   s.fall_at_release = fall_factor(at_release, s.prev_offset, s.recip_prev_offset);
-  classify_activation(s, config_.threshold);
   ++count_[c];
   return Status::ok;
 }
