@@ -147,7 +147,30 @@ inline std::uint32_t bits4x2(Lanes32x4 a, Lanes32x4 b) {
 // (0 where nothing overlaps) and eps, the activation threshold; branch-free,
 // 4 parameters at a time. h − PV spans [−2, 2]; +2 (a signed swing from 1 to
 // −1) saturates to 32767/16384, 6e-5 short.
+inline void store_targets_scalar(MovementSlot& s, const q14_storage* target, const q14_storage* h, q14 eps) {
+  s.sure_active = 0;
+  s.ambiguous = 0;
+  for (std::size_t p = 0; p < kParamCount; ++p) {
+    const q14 pv = target[p];
+    const q14 wide = h[p] - pv;
+    s.target[p] = target[p];
+    s.excess[p] = static_cast<q14_storage>(wide > 32767 ? 32767 : wide);
+    const std::uint64_t b = std::uint64_t{1} << p;
+    if (!s.overlap) {
+      if (pv > eps || pv < -eps) s.sure_active |= b;  // the apex
+      continue;
+    }
+    const q14 h_eff = pv + s.excess[p];
+    const q14 lo = h_eff < pv ? h_eff : pv;
+    const q14 hi = h_eff < pv ? pv : h_eff;
+    if (lo > eps || hi < -eps) s.sure_active |= b;
+    else if (lo < -eps || hi > eps) s.ambiguous |= b;
+  }
+}
+
 inline void store_targets(MovementSlot& s, const q14_storage* target, const q14_storage* h, q14 eps) {
+  // A scalar core (no vectors) keeps the per-parameter loop: the same values.
+  if (!detail::kSimdLanes) return store_targets_scalar(s, target, h, eps);
   __builtin_memcpy(s.target.data(), target, sizeof s.target);
   const Lanes32x4 zero = {};
   const Lanes32x4 top = zero + 32767, above = zero + eps, below = zero - eps;
@@ -638,10 +661,11 @@ void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValue
 // continuous: picking the larger magnitude jumped from +a to −a when two
 // opposite curves crossed, docs/reliability.md "Soak").
 Frame EngineCore::combine(Tick k, const ChannelValues& vals, std::uint32_t live) const {
+  if (!detail::kSimdLanes) return combine_scalar(k, vals, live);
   // 40 parameters as 5 vectors of 8 int16 (SSE2 pmaxsw/pminsw on x86, NEON
-  // on arm64, element by element on a scalar core): the loops unrolled by
-  // hand, the channels taken from the live mask in any order (max and min
-  // commute, so the order of the channels does not change a value).
+  // on arm64; a scalar core takes combine_scalar, smaller there): the loops
+  // unrolled by hand, the channels taken from the live mask in any order
+  // (max and min commute, so the order of the channels does not change a value).
   using Lanes = q14_storage __attribute__((vector_size(16)));
   static_assert(kParamCount == 5 * 8);
   Lanes hi0 = {}, hi1 = {}, hi2 = {}, hi3 = {}, hi4 = {};  // max(0, max over channels)
@@ -688,6 +712,27 @@ Frame EngineCore::combine(Tick k, const ChannelValues& vals, std::uint32_t live)
   __builtin_memcpy(out + 16, &hi2, 16);
   __builtin_memcpy(out + 24, &hi3, 16);
   __builtin_memcpy(out + 32, &s4, 16);
+  return frame;
+}
+
+// The same combination as plain loops (the Cortex-M4: no vectors, and
+// element-wise vector code costs it flash and cycles).
+Frame EngineCore::combine_scalar(Tick k, const ChannelValues& vals, std::uint32_t live) const {
+  std::array<q14_storage, kParamCount> out{};  // max(0, max over channels)
+  std::array<q14_storage, 8> low{};            // min(0, min over channels) of the last 8
+  for (std::uint32_t m = live; m != 0; m &= m - 1) {
+    const q14_storage* v = vals[lowest_bit(m)].data();
+    for (std::size_t p = 0; p < kParamCount; ++p) out[p] = v[p] > out[p] ? v[p] : out[p];
+    for (std::size_t i = 0; i < 8; ++i) low[i] = v[kParamCount - 8 + i] < low[i] ? v[kParamCount - 8 + i] : low[i];
+  }
+  Frame frame;
+  frame.tick = k;
+  for (std::size_t p = 0; p < kParamCount - 8; ++p) frame.value[p] = out[p] > kOne ? q14_storage{kOne} : out[p];
+  for (std::size_t p = kParamCount - 8; p < kParamCount; ++p) {
+    const q14 v = out[p] + low[p - (kParamCount - 8)];
+    const q14 lo = is_signed(p) ? -kOne : 0;
+    frame.value[p] = narrow(v < lo ? lo : (v > kOne ? kOne : v));
+  }
   return frame;
 }
 

@@ -236,6 +236,7 @@ class EngineCore {
   void track_block_ends(std::size_t c, Tick k, std::uint64_t blocked);
   void resolve_channel(std::size_t c, Tick k, std::uint64_t blocked, q14_storage* v);
   Frame combine(Tick k, const ChannelValues& vals, std::uint32_t live) const;
+  Frame combine_scalar(Tick k, const ChannelValues& vals, std::uint32_t live) const;
   // Graded resolution: the levels of the head tick from the values of the
   // parameters activated in each channel (active_in), and the ceilings they
   // set on the ticks before h still in the ring (entry.ceiling and back).
