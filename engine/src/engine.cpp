@@ -11,9 +11,97 @@ using engine_src::magnitude;
 using engine_src::narrow;
 using engine_src::rise_factor;
 
-inline q14 clamp_param(std::size_t p, q14 v) {
-  const q14 lo = is_signed(p) ? -kOne : 0;
-  return v < lo ? lo : (v > kOne ? kOne : v);
+// Each parameter's lowest value (Q14): 0 for a muscle, −1 for a signed one.
+struct ParamFloors {
+  std::array<q14_storage, kParamCount> lo{};
+  constexpr ParamFloors() {
+    for (std::size_t p = 0; p < kParamCount; ++p) lo[p] = static_cast<q14_storage>(is_signed(p) ? -kOne : 0);
+  }
+};
+constexpr ParamFloors kParamFloors{};
+
+// Every target within its parameter's range, tested branch-free over all 40
+// (the loop vectorises; a movement's admission is a tick's largest single cost).
+inline bool targets_in_range(const q14_storage* __restrict target) {
+  int bad = 0;
+  for (std::size_t p = 0; p < kParamCount; ++p)
+    bad |= static_cast<int>(target[p] > kOne) | static_cast<int>(target[p] < kParamFloors.lo[p]);
+  return bad == 0;
+}
+
+// 4 parameters in 32-bit lanes (SSE2 / NEON; element by element on a scalar
+// core): GCC's -O2 vectoriser does not take loops that mix int16 and int32.
+using Lanes16x4 = std::int16_t __attribute__((vector_size(8)));
+using Lanes32x4 = std::int32_t __attribute__((vector_size(16)));
+
+inline Lanes32x4 load4(const q14_storage* v) {
+  Lanes16x4 x;
+  __builtin_memcpy(&x, v, sizeof x);
+  return __builtin_convertvector(x, Lanes32x4);
+}
+
+// Two masks of 4 lanes (0 or −1) as 8 bits: lane i of a at bit i, of b at bit 4 + i.
+inline std::uint32_t bits4x2(Lanes32x4 a, Lanes32x4 b) {
+  const Lanes32x4 w = (a & Lanes32x4{1, 2, 4, 8}) | (b & Lanes32x4{16, 32, 64, 128});
+  return static_cast<std::uint32_t>(w[0] | w[1] | w[2] | w[3]);
+}
+
+// The slot's PV, h − PV, sure_active and ambiguous (MovementSlot says what
+// they mean) from the movement's targets, the channel's curve h at its start
+// (0 where nothing overlaps) and eps, the activation threshold; branch-free,
+// 4 parameters at a time. h − PV spans [−2, 2]; +2 (a signed swing from 1 to
+// −1) saturates to 32767/16384, 6e-5 short.
+inline void store_targets_scalar(MovementSlot& s, const q14_storage* target, const q14_storage* h, q14 eps) {
+  s.sure_active = 0;
+  s.ambiguous = 0;
+  for (std::size_t p = 0; p < kParamCount; ++p) {
+    const q14 pv = target[p];
+    const q14 wide = h[p] - pv;
+    s.target[p] = target[p];
+    s.excess[p] = static_cast<q14_storage>(wide > 32767 ? 32767 : wide);
+    const std::uint64_t b = std::uint64_t{1} << p;
+    if (!s.overlap) {
+      if (pv > eps || pv < -eps) s.sure_active |= b;  // the apex
+      continue;
+    }
+    const q14 h_eff = pv + s.excess[p];
+    const q14 lo = h_eff < pv ? h_eff : pv;
+    const q14 hi = h_eff < pv ? pv : h_eff;
+    if (lo > eps || hi < -eps) s.sure_active |= b;
+    else if (lo < -eps || hi > eps) s.ambiguous |= b;
+  }
+}
+
+inline void store_targets(MovementSlot& s, const q14_storage* target, const q14_storage* h, q14 eps) {
+  // A scalar core (no vectors) keeps the per-parameter loop: the same values.
+  if (!detail::kSimdLanes) return store_targets_scalar(s, target, h, eps);
+  __builtin_memcpy(s.target.data(), target, sizeof s.target);
+  const Lanes32x4 zero = {};
+  const Lanes32x4 top = zero + 32767, above = zero + eps, below = zero - eps;
+  std::uint64_t sure = 0, ambiguous = 0;
+  for (std::size_t p = 0; p < kParamCount; p += 4) {
+    const Lanes32x4 pv = load4(target + p);
+    if (!s.overlap) {  // the apex: |PV| > eps; h = 0
+      const Lanes16x4 excess = __builtin_convertvector(zero - pv, Lanes16x4);
+      __builtin_memcpy(s.excess.data() + p, &excess, sizeof excess);
+      sure |= static_cast<std::uint64_t>(bits4x2((pv > above) | (pv < below), zero)) << p;
+      continue;
+    }
+    const Lanes32x4 wide = load4(h + p) - pv;
+    const Lanes16x4 narrow = __builtin_convertvector(wide > top ? top : wide, Lanes16x4);
+    __builtin_memcpy(s.excess.data() + p, &narrow, sizeof narrow);
+    // The transition runs between h_eff = PV + excess (its start as it is
+    // evaluated, with the stored excess) and PV: lo = min(h_eff, PV), hi = max.
+    const Lanes32x4 excess = __builtin_convertvector(narrow, Lanes32x4);
+    const Lanes32x4 lo = pv + (excess < zero ? excess : zero);
+    const Lanes32x4 hi = pv + (excess > zero ? excess : zero);
+    const Lanes32x4 is_sure = (lo > above) | (hi < below);
+    const std::uint32_t b = bits4x2(is_sure, ((lo < below) | (hi > above)) & ~is_sure);
+    sure |= static_cast<std::uint64_t>(b & 15u) << p;
+    ambiguous |= static_cast<std::uint64_t>(b >> 4) << p;
+  }
+  s.sure_active = sure;
+  s.ambiguous = ambiguous;
 }
 
 }  // namespace
@@ -75,10 +163,7 @@ Status EngineCore::add_movement(const MovementSpec& m) {
       m.offset > kMaxDurationTicks || m.end > kMaxMovementEndTick ||
       static_cast<std::int64_t>(m.onset) + m.offset > static_cast<std::int64_t>(m.end) - m.start)
     return Status::invalid_movement;
-  for (std::size_t p = 0; p < kParamCount; ++p) {
-    const q14 v = m.target[p];
-    if (v > kOne || v < (is_signed(p) ? -kOne : 0)) return Status::invalid_movement;
-  }
+  if (!targets_in_range(m.target.data())) return Status::invalid_movement;
   if (m.start < head_) return Status::late_movement;
 
   const MovementSlot* prev = nullptr;
@@ -109,32 +194,10 @@ Status EngineCore::add_movement(const MovementSpec& m) {
   s.recip_offset = reciprocal_q31(m.offset);
   s.recip_prev_offset = reciprocal_q31(prev_offset);
   s.overlap = overlap;
-  for (std::size_t p = 0; p < kParamCount; ++p) {
-    s.target[p] = m.target[p];
-    // h − PV spans [−2, 2]; +2 (a signed swing from 1 to −1) saturates to
-    // 32767/16384, 6e-5 short.
-    const q14 excess = h[p] - m.target[p];
-    s.excess[p] = static_cast<q14_storage>(excess > 32767 ? 32767 : excess);
-  }
+  store_targets(s, m.target.data(), h.data(), config_.threshold);
   const Tick at_release = m.end - m.offset - m.start;
   s.rise_at_release = rise_factor(at_release, s.onset, s.recip_onset);
   s.fall_at_release = fall_factor(at_release, s.prev_offset, s.recip_prev_offset);
-  s.sure_active = 0;
-  s.ambiguous = 0;
-  const q14 eps = config_.threshold;
-  for (std::size_t p = 0; p < kParamCount; ++p) {
-    const std::uint64_t b = std::uint64_t{1} << p;
-    const q14 pv = s.target[p];
-    if (!overlap) {
-      if (magnitude(pv) > eps) s.sure_active |= b;  // the apex
-      continue;
-    }
-    const q14 h_eff = pv + s.excess[p];  // the transition's start as it is evaluated
-    const q14 lo = h_eff < pv ? h_eff : pv;
-    const q14 hi = h_eff < pv ? pv : h_eff;
-    if (lo > eps || hi < -eps) s.sure_active |= b;
-    else if (lo < -eps || hi > eps) s.ambiguous |= b;
-  }
   ++count_[c];
   return Status::ok;
 }
@@ -207,23 +270,78 @@ std::uint32_t EngineCore::channel_curves(Tick k, const LookaheadEntry& at_k, Cha
 // continuous: picking the larger magnitude jumped from +a to −a when two
 // opposite curves crossed, docs/reliability.md "Soak").
 Frame EngineCore::combine(Tick k, const ChannelValues& vals, std::uint32_t live) const {
-  std::array<q14_storage, kParamCount> out{};  // max(0, max over channels)
+  if (!detail::kSimdLanes) return combine_scalar(k, vals, live);
+  // 40 parameters as 5 vectors of 8 int16 (SSE2 pmaxsw/pminsw on x86, NEON
+  // on arm64; a scalar core takes combine_scalar, smaller there): the loops
+  // unrolled by hand, the channels taken from the live mask in any order
+  // (max and min commute, so the order of the channels does not change a value).
+  using Lanes = q14_storage __attribute__((vector_size(16)));
+  static_assert(kParamCount == 5 * 8);
+  Lanes hi0 = {}, hi1 = {}, hi2 = {}, hi3 = {}, hi4 = {};  // max(0, max over channels)
   // min(0, min over channels) of the last 8 parameters: the 5 signed ones
-  // and 3 muscles (>= 0: their low stays 0), one SSE2 block like each 8 of out.
-  std::array<q14_storage, 8> low{};
+  // and 3 muscles (>= 0: their low stays 0).
   static_assert(kParamCount - 8 <= kMuscleParamCount);
-  for (const Channel ch : config_.priority) {
-    const std::size_t c = index(ch);
-    if (((live >> c) & 1u) == 0) continue;
-    const q14_storage* v = vals[c].data();
+  Lanes lo4 = {};
+  for (std::uint32_t m = live; m != 0; m &= m - 1) {
+    const q14_storage* v = vals[lowest_bit(m)].data();
+    Lanes a0, a1, a2, a3, a4;
+    __builtin_memcpy(&a0, v, 16);
+    __builtin_memcpy(&a1, v + 8, 16);
+    __builtin_memcpy(&a2, v + 16, 16);
+    __builtin_memcpy(&a3, v + 24, 16);
+    __builtin_memcpy(&a4, v + 32, 16);
+    hi0 = a0 > hi0 ? a0 : hi0;
+    hi1 = a1 > hi1 ? a1 : hi1;
+    hi2 = a2 > hi2 ? a2 : hi2;
+    hi3 = a3 > hi3 ? a3 : hi3;
+    hi4 = a4 > hi4 ? a4 : hi4;
+    lo4 = a4 < lo4 ? a4 : lo4;
+  }
+  // The first 32 are muscles, >= 0 already: capped at 1. In the last 8 the
+  // sum hi + lo lies in [−2^15, 2^15) (hi >= 0 >= lo), then clamped to each
+  // parameter's range ([0, 1] or [−1, 1]).
+  constexpr Lanes one = {kOne, kOne, kOne, kOne, kOne, kOne, kOne, kOne};
+  constexpr Lanes floor4 = {
+      static_cast<q14_storage>(is_signed(32) ? -kOne : 0), static_cast<q14_storage>(is_signed(33) ? -kOne : 0),
+      static_cast<q14_storage>(is_signed(34) ? -kOne : 0), static_cast<q14_storage>(is_signed(35) ? -kOne : 0),
+      static_cast<q14_storage>(is_signed(36) ? -kOne : 0), static_cast<q14_storage>(is_signed(37) ? -kOne : 0),
+      static_cast<q14_storage>(is_signed(38) ? -kOne : 0), static_cast<q14_storage>(is_signed(39) ? -kOne : 0)};
+  hi0 = hi0 > one ? one : hi0;
+  hi1 = hi1 > one ? one : hi1;
+  hi2 = hi2 > one ? one : hi2;
+  hi3 = hi3 > one ? one : hi3;
+  Lanes s4 = hi4 + lo4;
+  s4 = s4 > one ? one : s4;
+  s4 = s4 < floor4 ? floor4 : s4;
+  Frame frame;
+  frame.tick = k;
+  q14_storage* out = frame.value.data();
+  __builtin_memcpy(out, &hi0, 16);
+  __builtin_memcpy(out + 8, &hi1, 16);
+  __builtin_memcpy(out + 16, &hi2, 16);
+  __builtin_memcpy(out + 24, &hi3, 16);
+  __builtin_memcpy(out + 32, &s4, 16);
+  return frame;
+}
+
+// The same combination as plain loops (the Cortex-M4: no vectors, and
+// element-wise vector code costs it flash and cycles).
+Frame EngineCore::combine_scalar(Tick k, const ChannelValues& vals, std::uint32_t live) const {
+  std::array<q14_storage, kParamCount> out{};  // max(0, max over channels)
+  std::array<q14_storage, 8> low{};            // min(0, min over channels) of the last 8
+  for (std::uint32_t m = live; m != 0; m &= m - 1) {
+    const q14_storage* v = vals[lowest_bit(m)].data();
     for (std::size_t p = 0; p < kParamCount; ++p) out[p] = v[p] > out[p] ? v[p] : out[p];
     for (std::size_t i = 0; i < 8; ++i) low[i] = v[kParamCount - 8 + i] < low[i] ? v[kParamCount - 8 + i] : low[i];
   }
   Frame frame;
   frame.tick = k;
-  for (std::size_t p = 0; p < kParamCount - 8; ++p) frame.value[p] = narrow(clamp_param(p, out[p]));
-  for (std::size_t p = kParamCount - 8; p < kParamCount; ++p)
-    frame.value[p] = narrow(clamp_param(p, out[p] + low[p - (kParamCount - 8)]));
+  for (std::size_t p = 0; p < kParamCount - 8; ++p) frame.value[p] = out[p] > kOne ? q14_storage{kOne} : out[p];
+  for (std::size_t p = kParamCount - 8; p < kParamCount; ++p) {
+    const q14 v = out[p] + low[p - (kParamCount - 8)];
+    const q14 lo = is_signed(p) ? -kOne : 0;
+    frame.value[p] = narrow(v < lo ? lo : (v > kOne ? kOne : v));
+  }
   return frame;
 }
 

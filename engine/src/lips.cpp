@@ -45,13 +45,36 @@ constexpr std::int32_t kMaxRadius = 2 * 256 * 1000; // 2 s at 1000 Hz, Q8 ticks 
 
 }  // namespace
 
-const std::uint64_t kLipParamMask[kLipParamCount] = {
+namespace {
+constexpr std::uint64_t kLipMasks[kLipParamCount] = {
     bit(Param::orbicularis_oris_funneler),
     bit(Param::orbicularis_oris_pressor),
     bit(Param::masseter),
     bit(Param::depressor_labii_l) | bit(Param::depressor_labii_r),
     bit(Param::levator_labii_superioris_l) | bit(Param::levator_labii_superioris_r),
 };
+
+// The (lip parameter, muscle) pairs of kLipMasks, for apply(): 7 fixed
+// pairs instead of a bit loop per lip parameter.
+struct LipTargets {
+  std::uint8_t count = 0;
+  std::array<std::uint8_t, 2 * kLipParamCount> lip{};
+  std::array<std::uint8_t, 2 * kLipParamCount> param{};
+  constexpr LipTargets() {
+    for (std::size_t g = 0; g < kLipParamCount; ++g)
+      for (std::size_t p = 0; p < kParamCount; ++p)
+        if (((kLipMasks[g] >> p) & 1u) != 0) {
+          lip[count] = static_cast<std::uint8_t>(g);
+          param[count] = static_cast<std::uint8_t>(p);
+          ++count;
+        }
+  }
+};
+constexpr LipTargets kLipTargets{};
+}  // namespace
+
+const std::uint64_t kLipParamMask[kLipParamCount] = {kLipMasks[0], kLipMasks[1], kLipMasks[2], kLipMasks[3],
+                                                     kLipMasks[4]};
 
 std::int32_t log2_q16(std::uint32_t x) {
   if (x == 0) return -(32 << 16);
@@ -227,18 +250,44 @@ std::int64_t LipChannel::rest_depth(std::int64_t t8, std::size_t i) const {
   // D is 0 whatever the run's first segment: from there on the exact depth
   // does not matter.
   if (i == count_ || at(i).start > t8) return 0;
-  std::size_t first = i, last = i;
-  while (first > 0 && at(first - 1).end == at(first).start && at(first).start > t8 - 2 * rest_reach_) --first;
-  while (last + 1 < count_ && at(last + 1).start == at(last).end && at(last).end < t8 + rest_reach_) ++last;
-  std::int64_t from_start = t8 - at(first).start;
+  // The walks with the ring, their bounds and the edges reached in locals
+  // (at a phone per tick they take dozens of steps: the worst ticks'). The
+  // end first: the depth is min(from the start, to the end), and the walk
+  // back only needs to show the start at or beyond 1.5·min(rest_reach_, to
+  // the end) (the 2/3 speed then still reaches that far): beyond it the
+  // depth is the distance to the end, or at least rest_reach_, where the
+  // rest's D is 0, either way what the whole walk gives.
+  const LipSegment* const ring = storage_;
+  const std::size_t base = first_, mask = capacity_ - 1;
+  const std::int64_t ahead = t8 + rest_reach_;
+  std::size_t last = i;
+  std::int32_t last_end = ring[(base + i) & mask].end;
+  while (last + 1 < count_ && last_end < ahead) {
+    const LipSegment& after = ring[(base + last + 1) & mask];
+    if (after.start != last_end) break;
+    ++last;
+    last_end = after.end;
+  }
+  const std::int64_t to_end = last_end - t8;  // > 0: segment i ends after t8
+  const std::int64_t needed = to_end < rest_reach_ ? to_end : rest_reach_;
+  const std::int64_t back = t8 - (3 * needed + 1) / 2;
+  std::size_t first = i;
+  std::int32_t first_start = ring[(base + i) & mask].start;
+  while (first > 0 && first_start > back) {
+    const LipSegment& before = ring[(base + first - 1) & mask];
+    if (before.end != first_start) break;
+    --first;
+    first_start = before.start;
+  }
+  std::int64_t from_start = t8 - first_start;
   if (at(first).viseme != Viseme::sil) from_start = from_start * 2 / 3;
-  const std::int64_t to_end = at(last).end - t8;
   return from_start < to_end ? from_start : to_end;
 }
 
 bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
   out.fill(0);
   if (needed != nullptr) *needed = 0;
+  if (count_ == 0) return false;  // no speech held: no D anywhere
   const std::int64_t t8 = lip_time(t);
   const std::size_t here = first_ending_after(t8);
   const std::int64_t depth = rest_depth(t8, here);
@@ -268,12 +317,19 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
     const std::size_t side = before ? 0 : 1;
     const SideRates& sr = side_rates_[v][side];
     std::array<std::uint64_t, kLipParamCount> e;
-    for (std::size_t k = 0; k < sr.count; ++k) e[k] = falloff(v, sr.rate[k], tau);
+    if (tau > 0 && table_->viseme[v].exponent == kExponentOne) {
+      // falloff()'s linear case, its test taken once per segment instead of once per rate.
+      for (std::size_t k = 0; k < sr.count; ++k)
+        e[k] = soft_exp2(static_cast<std::int64_t>((static_cast<std::uint64_t>(tau) * static_cast<std::uint32_t>(sr.rate[k])) >> 8));
+    } else {
+      for (std::size_t k = 0; k < sr.count; ++k) e[k] = falloff(v, sr.rate[k], tau);
+    }
     // D = α·e >> 8, halved for a reduced segment: one shift of 9 (the
     // floor of a floor by 2^8 then 2 is the floor by 2^9). Past a rate's
     // reach e is 0 and so are its parameters' terms.
     const unsigned shift = s.reduced ? 9u : 8u;
     const ParamTerms& pt = terms_[v];
+#pragma GCC unroll 5
     for (std::size_t g = 0; g < kLipParamCount; ++g) {
       const std::uint64_t d = (e[sr.of_param[g]] * pt.magnitude[g]) >> shift;
       sum_d[g] += d;
@@ -301,11 +357,10 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
 }
 
 void LipChannel::apply(const LipValues& lips, q14_storage* out) {
-  for (std::size_t g = 0; g < kLipParamCount; ++g) {
-    for (std::uint64_t m = kLipParamMask[g]; m != 0; m &= m - 1) {
-      const auto p = static_cast<std::size_t>(__builtin_ctzll(m));
-      if (lips[g] > out[p]) out[p] = lips[g];
-    }
+  for (std::size_t i = 0; i < kLipTargets.count; ++i) {
+    const q14_storage v = lips[kLipTargets.lip[i]];
+    q14_storage& o = out[kLipTargets.param[i]];
+    o = v > o ? v : o;
   }
 }
 
