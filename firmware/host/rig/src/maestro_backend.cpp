@@ -2,14 +2,10 @@
 // a MaestroLink, on libserialport or on the serial capture (the bytes exactly
 // as they would go to the port). Written from the loop's thread: every write
 // is bounded by the link's timeouts.
-#include <memory>
-#include <sstream>
-
-#include "mien/firmware/exit_codes.hpp"
 #include "mien/hal/capture.hpp"
 #include "mien/hal/libserialport_port.hpp"
 #include "mien/rig/maestro_link.hpp"
-#include "mien/rig/rig_backend.hpp"
+#include "servo_link_backend.hpp"
 
 namespace mien::rig {
 namespace {
@@ -33,53 +29,28 @@ const char* failsafe_words(const std::vector<ChannelSpec>& channels) {
   return neutral && limp ? "neutral and limp" : neutral ? "neutral" : limp ? "limp" : "hold";
 }
 
-class MaestroBackend final : public RigBackend {
+class MaestroBackend final : public ServoLinkBackend {
  public:
   explicit MaestroBackend(const BackendContext& c)
-      : log_(c.err),
-        captured_(c.capture != nullptr ? std::make_unique<hal::SerialCapturePort>(c.capture) : nullptr),
-        real_(captured_ ? nullptr : std::make_unique<hal::LibserialportPort>()),
-        link_(captured_ ? static_cast<hal::SerialPort&>(*captured_) : *real_, c.clock, maestro_options(c),
-              channel_specs(c.board.servos), log_),
-        output_(c.board, link_) {}
-
-  // --require-hardware fails here, nothing sent.
-  bool connect() { return link_.ensure_connected() || !link_.fatal(); }
-
-  hal::FrameSink& sink() override { return output_; }
-  bool stop(Tick /*last_tick*/) override {
-    failsafe_sent_ = link_.send_failsafe();
-    link_.close();
-    return !link_.fatal();
+      : ServoLinkBackend(c, "Maestro"),
+        port_(c.capture),
+        link_(port_.device(), c.clock, maestro_options(c), channel_specs(c.board.servos), log_) {
+    attach(c.board, link_);
   }
-  bool output_ok() const override { return true; }  // a failed write is a reconnect, a fatal link stop()'s
-  const char* write_failure() const override { return "Maestro write failed"; }
-  std::string summary(bool stopped, std::uint32_t /*frames*/) const override {
-    std::ostringstream s;
-    s << (stopped ? "stopped" : "streamed") << ": " << link_.frames_sent() << " frames sent to the Maestro, "
-      << link_.frames_dropped() << " dropped, " << link_.reconnects() << " reconnects, " << link_.error_reports()
-      << " error reports; failsafe ("
-      << failsafe_words(link_.channels()) << ") " << (failsafe_sent_ ? "sent" : "not sent (not connected)");
-    return s.str();
-  }
-  bool capture_failed() const override { return captured_ != nullptr && captured_->failed(); }
+  bool capture_failed() const override { return port_.capture_failed(); }
 
  private:
-  LinkLog log_;
-  std::unique_ptr<hal::SerialCapturePort> captured_;  // one of the two
-  std::unique_ptr<hal::LibserialportPort> real_;
+  void counters_detail(std::ostream& s) const override { s << ", " << link_.error_reports() << " error reports"; }
+  void failsafe_detail(std::ostream& s) const override { s << "(" << failsafe_words(link_.channels()) << ") "; }
+
+  CaptureOrReal<hal::SerialPort, hal::SerialCapturePort, hal::LibserialportPort> port_;
   MaestroLink link_;
-  LinkServoOutput output_;
-  bool failsafe_sent_ = false;
 };
 
 }  // namespace
 
 std::unique_ptr<RigBackend> open_maestro_backend(const BackendContext& context, int& exit_code) {
-  auto backend = std::make_unique<MaestroBackend>(context);
-  if (backend->connect()) return backend;
-  exit_code = firmware::kExitFailure;  // the link said why
-  return nullptr;
+  return open_servo_link_backend<MaestroBackend>(context, exit_code);
 }
 
 }  // namespace mien::rig
