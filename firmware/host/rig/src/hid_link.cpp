@@ -1,15 +1,11 @@
 #include "mien/rig/hid_link.hpp"
 
-#include <cstdio>
+#include "mien/text.hpp"
 
 namespace mien::rig {
 namespace {
 
-std::string hex4(std::uint16_t v) {
-  char b[8];
-  std::snprintf(b, sizeof b, "%04x", v);
-  return b;
-}
+std::string hex4(std::uint16_t v) { return hex_text(v, 4, /*bare=*/true); }  // as udev writes USB ids
 
 }  // namespace
 

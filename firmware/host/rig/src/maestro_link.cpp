@@ -1,19 +1,14 @@
 #include "mien/rig/maestro_link.hpp"
 
-#include <cstdio>
-
 #include "mien/hal/maestro_protocol.hpp"
+#include "mien/text.hpp"
 
 namespace mien::rig {
 namespace mp = hal::maestro_protocol;
 
 namespace {
 
-std::string hex4(std::uint16_t v) {
-  char b[8];
-  std::snprintf(b, sizeof b, "0x%04x", v);
-  return b;
-}
+std::string hex4(std::uint16_t v) { return hex_text(v, 4); }
 
 void append(std::vector<std::uint8_t>& out, const mp::Command4& c) { out.insert(out.end(), c.begin(), c.end()); }
 

@@ -1,19 +1,14 @@
 #include "mien/rig/pca9685_link.hpp"
 
-#include <cstdio>
-
 #include "mien/hal/pca9685_protocol.hpp"
+#include "mien/text.hpp"
 
 namespace mien::rig {
 namespace pp = hal::pca9685;
 
 namespace {
 
-std::string hex2(std::uint8_t v) {
-  char b[8];
-  std::snprintf(b, sizeof b, "0x%02x", v);
-  return b;
-}
+std::string hex2(std::uint8_t v) { return hex_text(v, 2); }
 
 }  // namespace
 

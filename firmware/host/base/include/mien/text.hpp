@@ -3,6 +3,8 @@
 // purpose: names in scripts and files are ASCII, and a user's locale must not
 // change what a script means. Hosted.
 #pragma once
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -33,6 +35,19 @@ inline std::string ascii_upper(std::string_view s) {
   std::string out(s);
   for (char& c : out) c = ascii_upper(c);
   return out;
+}
+
+// value in lower-case hexadecimal, at least digits of them (zero-padded, as
+// printf's %0*x), after "0x" unless bare: register values and addresses in
+// messages ("0x01ff"), USB ids bare as udev and lsusb write them ("16c0").
+inline std::string hex_text(std::uint32_t value, std::size_t digits, bool bare = false) {
+  std::string d;
+  do {
+    d.insert(d.begin(), "0123456789abcdef"[value & 0xFu]);
+    value >>= 4;
+  } while (value != 0);
+  if (d.size() < digits) d.insert(0, digits - d.size(), '0');
+  return bare ? d : "0x" + d;
 }
 
 }  // namespace mien
