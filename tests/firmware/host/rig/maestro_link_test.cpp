@@ -15,6 +15,7 @@
 #include "mien/hal/maestro_model.hpp"
 #include "mien/hal/maestro_protocol.hpp"
 #include "mien/rig/maestro_link.hpp"
+#include "servo_board.hpp"
 
 namespace mien::test {
 namespace {
@@ -22,28 +23,15 @@ namespace {
 using rig::ChannelSpec;
 using rig::Failsafe;
 
+// The Maestro boards: 1200..1800 µs.
 rig::Servo servo(const char* name, std::uint8_t channel, Failsafe failsafe, std::size_t param) {
-  rig::Servo s;
-  s.name = name;
-  s.channel = channel;
-  s.pulse_min_us = 1200;
-  s.pulse_max_us = 1800;
-  s.pulse_neutral_us = 1500;
-  s.max_speed_us_per_s = 4000;
-  s.max_accel_us_per_s2 = 100000;
-  s.failsafe = failsafe;
-  s.sources = {rig::Source{param, kOne}};
-  return s;
+  return link_test_servo(name, channel, failsafe, param, 1200, 1800);
 }
 
 rig::BoardConfig board() {
-  rig::BoardConfig b;
-  b.name = "test";
-  b.transport = rig::Transport::maestro;
-  b.tick_hz = 50;
-  b.servos = {servo("jaw", 0, Failsafe::neutral, 34), servo("lid", 1, Failsafe::limp, 30),
-              servo("neck", 2, Failsafe::hold, 38), servo("eye", 4, Failsafe::neutral, 35)};
-  return b;
+  return link_test_board(rig::Transport::maestro,
+                         {servo("jaw", 0, Failsafe::neutral, 34), servo("lid", 1, Failsafe::limp, 30),
+                          servo("neck", 2, Failsafe::hold, 38), servo("eye", 4, Failsafe::neutral, 35)});
 }
 
 // A Maestro that can be made to answer garbage or nothing at all.

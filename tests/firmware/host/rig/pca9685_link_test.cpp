@@ -17,33 +17,21 @@
 #include "mien/hal/fake_i2c_bus.hpp"
 #include "mien/hal/pca9685_model.hpp"
 #include "mien/rig/pca9685_link.hpp"
+#include "servo_board.hpp"
 
 namespace mien::test {
 namespace {
 
 using rig::Failsafe;
 
+// The PCA9685 boards: 1000..2000 µs.
 rig::Servo servo(const char* name, std::uint8_t channel, Failsafe failsafe, std::size_t param) {
-  rig::Servo s;
-  s.name = name;
-  s.channel = channel;
-  s.pulse_min_us = 1000;
-  s.pulse_max_us = 2000;
-  s.pulse_neutral_us = 1500;
-  s.max_speed_us_per_s = 4000;
-  s.max_accel_us_per_s2 = 100000;
-  s.failsafe = failsafe;
-  s.sources = {rig::Source{param, kOne}};
-  return s;
+  return link_test_servo(name, channel, failsafe, param, 1000, 2000);
 }
 
 rig::BoardConfig board(Failsafe second = Failsafe::limp, Failsafe first = Failsafe::neutral) {
-  rig::BoardConfig b;
-  b.name = "test";
-  b.transport = rig::Transport::pca9685;
-  b.tick_hz = 50;
-  b.servos = {servo("jaw", 0, first, 34), servo("lid", 1, second, 30), servo("eye", 5, Failsafe::neutral, 35)};
-  return b;
+  return link_test_board(rig::Transport::pca9685,
+                         {servo("jaw", 0, first, 34), servo("lid", 1, second, 30), servo("eye", 5, Failsafe::neutral, 35)});
 }
 
 struct Rig {
