@@ -4,7 +4,7 @@
 # transport").
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 add_library(mien_rig STATIC
-  src/board_toml.cpp src/servo_map.cpp src/hid_link.cpp src/hid_writer.cpp
+  src/board_toml.cpp src/board_toml_servo.cpp src/board_toml_led.cpp src/servo_map.cpp src/hid_link.cpp src/hid_writer.cpp
   src/servo_output.cpp src/led_face.cpp src/max7219_driver.cpp src/led_output.cpp
   src/rig.cpp src/hid_backend.cpp src/led_backend.cpp src/csv_backend.cpp
   src/servo_link.cpp src/maestro_link.cpp src/maestro_backend.cpp src/pca9685_link.cpp src/pca9685_backend.cpp)
