@@ -10,6 +10,7 @@
 #                      test engine.m4_no_floating_point checks the result).
 #   mien_add_test()    a GoogleTest executable with its discovered tests (tests/).
 #   mien_check_targets() the check above.
+#   mien_precompile()  precompiled headers for a target (MIEN_PCH).
 
 add_library(mien_warnings INTERFACE)
 target_compile_options(mien_warnings INTERFACE
@@ -19,6 +20,34 @@ target_compile_options(mien_warnings INTERFACE
 add_library(mien_freestanding INTERFACE)
 target_compile_options(mien_freestanding INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -fno-threadsafe-statics -Wdouble-promotion -Wfloat-conversion>)
+
+# Precompiled headers: the header-only libraries that dominate the build
+# (GoogleTest in every test source, CLI11 in the CLI's commands,
+# nlohmann-json in the live session) parsed once per target instead of once
+# per source (docs/performance.md, "CI time"). On in clean builds (CI: no
+# compiler launcher); off by default under ccache, which caches a source
+# built with a precompiled header only with sloppiness pch_defines,time_macros
+# (CCACHE_SLOPPINESS): then it may be switched on.
+if(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache" AND NOT "$ENV{CCACHE_SLOPPINESS}" MATCHES "pch_defines")
+  set(_mien_pch_default OFF)
+else()
+  set(_mien_pch_default ON)
+endif()
+option(MIEN_PCH "precompiled headers for GoogleTest, CLI11 and nlohmann-json" ${_mien_pch_default})
+
+# mien_precompile(<target> <header>...) or mien_precompile(<target> REUSE_FROM <other>):
+# target_precompile_headers when MIEN_PCH is on, nothing otherwise (every
+# source still includes what it uses, so both builds compile).
+function(mien_precompile target)
+  if(NOT MIEN_PCH)
+    return()
+  endif()
+  if(ARGV1 STREQUAL "REUSE_FROM")
+    target_precompile_headers(${target} REUSE_FROM ${ARGV2})
+  else()
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
 
 # Every target defined in DIR and below that builds code, as "name|dir" pairs.
 function(_mien_collect_targets dir out)
@@ -69,6 +98,7 @@ function(mien_add_test target)
   endif()
   add_executable(${target} ${arg_SOURCES})
   target_link_libraries(${target} PRIVATE mien_warnings mien_test_fatal_hook ${arg_LIBS} GTest::gtest_main)
+  mien_precompile(${target} REUSE_FROM mien_test_pch)  # GoogleTest, once per preset (tests/CMakeLists.txt)
   if(arg_INCLUDES)
     target_include_directories(${target} PRIVATE ${arg_INCLUDES})
   endif()

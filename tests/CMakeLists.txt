@@ -40,6 +40,12 @@ include(GoogleTest)
 add_library(mien_test_fatal_hook OBJECT engine/fatal_hook.cpp)
 target_link_libraries(mien_test_fatal_hook PRIVATE mien_warnings)
 
+# GoogleTest's headers precompiled once for every mien_add_test() target
+# (MIEN_PCH, cmake/mien.cmake): same flags in every test of a preset.
+add_library(mien_test_pch OBJECT support/pch.cpp)
+target_link_libraries(mien_test_pch PRIVATE mien_warnings GTest::gtest)
+mien_precompile(mien_test_pch <gtest/gtest.h> <string> <vector> <sstream> <fstream> <memory> <algorithm>)
+
 # Cross-architecture determinism: the same plans, the same hashes.
 add_executable(mien_plans engine/plans/run_plans_hosted.cpp)
 target_link_libraries(mien_plans PRIVATE mien_warnings mien_test_plans)

@@ -23,3 +23,6 @@ endif()
 
 add_executable(mien main.cpp)
 target_link_libraries(mien PRIVATE mien_cli mien_warnings CLI11::CLI11)
+# CLI11 is parsed once for the commands and main.cpp (MIEN_PCH, cmake/mien.cmake).
+mien_precompile(mien_cli <CLI/CLI.hpp>)
+mien_precompile(mien REUSE_FROM mien_cli)
