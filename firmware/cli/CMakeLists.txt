@@ -23,6 +23,7 @@ endif()
 
 add_executable(mien main.cpp)
 target_link_libraries(mien PRIVATE mien_cli mien_warnings CLI11::CLI11)
-# CLI11 is parsed once for the commands and main.cpp (MIEN_PCH, cmake/mien.cmake).
+# CLI11 parsed once for the commands (MIEN_PCH, cmake/mien.cmake). Not
+# reused by mien: its one source would gain nothing, and clang refuses a
+# header built with a macro (MIEN_HAVE_SDL2) its command line lacks.
 mien_precompile(mien_cli <CLI/CLI.hpp>)
-mien_precompile(mien REUSE_FROM mien_cli)
