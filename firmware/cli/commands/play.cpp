@@ -2,6 +2,8 @@
 // one paced loop (firmware::run_paced) runs on the window's clock (the
 // speech audio's, the wall clock without audio) and presents through the
 // sim backend at the sim board's frame rate.
+#include <CLI/CLI.hpp>
+
 #include "commands/sim.hpp"
 
 #ifdef MIEN_HAVE_SDL2
@@ -9,6 +11,8 @@
 #endif
 
 namespace mien::cli {
+
+bool PlayCommand::chosen() const { return static_cast<bool>(*sub_); }
 
 PlayCommand::PlayCommand(CLI::App& app) {
   sub_ = app.add_subcommand("play", "show the script's face live in a window, with its speech");

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <system_error>
 
+#include <CLI/CLI.hpp>
+
 #include "mien/engine/engine.hpp"
 #include "mien/engine/observer.hpp"
 #include "mien/engine/params.hpp"
@@ -85,6 +87,8 @@ class HeldBack final : public EngineObserver, public hal::FrameSink {
 };
 
 }  // namespace
+
+bool PlotCommand::chosen() const { return static_cast<bool>(*sub_); }
 
 PlotCommand::PlotCommand(CLI::App& app) {
   sub_ = app.add_subcommand("plot", "plot parameter curves of a script over time (SVG or PNG)");

@@ -9,6 +9,8 @@
 #include <system_error>
 #include <unordered_set>
 
+#include <CLI/CLI.hpp>
+
 #include "mien/sim/contact_sheet.hpp"
 #include "mien/sim/face_renderer.hpp"
 #include "mien/sim/png.hpp"
@@ -102,6 +104,8 @@ bool write_audio(const fs::path& path, const compose::SpeechTrack& track, std::o
 }
 
 }  // namespace
+
+bool RenderCommand::chosen() const { return static_cast<bool>(*sub_); }
 
 RenderCommand::RenderCommand(CLI::App& app) {
   sub_ = app.add_subcommand("render", "render the script's face to PNG frames, a contact sheet, audio and video");

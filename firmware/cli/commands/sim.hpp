@@ -6,10 +6,15 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 #include "mien/compose/session.hpp"
 #include "mien/hal/sim_sink.hpp"
+
+// CLI11 only where the options are declared (render.cpp, plot.cpp, play.cpp):
+// it costs seconds in every source that includes it (docs/performance.md).
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
 
 namespace mien::cli {
 
@@ -33,7 +38,7 @@ bool sim_defaults(SimDefaults& out, std::ostream& err);
 class RenderCommand {
  public:
   explicit RenderCommand(CLI::App& app);
-  bool chosen() const { return static_cast<bool>(*sub_); }
+  bool chosen() const;
   int run(std::ostream& out, std::ostream& err);
 
  private:
@@ -49,7 +54,7 @@ class RenderCommand {
 class PlotCommand {
  public:
   explicit PlotCommand(CLI::App& app);
-  bool chosen() const { return static_cast<bool>(*sub_); }
+  bool chosen() const;
   int run(std::ostream& err);
 
  private:
@@ -60,7 +65,7 @@ class PlotCommand {
 class PlayCommand {
  public:
   explicit PlayCommand(CLI::App& app);
-  bool chosen() const { return static_cast<bool>(*sub_); }
+  bool chosen() const;
   int run(std::ostream& out, std::ostream& err);
 
  private:
