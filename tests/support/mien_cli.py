@@ -159,6 +159,26 @@ def bad_input(r, where, line=None, col=None, pattern=None, count=None):
     return ok, "exit %d, stdout %d bytes, stderr %r" % (r.returncode, len(r.stdout), _text(r.stderr)[:300])
 
 
+def hid_reports(blob):
+    """A HID capture (`stream --capture` on a hid board) as its 64-byte reports."""
+    return [blob[i:i + 64] for i in range(0, len(blob), 64)]
+
+
+def hid_pulse_qus(report, channel):
+    """A HID report's pulse for channel in quarter-µs (16 bits little-endian from byte 11)."""
+    return int.from_bytes(report[11 + 2 * channel:13 + 2 * channel], "little")
+
+
+def hid_crc16(data):
+    """CRC-16/CCITT-FALSE (polynomial 0x1021, initial 0xFFFF): the HID report's checksum."""
+    c = 0xFFFF
+    for b in data:
+        c ^= b << 8
+        for _ in range(8):
+            c = ((c << 1) ^ 0x1021) & 0xFFFF if c & 0x8000 else (c << 1) & 0xFFFF
+    return c
+
+
 def max7219_latches(changes):
     """Replays a GPIO capture's changes (one byte each: line << 1 | level; line
     0 DIN, 1 CLK, 2 LOAD) through six daisy-chained MAX7219 shift registers,

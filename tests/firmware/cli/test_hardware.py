@@ -18,15 +18,6 @@ BAD_BOARD = ('name = "x"\ntransport = "hid"\ntick_hz = 50\ncolour = 3\n[hid]\nve
              'sources = [ { param = "masseterr" } ]\n')
 
 
-def crc16(data):
-    c = 0xFFFF
-    for b in data:
-        c ^= b << 8
-        for _ in range(8):
-            c = ((c << 1) ^ 0x1021) & 0xFFFF if c & 0x8000 else (c << 1) & 0xFFFF
-    return c
-
-
 def main():
     args = mien_cli.arguments("boards", "examples")
     mien = mien_cli.Mien(args, timeout=60)
@@ -67,14 +58,15 @@ def main():
     data = mien_cli.read_bytes(cap)
     check("stream-hid-size", len(data) > 0 and len(data) % 64 == 0, len(data))
     check("stream-hid-no-partial", not os.path.exists(cap + ".partial"))
-    reports = [data[i:i + 64] for i in range(0, len(data), 64)]
-    ok_crc = all(r[0] == 1 and r[1] == 1 and int.from_bytes(r[62:64], "little") == crc16(r[1:62]) for r in reports)
+    reports = mien_cli.hid_reports(data)
+    ok_crc = all(r[0] == 1 and r[1] == 1 and int.from_bytes(r[62:64], "little") == mien_cli.hid_crc16(r[1:62])
+                 for r in reports)
     check("stream-hid-crc", ok_crc and len(reports) > 10)
     if reports:
         check("stream-hid-failsafe-first", reports[0][2] & 4 and reports[-1][2] & 4, (reports[0][2], reports[-1][2]))
         seqs = [int.from_bytes(r[3:5], "little") for r in reports]
         check("stream-hid-sequence", all(b == (a + 1) & 0xFFFF for a, b in zip(seqs, seqs[1:])), seqs[:5])
-        jaw = [int.from_bytes(r[11:13], "little") for r in reports[1:-1]]
+        jaw = [mien_cli.hid_pulse_qus(r, 0) for r in reports[1:-1]]
         check("stream-hid-jaw-limits", all(1300 * 4 <= v <= 1700 * 4 for v in jaw), (min(jaw), max(jaw)))
         check("stream-hid-jaw-moves", max(jaw) > min(jaw), (min(jaw), max(jaw)))
         check("stream-hid-jaw-slew", all(abs(b - a) <= 2500 * 4 // 50 + 1 for a, b in zip(jaw, jaw[1:])))

@@ -154,7 +154,7 @@ def check_servos(run, check, tmp, script):
         check("servo: stream --capture exit 0", False, r2.stderr.decode()[-300:])
         return
     data = mien_cli.read_bytes(cap)
-    reports = [data[i:i + 64] for i in range(0, len(data), 64)][1:-1]  # failsafe first and last
+    reports = mien_cli.hid_reports(data)[1:-1]  # failsafe first and last
     names = frames_in(out)
     check("servo: one frame per HID report", len(names) == len(reports), "%d vs %d" % (len(names), len(reports)))
     servos = []  # (channel, min, max, neutral) in board order
@@ -178,7 +178,7 @@ def check_servos(run, check, tmp, script):
             cx, cy = (i % cols) * cw, (i // cols) * ch
             x0, x1 = cx + cw // 10, cx + cw - cw // 10 - 1
             y0, y1 = cy + ch // 2 - max(2, ch // 14), cy + ch // 2 + max(2, ch // 14)
-            qus = int.from_bytes(reports[k][11 + 2 * s["channel"]:13 + 2 * s["channel"]], "little")
+            qus = mien_cli.hid_pulse_qus(reports[k], s["channel"])
             frac = min(1, max(0, (qus / 4 - s["pulse_min_us"]) / (s["pulse_max_us"] - s["pulse_min_us"])))
             want = x0 + int(frac * (x1 - x0) + 0.5)
             needle = [x for x in range(x0 - 1, x1 + 2) if pixel(img, x, y0 - 2) == NEEDLE]

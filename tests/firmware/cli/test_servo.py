@@ -170,8 +170,8 @@ def main():
     p = mien("servo", "set", "--board", "hid-servo-head", "eyelid_left", "1200", "--capture", cap)
     check("set-hid-exit", p.returncode == 0, p.stderr.decode())
     blob = mien_cli.read_bytes(cap)
-    reports = [blob[i:i + 64] for i in range(0, len(blob), 64)]
-    lid = [int.from_bytes(r[11 + 16:13 + 16], "little") for r in reports[1:-1]]  # channel 8
+    reports = mien_cli.hid_reports(blob)
+    lid = [mien_cli.hid_pulse_qus(r, 8) for r in reports[1:-1]]
     check("set-hid-arrives", lid and lid[-1] == 1200 * 4 and lid[0] > 1200 * 4, lid[:1] + lid[-1:])
     check("set-hid-failsafe-last", reports and reports[-1][2] & 4)
 
@@ -194,9 +194,9 @@ def main():
     cap = os.path.join(tmp, "center.hid")
     p = mien("servo", "center", "--board", "hid-servo-head", "--capture", cap, "--hold", "0.5")
     blob = mien_cli.read_bytes(cap)
-    reports = [blob[i:i + 64] for i in range(0, len(blob), 64)]
+    reports = mien_cli.hid_reports(blob)
     mid = reports[len(reports) // 2] if reports else b"\0" * 64
-    values = [int.from_bytes(mid[11 + 2 * c:13 + 2 * c], "little") for c in range(16)]
+    values = [mien_cli.hid_pulse_qus(mid, c) for c in range(16)]
     check("center-hid", p.returncode == 0 and values[0] == 1300 * 4 and values[1] == 1500 * 4 and values[8] == 1700 * 4,
           values)
 
