@@ -22,8 +22,7 @@ target_compile_options(mien_freestanding INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -fno-threadsafe-statics -Wdouble-promotion -Wfloat-conversion>)
 
 # Precompiled headers: the header-only libraries that dominate the build
-# (GoogleTest in every test source, CLI11 in the CLI's commands,
-# nlohmann-json in the live session) parsed once per target instead of once
+# (GoogleTest in every test source) parsed once per target instead of once
 # per source (docs/performance.md, "CI time"). On in clean builds (CI: no
 # compiler launcher); off by default under ccache, which caches a source
 # built with a precompiled header only with sloppiness pch_defines,time_macros
@@ -33,7 +32,7 @@ if(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache" AND NOT "$ENV{CCACHE_SLOPPINESS}
 else()
   set(_mien_pch_default ON)
 endif()
-option(MIEN_PCH "precompiled headers for GoogleTest, CLI11 and nlohmann-json" ${_mien_pch_default})
+option(MIEN_PCH "precompiled headers for GoogleTest in the tests" ${_mien_pch_default})
 
 # mien_precompile(<target> <header>...) or mien_precompile(<target> REUSE_FROM <other>):
 # target_precompile_headers when MIEN_PCH is on, nothing otherwise (every

@@ -23,7 +23,6 @@ endif()
 
 add_executable(mien main.cpp)
 target_link_libraries(mien PRIVATE mien_cli mien_warnings CLI11::CLI11)
-# CLI11 parsed once for the commands (MIEN_PCH, cmake/mien.cmake). Not
-# reused by mien: its one source would gain nothing, and clang refuses a
-# header built with a macro (MIEN_HAVE_SDL2) its command line lacks.
-mien_precompile(mien_cli <CLI/CLI.hpp>)
+# No precompiled CLI11 (MIEN_PCH): its validators are objects compiled in
+# every source that sees the header, so a PCH would add them to the commands
+# that do not include it (script.cpp: 2.8 s -> 11.4 s CPU).

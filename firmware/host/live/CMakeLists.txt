@@ -20,4 +20,3 @@ target_link_libraries(mien_live PUBLIC mien_compose mien_firmware mien_export nl
                                        Boost::boost
                                        Threads::Threads
                                 PRIVATE mien_warnings)
-mien_precompile(mien_live <nlohmann/json.hpp>)  # in every source (MIEN_PCH, cmake/mien.cmake)
