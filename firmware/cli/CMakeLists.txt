@@ -23,3 +23,6 @@ endif()
 
 add_executable(mien main.cpp)
 target_link_libraries(mien PRIVATE mien_cli mien_warnings CLI11::CLI11)
+# No precompiled CLI11 (MIEN_PCH): its validators are objects compiled in
+# every source that sees the header, so a PCH would add them to the commands
+# that do not include it (script.cpp: 2.8 s -> 11.4 s CPU).
