@@ -7,6 +7,7 @@ namespace {
 
 using engine_src::evaluate_piece;
 using engine_src::fall_factor;
+using engine_src::lowest_bit;
 using engine_src::magnitude;
 using engine_src::narrow;
 using engine_src::rise_factor;
