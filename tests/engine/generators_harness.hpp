@@ -89,4 +89,27 @@ inline Tick reached_after(const std::vector<Frame>& f, Tick from, Param p, std::
   return -1;
 }
 
+// The head's motion over frames: its largest step of a head parameter (in
+// units of full scale, 1 = 16384 Q14) and the share of frames whose head
+// moved by at most 1 Q14 step on every axis (still).
+struct HeadMotion {
+  double biggest = 0;
+  double still_share = 0;
+};
+inline HeadMotion head_motion(const std::vector<Frame>& f) {
+  HeadMotion m;
+  std::size_t still = 0;
+  for (std::size_t k = 1; k < f.size(); ++k) {
+    int moving = 0;
+    for (Param p : {Param::head_pitch, Param::head_yaw, Param::head_roll}) {
+      const int d = std::abs(f[k].value[index(p)] - f[k - 1].value[index(p)]);
+      m.biggest = std::max(m.biggest, d / 16384.0);
+      moving = std::max(moving, d);
+    }
+    still += moving <= 1;
+  }
+  if (f.size() > 1) m.still_share = static_cast<double>(still) / static_cast<double>(f.size() - 1);
+  return m;
+}
+
 }  // namespace mien::gentest

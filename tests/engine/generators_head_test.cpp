@@ -44,18 +44,7 @@ TEST(Generators, HeadDriftIsContinuous) {
   const Tick end = 60000;
   const auto head = on(generate(ctx, end, 11, false, true), Channel::head);
   const auto f = frames_of(head, end - 1);
-  double biggest = 0;
-  std::size_t still = 0;
-  for (std::size_t k = 1; k < f.size(); ++k) {
-    int moving = 0;
-    for (Param p : {Param::head_pitch, Param::head_yaw, Param::head_roll}) {
-      const int d = std::abs(f[k].value[index(p)] - f[k - 1].value[index(p)]);
-      biggest = std::max(biggest, d / 16384.0);
-      moving = std::max(moving, d);
-    }
-    still += moving <= 1;
-  }
-  const double still_share = static_cast<double>(still) / static_cast<double>(f.size() - 1);
+  const auto [biggest, still_share] = gentest::head_motion(f);
   std::printf("head drift: largest step %.4f per tick, still in %.1f %% of frames\n", biggest, 100 * still_share);
   EXPECT_LE(biggest, 0.02);
   EXPECT_LT(still_share, 0.30);
@@ -121,18 +110,7 @@ TEST(Generators, HeadDriftCarriesNods) {
     shown += v(n.start, Param::head_pitch) - v(n.lowest, Param::head_pitch) >= -n.down / 2;
     beneath += std::abs(v(n.lowest, Param::head_yaw)) > 82 || std::abs(v(n.lowest, Param::head_roll)) > 82;  // 0.005
   }
-  double biggest = 0;
-  std::size_t still = 0;
-  for (std::size_t k = 1; k < f.size(); ++k) {
-    int moving = 0;
-    for (Param p : {Param::head_pitch, Param::head_yaw, Param::head_roll}) {
-      const int d = std::abs(f[k].value[index(p)] - f[k - 1].value[index(p)]);
-      biggest = std::max(biggest, d / 16384.0);
-      moving = std::max(moving, d);
-    }
-    still += moving <= 1;
-  }
-  const double still_share = static_cast<double>(still) / static_cast<double>(f.size() - 1);
+  const auto [biggest, still_share] = gentest::head_motion(f);
   std::printf("head drift carrying %zu nods (%u carried, %zu shown, %zu with the drift off rest beneath): largest step "
               "%.4f per tick, still in %.1f %% of frames; %zu head movements\n",
               ctx.nods.size(), g->nods_carried(), shown, beneath, biggest, 100 * still_share, head.size());
