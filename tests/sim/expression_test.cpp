@@ -155,10 +155,25 @@ TEST(SimExpression, SadnessAndFearRaiseTheInnerBrows) {
 }
 
 TEST(SimExpression, AngerDrawsTheBrowsTogether) {
-  // Measured: the gap 27 px narrower, the inner ends 3 px lower.
+  // Measured: the gap 23 px narrower, the inner ends 6 px lower.
   const double rest = all().at("rest").brow_gap, anger = all().at("anger").brow_gap;
   EXPECT_LT(anger, rest - 4.0) << "gap between the inner brows, px: rest " << rest << ", anger " << anger;
   EXPECT_GT(all().at("anger").inner_brow_y, all().at("rest").inner_brow_y + 1.5) << "and lowers them";
+}
+
+// Disgust lowers the inner brows (AU4 beside AU9+10, Ekman & Friesen): the
+// depressor glabellae draws them and the skin between them down towards the
+// root of the nose. Only anger and disgust lower them; sadness, fear and
+// surprise raise them (above); happiness leaves them alone.
+TEST(SimExpression, DisgustLowersTheInnerBrows) {
+  const Measures& rest = all().at("rest");
+  // Measured: disgust 2.2 px lower and 2.5 px closer (0.0 and 0.0 when the
+  // muscle's zone ended short of the brows); anger 6.1 px lower.
+  const Measures& disgust = all().at("disgust");
+  EXPECT_GT(disgust.inner_brow_y, rest.inner_brow_y + 1.0) << "rest " << rest.inner_brow_y << ", disgust " << disgust.inner_brow_y;
+  EXPECT_LT(disgust.brow_gap, rest.brow_gap - 1.0) << "and draws them slightly together";
+  EXPECT_NEAR(all().at("happiness").inner_brow_y, rest.inner_brow_y, 0.5);
+  EXPECT_NEAR(all().at("happiness").brow_gap, rest.brow_gap, 0.5);
 }
 
 // Forehead lines when the brows are raised (surprise, fear, sadness's inner
