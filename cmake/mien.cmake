@@ -21,18 +21,13 @@ add_library(mien_freestanding INTERFACE)
 target_compile_options(mien_freestanding INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -fno-threadsafe-statics -Wdouble-promotion -Wfloat-conversion>)
 
-# Precompiled headers: the header-only libraries that dominate the build
-# (GoogleTest in every test source) parsed once per target instead of once
-# per source (docs/performance.md, "CI time"). On in clean builds (CI: no
-# compiler launcher); off by default under ccache, which caches a source
-# built with a precompiled header only with sloppiness pch_defines,time_macros
-# (CCACHE_SLOPPINESS): then it may be switched on.
-if(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache" AND NOT "$ENV{CCACHE_SLOPPINESS}" MATCHES "pch_defines")
-  set(_mien_pch_default OFF)
-else()
-  set(_mien_pch_default ON)
-endif()
-option(MIEN_PCH "precompiled headers for GoogleTest in the tests" ${_mien_pch_default})
+# Precompiled headers: GoogleTest in every test source parsed once per
+# target instead of once per source (docs/performance.md, "CI time"). Off by
+# default: with the header precompiled, GCC 12 at -O2 reports a false
+# -Warray-bounds in std::string's copy (auto_signals_test.cpp), which
+# -Werror turns into a failed build; and ccache caches such a source only
+# with sloppiness pch_defines,time_macros. -DMIEN_PCH=ON to try it.
+option(MIEN_PCH "precompiled headers for GoogleTest in the tests" OFF)
 
 # mien_precompile(<target> <header>...) or mien_precompile(<target> REUSE_FROM <other>):
 # target_precompile_headers when MIEN_PCH is on, nothing otherwise (every
