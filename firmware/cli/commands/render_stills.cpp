@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <system_error>
 #include <utility>
@@ -25,7 +26,8 @@ namespace fs = std::filesystem;
 
 struct Event {
   Position at;
-  std::string tag;  // lower case ("emotiondisplay"), "event" if the source does not say
+  std::string tag;   // lower case ("emotiondisplay"), "event" if the source does not say
+  std::string what;  // what it shows ("happiness 1.0", "brow_raise"), empty if the tag does not say
   Tick apex = 0;
 };
 
@@ -40,6 +42,32 @@ std::string tag_name(const std::vector<std::string>& lines, Position at) {
   for (++i; i < line.size() && std::isalpha(static_cast<unsigned char>(line[i])); ++i)
     name += static_cast<char>(std::tolower(static_cast<unsigned char>(line[i])));
   return name.empty() ? "event" : name;
+}
+
+// What the tag at `at` shows, from its attributes: an EMOTIONDISPLAY's
+// emotions with their intensities ("happiness 1.0"), another tag's type
+// ("brow_raise"), or nothing. The script was read and checked already; this
+// reads only the label's words from the tag's text (up to its '>', at most
+// five lines), straight or typographic quotes as the reader takes them.
+std::string tag_what(const std::vector<std::string>& lines, Position at, const std::string& tag) {
+  if (at.line < 1 || static_cast<std::size_t>(at.line) > lines.size()) return "";
+  std::string text;
+  for (std::size_t l = static_cast<std::size_t>(at.line) - 1; l < lines.size() && l < static_cast<std::size_t>(at.line) + 4; ++l) {
+    text += lines[l] + ' ';
+    if (lines[l].find('>') != std::string::npos) break;
+  }
+  text = text.substr(0, text.find('>'));
+  static const std::regex attribute(R"((\w+)\s*=\s*(?:"|\xE2\x80\x9C|')(.*?)(?:"|\xE2\x80\x9D|'))");
+  static const char* const emotions[] = {"happiness", "sadness", "surprise", "fear", "anger", "disgust"};
+  std::string what, type;
+  for (std::sregex_iterator it(text.begin(), text.end(), attribute), end; it != end; ++it) {
+    std::string name = (*it)[1].str();
+    for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (name == "type") type = (*it)[2].str();
+    if (tag == "emotiondisplay" && std::find(std::begin(emotions), std::end(emotions), name) != std::end(emotions))
+      what += (what.empty() ? "" : " + ") + name + " " + (*it)[2].str();
+  }
+  return tag == "emotiondisplay" ? what : type;
 }
 
 Tick plateau_middle(const MovementSpec& m) {
@@ -67,7 +95,7 @@ std::vector<Event> script_events(const script::Script& script) {
     if (!added && strength(m.spec) > strength(*it->second)) it->second = &m.spec;
   }
   std::vector<Event> events;
-  for (const auto& [key, m] : strongest) events.push_back({{key.first, key.second}, "", plateau_middle(*m)});
+  for (const auto& [key, m] : strongest) events.push_back({{key.first, key.second}, "", "", plateau_middle(*m)});
   // PHONEME tags: the middle of their segments (Q8 ticks).
   for (std::size_t u = 0; u < script.utterances.size(); ++u) {
     std::int64_t first = -1, last = -1;
@@ -78,16 +106,22 @@ std::vector<Event> script_events(const script::Script& script) {
       if (first < 0) first = s.start;
       last = std::max<std::int64_t>(last, s.end);
     }
-    if (first >= 0) events.push_back({script.utterances[u].at, "", static_cast<Tick>((first + last) / 2 / 256)});
+    if (first >= 0) events.push_back({script.utterances[u].at, "", "", static_cast<Tick>((first + last) / 2 / 256)});
   }
-  for (Event& e : events) e.tag = tag_name(lines, e.at);
+  for (Event& e : events) {
+    e.tag = tag_name(lines, e.at);
+    e.what = tag_what(lines, e.at, e.tag);
+  }
   std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) {
     return a.apex != b.apex ? a.apex < b.apex : a.at.line < b.at.line;
   });
+  // The face before anything moves, to judge every still against: tick 0,
+  // unless an event's apex is there already.
+  if (!events.empty() && events.front().apex > 0) events.insert(events.begin(), Event{{0, 0}, "rest", "", 0});
   return events;
 }
 
-// The still with a label band under the face: "emotiondisplay 1.20 s (line 7)".
+// The still with a label band under the face: "emotiondisplay happiness 1.0 1.20 s (line 7)".
 sim::Image labelled(const sim::Image& face, const std::string& label) {
   const int scale = face.width >= 400 ? 2 : 1;
   const int band = (sim::kGlyphHeight + 6) * scale;
@@ -118,7 +152,7 @@ int render_stills(const StillsOptions& o, std::ostream& out, std::ostream& err) 
     return firmware::kExitFailure;
   }
   sim::FaceRenderer face(o.width, o.height);
-  std::vector<sim::ContactFrame> sheet;
+  std::vector<sim::LabelledFrame> sheet;
   const int thumb = o.width >= 400 ? 3 : (o.width >= 200 ? 2 : 1);
   std::string error;
   for (std::size_t i = 0; i < events.size(); ++i) {
@@ -127,17 +161,20 @@ int render_stills(const StillsOptions& o, std::ostream& out, std::ostream& err) 
     sim::Params params;
     for (std::size_t p = 0; p < params.size(); ++p) params[p] = frames[k].value[p];
     const double t = double(frames[k].tick) / script.config.tick_hz;
-    const sim::Image still = labelled(face.render(params), e.tag + " " + sim::format_seconds(t) + " (line " +
-                                                               std::to_string(e.at.line) + ")");
+    const std::string what = e.what.empty() ? "" : " " + e.what;
+    const std::string where = e.at.line > 0 ? " (line " + std::to_string(e.at.line) + ")" : "";
+    const sim::Image still = labelled(face.render(params), e.tag + what + " " + sim::format_seconds(t) + where);
     char name[64];
     std::snprintf(name, sizeof name, "still_%02zu_%s.png", i, e.tag.c_str());
     if (!sim::write_png((fs::path(o.dir) / name).string(), still, error)) {
       err << "mien: " << error << '\n';
       return firmware::kExitFailure;
     }
-    sheet.push_back({sim::downscale(still, thumb), t});
+    // Under each thumbnail what it shows, else the tag and its time.
+    sheet.push_back({!e.what.empty() ? e.what : e.at.line > 0 ? e.tag + " " + sim::format_seconds(t) : e.tag,
+                     sim::downscale(still, thumb)});
   }
-  if (!sim::write_png((fs::path(o.dir) / "sheet.png").string(), sim::contact_sheet(sheet, 4), error)) {
+  if (!sim::write_png((fs::path(o.dir) / "sheet.png").string(), sim::labelled_sheet(sheet, 4), error)) {
     err << "mien: " << error << '\n';
     return firmware::kExitFailure;
   }

@@ -213,14 +213,15 @@ def check_stills(run, check, tmp, script):
     if r.returncode:
         return
     stills = sorted(f for f in os.listdir(out) if f.startswith("still_"))
-    check("stills: one per event, named by tag", stills == ["still_00_emotiondisplay.png", "still_01_movement.png",
-                                                           "still_02_movement.png"], stills)
+    check("stills: the rest face, then one per event, named by tag",
+          stills == ["still_00_rest.png", "still_01_emotiondisplay.png", "still_02_movement.png",
+                     "still_03_movement.png"], stills)
     sizes = [read_png(os.path.join(out, f))[:2] for f in stills]
     check("stills: the face with a label band under it", all(s[0] == 320 and s[1] > 240 for s in sizes), sizes)
     imgs = [read_png(os.path.join(out, f)) for f in stills]
     check("stills: labelled (dark text in the band)", all(any(pixel(i, x, y)[0] < 100 for y in range(242, i[1])
                                                                 for x in range(0, 200)) for i in imgs))
-    check("stills: different poses", len({b"".join(i[2][:240]) for i in imgs}) == 3)
+    check("stills: different poses", len({b"".join(i[2][:240]) for i in imgs}) == 4)
     check("stills: sheet.png, no frames", os.path.exists(os.path.join(out, "sheet.png")) and not frames_in(out))
     empty = mien_cli.write(os.path.join(tmp, "empty.xml"), '<CONFIG tick_hz="100"/>\n')
     out2 = os.path.join(tmp, "nostills")
