@@ -2,7 +2,7 @@
      intensity, a brow raise, a blink, a bilabial closure and a rounded
      vowel, one after another with a gap between them, so each has a clear
      apex (the time in brackets) for a still:
-       rest 0.5 s · happiness (1.0 + 1.0) 2.0 s · sadness 4.5 s · surprise 7.0 s
+       rest 0 s · happiness 2.0 s · sadness 4.5 s · surprise 7.0 s
        fear 9.5 s · anger 12.0 s · disgust 14.5 s · brow raise 16.5 s
        blink 17.6 s (closed) · bilabial "m" 18.8 s · rounded "U" 19.75 s
      No random blinks, idle motion or automatic signals: what shows is what
