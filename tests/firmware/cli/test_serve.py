@@ -283,7 +283,16 @@ def check_marks(run, check, tmp):
     check("marks: accepted, started, ended once each",
           all(len(of(events, k, "m")) == 1 for k in ("accepted", "started", "ended")), events)
     recorded = [json.loads(x) for x in mien_cli.read_text(record).splitlines()]
-    audio = recorded[1]["tick"] - DELAY + 100 if len(recorded) > 2 else -1  # 1 s after the clock read
+    # The audio 1 s after the clock read: the tick the session dispatched
+    # audio_started at - 36 + 100. That tick is the recorded one or, on a
+    # slow machine, a tick or two after it (exact mapping: live.Marks.* with a
+    # fake clock, and the Rhubarb replay below); the words follow the audio's
+    # tick exactly.
+    expected = recorded[1]["tick"] - DELAY + 100 if len(recorded) > 2 else -1
+    started = [e.get("tick") for e in of(events, "started", "m")]
+    audio = started[0] if started else -1
+    check("marks: the audio's tick %d from the client's clock (expected %d, at most 2 ticks later)" % (audio, expected),
+          expected <= audio <= expected + 2, started)
     words = of(events, "word", "m")
     check("marks: word events at the audio's tick + their time (audio at tick %d)" % audio,
           [(w["index"], w["text"], w["time"], w["tick"]) for w in words] ==
