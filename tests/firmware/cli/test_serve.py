@@ -268,7 +268,6 @@ POLLY = [{"time": 0, "type": "sentence", "value": "Hello Bob."}, {"time": 6, "ty
 CUES = {"mouthCues": [{"start": 0.0, "end": 0.3, "value": "X"}, {"start": 0.3, "end": 0.5, "value": "B"},
                       {"start": 0.5, "end": 0.8, "value": "D"}, {"start": 0.8, "end": 0.9, "value": "A"},
                       {"start": 0.9, "end": 1.3, "value": "C"}, {"start": 1.3, "end": 1.6, "value": "X"}]}
-DELAY = 36  # ticks the output shows behind a request's tick at 100 Hz: lookahead 30, frame ring 4, hand-over 2
 
 
 def check_marks(run, check, tmp):
@@ -283,16 +282,18 @@ def check_marks(run, check, tmp):
     check("marks: accepted, started, ended once each",
           all(len(of(events, k, "m")) == 1 for k in ("accepted", "started", "ended")), events)
     recorded = [json.loads(x) for x in mien_cli.read_text(record).splitlines()]
-    # The audio 1 s after the clock read: the tick the session dispatched
-    # audio_started at - 36 + 100. That tick is the recorded one or, on a
-    # slow machine, a tick or two after it (exact mapping: live.Marks.* with a
-    # fake clock, and the Rhubarb replay below); the words follow the audio's
-    # tick exactly.
-    expected = recorded[1]["tick"] - DELAY + 100 if len(recorded) > 2 else -1
+    # The audio 1 s after the clock read: the tick the output showed on the
+    # wall clock as audio_started was handled (recorded as "shown") + 100.
+    # It is not the placement tick - 36: that tick carries a margin that
+    # grows on a loaded machine, which would make the lips late by as much.
+    # (The mapping itself: live.Marks.* with a fake clock, and the Rhubarb
+    # replay below.)
+    started_line = [x for x in recorded if "audio_started" in x.get("line", "")]
+    expected = started_line[0].get("shown", -200) + 100 if started_line else -1
     started = [e.get("tick") for e in of(events, "started", "m")]
     audio = started[0] if started else -1
-    check("marks: the audio's tick %d from the client's clock (expected %d, at most 2 ticks later)" % (audio, expected),
-          expected <= audio <= expected + 2, started)
+    check("marks: the audio's tick %d = the tick shown when audio_started came + 1 s (%d)" % (audio, expected),
+          audio == expected, started)
     words = of(events, "word", "m")
     check("marks: word events at the audio's tick + their time (audio at tick %d)" % audio,
           [(w["index"], w["text"], w["time"], w["tick"]) for w in words] ==

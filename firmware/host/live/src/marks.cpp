@@ -236,7 +236,7 @@ void drop_before(MarkTimeline& marks, double from_s) {
 }
 
 Tick ClockMapping::tick_of(double t) const {
-  return arrival - output_delay + static_cast<Tick>(std::llround((t - client_s) * tick_hz));
+  return shown + static_cast<Tick>(std::llround((t - client_s) * tick_hz));
 }
 
 MarksPlacement place_marks(Tick audio_start, std::int64_t earliest_q8, std::uint16_t tick_hz) {

@@ -68,6 +68,8 @@ class Placement {
     last_ = t;
   }
   Tick margin() const { return hand_over_ticks(hz_) + std::min(ahead_, ticks(worst_)); }
+  // The tick the pacer is due to show now (frame 0 at start_).
+  Tick shown() const { return ticks(Steady::now() - start_); }
 
  private:
   using Steady = std::chrono::steady_clock;
@@ -76,7 +78,7 @@ class Placement {
   }
   // The output tick the pacer is due at (frame 0 was shown at start_), plus
   // the lookahead and the ring the producer may run ahead of it.
-  Tick clock_head() const { return ticks(Steady::now() - start_) + ahead_; }
+  Tick clock_head() const { return shown() + ahead_; }
   const firmware::LivePlanSource* source_;
   std::uint16_t hz_;
   Tick ahead_;
@@ -215,9 +217,10 @@ struct Files {
     }
     return true;
   }
-  void record_line(Tick t, const std::string& line) {
+  void record_line(Tick t, std::optional<Tick> shown, const std::string& line) {
     if (!record.is_open()) return;
     Json r = {{"tick", t}, {"line", line}};
+    if (shown) r["shown"] = *shown;
     record << r.dump(-1, ' ', false, Json::error_handler_t::replace) << '\n';
   }
   void record_idle(Tick t) {
@@ -275,7 +278,8 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
   Router router(*t.out);
   Subscribers subscribers;
   Session session(with_engine(options.session, *engine), lip_radius(*engine), *source, std::ref(router));
-  session.set_record([&](Tick tick, const std::string& line) { files.record_line(tick, line); });
+  session.set_record(
+      [&](Tick tick, std::optional<Tick> shown, const std::string& line) { files.record_line(tick, shown, line); });
   session.set_subscribe([&](const Json& id, int rate, bool arkit) {
     subscribers.set(router.current, id, rate, arkit);
     sink.tap(subscribers.any());
@@ -290,6 +294,7 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
   Placement placement(*source, options.session.engine.tick_hz,
                       engine->lookahead_ticks() + static_cast<Tick>(engine->frames().capacity()));
   const Session::NowFn now = [&] { return placement.now(); };
+  const Session::NowFn shown = [&] { return placement.shown(); };
   if (t.ready) t.ready();
   std::vector<Incoming> batch;
   bool over = false;
@@ -312,7 +317,7 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
       if (in.what == Incoming::What::closed && !t.keep_subscribers) subscribers.drop(in.client);
       if (in.what != Incoming::What::closed) router.own(n);
       if (in.what == Incoming::What::too_long) session.refuse_line(in.text);
-      if (in.what == Incoming::What::line) session.handle_line(in.text, now);
+      if (in.what == Incoming::What::line) session.handle_line(in.text, now, shown);
       router.release(session, n);
       over = over || t.over(in);
     }
@@ -417,6 +422,7 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
   Session session(with_engine(options.session, *engine), lip_radius(*engine), *source,
                   [&](const Json& e, std::size_t) { outlet.send(0, event_line(e)); });
   session.set_subscribe([&](const Json& id, int rate, bool arkit) { subscribers.set(0, id, rate, arkit); });
+  const Tick delay = with_engine(options.session, *engine).output_delay_ticks;
   // Steps until the engine's head is at `head` (nothing emitted past what
   // that leaves), pumping the session's items in on the way.
   const auto advance = [&](Tick last_frame) {
@@ -456,7 +462,11 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
     }
     const Tick t = r["tick"].get<Tick>();
     if (!advance(t - engine->lookahead_ticks() - 1)) return kExitFailure;
-    session.handle_line(r["line"].get<std::string>(), [t] { return t; });
+    // "shown": the wall-clock tick an audio_started mapped its clock to
+    // (recordings without it: the placement tick less the output's delay).
+    const Json& at = r.value("shown", Json());
+    const Tick shown = at.is_number_integer() ? at.get<Tick>() : t - delay;
+    session.handle_line(r["line"].get<std::string>(), [t] { return t; }, [shown] { return shown; });
   }
   while (!session.idle())
     if (!advance(engine->next_emit_tick())) return kExitFailure;

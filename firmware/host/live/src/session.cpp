@@ -75,11 +75,13 @@ void Session::refuse_line(const std::string& message) {
   emit_(e, count_);
 }
 
-void Session::handle_line(const std::string& line, const NowFn& clock) {
+void Session::handle_line(const std::string& line, const NowFn& clock, const NowFn& shown) {
   ++count_;
   words_.clear();
   clock_ = &clock;
+  shown_clock_ = &shown;
   placed_ = kNotPlaced;
+  shown_at_.reset();
   auto parsed = parse_request(line, count_);
   std::optional<RequestError> error;
   if (!parsed.ok()) {
@@ -100,8 +102,14 @@ void Session::handle_line(const std::string& line, const NowFn& clock) {
     e["message"] = error->text();
     emit_(e, error->number);
   }
-  if (record_) record_(now(), line);
+  if (record_) record_(now(), shown_at_, line);
   clock_ = nullptr;
+  shown_clock_ = nullptr;
+}
+
+Tick Session::shown_now() {
+  if (!shown_at_) shown_at_ = (*shown_clock_)();
+  return *shown_at_;
 }
 
 Tick Session::now() {

@@ -112,7 +112,7 @@ std::optional<RequestError> Session::audio_started(const Request& r) {
                     "'time' is " + seconds_text(clock - t) + " s before 'clock': both are seconds on your clock "
                     "(the audio started at most an hour ago)");
   const std::uint16_t hz = options_.engine.tick_hz;
-  const ClockMapping mapping{now(), options_.output_delay_ticks, clock, hz};
+  const ClockMapping mapping{shown_now(), clock, hz};
   const Tick audio = mapping.tick_of(t);
   // The lips' earliest start, as a say's: beyond the lip window of every
   // tick evaluated, after the speech queued.

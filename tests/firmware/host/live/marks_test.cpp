@@ -99,7 +99,7 @@ struct FakeWorld {
   double client_clock(double wall) const { return wall + client_epoch; }
   Tick now_at(double wall) const { return static_cast<Tick>(std::floor(wall * hz)) + delay; }
   ClockMapping measured(double sent, double latency) const {
-    return ClockMapping{now_at(sent + latency), delay, client_clock(sent), hz};
+    return ClockMapping{now_at(sent + latency) - delay, client_clock(sent), hz};
   }
 };
 

@@ -57,14 +57,13 @@ Expected<MarkTimeline> read_marks(const speech::JsonNode& marks, std::string_vie
 void drop_before(MarkTimeline& marks, double from_s);
 
 // The client's clock against the session's ticks, measured when the
-// audio_started request arrives: `arrival` is the earliest tick it may be
-// placed at (the session's now), the output shows `output_delay` ticks
-// behind that (the Dmin− lookahead, the frame ring, the hand-over), and the
-// client's clock read `client_s` when it sent the request. Network latency
-// counts as 0 (it makes the lips late by as much).
+// audio_started request is handled: the output showed tick `shown` on the
+// wall clock (not the placement tick: that carries a margin that grows on a
+// loaded machine, and the audio plays on the wall clock), and the client's
+// clock read `client_s` when it sent the request. Network latency counts as
+// 0 (it makes the lips late by as much).
 struct ClockMapping {
-  Tick arrival = 0;
-  Tick output_delay = 0;
+  Tick shown = 0;
   double client_s = 0;
   std::uint16_t tick_hz = 100;
 

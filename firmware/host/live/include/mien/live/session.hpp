@@ -57,7 +57,9 @@ using EventFn = std::function<void(const Json&, std::size_t request)>;
 // The runner's part of a state event (pace statistics, counters).
 using StateFn = std::function<void(Json&)>;
 // Every line the session takes, with its `now` tick (--record).
-using RecordFn = std::function<void(Tick, const std::string&)>;
+// A handled line with the ticks it was placed at and, if it asked, the tick
+// the output showed (audio_started): a replay gives both back.
+using RecordFn = std::function<void(Tick placed, std::optional<Tick> shown, const std::string& line)>;
 // A checked subscribe: the runner's frame stream for the requesting client
 // (rate: frames a second, 0 stops it; arkit: the 52 weights, else parameters).
 using SubscribeFn = std::function<void(const Json& id, int rate, bool arkit)>;
@@ -73,9 +75,11 @@ class Session {
 
   // One request line. now(): the earliest tick its plan may start at (the
   // engine's head plus the hand-over), asked once, when the request is
-  // composed (after espeak-ng), and recorded with the line.
+  // composed (after espeak-ng), and recorded with the line. shown(): the
+  // tick the output shows on the wall clock, asked at most once (by
+  // audio_started, whose client clock maps to it), recorded too.
   using NowFn = std::function<Tick()>;
-  void handle_line(const std::string& line, const NowFn& now);
+  void handle_line(const std::string& line, const NowFn& now, const NowFn& shown);
   // An error for a line that never became a request (too long, cut off).
   void refuse_line(const std::string& message);
   // Moves queued items into the source while its ring has room.
@@ -113,6 +117,7 @@ class Session {
 
   static constexpr Tick kNotPlaced = -1;
   Tick now();
+  Tick shown_now();
   std::optional<RequestError> dispatch(const Request& r);
   std::optional<RequestError> say(const Request& r);
   std::optional<RequestError> markup(const Request& r);
@@ -164,8 +169,10 @@ class Session {
   RecordFn record_;
   SubscribeFn subscribe_;
   std::size_t count_ = 0;
-  const NowFn* clock_ = nullptr;  // the line being handled's
+  const NowFn* clock_ = nullptr;        // the line being handled's
+  const NowFn* shown_clock_ = nullptr;  // the line being handled's
   Tick placed_ = kNotPlaced;
+  std::optional<Tick> shown_at_;  // asked by the line being handled
   Tick shown_ = -1;
   Tick busy_until_ = 0;  // the end of the last thing queued (a look: its arrival)
   std::array<std::vector<Queued>, kChannelCount> channels_{};  // per channel, in start order
