@@ -160,7 +160,7 @@ def check_interrupt_and_replay(run, check, tmp):
     s = summary(err)
     pace = s.get("pace", {})
     clean = s and pace.get("repeated_frames") == 0 and pace.get("late_frames") == 0 and \
-        s.get("late_movements") == 0 and s.get("late_segments") == 0
+        s.get("late_movements") == 0 and s.get("late_segments") == 0 and s.get("late_cancels") == 0
     if clean:
         check("replay = the live run's frames, bit for bit (the live run kept every deadline)",
               mien_cli.read_bytes(live_frames) == a)
@@ -306,7 +306,7 @@ def check_marks(run, check, tmp):
           sorted(ra.stdout.splitlines()) == sorted(json.dumps(e, separators=(",", ":")) for e in events),
           ra.stderr[-300:])
     s = summary(err)
-    if s and s.get("pace", {}).get("late_frames") == 0 and s.get("late_segments") == 0:
+    if s and s.get("pace", {}).get("late_frames") == 0 and s.get("late_segments") == 0 and s.get("late_cancels") == 0:
         check("marks: replay = the live run's frames, bit for bit", mien_cli.read_bytes(live) == mien_cli.read_bytes(a))
 
     # The visemes on their ticks: a Rhubarb cue list whose audio starts at

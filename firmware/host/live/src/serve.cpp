@@ -339,6 +339,7 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
   const firmware::LiveCounters c = source->counters();
   summary["late_movements"] = c.late_movements;
   summary["late_segments"] = c.late_segments;
+  summary["late_cancels"] = c.late_cancels;
   summary["refused_items"] = c.refused;
   summary["frames_dropped"] = sink.dropped_frames();
   err << "mien serve: " << summary.dump() << "\n";

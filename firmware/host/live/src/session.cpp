@@ -557,6 +557,7 @@ void Session::state(const Request& r) {
   const firmware::LiveCounters c = source_->counters();
   e["late_movements"] = c.late_movements;
   e["late_segments"] = c.late_segments;
+  e["late_cancels"] = c.late_cancels;
   e["cancelled_items"] = c.cancelled;
   e["refused_items"] = c.refused;
   e["requests"] = count_;

@@ -8,6 +8,7 @@ LiveCounters LivePlanSource::counters() const {
   c.late_segments = late_segments_.load(std::memory_order_relaxed);
   c.cancelled = cancelled_.load(std::memory_order_relaxed);
   c.refused = refused_.load(std::memory_order_relaxed);
+  c.late_cancels = late_cancels_.load(std::memory_order_relaxed);
   return c;
 }
 
@@ -36,6 +37,11 @@ bool LivePlanSource::cancels(const LiveItem& item, const PendingMovement& m) {
 }
 
 void LivePlanSource::cancel(const LiveItem& item) {
+  // Drained at the feed for the head: what was taken before started at
+  // most at head − 1 (movements) or within head − 1's lip window (segments,
+  // which a cancel cuts one tick later), so a cancel at or after the head
+  // found all it removes still here.
+  if (engine_->next_head_tick() > item.cancel_from) late_cancels_.fetch_add(1, std::memory_order_relaxed);
   std::uint32_t removed = 0;
   std::size_t kept = 0;
   for (std::size_t i = 0; i < movement_count_; ++i) {

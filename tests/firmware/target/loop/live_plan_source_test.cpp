@@ -130,6 +130,29 @@ TEST(LivePlanSource, DropsWhatIsTooLateAndCountsIt) {
   EXPECT_EQ(source->counters().late_segments, 1u);
 }
 
+// A cancel drained with the engine's head past its tick may come after the
+// engine took what it meant to remove: counted, so a live run knows its
+// replay (whose head is at the cancel's tick) can differ.
+TEST(LivePlanSource, CountsACancelThatArrivesPastItsTick) {
+  auto engine = std::make_unique<AppEngine>();
+  ASSERT_TRUE(ok(engine->configure(EngineConfig::at_rate(100))));
+  auto source = std::make_unique<LivePlanSource>(*engine);
+  HashSink sink;
+  ASSERT_TRUE(ok(run_to_end(*engine, *source, 20, sink).status));
+  const Tick head = engine->next_head_tick();
+  LiveItem cancel;
+  cancel.kind = LiveItem::Kind::cancel;
+  cancel.tag = 1;
+  cancel.cancel_from = head;  // on time: nothing from head on can be taken yet
+  ASSERT_TRUE(source->push(cancel));
+  source->peek_movement();
+  EXPECT_EQ(source->counters().late_cancels, 0u);
+  cancel.cancel_from = head - 1;
+  ASSERT_TRUE(source->push(cancel));
+  source->peek_movement();
+  EXPECT_EQ(source->counters().late_cancels, 1u);
+}
+
 // The same plan, all pushed before tick 0 or fed from arrays: the same frames.
 TEST(LivePlanSource, GivesTheFramesOfTheSamePlanAsArrays) {
   const std::vector<MovementSpec> plan = {smile(0, 60), smile(5, 40, Channel::gaze), smile(30, 120), smile(90, 150)};

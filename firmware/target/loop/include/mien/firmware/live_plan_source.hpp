@@ -51,6 +51,10 @@ struct LiveCounters {
   std::uint32_t late_segments = 0;   // dropped: within the lip window of an evaluated tick
   std::uint32_t cancelled = 0;       // removed by cancel items
   std::uint32_t refused = 0;         // dropped: out of order on their channel, or no slot free
+  // Cancels that arrived with the engine's head past their tick: it may
+  // have taken what they meant to remove (a replay, whose head is exactly
+  // at the recorded tick, then differs from the live run).
+  std::uint32_t late_cancels = 0;
 };
 
 class LivePlanSource final : public PlanSource {
@@ -105,6 +109,7 @@ class LivePlanSource final : public PlanSource {
   std::atomic<std::uint32_t> late_segments_{0};
   std::atomic<std::uint32_t> cancelled_{0};
   std::atomic<std::uint32_t> refused_{0};
+  std::atomic<std::uint32_t> late_cancels_{0};
   std::atomic<Tick> taken_start_[kChannelCount] = {-1, -1, -1, -1, -1, -1};  // last_start_, published
   Tick last_start_[kChannelCount] = {};   // of the last movement taken per channel
   Tick last_end_[kChannelCount] = {};
