@@ -46,6 +46,14 @@ def summary(stderr):
     return json.loads(m.group(1)) if m else {}
 
 
+def kept_every_deadline(s):
+    """A live run whose frames its replay must equal: no frame repeated or
+    late, no item or cancel too late for the tick thread (docs/live.md)."""
+    pace = s.get("pace", {})
+    return bool(s) and pace.get("repeated_frames") == 0 and pace.get("late_frames") == 0 and \
+        all(s.get(k) == 0 for k in ("late_movements", "late_segments", "late_cancels"))
+
+
 def check_kinds(run, check, tmp):
     events, err, code = serve(run, [
         {"type": "say", "id": "a", "text": "Hello there.", "voice": "en-us", "emotion": {"happiness": 0.6}},
@@ -158,10 +166,7 @@ def check_interrupt_and_replay(run, check, tmp):
           sorted(json.dumps(e, sort_keys=True) for e in replayed_events if e["event"] != "state") ==
           sorted(json.dumps(e, sort_keys=True) for e in events if e["event"] != "state"))
     s = summary(err)
-    pace = s.get("pace", {})
-    clean = s and pace.get("repeated_frames") == 0 and pace.get("late_frames") == 0 and \
-        s.get("late_movements") == 0 and s.get("late_segments") == 0 and s.get("late_cancels") == 0
-    if clean:
+    if kept_every_deadline(s):
         check("replay = the live run's frames, bit for bit (the live run kept every deadline)",
               mien_cli.read_bytes(live_frames) == a)
     else:
@@ -306,8 +311,10 @@ def check_marks(run, check, tmp):
           sorted(ra.stdout.splitlines()) == sorted(json.dumps(e, separators=(",", ":")) for e in events),
           ra.stderr[-300:])
     s = summary(err)
-    if s and s.get("pace", {}).get("late_frames") == 0 and s.get("late_segments") == 0 and s.get("late_cancels") == 0:
+    if kept_every_deadline(s):
         check("marks: replay = the live run's frames, bit for bit", mien_cli.read_bytes(live) == mien_cli.read_bytes(a))
+    else:
+        print("note  marks: live run missed deadlines (%r): live = replay frames not compared" % s)
 
     # The visemes on their ticks: a Rhubarb cue list whose audio starts at
     # tick 64 (a recording at tick 0: 0 - 36 + 100) against the script that
