@@ -105,6 +105,7 @@ Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, Li
   storage_ = storage;
   capacity_ = capacity;
   first_ = 0;
+  here_hint_ = 0;
   count_ = 0;
   last_end_ = 0;
   log2_q8_tick_per_second_ = (8 << 16) + log2_q16(tick_hz);
@@ -207,12 +208,6 @@ inline std::uint64_t LipChannel::rest_dominance(std::int64_t depth) const {
   return with_magnitude(soft_exp2(y), table_->rest_magnitude);
 }
 
-inline std::int32_t LipChannel::half_apex(const LipSegment& s) const {
-  const std::int32_t hold = (s.end - s.start) / 2 - hold_margin_;
-  const std::int32_t da = half_apex_[static_cast<std::size_t>(s.viseme)];
-  return hold > da ? hold : da;
-}
-
 Status LipChannel::add(const LipSegment& s) {
   if (table_ == nullptr) return Status::not_configured;
   if (s.start < 0 || s.end <= s.start || s.end > lip_time(kMaxLipTick) || static_cast<std::size_t>(s.viseme) >= kVisemeCount)
@@ -234,6 +229,24 @@ std::size_t LipChannel::first_ending_after(std::int64_t t8) const {
     else lo = mid + 1;
   }
   return lo;
+}
+
+inline std::size_t LipChannel::here_at(std::int64_t t8) const {
+  // From the last call's segment: the head advances a tick at a time, and
+  // a tick passes a phone or two. Up to 4 steps on, then the answer is
+  // checked (the first ending after t8: the one before it ends at or
+  // before t8); anything else (a retired hint, a jump in time) searches.
+  std::size_t i = (here_hint_ - first_) & (capacity_ - 1);
+  if (i <= count_) {
+    for (int k = 0; k < 4 && i < count_ && at(i).end <= t8; ++k) ++i;
+    if ((i == count_ || at(i).end > t8) && (i == 0 || at(i - 1).end <= t8)) {
+      here_hint_ = (first_ + i) & (capacity_ - 1);
+      return i;
+    }
+  }
+  i = first_ending_after(t8);
+  here_hint_ = (first_ + i) & (capacity_ - 1);
+  return i;
 }
 
 std::int64_t LipChannel::rest_depth(std::int64_t t8, std::size_t i) const {
@@ -289,7 +302,7 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
   if (needed != nullptr) *needed = 0;
   if (count_ == 0) return false;  // no speech held: no D anywhere
   const std::int64_t t8 = lip_time(t);
-  const std::size_t here = first_ending_after(t8);
+  const std::size_t here = here_at(t8);
   const std::int64_t depth = rest_depth(t8, here);
 
   // D as Q28 (up to 2^36 with α), D·T up to 2^50: 64-bit sums hold
@@ -302,14 +315,27 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
   // exactly 0 from reach_ on): the window starts at the first segment ending
   // after t − window_ and ends before the first starting at t + window_ or
   // later, and holds at most kLipBlendSide segments on each side of `here`.
-  std::size_t j = first_ending_after(t8 - window_);
-  if (here > kLipBlendSide && j < here - kLipBlendSide) j = here - kLipBlendSide;
+  // The window's first segment by a walk back from `here` (ends increase):
+  // at most kLipBlendSide steps, fewer than a search over every segment held.
+  const std::int64_t window_start = t8 - window_;
+  const std::size_t lowest = here > kLipBlendSide ? here - kLipBlendSide : 0;
+  std::size_t j = here;
+  while (j > lowest && at(j - 1).end > window_start) --j;
   const std::size_t past = here + kLipBlendSide + 1 < count_ ? here + kLipBlendSide + 1 : count_;
-  for (; j < past && at(j).start < t8 + window_; ++j) {
-    const LipSegment& s = at(j);
+  // The ring, its mask and the window's end in locals: the loop's bounds
+  // are then registers, not members reloaded after every store to the sums.
+  const LipSegment* const ring = storage_;
+  const std::size_t base = first_, mask = capacity_ - 1;
+  const std::int64_t window_end = t8 + window_;
+  for (; j < past; ++j) {
+    const LipSegment& s = ring[(base + j) & mask];
+    if (s.start >= window_end) break;
     const std::size_t v = static_cast<std::size_t>(s.viseme);
-    const std::int64_t centre = s.start + (s.end - s.start) / 2;
-    const std::int32_t half = half_apex(s);
+    // end > start (add() refuses others): half the length as a shift.
+    const auto half_length = static_cast<std::int32_t>(static_cast<std::uint32_t>(s.end - s.start) >> 1);
+    const std::int64_t centre = s.start + half_length;
+    const std::int32_t hold = half_length - hold_margin_;
+    const std::int32_t half = hold > half_apex_[v] ? hold : half_apex_[v];
     const bool before = t8 < centre - half;
     const std::int64_t tau64 = before ? centre - half - t8 : (t8 > centre + half ? t8 - centre - half : 0);
     if (tau64 >= reach_[v]) continue;
@@ -343,10 +369,12 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
   }
   // Every D is >= 0: some segment has a D above 0 where a sum is.
   bool any = false;
+#pragma GCC unroll 5
   for (std::size_t g = 0; g < kLipParamCount; ++g) any |= sum_d[g] != 0;
   if (!any) return false;
   const std::uint64_t rest = rest_dominance(depth);
   std::uint8_t need = 0;
+#pragma GCC unroll 5
   for (std::size_t g = 0; g < kLipParamCount; ++g) {
     const std::uint64_t total = sum_d[g] + rest;
     out[g] = total > 0 ? static_cast<q14_storage>((sum_dt[g] + total / 2) / total) : q14_storage{0};  // Q14

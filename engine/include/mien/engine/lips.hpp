@@ -148,10 +148,10 @@ class LipChannel {
   std::uint64_t dominance(std::size_t viseme, std::size_t param, bool before, std::int32_t tau) const;
   // The rest face's D (Q28) at depth d (Q8 ticks) into a run of segments.
   std::uint64_t rest_dominance(std::int64_t depth) const;
-  // Half the apex interval of segment s (Q8 ticks): Da/2, or the hold.
-  std::int32_t half_apex(const LipSegment& s) const;
   // The index of the first held segment ending after t8 (Q8 ticks); count_ if none.
   std::size_t first_ending_after(std::int64_t t8) const;
+  // The same, found from the previous call's answer (here_hint_).
+  std::size_t here_at(std::int64_t t8) const;
   // The depth of t8 into the run of contiguous segments around it, i the
   // first segment ending after t8; 0 outside every run, exact below rest_reach_.
   std::int64_t rest_depth(std::int64_t t8, std::size_t i) const;
@@ -163,6 +163,9 @@ class LipChannel {
   std::size_t count_ = 0;
   std::int32_t radius_ = 0;  // Q8 ticks
   std::int32_t last_end_ = 0;
+  // The ring position of the last here_at() answer: a hint for the next,
+  // which checks it, so any value gives the same blend.
+  mutable std::size_t here_hint_ = 0;
   // Per viseme and lip parameter, before (0) / after (1) the apex: for c = 1
   // the exponent of 2 is y = τ·rate >> 8 (τ Q8 ticks, y Q16); for other c,
   // log2(θ·log2 e) as Q16, used with log2 τ.
