@@ -30,6 +30,9 @@ inline std::uint32_t soft_exp2(std::int64_t y) {
   return e > kFloorQ28 ? e - kFloorQ28 : 0;
 }
 
+// soft_exp2(0): a segment's falloff over its apex interval (τ = 0), any rate.
+constexpr std::uint32_t kApexFalloff = (1u << 28) - kFloorQ28;
+
 // α (Q8) applied to soft_exp2: Q28.
 inline std::uint64_t with_magnitude(std::uint32_t e, std::uint32_t magnitude_q8) {
   return (static_cast<std::uint64_t>(e) * magnitude_q8) >> 8;
@@ -108,6 +111,8 @@ Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, Li
   here_hint_ = 0;
   count_ = 0;
   last_end_ = 0;
+  run_start_ = -1;
+  run_opens_silent_ = false;
   log2_q8_tick_per_second_ = (8 << 16) + log2_q16(tick_hz);
   for (std::size_t v = 0; v < kVisemeCount; ++v) {
     const VisemeShape& shape = table.viseme[v];
@@ -163,6 +168,7 @@ Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, Li
     for (std::size_t side = 0; side < 2; ++side) {
       SideRates& sr = side_rates_[v][side];
       sr.count = 0;
+      sr.linear = table.viseme[v].exponent == kExponentOne;
       for (std::size_t g = 0; g < kLipParamCount; ++g) {
         std::uint8_t k = 0;
         while (k < sr.count && sr.rate[k] != rate_[v][g][side]) ++k;
@@ -214,6 +220,10 @@ Status LipChannel::add(const LipSegment& s) {
     return Status::invalid_movement;
   if (count_ > 0 && s.start < last_end_) return Status::out_of_order;
   if (count_ == capacity_) return Status::capacity_exceeded;
+  if (run_start_ < 0 || s.start != last_end_) {  // a gap: a new run opens with s
+    run_start_ = s.start;
+    run_opens_silent_ = s.viseme == Viseme::sil;
+  }
   storage_[(first_ + count_) & (capacity_ - 1)] = s;
   ++count_;
   last_end_ = s.end;
@@ -263,6 +273,17 @@ std::int64_t LipChannel::rest_depth(std::int64_t t8, std::size_t i) const {
   // D is 0 whatever the run's first segment: from there on the exact depth
   // does not matter.
   if (i == count_ || at(i).start > t8) return 0;
+  if (at(i).start >= run_start_) {
+    // In the last run added (speech as it is spoken: nearly every tick):
+    // its start and end are known without a walk. Its exact depth gives
+    // the rest the same D as the walks below, which stop early only where
+    // the depth is at least rest_reach_ either way (or the same); its true
+    // start counts even where it is retired already.
+    std::int64_t from_start = t8 - run_start_;
+    if (!run_opens_silent_) from_start = from_start * 2 / 3;
+    const std::int64_t to_end = last_end_ - t8;
+    return from_start < to_end ? from_start : to_end;
+  }
   // The walks with the ring, their bounds and the edges reached in locals
   // (at a phone per tick they take dozens of steps: the worst ticks'). The
   // end first: the depth is min(from the start, to the end), and the walk
@@ -343,7 +364,10 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
     const std::size_t side = before ? 0 : 1;
     const SideRates& sr = side_rates_[v][side];
     std::array<std::uint64_t, kLipParamCount> e;
-    if (tau > 0 && table_->viseme[v].exponent == kExponentOne) {
+    if (tau == 0) {
+      // In the apex interval every rate gives 2^0 − 2^−12.
+      for (std::size_t k = 0; k < sr.count; ++k) e[k] = kApexFalloff;
+    } else if (sr.linear) {
       // falloff()'s linear case, its test taken once per segment instead of once per rate.
       for (std::size_t k = 0; k < sr.count; ++k)
         e[k] = soft_exp2(static_cast<std::int64_t>((static_cast<std::uint64_t>(tau) * static_cast<std::uint32_t>(sr.rate[k])) >> 8));

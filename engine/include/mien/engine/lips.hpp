@@ -163,6 +163,12 @@ class LipChannel {
   std::size_t count_ = 0;
   std::int32_t radius_ = 0;  // Q8 ticks
   std::int32_t last_end_ = 0;
+  // The start (Q8 ticks; −1 before any) of the run of contiguous segments
+  // that ends at last_end_, and whether it opens with a silence:
+  // rest_depth() in that run without a walk. Whatever removes segments
+  // from the end must keep these with last_end_.
+  std::int32_t run_start_ = -1;
+  bool run_opens_silent_ = false;
   // The ring position of the last here_at() answer: a hint for the next,
   // which checks it, so any value gives the same blend.
   mutable std::size_t here_hint_ = 0;
@@ -187,6 +193,7 @@ class LipChannel {
     std::array<std::int32_t, kLipParamCount> rate{};
     std::array<std::uint8_t, kLipParamCount> of_param{};  // index into rate
     std::uint8_t count = 0;
+    bool linear = false;  // c = 1: y = τ·rate >> 8 (in the struct's padding)
   };
   std::array<std::array<SideRates, 2>, kVisemeCount> side_rates_{};
   // Per viseme and lip parameter: α (Q8), T (Q14), and all ones where the
