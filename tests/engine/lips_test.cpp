@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "engine_harness.hpp"
 #include "lips_reference.hpp"
@@ -97,6 +98,39 @@ TEST(LipChannel, MatchesTheFloatReference) {
       EXPECT_GT(inside, 50);
       EXPECT_LE(worst, 1.0 / 1000) << "hz " << hz << " seed " << seed;
     }
+  }
+}
+
+// evaluate() starts its search from the previous call's segment: the
+// blend at a tick must not depend on which tick came before (in order,
+// backwards, in jumps).
+TEST(LipChannel, TheBlendDoesNotDependOnTheTickBefore) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const auto segs = random_utterances(seed, 100);
+    static LipSegment in_order_storage[256];
+    static LipSegment jumping_storage[256];
+    LipChannel in_order, jumping;
+    ASSERT_EQ(in_order.configure(kDefaultVisemes, 100, in_order_storage, 256), Status::ok);
+    ASSERT_EQ(jumping.configure(kDefaultVisemes, 100, jumping_storage, 256), Status::ok);
+    for (const auto& s : segs) {
+      ASSERT_EQ(in_order.add(s), Status::ok);
+      ASSERT_EQ(jumping.add(s), Status::ok);
+    }
+    const Tick ticks = segs.back().end / 256 + 2;
+    std::vector<LipValues> want(static_cast<std::size_t>(ticks));
+    std::vector<std::uint8_t> want_needed(static_cast<std::size_t>(ticks));
+    for (Tick t = 0; t < ticks; ++t)
+      in_order.evaluate(t, want[static_cast<std::size_t>(t)], &want_needed[static_cast<std::size_t>(t)]);
+    int speaking = 0;
+    for (Tick k = 0; k < ticks; ++k) {
+      const Tick t = (k * 37) % ticks;  // jumps forward by 37 ticks and back across the whole utterance
+      LipValues got;
+      std::uint8_t needed = 0;
+      speaking += jumping.evaluate(t, got, &needed) ? 1 : 0;
+      ASSERT_EQ(got, want[static_cast<std::size_t>(t)]) << "seed " << seed << " tick " << t;
+      ASSERT_EQ(needed, want_needed[static_cast<std::size_t>(t)]) << "seed " << seed << " tick " << t;
+    }
+    EXPECT_GT(speaking, 50);
   }
 }
 
