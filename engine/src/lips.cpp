@@ -30,6 +30,9 @@ inline std::uint32_t soft_exp2(std::int64_t y) {
   return e > kFloorQ28 ? e - kFloorQ28 : 0;
 }
 
+// soft_exp2(0): a segment's falloff over its apex interval (τ = 0), any rate.
+constexpr std::uint32_t kApexFalloff = (1u << 28) - kFloorQ28;
+
 // α (Q8) applied to soft_exp2: Q28.
 inline std::uint64_t with_magnitude(std::uint32_t e, std::uint32_t magnitude_q8) {
   return (static_cast<std::uint64_t>(e) * magnitude_q8) >> 8;
@@ -105,8 +108,11 @@ Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, Li
   storage_ = storage;
   capacity_ = capacity;
   first_ = 0;
+  here_hint_ = 0;
   count_ = 0;
   last_end_ = 0;
+  run_start_ = -1;
+  run_opens_silent_ = false;
   log2_q8_tick_per_second_ = (8 << 16) + log2_q16(tick_hz);
   for (std::size_t v = 0; v < kVisemeCount; ++v) {
     const VisemeShape& shape = table.viseme[v];
@@ -162,6 +168,7 @@ Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, Li
     for (std::size_t side = 0; side < 2; ++side) {
       SideRates& sr = side_rates_[v][side];
       sr.count = 0;
+      sr.linear = table.viseme[v].exponent == kExponentOne;
       for (std::size_t g = 0; g < kLipParamCount; ++g) {
         std::uint8_t k = 0;
         while (k < sr.count && sr.rate[k] != rate_[v][g][side]) ++k;
@@ -207,18 +214,16 @@ inline std::uint64_t LipChannel::rest_dominance(std::int64_t depth) const {
   return with_magnitude(soft_exp2(y), table_->rest_magnitude);
 }
 
-inline std::int32_t LipChannel::half_apex(const LipSegment& s) const {
-  const std::int32_t hold = (s.end - s.start) / 2 - hold_margin_;
-  const std::int32_t da = half_apex_[static_cast<std::size_t>(s.viseme)];
-  return hold > da ? hold : da;
-}
-
 Status LipChannel::add(const LipSegment& s) {
   if (table_ == nullptr) return Status::not_configured;
   if (s.start < 0 || s.end <= s.start || s.end > lip_time(kMaxLipTick) || static_cast<std::size_t>(s.viseme) >= kVisemeCount)
     return Status::invalid_movement;
   if (count_ > 0 && s.start < last_end_) return Status::out_of_order;
   if (count_ == capacity_) return Status::capacity_exceeded;
+  if (run_start_ < 0 || s.start != last_end_) {  // a gap: a new run opens with s
+    run_start_ = s.start;
+    run_opens_silent_ = s.viseme == Viseme::sil;
+  }
   storage_[(first_ + count_) & (capacity_ - 1)] = s;
   ++count_;
   last_end_ = s.end;
@@ -236,6 +241,24 @@ std::size_t LipChannel::first_ending_after(std::int64_t t8) const {
   return lo;
 }
 
+inline std::size_t LipChannel::here_at(std::int64_t t8) const {
+  // From the last call's segment: the head advances a tick at a time, and
+  // a tick passes a phone or two. Up to 4 steps on, then the answer is
+  // checked (the first ending after t8: the one before it ends at or
+  // before t8); anything else (a retired hint, a jump in time) searches.
+  std::size_t i = (here_hint_ - first_) & (capacity_ - 1);
+  if (i <= count_) {
+    for (int k = 0; k < 4 && i < count_ && at(i).end <= t8; ++k) ++i;
+    if ((i == count_ || at(i).end > t8) && (i == 0 || at(i - 1).end <= t8)) {
+      here_hint_ = (first_ + i) & (capacity_ - 1);
+      return i;
+    }
+  }
+  i = first_ending_after(t8);
+  here_hint_ = (first_ + i) & (capacity_ - 1);
+  return i;
+}
+
 std::int64_t LipChannel::rest_depth(std::int64_t t8, std::size_t i) const {
   // Depth of t into the run of contiguous segments around it (0 outside
   // every run). A run that opens with a sound instead of a silence (an
@@ -250,6 +273,17 @@ std::int64_t LipChannel::rest_depth(std::int64_t t8, std::size_t i) const {
   // D is 0 whatever the run's first segment: from there on the exact depth
   // does not matter.
   if (i == count_ || at(i).start > t8) return 0;
+  if (at(i).start >= run_start_) {
+    // In the last run added (speech as it is spoken: nearly every tick):
+    // its start and end are known without a walk. Its exact depth gives
+    // the rest the same D as the walks below, which stop early only where
+    // the depth is at least rest_reach_ either way (or the same); its true
+    // start counts even where it is retired already.
+    std::int64_t from_start = t8 - run_start_;
+    if (!run_opens_silent_) from_start = from_start * 2 / 3;
+    const std::int64_t to_end = last_end_ - t8;
+    return from_start < to_end ? from_start : to_end;
+  }
   // The walks with the ring, their bounds and the edges reached in locals
   // (at a phone per tick they take dozens of steps: the worst ticks'). The
   // end first: the depth is min(from the start, to the end), and the walk
@@ -289,7 +323,7 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
   if (needed != nullptr) *needed = 0;
   if (count_ == 0) return false;  // no speech held: no D anywhere
   const std::int64_t t8 = lip_time(t);
-  const std::size_t here = first_ending_after(t8);
+  const std::size_t here = here_at(t8);
   const std::int64_t depth = rest_depth(t8, here);
 
   // D as Q28 (up to 2^36 with α), D·T up to 2^50: 64-bit sums hold
@@ -302,14 +336,27 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
   // exactly 0 from reach_ on): the window starts at the first segment ending
   // after t − window_ and ends before the first starting at t + window_ or
   // later, and holds at most kLipBlendSide segments on each side of `here`.
-  std::size_t j = first_ending_after(t8 - window_);
-  if (here > kLipBlendSide && j < here - kLipBlendSide) j = here - kLipBlendSide;
+  // The window's first segment by a walk back from `here` (ends increase):
+  // at most kLipBlendSide steps, fewer than a search over every segment held.
+  const std::int64_t window_start = t8 - window_;
+  const std::size_t lowest = here > kLipBlendSide ? here - kLipBlendSide : 0;
+  std::size_t j = here;
+  while (j > lowest && at(j - 1).end > window_start) --j;
   const std::size_t past = here + kLipBlendSide + 1 < count_ ? here + kLipBlendSide + 1 : count_;
-  for (; j < past && at(j).start < t8 + window_; ++j) {
-    const LipSegment& s = at(j);
+  // The ring, its mask and the window's end in locals: the loop's bounds
+  // are then registers, not members reloaded after every store to the sums.
+  const LipSegment* const ring = storage_;
+  const std::size_t base = first_, mask = capacity_ - 1;
+  const std::int64_t window_end = t8 + window_;
+  for (; j < past; ++j) {
+    const LipSegment& s = ring[(base + j) & mask];
+    if (s.start >= window_end) break;
     const std::size_t v = static_cast<std::size_t>(s.viseme);
-    const std::int64_t centre = s.start + (s.end - s.start) / 2;
-    const std::int32_t half = half_apex(s);
+    // end > start (add() refuses others): half the length as a shift.
+    const auto half_length = static_cast<std::int32_t>(static_cast<std::uint32_t>(s.end - s.start) >> 1);
+    const std::int64_t centre = s.start + half_length;
+    const std::int32_t hold = half_length - hold_margin_;
+    const std::int32_t half = hold > half_apex_[v] ? hold : half_apex_[v];
     const bool before = t8 < centre - half;
     const std::int64_t tau64 = before ? centre - half - t8 : (t8 > centre + half ? t8 - centre - half : 0);
     if (tau64 >= reach_[v]) continue;
@@ -317,7 +364,10 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
     const std::size_t side = before ? 0 : 1;
     const SideRates& sr = side_rates_[v][side];
     std::array<std::uint64_t, kLipParamCount> e;
-    if (tau > 0 && table_->viseme[v].exponent == kExponentOne) {
+    if (tau == 0) {
+      // In the apex interval every rate gives 2^0 − 2^−12.
+      for (std::size_t k = 0; k < sr.count; ++k) e[k] = kApexFalloff;
+    } else if (sr.linear) {
       // falloff()'s linear case, its test taken once per segment instead of once per rate.
       for (std::size_t k = 0; k < sr.count; ++k)
         e[k] = soft_exp2(static_cast<std::int64_t>((static_cast<std::uint64_t>(tau) * static_cast<std::uint32_t>(sr.rate[k])) >> 8));
@@ -343,10 +393,12 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
   }
   // Every D is >= 0: some segment has a D above 0 where a sum is.
   bool any = false;
+#pragma GCC unroll 5
   for (std::size_t g = 0; g < kLipParamCount; ++g) any |= sum_d[g] != 0;
   if (!any) return false;
   const std::uint64_t rest = rest_dominance(depth);
   std::uint8_t need = 0;
+#pragma GCC unroll 5
   for (std::size_t g = 0; g < kLipParamCount; ++g) {
     const std::uint64_t total = sum_d[g] + rest;
     out[g] = total > 0 ? static_cast<q14_storage>((sum_dt[g] + total / 2) / total) : q14_storage{0};  // Q14
