@@ -159,10 +159,12 @@ TEST(AutoSignals, EmphasisBringsBrowsAndNodsOfVariedSize) {
     if (w.stress == 2) emphasised.push_back({w.start, w.stressed});
     if (w.stress < 0 && w.end - w.start >= 1.2 * median) emphasised.push_back({w.start, w.start + (w.end - w.start) / 3});
   }
-  // Clauses where espeak-ng joins a function word to the next ("from the")
-  // do not pair up: their words fall back to durations.
+  // Every word of the text has its own start and stress from espeak-ng,
+  // also where espeak-ng joins a function word to the one before ("from
+  // the"): none falls back to durations.
   std::printf("%zu of %zu words with their stress from espeak-ng\n", all.size() - unknown, all.size());
-  EXPECT_LE(unknown, all.size() / 4);
+  EXPECT_EQ(unknown, 0u);
+  EXPECT_EQ(all.size(), 101u) << "the paragraph's words";
   ASSERT_GT(emphasised.size(), 40u);
   std::vector<double> brow_levels, nod_levels;
   std::size_t brows_before = 0, nods_on_stress = 0;

@@ -1,6 +1,7 @@
 // espeak-ng synthesis: segments, timing, audio, voices, errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -377,6 +378,63 @@ TEST(Espeak, WordsComeWithTheirTextAndStartTimes) {
   // A word starts where its first sound does (the lead-in silence before it).
   EXPECT_NEAR(words[0].start_s, r->segments.at(1).start_s, 0.02);
   EXPECT_LT(words.back().start_s, r->segments.back().start_s);
+}
+
+// espeak-ng speaks "from the" as one word (one word event, one transcribed
+// word "f|r|V|m|D|@"): every word of the text still gets its own start, at
+// its first sound, and its own stress, and the words of every clause keep
+// theirs (a clause's transcription pairs with its own words, not the next
+// clause's first).
+TEST(Espeak, EveryWordOfTheTextHasItsOwnStartAndStress) {
+  const std::string text =
+      "The farmer watches from the porch. Every morning, he walks to the barn. In the evening, he sits on the "
+      "porch. Oh, really? I like it.";
+  auto r = mien::speech::synthesize(text, "en-us");
+  ASSERT_TRUE(r) << r.error().message;
+  std::vector<std::string> expected;
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t b = text.find_first_not_of(" ,.?", i);
+    if (b == std::string::npos) break;
+    const std::size_t e = std::min(text.find_first_of(" ,.?", b), text.size());
+    expected.push_back(text.substr(b, e - b));
+    i = e;
+  }
+  std::vector<const Word*> words;
+  for (const Word& w : r->words)
+    if (w.text_length > 0) words.push_back(&w);
+  ASSERT_EQ(words.size(), expected.size());
+  std::size_t paired = 0;  // words whose sounds are as many as their transcribed phonemes
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    const Word& w = *words[i];
+    EXPECT_EQ(text.substr(w.text_begin, w.text_length), expected[i]) << i;
+    EXPECT_GE(w.stress, 0) << expected[i];
+    if (i > 0) {
+      EXPECT_GT(w.start_s, words[i - 1]->start_s) << expected[i];
+    }
+    const double next = i + 1 < words.size() ? words[i + 1]->start_s : 1e9;
+    std::vector<const Segment*> sounds;
+    for (const Segment& s : r->segments)
+      if (s.ipa != "_" && s.start_s >= w.start_s - 1e-9 && s.start_s < next - 1e-9) sounds.push_back(&s);
+    ASSERT_FALSE(sounds.empty()) << expected[i];
+    paired += sounds.size() == w.phoneme_count;
+    if (expected[i] == "the" && i + 1 < words.size() && expected[i + 1] != "barn") {
+      EXPECT_EQ(sounds.front()->ipa, "ð") << "'the' (joined to the word before) starts at its own first sound, at "
+                                           << w.start_s;
+      EXPECT_EQ(w.stress, 0) << "a function word";
+    }
+  }
+  const auto find = [&](const char* word, std::size_t from) {
+    for (std::size_t i = from; i < words.size(); ++i)
+      if (expected[i] == word) return words[i];
+    return static_cast<const Word*>(nullptr);
+  };
+  ASSERT_NE(find("porch", 0), nullptr);
+  EXPECT_EQ(find("porch", 0)->stress, 2);
+  EXPECT_EQ(find("Every", 0)->stress, 2) << "a clause's first word keeps its own stress";
+  EXPECT_EQ(find("evening", 0)->stress, 2);
+  EXPECT_EQ(find("like", 0)->stress, 2) << "after a one-letter word opening a clause";
+  std::printf("%zu of %zu words with as many sounds as transcribed phonemes\n", paired, words.size());
+  EXPECT_GE(paired, words.size() * 9 / 10);
 }
 
 }  // namespace

@@ -54,10 +54,14 @@ struct SynthOptions {
   bool keep_audio = true;
 };
 
-// A word as espeak-ng reports it (espeakEVENT_WORD): where it starts in the
-// audio and which characters of the text it is.
+// A word of the text: where it starts in the audio and which characters of
+// the text it is. espeak-ng reports words (espeakEVENT_WORD) but joins some
+// ("from the", "on the": one event, one transcribed word "f|r|V|m|D|@");
+// such a pair is split by spelling, each leading word taking as many of the
+// joined phonemes as it has spoken alone, so every word of the text has its
+// own entry.
 struct Word {
-  double start_s = 0.0;        // seconds from the start of the utterance (as segments)
+  double start_s = 0.0;        // its first sound, seconds from the start of the utterance (as segments)
   std::size_t text_begin = 0;  // in characters (code points) of the text, 0-based
   std::size_t text_length = 0; // in characters
   // Lexical stress from espeak-ng's own transcription of the text
