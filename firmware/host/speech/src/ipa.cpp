@@ -43,118 +43,69 @@ constexpr Manner kAppr = Manner::approximant;
 
 // `first_in_string`: ASCII '0' and '3' are espeak-ng vowel fall-backs only at
 // the start of a name; elsewhere digits are variant numbers ("@2", "t2").
+// Each symbol's class, row by row (the viseme classes as the header says).
+struct Row {
+  const char32_t* symbols;
+  Sym sym;
+};
+constexpr Row kRows[] = {
+    // ---- vowels ----
+    {U"aɑæäʌɶáàâAV&", vow(Viseme::aa)},
+    {U"ɐ", vow(Viseme::aa, true)},
+    {U"eɛɘɤεëéèêE", vow(Viseme::E)},
+    {U"ə@", vow(Viseme::E, true)},
+    {U"iɪɨɯïíìîɩI", vow(Viseme::ih)},
+    {U"ᵻ", vow(Viseme::ih, true)},
+    {U"oɔɒøœɵɞöóòôOWY", vow(Viseme::oh)},
+    {U"uʊyʏʉüúùûɷU", vow(Viseme::ou)},
+    {U"ɝɜ", vow(Viseme::RR)},
+    {U"ɚ", vow(Viseme::RR, true)},
+    // ---- consonants ----
+    {U"pbɓʘP", con(Viseme::PP, kStop)},
+    {U"mᵐM", con(Viseme::PP, kNasal)},
+    {U"ʙ", con(Viseme::PP, kAppr)},
+    {U"ɸβΦφB", con(Viseme::PP, kFric)},
+    {U"fvF", con(Viseme::FF, kFric)},
+    {U"ɱ", con(Viseme::FF, kNasal)},
+    {U"ʋⱱ", con(Viseme::FF, kAppr)},
+    {U"θðTD", con(Viseme::TH, kFric)},
+    {U"tdɗʈɖǀǃǂ", con(Viseme::DD, kStop)},
+    {U"ɾɽ", con(Viseme::DD, kAppr)},
+    {U"kgɡqɢcɟɠʛʄKGJ", con(Viseme::kk, kStop)},
+    {U"ŋɴᵑN", con(Viseme::kk, kNasal)},
+    {U"xχɣʁXQ", con(Viseme::kk, kFric)},
+    {U"ʀɰR", con(Viseme::kk, kAppr)},
+    {U"ʃʒɕʑʂʐçɧSZC", con(Viseme::CH, kFric)},
+    {U"ʧʤʨʥ", con(Viseme::CH, kFric)},  // affricate ligatures
+    {U"szʦʣ", con(Viseme::SS, kFric)},
+    {U"nɲɳ", con(Viseme::nn, kNasal)},
+    {U"lɫɭʎʟɺL", con(Viseme::nn, kAppr)},
+    {U"ɬɮǁ", con(Viseme::nn, kFric)},  // lateral fricatives / click
+    {U"j", con(Viseme::ih, kAppr)},
+    {U"ʝ", con(Viseme::ih, kFric)},  // a fricative, so the affricate ɟʝ counts once (-> ih, as j)
+    {U"wʍɥ", con(Viseme::ou, kAppr)},
+    {U"rɹɻ", con(Viseme::RR, kAppr)},
+    // ---- no shape of their own ----
+    {U"hɦʔħʕʜʢʡH?", glottal()},
+    // ---- marks ----
+    {U"ːˑ:", {Cat::length, Viseme::sil, Manner::none, false}},
+    {U"ʲ", {Cat::palatal_mod, Viseme::sil, Manner::none, false}},
+    {U"˞", {Cat::rhotic_hook, Viseme::sil, Manner::none, false}},
+    {U"ˈˌʰʱʷˠˤⁿˡʼˀ‿ᵝꜜꜛ˥˦˧˨˩", modifier()},
+    // ASCII marks of espeak-ng's mnemonic fall-backs: # . - ` [ ] ^ * % ; , ' = ! | ~ / + and digits.
+    {U"#.-`[]^*%;,'=!|~/+12456789 ", modifier()},
+};
+
 Sym classify(char32_t c, bool first_in_string) noexcept {
-  using V = Viseme;
   // Combining diacritics (nasal, syllabic, tie bars, dental, ...).
   if ((c >= 0x0300 && c <= 0x036F) || (c >= 0x1DC0 && c <= 0x1DFF)) return modifier();
-  switch (c) {
-    // ---- vowels ----
-    case U'a': case U'ɑ': case U'æ': case U'ä': case U'ʌ': case U'ɶ': case U'á': case U'à': case U'â':
-    case U'A': case U'V': case U'&':
-      return vow(V::aa);
-    case U'ɐ':
-      return vow(V::aa, true);
-    case U'e': case U'ɛ': case U'ɘ': case U'ɤ': case U'ε': case U'ë': case U'é': case U'è': case U'ê':
-    case U'E':
-      return vow(V::E);
-    case U'ə': case U'@':
-      return vow(V::E, true);
-    case U'i': case U'ɪ': case U'ɨ': case U'ɯ': case U'ï': case U'í': case U'ì': case U'î': case U'ɩ':
-    case U'I':
-      return vow(V::ih);
-    case U'ᵻ':
-      return vow(V::ih, true);
-    case U'o': case U'ɔ': case U'ɒ': case U'ø': case U'œ': case U'ɵ': case U'ɞ': case U'ö': case U'ó':
-    case U'ò': case U'ô': case U'O': case U'W': case U'Y':
-      return vow(V::oh);
-    case U'u': case U'ʊ': case U'y': case U'ʏ': case U'ʉ': case U'ü': case U'ú': case U'ù': case U'û':
-    case U'ɷ': case U'U':
-      return vow(V::ou);
-    case U'ɝ': case U'ɜ':
-      return vow(V::RR);
-    case U'ɚ':
-      return vow(V::RR, true);
-    case U'0':
-      return first_in_string ? vow(V::oh) : modifier();
-    case U'3':
-      return first_in_string ? vow(V::RR) : modifier();
-
-    // ---- consonants ----
-    case U'p': case U'b': case U'ɓ': case U'ʘ': case U'P':
-      return con(V::PP, kStop);
-    case U'm': case U'ᵐ': case U'M':
-      return con(V::PP, kNasal);
-    case U'ʙ':
-      return con(V::PP, kAppr);
-    case U'ɸ': case U'β': case U'Φ': case U'φ': case U'B':
-      return con(V::PP, kFric);
-    case U'f': case U'v': case U'F':
-      return con(V::FF, kFric);
-    case U'ɱ':
-      return con(V::FF, kNasal);
-    case U'ʋ': case U'ⱱ':
-      return con(V::FF, kAppr);
-    case U'θ': case U'ð': case U'T': case U'D':
-      return con(V::TH, kFric);
-    case U't': case U'd': case U'ɗ': case U'ʈ': case U'ɖ': case U'ǀ': case U'ǃ': case U'ǂ':
-      return con(V::DD, kStop);
-    case U'ɾ': case U'ɽ':
-      return con(V::DD, kAppr);
-    case U'k': case U'g': case U'ɡ': case U'q': case U'ɢ': case U'c': case U'ɟ': case U'ɠ': case U'ʛ':
-    case U'ʄ': case U'K': case U'G': case U'J':
-      return con(V::kk, kStop);
-    case U'ŋ': case U'ɴ': case U'ᵑ': case U'N':
-      return con(V::kk, kNasal);
-    case U'x': case U'χ': case U'ɣ': case U'ʁ': case U'X': case U'Q':
-      return con(V::kk, kFric);
-    case U'ʀ': case U'ɰ': case U'R':
-      return con(V::kk, kAppr);
-    case U'ʃ': case U'ʒ': case U'ɕ': case U'ʑ': case U'ʂ': case U'ʐ': case U'ç': case U'ɧ': case U'S':
-    case U'Z': case U'C':
-      return con(V::CH, kFric);
-    case U'ʧ': case U'ʤ': case U'ʨ': case U'ʥ':
-      return con(V::CH, kFric);  // affricate ligatures
-    case U's': case U'z': case U'ʦ': case U'ʣ':
-      return con(V::SS, kFric);
-    case U'n': case U'ɲ': case U'ɳ':
-      return con(V::nn, kNasal);
-    case U'l': case U'ɫ': case U'ɭ': case U'ʎ': case U'ʟ': case U'ɺ': case U'L':
-      return con(V::nn, kAppr);
-    case U'ɬ': case U'ɮ': case U'ǁ':
-      return con(V::nn, kFric);  // lateral fricatives / click
-    case U'j':
-      return con(V::ih, kAppr);
-    case U'ʝ':
-      return con(V::ih, kFric);  // a fricative, so the affricate ɟʝ counts once (-> ih, as j)
-    case U'w': case U'ʍ': case U'ɥ':
-      return con(V::ou, kAppr);
-    case U'r': case U'ɹ': case U'ɻ':
-      return con(V::RR, kAppr);
-
-    // ---- no shape of their own ----
-    case U'h': case U'ɦ': case U'ʔ': case U'ħ': case U'ʕ': case U'ʜ': case U'ʢ': case U'ʡ': case U'H':
-    case U'?':
-      return glottal();
-
-    // ---- marks ----
-    case U'ː': case U'ˑ': case U':':
-      return {Cat::length, V::sil, Manner::none, false};
-    case U'ʲ':
-      return {Cat::palatal_mod, V::sil, Manner::none, false};
-    case U'˞':
-      return {Cat::rhotic_hook, V::sil, Manner::none, false};
-    case U'ˈ': case U'ˌ': case U'ʰ': case U'ʱ': case U'ʷ': case U'ˠ': case U'ˤ': case U'ⁿ': case U'ˡ':
-    case U'ʼ': case U'ˀ': case U'‿': case U'ᵝ': case U'ꜜ': case U'ꜛ': case U'˥': case U'˦':
-    case U'˧': case U'˨': case U'˩':
-      return modifier();
-    // ASCII marks of espeak-ng's mnemonic fall-backs: # . - ` [ ] ^ * % ; , ' = ! | ~ / + and digits.
-    case U'#': case U'.': case U'-': case U'`': case U'[': case U']': case U'^': case U'*': case U'%':
-    case U';': case U',': case U'\'': case U'=': case U'!': case U'|': case U'~': case U'/': case U'+':
-    case U'1': case U'2': case U'4': case U'5': case U'6': case U'7': case U'8': case U'9': case U' ':
-      return modifier();
-    default:
-      return {};
-  }
+  if (c == U'0') return first_in_string ? vow(Viseme::oh) : modifier();
+  if (c == U'3') return first_in_string ? vow(Viseme::RR) : modifier();
+  if (c == 0) return {};
+  for (const Row& row : kRows)
+    for (const char32_t* p = row.symbols; *p != 0; ++p)
+      if (*p == c) return row.sym;
+  return {};
 }
 
 struct Elem {
