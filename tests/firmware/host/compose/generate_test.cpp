@@ -5,10 +5,13 @@
 // line 0.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "mien/compose/generate.hpp"
 #include "mien/compose/session.hpp"
@@ -48,13 +51,20 @@ TEST(Generate, MisfitsAreDroppedAndCounted) {
   EXPECT_EQ(err.str(), "a.xml: note: 3 generated movements dropped: no room beside the script's own on its channel\n");
 }
 
+// A file of the test's own: ctest runs each test case as a process of its
+// own, in parallel, so a path shared by two cases lets one read the other's
+// script (ANodTheDriftCannotCarry... failed so, loading the busy script of
+// NoDiagnosticNamesLineZero written between its write and its read).
 int load(const std::string& xml, LoadedScript& out, std::string& err) {
-  const std::string path = ::testing::TempDir() + "generate.xml";
+  const std::string path = ::testing::TempDir() + "generate-" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "-" +
+                           std::to_string(::getpid()) + ".xml";
   std::ofstream(path) << xml;
   std::ostringstream e;
   set_verbose(true);
   const int code = load_for_run(path, {}, out, e);
   set_verbose(false);
+  std::remove(path.c_str());
   err = e.str();
   return code;
 }
