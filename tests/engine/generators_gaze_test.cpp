@@ -164,7 +164,7 @@ TEST(Generators, EyesCounterRotateAsTheHeadMoves) {
   std::printf("retinal slip between saccades: %.3f deg/s without the reflex, %.3f with (the head moving %.3f deg/s); %zu gaze movements\n",
               without, with, head_speed, gaze.size());
   EXPECT_GT(without, 0.5 * head_speed) << "the test's head moves the gaze without the reflex";
-  EXPECT_LT(with, 0.25 * without);
+  EXPECT_LT(with, 0.125 * without) << "pursuit steps of 110 ms or more (at most three in a lookahead)";
   // Every generated movement still fits the engine (five per channel at once, in order).
   for (std::size_t i = 1; i < gaze.size(); ++i) EXPECT_GT(gaze[i].end, gaze[i - 1].end);
 }

@@ -96,10 +96,14 @@ bool GazeGenerator::straight(Tick t, const std::int16_t* to) const {
 // One pursuit step of the fixation under way: the eyes move evenly to
 // where the head will need them, over the longest stretch (100 ms to
 // 600 ms) on which moving evenly keeps them within 0.1° of that, so a step
-// starts and ends where the head changes pace. False when the fixation has
-// no step left (its next saccade is due).
+// starts and ends where the head changes pace. A step starts more than a
+// third of the lookahead after the one before: at most three steps start
+// within a lookahead, leaving the channel's other two slots for the
+// saccade and the movement still falling (a quarter overfills the five
+// slots: the engine refuses the plan). False when the fixation has no step
+// left (its next saccade is due).
 bool GazeGenerator::track() {
-  const Tick longest = ms(600, config_.tick_hz), half = config_.lookahead / 2 + 1;
+  const Tick longest = ms(600, config_.tick_hz), half = config_.lookahead / 3 + 1;
   const Tick shortest = ms(100, config_.tick_hz) > half ? ms(100, config_.tick_hz) : half;
   const Tick room = chain_.room(tracked_, horizon_);
   if (shortest > longest) {  // a long lookahead holds every step: no room for pursuit
