@@ -153,17 +153,12 @@ TEST(RunPaced, WritesEveryFrameAtItsDeadline) { expect_paced_exactly(1000); }
 
 TEST(RunPaced, AcrossTheMicrosecondCounterWrap) { expect_paced_exactly(0xFFFFFFFFu - 55555u); }
 
-// 8.64 million engine ticks take about a second at -O2 and minutes in a
-// debug + sanitizer build; there the pacer's own day (Pacer.NoDrift...) and
-// the wrap test below stand for it.
-#if !defined(NDEBUG) || defined(__SANITIZE_ADDRESS__)
-constexpr bool kSlowBuild = true;
-#else
-constexpr bool kSlowBuild = false;
-#endif
-
+// 8.64 million engine ticks: about a second at -O2, minutes in a debug +
+// sanitizer build, which does not compile it (MIEN_NO_DAY_OF_TICKS,
+// CMakeLists.txt): there the pacer's own day (Pacer.NoDrift...) and the wrap
+// test above stand for it.
+#ifndef MIEN_NO_DAY_OF_TICKS
 TEST(RunPaced, NoDriftOverASimulatedDay) {
-  if (kSlowBuild) GTEST_SKIP() << "a simulated day of engine ticks is for optimised builds";
   // One movement at the end of a day at 100 Hz: 8.64 million paced ticks,
   // the 32-bit µs counter wrapping 20 times on the way.
   std::vector<MovementSpec> plan = {
@@ -199,6 +194,7 @@ TEST(RunPaced, NoDriftOverASimulatedDay) {
   EXPECT_GT(sink.active, 50);
   EXPECT_EQ(sink.last_time, exact_deadline(0x80000000u, static_cast<std::uint64_t>(last), 100));
 }
+#endif  // MIEN_NO_DAY_OF_TICKS
 
 TEST(RunPaced, ConsumerLateIsCountedAndCaughtUpWithoutDrift) {
   const auto plan = busy_plan();
