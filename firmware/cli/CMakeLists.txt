@@ -1,4 +1,4 @@
-# The `mien` command: argument parsing (CLI11), stdout and exit codes. The
+# The `mien` command: argument parsing (CLI11, main.cpp only), stdout and exit codes. The
 # commands are a library so the benchmarks and tests can call them in-process.
 find_package(CLI11 CONFIG REQUIRED)  # libcli11-dev
 find_package(Threads REQUIRED)
@@ -21,8 +21,7 @@ if(TARGET mien_sim_window)  # SDL2: optional in cross builds
   target_compile_definitions(mien_cli PRIVATE MIEN_HAVE_SDL2)
 endif()
 
+# main.cpp registers every command's options: the only source that compiles
+# CLI11 (about 8 s of CPU a source at -O2; the commands take plain structs).
 add_executable(mien main.cpp)
 target_link_libraries(mien PRIVATE mien_cli mien_warnings CLI11::CLI11)
-# No precompiled CLI11 (MIEN_PCH): its validators are objects compiled in
-# every source that sees the header, so a PCH would add them to the commands
-# that do not include it (script.cpp: 2.8 s -> 11.4 s CPU).

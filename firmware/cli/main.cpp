@@ -12,12 +12,16 @@
 //   mien compile FILE -o OUT.cue            the script as a compiled cue for a board
 //   mien serve --headless [--stdio]         a live face: NDJSON requests in, events out (docs/live.md)
 // FILE may be a compiled cue wherever a script is read.
+// Every command's options are registered here: this is the only source that
+// compiles CLI11, which costs about 8 s of CPU in each source including it at
+// -O2 (docs/performance.md); the commands take plain option structs.
 // Bad input: exit 2, one `FILE:LINE:COL: error: ...` line per problem on
 // stderr, nothing on stdout and no output file.
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -31,12 +35,148 @@
 #endif
 #include "commands/sim.hpp"
 #include "mien/compose/session.hpp"
+#include "mien/exporter/formats.hpp"
 #include "mien/firmware/exit_codes.hpp"
 
 extern "C" [[noreturn]] void mien_fatal(const char* what) {
   std::fprintf(stderr, "mien: fatal: %s\n", what);
   std::abort();
 }
+
+namespace {
+
+using namespace mien::cli;
+
+CLI::App* add_export(CLI::App& app, ExportCommand& c) {
+  CLI::App* a = app.add_subcommand("export", "write the script's frames for an animation tool (docs/export.md)");
+  a->add_option("FILE", c.file, "script in the paper's markup")->required();
+  std::vector<std::string> names(mien::exporter::kFormatNames.begin(), mien::exporter::kFormatNames.end());
+  std::string help;
+  for (const auto& n : names) help += (help.empty() ? "" : ", ") + n;
+  a->add_option("--format", c.format, help)->required()->check(CLI::IsMember(names));
+  a->add_option("-o,--output", c.output, "the file to write (gltf: .gltf or .glb)")->required();
+  return a;
+}
+
+struct SimApps {
+  CLI::App *render = nullptr, *plot = nullptr, *play = nullptr;
+  CLI::Option *render_size = nullptr, *play_size = nullptr;
+};
+
+void add_sim(CLI::App& app, RenderOptions& r, PlotOptions& p, PlayOptions& l, SimApps& s) {
+  s.render = app.add_subcommand("render", "render the script's face to PNG frames, a contact sheet, audio and video");
+  s.render->add_option("FILE", r.file, "script in the paper's markup")->required();
+  s.render->add_option("-o,--output", r.dir, "directory to write into (created if missing)")->required();
+  s.render_size = s.render->add_option("--size", r.size, "frame size WIDTHxHEIGHT (default 640x480)");
+  s.render->add_option("--fps", r.fps, "frames per second (default: one frame per tick)")->check(CLI::Range(1u, 1000u));
+  s.render->add_option("--contact-frames", r.contact_frames, "frames on the contact sheet (default 12)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{60}));
+  s.render->add_option("--board", r.board, "preview a rig instead: rpi-led-face (LED modules), hid-servo-head (servo gauges)");
+  s.render->add_flag("--stills", r.stills, "one labelled still per event at its apex, and DIR/sheet.png");
+
+  s.plot = app.add_subcommand("plot", "plot parameter curves of a script over time (SVG or PNG)");
+  s.plot->add_option("FILE", p.file, "script in the paper's markup")->required();
+  s.plot->add_option("--params", p.params, "comma-separated parameter names, e.g. zygomatic_major_l,masseter")->required();
+  s.plot->add_option("-o,--output", p.output, "the figure: NAME.svg or NAME.png")->required();
+  s.plot->add_option("--size", p.size, "figure size WIDTHxHEIGHT (default 900x420)");
+  s.plot->add_option("--trace", p.trace, "shade where the resolver blocked or limited this parameter (mien trace's view)");
+
+  s.play = app.add_subcommand("play", "show the script's face live in a window, with its speech");
+  s.play->add_option("FILE", l.file, "script in the paper's markup")->required();
+  s.play_size = s.play->add_option("--size", l.size, "window size WIDTHxHEIGHT (default 640x480)");
+  s.play->add_option("--quit-after", l.quit_after, "close the window after this many seconds")->check(CLI::PositiveNumber);
+  s.play->add_flag("--exit-at-end", l.exit_at_end, "close the window when the script ends");
+  s.play->add_flag("--report", l.report, "print the window size, frames presented and clock on exit");
+}
+
+// --capture, --realtime and --require-hardware, as stream and servo take them;
+// device: what --require-hardware waits for.
+void add_rig_output(CLI::App* a, RigOutput& o, const std::string& capture_help, const std::string& device) {
+  a->add_option("--capture", o.capture, capture_help);
+  a->add_flag("--realtime", o.realtime, "pace a capture in real time (default: simulated time)");
+  a->add_flag("--require-hardware", o.require_hardware, "exit 1 if the " + device + " is absent instead of waiting");
+}
+
+struct HardwareApps {
+  CLI::App *stream = nullptr, *devices = nullptr, *board_check = nullptr;
+};
+
+void add_hardware(CLI::App& app, HardwareCommands& c, HardwareApps& h) {
+  h.stream = app.add_subcommand("stream", "play a script in real time through a board's output (HID servos, LED face)");
+  h.stream->add_option("FILE", c.file, "script in the paper's markup")->required();
+  h.stream->add_option("--board", c.output.board, "board name (boards/NAME/board.toml) or a board.toml path (default sim)");
+  add_rig_output(h.stream, c.output, "write what would go to the hardware to this file instead (HID reports or GPIO changes)",
+                 "device");
+  h.devices = app.add_subcommand("devices", "list HID devices, GPIO chips with their named lines, Maestro serial ports, I2C buses and SPI devices");
+  CLI::App* board = app.add_subcommand("board", "board files");
+  h.board_check = board->add_subcommand("check", "validate a board.toml");
+  h.board_check->add_option("FILE", c.file, "the board.toml")->required();
+  board->require_subcommand(1);
+}
+
+struct ServoApps {
+  CLI::App *servo = nullptr, *set = nullptr, *sweep = nullptr, *center = nullptr;
+};
+
+void add_servo_common(CLI::App* a, ServoCommand& c) {
+  a->add_option("--board", c.output.board, "the servo board (a name under boards/rigs, or a board.toml)")->required();
+  add_rig_output(a, c.output, "write what would go to the controller to this file instead", "controller");
+}
+
+void add_servo(CLI::App& app, ServoCommand& c, ServoApps& s) {
+  s.servo = app.add_subcommand("servo", "move servos by hand to build and calibrate a rig (within its limits and speed)");
+  s.servo->require_subcommand(1);
+  s.set = s.servo->add_subcommand("set", "move one servo to a pulse and hold it there");
+  add_servo_common(s.set, c);
+  s.set->add_option("CHANNEL", c.channel, "channel number or servo name")->required();
+  s.set->add_option("PULSE_US", c.pulse_us, "the pulse, whole microseconds within the servo's limits")->required();
+  s.set->add_option("--hold", c.hold_s, "seconds to hold it after it arrived (default 1)")->check(CLI::Range(0.0, 600.0));
+  s.sweep = s.servo->add_subcommand("sweep", "move one servo slowly from neutral to min, to max and back, to find its end stops");
+  add_servo_common(s.sweep, c);
+  s.sweep->add_option("CHANNEL", c.channel, "channel number or servo name")->required();
+  s.sweep->add_option("--speed", c.speed_us_per_s, "us/s (default 200; never above the servo's own limit)")
+      ->check(CLI::Range(1u, 100000u));
+  s.center = s.servo->add_subcommand("center", "every servo to its neutral pulse");
+  add_servo_common(s.center, c);
+  s.center->add_option("--hold", c.hold_s, "seconds to hold (default 1)")->check(CLI::Range(0.0, 600.0));
+}
+
+#ifdef MIEN_HAVE_LIVE
+CLI::App* add_serve(CLI::App& app, ServeCommand& c) {
+  CLI::App* a = app.add_subcommand("serve", "a live face: requests (say, markup, look, interrupt, state) in, events out, as NDJSON");
+  a->add_option("--board", c.board, "the board to play to (this build: sim, with --headless)");
+  a->add_flag("--stdio", c.stdio, "requests on stdin, events on stdout (the default)");
+  a->add_option("--listen", c.listen, "ADDRESS:PORT for TCP (NDJSON) and WebSocket clients; 127.0.0.1 unless --token");
+  a->add_option("--token", c.token, "FILE holding the secret each connection must send first (needed off loopback)");
+  a->add_flag("--headless", c.headless, "no window: frames only to --frames and subscribers");
+  a->add_option("--record", c.record, "write every request with its tick to FILE, for --replay");
+  a->add_option("--replay", c.replay, "play a recorded session as fast as the engine goes (the same frames)");
+  a->add_option("--frames", c.frames, "write every frame shown to FILE as `mien frames` CSV");
+  a->add_option("--seed", c.seed, "the engine's random generators, as CONFIG seed");
+  a->add_option("--tick-hz", c.tick_hz, "ticks per second, as CONFIG tick_hz")->check(CLI::Range(10, 1000));
+  a->add_flag("--no-auto-signals", c.no_auto_signals, "no conversational signals from the words spoken");
+  a->add_flag("--no-idle", c.no_idle, "no blinks, gaze or head drift of the face's own between and around requests");
+  return a;
+}
+#endif
+
+// The value paired with the first of the apps that was given, or none.
+template <typename E>
+E chosen(std::initializer_list<std::pair<const CLI::App*, E>> apps, E none) {
+  for (const auto& [a, which] : apps)
+    if (*a) return which;
+  return none;
+}
+
+// After parsing: which hardware and servo subcommand was given.
+void note_choices(const HardwareApps& h, const ServoApps& s, HardwareCommands& hardware, ServoCommand& servo) {
+  using HW = HardwareCommands::Which;
+  hardware.which = chosen<HW>({{h.stream, HW::stream}, {h.devices, HW::devices}, {h.board_check, HW::board_check}}, HW::none);
+  using SV = ServoCommand::Which;
+  servo.which = chosen<SV>({{s.set, SV::set}, {s.sweep, SV::sweep}, {s.center, SV::center}}, SV::none);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using mien::firmware::kExitBadInput;
@@ -61,8 +201,8 @@ int main(int argc, char** argv) {
   CLI::App* speak = app.add_subcommand("speak", "write the script's speech as a WAV aligned with the frames");
   speak->add_option("FILE", file, "script in the paper's markup")->required();
   speak->add_option("-o,--output", output, "the WAV file to write")->required();
-  mien::cli::ExportCommand export_command;
-  mien::cli::add_export_command(app, export_command);
+  ExportCommand export_command;
+  CLI::App* export_app = add_export(app, export_command);
 
   mien::cli::TraceOptions trace_options;
   CLI::App* trace = app.add_subcommand("trace", "why a parameter did what it did: each channel's value, blocks and Ψ per tick");
@@ -70,21 +210,25 @@ int main(int argc, char** argv) {
   trace->add_option("--param", trace_options.param, "the parameter, as `mien frames` names its columns")->required();
   trace->add_option("--from", trace_options.from, "first time to show, seconds");
   trace->add_option("--to", trace_options.to, "last time to show, seconds");
-  mien::cli::RenderCommand render(app);
-  mien::cli::PlotCommand plot(app);
-  mien::cli::PlayCommand play(app);
+  RenderOptions render;
+  PlotOptions plot;
+  PlayOptions play;
+  SimApps sim;
+  add_sim(app, render, plot, play, sim);
 
-  mien::cli::HardwareCommands hardware;  // stream, devices, board check
-  mien::cli::register_hardware_commands(app, hardware);
-  mien::cli::ServoCommand servo;
-  mien::cli::add_servo_command(app, servo);
+  HardwareCommands hardware;  // stream, devices, board check
+  HardwareApps hardware_apps;
+  add_hardware(app, hardware, hardware_apps);
+  ServoCommand servo;
+  ServoApps servo_apps;
+  add_servo(app, servo, servo_apps);
   CLI::App* compile = app.add_subcommand("compile", "compile a script into a cue (docs/cue-format.md) for a board");
   compile->add_option("FILE", file, "script in the paper's markup")->required();
   compile->add_option("-o,--output", output, "the cue file to write")->required();
 
 #ifdef MIEN_HAVE_LIVE
-  mien::cli::ServeCommand serve;
-  mien::cli::add_serve_command(app, serve);
+  ServeCommand serve;
+  CLI::App* serve_app = add_serve(app, serve);
 #endif
 
   try {
@@ -100,21 +244,24 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   mien::compose::set_verbose(verbose);
+  render.size_given = sim.render_size->count() > 0;
+  play.size_given = sim.play_size->count() > 0;
+  note_choices(hardware_apps, servo_apps, hardware, servo);
   static char buffer[1 << 16];
   std::setvbuf(stdout, buffer, _IOFBF, sizeof buffer);
   if (*frames) return mien::cli::command_frames(file, format, stdout, std::cerr);
   if (*phonemes) return mien::cli::command_phonemes(file, stdout, std::cerr);
   if (*trace) return mien::cli::command_trace(file, trace_options, stdout, std::cerr);
   if (*speak) return mien::cli::command_speak(file, output, std::cerr);
-  if (*export_command.app) return mien::cli::run_export(export_command, std::cerr);
-  if (render.chosen()) return render.run(std::cout, std::cerr);
-  if (plot.chosen()) return plot.run(std::cerr);
-  if (play.chosen()) return play.run(std::cout, std::cerr);
+  if (*export_app) return run_export(export_command, std::cerr);
+  if (*sim.render) return run_render(render, std::cout, std::cerr);
+  if (*sim.plot) return run_plot(plot, std::cerr);
+  if (*sim.play) return run_play(play, std::cout, std::cerr);
   if (const int code = mien::cli::run_hardware_commands(hardware); code >= 0) return code;
   if (const int code = mien::cli::run_servo_command(servo); code >= 0) return code;
   if (*compile) return mien::cli::command_compile(file, output, std::cerr);
 #ifdef MIEN_HAVE_LIVE
-  if (*serve.app) return mien::cli::run_serve(serve, std::cerr);
+  if (*serve_app) return run_serve(serve, std::cerr);
 #endif
   return kExitBadInput;
 }

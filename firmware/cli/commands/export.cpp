@@ -13,16 +13,6 @@
 #include "mien/hal/whole_file.hpp"
 
 namespace mien::cli {
-void add_export_command(CLI::App& app, ExportCommand& command) {
-  command.app = app.add_subcommand("export", "write the script's frames for an animation tool (docs/export.md)");
-  command.app->add_option("FILE", command.file, "script in the paper's markup")->required();
-  std::vector<std::string> names(exporter::kFormatNames.begin(), exporter::kFormatNames.end());
-  std::string help;
-  for (const auto& n : names) help += (help.empty() ? "" : ", ") + n;
-  command.app->add_option("--format", command.format, help)->required()->check(CLI::IsMember(names));
-  command.app->add_option("-o,--output", command.output, "the file to write (gltf: .gltf or .glb)")->required();
-}
-
 int run_export(const ExportCommand& command, std::ostream& err) {
   const auto format = exporter::format_from_name(command.format, command.output);
   if (!format) {  // CLI11 checked the name already

@@ -27,17 +27,12 @@ using firmware::kExitOk;
 int command_stream(const HardwareCommands& c) {
   std::ostream& err = std::cerr;
   std::string board_path;
-  if (!rig::find_board(c.board_name, board_path, err)) return kExitBadInput;
+  if (!rig::find_board(c.output.board, board_path, err)) return kExitBadInput;
   rig::BoardConfig b;
   if (!rig::load_board(board_path, b, err)) return kExitBadInput;
   compose::LoadedScript loaded;
   if (const int code = compose::load_for_run(c.file, {}, loaded, err); code != kExitOk) return code;
-  rig::RigOptions options;
-  options.engine_hz = loaded.script.config.tick_hz;
-  options.capture = c.capture;
-  options.realtime = c.realtime;
-  options.require_hardware = c.require_hardware;
-  const rig::OpenedRig opened = rig::open_rig(b, options, err);
+  const rig::OpenedRig opened = rig::open_rig(b, rig_options(c.output, loaded.script.config.tick_hz), err);
   if (opened.rig == nullptr) return opened.exit_code;
   const firmware::PacedResult r = compose::play_paced(loaded.script, *opened.rig, opened.rig->clock());
   return opened.rig->finish(r.run, loaded.script.last_tick);
@@ -140,25 +135,22 @@ int command_board_check(const std::string& path) {
 
 }  // namespace
 
-void register_hardware_commands(CLI::App& app, HardwareCommands& c) {
-  c.stream = app.add_subcommand("stream", "play a script in real time through a board's output (HID servos, LED face)");
-  c.stream->add_option("FILE", c.file, "script in the paper's markup")->required();
-  c.stream->add_option("--board", c.board_name, "board name (boards/NAME/board.toml) or a board.toml path (default sim)");
-  c.stream->add_option("--capture", c.capture,
-                       "write what would go to the hardware to this file instead (HID reports or GPIO changes)");
-  c.stream->add_flag("--realtime", c.realtime, "pace a capture in real time (default: simulated time)");
-  c.stream->add_flag("--require-hardware", c.require_hardware, "exit 1 if the device is absent instead of waiting");
-  c.devices = app.add_subcommand("devices", "list HID devices, GPIO chips with their named lines, Maestro serial ports, I2C buses and SPI devices");
-  c.board = app.add_subcommand("board", "board files");
-  c.board_check = c.board->add_subcommand("check", "validate a board.toml");
-  c.board_check->add_option("FILE", c.file, "the board.toml")->required();
-  c.board->require_subcommand(1);
+rig::RigOptions rig_options(const RigOutput& output, unsigned engine_hz) {
+  rig::RigOptions options;
+  options.engine_hz = engine_hz;
+  options.capture = output.capture;
+  options.realtime = output.realtime;
+  options.require_hardware = output.require_hardware;
+  return options;
 }
 
 int run_hardware_commands(const HardwareCommands& c) {
-  if (*c.stream) return command_stream(c);
-  if (*c.devices) return command_devices();
-  if (*c.board_check) return command_board_check(c.file);
+  switch (c.which) {
+    case HardwareCommands::Which::stream: return command_stream(c);
+    case HardwareCommands::Which::devices: return command_devices();
+    case HardwareCommands::Which::board_check: return command_board_check(c.file);
+    case HardwareCommands::Which::none: break;
+  }
   return -1;
 }
 

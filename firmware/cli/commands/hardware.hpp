@@ -1,28 +1,34 @@
-// The hardware subcommands of `mien`, registered from main.cpp:
+// The hardware subcommands of `mien` (options registered in main.cpp):
 //   mien stream FILE [--board B] [--capture OUT] [--realtime] [--require-hardware]
 //   mien devices
 //   mien board check FILE
 #pragma once
 #include <string>
 
-#include <CLI/CLI.hpp>
+namespace mien::rig {
+struct RigOptions;
+}  // namespace mien::rig
 
 namespace mien::cli {
 
-struct HardwareCommands {
-  CLI::App* stream = nullptr;
-  CLI::App* devices = nullptr;
-  CLI::App* board = nullptr;
-  CLI::App* board_check = nullptr;
-  std::string file;
-  std::string board_name = "sim";
-  std::string capture;
+// Where a rig's output goes, as `mien stream` and `mien servo` take it.
+struct RigOutput {
+  std::string board;    // a name under boards/ (or boards/rigs), or a board.toml path
+  std::string capture;  // non-empty: write what would go to the device to this file
   bool realtime = false;
   bool require_hardware = false;
 };
 
-// Adds the subcommands; options land in commands (which must outlive parsing).
-void register_hardware_commands(CLI::App& app, HardwareCommands& commands);
+// The rig's options for output at engine_hz frames a second.
+rig::RigOptions rig_options(const RigOutput& output, unsigned engine_hz);
+
+struct HardwareCommands {
+  enum class Which { none, stream, devices, board_check };
+  Which which = Which::none;
+  std::string file;
+  RigOutput output{"sim", {}, false, false};
+};
+
 // The exit status of whichever hardware subcommand was given, or -1 if none.
 int run_hardware_commands(const HardwareCommands& commands);
 

@@ -5,8 +5,6 @@
 #include <sstream>
 #include <system_error>
 
-#include <CLI/CLI.hpp>
-
 #include "mien/engine/engine.hpp"
 #include "mien/engine/observer.hpp"
 #include "mien/engine/params.hpp"
@@ -88,27 +86,16 @@ class HeldBack final : public EngineObserver, public hal::FrameSink {
 
 }  // namespace
 
-bool PlotCommand::chosen() const { return static_cast<bool>(*sub_); }
-
-PlotCommand::PlotCommand(CLI::App& app) {
-  sub_ = app.add_subcommand("plot", "plot parameter curves of a script over time (SVG or PNG)");
-  sub_->add_option("FILE", file_, "script in the paper's markup")->required();
-  sub_->add_option("--params", params_, "comma-separated parameter names, e.g. zygomatic_major_l,masseter")->required();
-  sub_->add_option("-o,--output", output_, "the figure: NAME.svg or NAME.png")->required();
-  sub_->add_option("--size", size_, "figure size WIDTHxHEIGHT (default 900x420)");
-  sub_->add_option("--trace", trace_, "shade where the resolver blocked or limited this parameter (mien trace's view)");
-}
-
-int PlotCommand::run(std::ostream& err) {
+int run_plot(const PlotOptions& o, std::ostream& err) {
   int width = 0, height = 0;
-  if (!parse_size(size_, width, height, err)) return firmware::kExitBadInput;
-  const bool svg = ends_with(output_, ".svg");
-  if (!svg && !ends_with(output_, ".png")) {
-    err << "mien: error: -o must name a .svg or .png file, not '" << output_ << "'\n";
+  if (!parse_size(o.size, width, height, err)) return firmware::kExitBadInput;
+  const bool svg = ends_with(o.output, ".svg");
+  if (!svg && !ends_with(o.output, ".png")) {
+    err << "mien: error: -o must name a .svg or .png file, not '" << o.output << "'\n";
     return firmware::kExitBadInput;
   }
   std::vector<std::size_t> chosen;
-  std::istringstream names(params_);
+  std::istringstream names(o.params);
   std::string name;
   bool bad = false;
   while (std::getline(names, name, ',')) {
@@ -127,16 +114,16 @@ int PlotCommand::run(std::ostream& err) {
     return firmware::kExitBadInput;
   }
   std::size_t traced = 0;
-  if (!trace_.empty() && !find_param(trace_, traced)) {
-    const std::string near = closest_param(trace_);
-    err << "mien: error: --trace: unknown parameter '" << trace_ << "'"
+  if (!o.trace.empty() && !find_param(o.trace, traced)) {
+    const std::string near = closest_param(o.trace);
+    err << "mien: error: --trace: unknown parameter '" << o.trace << "'"
         << (near.empty() ? std::string() : " (did you mean '" + near + "'?)") << '\n';
     bad = true;
   }
   if (bad) return firmware::kExitBadInput;
 
   compose::LoadedScript loaded;
-  if (const int code = compose::load_for_run(file_, compose::SpeechOptions{}, loaded, err); code != firmware::kExitOk)
+  if (const int code = compose::load_for_run(o.file, compose::SpeechOptions{}, loaded, err); code != firmware::kExitOk)
     return code;
   std::vector<hal::SimFrame> frames;
   if (!collect_frames(loaded.script, loaded.script.config.tick_hz, frames, err)) return firmware::kExitFailure;
@@ -150,7 +137,7 @@ int PlotCommand::run(std::ostream& err) {
     data.series.push_back(std::move(s));
     if (is_signed(p)) data.signed_range = true;
   }
-  if (!trace_.empty()) {
+  if (!o.trace.empty()) {
     HeldBack held(traced, loaded.script.config.threshold);
     if (!ok(compose::play(loaded.script, held, &held).status)) return firmware::kExitFailure;
     std::size_t series = 0;
@@ -165,9 +152,9 @@ int PlotCommand::run(std::ostream& err) {
     }
   }
   const sim::PlotSize size{width, height};
-  if (svg) return write_text(output_, sim::plot_svg(data, size), err) ? firmware::kExitOk : firmware::kExitFailure;
+  if (svg) return write_text(o.output, sim::plot_svg(data, size), err) ? firmware::kExitOk : firmware::kExitFailure;
   std::string error;
-  if (!sim::write_png(output_, sim::plot_image(data, size), error)) {
+  if (!sim::write_png(o.output, sim::plot_image(data, size), error)) {
     err << "mien: " << error << '\n';
     return firmware::kExitFailure;
   }

@@ -10,8 +10,6 @@
 #include <system_error>
 #include <unordered_set>
 
-#include <CLI/CLI.hpp>
-
 #include "mien/sim/contact_sheet.hpp"
 #include "mien/sim/face_renderer.hpp"
 #include "mien/sim/png.hpp"
@@ -110,43 +108,29 @@ bool write_audio(const fs::path& path, const compose::SpeechTrack& track, std::o
 
 }  // namespace
 
-bool RenderCommand::chosen() const { return static_cast<bool>(*sub_); }
-
-RenderCommand::RenderCommand(CLI::App& app) {
-  sub_ = app.add_subcommand("render", "render the script's face to PNG frames, a contact sheet, audio and video");
-  sub_->add_option("FILE", file_, "script in the paper's markup")->required();
-  sub_->add_option("-o,--output", dir_, "directory to write into (created if missing)")->required();
-  size_option_ = sub_->add_option("--size", size_, "frame size WIDTHxHEIGHT (default 640x480)");
-  sub_->add_option("--fps", fps_, "frames per second (default: one frame per tick)")->check(CLI::Range(1u, 1000u));
-  sub_->add_option("--contact-frames", contact_frames_, "frames on the contact sheet (default 12)")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{60}));
-  sub_->add_option("--board", board_, "preview a rig instead: rpi-led-face (LED modules), hid-servo-head (servo gauges)");
-  sub_->add_flag("--stills", stills_, "one labelled still per event at its apex, and DIR/sheet.png");
-}
-
-int RenderCommand::run(std::ostream& out, std::ostream& err) {
+int run_render(const RenderOptions& o, std::ostream& out, std::ostream& err) {
   SimDefaults defaults;  // the sim board's [sim]; flags override
   if (!sim_defaults(defaults, err)) return firmware::kExitBadInput;
   int width = defaults.width, height = defaults.height;
-  if (*size_option_ && !parse_size(size_, width, height, err)) return firmware::kExitBadInput;
-  if (!board_.empty()) {
+  if (o.size_given && !parse_size(o.size, width, height, err)) return firmware::kExitBadInput;
+  if (!o.board.empty()) {
     int code = 0;
-    if (!render_board_preview({board_, file_, dir_, width, height, contact_frames_, fps_ != 0}, out, err, code))
+    if (!render_board_preview({o.board, o.file, o.dir, width, height, o.contact_frames, o.fps != 0}, out, err, code))
       return code;
   }
-  if (stills_) return render_stills({file_, dir_, width, height}, out, err);
+  if (o.stills) return render_stills({o.file, o.dir, width, height}, out, err);
   compose::LoadedScript loaded;
   compose::SpeechOptions options;
   options.audio = true;
-  if (const int code = compose::load_for_run(file_, options, loaded, err); code != firmware::kExitOk) return code;
+  if (const int code = compose::load_for_run(o.file, options, loaded, err); code != firmware::kExitOk) return code;
   const script::Script& script = loaded.script;
-  const unsigned fps = fps_ != 0 ? fps_ : defaults.fps != 0 ? defaults.fps : script.config.tick_hz;
+  const unsigned fps = o.fps != 0 ? o.fps : defaults.fps != 0 ? defaults.fps : script.config.tick_hz;
 
-  const fs::path dir(dir_);
+  const fs::path dir(o.dir);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) {
-    err << "mien: cannot create " << dir_ << ": " << (ec ? ec.message() : "not a directory") << '\n';
+    err << "mien: cannot create " << o.dir << ": " << (ec ? ec.message() : "not a directory") << '\n';
     return firmware::kExitFailure;
   }
   remove_old_frames(dir);
@@ -168,7 +152,7 @@ int RenderCommand::run(std::ostream& out, std::ostream& err) {
 
   std::uint32_t total = 0;
   while (hal::SimFrameSink::tick_of(total, script.config.tick_hz, fps) <= script.last_tick) ++total;
-  PngDisplay display(dir, width, height, total, sim::contact_indices(total, contact_frames_),
+  PngDisplay display(dir, width, height, total, sim::contact_indices(total, o.contact_frames),
                      video_started ? &video : nullptr, err);
   hal::SimFrameSink sink(script.config.tick_hz, fps, display);
   const firmware::RunResult r = compose::play(script, sink);
@@ -184,7 +168,7 @@ int RenderCommand::run(std::ostream& out, std::ostream& err) {
     return firmware::kExitFailure;
   }
 
-  out << dir_ << ": " << display.written() << " frames (frame_00000.png ...) at " << fps << " fps, contact.png"
+  out << o.dir << ": " << display.written() << " frames (frame_00000.png ...) at " << fps << " fps, contact.png"
       << (speaks ? ", audio.wav" : "");
   if (ffmpeg.empty()) {
     out << '\n';

@@ -28,22 +28,6 @@ bool read_token(const std::string& path, std::string& token, std::ostream& err) 
 
 }  // namespace
 
-void add_serve_command(CLI::App& app, ServeCommand& c) {
-  c.app = app.add_subcommand("serve", "a live face: requests (say, markup, look, interrupt, state) in, events out, as NDJSON");
-  c.app->add_option("--board", c.board, "the board to play to (this build: sim, with --headless)");
-  c.app->add_flag("--stdio", c.stdio, "requests on stdin, events on stdout (the default)");
-  c.app->add_option("--listen", c.listen, "ADDRESS:PORT for TCP (NDJSON) and WebSocket clients; 127.0.0.1 unless --token");
-  c.app->add_option("--token", c.token, "FILE holding the secret each connection must send first (needed off loopback)");
-  c.app->add_flag("--headless", c.headless, "no window: frames only to --frames and subscribers");
-  c.app->add_option("--record", c.record, "write every request with its tick to FILE, for --replay");
-  c.app->add_option("--replay", c.replay, "play a recorded session as fast as the engine goes (the same frames)");
-  c.app->add_option("--frames", c.frames, "write every frame shown to FILE as `mien frames` CSV");
-  c.app->add_option("--seed", c.seed, "the engine's random generators, as CONFIG seed");
-  c.app->add_option("--tick-hz", c.tick_hz, "ticks per second, as CONFIG tick_hz")->check(CLI::Range(10, 1000));
-  c.app->add_flag("--no-auto-signals", c.no_auto_signals, "no conversational signals from the words spoken");
-  c.app->add_flag("--no-idle", c.no_idle, "no blinks, gaze or head drift of the face's own between and around requests");
-}
-
 int run_serve(const ServeCommand& c, std::ostream& err) {
   live::ListenOptions listen;
   if (!c.listen.empty()) {

@@ -5,12 +5,10 @@
 #include <ostream>
 #include <string>
 
-#include <CLI/CLI.hpp>
-
 namespace mien::cli {
 
+// Options registered in main.cpp.
 struct ServeCommand {
-  CLI::App* app = nullptr;
   std::string board = "sim";
   bool stdio = false;
   std::string listen;
@@ -25,7 +23,6 @@ struct ServeCommand {
   bool no_idle = false;
 };
 
-void add_serve_command(CLI::App& app, ServeCommand& command);
 // Exit status: 0 after the input ends and everything queued has played;
 // 2 bad options or an unreadable recording; 1 could not write.
 int run_serve(const ServeCommand& command, std::ostream& err);

@@ -105,12 +105,7 @@ Motion sweep_motion(const rig::Servo& s, std::size_t index, unsigned hz, unsigne
 
 // Frames at the board's rate through the rig, paced on its clock.
 int drive(const rig::BoardConfig& board, const ServoCommand& c, const Motion& m, std::ostream& err) {
-  rig::RigOptions options;
-  options.engine_hz = board.tick_hz;  // one frame per board tick
-  options.capture = c.capture;
-  options.realtime = c.realtime;
-  options.require_hardware = c.require_hardware;
-  const rig::OpenedRig opened = rig::open_rig(board, options, err);
+  const rig::OpenedRig opened = rig::open_rig(board, rig_options(c.output, board.tick_hz), err);  // a frame a board tick
   if (opened.rig == nullptr) return opened.exit_code;
   rig::Rig& r = *opened.rig;
   Frame frame;
@@ -133,7 +128,7 @@ int drive(const rig::BoardConfig& board, const ServoCommand& c, const Motion& m,
 int servo_command(const ServoCommand& c, std::ostream& err) {
   std::string path;
   rig::BoardConfig board;
-  if (!rig::find_board(c.board, path, err) || !rig::load_board(path, board, err)) return kExitBadInput;
+  if (!rig::find_board(c.output.board, path, err) || !rig::load_board(path, board, err)) return kExitBadInput;
   if (!rig::drives_servos(board.transport)) {
     err << "mien: error: board '" << board.name << "' (transport " << rig::transport_name(board.transport)
         << ") has no servos; `mien servo` drives hid, maestro and pca9685 boards\n";
@@ -148,7 +143,7 @@ int servo_command(const ServoCommand& c, std::ostream& err) {
   const unsigned hz = board.tick_hz;
   const auto hold_ms = static_cast<unsigned>(std::clamp(c.hold_s, 0.0, double{kMaxSeconds}) * 1000.0);
   Motion m;
-  if (*c.center) {
+  if (c.which == ServoCommand::Which::center) {
     m.targets.assign(std::size_t{hold_ms} * hz / 1000 + 1, std::int64_t{board.servos[0].pulse_neutral_us} * rig::kQusPerUs);
     err << "mien: every servo of '" << board.name << "' to neutral, held " << c.hold_s << " s; then the failsafe\n";
     return drive(board, c, m, err);
@@ -162,7 +157,7 @@ int servo_command(const ServoCommand& c, std::ostream& err) {
     return kExitBadInput;
   }
   const rig::Servo& s = board.servos[*index];
-  if (*c.set) {
+  if (c.which == ServoCommand::Which::set) {
     if (c.pulse_us < s.pulse_min_us || c.pulse_us > s.pulse_max_us) {
       err << "mien: error: " << c.pulse_us << " us is outside servo '" << s.name << "' (channel " << int{s.channel}
           << ")'s limits [" << s.pulse_min_us << ", " << s.pulse_max_us
@@ -185,35 +180,10 @@ int servo_command(const ServoCommand& c, std::ostream& err) {
   return drive(board, c, m, err);
 }
 
-void add_common(CLI::App* a, ServoCommand& c) {
-  a->add_option("--board", c.board, "the servo board (a name under boards/rigs, or a board.toml)")->required();
-  a->add_option("--capture", c.capture, "write what would go to the controller to this file instead");
-  a->add_flag("--realtime", c.realtime, "pace a capture in real time (default: simulated time)");
-  a->add_flag("--require-hardware", c.require_hardware, "exit 1 if the controller is absent instead of waiting");
-}
-
 }  // namespace
 
-void add_servo_command(CLI::App& app, ServoCommand& c) {
-  c.app = app.add_subcommand("servo", "move servos by hand to build and calibrate a rig (within its limits and speed)");
-  c.app->require_subcommand(1);
-  c.set = c.app->add_subcommand("set", "move one servo to a pulse and hold it there");
-  add_common(c.set, c);
-  c.set->add_option("CHANNEL", c.channel, "channel number or servo name")->required();
-  c.set->add_option("PULSE_US", c.pulse_us, "the pulse, whole microseconds within the servo's limits")->required();
-  c.set->add_option("--hold", c.hold_s, "seconds to hold it after it arrived (default 1)")->check(CLI::Range(0.0, 600.0));
-  c.sweep = c.app->add_subcommand("sweep", "move one servo slowly from neutral to min, to max and back, to find its end stops");
-  add_common(c.sweep, c);
-  c.sweep->add_option("CHANNEL", c.channel, "channel number or servo name")->required();
-  c.sweep->add_option("--speed", c.speed_us_per_s, "us/s (default 200; never above the servo's own limit)")
-      ->check(CLI::Range(1u, 100000u));
-  c.center = c.app->add_subcommand("center", "every servo to its neutral pulse");
-  add_common(c.center, c);
-  c.center->add_option("--hold", c.hold_s, "seconds to hold (default 1)")->check(CLI::Range(0.0, 600.0));
-}
-
 int run_servo_command(const ServoCommand& c) {
-  if (c.app == nullptr || !*c.app) return -1;
+  if (c.which == ServoCommand::Which::none) return -1;
   return servo_command(c, std::cerr);
 }
 

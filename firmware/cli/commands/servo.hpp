@@ -6,29 +6,24 @@
 // CHANNEL is a channel number or a servo's name. Every move goes through the
 // rig (open_rig) as a script's frames do: the soft limits, the speed and
 // acceleration limits, the re-arm, the failsafe at the end and on Ctrl-C.
+// Options registered in main.cpp.
 #pragma once
 #include <string>
 
-#include <CLI/CLI.hpp>
+#include "commands/hardware.hpp"
 
 namespace mien::cli {
 
 struct ServoCommand {
-  CLI::App* app = nullptr;
-  CLI::App* set = nullptr;
-  CLI::App* sweep = nullptr;
-  CLI::App* center = nullptr;
-  std::string board;
+  enum class Which { none, set, sweep, center };
+  Which which = Which::none;
+  RigOutput output;  // --board is required
   std::string channel;
   int pulse_us = 0;
   double hold_s = 1.0;
   unsigned speed_us_per_s = 200;
-  std::string capture;
-  bool realtime = false;
-  bool require_hardware = false;
 };
 
-void add_servo_command(CLI::App& app, ServoCommand& command);
 // The exit status, or -1 when `mien servo` was not given.
 int run_servo_command(const ServoCommand& command);
 

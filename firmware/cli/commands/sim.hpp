@@ -9,13 +9,6 @@
 #include "mien/compose/session.hpp"
 #include "mien/hal/sim_sink.hpp"
 
-// CLI11 only where the options are declared (render.cpp, plot.cpp, play.cpp):
-// it costs seconds in every source that includes it (docs/performance.md).
-namespace CLI {
-class App;
-class Option;
-}  // namespace CLI
-
 namespace mien::cli {
 
 // "WxH" → width, height in [16, 8192]; false (with a message) otherwise.
@@ -35,46 +28,31 @@ struct SimDefaults {
 // sim board at all the defaults above stand.
 bool sim_defaults(SimDefaults& out, std::ostream& err);
 
-class RenderCommand {
- public:
-  explicit RenderCommand(CLI::App& app);
-  bool chosen() const;
-  int run(std::ostream& out, std::ostream& err);
-
- private:
-  CLI::App* sub_;
-  std::string file_, dir_, size_;
-  CLI::Option* size_option_ = nullptr;
-  unsigned fps_ = 0;
-  std::size_t contact_frames_ = 12;
-  std::string board_;   // --board: a rig's preview (render_board.hpp)
-  bool stills_ = false;  // --stills: one still per event (render_stills.hpp)
+// The commands' options, registered in main.cpp (the only source that
+// compiles CLI11: it costs seconds in every source that includes it,
+// docs/performance.md). size_given: --size was on the command line.
+struct RenderOptions {
+  std::string file, dir, size;
+  bool size_given = false;
+  unsigned fps = 0;
+  std::size_t contact_frames = 12;
+  std::string board;    // --board: a rig's preview (render_board.hpp)
+  bool stills = false;  // --stills: one still per event (render_stills.hpp)
 };
+int run_render(const RenderOptions& o, std::ostream& out, std::ostream& err);
 
-class PlotCommand {
- public:
-  explicit PlotCommand(CLI::App& app);
-  bool chosen() const;
-  int run(std::ostream& err);
-
- private:
-  CLI::App* sub_;
-  std::string file_, params_, output_, size_ = "900x420", trace_;
+struct PlotOptions {
+  std::string file, params, output, size = "900x420", trace;
 };
+int run_plot(const PlotOptions& o, std::ostream& err);
 
-class PlayCommand {
- public:
-  explicit PlayCommand(CLI::App& app);
-  bool chosen() const;
-  int run(std::ostream& out, std::ostream& err);
-
- private:
-  CLI::App* sub_;
-  std::string file_, size_;
-  CLI::Option* size_option_ = nullptr;
-  double quit_after_ = -1;
-  bool exit_at_end_ = false;
-  bool report_ = false;
+struct PlayOptions {
+  std::string file, size;
+  bool size_given = false;
+  double quit_after = -1;
+  bool exit_at_end = false;
+  bool report = false;
 };
+int run_play(const PlayOptions& o, std::ostream& out, std::ostream& err);
 
 }  // namespace mien::cli
