@@ -1,7 +1,7 @@
 # The soak test (docs/reliability.md, "Soak"): mien_soak plays generated
 # scripts of all six channels through one engine and checks every tick;
 # soak.short runs two simulated minutes, scripts/soak the hour.
-add_library(mien_soak_lib STATIC invariants.cpp script_generator.cpp soak_runner.cpp tick_recorder.cpp)
+add_library(mien_soak_lib STATIC chunk_source.cpp invariants.cpp script_generator.cpp soak_runner.cpp tick_recorder.cpp)
 target_include_directories(mien_soak_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mien_soak_lib PUBLIC mien_compose PRIVATE mien_warnings)
 
