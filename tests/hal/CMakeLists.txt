@@ -16,4 +16,5 @@ mien_add_test(mien_hal_tests PREFIX "hal."
 mien_add_test(mien_hal_bus_tests PREFIX "hal."
   SOURCES maestro_test.cpp pca9685_test.cpp spi_test.cpp
   LIBS mien_hal_serial mien_hal_serial_fake mien_hal_i2c mien_hal_i2c_fake mien_hal_spi mien_hal_spi_fake
-       mien_hal_gpiod_fake mien_hal_file)
+       mien_hal_gpiod_fake mien_hal_file
+  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/../support)

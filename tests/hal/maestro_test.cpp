@@ -15,6 +15,7 @@
 #include "mien/hal/maestro_model.hpp"
 #include "mien/hal/maestro_protocol.hpp"
 #include "mien/hal/serial_errno.hpp"
+#include "memory_file.hpp"
 
 namespace mien::test {
 namespace {
@@ -188,12 +189,10 @@ TEST(SerialErrno, VerdictsDependOnWhetherTheNodeIsStillThere) {
 }
 
 TEST(SerialCapturePort, HoldsExactlyTheBytesWrittenAndAnswersNoErrors) {
-  char* bytes = nullptr;
-  std::size_t length = 0;
-  std::FILE* out = open_memstream(&bytes, &length);
-  ASSERT_NE(out, nullptr);
+  MemoryFile out;
+  ASSERT_NE(out.get(), nullptr);
   {
-    hal::SerialCapturePort port(out);
+    hal::SerialCapturePort port(out.get());
     ASSERT_EQ(port.open("/dev/ttyACM0", 115200), hal::SerialError::none);
     const auto c = mp::set_target(2, 6000);
     ASSERT_TRUE(port.write(c.data(), c.size(), 100).ok());
@@ -201,9 +200,7 @@ TEST(SerialCapturePort, HoldsExactlyTheBytesWrittenAndAnswersNoErrors) {
     EXPECT_TRUE(port.read(answer, 2, 100).ok());
     EXPECT_EQ(answer[0] | answer[1], 0);
   }
-  std::fclose(out);
-  EXPECT_EQ(std::string(bytes, length), std::string("\x84\x02\x70\x2E", 4));
-  std::free(bytes);
+  EXPECT_EQ(out.text(), std::string("\x84\x02\x70\x2E", 4));
 }
 
 TEST(LibserialportPort, AMissingNodeAndANonSerialNodeAreAbsent) {

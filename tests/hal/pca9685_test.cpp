@@ -13,6 +13,7 @@
 #include "mien/hal/i2c_dev_bus.hpp"
 #include "mien/hal/pca9685_model.hpp"
 #include "mien/hal/pca9685_protocol.hpp"
+#include "memory_file.hpp"
 
 namespace mien::test {
 namespace {
@@ -141,12 +142,10 @@ TEST(I2cDevBus, AMissingBusAndANonAdapterAreAbsent) {
 }
 
 TEST(I2cCaptureBus, OneHexLinePerWriteAddressFirst) {
-  char* text = nullptr;
-  std::size_t length = 0;
-  std::FILE* out = open_memstream(&text, &length);
-  ASSERT_NE(out, nullptr);
+  MemoryFile out;
+  ASSERT_NE(out.get(), nullptr);
   {
-    hal::I2cCaptureBus bus(out);
+    hal::I2cCaptureBus bus(out.get());
     ASSERT_EQ(bus.open("/dev/i2c-1"), hal::I2cError::none);
     write(bus, std::array<std::uint8_t, 2>{pp::kPreScale, pp::prescale_for(25000000, 50)});
     write(bus, pp::channel_write(0, 307));
@@ -159,9 +158,7 @@ TEST(I2cCaptureBus, OneHexLinePerWriteAddressFirst) {
     EXPECT_EQ(bus.transfer(&read, 1), hal::I2cError::none);
     EXPECT_EQ(back, 0);
   }
-  std::fclose(out);
-  EXPECT_EQ(std::string(text, length), "40 fe 79\n40 06 00 00 33 01\n");
-  std::free(text);
+  EXPECT_EQ(out.text(), "40 fe 79\n40 06 00 00 33 01\n");
 }
 
 }  // namespace

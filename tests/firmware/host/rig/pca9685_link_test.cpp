@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fake_clock.hpp"
+#include "memory_file.hpp"
 #include "mien/hal/capture.hpp"
 #include "mien/hal/fake_gpio_lines.hpp"
 #include "mien/hal/fake_i2c_bus.hpp"
@@ -140,19 +141,15 @@ TEST(Pca9685Link, LimpIsFullOffAndOeHighWhenEveryChannelIsLimp) {
 
 // The capture's lines, parsed here, replayed into a fresh model.
 TEST(Pca9685Capture, TextLinesReplayIntoTheModel) {
-  char* data = nullptr;
-  std::size_t size = 0;
-  std::FILE* out = open_memstream(&data, &size);
-  ASSERT_NE(out, nullptr);
+  MemoryFile out;
+  ASSERT_NE(out.get(), nullptr);
   {
-    hal::I2cCaptureBus bus(out);
+    hal::I2cCaptureBus bus(out.get());
     Rig r(bus, nullptr, board(), false);
     for (int i = 0; i < 60; ++i) r.tick(kOne);
     ASSERT_TRUE(r.link.send_failsafe());
   }
-  std::fclose(out);
-  const std::string text(data, size);
-  std::free(data);
+  const std::string text = out.text();
   EXPECT_EQ(text.substr(0, 18), "40 00 31\n40 fe 79\n");
   hal::Pca9685Model chip;
   std::istringstream lines(text);
