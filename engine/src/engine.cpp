@@ -147,6 +147,7 @@ Status EngineCore::configure(const EngineConfig& config) {
   rehearsed_ = false;
   lookahead_ = lookahead;
   head_ = 0;
+  cut_ = CutState{};
   first_.fill(0);
   count_.fill(0);
   configure_resolution();
@@ -351,7 +352,9 @@ Status EngineCore::step() {
   const bool emits = head_ >= lookahead_;
   if (emits && frames_->full()) return Status::ring_full;
   const Tick h = head_;
+  if (cut_.active) cut_before_head(h);
   mark_head(h);
+  if (cut_.active) cut_after_head(h, lookahead_at(h));
   ++head_;
   if (!emits) return Status::ok;
 

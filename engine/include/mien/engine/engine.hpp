@@ -69,6 +69,13 @@ enum class Resolution : std::uint8_t {
 inline constexpr q14 kFullActivation = kOne;
 inline constexpr std::uint8_t kGradedReleaseQuarters = 4;
 
+// A cut of the speech (barge-in; docs/live.md "interrupt"), EngineCore::cut_speech.
+struct SpeechCut {
+  Tick from = 0;               // the first tick whose lips fall (>= 0, >= next_emit_tick())
+  Tick fall = 1;               // the fall's offset Dr, ticks, 1..kMaxDurationTicks
+  std::int32_t keep_from = 0;  // Q8 ticks: segments starting here or later are not cut (> lip_horizon())
+};
+
 struct EngineConfig {
   std::uint16_t tick_hz = 100;
   Resolution resolution = Resolution::paper;
@@ -172,6 +179,19 @@ class EngineCore {
   // added before the next step(): anticipatory coarticulation looks ahead.
   // Errors: late_movement, out_of_order, invalid_movement, capacity_exceeded.
   Status add_segment(const LipSegment& s);
+
+  // Cuts the speech held and to come that starts before cut.keep_from: from
+  // cut.from on its lips fall from their value at from − 1 to 0 as a cut
+  // movement falls (paper §5.2, paper-notes §3: (1 + h)·2^(−x/Dr) − 1 per
+  // lip parameter, floored at 0; at rest x = Dr·log2(1 + h) <= Dr ticks
+  // after, a step of at most 2·(1 − 2^(−1/Dr)) a tick), blended by max with
+  // the segments from keep_from on. Ticks the head has evaluated are
+  // rewritten, so the result does not depend on how far ahead the head is.
+  // The resolver's blocks stay the cut speech's until its segments are
+  // dropped (the first head whose lip window reaches keep_from).
+  // Errors: late_movement (from < next_emit_tick(), keep_from <=
+  // lip_horizon()), invalid_movement (from < 0, fall out of range).
+  Status cut_speech(const SpeechCut& cut);
   std::int64_t lip_horizon() const { return static_cast<std::int64_t>(lip_time(head_)) + lips_.radius(); }
   std::size_t segments_held() const { return lips_.held(); }
 
@@ -259,6 +279,21 @@ class EngineCore {
   void configure_resolution();
   void resolve(Tick k, const LookaheadEntry& at_k, ChannelValues& vals, std::uint32_t live);
   void retire(Tick next_emit);
+  // engine/src/speech_cut.cpp: around mark_head(h) while a cut is on: drops
+  // the cut segments and takes the level at from − 1 (before), writes the
+  // fall into h's lips (after).
+  void cut_before_head(Tick h);
+  void cut_after_head(Tick h, LookaheadEntry& entry);
+
+  // The speech cut under way (cut_speech).
+  struct CutState {
+    Tick from = 0, fall = 1;
+    std::uint32_t recip = 0;  // reciprocal_q31(fall)
+    std::int32_t keep_from = 0;
+    LipValues level{};        // Q14, the lips at from − 1
+    bool active = false, level_known = false, dropped = false;
+  };
+  CutState cut_{};
 
   LipSegment* segments_;
   std::size_t segment_capacity_;

@@ -136,6 +136,13 @@ class LipChannel {
 
   // Forgets segments that can no longer influence ticks >= t.
   void retire(Tick t);
+  // Forgets the segments starting before start8 (Q8 ticks): a speech cut.
+  void drop_before(std::int32_t start8) {
+    while (count_ > 0 && at(0).start < start8) {
+      first_ = (first_ + 1) & (capacity_ - 1);
+      --count_;
+    }
+  }
 
   std::size_t held() const { return count_; }
 
