@@ -4,6 +4,15 @@ namespace mien::firmware {
 
 FeedResult Feeder::admit(EngineCore& engine) {
   FeedResult r;
+  if (const SpeechCut* cut = source_->peek_cut(); cut != nullptr) {
+    r.status = engine.cut_speech(*cut);
+    if (!ok(r.status)) {
+      r.failed_on_segment = true;
+      r.failed_index = segments_;
+      return r;
+    }
+    source_->take_cut();
+  }
   for (const LipSegment* s = source_->peek_segment(); s != nullptr && s->start <= engine.lip_horizon();
        s = source_->peek_segment()) {
     r.status = engine.add_segment(*s);

@@ -8,6 +8,7 @@ LiveCounters LivePlanSource::counters() const {
   c.late_segments = late_segments_.load(std::memory_order_relaxed);
   c.cancelled = cancelled_.load(std::memory_order_relaxed);
   c.refused = refused_.load(std::memory_order_relaxed);
+  c.late_cuts = late_cuts_.load(std::memory_order_relaxed);
   return c;
 }
 
@@ -58,12 +59,16 @@ void LivePlanSource::cancel(const LiveItem& item) {
 // Pops while both stores have room for whatever the next item is.
 void LivePlanSource::drain() {
   LiveItem item;
-  while (movement_count_ < kLivePendingMovements && segment_count_ < kLivePendingSegments && !queue_.empty() &&
-         queue_.pop(item)) {
+  while (!have_cut_ && movement_count_ < kLivePendingMovements && segment_count_ < kLivePendingSegments &&
+         !queue_.empty() && queue_.pop(item)) {
     switch (item.kind) {
       case LiveItem::Kind::movement: insert_movement(item); break;
       case LiveItem::Kind::segment: insert_segment(item); break;
       case LiveItem::Kind::cancel: cancel(item); break;
+      case LiveItem::Kind::cut:
+        cut_ = item.cut;
+        have_cut_ = true;
+        break;
     }
   }
 }
@@ -137,5 +142,22 @@ void LivePlanSource::take_segment() {
   for (std::size_t i = 1; i < segment_count_; ++i) segments_[i - 1] = segments_[i];
   --segment_count_;
 }
+
+// The engine's conditions (EngineCore::cut_speech) met by moving a late
+// cut on: from to the next tick to emit, keep_from past the lip window.
+const SpeechCut* LivePlanSource::peek_cut() {
+  drain();
+  if (!have_cut_) return nullptr;
+  const Tick emit = engine_->next_emit_tick();
+  const std::int64_t window = engine_->lip_horizon();
+  if (cut_.from < emit || cut_.keep_from <= window) {
+    if (cut_.from < emit) cut_.from = emit < 0 ? 0 : emit;
+    if (cut_.keep_from <= window) cut_.keep_from = static_cast<std::int32_t>(window + 1);
+    late_cuts_.fetch_add(1, std::memory_order_relaxed);
+  }
+  return &cut_;
+}
+
+void LivePlanSource::take_cut() { have_cut_ = false; }
 
 }  // namespace mien::firmware

@@ -2,7 +2,8 @@
 // segment starting within the lip channel's look-ahead (lip_horizon()) and
 // every movement starting at or before the head tick (next_head_tick()), and
 // nothing later, so the engine holds only what it needs (fixed memory for a
-// plan of any length).
+// plan of any length). A source's speech cut goes in first (a refused one
+// fails as a segment would, at the segments admitted so far).
 #pragma once
 #include <cstddef>
 

@@ -12,6 +12,11 @@
 // kIdleTag) on those channels, from its tick on: the session's generated
 // blinks, gaze and head drift yield to a request that comes after them.
 //
+// A cut item (barge-in) is handed to the feeder for EngineCore::cut_speech
+// before anything queued after it is drained; a cut that comes too late
+// for its ticks (a starved tick thread) is moved to the first tick the
+// engine can still change, and counted.
+//
 // Lateness and order: an item the engine would refuse (a movement starting
 // before the head, or not after the last one taken on its channel, or on a
 // channel whose slots are full; a segment within the lip window of a tick
@@ -31,7 +36,7 @@
 namespace mien::firmware {
 
 struct LiveItem {
-  enum class Kind : std::uint8_t { movement, segment, cancel };
+  enum class Kind : std::uint8_t { movement, segment, cancel, cut };
   Kind kind = Kind::movement;
   std::uint8_t idle_channels = 0;  // cancel: 0, or bit index(c) per channel whose idle items it removes
   std::uint32_t tag = 0;    // request serial (cancel: the first tag it removes); kIdleTag: the idle life's
@@ -39,6 +44,7 @@ struct LiveItem {
   std::int32_t cancel_segments_from = 0;  // cancel: segments starting at or after this, Q8 ticks
   MovementSpec movement{};  // kind movement
   LipSegment segment{};     // kind segment
+  SpeechCut cut{};          // kind cut
 };
 
 inline constexpr std::uint32_t kIdleTag = 0;  // requests count from 1
@@ -51,6 +57,7 @@ struct LiveCounters {
   std::uint32_t late_segments = 0;   // dropped: within the lip window of an evaluated tick
   std::uint32_t cancelled = 0;       // removed by cancel items
   std::uint32_t refused = 0;         // dropped: out of order on their channel, or no slot free
+  std::uint32_t late_cuts = 0;       // speech cuts moved later: the engine had emitted their tick
 };
 
 class LivePlanSource final : public PlanSource {
@@ -74,6 +81,8 @@ class LivePlanSource final : public PlanSource {
   void take_movement() override;
   const LipSegment* peek_segment() override;
   void take_segment() override;
+  const SpeechCut* peek_cut() override;
+  void take_cut() override;
   std::size_t pending_movements() const { return movement_count_; }
   std::size_t pending_segments() const { return segment_count_; }
 
@@ -105,6 +114,9 @@ class LivePlanSource final : public PlanSource {
   std::atomic<std::uint32_t> late_segments_{0};
   std::atomic<std::uint32_t> cancelled_{0};
   std::atomic<std::uint32_t> refused_{0};
+  std::atomic<std::uint32_t> late_cuts_{0};
+  SpeechCut cut_{};
+  bool have_cut_ = false;  // cut_ waits for the feeder; nothing after it is drained
   std::atomic<Tick> taken_start_[kChannelCount] = {-1, -1, -1, -1, -1, -1};  // last_start_, published
   Tick last_start_[kChannelCount] = {};   // of the last movement taken per channel
   Tick last_end_[kChannelCount] = {};

@@ -18,6 +18,10 @@ class PlanSource {
   // The next phoneme segment (time order), nullptr when none is left.
   virtual const LipSegment* peek_segment() = 0;
   virtual void take_segment() = 0;
+  // A cut of the speech (EngineCore::cut_speech) due before anything the
+  // source hands over after it; nullptr when none (only a live plan cuts).
+  virtual const SpeechCut* peek_cut() { return nullptr; }
+  virtual void take_cut() {}
 
  protected:
   // Not deleted through the interface: sources live on the stack or in
