@@ -432,11 +432,13 @@ std::optional<RequestError> Session::interrupt(const Request& r) {
   }
   const auto release = r.body.find("release_emotions");
   const Tick placed = now();
-  cancel_from(first_tag, placed, static_cast<std::uint32_t>(r.number), release != r.body.end() && release->get<bool>());
+  const Tick cut = cancel_from(first_tag, placed, static_cast<std::uint32_t>(r.number),
+                               release != r.body.end() && release->get<bool>());
   drop_waiting_marks(first_tag, placed);
   Json e = make_event("accepted", r.id);
   e["request"] = r.number;
   e["tick"] = placed;
+  if (cut >= 0) add_cut_ticks(e, cut, options_.engine.tick_hz);
   emit_(e, r.number);
   pump();
   return std::nullopt;
@@ -445,11 +447,11 @@ std::optional<RequestError> Session::interrupt(const Request& r) {
 // Drops what is queued from `at` on (speech from beyond the lip window the
 // engine may already hold), releases what is playing on the channels the
 // dropped requests drove, and closes cut speech with a rest.
-void Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, bool release_emotions) {
+Tick Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, bool release_emotions) {
   const std::int64_t at8 = static_cast<std::int64_t>(at) * 256;
   const std::int64_t speech_at8 = at8 + lip_radius_q8_ + 256;
   const auto dropped = [&](const LiveItem& i) {
-    if (i.tag < first_tag || i.kind == LiveItem::Kind::cancel) return false;
+    if (i.tag < first_tag || i.kind == LiveItem::Kind::cancel || i.kind == LiveItem::Kind::cut) return false;
     return i.kind == LiveItem::Kind::movement ? i.movement.start >= at : i.segment.start >= speech_at8;
   };
   std::erase_if(outbox_, dropped);
@@ -469,7 +471,7 @@ void Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     std::erase_if(q, [&](const Queued& m) { return m.tag >= first_tag && m.start >= from; });
     if (q.empty() || q.back().end <= from || q.back().start >= from) continue;
     const bool theirs = q.back().tag >= first_tag && !q.back().held && channel != Channel::gaze &&
-                        channel != Channel::manipulator;
+                        channel != Channel::manipulator && channel != Channel::emotion;
     if (!theirs && !(release_emotions && channel == Channel::emotion)) continue;
     // No slot for the release (a burst of movements on the channel): it plays out instead.
     if (held_at(q, from) > options_.slots_per_channel) continue;
@@ -491,12 +493,19 @@ void Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     // end, for the channel's order) keeps no one waiting.
     released = std::max(released, m.start + m.onset);
   }
+  const Tick cut_from = cut_speech(first_tag, at, tag);  // before the segments it looks at are dropped
   const bool cut = std::any_of(segments_.begin(), segments_.end(),
                                [&](const auto& s) { return s.second >= first_tag && s.first.start >= speech_at8; });
   std::erase_if(segments_, [&](const auto& s) { return s.second >= first_tag && s.first.start >= speech_at8; });
   if (!segments_.empty()) speech_end_q8_ = segments_.back().first.end;
   else if (speech_end_q8_ > speech_at8) speech_end_q8_ = static_cast<std::int32_t>(speech_at8);
-  if (cut && !segments_.empty()) {
+  if (cut_from >= 0) {
+    // The engine drops every segment starting before speech_at8: speech
+    // that follows starts after them (and after the end of the last one
+    // it may hold, for the order of its lip store until the drop).
+    speech_end_q8_ = std::max(static_cast<std::int32_t>(speech_at8), segments_.empty() ? 0 : segments_.back().first.end);
+    segments_.clear();
+  } else if (cut && !segments_.empty()) {
     // Speech cut mid-run: a rest after it, so the lips close through the
     // dominance model instead of dropping at the run's end.
     LiveItem rest;
@@ -535,6 +544,7 @@ void Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
   Tick busy = std::max(released, static_cast<Tick>((speech_end_q8_ + 255) / 256));
   for (const auto& [t, known] : open_) busy = std::max(busy, known.end);
   busy_until_ = busy;
+  return cut_from;
 }
 
 void Session::state(const Request& r) {

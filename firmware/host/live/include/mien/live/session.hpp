@@ -51,6 +51,13 @@ struct SessionOptions {
   bool idle_life = true;
 };
 
+// An interrupt's lips fall over 100 ms (at least 7 ticks: a fall from 1
+// steps 2·(1 − 2^(−1/Dr)) <= 0.2 its first tick, less after).
+Tick interrupt_fall_ticks(std::uint16_t hz);
+// An interrupt's accepted event: "cut_tick", where its lips start to fall,
+// and "rest_tick", the first tick they are at rest by (cut + fall).
+void add_cut_ticks(Json& e, Tick cut, std::uint16_t hz);
+
 // An event, and the number of the request it is about (the runner sends it
 // to the client that sent that request).
 using EventFn = std::function<void(const Json&, std::size_t request)>;
@@ -135,7 +142,12 @@ class Session {
   std::size_t held_at(const std::vector<Queued>& queue, Tick start) const;
   std::optional<RequestError> check_queue(const Request& r, const script::Script& s, Tick base);
   RequestError slot_error(const Request& r, const MovementSpec& m) const;
-  void cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, bool release_emotions);
+  // Returns the speech cut's first tick (cut_speech), -1 if none was sent.
+  Tick cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, bool release_emotions);
+  // session_interrupt.cpp: the speech cut of an interrupt at `at` (its lips
+  // fall from what the output shows then), unless a kept request still
+  // speaks past it; returns the cut's first tick, or -1.
+  Tick cut_speech(std::uint32_t first_tag, Tick at, std::uint32_t tag);
   Tick idle_window() const { return options_.engine.tick_hz; }  // 1 s
   void offer_idle(const MovementSpec& m, Tick now);
   // Drops the idle movements queued on m's channel from m's start on

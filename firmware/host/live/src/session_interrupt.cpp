@@ -1,0 +1,45 @@
+// The interrupt's speech cut (docs/live.md, "interrupt"): the lips fall
+// from what the output shows when the interrupt arrives, instead of
+// playing out what the engine already holds (the lookahead and the lip
+// window, ≈ 0.8 s at 100 Hz).
+#include <algorithm>
+#include <cmath>
+
+#include "mien/live/session.hpp"
+
+namespace mien::live {
+
+Tick interrupt_fall_ticks(std::uint16_t hz) {
+  return std::max<Tick>(7, static_cast<Tick>(std::lround(hz * 0.1)));
+}
+
+void add_cut_ticks(Json& e, Tick cut, std::uint16_t hz) {
+  e["cut_tick"] = cut;
+  e["rest_tick"] = cut + interrupt_fall_ticks(hz);
+}
+
+// The cut starts at `at` − the lookahead: the first tick the engine may not
+// have emitted when the interrupt reaches it (it is placed at `at`, no
+// earlier than the head), so a live session and its replay cut at the
+// same tick. Frames before it are in the runner's ring or shown (the ring
+// and the hand-over: 6 ticks at 100 Hz). The segments starting from the
+// lip window of `at` + 1 on, which cancel_from removes, are left out of the
+// cut: speech that follows the interrupt starts there.
+Tick Session::cut_speech(std::uint32_t first_tag, Tick at, std::uint32_t tag) {
+  const Tick from = std::max<Tick>(0, at - options_.lookahead_ticks);
+  const std::int64_t from8 = static_cast<std::int64_t>(from) * 256;
+  // A request kept (after=) that still speaks at the cut keeps its speech:
+  // cancel_from's path then closes the dropped speech with a rest instead.
+  for (const auto& [segment, t] : segments_)
+    if (t < first_tag && segment.end > from8) return -1;
+  firmware::LiveItem item;
+  item.kind = firmware::LiveItem::Kind::cut;
+  item.tag = tag;
+  item.cut.from = from;
+  item.cut.fall = interrupt_fall_ticks(options_.engine.tick_hz);
+  item.cut.keep_from = static_cast<std::int32_t>(static_cast<std::int64_t>(at) * 256 + lip_radius_q8_ + 256);
+  outbox_.push_back(item);
+  return from;
+}
+
+}  // namespace mien::live

@@ -1,0 +1,300 @@
+// The interrupt's speech cut (session_interrupt.cpp, EngineCore::cut_speech)
+// through a Session on the live plan source, stepped as `mien serve
+// --replay` steps it. Each case runs twice: with the engine's head at the
+// request's tick when it is handled (as a replay) and some ticks short of
+// it (as live, where the tick thread is behind the placement), and the
+// frames must be equal bit for bit.
+//
+// N: the lips (the speech channel's lip parameters) are at rest (<= 0.01)
+// from cut_tick + fall on, fall = interrupt_fall_ticks (10 at 100 Hz): the
+// fall (1 + h)·2^(−x/Dr) − 1 is 0 at x = Dr·log2(1 + h) <= Dr for h <= 1.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mien/firmware/app_engine.hpp"
+#include "mien/firmware/live_plan_source.hpp"
+#include "mien/firmware/tick_loop.hpp"
+#include "mien/hal/memory_frame_sink.hpp"
+#include "mien/live/session.hpp"
+
+namespace mien::live {
+namespace {
+
+using TestEngine = Engine<kDefaultSlotsPerChannel, firmware::kAppLookaheadCapacity, 4, firmware::kAppSegmentCapacity>;
+
+// The speech channel's lip parameters at every emitted tick, before the resolver.
+class LipObserver final : public EngineObserver {
+ public:
+  void on_head(Tick, const std::array<std::uint64_t, kChannelCount>&, const LookaheadEntry&) override {}
+  void on_channel_values(Tick, const ChannelValues& own, std::uint32_t live) override {
+    q14 most = 0;
+    if (((live >> index(Channel::speech)) & 1u) != 0)
+      for (std::size_t g = 0; g < kLipParamCount; ++g)
+        most = std::max<q14>(most, own[index(Channel::speech)][static_cast<std::size_t>(__builtin_ctzll(kLipParamMask[g]))]);
+    lips.push_back(most);
+  }
+  void on_emit(Tick, const ChannelValues&, std::uint32_t, const Frame&) override {}
+  std::vector<q14> lips;  // the largest lip parameter, Q14, per tick from 0
+};
+
+struct Played {
+  std::vector<Frame> frames;
+  std::vector<q14> lips;
+  std::vector<Json> events;
+  Json cut;  // the interrupt's accepted event
+};
+
+// lines: (tick, request) in order; lag: ticks the head is short of the tick.
+Played run(const std::vector<std::pair<Tick, std::string>>& lines, Tick lag, Tick end) {
+  auto engine = std::make_unique<TestEngine>();
+  SessionOptions o;
+  o.idle_life = false;
+  EXPECT_TRUE(ok(engine->configure(o.engine)));
+  o.slots_per_channel = engine->slots_per_channel();
+  o.lookahead_ticks = engine->lookahead_ticks();
+  LipObserver observer;
+  engine->set_observer(&observer);
+  auto source = std::make_unique<firmware::LivePlanSource>(*engine);
+  Played r;
+  const auto radius = static_cast<std::int32_t>(engine->lip_horizon() - lip_time(engine->next_head_tick()));
+  Session session(o, radius, *source, [&](const Json& e, std::size_t) {
+    r.events.push_back(e);
+    if (e["event"] == "accepted" && e.contains("cut_tick")) r.cut = e;
+  });
+  hal::MemoryFrameSink sink;
+  const auto advance = [&](Tick last_frame) {
+    while (engine->next_emit_tick() <= last_frame) {
+      session.pump();
+      const firmware::RunResult res =
+          firmware::run_to_end(*engine, *source, std::max<Tick>(engine->next_emit_tick(), 0), sink);
+      EXPECT_TRUE(ok(res.status)) << status_name(res.status);
+      if (!ok(res.status)) return;
+      session.shown(engine->next_emit_tick() - 1);
+    }
+  };
+  for (const auto& [t, line] : lines) {
+    advance(t - engine->lookahead_ticks() - 1 - lag);
+    session.handle_line(line, [t = t] { return t; });
+  }
+  advance(end);
+  EXPECT_EQ(source->counters().late_cuts, 0u);
+  EXPECT_EQ(source->counters().late_segments, 0u);
+  r.frames = std::move(sink.frames);
+  r.lips = std::move(observer.lips);
+  return r;
+}
+
+constexpr q14 kRest = 164;   // 0.01
+constexpr q14 kStep = 3277;  // 0.2
+const std::string kSay = R"({"type":"say","id":"a","text":"Hello there, how are you today? I am very well indeed."})";
+const std::string kInterrupt = R"({"type":"interrupt","id":"i"})";
+
+// The largest step of any lip parameter of the frames over [from, to).
+q14 largest_lip_step(const Played& r, Tick from, Tick to) {
+  q14 most = 0;
+  for (Tick k = std::max<Tick>(from, 1); k < to && k < static_cast<Tick>(r.frames.size()); ++k)
+    for (std::size_t g = 0; g < kLipParamCount; ++g)
+      for (std::uint64_t m = kLipParamMask[g]; m != 0; m &= m - 1) {
+        const auto p = static_cast<std::size_t>(__builtin_ctzll(m));
+        most = std::max<q14>(most, std::abs(r.frames[static_cast<std::size_t>(k)].value[p] - r.frames[static_cast<std::size_t>(k - 1)].value[p]));
+      }
+  return most;
+}
+
+q14 lips_after(const Played& r, Tick from, Tick to) {
+  q14 most = 0;
+  for (Tick k = from; k < to && k < static_cast<Tick>(r.lips.size()); ++k) most = std::max(most, r.lips[static_cast<std::size_t>(k)]);
+  return most;
+}
+
+bool same_frames(const Played& a, const Played& b) {
+  if (a.frames.size() != b.frames.size()) return false;
+  for (std::size_t i = 0; i < a.frames.size(); ++i)
+    if (a.frames[i].tick != b.frames[i].tick || a.frames[i].value != b.frames[i].value) return false;
+  return true;
+}
+
+// The speech alone (no interrupt): the ticks its lips are up at.
+struct Speech {
+  Tick first = -1, last = -1;
+};
+Speech speech_of(const Played& r) {
+  Speech s;
+  for (Tick k = 0; k < static_cast<Tick>(r.lips.size()); ++k)
+    if (r.lips[static_cast<std::size_t>(k)] > kRest) {
+      if (s.first < 0) s.first = k;
+      s.last = k;
+    }
+  return s;
+}
+
+// Speech from timed marks (Polly's form), deterministic where espeak-ng's
+// word times move by a millisecond from one synthesis to the next in a
+// process: 15 words of 4 visemes 70 ms apart, a 300 ms pause after every
+// 5th; the audio starts 0.8 s after its audio_started (tick 95 for 51).
+std::string marks_line(const std::string& id) {
+  static const char* const kVisemes[] = {"p", "a", "t", "E", "k", "o", "s", "i", "f", "u", "r", "e"};
+  std::string marks;
+  int t = 0, v = 0;
+  const auto mark = [&](const char* type, const std::string& value) {
+    marks += std::string(marks.empty() ? "" : ",") + R"({"time":)" + std::to_string(t) + R"(,"type":")" + type +
+             R"(","value":")" + value + R"("})";
+  };
+  for (int w = 0; w < 15; ++w) {
+    mark("word", "w" + std::to_string(w));
+    for (int i = 0; i < 4; ++i, t += 70) mark("viseme", kVisemes[v++ % 12]);
+    if (w % 5 == 4) {
+      mark("viseme", "sil");
+      t += 300;
+    }
+  }
+  mark("viseme", "sil");
+  return R"({"type":"marks","id":")" + id + R"(","marks":[)" + marks + "]}";
+}
+
+std::string audio_started(const std::string& id) {
+  return R"({"type":"audio_started","marks":")" + id + R"(","time":1.8,"clock":1.0})";
+}
+
+std::vector<std::pair<Tick, std::string>> speech(std::vector<std::pair<Tick, std::string>> more = {}) {
+  std::vector<std::pair<Tick, std::string>> lines = {{50, marks_line("a")}, {51, audio_started("a")}};
+  lines.insert(lines.end(), more.begin(), more.end());
+  return lines;
+}
+
+// The speech of `base` interrupted at `at` (and `more` after it): cut at
+// at − 30 (the lookahead at 100 Hz), checked against base alone.
+Played check_interrupt(Tick at, const std::string& interrupt = kInterrupt,
+                       std::vector<std::pair<Tick, std::string>> extra = {}, Tick end = 700) {
+  const Tick fall = interrupt_fall_ticks(100), cut = at - 30;
+  std::vector<std::pair<Tick, std::string>> more = {{at, interrupt}};
+  more.insert(more.end(), extra.begin(), extra.end());
+  const Played plain = run(speech(), 0, end);
+  const Played cut0 = run(speech(more), 0, end);
+  const Played cut3 = run(speech(more), 3, end);
+  EXPECT_TRUE(cut0.cut.is_object());
+  EXPECT_EQ(cut0.cut.value("cut_tick", -1), cut);
+  EXPECT_EQ(cut0.cut.value("rest_tick", -1), cut + fall);
+  EXPECT_TRUE(same_frames(cut0, cut3)) << "the frames depend on where the head was";
+  // Unchanged up to the cut, no lip step over 0.2 from it on, at rest from cut + fall on.
+  for (Tick k = 0; k < cut; ++k)
+    EXPECT_EQ(cut0.frames[static_cast<std::size_t>(k)].value, plain.frames[static_cast<std::size_t>(k)].value) << "tick " << k;
+  EXPECT_LE(largest_lip_step(cut0, cut, end), kStep);
+  if (extra.empty()) {
+    EXPECT_LE(lips_after(cut0, cut + fall, end), kRest) << "lips up after the fall";
+  }
+  return cut0;
+}
+
+const Played& plain_speech() {
+  static const Played p = run(speech(), 0, 700);
+  return p;
+}
+
+TEST(Interrupt, DuringAWord) {
+  const Played& plain = plain_speech();
+  const Speech s = speech_of(plain);
+  ASSERT_GT(s.first, 0);
+  // The widest lips in the second quarter of the speech.
+  Tick cut = s.first + (s.last - s.first) / 4;
+  for (Tick k = cut; k < s.first + (s.last - s.first) / 2; ++k)
+    if (plain.lips[static_cast<std::size_t>(k)] > plain.lips[static_cast<std::size_t>(cut)]) cut = k;
+  ASSERT_GT(plain.lips[static_cast<std::size_t>(cut - 1)], kOne / 4);
+  const Played r = check_interrupt(cut + 30);
+  // The fall's first step from the level h at cut − 1: (1 + h)·(1 − 2^(−1/10)) <= 0.134.
+  const q14 step = plain.lips[static_cast<std::size_t>(cut - 1)] - r.lips[static_cast<std::size_t>(cut)];
+  EXPECT_GT(step, 0);
+  EXPECT_LE(step, 2200);
+}
+
+TEST(Interrupt, DuringAPause) {
+  const Played& plain = plain_speech();
+  const Speech s = speech_of(plain);
+  // The first pause (lips lowest between the first and second fifth).
+  Tick cut = s.first + (s.last - s.first) / 5;
+  for (Tick k = cut; k < s.first + 2 * (s.last - s.first) / 5; ++k)
+    if (plain.lips[static_cast<std::size_t>(k)] < plain.lips[static_cast<std::size_t>(cut)]) cut = k;
+  check_interrupt(cut + 30);
+}
+
+TEST(Interrupt, AtTheVeryStart) {
+  // Before anything was said; and right after the audio started: its speech never shows.
+  const Played first = run({{40, kInterrupt}, {45, kSay}}, 0, 300);
+  EXPECT_EQ(first.cut.value("cut_tick", -1), 10);
+  EXPECT_GT(lips_after(first, 0, 300), kOne / 4);  // the say after it speaks
+  const Played r = check_interrupt(52);
+  EXPECT_LE(lips_after(r, 0, 700), kRest);
+}
+
+TEST(Interrupt, AfterTheEndChangesNothing) {
+  const Played& plain = plain_speech();
+  const Played r = check_interrupt(speech_of(plain).last + 60);
+  EXPECT_TRUE(same_frames(plain, r));
+}
+
+TEST(Interrupt, EmotionsKeepRunningOrRelease) {
+  const Played& plain = plain_speech();
+  const Speech s = speech_of(plain);
+  const Tick at = s.first + (s.last - s.first) / 3 + 30, later = at + 100;  // a second after: a release is over
+  const std::vector<std::pair<Tick, std::string>> emotion = {
+      {52, R"({"type":"markup","markup":"<EMOTIONDISPLAY time=\"0\" duration=\"6\" happiness=\"0.8\"/>"})"}};
+  const auto with = [&](std::vector<std::pair<Tick, std::string>> more) {
+    std::vector<std::pair<Tick, std::string>> lines = emotion;
+    lines.insert(lines.end(), more.begin(), more.end());
+    return speech(lines);
+  };
+  const Tick fall = interrupt_fall_ticks(100), cut = at - 30;
+  const std::string release = R"({"type":"interrupt","release_emotions":true})";
+  const Played kept = run(with({{at, kInterrupt}}), 0, 700);
+  const Played released = run(with({{at, release}}), 0, 700);
+  EXPECT_TRUE(same_frames(kept, run(with({{at, kInterrupt}}), 3, 700)));
+  EXPECT_TRUE(same_frames(released, run(with({{at, release}}), 3, 700)));
+  const auto smile = static_cast<std::size_t>(Param::zygomatic_major_l);
+  EXPECT_GT(kept.frames[static_cast<std::size_t>(later)].value[smile], kOne / 2);
+  EXPECT_LE(released.frames[static_cast<std::size_t>(later)].value[smile], kRest);
+  for (const Played* r : {&kept, &released}) {
+    EXPECT_LE(lips_after(*r, cut + fall, 700), kRest);
+    EXPECT_LE(largest_lip_step(*r, cut, 700), kStep);
+  }
+}
+
+TEST(Interrupt, AtTheSameTickAsANewSay) {
+  const Played& plain = plain_speech();
+  const Speech s = speech_of(plain);
+  const Tick at = s.first + (s.last - s.first) / 4 + 30, cut = at - 30, fall = interrupt_fall_ticks(100);
+  // (marks: espeak-ng's times for a say differ by a millisecond between two syntheses in a process)
+  const Played r = check_interrupt(at, kInterrupt, {{at, marks_line("b")}, {at, audio_started("b")}});
+  // At rest after the fall until the new say's lips come (from the lip
+  // window of the interrupt's tick on), then speaking.
+  EXPECT_LE(lips_after(r, cut + fall, at), kRest);
+  EXPECT_GT(lips_after(r, at, 700), kOne / 4);
+}
+
+// A benchmark (docs/performance.md): 1,000 interrupts at ticks
+// spread over the speech; the ticks from the interrupt's arrival (the tick
+// the output shows then: at − 36) to the lips at rest for good.
+TEST(Interrupt, DISABLED_Benchmark) {
+  const Played& plain = plain_speech();
+  const Speech s = speech_of(plain);
+  std::vector<Tick> ticks;
+  for (int i = 0; i < 1000; ++i) {
+    const Tick at = s.first + 30 + static_cast<Tick>((static_cast<std::int64_t>(i) * 7919) % (s.last - s.first));
+    const Played r = run(speech({{at, kInterrupt}}), 0, at + 60);
+    Tick rest = at + 60;
+    while (rest > 0 && r.lips[static_cast<std::size_t>(rest - 1)] <= kRest) --rest;
+    ticks.push_back(rest - (at - 36));
+  }
+  std::sort(ticks.begin(), ticks.end());
+  std::printf("interrupt -> lips at rest, ticks from arrival (1000): median %d p99 %d max %d\n", ticks[500], ticks[990],
+              ticks.back());
+}
+
+}  // namespace
+}  // namespace mien::live
