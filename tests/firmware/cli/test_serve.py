@@ -188,13 +188,20 @@ def check_barge_in(run, check, tmp):
     check("barge-in: interrupted at tick 120", [e.get("tick") for e in of(events, "interrupted", "talk")] == [120], events[-4:])
     header, rows = frames(out)
     cols = lip_columns(header)
-    speaking = max(rows[120][c] for c in cols) if len(rows) > 120 else 0
-    check("barge-in: the lips were moving at the interrupt (max %.2f)" % speaking, speaking > 0.05)
+    # The speech cut (docs/live.md, "interrupt"): the lips fall from cut_tick = 120 − the lookahead.
+    cut = of(events, "accepted", "stop")
+    cut_tick, rest_tick = (cut[0].get("cut_tick", -1), cut[0].get("rest_tick", -1)) if cut else (-1, -1)
+    check("barge-in: the speech cut at tick 90, at rest by 100 (%s, %s)" % (cut_tick, rest_tick),
+          (cut_tick, rest_tick) == (90, 100))
+    speaking = max(rows[cut_tick - 1][c] for c in cols) if 0 < cut_tick <= len(rows) else 0
+    check("barge-in: the lips were moving at the cut (max %.2f)" % speaking, speaking > 0.05)
     worst = max((abs(rows[i][c] - rows[i - 1][c]) for i in range(1, len(rows)) for c in cols), default=1)
     check("barge-in: no lip step over 0.2 a tick, worst %.3f" % worst, worst <= 0.2)
     quiet = next((i for i in range(120, len(rows)) if all(abs(rows[j][c]) < 0.01 for j in range(i, len(rows)) for c in cols)), None)
-    check("barge-in: lips at rest from tick %s on (speech cut after the lookahead and the lip window)" % quiet,
-          quiet is not None and quiet < 120 + 150 and len(rows) - quiet > 10, len(rows))
+    quiet = next((i for i in range(cut_tick, len(rows)) if all(abs(rows[j][c]) < 0.01 for j in range(i, len(rows)) for c in cols)), None) \
+        if cut_tick > 0 else None
+    check("barge-in: lips at rest from tick %s on (by the cut's rest_tick %s)" % (quiet, rest_tick),
+          quiet is not None and quiet <= rest_tick and len(rows) - quiet > 10, len(rows))
     planned = of(events, "accepted", "talk")
     end = round(planned[0]["end"] * HZ) if planned else 0
     check("barge-in: the lips rest (tick %s) long before the utterance would have ended (tick %d)" % (quiet, end),
