@@ -152,3 +152,38 @@ TEST(LivePlanSource, GivesTheFramesOfTheSamePlanAsArrays) {
 
 }  // namespace
 }  // namespace mien::firmware
+
+namespace mien::firmware {
+namespace {
+
+// EngineCore::cut_speech's conditions, and the source moving a late cut on
+// (a starved tick thread) instead of having the engine refuse it.
+TEST(LivePlanSource, SpeechCutConditionsAndALateCut) {
+  auto engine = std::make_unique<AppEngine>();
+  ASSERT_TRUE(ok(engine->configure(EngineConfig::at_rate(100))));
+  auto source = std::make_unique<LivePlanSource>(*engine);
+  HashSink sink;
+  ASSERT_TRUE(ok(run_to_end(*engine, *source, 20, sink).status));  // emitted up to 20
+  const Tick emit = engine->next_emit_tick();
+  const auto window = static_cast<std::int32_t>(engine->lip_horizon());
+  EXPECT_EQ(engine->cut_speech({emit - 1, 10, window + 1}), Status::late_movement);
+  EXPECT_EQ(engine->cut_speech({emit, 10, window}), Status::late_movement);
+  EXPECT_EQ(engine->cut_speech({emit, 0, window + 1}), Status::invalid_movement);
+  EXPECT_EQ(engine->cut_speech({-1, 10, window + 1}), Status::invalid_movement);
+  EXPECT_EQ(engine->cut_speech({emit, 10, window + 1}), Status::ok);
+  LiveItem cut;
+  cut.kind = LiveItem::Kind::cut;
+  cut.tag = 1;
+  cut.cut = {emit - 5, 10, window - 100};
+  ASSERT_TRUE(source->push(cut));
+  const SpeechCut* c = source->peek_cut();
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(c->from, emit);
+  EXPECT_EQ(c->keep_from, window + 1);
+  EXPECT_EQ(source->counters().late_cuts, 1u);
+  EXPECT_TRUE(ok(run_to_end(*engine, *source, 40, sink).status));  // the feeder hands it over
+  EXPECT_EQ(source->peek_cut(), nullptr);
+}
+
+}  // namespace
+}  // namespace mien::firmware
