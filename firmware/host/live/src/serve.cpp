@@ -340,6 +340,7 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
   summary["late_movements"] = c.late_movements;
   summary["late_segments"] = c.late_segments;
   summary["late_cancels"] = c.late_cancels;
+  summary["late_cuts"] = c.late_cuts;
   summary["refused_items"] = c.refused;
   summary["frames_dropped"] = sink.dropped_frames();
   err << "mien serve: " << summary.dump() << "\n";
