@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "mien/firmware/app_engine.hpp"
@@ -405,12 +406,28 @@ int serve_listen(const ServeOptions& options, const ListenOptions& listen, std::
   return run_session(options, t, err);
 }
 
+// The last frame a recorded session showed ({"end": E}, written last);
+// none: a hand-written recording, played until the session is idle.
+std::optional<Tick> recorded_end(std::istream& in) {
+  std::optional<Tick> end;
+  for (std::string text; std::getline(in, text);) {
+    const Json r = Json::parse(text, nullptr, false);
+    if (r.is_object() && r.contains("end") && r["end"].is_number_integer()) end = r["end"].get<Tick>();
+  }
+  in.clear();
+  in.seekg(0);
+  return end;
+}
+
 int serve_replay(const ServeOptions& options, const std::string& path, std::FILE* out, std::ostream& err) {
   std::ifstream in(path);
   if (!in) {
     err << path << ":1:1: error: cannot read the recorded session\n";
     return kExitBadInput;
   }
+  // The live run stopped there, with idle life planned (and recorded)
+  // beyond it: the replay shows no frame after it either.
+  const Tick end = recorded_end(in).value_or(kMaxMovementEndTick);
   Files files;
   if (!files.open(options, err)) return kExitFailure;
   auto engine = std::make_unique<LiveEngine>();
@@ -428,7 +445,7 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
   // Steps until the engine's head is at `head` (nothing emitted past what
   // that leaves), pumping the session's items in on the way.
   const auto advance = [&](Tick last_frame) {
-    while (engine->next_emit_tick() <= last_frame) {
+    while (engine->next_emit_tick() <= std::min(last_frame, end)) {
       session.pump();
       const Tick to = std::max<Tick>(engine->next_emit_tick(), 0);  // one frame at a time: events as they show
       const firmware::RunResult r = firmware::run_to_end(*engine, *source, to, sink);
@@ -448,10 +465,7 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
       err << path << ":" << line << ":1: error: not a line of a recorded session ({\"tick\": N, \"line\": ...})\n";
       return kExitBadInput;
     }
-    if (r.contains("end")) {
-      if (!advance(r["end"].get<Tick>())) return kExitFailure;
-      break;
-    }
+    if (r.contains("end")) break;
     if (r.contains("idle") && r.value("tick", Json()).is_number_integer()) {  // the idle life planned here (record_idle)
       const Tick t = r["tick"].get<Tick>();
       if (!advance(t - engine->lookahead_ticks() - 1)) return kExitFailure;
@@ -470,7 +484,8 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
     const Tick shown = at.is_number_integer() ? at.get<Tick>() : t - delay;
     session.handle_line(r["line"].get<std::string>(), [t] { return t; }, [shown] { return shown; });
   }
-  while (!session.idle())
+  if (end != kMaxMovementEndTick && !advance(end)) return kExitFailure;
+  while (end == kMaxMovementEndTick && !session.idle())
     if (!advance(engine->next_emit_tick())) return kExitFailure;
   if (!files.csv) outlet.send(0, event_line(Json{{"event", "frames"}, {"hash", hal::format_hash(hash.value())}}));
   return kExitOk;
