@@ -124,12 +124,7 @@ void build_eyeball(Builder& b, const Vec& centre, Part part) {
                   centre.z + kEyeRadius * pc.cos};
       cur.push_back(b.vertex(p, ring.colour, part));
     }
-    if (!prev.empty() && ring.polar_deg != 0) {
-      for (int s = 0; s < kSegments; ++s) {
-        const auto u = static_cast<std::size_t>(s), w = static_cast<std::size_t>((s + 1) % kSegments);
-        b.quad(prev[u], cur[u], cur[w], prev[w]);
-      }
-    }
+    if (!prev.empty() && ring.polar_deg != 0) b.stitch_rings(prev, cur);
     prev = cur;
   }
   const glm::vec3 c = to_vec3(centre);
@@ -174,12 +169,7 @@ void build_lid(Builder& b, const Vec& centre, Part part, bool upper) {
           band < 0 ? 1.003 : margin_radius + (tail_radius - margin_radius) * smoothstep(3.0, sink_end_deg, above);
       cur.push_back(b.vertex(on_eye(centre, radius * kEyeRadius, az, el), colour, part));
     }
-    if (!prev.empty()) {
-      for (int a = 0; a < kLidAzimuths; ++a) {
-        const auto u = static_cast<std::size_t>(a), w = static_cast<std::size_t>(a + 1);
-        b.quad(prev[u], cur[u], cur[w], prev[w]);
-      }
-    }
+    if (!prev.empty()) b.stitch_rings(prev, cur, false);
     prev = cur;
   }
   const glm::vec3 c = to_vec3(centre);

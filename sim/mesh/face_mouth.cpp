@@ -24,12 +24,7 @@ void build_cavity(Builder& b, const Vec& centre, const Vec& radii) {
       m.jaw_weight[v] = static_cast<float>(smoothstep(centre.y + 0.02, centre.y - 0.06, p.y));
       cur.push_back(v);
     }
-    if (!prev.empty()) {
-      for (int s = 0; s < kSegments; ++s) {
-        const auto u = static_cast<std::size_t>(s), w = static_cast<std::size_t>((s + 1) % kSegments);
-        b.quad(prev[u], cur[u], cur[w], prev[w]);
-      }
-    }
+    if (!prev.empty()) b.stitch_rings(prev, cur);
     prev = cur;
   }
   const glm::vec3 c = to_vec3(centre);

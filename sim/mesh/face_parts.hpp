@@ -106,6 +106,18 @@ class Builder {
     triangle(a, c, d);
   }
 
+  // Joins two rings of vertices of the same length with a band of quads,
+  // vertex u of one to vertex u of the other; a closed ring also joins its
+  // last vertex to its first, an open one (a strip's rows) does not.
+  void stitch_rings(const std::vector<std::uint32_t>& prev, const std::vector<std::uint32_t>& cur,
+                    bool closed = true) {
+    const std::size_t n = cur.size(), bands = closed ? n : n - 1;
+    for (std::size_t u = 0; u < bands; ++u) {
+      const std::size_t w = (u + 1) % n;
+      quad(prev[u], cur[u], cur[w], prev[w]);
+    }
+  }
+
   // Flips triangles from first_index on whose normal points towards centre_of(centroid).
   template <typename Centre>
   void orient_outward(std::size_t first_index, Centre centre_of) {
