@@ -19,8 +19,10 @@
 #include "mien/sim/contact_sheet.hpp"
 #include "mien/sim/led_preview.hpp"
 #include "mien/sim/png.hpp"
+#include "mien/sim/png_pool.hpp"
 #include "mien/sim/servo_preview.hpp"
 #include "mien/sim/video.hpp"
+#include "mien/sim/video_pipe.hpp"
 #include "mien/speech/wav.hpp"
 
 namespace mien::cli {
@@ -121,45 +123,50 @@ bool presented_frames(const compose::LoadedScript& loaded, unsigned board_hz, st
   return true;
 }
 
+bool make_dir(const fs::path& dir, const std::string& name, std::ostream& err) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    err << "mien: cannot create " << name << ": " << (ec ? ec.message() : "not a directory") << '\n';
+    return false;
+  }
+  return true;
+}
+
+// Paints each frame and hands it to the PNG pool (encoded and written on
+// other threads) and, when ffmpeg runs, to the video pipe (encoded while
+// the later frames are painted, as the 3D render does); keeps the contact
+// sheet's thumbnails. false (reported) if a PNG could not be written.
+bool paint_frames(const std::vector<Frame>& frames, const fs::path& dir, const BoardPreviewOptions& o,
+                  unsigned tick_hz, const Painter& paint, sim::VideoPipe* video,
+                  std::vector<sim::ContactFrame>& sheet, std::ostream& err) {
+  const std::vector<std::size_t> sheet_at = sim::contact_indices(frames.size(), o.contact_frames);
+  const int thumb = o.width >= 400 ? 3 : (o.width >= 200 ? 2 : 1);
+  sim::PngPool pool(sim::PngPool::default_threads());
+  for (std::size_t i = 0, next = 0; i < frames.size(); ++i) {
+    sim::Image image = paint(frames[i]);
+    if (next < sheet_at.size() && sheet_at[next] == i) {
+      sheet.push_back({sim::downscale(image, thumb), double(frames[i].tick) / tick_hz});
+      ++next;
+    }
+    if (video != nullptr) video->submit(image);
+    if (!pool.submit((dir / frame_name(i)).string(), std::move(image))) break;  // finish() says why
+  }
+  std::string error;
+  if (pool.finish(error)) return true;
+  err << "mien: " << error << '\n';
+  return false;
+}
+
 int write_preview(const BoardPreviewOptions& o, const compose::LoadedScript& loaded, unsigned board_hz,
                   const Painter& paint, std::ostream& out, std::ostream& err) {
   std::vector<Frame> frames;
   if (!presented_frames(loaded, board_hz, frames, err)) return kExitFailure;
   const fs::path dir(o.dir);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
-    err << "mien: cannot create " << o.dir << ": " << (ec ? ec.message() : "not a directory") << '\n';
-    return kExitFailure;
-  }
+  if (!make_dir(dir, o.dir, err)) return kExitFailure;
   remove_old_frames(dir);
-  const std::vector<std::size_t> sheet_at = sim::contact_indices(frames.size(), o.contact_frames);
-  std::vector<sim::ContactFrame> sheet;
-  const int thumb = o.width >= 400 ? 3 : (o.width >= 200 ? 2 : 1);
-  std::string error;
-  for (std::size_t i = 0, next = 0; i < frames.size(); ++i) {
-    const sim::Image image = paint(frames[i]);
-    if (!sim::write_png((dir / frame_name(i)).string(), image, error)) {
-      err << "mien: " << error << '\n';
-      return kExitFailure;
-    }
-    if (next < sheet_at.size() && sheet_at[next] == i) {
-      sheet.push_back({sim::downscale(image, thumb), double(frames[i].tick) / loaded.script.config.tick_hz});
-      ++next;
-    }
-  }
-  if (!sim::write_png((dir / "contact.png").string(), sim::contact_sheet(sheet, 6), error)) {
-    err << "mien: " << error << '\n';
-    return kExitFailure;
-  }
-  out << o.dir << ": " << frames.size() << " frames (frame_00000.png ...) at " << board_hz << " fps, contact.png";
+  std::error_code ec;
   fs::remove(dir / "video.mp4", ec);
-  const std::string ffmpeg = sim::find_on_path("ffmpeg");
-  if (ffmpeg.empty()) {
-    out << '\n';
-    err << "mien: ffmpeg is not on PATH: no video.mp4 (frames and contact.png are written)\n";
-    return kExitOk;
-  }
   fs::remove(dir / "audio.wav", ec);
   const bool speaks = !loaded.speech.track.samples.empty();
   if (speaks && !speech::write_wav((dir / "audio.wav").string(), loaded.speech.track.samples,
@@ -167,14 +174,36 @@ int write_preview(const BoardPreviewOptions& o, const compose::LoadedScript& loa
     err << "mien: cannot write " << (dir / "audio.wav").string() << '\n';
     return kExitFailure;
   }
-  sim::VideoJob job{ffmpeg, (dir / "frame_%05d.png").string(), static_cast<int>(board_hz),
-                    speaks ? (dir / "audio.wav").string() : "", (dir / "video.mp4").string()};
-  if (!sim::encode_video(job, error)) {
+  // ffmpeg reads the audio.wav written above and the raw frames as they are painted.
+  const std::string ffmpeg = sim::find_on_path("ffmpeg");
+  sim::VideoPipe video;
+  std::string error;
+  const bool video_started =
+      !ffmpeg.empty() && video.start({ffmpeg, o.width, o.height, static_cast<int>(board_hz),
+                                      speaks ? (dir / "audio.wav").string() : "", (dir / "video.mp4").string()},
+                                     error);
+  std::vector<sim::ContactFrame> sheet;
+  if (!paint_frames(frames, dir, o, loaded.script.config.tick_hz, paint, video_started ? &video : nullptr, sheet,
+                    err))
+    return kExitFailure;
+  if (!sim::write_png((dir / "contact.png").string(), sim::contact_sheet(sheet, 6), error)) {
+    err << "mien: " << error << '\n';
+    return kExitFailure;
+  }
+  out << o.dir << ": " << frames.size() << " frames (frame_00000.png ...) at " << board_hz << " fps, contact.png"
+      << (speaks ? ", audio.wav" : "");
+  if (ffmpeg.empty()) {
+    out << '\n';
+    err << "mien: ffmpeg is not on PATH: no video.mp4 (frames, contact.png" << (speaks ? " and audio.wav" : "")
+        << " are written)\n";
+    return kExitOk;
+  }
+  if (!video_started || !video.finish(error)) {
     out << '\n';
     err << "mien: no video.mp4: " << error << '\n';
     return kExitFailure;
   }
-  out << (speaks ? ", audio.wav" : "") << ", video.mp4\n";
+  out << ", video.mp4\n";
   return kExitOk;
 }
 
