@@ -14,8 +14,9 @@ namespace {
 
 // The rotation a vertex with weight w follows: a linear blend between its
 // position and the rotated one (skinning), about pivot.
-glm::vec3 blend_rotate(const glm::vec3& p, const glm::mat3& r, const glm::vec3& pivot, float w) {
-  const glm::vec3 rotated = pivot + r * (p - pivot);
+glm::vec3 blend_rotate(const glm::vec3& p, const glm::mat3& r, const glm::vec3& pivot, float w,
+                       const glm::vec3& shift = glm::vec3(0.0f)) {
+  const glm::vec3 rotated = pivot + r * (p - pivot) + shift;
   return p + (rotated - p) * w;
 }
 
@@ -158,8 +159,8 @@ void FaceDeformer::pose(const Params& params, DeformedFace& out) const {
     const float c = params[jaw.param];
     if (c == 0.0f) continue;
     const glm::mat3 r = rotation_x(math::degrees(jaw.angle_deg * static_cast<double>(c)));
-    const glm::vec3 pivot(jaw.pivot);
-    for (const std::uint32_t v : jaw_vertices_) pos[v] = blend_rotate(pos[v], r, pivot, mesh_.jaw_weight[v]);
+    const glm::vec3 pivot(jaw.pivot), shift(jaw.slide * static_cast<double>(c));
+    for (const std::uint32_t v : jaw_vertices_) pos[v] = blend_rotate(pos[v], r, pivot, mesh_.jaw_weight[v], shift);
   }
 
   // Gaze: both eyeballs; pitch up is a negative rotation about x.

@@ -90,7 +90,7 @@ class Fields {
     } kKeys[] = {{"attach", 3}, {"insert", 3}, {"omega", 1}, {"rs", 1},     {"rf", 1},     {"k", 1},
                  {"lips", 1},   {"centre", 3}, {"radii", 2}, {"squeeze", 2}, {"push", 1},  {"pivot", 3},
                  {"angle", 1},  {"upper", 1},  {"lower", 1}, {"axis", 1},  {"from", 2},   {"to", 2},
-                 {"width", 1},  {"depth", 1}};
+                 {"width", 1},  {"depth", 1},  {"slide", 2}};
     for (const auto& k : kKeys)
       if (key == k.key) return k.arity;
     return 0;
@@ -185,6 +185,8 @@ bool parse_entry(const std::string& kind, const std::string& base, bool pair, co
       JawRotation j;
       j.param = param;
       if (!f.vec("pivot", j.pivot, error) || !f.number("angle", 0, j.angle_deg, error)) return false;
+      if (f.has("slide") && (!f.number("slide", 0, j.slide.y, error) || !f.number("slide", 1, j.slide.z, error)))
+        return false;
       out.jaws.push_back(j);
     } else if (kind == "eyelid") {
       EyelidMuscle e;

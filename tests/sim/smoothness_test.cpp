@@ -1,7 +1,8 @@
 // The skin stays smooth where the muscles move it: no fold under the lower
 // lip, no dent at the jawline where the triangularis is attached, a
 // hairline that stays a smooth curve when the frontalis raises the brows,
-// and a raised cheek without a band of shade across it. Measured on each
+// a raised cheek without a band of shade across it, a nasolabial crease
+// that is a line rather than a row of dots, no pouch under the open jaw. Measured on each
 // emotion display at its apex (expressions.hpp) at 640×480, from the posed
 // mesh (skin folds and dents) and the rendered pixels (shading).
 #include <gtest/gtest.h>
@@ -168,6 +169,52 @@ double least_under_chin_area_ratio() {
   return least;
 }
 
+// How unevenly a crease darkens along its length: the crease from
+// `from` to `to` (rest x, y; the +x side) as rendered, followed
+// down its middle half row by row on the screen (its centre: a line fitted
+// to the posed, projected vertices it darkens most). In each row, how much
+// darker its darkest pixel within 8 px of the centre is than the pixels
+// 8 px either side; the result is the largest jump of that darkness from
+// the rows 2 px above and below (luma r + g + b). A line drawn through the
+// skin grid's vertices one by one is a row of dots: a jump at each row.
+int crease_jaggedness(const Image& img, glm::vec2 from, glm::vec2 to) {
+  const FaceMesh& m = renderer().mesh();
+  const DeformedFace& posed = renderer().posed();
+  std::vector<ScreenPoint> line;
+  const glm::vec2 axis = to - from;
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+    const glm::vec3 p = m.position[v];
+    if (m.part[v] != Part::skin || p.z < 0.3f) continue;
+    const float t = glm::dot(glm::vec2(p.x, p.y) - from, axis) / glm::dot(axis, axis);
+    const glm::vec2 off = glm::vec2(p.x, p.y) - (from + axis * t);
+    if (t > 0.25f && t < 0.65f && glm::length(off) < 0.015f) line.push_back(renderer().rasterizer().project(posed.position[v]));
+  }
+  EXPECT_GT(line.size(), 6u) << "crease vertices found";
+  if (line.size() < 2) return 0;
+  // x = a + b·y through the points (least squares).
+  double sy = 0, sx = 0, syy = 0, sxy = 0;
+  for (const ScreenPoint& q : line) {
+    sy += q.y, sx += q.x, syy += double(q.y) * q.y, sxy += double(q.x) * q.y;
+  }
+  const double n = double(line.size()), b = (n * sxy - sx * sy) / (n * syy - sy * sy), a = (sx - b * sy) / n;
+  float y0 = line[0].y, y1 = line[0].y;
+  for (const ScreenPoint& q : line) y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+  const auto luma = [&](int x, int y) {
+    const Rgb p = img.at(x, y);
+    return p.r + p.g + p.b;
+  };
+  std::vector<int> dark;
+  for (int y = static_cast<int>(y0); y <= static_cast<int>(y1); ++y) {
+    const int xc = static_cast<int>(a + b * y);
+    int least = 1 << 20;
+    for (int x = xc - 6; x <= xc + 6; ++x) least = std::min(least, luma(x, y));
+    dark.push_back((luma(xc - 6, y) + luma(xc + 6, y)) / 2 - least);
+  }
+  int jag = 0;
+  for (std::size_t i = 2; i + 2 < dark.size(); ++i) jag = std::max(jag, std::abs(2 * dark[i] - dark[i - 2] - dark[i + 2]));
+  return jag;
+}
+
 struct Smoothness {
   double chin = 0, jaw = 0, hairline = 0, forehead = 0;
   int cheek = 0;
@@ -228,14 +275,27 @@ TEST(SimSmoothness, TheRaisedCheekHasNoBand) {
 
 // Measured: 0.003 when the jaw's weight under the chin faded out over
 // z 0.05–0.62 (the chin swung back onto a band of skin that stayed: a
-// pouch below the chin, seen from the side), 0.16 now that it fades from
-// z −0.25, over the whole underside to the throat.
+// pouch below the chin, seen from the side), 0.16 once it faded from
+// z −0.25, over the whole underside to the throat, 0.35 now that the jaw
+// also slides 0.15 forward as it opens (the condyles' glide): the chin
+// drops with less of the hinge's swing back towards the throat.
 TEST(SimSmoothness, AFullJawStretchesTheUndersideOfTheChinWithoutAPouch) {
   Params p{};
   p[index(Param::masseter)] = 1.0f;
   renderer().render(p);
   const double least = least_under_chin_area_ratio();
-  EXPECT_GT(least, 0.1) << "least posed/rest area of the skin under the chin";
+  EXPECT_GT(least, 0.3) << "least posed/rest area of the skin under the chin";
+}
+
+// Measured: 46 in happiness and 36 in disgust when the nasolabial creases
+// were 0.022–0.024 wide, about one column of the skin grid (0.023): the
+// vertices each darkened alone, a row of dots; 16 and 19 at 0.04, two
+// columns, the light taken a little less (0.22, 0.18) over the wider line.
+TEST(SimSmoothness, TheNasolabialCreaseIsALine) {
+  const Image& happy = renderer().render(params_of("happiness"));
+  EXPECT_LT(crease_jaggedness(happy, {0.14f, -0.29f}, {0.30f, -0.62f}), 28) << "happiness";
+  const Image& disgust = renderer().render(params_of("disgust"));
+  EXPECT_LT(crease_jaggedness(disgust, {0.12f, -0.27f}, {0.26f, -0.50f}), 28) << "disgust";
 }
 
 }  // namespace

@@ -35,6 +35,10 @@ struct JawRotation {
   std::size_t param = 0;
   glm::dvec3 pivot{};
   double angle_deg = 0;  // opening at contraction 1
+  // The jaw's translation at contraction 1 (y, z; head units), after the
+  // rotation: a wide opening also glides the condyles forward, so the chin
+  // drops more and swings back less than a hinge about a fixed pivot.
+  glm::dvec3 slide{};
 };
 
 struct EyelidMuscle {
