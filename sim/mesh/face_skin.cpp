@@ -201,11 +201,12 @@ double front_relief(double x, double y) {
     dz += 0.035 * ellipse_bump(x, y, 0, -0.285, 0.07, 0.06) * smoothstep(-0.39, -0.31, y);
     dz += 0.085 * ellipse_bump(ax, y, 0.075, -0.315, 0.055, 0.045) * smoothstep(-0.39, -0.33, y);
   }
-  // Eye sockets, brow ridge, glabella, cheekbones, cheeks.
+  // Eye sockets, brow ridge, glabella, cheekbones, cheeks. The cheekbone is
+  // low and broad: a steeper one cast a grey smudge under itself, at rest.
   dz -= 0.14 * ellipse_bump(ax, y, kEyeX, kEyeY, 0.20, 0.13);
   dz += 0.045 * ellipse_bump(ax, y, 0.28, 0.295, 0.24, 0.08);
   dz += 0.02 * ellipse_bump(x, y, 0, 0.22, 0.10, 0.10);
-  dz += 0.05 * ellipse_bump(ax, y, 0.43, -0.10, 0.18, 0.14);
+  dz += 0.03 * ellipse_bump(ax, y, 0.43, -0.08, 0.24, 0.22);
   dz += 0.03 * ellipse_bump(ax, y, 0.33, -0.32, 0.20, 0.20);
   // Muzzle, lips, the groove of the closed mouth, philtrum, chin.
   dz += 0.05 * ellipse_bump(x, y, 0, -0.55, 0.34, 0.30);

@@ -145,6 +145,33 @@ int cheek_sharpest_line(const Image& img) {
   return sharpest;
 }
 
+// The soft shadow in the cheek: in the cheeks' box below the eyes, each
+// row's mean brightness (r + g + b over the box's columns, both sides);
+// the deepest dip of a row below the mean of the rows 12 px above and
+// below it. The underside of a bump standing out of the cheek is a dip;
+// a cheek that is rounded evenly has none.
+int cheek_shadow_dip(const Image& img) {
+  int deepest = 0;
+  for (const float side : {1.0f, -1.0f}) {
+    const ScreenPoint a = renderer().rasterizer().project(glm::vec3(side * 0.34f, -0.04f, 0.8f));
+    const ScreenPoint b = renderer().rasterizer().project(glm::vec3(side * 0.54f, -0.26f, 0.8f));
+    const int x0 = static_cast<int>(std::min(a.x, b.x)), x1 = static_cast<int>(std::max(a.x, b.x));
+    const int y0 = static_cast<int>(std::min(a.y, b.y)) - 12, y1 = static_cast<int>(std::max(a.y, b.y)) + 12;
+    std::vector<int> row;
+    for (int y = y0; y <= y1; ++y) {
+      int sum = 0;
+      for (int x = x0; x <= x1; ++x) {
+        const Rgb p = img.at(x, y);
+        sum += p.r + p.g + p.b;
+      }
+      row.push_back(sum / (x1 - x0 + 1));
+    }
+    for (std::size_t i = 12; i + 12 < row.size(); ++i)
+      deepest = std::max(deepest, (row[i - 12] + row[i + 12]) / 2 - row[i]);
+  }
+  return deepest;
+}
+
 // The least ratio of posed to rest (3-D) area over the skin's triangles
 // under the chin (rest centroid below the jaw line, facing down): a full
 // opening swings the chin down and back towards the throat, squeezing the
@@ -271,6 +298,15 @@ TEST(SimSmoothness, TheForeheadLinesRiseWithoutWaves) {
 TEST(SimSmoothness, TheRaisedCheekHasNoBand) {
   EXPECT_LT(measure("happiness").cheek, 75) << "sharpest line of shade across the cheek";
   EXPECT_LT(measure("rest").cheek, 30);
+}
+
+// Measured: 72 at rest and 122 in happiness when the cheekbone was a bump
+// 0.05 high over 0.18 × 0.14 (its underside a grey smudge across the
+// cheek, at rest as much as in a smile: it read as a dirty mark, not as a
+// raised cheek); 16 and 24 with 0.03 over 0.24 × 0.22.
+TEST(SimSmoothness, TheCheekHasNoShadowAtRest) {
+  EXPECT_LT(cheek_shadow_dip(renderer().render(params_of("rest"))), 30) << "deepest dip of the cheek's rows";
+  EXPECT_LT(cheek_shadow_dip(renderer().render(params_of("happiness"))), 40);
 }
 
 // Measured: 0.003 when the jaw's weight under the chin faded out over
