@@ -107,9 +107,10 @@ double smooth_max(double a, double b, double k) { return 0.5 * (a + b + std::sqr
 
 // The skin's depth over the eyes: the sculpted surface, or the globe at
 // kSkinOverEye × the eye radius where that is further forward, blended so
-// the brow and the cheek fold smoothly onto the eyelids.
+// the brow and the cheek fold smoothly onto the eyelids (over 0.03: a fold
+// narrower than the grid's triangles is drawn as facets).
 double skin_over_eyes(double x, double y, double z) {
-  constexpr double kRadius = kSkinOverEye * kEyeRadius, kFold = 0.006;
+  constexpr double kRadius = kSkinOverEye * kEyeRadius, kFold = 0.03;
   for (int side = 0; side < 2; ++side) {
     const Vec c = eye_centre(side);
     const double r2 = (x - c.x) * (x - c.x) + (y - c.y) * (y - c.y);

@@ -172,6 +172,35 @@ int cheek_shadow_dip(const Image& img) {
   return deepest;
 }
 
+// The sharpest edge of shade in the skin below each eye (between the lower
+// lid and the cheek, where the socket curves back into the face) at
+// 1280×960, where a triangle of the skin grid spans ~4 px: the largest
+// second difference of brightness (r + g + b, 2 px apart, across and
+// down). A smooth socket's shading bends over many pixels; a faceted one
+// steps at each triangle's edge.
+int socket_sharpest_edge(const Params& p) {
+  static FaceRenderer big(1280, 960);
+  const Image& img = big.render(p);
+  int sharpest = 0;
+  for (const float side : {1.0f, -1.0f}) {
+    const ScreenPoint a = big.rasterizer().project(glm::vec3(side * 0.19f, 0.02f, 0.8f));
+    const ScreenPoint b = big.rasterizer().project(glm::vec3(side * 0.42f, -0.05f, 0.8f));
+    const int x0 = static_cast<int>(std::min(a.x, b.x)), x1 = static_cast<int>(std::max(a.x, b.x));
+    const int y0 = static_cast<int>(std::min(a.y, b.y)), y1 = static_cast<int>(std::max(a.y, b.y));
+    const auto luma = [&](int x, int y) {
+      const Rgb q = img.at(x, y);
+      return q.r + q.g + q.b;
+    };
+    for (int x = x0 + 2; x <= x1 - 2; ++x)
+      for (int y = y0 + 2; y <= y1 - 2; ++y) {
+        const int c = 2 * luma(x, y);
+        sharpest = std::max({sharpest, std::abs(luma(x, y - 2) - c + luma(x, y + 2)),
+                             std::abs(luma(x - 2, y) - c + luma(x + 2, y))});
+      }
+  }
+  return sharpest;
+}
+
 // The least ratio of posed to rest (3-D) area over the skin's triangles
 // under the chin (rest centroid below the jaw line, facing down): a full
 // opening swings the chin down and back towards the throat, squeezing the
@@ -332,6 +361,17 @@ TEST(SimSmoothness, TheNasolabialCreaseIsALine) {
   EXPECT_LT(crease_jaggedness(happy, {0.14f, -0.29f}, {0.30f, -0.62f}), 28) << "happiness";
   const Image& disgust = renderer().render(params_of("disgust"));
   EXPECT_LT(crease_jaggedness(disgust, {0.12f, -0.27f}, {0.26f, -0.50f}), 28) << "disgust";
+}
+
+// Measured: 110 at rest and 185 in happiness when the skin met the globe
+// over the eye in a fold 0.006 wide (smooth_max's k: narrower than a
+// triangle, so the fold was drawn as facets) and the line below the lower
+// lid was 0.016 wide (under two rows of the grid: a row of dots); 85 and
+// 145 with the fold 0.03 and the line 0.026. Softer, not gone: at 1280×960
+// the socket still shows the grid's triangles faintly.
+TEST(SimSmoothness, TheEyeSocketIsSmooth) {
+  EXPECT_LT(socket_sharpest_edge(params_of("rest")), 95) << "rest: sharpest edge of shade below the eye";
+  EXPECT_LT(socket_sharpest_edge(params_of("happiness")), 160) << "happiness";
 }
 
 }  // namespace
