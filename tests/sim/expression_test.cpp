@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 
@@ -69,6 +70,9 @@ struct Measures {
   double outer_brow_y = 0;
   double brow_gap = 0;        // screen x between the inner ends
   double chin_y = 0;          // screen y of the chin boss (the skin over the mentalis)
+  double mouth_width = 0;     // screen x between the mouth corners
+  double mouth_height = 0;    // screen y between the middles of the lips
+  double corner_depth = 0;    // mean z of the corners (head units; < rest: pulled back)
   float forehead_shade = 1;   // least light left by creases on the forehead (1: no lines)
   float glabella_shade = 1;   // between the brows
 };
@@ -91,7 +95,13 @@ Measures measure(const Params& params) {
   Measures m;
   m.white_above = white_above_iris(img);
   const float cx = l.mouth_corner_x;
-  m.corner_y = 0.5 * (projected(skin_vertex_near(cx, l.mouth_y)).y + projected(skin_vertex_near(-cx, l.mouth_y)).y);
+  const std::uint32_t corner_l = skin_vertex_near(cx, l.mouth_y), corner_r = skin_vertex_near(-cx, l.mouth_y);
+  m.corner_y = 0.5 * (projected(corner_l).y + projected(corner_r).y);
+  m.mouth_width = projected(corner_l).x - projected(corner_r).x;
+  m.corner_depth = 0.5 * (renderer().posed().position[corner_l].z + renderer().posed().position[corner_r].z);
+  // The lips' middles, 0.04 above and below the mouth line (inside the lips'
+  // red, off the split line where an upper and a lower copy coincide).
+  m.mouth_height = projected(skin_vertex_near(0.0f, l.mouth_y - 0.04f)).y - projected(skin_vertex_near(0.0f, l.mouth_y + 0.04f)).y;
   const ScreenPoint inner_l = projected(skin_vertex_near(0.14f, 0.32f)), inner_r = projected(skin_vertex_near(-0.14f, 0.32f));
   m.inner_brow_y = 0.5 * (inner_l.y + inner_r.y);
   m.outer_brow_y = 0.5 * (projected(skin_vertex_near(0.42f, 0.32f)).y + projected(skin_vertex_near(-0.42f, 0.32f)).y);
@@ -174,6 +184,25 @@ TEST(SimExpression, DisgustLowersTheInnerBrows) {
   EXPECT_LT(disgust.brow_gap, rest.brow_gap - 1.0) << "and draws them slightly together";
   EXPECT_NEAR(all().at("happiness").inner_brow_y, rest.inner_brow_y, 0.5);
   EXPECT_NEAR(all().at("happiness").brow_gap, rest.brow_gap, 0.5);
+}
+
+// Fear's lips are stretched back (AU20, risorius) over a lowered jaw: a
+// wide mouth, not surprise's open oval (AU26 alone); the corners go back
+// and sideways, not up as in a smile.
+TEST(SimExpression, FearStretchesTheLipsBack) {
+  const Measures &rest = all().at("rest"), &fear = all().at("fear"), &surprise = all().at("surprise");
+  const double fear_ratio = fear.mouth_width / fear.mouth_height, surprise_ratio = surprise.mouth_width / surprise.mouth_height;
+  std::printf("mouth width/height: rest %.1f/%.1f, surprise %.1f/%.1f = %.2f, fear %.1f/%.1f = %.2f; corner y rest %.1f fear %.1f; corner z rest %.3f fear %.3f\n",
+              rest.mouth_width, rest.mouth_height, surprise.mouth_width, surprise.mouth_height, surprise_ratio,
+              fear.mouth_width, fear.mouth_height, fear_ratio, rest.corner_y, fear.corner_y, rest.corner_depth, fear.corner_depth);
+  // Measured: width/height surprise 1.69, fear 2.42 (1.95 when the
+  // risorius's zone peaked half-way to its attachment); fear's mouth 21 px
+  // wider than at rest (2.2), its corners 5.4 px lower and 0.061 further
+  // back (0.007).
+  EXPECT_GT(fear_ratio, surprise_ratio + 0.4);
+  EXPECT_GT(fear.mouth_width, rest.mouth_width + 12.0) << "corners stretched sideways (px)";
+  EXPECT_GE(fear.corner_y, rest.corner_y - 0.5) << "the corners not raised (px, y down)";
+  EXPECT_LT(fear.corner_depth, rest.corner_depth - 0.03) << "the corners pulled back (head units)";
 }
 
 // Forehead lines when the brows are raised (surprise, fear, sadness's inner
