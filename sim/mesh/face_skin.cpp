@@ -168,6 +168,17 @@ void skin_weights(FaceMesh& m, const std::vector<std::uint32_t>& lower_lip) {
     const double lateral = smoothstep(kMouthCornerX * 0.6, kMouthCornerX + 0.06, ax);
     const double band = 0.12 * lateral;
     double w = smoothstep(-band, band, d);
+    // The two copies of the mouth line: the lower follows the jaw, the upper
+    // stays, and towards each corner they close on each other evenly (both
+    // at 0.5, as the shared vertex beyond the corner), so the open mouth
+    // tapers to its corners. Through the band alone they met within a
+    // column past 0.6 of the corner and left a gap under a pixel wide from
+    // there to the corner: a dark seam through the lips.
+    const bool upper_copy = !is_lower_copy[v] && std::fabs(d) < 1e-6 && ax < kMouthCornerX && p.z > 0.4f;
+    if (is_lower_copy[v] || upper_copy) {
+      const double meet = 0.5 * smoothstep(kMouthCornerX * 0.6, kMouthCornerX, ax);
+      w = is_lower_copy[v] ? 1 - meet : meet;
+    }
     w *= 1 - smoothstep(0.42, 0.62, ax);
     // Under the chin the weight fades over the whole underside, from the
     // chin's front (z 0.62) to past the throat (−0.25): a full opening

@@ -205,6 +205,48 @@ TEST(SimExpression, FearStretchesTheLipsBack) {
   EXPECT_LT(fear.corner_depth, rest.corner_depth - 0.03) << "the corners pulled back (head units)";
 }
 
+// The open mouth's height in screen px between the two copies of the mouth
+// line (the upper stays, the lower rides on the jaw) in the grid column
+// nearest x, for the pose last rendered.
+double mouth_gap_at(float x) {
+  const FaceMesh& m = renderer().mesh();
+  double top = 1e9, bottom = -1e9;
+  float best_dx = 1;
+  for (std::size_t v = 0; v < m.vertex_count(); ++v)
+    if (m.part[v] == Part::skin && m.position[v].z > 0.4f && std::fabs(m.position[v].y - m.landmarks.mouth_y) < 1e-4f)
+      best_dx = std::fmin(best_dx, std::fabs(m.position[v].x - x));
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+    const glm::vec3 p = m.position[v];
+    if (m.part[v] != Part::skin || p.z <= 0.4f || std::fabs(p.y - m.landmarks.mouth_y) >= 1e-4f) continue;
+    if (std::fabs(p.x - x) > best_dx + 1e-5f) continue;
+    const double y = projected(static_cast<std::uint32_t>(v)).y;
+    top = std::fmin(top, y);
+    bottom = std::fmax(bottom, y);
+  }
+  return bottom - top;
+}
+
+// The open mouth tapers to its corners: the lips part evenly less towards
+// each corner, with no stretch of a gap under a pixel (a dark seam through
+// the lips) between where they part and the corner.
+TEST(SimExpression, TheOpenMouthTapersToItsCorners) {
+  Params p{};
+  std::string error;
+  for (const auto& e : test::kExpressions)
+    if (std::string(e.name) == "surprise") {
+      ASSERT_TRUE(test::expression_params(e, p, error)) << error;
+    }
+  renderer().render(p);
+  const float c = renderer().mesh().landmarks.mouth_corner_x;
+  const double middle = mouth_gap_at(0), at_70 = mouth_gap_at(0.7f * c), at_85 = mouth_gap_at(0.85f * c);
+  std::printf("surprise's mouth open at x = 0: %.1f px, 0.7 corner %.1f, 0.85 corner %.1f\n", middle, at_70, at_85);
+  // Measured: 31.5, 26.2, 7.2 px (31.5, 4.3, 0.5 when the lips met within a
+  // column past 0.6 of the corner and left a seam to it).
+  EXPECT_GT(at_70, 0.5 * middle);
+  EXPECT_GT(at_85, 2.5) << "px";
+  EXPECT_LT(at_85, at_70);
+}
+
 // Forehead lines when the brows are raised (surprise, fear, sadness's inner
 // brows), frown lines between them in anger; none at rest.
 TEST(SimExpression, CreasesShowWhereTheMusclesFold) {
