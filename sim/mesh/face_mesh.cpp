@@ -26,7 +26,11 @@ FaceMesh build_face_mesh() {
   build_lashes(b, eye_l, Part::upper_lid_l);
   build_lashes(b, eye_r, Part::upper_lid_r);
   const double lips_z = skin_front_z(0, kMouthY);
-  build_cavity(b, {0, kMouthY - 0.03, lips_z - 0.36}, {0.32, 0.15, 0.22});
+  // The cavity reaches past the corners (0.225) and well above and below
+  // the mouth line: a smile raises the corners and fear stretches them
+  // outwards, and where the lips part there, anything narrower showed the
+  // background through the mouth.
+  build_cavity(b, {0, kMouthY - 0.03, lips_z - 0.36}, {0.36, 0.19, 0.22});
   build_teeth(b, lips_z - 0.075, kMouthY + 0.065, kMouthY - 0.004, Part::teeth_upper);
   build_teeth(b, lips_z - 0.085, kMouthY - 0.008, kMouthY - 0.06, Part::teeth_lower);
   for (std::size_t v = 0; v < m.position.size(); ++v)

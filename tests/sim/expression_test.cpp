@@ -73,6 +73,7 @@ struct Measures {
   double mouth_width = 0;     // screen x between the mouth corners
   double mouth_height = 0;    // screen y between the middles of the lips
   double corner_depth = 0;    // mean z of the corners (head units; < rest: pulled back)
+  int see_through = 0;        // background pixels (bluer than red) round the mouth
   float forehead_shade = 1;   // least light left by creases on the forehead (1: no lines)
   float glabella_shade = 1;   // between the brows
 };
@@ -97,6 +98,14 @@ Measures measure(const Params& params) {
   const float cx = l.mouth_corner_x;
   const std::uint32_t corner_l = skin_vertex_near(cx, l.mouth_y), corner_r = skin_vertex_near(-cx, l.mouth_y);
   m.corner_y = 0.5 * (projected(corner_l).y + projected(corner_r).y);
+  {
+    const ScreenPoint a = projected(corner_r), b = projected(corner_l);
+    for (int y = static_cast<int>(a.y) - 30; y <= static_cast<int>(a.y) + 40; ++y)
+      for (int x = static_cast<int>(a.x) - 12; x <= static_cast<int>(b.x) + 12; ++x) {
+        const Rgb px = img.at(x, y);
+        m.see_through += px.b > px.r + 5;
+      }
+  }
   m.mouth_width = projected(corner_l).x - projected(corner_r).x;
   m.corner_depth = 0.5 * (renderer().posed().position[corner_l].z + renderer().posed().position[corner_r].z);
   // The lips' middles, 0.04 above and below the mouth line (inside the lips'
@@ -245,6 +254,15 @@ TEST(SimExpression, TheOpenMouthTapersToItsCorners) {
   EXPECT_GT(at_70, 0.5 * middle);
   EXPECT_GT(at_85, 2.5) << "px";
   EXPECT_LT(at_85, at_70);
+}
+
+// No display opens a hole through the lips: where they part, the mouth's
+// cavity is behind them, never the background.
+TEST(SimExpression, NothingShowsThroughTheMouth) {
+  // Measured: 0 px in every state; happiness 30 px through its parted
+  // corners and fear 24 px through its stretched ones when the cavity was
+  // 0.27 x 0.15 (happiness 10 px at 0.32 x 0.15).
+  for (const auto& [name, m] : all()) EXPECT_EQ(m.see_through, 0) << name;
 }
 
 // Forehead lines when the brows are raised (surprise, fear, sadness's inner
