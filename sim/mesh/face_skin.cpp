@@ -107,9 +107,10 @@ double smooth_max(double a, double b, double k) { return 0.5 * (a + b + std::sqr
 
 // The skin's depth over the eyes: the sculpted surface, or the globe at
 // kSkinOverEye × the eye radius where that is further forward, blended so
-// the brow and the cheek fold smoothly onto the eyelids.
+// the brow and the cheek fold smoothly onto the eyelids (over 0.03: a fold
+// narrower than the grid's triangles is drawn as facets).
 double skin_over_eyes(double x, double y, double z) {
-  constexpr double kRadius = kSkinOverEye * kEyeRadius, kFold = 0.006;
+  constexpr double kRadius = kSkinOverEye * kEyeRadius, kFold = 0.03;
   for (int side = 0; side < 2; ++side) {
     const Vec c = eye_centre(side);
     const double r2 = (x - c.x) * (x - c.x) + (y - c.y) * (y - c.y);
@@ -167,6 +168,17 @@ void skin_weights(FaceMesh& m, const std::vector<std::uint32_t>& lower_lip) {
     const double lateral = smoothstep(kMouthCornerX * 0.6, kMouthCornerX + 0.06, ax);
     const double band = 0.12 * lateral;
     double w = smoothstep(-band, band, d);
+    // The two copies of the mouth line: the lower follows the jaw, the upper
+    // stays, and towards each corner they close on each other evenly (both
+    // at 0.5, as the shared vertex beyond the corner), so the open mouth
+    // tapers to its corners. Through the band alone they met within a
+    // column past 0.6 of the corner and left a gap under a pixel wide from
+    // there to the corner: a dark seam through the lips.
+    const bool upper_copy = !is_lower_copy[v] && std::fabs(d) < 1e-6 && ax < kMouthCornerX && p.z > 0.4f;
+    if (is_lower_copy[v] || upper_copy) {
+      const double meet = 0.5 * smoothstep(kMouthCornerX * 0.6, kMouthCornerX, ax);
+      w = is_lower_copy[v] ? 1 - meet : meet;
+    }
     w *= 1 - smoothstep(0.42, 0.62, ax);
     // Under the chin the weight fades over the whole underside, from the
     // chin's front (z 0.62) to past the throat (−0.25): a full opening
@@ -201,11 +213,12 @@ double front_relief(double x, double y) {
     dz += 0.035 * ellipse_bump(x, y, 0, -0.285, 0.07, 0.06) * smoothstep(-0.39, -0.31, y);
     dz += 0.085 * ellipse_bump(ax, y, 0.075, -0.315, 0.055, 0.045) * smoothstep(-0.39, -0.33, y);
   }
-  // Eye sockets, brow ridge, glabella, cheekbones, cheeks.
+  // Eye sockets, brow ridge, glabella, cheekbones, cheeks. The cheekbone is
+  // low and broad: a steeper one cast a grey smudge under itself, at rest.
   dz -= 0.14 * ellipse_bump(ax, y, kEyeX, kEyeY, 0.20, 0.13);
   dz += 0.045 * ellipse_bump(ax, y, 0.28, 0.295, 0.24, 0.08);
   dz += 0.02 * ellipse_bump(x, y, 0, 0.22, 0.10, 0.10);
-  dz += 0.05 * ellipse_bump(ax, y, 0.43, -0.10, 0.18, 0.14);
+  dz += 0.03 * ellipse_bump(ax, y, 0.43, -0.08, 0.24, 0.22);
   dz += 0.03 * ellipse_bump(ax, y, 0.33, -0.32, 0.20, 0.20);
   // Muzzle, lips, the groove of the closed mouth, philtrum, chin.
   dz += 0.05 * ellipse_bump(x, y, 0, -0.55, 0.34, 0.30);

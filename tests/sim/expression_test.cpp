@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 
@@ -69,6 +70,10 @@ struct Measures {
   double outer_brow_y = 0;
   double brow_gap = 0;        // screen x between the inner ends
   double chin_y = 0;          // screen y of the chin boss (the skin over the mentalis)
+  double mouth_width = 0;     // screen x between the mouth corners
+  double mouth_height = 0;    // screen y between the middles of the lips
+  double corner_depth = 0;    // mean z of the corners (head units; < rest: pulled back)
+  int see_through = 0;        // background pixels (bluer than red) round the mouth
   float forehead_shade = 1;   // least light left by creases on the forehead (1: no lines)
   float glabella_shade = 1;   // between the brows
 };
@@ -91,7 +96,21 @@ Measures measure(const Params& params) {
   Measures m;
   m.white_above = white_above_iris(img);
   const float cx = l.mouth_corner_x;
-  m.corner_y = 0.5 * (projected(skin_vertex_near(cx, l.mouth_y)).y + projected(skin_vertex_near(-cx, l.mouth_y)).y);
+  const std::uint32_t corner_l = skin_vertex_near(cx, l.mouth_y), corner_r = skin_vertex_near(-cx, l.mouth_y);
+  m.corner_y = 0.5 * (projected(corner_l).y + projected(corner_r).y);
+  {
+    const ScreenPoint a = projected(corner_r), b = projected(corner_l);
+    for (int y = static_cast<int>(a.y) - 30; y <= static_cast<int>(a.y) + 40; ++y)
+      for (int x = static_cast<int>(a.x) - 12; x <= static_cast<int>(b.x) + 12; ++x) {
+        const Rgb px = img.at(x, y);
+        m.see_through += px.b > px.r + 5;
+      }
+  }
+  m.mouth_width = projected(corner_l).x - projected(corner_r).x;
+  m.corner_depth = 0.5 * (renderer().posed().position[corner_l].z + renderer().posed().position[corner_r].z);
+  // The lips' middles, 0.04 above and below the mouth line (inside the lips'
+  // red, off the split line where an upper and a lower copy coincide).
+  m.mouth_height = projected(skin_vertex_near(0.0f, l.mouth_y - 0.04f)).y - projected(skin_vertex_near(0.0f, l.mouth_y + 0.04f)).y;
   const ScreenPoint inner_l = projected(skin_vertex_near(0.14f, 0.32f)), inner_r = projected(skin_vertex_near(-0.14f, 0.32f));
   m.inner_brow_y = 0.5 * (inner_l.y + inner_r.y);
   m.outer_brow_y = 0.5 * (projected(skin_vertex_near(0.42f, 0.32f)).y + projected(skin_vertex_near(-0.42f, 0.32f)).y);
@@ -174,6 +193,76 @@ TEST(SimExpression, DisgustLowersTheInnerBrows) {
   EXPECT_LT(disgust.brow_gap, rest.brow_gap - 1.0) << "and draws them slightly together";
   EXPECT_NEAR(all().at("happiness").inner_brow_y, rest.inner_brow_y, 0.5);
   EXPECT_NEAR(all().at("happiness").brow_gap, rest.brow_gap, 0.5);
+}
+
+// Fear's lips are stretched back (AU20, risorius) over a lowered jaw: a
+// wide mouth, not surprise's open oval (AU26 alone); the corners go back
+// and sideways, not up as in a smile.
+TEST(SimExpression, FearStretchesTheLipsBack) {
+  const Measures &rest = all().at("rest"), &fear = all().at("fear"), &surprise = all().at("surprise");
+  const double fear_ratio = fear.mouth_width / fear.mouth_height, surprise_ratio = surprise.mouth_width / surprise.mouth_height;
+  std::printf("mouth width/height: rest %.1f/%.1f, surprise %.1f/%.1f = %.2f, fear %.1f/%.1f = %.2f; corner y rest %.1f fear %.1f; corner z rest %.3f fear %.3f\n",
+              rest.mouth_width, rest.mouth_height, surprise.mouth_width, surprise.mouth_height, surprise_ratio,
+              fear.mouth_width, fear.mouth_height, fear_ratio, rest.corner_y, fear.corner_y, rest.corner_depth, fear.corner_depth);
+  // Measured: width/height surprise 1.69, fear 2.42 (1.95 when the
+  // risorius's zone peaked half-way to its attachment); fear's mouth 21 px
+  // wider than at rest (2.2), its corners 5.4 px lower and 0.061 further
+  // back (0.007).
+  EXPECT_GT(fear_ratio, surprise_ratio + 0.4);
+  EXPECT_GT(fear.mouth_width, rest.mouth_width + 12.0) << "corners stretched sideways (px)";
+  EXPECT_GE(fear.corner_y, rest.corner_y - 0.5) << "the corners not raised (px, y down)";
+  EXPECT_LT(fear.corner_depth, rest.corner_depth - 0.03) << "the corners pulled back (head units)";
+}
+
+// The open mouth's height in screen px between the two copies of the mouth
+// line (the upper stays, the lower rides on the jaw) in the grid column
+// nearest x, for the pose last rendered.
+double mouth_gap_at(float x) {
+  const FaceMesh& m = renderer().mesh();
+  double top = 1e9, bottom = -1e9;
+  float best_dx = 1;
+  for (std::size_t v = 0; v < m.vertex_count(); ++v)
+    if (m.part[v] == Part::skin && m.position[v].z > 0.4f && std::fabs(m.position[v].y - m.landmarks.mouth_y) < 1e-4f)
+      best_dx = std::fmin(best_dx, std::fabs(m.position[v].x - x));
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+    const glm::vec3 p = m.position[v];
+    if (m.part[v] != Part::skin || p.z <= 0.4f || std::fabs(p.y - m.landmarks.mouth_y) >= 1e-4f) continue;
+    if (std::fabs(p.x - x) > best_dx + 1e-5f) continue;
+    const double y = projected(static_cast<std::uint32_t>(v)).y;
+    top = std::fmin(top, y);
+    bottom = std::fmax(bottom, y);
+  }
+  return bottom - top;
+}
+
+// The open mouth tapers to its corners: the lips part evenly less towards
+// each corner, with no stretch of a gap under a pixel (a dark seam through
+// the lips) between where they part and the corner.
+TEST(SimExpression, TheOpenMouthTapersToItsCorners) {
+  Params p{};
+  std::string error;
+  for (const auto& e : test::kExpressions)
+    if (std::string(e.name) == "surprise") {
+      ASSERT_TRUE(test::expression_params(e, p, error)) << error;
+    }
+  renderer().render(p);
+  const float c = renderer().mesh().landmarks.mouth_corner_x;
+  const double middle = mouth_gap_at(0), at_70 = mouth_gap_at(0.7f * c), at_85 = mouth_gap_at(0.85f * c);
+  std::printf("surprise's mouth open at x = 0: %.1f px, 0.7 corner %.1f, 0.85 corner %.1f\n", middle, at_70, at_85);
+  // Measured: 31.5, 26.2, 7.2 px (31.5, 4.3, 0.5 when the lips met within a
+  // column past 0.6 of the corner and left a seam to it).
+  EXPECT_GT(at_70, 0.5 * middle);
+  EXPECT_GT(at_85, 2.5) << "px";
+  EXPECT_LT(at_85, at_70);
+}
+
+// No display opens a hole through the lips: where they part, the mouth's
+// cavity is behind them, never the background.
+TEST(SimExpression, NothingShowsThroughTheMouth) {
+  // Measured: 0 px in every state; happiness 30 px through its parted
+  // corners and fear 24 px through its stretched ones when the cavity was
+  // 0.27 x 0.15 (happiness 10 px at 0.32 x 0.15).
+  for (const auto& [name, m] : all()) EXPECT_EQ(m.see_through, 0) << name;
 }
 
 // Forehead lines when the brows are raised (surprise, fear, sadness's inner
