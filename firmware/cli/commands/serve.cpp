@@ -5,8 +5,15 @@
 #include <cstdio>
 #include <fstream>
 
+#include "commands/sim.hpp"
 #include "mien/firmware/exit_codes.hpp"
+#include "mien/hal/sim_sink.hpp"
 #include "mien/live/serve.hpp"
+#include "mien/rig/rig.hpp"
+
+#ifdef MIEN_HAVE_SDL2
+#include "mien/sim/live_window.hpp"
+#endif
 
 namespace mien::cli {
 namespace {
@@ -26,11 +33,106 @@ bool read_token(const std::string& path, std::string& token, std::ostream& err) 
   return true;
 }
 
+#ifdef MIEN_HAVE_SDL2
+// The sim window as a serve's board sink: its clock starts with the first
+// frame (tick 0, shown now), so a frame the output thread hands it late is
+// skipped rather than drawn behind the clock (LiveWindow::show).
+class WindowSink final : public hal::FrameSink {
+ public:
+  WindowSink(sim::LiveWindow& window, unsigned hz, unsigned fps) : window_(window), frames_(hz, fps, window) {}
+  bool write(const Frame& f) override {
+    if (!started_) window_.start();
+    started_ = true;
+    return frames_.write(f);
+  }
+
+ private:
+  sim::LiveWindow& window_;
+  hal::SimFrameSink frames_;
+  bool started_ = false;
+};
+#endif
+
+// Where a serve plays: the sim window, a rig (open_rig, as `mien stream`),
+// or nothing (--headless). Opened before the session; closed after it.
+struct BoardSink {
+  rig::BoardConfig config;  // the rig's backends keep a reference to it
+  std::unique_ptr<rig::Rig> rig;
+#ifdef MIEN_HAVE_SDL2
+  std::unique_ptr<sim::LiveWindow> window;
+  std::unique_ptr<WindowSink> window_sink;
+#endif
+  hal::FrameSink* sink() {
+    if (rig) return rig.get();
+#ifdef MIEN_HAVE_SDL2
+    if (window_sink) return window_sink.get();
+#endif
+    return nullptr;
+  }
+};
+
+int open_window(const ServeCommand& c, BoardSink& out, std::ostream& err) {
+#ifndef MIEN_HAVE_SDL2
+  (void)c;
+  (void)out;
+  err << "mien: error: this build has no SDL2 window (install libsdl2-dev and rebuild), serve --headless\n";
+  return firmware::kExitBadInput;
+#else
+  SimDefaults defaults;
+  if (!sim_defaults(defaults, err)) return firmware::kExitBadInput;
+  sim::LiveWindowOptions o;
+  o.width = defaults.width;
+  o.height = defaults.height;
+  const auto hz = static_cast<unsigned>(c.tick_hz);
+  const unsigned fps = defaults.fps != 0 ? defaults.fps : hz;
+  out.window = std::make_unique<sim::LiveWindow>();
+  std::string error;
+  if (!out.window->open(o, {}, 0, fps, error)) {
+    err << "mien: " << error << " (serve --headless plays without one)\n";
+    return firmware::kExitFailure;
+  }
+  out.window_sink = std::make_unique<WindowSink>(*out.window, hz, fps);
+  return firmware::kExitOk;
+#endif
+}
+
+int open_board(const ServeCommand& c, BoardSink& out, std::ostream& err) {
+  std::string path;
+  if (!rig::find_board(c.board, path, err)) return firmware::kExitBadInput;
+  rig::BoardConfig& board = out.config;
+  if (!rig::load_board(path, board, err)) return firmware::kExitBadInput;
+  if (board.transport == rig::Transport::sim) {
+    if (!c.capture.empty()) {
+      err << "mien: error: --capture is a rig's (hid, maestro, pca9685, led-gpio); the sim board's frames go to --frames FILE\n";
+      return firmware::kExitBadInput;
+    }
+    return c.headless ? firmware::kExitOk : open_window(c, out, err);
+  }
+  if (c.headless) {
+    err << "mien: error: --headless is the sim board's (no window); board " << board.name << " plays to its rig\n";
+    return firmware::kExitBadInput;
+  }
+  if (board.transport == rig::Transport::file && c.capture.empty()) {
+    err << "mien: error: board " << board.name << " writes frames to stdout, where serve's events go: use --capture FILE\n";
+    return firmware::kExitBadInput;
+  }
+  rig::RigOptions options;
+  options.engine_hz = static_cast<unsigned>(c.tick_hz);
+  options.capture = c.capture;
+  options.require_hardware = c.require_hardware;
+  rig::OpenedRig opened = rig::open_rig(board, options, err);
+  out.rig = std::move(opened.rig);
+  return opened.exit_code;
+}
+
 }  // namespace
 
 void add_serve_command(CLI::App& app, ServeCommand& c) {
   c.app = app.add_subcommand("serve", "a live face: requests (say, markup, look, interrupt, state) in, events out, as NDJSON");
-  c.app->add_option("--board", c.board, "the board to play to (this build: sim, with --headless)");
+  c.app->add_option("--board", c.board, "the board to play to: sim (its window, or --headless), or a rig as for stream (default sim)");
+  c.app->add_option("--capture", c.capture, "a rig's output (HID reports, GPIO changes, serial or I2C bytes) to FILE instead of the hardware");
+  c.app->add_flag("--require-hardware", c.require_hardware, "exit 1 if the rig's device is absent instead of waiting");
+  c.app->add_flag("--no-audio", c.no_audio, "say plays no sound (default: espeak-ng's samples to the sound device)");
   c.app->add_flag("--stdio", c.stdio, "requests on stdin, events on stdout (the default)");
   c.app->add_option("--listen", c.listen, "ADDRESS:PORT for TCP (NDJSON) and WebSocket clients; 127.0.0.1 unless --token");
   c.app->add_option("--token", c.token, "FILE holding the secret each connection must send first (needed off loopback)");
@@ -65,10 +167,6 @@ int run_serve(const ServeCommand& c, std::ostream& err) {
     err << "mien: error: --token goes with --listen\n";
     return firmware::kExitBadInput;
   }
-  if (c.board != "sim" || !c.headless) {
-    err << "mien: error: this build serves --board sim --headless only (the window and the rigs come next)\n";
-    return firmware::kExitBadInput;
-  }
   live::ServeOptions options;
   options.session.engine = EngineConfig::at_rate(static_cast<std::uint16_t>(c.tick_hz));
   options.session.engine.seed = c.seed;
@@ -76,9 +174,28 @@ int run_serve(const ServeCommand& c, std::ostream& err) {
   options.session.idle_life = !c.no_idle;
   options.record = c.record;
   options.frames = c.frames;
-  if (!c.replay.empty()) return live::serve_replay(options, c.replay, stdout, err);
-  if (!c.listen.empty()) return live::serve_listen(options, listen, err);
-  return live::serve_live(options, STDIN_FILENO, stdout, err);
+  options.audio = !c.no_audio && c.replay.empty();
+  BoardSink board;
+  // A replay plays to a rig's capture (the live run's, byte for byte), never to a window.
+  if (c.replay.empty() || !c.capture.empty() || c.board != "sim")
+    if (const int code = open_board(c, board, err); code != firmware::kExitOk) return code;
+  options.board = board.sink();
+  Tick end = -1;
+  options.end_tick = &end;
+  int status = firmware::kExitOk;
+  if (!c.replay.empty()) status = live::serve_replay(options, c.replay, stdout, err);
+  else if (!c.listen.empty()) status = live::serve_listen(options, listen, err);
+  else status = live::serve_live(options, STDIN_FILENO, stdout, err);
+  if (board.rig) {
+    const int finished = board.rig->finish(firmware::RunResult{}, std::max<Tick>(end, 0));
+    if (status == firmware::kExitOk) status = finished;
+  }
+#ifdef MIEN_HAVE_SDL2
+  if (board.window)
+    err << "mien serve: window " << board.window->report().width << "x" << board.window->report().height << ", "
+        << board.window->report().frames_presented << " frames presented\n";
+#endif
+  return status;
 }
 
 }  // namespace mien::cli

@@ -23,11 +23,15 @@ struct ServeCommand {
   int tick_hz = 100;
   bool no_auto_signals = false;
   bool no_idle = false;
+  std::string capture;           // a rig's output to FILE instead of the hardware
+  bool require_hardware = false;
+  bool no_audio = false;
 };
 
 void add_serve_command(CLI::App& app, ServeCommand& command);
 // Exit status: 0 after the input ends and everything queued has played;
-// 2 bad options or an unreadable recording; 1 could not write.
+// 2 bad options or an unreadable recording; 1 could not write (or the rig
+// failed); 130 Ctrl-C on a rig (its failsafe sent).
 int run_serve(const ServeCommand& command, std::ostream& err);
 
 }  // namespace mien::cli

@@ -15,9 +15,19 @@ if(NOT Boost_FOUND)
   return()
 endif()
 add_library(mien_live STATIC src/protocol.cpp src/session.cpp src/idle_life.cpp src/serve.cpp src/frame_stream.cpp src/net.cpp
-                      src/marks.cpp src/session_marks.cpp)
+                      src/marks.cpp src/session_marks.cpp src/board_output.cpp src/speech_audio.cpp)
 target_include_directories(mien_live PUBLIC include)
 target_link_libraries(mien_live PUBLIC mien_compose mien_firmware mien_export nlohmann_json::nlohmann_json mien_hal_file mien_hal_host
                                        Boost::boost
                                        Threads::Threads
                                 PRIVATE mien_warnings)
+# mien's own audio output for say (speech_audio.hpp): SDL2's audio, as
+# `mien play`; a cross build without the target's SDL2 serves without sound.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MIEN_LIVE_SDL2 QUIET IMPORTED_TARGET sdl2)
+if(MIEN_LIVE_SDL2_FOUND)
+  target_sources(mien_live PRIVATE src/speech_audio_sdl.cpp)
+  target_link_libraries(mien_live PRIVATE PkgConfig::MIEN_LIVE_SDL2)
+else()
+  target_sources(mien_live PRIVATE src/speech_audio_none.cpp)
+endif()

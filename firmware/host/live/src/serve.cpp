@@ -17,9 +17,11 @@
 #include "mien/firmware/tick_loop.hpp"
 #include "mien/hal/file_sinks.hpp"
 #include "mien/hal/steady_clock.hpp"
+#include "mien/live/board_output.hpp"
 #include "mien/live/frame_stream.hpp"
 #include "mien/live/line_reader.hpp"
 #include "mien/live/net.hpp"
+#include "mien/live/speech_audio.hpp"
 
 namespace mien::live {
 namespace {
@@ -93,17 +95,25 @@ class Placement {
 // for), and ends run_paced when the session stops.
 class LiveSink final : public hal::FrameSink {
  public:
-  explicit LiveSink(hal::CsvFrameSink* csv) : csv_(csv) {}
+  LiveSink(hal::CsvFrameSink* csv, BoardOutput* board) : csv_(csv), board_(board) {}
   // The frame of stop_at is the last one written (stop_after).
   bool write(const Frame& f) override {
     const Tick stop = stop_at_.load(std::memory_order_acquire);
     if (f.tick > stop) return false;
+    if (f.tick == 0) start_ns_.store(steady_ns(), std::memory_order_release);
     if (csv_ != nullptr && !csv_->write(f)) return false;
+    if (board_ != nullptr && f.tick > offered_) board_->offer(f);  // a frame repeated (the producer late) once
+    offered_ = std::max(offered_, f.tick);
     if (tap_.load(std::memory_order_acquire) && !frames_.push(f)) dropped_.fetch_add(1, std::memory_order_relaxed);
     shown_.store(f.tick, std::memory_order_release);
     return f.tick < stop;
   }
   Tick shown() const { return shown_.load(std::memory_order_acquire); }
+  // The output tick shown now, fractional: run_paced writes tick k at
+  // k / hz s after tick 0 (the audio's clock, speech_audio.hpp).
+  double tick_now(int hz) const {
+    return static_cast<double>(steady_ns() - start_ns_.load(std::memory_order_acquire)) * hz / 1e9;
+  }
   void stop_after(Tick t) { stop_at_.store(t, std::memory_order_release); }
   // Session side.
   void tap(bool on) { tap_.store(on, std::memory_order_release); }
@@ -111,7 +121,13 @@ class LiveSink final : public hal::FrameSink {
   std::uint64_t dropped_frames() const { return dropped_.load(std::memory_order_relaxed); }
 
  private:
+  static std::int64_t steady_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  }
   hal::CsvFrameSink* csv_;
+  BoardOutput* board_;
+  Tick offered_ = -1;  // the tick thread's
+  std::atomic<std::int64_t> start_ns_{0};
   std::atomic<Tick> shown_{-1};
   std::atomic<Tick> stop_at_{kMaxMovementEndTick};
   std::atomic<bool> tap_{false};
@@ -244,6 +260,26 @@ void add_pace(Json& e, const firmware::PaceStats& p) {
                {"worst_step_us", p.worst_step_us}};
 }
 
+// mien's own audio output, unless --no-audio; no device is a note, not an error.
+std::unique_ptr<SpeechAudio> open_audio(const ServeOptions& o, std::function<double()> tick_now, std::ostream& err) {
+  if (!o.audio) return nullptr;
+  std::string error;
+  auto audio = SpeechAudio::open(o.session.engine.tick_hz, std::move(tick_now), error);
+  if (!audio) err << "mien serve: " << error << ": say plays without sound (--no-audio: no sound asked for)\n";
+  return audio;
+}
+
+// The audio's part of a state event and of the summary (sample counts since the device opened).
+Json audio_state(const SpeechAudio& a) {
+  const AudioStats s = a.stats();
+  Json j = {{"driver", a.driver()}, {"rate", a.sample_rate()}, {"buffer_samples", a.buffer_samples()},
+            {"samples", s.samples}, {"clips", s.clips}, {"cut", s.cut}, {"late", s.late}};
+  if (s.clips > 0)
+    j["last"] = {{"request", s.last_request}, {"tick", s.last_tick}, {"start_sample", s.last_start},
+                 {"stop_sample", s.last_stop}};
+  return j;
+}
+
 // The session thread's loop, whatever the transport: requests from the
 // inbox, events through the router, frames to the subscribers. Ends when
 // `over` says the input is over and everything queued has played.
@@ -265,17 +301,24 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
     return kExitBadInput;
   }
   auto source = std::make_unique<firmware::LivePlanSource>(*engine);
-  LiveSink sink(files.csv.get());
+  std::unique_ptr<BoardOutput> board;
+  if (options.board != nullptr) board = std::make_unique<BoardOutput>(*options.board);
+  LiveSink sink(files.csv.get(), board.get());
   hal::SteadyClock clock;
   firmware::PacedResult result;
   std::thread ticker([&] { result = firmware::run_paced(*engine, *source, kMaxMovementEndTick - 1, sink, clock); });
   while (sink.shown() < 0) std::this_thread::sleep_for(std::chrono::microseconds(200));  // primed: head() is live
 
   const int hz = options.session.engine.tick_hz;
+  const std::unique_ptr<SpeechAudio> audio = open_audio(options, [&sink, hz] { return sink.tick_now(hz); }, err);
   Router router(*t.out);
   Subscribers subscribers;
   Session session(with_engine(options.session, *engine), lip_radius(*engine), *source, std::ref(router));
   session.set_record([&](Tick tick, const std::string& line) { files.record_line(tick, line); });
+  if (audio)
+    session.set_audio([&](std::uint32_t request, Tick start, std::vector<std::int16_t> samples) {
+      audio->schedule().add({request, start, std::move(samples)});
+    }, [&](std::uint32_t first) { audio->schedule().silence(first); });
   session.set_subscribe([&](const Json& id, int rate, bool arkit) {
     subscribers.set(router.current, id, rate, arkit);
     sink.tap(subscribers.any());
@@ -285,6 +328,8 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
     e["lookahead_ticks"] = engine->lookahead_ticks();
     e["frames_dropped"] = sink.dropped_frames();
     e["events_dropped"] = t.out->dropped(router.current);
+    if (board) e["board_frames_dropped"] = board->dropped();
+    if (audio) e["audio"] = audio_state(*audio);
     if (t.state) t.state(e);
   });
   Placement placement(*source, options.session.engine.tick_hz,
@@ -300,7 +345,7 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
       files.record_idle(at);
     }
   };
-  while (!over || (!session.idle() && sink.shown() < deadline)) {
+  while ((!over || (!session.idle() && sink.shown() < deadline)) && !(board && board->stopped())) {
     placement.round();
     live_idle();
     batch.clear();
@@ -328,6 +373,8 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
   const Tick end = sink.shown() + 2;  // ahead of the tick being written now
   sink.stop_after(end);
   ticker.join();
+  if (board) board->finish();
+  if (options.end_tick != nullptr) *options.end_tick = end;
   if (files.record.is_open()) files.record << Json{{"end", end}}.dump() << '\n';
   Json summary = {{"requests", session.requests()}, {"ticks", end + 1}};
   add_pace(summary, result.pace);
@@ -336,6 +383,8 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
   summary["late_segments"] = c.late_segments;
   summary["refused_items"] = c.refused;
   summary["frames_dropped"] = sink.dropped_frames();
+  if (board) summary["board_frames_dropped"] = board->dropped();
+  if (audio) summary["audio"] = audio_state(*audio);
   err << "mien serve: " << summary.dump() << "\n";
   return kExitOk;
 }
@@ -353,9 +402,11 @@ void pass_lines(LineReader& reader, Inbox& inbox) {
 }  // namespace
 
 int serve_live(const ServeOptions& options, int in_fd, std::FILE* out, std::ostream& err) {
-  Inbox inbox;
-  FileOutlet outlet(out);
-  std::thread reader([&] {
+  // Shared with the reader: a board that stops (Ctrl-C on a rig, the window
+  // closed) ends the session while stdin may stay open, the reader blocked in read().
+  auto inbox = std::make_shared<Inbox>();
+  auto read_all = std::make_shared<std::atomic<bool>>(false);
+  std::thread reader([inbox, read_all, in_fd] {
     LineReader lines(kMaxRequestBytes);
     char buffer[65536];
     for (;;) {
@@ -363,19 +414,22 @@ int serve_live(const ServeOptions& options, int in_fd, std::FILE* out, std::ostr
       if (n < 0 && errno == EINTR) continue;
       if (n <= 0) break;
       lines.feed(buffer, static_cast<std::size_t>(n));
-      pass_lines(lines, inbox);
+      pass_lines(lines, *inbox);
     }
     lines.finish();
-    pass_lines(lines, inbox);
-    inbox.push({0, Incoming::What::closed, {}});
+    pass_lines(lines, *inbox);
+    inbox->push({0, Incoming::What::closed, {}});
+    read_all->store(true);
   });
+  FileOutlet outlet(out);
   Transport t;
-  t.inbox = &inbox;
+  t.inbox = inbox.get();
   t.out = &outlet;
   t.over = [](const Incoming& in) { return in.what == Incoming::What::closed; };
   t.keep_subscribers = true;
   const int status = run_session(options, t, err);
-  reader.join();
+  if (read_all->load()) reader.join();
+  else reader.detach();  // the process ends; the reader holds its own inbox
   return status;
 }
 
@@ -412,8 +466,10 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
   hal::HashFrameSink hash;
   FileOutlet outlet(out);
   Subscribers subscribers;
-  TapSink sink(files.csv ? static_cast<hal::FrameSink&>(*files.csv) : hash,
-               [&](const Frame& f) { subscribers.forward(f, options.session.engine.tick_hz, outlet); });
+  TapSink sink(files.csv ? static_cast<hal::FrameSink&>(*files.csv) : hash, [&](const Frame& f) {
+    subscribers.forward(f, options.session.engine.tick_hz, outlet);
+    if (options.board != nullptr) options.board->write(f);  // a refusal (Ctrl-C) shows in the rig's finish
+  });
   Session session(with_engine(options.session, *engine), lip_radius(*engine), *source,
                   [&](const Json& e, std::size_t) { outlet.send(0, event_line(e)); });
   session.set_subscribe([&](const Json& id, int rate, bool arkit) { subscribers.set(0, id, rate, arkit); });
@@ -442,6 +498,7 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
     }
     if (r.contains("end")) {
       if (!advance(r["end"].get<Tick>())) return kExitFailure;
+      if (options.end_tick != nullptr) *options.end_tick = r["end"].get<Tick>();
       break;
     }
     if (r.contains("idle") && r.value("tick", Json()).is_number_integer()) {  // the idle life planned here (record_idle)
@@ -460,6 +517,7 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
   }
   while (!session.idle())
     if (!advance(engine->next_emit_tick())) return kExitFailure;
+  if (options.end_tick != nullptr && *options.end_tick < 0) *options.end_tick = engine->next_emit_tick() - 1;
   if (!files.csv) outlet.send(0, event_line(Json{{"event", "frames"}, {"hash", hal::format_hash(hash.value())}}));
   return kExitOk;
 }

@@ -189,7 +189,11 @@ std::optional<RequestError> Session::compose(const Request& r, const std::string
   };
   if (!parsed.errors.empty()) return at_value(parsed.errors.front());
   compose::SpeechResult speech;
-  if (auto errors = compose::resolve_speech(parsed.script, {}, speech); !errors.empty()) return at_value(errors.front());
+  compose::SpeechOptions speech_options;
+  speech_options.audio = static_cast<bool>(audio_);  // mien's own audio output plays the samples
+  if (auto errors = compose::resolve_speech(parsed.script, speech_options, speech); !errors.empty())
+    return at_value(errors.front());
+  audio_samples_ = std::move(speech.track.samples);
   out = std::move(parsed.script);
   out.config = options_.engine;
   // The request's own movements are its; what add_auto_signals adds may be left out (commit).
@@ -284,6 +288,8 @@ RequestError Session::slot_error(const Request& r, const MovementSpec& m) const 
 
 std::optional<RequestError> Session::commit(const Request& r, script::Script& s, Tick base, Tick arrived) {
   const auto tag = static_cast<std::uint32_t>(r.number);
+  std::vector<std::int16_t> audio = std::move(audio_samples_);
+  audio_samples_.clear();
   if (auto e = check_queue(r, s, base)) return e;
   // Each channel's order against what is queued (paper §5.2).
   auto channels = channels_;
@@ -385,6 +391,7 @@ std::optional<RequestError> Session::commit(const Request& r, script::Script& s,
       ids_.erase(std::min_element(ids_.begin(), ids_.end(),
                                   [](const auto& a, const auto& b) { return a.second.tag < b.second.tag; }));
   }
+  if (audio_ && !audio.empty()) audio_(tag, base, std::move(audio));
   pump();
   return std::nullopt;
 }
@@ -433,6 +440,7 @@ std::optional<RequestError> Session::interrupt(const Request& r) {
   const auto release = r.body.find("release_emotions");
   const Tick placed = now();
   cancel_from(first_tag, placed, static_cast<std::uint32_t>(r.number), release != r.body.end() && release->get<bool>());
+  if (silence_) silence_(first_tag);  // the sound stops now, within one audio buffer
   drop_waiting_marks(first_tag, placed);
   Json e = make_event("accepted", r.id);
   e["request"] = r.number;

@@ -10,6 +10,7 @@
 #include <ostream>
 #include <string>
 
+#include "mien/hal/frame_sink.hpp"
 #include "mien/live/net.hpp"
 #include "mien/live/session.hpp"
 
@@ -19,6 +20,11 @@ struct ServeOptions {
   SessionOptions session;
   std::string record;  // --record FILE: every request line with its tick
   std::string frames;  // --frames FILE: every frame shown, as `mien frames` CSV
+  // The board's sink (a rig from open_rig, the sim window), not owned: live,
+  // written on a thread of its own (board_output.hpp); a replay writes it in line.
+  hal::FrameSink* board = nullptr;
+  bool audio = true;         // live: say's samples to the sound device (speech_audio.hpp)
+  Tick* end_tick = nullptr;  // set to the last tick shown (a rig's finish takes it)
 };
 
 // Requests from in_fd until end of input, then until everything queued has

@@ -61,6 +61,10 @@ using RecordFn = std::function<void(Tick, const std::string&)>;
 // A checked subscribe: the runner's frame stream for the requesting client
 // (rate: frames a second, 0 stops it; arkit: the 52 weights, else parameters).
 using SubscribeFn = std::function<void(const Json& id, int rate, bool arkit)>;
+// mien's own audio (speech_audio.hpp): a request's espeak-ng samples, sample 0
+// heard at tick `start`; an interrupt's silence for request `first` and later.
+using AudioFn = std::function<void(std::uint32_t request, Tick start, std::vector<std::int16_t> samples)>;
+using SilenceFn = std::function<void(std::uint32_t first)>;
 
 class Session {
  public:
@@ -70,6 +74,11 @@ class Session {
   void set_state(StateFn f) { state_ = std::move(f); }
   void set_record(RecordFn f) { record_ = std::move(f); }
   void set_subscribe(SubscribeFn f) { subscribe_ = std::move(f); }
+  // Without it espeak-ng's samples are not kept (replay, --no-audio).
+  void set_audio(AudioFn play, SilenceFn silence) {
+    audio_ = std::move(play);
+    silence_ = std::move(silence);
+  }
 
   // One request line. now(): the earliest tick its plan may start at (the
   // engine's head plus the hand-over), asked once, when the request is
@@ -163,6 +172,9 @@ class Session {
   StateFn state_;
   RecordFn record_;
   SubscribeFn subscribe_;
+  AudioFn audio_;
+  SilenceFn silence_;
+  std::vector<std::int16_t> audio_samples_;  // the request being composed: from its base tick
   std::size_t count_ = 0;
   const NowFn* clock_ = nullptr;  // the line being handled's
   Tick placed_ = kNotPlaced;
