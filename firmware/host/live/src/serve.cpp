@@ -276,7 +276,7 @@ Json audio_state(const SpeechAudio& a) {
             {"samples", s.samples}, {"clips", s.clips}, {"cut", s.cut}, {"late", s.late}};
   if (s.clips > 0)
     j["last"] = {{"request", s.last_request}, {"tick", s.last_tick}, {"start_sample", s.last_start},
-                 {"stop_sample", s.last_stop}};
+                 {"stop_sample", s.last_stop}, {"sound_ns", s.last_sound_ns}, {"silent_ns", s.last_silent_ns}};
   return j;
 }
 

@@ -2,6 +2,8 @@
 // where the build has no SDL2 (the cross builds).
 #include <SDL.h>
 
+#include <chrono>
+
 #include "mien/live/speech_audio.hpp"
 
 namespace mien::live {
@@ -46,8 +48,12 @@ std::unique_ptr<SpeechAudio> SpeechAudio::open(int tick_hz, std::function<double
 // device plays now, one buffer from now.
 void SpeechAudio::callback(void* self, std::uint8_t* stream, int bytes) {
   auto* a = static_cast<SpeechAudio*>(self);
-  const double at = a->tick_now_() + static_cast<double>(a->buffer_) * a->hz_ / a->schedule_.sample_rate();
-  a->schedule_.fill(reinterpret_cast<std::int16_t*>(stream), static_cast<std::size_t>(bytes) / sizeof(std::int16_t), at);
+  const double ahead_s = static_cast<double>(a->buffer_) / a->schedule_.sample_rate();
+  const double at = a->tick_now_() + ahead_s * a->hz_;
+  const std::int64_t now_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  a->schedule_.fill(reinterpret_cast<std::int16_t*>(stream), static_cast<std::size_t>(bytes) / sizeof(std::int16_t), at,
+                    now_ns + static_cast<std::int64_t>(ahead_s * 1e9));
 }
 
 }  // namespace mien::live

@@ -1,5 +1,5 @@
 # The live session (firmware/host/live): the wire format and line splitting.
 # End to end through `mien serve`: tests/firmware/cli/test_serve.py (cli.serve).
 if(TARGET mien_live)
-  mien_add_test(mien_live_tests PREFIX "live." SOURCES protocol_test.cpp marks_test.cpp LIBS mien_live)
+  mien_add_test(mien_live_tests PREFIX "live." SOURCES protocol_test.cpp marks_test.cpp audio_schedule_test.cpp LIBS mien_live)
 endif()

@@ -57,6 +57,10 @@ struct AudioStats {
   Tick last_tick = 0;
   std::int64_t last_start = 0;
   std::int64_t last_stop = -1;
+  // When its first sound (first non-zero sample) and its end or cut's
+  // silence are heard, steady-clock ns (0: not yet): the benchmarks'.
+  std::int64_t last_sound_ns = 0;
+  std::int64_t last_silent_ns = 0;
 };
 
 class AudioSchedule {
@@ -65,8 +69,9 @@ class AudioSchedule {
   // Session side.
   void add(AudioClip clip);
   void silence(std::uint32_t first_request);
-  // Device side: n samples into out, out[0] heard at output tick `at_tick`.
-  void fill(std::int16_t* out, std::size_t n, double at_tick);
+  // Device side: n samples into out, out[0] heard at output tick `at_tick`,
+  // at heard_ns on the steady clock.
+  void fill(std::int16_t* out, std::size_t n, double at_tick, std::int64_t heard_ns = 0);
   AudioStats stats() const;
   int sample_rate() const { return rate_; }
 
@@ -74,9 +79,10 @@ class AudioSchedule {
   struct Playing {
     AudioClip clip;
     std::int64_t position = -1;  // the next sample; -1: not started
+    std::int64_t first_loud = 0;  // the first non-zero sample
     bool cut = false;
   };
-  void mix(Playing& p, std::int16_t* out, std::size_t n, double at_tick);
+  void mix(Playing& p, std::int16_t* out, std::size_t n, double at_tick, std::int64_t heard_ns);
   int rate_, hz_;
   mutable std::mutex mutex_;
   std::vector<Playing> clips_;
