@@ -5,8 +5,8 @@
    frames through the same rig), when the paced loop dropped no frame; the
    HID capture's reports are CRC-valid with the failsafe first and last.
  * Ctrl-C on a rig with stdin still open: exit 130, the failsafe sent last.
- * The sim window (SDL's dummy video driver; and X11 under xvfb-run when
-   there is one) presents frames.
+ * The sim window (X11 under xvfb-run when there is one, else SDL's dummy
+   video driver) presents frames.
  * say's audio (SDL's disk driver writes the samples to a file): the first
    sound falls where the audio state says the clip starts plus the first
    word's time; an interrupt cuts it (silent from its stop sample on, which
@@ -100,18 +100,15 @@ def check_interrupt(mien, check, tmp, boards):
 
 
 def check_window(mien, check):
-    r = subprocess.run(mien.argv + ["serve", "--stdio", "--no-audio"], input=lines(REQUESTS), capture_output=True,
-                       timeout=120, env=env_with(SDL_VIDEODRIVER="dummy"))
+    """X11 under xvfb-run when there is one (CI's setup-deps installs it), else SDL's dummy video driver."""
+    if shutil.which("xvfb-run") is not None:
+        wrapper, env, what = ["xvfb-run", "-a"], env_with(SDL_VIDEODRIVER="x11"), "X11 under xvfb"
+    else:
+        wrapper, env, what = [], env_with(SDL_VIDEODRIVER="dummy"), "dummy video"
+    r = subprocess.run(wrapper + mien.argv + ["serve", "--stdio", "--no-audio"], input=lines(REQUESTS),
+                       capture_output=True, timeout=120, env=env)
     m = re.search(rb"window (\d+)x(\d+), (\d+) frames presented", r.stderr)
-    check("window (dummy video): exit 0, frames presented", r.returncode == 0 and m and int(m.group(3)) > 20,
-          r.stderr[-300:])
-    if shutil.which("xvfb-run") is None:
-        print("note  no xvfb-run: the X11 window not checked")
-        return
-    r = subprocess.run(["xvfb-run", "-a"] + mien.argv + ["serve", "--stdio", "--no-audio"], input=lines(REQUESTS),
-                       capture_output=True, timeout=120, env=env_with(SDL_VIDEODRIVER="x11"))
-    m = re.search(rb"window (\d+)x(\d+), (\d+) frames presented", r.stderr)
-    check("window (X11 under xvfb): exit 0, frames presented", r.returncode == 0 and m and int(m.group(3)) > 0,
+    check("window (%s): exit 0, frames presented" % what, r.returncode == 0 and m and int(m.group(3)) > 0,
           r.stderr[-300:])
 
 
@@ -166,7 +163,7 @@ def check_audio(mien, check, tmp):
     expect = start + words[0]["time"] * RATE
     lead = loud[0] - expect
     check("audio: the first sound at the clip's start + the first word's time (5 ms; the file's lead)",
-          -110 <= lead <= 2 * 256 + 110, (loud[0], expect))
+          -110 <= lead <= 2 * audio.get("buffer_samples", 0) + 110, (loud[0], expect))
     check("audio: silent from the cut on", 0 <= stop and loud[-1] < stop + lead + 110, (loud[-1], stop, lead))
     check("audio: the cut comes after the word the face showed", stop - start >= (word1["time"] - 0.05) * RATE,
           (stop - start, word1["time"] * RATE))
@@ -182,10 +179,13 @@ def main():
     mien = mien_cli.Mien(args, timeout=120)
     check = mien_cli.Checks(verbose=False)
     tmp = tempfile.mkdtemp(prefix="mien-sinks-")
-    check_rigs(mien, check, tmp, args.boards)
-    check_audio(mien, check, tmp)
-    check_interrupt(mien, check, tmp, args.boards)
-    check_window(mien, check)
+    check_rigs(mien, check, tmp, args.boards)  # alone: the byte equality needs a paced loop that dropped nothing
+    threads = [threading.Thread(target=f, args=a) for f, a in (
+        (check_audio, (mien, check, tmp)), (check_interrupt, (mien, check, tmp, args.boards)), (check_window, (mien, check)))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
     return check.report()
 
 

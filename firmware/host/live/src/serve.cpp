@@ -100,7 +100,7 @@ class LiveSink final : public hal::FrameSink {
   bool write(const Frame& f) override {
     const Tick stop = stop_at_.load(std::memory_order_acquire);
     if (f.tick > stop) return false;
-    if (f.tick == 0) start_ns_.store(steady_ns(), std::memory_order_release);
+    if (f.tick == 0 && offered_ < 0) start_ns_.store(steady_ns(), std::memory_order_release);  // not a repeat
     if (csv_ != nullptr && !csv_->write(f)) return false;
     if (board_ != nullptr && f.tick > offered_) board_->offer(f);  // a frame repeated (the producer late) once
     offered_ = std::max(offered_, f.tick);
@@ -490,6 +490,7 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
     return true;
   };
   std::string text;
+  bool ended = false;
   for (int line = 1; std::getline(in, text); ++line) {
     Json r = Json::parse(text, nullptr, false);
     if (r.is_discarded() || !r.is_object() || !(r.contains("line") || r.contains("end") || r.contains("idle"))) {
@@ -499,6 +500,7 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
     if (r.contains("end")) {
       if (!advance(r["end"].get<Tick>())) return kExitFailure;
       if (options.end_tick != nullptr) *options.end_tick = r["end"].get<Tick>();
+      ended = true;  // the live run's last frame: nothing after it (a rig's capture ends where the live one did)
       break;
     }
     if (r.contains("idle") && r.value("tick", Json()).is_number_integer()) {  // the idle life planned here (record_idle)
@@ -515,7 +517,7 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
     if (!advance(t - engine->lookahead_ticks() - 1)) return kExitFailure;
     session.handle_line(r["line"].get<std::string>(), [t] { return t; });
   }
-  while (!session.idle())
+  while (!ended && !session.idle())
     if (!advance(engine->next_emit_tick())) return kExitFailure;
   if (options.end_tick != nullptr && *options.end_tick < 0) *options.end_tick = engine->next_emit_tick() - 1;
   if (!files.csv) outlet.send(0, event_line(Json{{"event", "frames"}, {"hash", hal::format_hash(hash.value())}}));

@@ -29,11 +29,12 @@
 
 namespace mien::live {
 
-// 256 samples at 22050 Hz = 11.6 ms: the device holds this buffer and the
-// one it plays, so an interrupt is silent ≤ 11.6 ms after the callback that
-// follows it (≤ 23.2 ms after the interrupt in the worst case, 17.4 ms on
-// average); a smaller buffer costs more wake-ups of the audio thread.
-constexpr std::uint16_t kBufferSamples = 256;
+// 128 samples at 22050 Hz = 5.8 ms: the device holds this buffer and the
+// one it plays, so an interrupt is silent ≤ 5.8 ms + 5.8 ms + the ramp after
+// the session takes it (≤ 14.5 ms; 256 samples measured 25 ms median, over
+// the 20 ms); a smaller buffer costs more wake-ups of the audio
+// thread (172 a second here) and risks underruns on a loaded machine.
+constexpr std::uint16_t kBufferSamples = 128;
 // A cut clip falls to zero over 64 samples (2.9 ms): no click.
 constexpr std::size_t kCutRampSamples = 64;
 
