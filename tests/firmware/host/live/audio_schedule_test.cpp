@@ -41,7 +41,7 @@ std::size_t first_loud(const std::vector<std::int16_t>& v) {
 TEST(AudioSchedule, SampleZeroFallsOnTheClipsTick) {
   AudioSchedule s(kRate, kHz);
   s.add(clip(1, 10, 3000));  // tick 10 = 0.1 s = sample 2205
-  const auto out = play(s, 30);
+  const auto out = play(s, (2205 + 3000) / kN + 2);
   EXPECT_EQ(first_loud(out), 2205u);
   const AudioStats st = s.stats();
   EXPECT_EQ(st.clips, 1u);
@@ -96,7 +96,7 @@ TEST(AudioSchedule, FirstSoundAndSilenceAreTimed) {
   s.add(clip(1, 0, 2000, 300));  // 300 silent samples first
   std::vector<std::int16_t> out(kN);
   const std::int64_t heard0 = 1'000'000'000;
-  for (std::size_t b = 0; b < 10; ++b)
+  for (std::size_t b = 0; b < 2000 / kN + 2; ++b)
     s.fill(out.data(), kN, static_cast<double>(b * kN) * kHz / kRate,
            heard0 + static_cast<std::int64_t>(b * kN) * 1'000'000'000 / kRate);
   const AudioStats st = s.stats();
