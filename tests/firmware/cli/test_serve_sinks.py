@@ -67,13 +67,17 @@ def check_rigs(mien, check, tmp, boards):
         check("%s: live serve to the capture (exit 0)" % board, live.returncode == 0, err[-300:])
         check("%s: replay to the capture (exit 0)" % board, replay.returncode == 0, replay.stderr[-300:])
         data, again = mien_cli.read_bytes(cap), mien_cli.read_bytes(rcap)
-        pace = summary(err).get("pace", {})
-        clean = pace.get("dropped_frames", 1) == 0 and pace.get("repeated_frames", 1) == 0
+        # Live equals replay when nothing reached the tick side late (a starved session or tick thread:
+        # the summary counts it) and the paced loop showed every tick once.
+        got = summary(err)
+        pace = got.get("pace", {})
+        clean = (pace.get("dropped_frames", 1) == 0 and pace.get("repeated_frames", 1) == 0
+                 and all(got.get(k, 0) == 0 for k in ("late_movements", "late_segments", "late_cancels")))
         if clean:
             check("%s: the live capture is the replay's, byte for byte" % board, len(data) > 0 and data == again,
-                  (len(data), len(again)))
+                  (len(data), len(again), got))
         else:
-            print("note  %s: the paced loop dropped frames under load (%s): byte equality not checked" % (board, pace))
+            print("note  %s: frames late or dropped under load (%s): byte equality not checked" % (board, got))
         check("%s: the rig was made safe" % board, b"failsafe" in live.stderr or b"LEDs blanked" in live.stderr, err)
         if board == "hid-servo-head" and data:
             reports = mien_cli.hid_reports(data)
@@ -180,8 +184,16 @@ def main():
     check = mien_cli.Checks(verbose=False)
     tmp = tempfile.mkdtemp(prefix="mien-sinks-")
     check_rigs(mien, check, tmp, args.boards)  # alone: the byte equality needs a paced loop that dropped nothing
-    threads = [threading.Thread(target=f, args=a) for f, a in (
-        (check_audio, (mien, check, tmp)), (check_interrupt, (mien, check, tmp, args.boards)), (check_window, (mien, check)))]
+    # A build without SDL2 (the cross builds) has neither sound nor window: it says so.
+    probe = subprocess.run(mien.argv + ["serve", "--stdio", "--headless"], input=b"", capture_output=True, timeout=60,
+                           env=env_with(SDL_AUDIODRIVER="dummy"))
+    sdl = b"has no SDL2" not in probe.stderr
+    if not sdl:
+        print("note  this build has no SDL2: the audio and the window not checked")
+    jobs = [(check_interrupt, (mien, check, tmp, args.boards))]
+    if sdl:
+        jobs += [(check_audio, (mien, check, tmp)), (check_window, (mien, check))]
+    threads = [threading.Thread(target=f, args=a) for f, a in jobs]
     for t in threads:
         t.start()
     for t in threads:

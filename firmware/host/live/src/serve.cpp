@@ -458,6 +458,21 @@ int serve_listen(const ServeOptions& options, const ListenOptions& listen, std::
   return run_session(options, t, err);
 }
 
+namespace {
+
+// The "end" tick of a recording (its last line), or the most a session can run.
+Tick recorded_end(const std::string& path) {
+  std::ifstream in(path);
+  Tick end = kMaxMovementEndTick;
+  for (std::string text; std::getline(in, text);) {
+    const Json r = Json::parse(text, nullptr, false);
+    if (r.is_object() && r.contains("end") && r["end"].is_number_integer()) end = r["end"].get<Tick>();
+  }
+  return end;
+}
+
+}  // namespace
+
 int serve_replay(const ServeOptions& options, const std::string& path, std::FILE* out, std::ostream& err) {
   std::ifstream in(path);
   if (!in) {
@@ -482,7 +497,11 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
   const Tick delay = with_engine(options.session, *engine).output_delay_ticks;
   // Steps until the engine's head is at `head` (nothing emitted past what
   // that leaves), pumping the session's items in on the way.
-  const auto advance = [&](Tick last_frame) {
+  // Never past the live run's last frame: the idle life records plans a
+  // lookahead ahead, after the end's tick (a rig's capture ends where the live one did).
+  const Tick last_shown = recorded_end(path);
+  const auto advance = [&](Tick to_frame) {
+    const Tick last_frame = std::min(to_frame, last_shown);
     while (engine->next_emit_tick() <= last_frame) {
       session.pump();
       const Tick to = std::max<Tick>(engine->next_emit_tick(), 0);  // one frame at a time: events as they show
