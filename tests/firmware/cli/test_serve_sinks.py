@@ -106,7 +106,8 @@ def check_interrupt(mien, check, tmp, boards):
 def check_window(mien, check):
     """X11 under xvfb-run when there is one (CI's setup-deps installs it), else SDL's dummy video driver."""
     if shutil.which("xvfb-run") is not None:
-        wrapper, env, what = ["xvfb-run", "-a"], env_with(SDL_VIDEODRIVER="x11"), "X11 under xvfb"
+        # X11's and the GL driver's own allocations live until exit (as cli.sim's play under xvfb)
+        wrapper, env, what = ["xvfb-run", "-a"], env_with(SDL_VIDEODRIVER="x11", ASAN_OPTIONS="detect_leaks=0"), "X11 under xvfb"
     else:
         wrapper, env, what = [], env_with(SDL_VIDEODRIVER="dummy"), "dummy video"
     r = subprocess.run(wrapper + mien.argv + ["serve", "--stdio", "--no-audio"], input=lines(REQUESTS),
