@@ -144,7 +144,10 @@ void add_servo(CLI::App& app, ServoCommand& c, ServoApps& s) {
 #ifdef MIEN_HAVE_LIVE
 CLI::App* add_serve(CLI::App& app, ServeCommand& c) {
   CLI::App* a = app.add_subcommand("serve", "a live face: requests (say, markup, look, interrupt, state) in, events out, as NDJSON");
-  a->add_option("--board", c.board, "the board to play to (this build: sim, with --headless)");
+  a->add_option("--board", c.board, "the board to play to: sim (its window, or --headless), or a rig as for stream (default sim)");
+  a->add_option("--capture", c.capture, "a rig's output (HID reports, GPIO changes, serial or I2C bytes) to FILE instead of the hardware");
+  a->add_flag("--require-hardware", c.require_hardware, "exit 1 if the rig's device is absent instead of waiting");
+  a->add_flag("--no-audio", c.no_audio, "say plays no sound (default: espeak-ng's samples to the sound device)");
   a->add_flag("--stdio", c.stdio, "requests on stdin, events on stdout (the default)");
   a->add_option("--listen", c.listen, "ADDRESS:PORT for TCP (NDJSON) and WebSocket clients; 127.0.0.1 unless --token");
   a->add_option("--token", c.token, "FILE holding the secret each connection must send first (needed off loopback)");
