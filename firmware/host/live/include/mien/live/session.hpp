@@ -126,11 +126,16 @@ class Session {
   std::optional<RequestError> play_marks(const Request& marks, MarkTimeline timeline, Tick base);
   void drop_waiting_marks(std::uint32_t first_tag, Tick at);
   bool waiting_marks(std::size_t n) const;
-  // Markup text (times relative to the request's start) to a placed plan.
+  // session_compose.cpp: markup text (times relative to the request's start) to a placed plan.
   std::optional<RequestError> compose(const Request& r, const std::string& text, int column, script::Script& out,
                                       Tick& base);
   // arrived >= 0: ticks after base at which the request counts as ended (a held look).
+  // session_commit.cpp: commit = order (each channel's order against the
+  // queue, the idle life's yield and stretch) + send (to the source, events).
   std::optional<RequestError> commit(const Request& r, script::Script& s, Tick base, Tick arrived = -1);
+  std::optional<RequestError> order(const Request& r, const script::Script& s, Tick base, Tick arrived, Placed& p) const;
+  void send(const Request& r, const script::Script& s, Tick base, Tick arrived, const Placed& p);
+  void announce(const Request& r, Tick first, Tick end);
   std::optional<RequestError> after_tick(const Request& r, Tick& base) const;
   std::size_t held_at(const std::vector<Queued>& queue, Tick start) const;
   std::optional<RequestError> check_queue(const Request& r, const script::Script& s, Tick base);

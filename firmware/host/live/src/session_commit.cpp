@@ -1,0 +1,197 @@
+// A composed request committed (docs/live.md, "Placement", "Idle life"):
+// checked against each channel's queue and the engine's slots, the idle
+// life yielding to it, then handed to the plan source with its events.
+#include <algorithm>
+
+#include "mien/live/session.hpp"
+#include "session_detail.hpp"
+
+namespace mien::live {
+
+using firmware::LiveItem;
+
+// A request's movements checked against the queue, before it is committed.
+struct Session::Placed {
+  std::array<std::vector<Queued>, kChannelCount> channels;  // the queue with them
+  std::vector<MovementSpec> kept;                           // in the order the source takes them
+  std::array<Tick, kChannelCount> yields{};                 // per channel: idle dropped from (kMaxMovementEndTick: none)
+  std::array<bool, kChannelCount> stretched{};              // held to a running idle movement's end
+  Tick last_end = 0;                                        // the request's, as it was asked for
+};
+
+// Movements the engine holds on a channel when one starting at `start` is
+// fed: it, those queued that start within the window before it (fed, not
+// started when it is), and the one playing before them. The feeder hands a
+// movement over when the head reaches its start, and the engine's next
+// emit tick is then the lookahead behind it (EngineCore::retire frees a slot
+// once the next movement's start is emitted); one tick more for safety.
+std::size_t Session::held_at(const std::vector<Queued>& queue, Tick start) const {
+  const Tick window = options_.lookahead_ticks + 1;
+  std::size_t held = 1;
+  for (auto q = queue.rbegin(); q != queue.rend(); ++q) {
+    ++held;
+    if (q->start <= start - window) break;
+  }
+  return held;
+}
+
+// What waits for the engine must fit the source's pending stores with
+// room to spare: a full store backs the ring up, and a cancel stuck behind
+// it would come after the engine took what it cancels.
+std::optional<RequestError> Session::check_queue(const Request& r, const script::Script& s, Tick base) {
+  std::size_t movements = s.movements.size();
+  for (const auto& q : channels_)
+    movements += static_cast<std::size_t>(std::count_if(q.begin(), q.end(), [&](const Queued& m) { return m.start >= base; }));
+  if (movements <= firmware::kLivePendingMovements / 2 &&
+      segments_.size() + s.segments.size() <= firmware::kLivePendingSegments / 2)
+    return std::nullopt;
+  words_.clear();
+  return error_at(r, 1, "too much is queued (" + std::to_string(segments_.size()) + " speech segments, " +
+                            std::to_string(movements) + " movements with this request; at most " +
+                            std::to_string(firmware::kLivePendingSegments / 2) + " and " +
+                            std::to_string(firmware::kLivePendingMovements / 2) + "): wait for an 'ended', or interrupt");
+}
+
+RequestError Session::slot_error(const Request& r, const MovementSpec& m) const {
+  return error_at(r, 1,
+                  std::string("the ") + kChannelNames[index(m.channel)] + " channel would hold more than " +
+                      std::to_string(options_.slots_per_channel) + " movements at " +
+                      detail::number_text(detail::seconds(m.start, options_.engine.tick_hz)) +
+                      " s (session time; the engine's slots a channel, each held from the lookahead before its "
+                      "start until the next starts): time it later or use after=");
+}
+
+// A composed request into the queue and the source: each channel's order
+// against what is queued (order), the idle life's yield and stretch, then
+// the items and the events (send). Nothing changes when it is refused.
+std::optional<RequestError> Session::commit(const Request& r, script::Script& s, Tick base, Tick arrived) {
+  if (auto e = check_queue(r, s, base)) return e;
+  Placed p;
+  p.channels = channels_;
+  p.yields.fill(kMaxMovementEndTick);
+  p.last_end = base;
+  if (auto e = order(r, s, base, arrived, p)) {
+    words_.clear();
+    return e;
+  }
+  stretch_rests(p.channels, p.stretched, static_cast<std::uint32_t>(r.number), p.kept);
+  channels_ = std::move(p.channels);
+  cancel_idle(p.yields);
+  send(r, s, base, arrived, p);
+  return std::nullopt;
+}
+
+// Each movement of the request against its channel's queue (paper §5.2):
+// the idle movements from its start on yield to it; a running idle one
+// plays into it and so must end before it; a movement that would nest, or
+// need a sixth slot, is the request's error (an auto signal: left out).
+std::optional<RequestError> Session::order(const Request& r, const script::Script& s, Tick base, Tick arrived,
+                                           Placed& p) const {
+  const auto tag = static_cast<std::uint32_t>(r.number);
+  for (const script::SourcedMovement& m : s.movements) {
+    MovementSpec spec = m.spec;
+    spec.start += base;
+    spec.end += base;
+    const bool scripted = m.at.line == detail::kScripted;
+    auto& queue = p.channels[index(spec.channel)];
+    yield_idle(queue, spec, p.yields);
+    // A running idle movement plays into it, which must end after it
+    // (paper §5.2; the idle chain's slow drift ends far ahead): held to
+    // that end, so are this request's next movements on the channel, and a
+    // rest after them falls as their own offsets would (stretch_rests).
+    bool& stretch = p.stretched[index(spec.channel)];
+    const Tick natural_end = spec.end;
+    if (!queue.empty() && (queue.back().idle || stretch) && spec.start > queue.back().start &&
+        spec.end <= queue.back().end) {
+      if (!scripted) continue;
+      spec.end = queue.back().end + 1;
+      stretch = true;
+    }
+    if (!queue.empty() && (spec.start <= queue.back().start || spec.end <= queue.back().end)) {
+      if (!scripted) continue;  // an auto signal: left out, as in a script
+      const Queued& q = queue.back();
+      const std::uint16_t hz = options_.engine.tick_hz;
+      return error_at(r, 1,
+                      std::string("the ") + kChannelNames[index(spec.channel)] + " channel has a movement from " +
+                          detail::number_text(detail::seconds(q.start, hz)) + " s to " +
+                          detail::number_text(detail::seconds(q.end, hz)) +
+                          " s (session time): this one must start and end after it (paper §5.2); time it later, "
+                          "use after=, or interrupt first");
+    }
+    if (held_at(queue, spec.start) > options_.slots_per_channel) {
+      if (!scripted) continue;
+      return slot_error(r, spec);
+    }
+    queue.push_back({spec.start, spec.end, m.spec.offset, tag, arrived >= 0, false, natural_end});
+    p.kept.push_back(spec);
+    p.last_end = std::max(p.last_end, natural_end);
+  }
+  return std::nullopt;
+}
+
+// The committed request to the plan source (its movements and lip
+// segments, through the outbox) and its events: accepted now; started,
+// its words and ended when the output shows their ticks.
+void Session::send(const Request& r, const script::Script& s, Tick base, Tick arrived, const Placed& p) {
+  const auto tag = static_cast<std::uint32_t>(r.number);
+  for (Json& w : words_) {
+    const Tick t = w["tick"].get<Tick>() + base;
+    w["tick"] = t;
+    schedule(t, std::move(w), tag);
+  }
+  words_.clear();
+  Tick first = p.kept.empty() ? base : p.kept.front().start;
+  Tick end = p.last_end;
+  for (const MovementSpec& m : p.kept) {
+    LiveItem item;
+    item.kind = LiveItem::Kind::movement;
+    item.tag = tag;
+    item.movement = m;
+    outbox_.push_back(item);
+  }
+  for (LipSegment seg : s.segments) {
+    seg.start += base * 256;
+    seg.end += base * 256;
+    segments_.push_back({seg, tag});
+    speech_end_q8_ = seg.end;
+    end = std::max(end, static_cast<Tick>((seg.end + 255) / 256));
+    first = std::min(first, static_cast<Tick>(seg.start / 256));
+    LiveItem item;
+    item.kind = LiveItem::Kind::segment;
+    item.tag = tag;
+    item.segment = seg;
+    outbox_.push_back(item);
+  }
+  if (arrived >= 0) end = base + arrived;  // a held movement (look): ended when it has arrived
+  busy_until_ = std::max(busy_until_, end);
+  announce(r, first, end);
+  pump();
+}
+
+void Session::announce(const Request& r, Tick first, Tick end) {
+  const auto tag = static_cast<std::uint32_t>(r.number);
+  const std::uint16_t hz = options_.engine.tick_hz;
+  Json accepted = make_event("accepted", r.id);
+  accepted["request"] = r.number;
+  accepted["tick"] = first;
+  accepted["start"] = detail::seconds(first, hz);
+  accepted["end"] = detail::seconds(end, hz);
+  emit_(accepted, r.number);
+  Json started = make_event("started", r.id);
+  started["tick"] = first;
+  schedule(first, std::move(started), tag);
+  Json ended = make_event("ended", r.id);
+  ended["tick"] = end;
+  schedule(end, std::move(ended), tag);
+  open_[tag] = {tag, end, r.id};
+  if (!r.id.is_null()) {
+    ids_[detail::id_key(r.id)] = {tag, end, r.id};
+    // after= names a recent request; a long session keeps the newest
+    // kKeptIds ids, so its memory does not grow with its length.
+    if (ids_.size() > detail::kKeptIds)
+      ids_.erase(std::min_element(ids_.begin(), ids_.end(),
+                                  [](const auto& a, const auto& b) { return a.second.tag < b.second.tag; }));
+  }
+}
+
+}  // namespace mien::live

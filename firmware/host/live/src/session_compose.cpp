@@ -1,0 +1,193 @@
+// A request's composition (docs/live.md, "say", "markup", "look"): its
+// markup parsed and resolved (espeak-ng for speech), placed on its base tick
+// (now, after=, the lip window and the speech queued), the auto signals
+// around what is queued, and its word events; then committed
+// (session_commit.cpp).
+#include <algorithm>
+#include <cmath>
+
+#include "mien/compose/auto_signals.hpp"
+#include "mien/compose/speech_plan.hpp"
+#include "mien/engine/generators.hpp"
+#include "mien/live/session.hpp"
+#include "mien/script/plan.hpp"
+#include "session_detail.hpp"
+
+namespace mien::live {
+namespace {
+
+using detail::number_text;
+using detail::seconds;
+
+std::string xml_escaped(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// The code points [begin, begin + length) of UTF-8 text.
+std::string code_points(const std::string& text, std::size_t begin, std::size_t length) {
+  std::size_t i = 0, cp = 0, from = text.size(), to = text.size();
+  for (; i <= text.size(); ++i) {
+    if (i < text.size() && (static_cast<unsigned char>(text[i]) & 0xC0u) == 0x80u) continue;
+    if (cp == begin) from = i;
+    if (cp == begin + length) {
+      to = i;
+      break;
+    }
+    ++cp;
+  }
+  return from < to ? text.substr(from, to - from) : std::string();
+}
+
+}  // namespace
+
+std::optional<RequestError> Session::say(const Request& r) {
+  const auto text = r.body.find("text");
+  if (text == r.body.end()) return error_at(r, 1, "a say request needs \"text\"");
+  std::string tag = "<PHONEME time=\"0\" text=\"" + xml_escaped(text->get<std::string>()) + "\"";
+  if (const auto v = r.body.find("voice"); v != r.body.end()) tag += " voice=\"" + xml_escaped(v->get<std::string>()) + "\"";
+  if (const auto v = r.body.find("rate"); v != r.body.end()) {
+    if (!v->is_number_integer() || *v < 80 || *v > 450)
+      return error_at(r, column_of_field(r.line, "rate"), "'rate' is words per minute, a whole number 80..450");
+    tag += " rate=\"" + std::to_string(v->get<int>()) + "\"";
+  }
+  tag += "/>";
+  script::Script s;
+  Tick base = 0;
+  if (auto e = compose(r, tag, column_of_field(r.line, "text"), s, base)) return e;
+  if (const auto emotion = r.body.find("emotion"); emotion != r.body.end()) {
+    // Over the utterance and a little after it (0.5 s), as a script would write it.
+    std::string display = "<EMOTIONDISPLAY time=\"0\" duration=\"" +
+                          number_text(seconds(s.last_tick, s.config.tick_hz) + 0.5) + "\"";
+    for (const auto& [name, value] : emotion->items()) {
+      if (!value.is_number())
+        return error_at(r, column_of_field(r.line, "emotion"), "emotion intensities are numbers in [0, 1]");
+      display += " " + xml_escaped(name) + "=\"" + number_text(value.get<double>()) + "\"";
+    }
+    display += "/>";
+    script::ParseResult parsed = script::parse_script("emotion", display);
+    if (!parsed.errors.empty())
+      return error_at(r, column_of_field(r.line, "emotion"), parsed.errors.front().message);
+    script::merge_movements(s, parsed.script.movements);
+    s.last_tick = std::max(s.last_tick, parsed.script.last_tick);
+  }
+  return commit(r, s, base);
+}
+
+std::optional<RequestError> Session::markup(const Request& r) {
+  const auto text = r.body.find("markup");
+  if (text == r.body.end()) return error_at(r, 1, "a markup request needs \"markup\": tags of docs/markup.md");
+  const std::string tags = text->get<std::string>();
+  const int column = column_of_field(r.line, "markup");
+  if (const std::size_t at = tags.find("<CONFIG"); at != std::string::npos)
+    return error_at(r, column + 1 + static_cast<int>(at),
+                    "CONFIG belongs to the session (mien serve's options), not to a request");
+  script::Script s;
+  Tick base = 0;
+  if (auto e = compose(r, tags, column, s, base)) return e;
+  return commit(r, s, base);
+}
+
+std::optional<RequestError> Session::compose(const Request& r, const std::string& text, int column,
+                                             script::Script& out, Tick& base) {
+  script::ParseResult parsed = script::parse_script("request", text);
+  const auto at_value = [&](const Diagnostic& d) {
+    // The markup's line 1 column c is the JSON string's character c (exact unless escapes come before it).
+    return error_at(r, d.at.line <= 1 ? column + std::max(1, d.at.column) : column, d.message);
+  };
+  if (!parsed.errors.empty()) return at_value(parsed.errors.front());
+  compose::SpeechResult speech;
+  if (auto errors = compose::resolve_speech(parsed.script, {}, speech); !errors.empty()) return at_value(errors.front());
+  out = std::move(parsed.script);
+  out.config = options_.engine;
+  // The request's own movements are its; what add_auto_signals adds may be left out (commit).
+  for (script::SourcedMovement& m : out.movements) m.at.line = detail::kScripted;
+  // Placed now that espeak-ng is done: what it took delays the request, never makes it late.
+  const Tick placed = now();
+  base = placed;
+  if (auto e = after_tick(r, base)) return e;
+  if (!out.segments.empty()) {
+    // Beyond the lip window of every tick evaluated (EngineCore::add_segment),
+    // and after the speech already queued.
+    std::int64_t earliest = placed > 0 ? static_cast<std::int64_t>(placed - 1) * 256 + lip_radius_q8_ : 0;
+    earliest = std::max<std::int64_t>(earliest, speech_end_q8_);
+    const std::int64_t first = out.segments.front().start;
+    const std::int64_t need = earliest - first;  // Q8 ticks the base must reach
+    if (need > static_cast<std::int64_t>(base) * 256) base = static_cast<Tick>((need + 255) / 256);
+  }
+  // Signals after the base is known, around what the session has queued
+  // (in this request's ticks), as a script's avoid its scripted movements.
+  if (options_.auto_signals) {
+    compose::TakenSpans queued;
+    for (std::size_t c = 0; c < kChannelCount; ++c)
+      for (const Queued& q : channels_[c])
+        if (!q.idle) queued[c].push_back({q.start - base, q.end - base});  // the idle life yields to signals
+    compose::add_auto_signals(out, speech, queued);
+  }
+  // Words for the events.
+  const std::uint16_t hz = options_.engine.tick_hz;
+  for (const compose::ResolvedUtterance& u : speech.utterances) {
+    for (std::size_t i = 0; i < u.words.size(); ++i) {
+      const speech::Word& w = u.words[i];
+      // As spoken: at the first phoneme from espeak-ng's word mark on (the
+      // mark comes ≈ 12 ms before the word's first sound).
+      double start = w.start_s;
+      for (const speech::Segment& seg : u.segments)
+        if (seg.start_s >= w.start_s - 1e-9) {
+          start = seg.start_s;
+          break;
+        }
+      Json e = make_event("word", r.id);
+      e["index"] = i;
+      e["text"] = code_points(u.spec->source, w.text_begin, w.text_length);
+      e["time"] = std::round((start - u.spec->time) * 1000.0) / 1000.0;
+      e["tick"] = static_cast<Tick>(std::llround(start * hz));  // from the request's base; commit adds it
+      words_.push_back(std::move(e));
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<RequestError> Session::look(const Request& r) {
+  const auto get = [&](const char* name, double fallback) {
+    const auto v = r.body.find(name);
+    return v == r.body.end() ? fallback : v->get<double>();
+  };
+  const bool has_yaw = r.body.contains("yaw"), has_pitch = r.body.contains("pitch");
+  if (!has_yaw && !has_pitch) return error_at(r, 1, "a look needs \"yaw\" or \"pitch\" (or both), each in [-1, 1]");
+  const double yaw = get("yaw", look_yaw_), pitch = get("pitch", look_pitch_), share = get("head", 0.3);
+  for (const char* name : {"yaw", "pitch"})
+    if (std::fabs(get(name, 0)) > 1) return error_at(r, column_of_field(r.line, name), std::string("'") + name + "' is in [-1, 1]");
+  if (share < 0 || share > 1) return error_at(r, column_of_field(r.line, "head"), "'head' (the head's share) is in [0, 1]");
+  // A saccade's duration from the main sequence, as the gaze generator's: 21 ms + 2.2 ms a degree.
+  const double degrees = std::hypot((yaw - look_yaw_) * kEyeYawDegreesPerUnit,
+                                    (pitch - look_pitch_) * kEyePitchDegreesPerUnit);
+  const double saccade = std::max(0.021 + 0.0022 * degrees, 1.0 / options_.engine.tick_hz);
+  // Held for an hour: the next look starts later and so ends later (one channel, one movement after another).
+  constexpr double kHold = 3600;
+  std::string tags = "<GAZE time=\"0\" duration=\"" + number_text(kHold) + "\" yaw=\"" + number_text(yaw) +
+                     "\" pitch=\"" + number_text(pitch) + "\" onset=\"" + number_text(saccade) + "\" offset=\"0.3\"/>";
+  if (share > 0)
+    tags += "<HEAD time=\"0\" duration=\"" + number_text(kHold) + "\" yaw=\"" + number_text(yaw * share) +
+            "\" pitch=\"" + number_text(pitch * share) + "\" onset=\"0.4\" offset=\"0.4\"/>";
+  script::ParseResult parsed = script::parse_script("look", tags);
+  if (!parsed.errors.empty()) return error_at(r, 1, parsed.errors.front().message);
+  parsed.script.config = options_.engine;
+  const double arrival = share > 0 ? 0.4 : saccade;  // s: the head's onset, or the eyes'
+  if (auto e = commit(r, parsed.script, now(), static_cast<Tick>(std::lround(arrival * options_.engine.tick_hz))))
+    return e;
+  look_yaw_ = yaw;
+  look_pitch_ = pitch;
+  return std::nullopt;
+}
+
+}  // namespace mien::live
