@@ -416,6 +416,21 @@ def check_idle_life(run, check, tmp):
           all(v == 0 for r in rows for v in r[2:]), err[-300:])
 
 
+def check_blink_gives_way(run, check, tmp):
+    """A markup BLINK before a say's queued sentence-end blink is placed; the generated blink gives way."""
+    lines = [(0, {"type": "say", "id": "s", "text": "Hello there."}),
+             (10, {"type": "markup", "id": "b", "markup": '<BLINK time="0.6"/>'})]
+    events, (header, rows), code, err = replay(run, tmp, "blink-way", lines, "--no-idle")
+    check("a BLINK before a say's sentence-end blink is placed (no error)",
+          code == 0 and not of(events, "error") and len(of(events, "ended", "b")) == 1,
+          of(events, "error")[:1] or err[-300:])
+    if rows:
+        lid = {n: i for i, n in enumerate(header)}["orbicularis_oculi_palpebralis_l"]
+        shut = [i for i in range(1, len(rows)) if rows[i][lid] >= 0.5 > rows[i - 1][lid]]
+        check("... and it blinks at its time (tick 70; the eyes close at %s)" % shut[:3],
+              any(70 <= t <= 85 for t in shut), shut)
+
+
 def check_docs(run, check, tmp, doc):
     """Every ```json request block of docs/live.md runs without an error event
     (replayed, its lines 0.2 s apart: the session as live, without waiting for the clock)."""
@@ -477,6 +492,7 @@ def main():
                   lambda c: check_clients(run, c, args.doc),
                   lambda c: (check_barge_in(run, c, tmp), check_bad_requests_leave_the_face(run, c, tmp),
                              check_script_equivalence(run, c, tmp), check_idle_life(run, c, tmp),
+                             check_blink_gives_way(run, c, tmp),
                              check_docs(run, c, tmp, args.doc)),
                   lambda c: (check_marks(run, c, tmp), check_bad_marks(run, c))]
         checks = [Buffered() for _ in groups]

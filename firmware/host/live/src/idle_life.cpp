@@ -127,19 +127,20 @@ void Session::stretch_rests(std::array<std::vector<Queued>, kChannelCount>& chan
 
 // What yield_idle dropped, from the outbox and from the source's stores.
 void Session::cancel_idle(const std::array<Tick, kChannelCount>& yields) {
-  for (std::size_t c = 0; c < kChannelCount; ++c) {
-    if (yields[c] == kMaxMovementEndTick) continue;
-    std::erase_if(outbox_, [&](const firmware::LiveItem& i) {
-      return i.kind == firmware::LiveItem::Kind::movement && i.tag == firmware::kIdleTag && index(i.movement.channel) == c &&
-             i.movement.start >= yields[c];
-    });
-    firmware::LiveItem cancel;
-    cancel.kind = firmware::LiveItem::Kind::cancel;
-    cancel.tag = firmware::kIdleTag;
-    cancel.idle_channels = static_cast<std::uint8_t>(1u << c);
-    cancel.cancel_from = yields[c];
-    outbox_.push_back(cancel);
-  }
+  for (std::size_t c = 0; c < kChannelCount; ++c)
+    if (yields[c] != kMaxMovementEndTick) cancel_movements(firmware::kIdleTag, static_cast<Channel>(c), yields[c]);
+}
+
+void Session::cancel_movements(std::uint32_t tag, Channel c, Tick from) {
+  std::erase_if(outbox_, [&](const firmware::LiveItem& i) {
+    return i.kind == firmware::LiveItem::Kind::movement && i.tag == tag && i.movement.channel == c && i.movement.start >= from;
+  });
+  firmware::LiveItem cancel;
+  cancel.kind = firmware::LiveItem::Kind::cancel;
+  cancel.tag = tag;
+  cancel.idle_channels = static_cast<std::uint8_t>(1u << index(c));
+  cancel.cancel_from = from;
+  outbox_.push_back(cancel);
 }
 
 }  // namespace mien::live

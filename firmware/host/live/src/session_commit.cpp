@@ -17,6 +17,12 @@ struct Session::Placed {
   std::array<Tick, kChannelCount> yields{};                 // per channel: idle dropped from (kMaxMovementEndTick: none)
   std::array<bool, kChannelCount> stretched{};              // held to a running idle movement's end
   Tick last_end = 0;                                        // the request's, as it was asked for
+  struct GaveWay {
+    std::uint32_t tag;
+    Channel channel;
+    Tick from;
+  };
+  std::vector<GaveWay> gave_way;  // earlier requests' auto signals dropped for it
 };
 
 // Movements the engine holds on a channel when one starting at `start` is
@@ -77,6 +83,7 @@ std::optional<RequestError> Session::commit(const Request& r, script::Script& s,
   stretch_rests(p.channels, p.stretched, static_cast<std::uint32_t>(r.number), p.kept);
   channels_ = std::move(p.channels);
   cancel_idle(p.yields);
+  for (const Placed::GaveWay& g : p.gave_way) cancel_movements(g.tag, g.channel, g.from);
   send(r, s, base, arrived, p);
   return std::nullopt;
 }
@@ -107,6 +114,13 @@ std::optional<RequestError> Session::order(const Request& r, const script::Scrip
       spec.end = queue.back().end + 1;
       stretch = true;
     }
+    // An earlier say's auto signals queued from this movement's start on
+    // (its sentence-end blink) give way to it, as a script's generated
+    // movements keep clear of its scripted ones.
+    while (scripted && !queue.empty() && queue.back().generated && queue.back().start >= spec.start) {
+      p.gave_way.push_back({queue.back().tag, spec.channel, queue.back().start});
+      queue.pop_back();
+    }
     if (!queue.empty() && (spec.start <= queue.back().start || spec.end <= queue.back().end)) {
       if (!scripted) continue;  // an auto signal: left out, as in a script
       const Queued& q = queue.back();
@@ -122,7 +136,7 @@ std::optional<RequestError> Session::order(const Request& r, const script::Scrip
       if (!scripted) continue;
       return slot_error(r, spec);
     }
-    queue.push_back({spec.start, spec.end, m.spec.offset, tag, arrived >= 0, false, natural_end});
+    queue.push_back({spec.start, spec.end, m.spec.offset, tag, arrived >= 0, false, natural_end, !scripted});
     p.kept.push_back(spec);
     p.last_end = std::max(p.last_end, natural_end);
   }

@@ -32,7 +32,7 @@ bool LivePlanSource::insert_segment(const LiveItem& item) {
 bool LivePlanSource::cancels(const LiveItem& item, const PendingMovement& m) {
   if (m.spec.start < item.cancel_from) return false;
   if (item.idle_channels == 0) return m.tag >= item.tag;
-  return m.tag == kIdleTag && ((item.idle_channels >> index(m.spec.channel)) & 1u) != 0;
+  return m.tag == item.tag && ((item.idle_channels >> index(m.spec.channel)) & 1u) != 0;
 }
 
 void LivePlanSource::cancel(const LiveItem& item) {

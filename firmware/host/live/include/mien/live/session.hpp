@@ -107,6 +107,7 @@ class Session {
     bool held = false;  // a look's: held until the next look, never released by an interrupt
     bool idle = false;  // the idle life's (tag kIdleTag): yields to what requests queue
     Tick natural_end = 0;  // a request's, before a running idle movement stretched it (0: end)
+    bool generated = false;  // an auto signal (a say's nod, its sentence-end blink): gives way to a request's own
   };
   class IdleView;  // the session's queue as the generators see it (PlanContext)
   struct Placed;  // a composed request, before it is committed
@@ -147,6 +148,8 @@ class Session {
   // (yields: the channels a request's movements use, for cancel_idle).
   void yield_idle(std::vector<Queued>& queue, const MovementSpec& m, std::array<Tick, kChannelCount>& yields) const;
   void cancel_idle(const std::array<Tick, kChannelCount>& yields);
+  // Removes tag's movements on channel c from `from` on, here and in the source.
+  void cancel_movements(std::uint32_t tag, Channel c, Tick from);
   void stretch_rests(std::array<std::vector<Queued>, kChannelCount>& channels, const std::array<bool, kChannelCount>& stretched,
                      std::uint32_t tag, std::vector<MovementSpec>& kept) const;
   void schedule(Tick t, Json event, std::uint32_t tag) { scheduled_.emplace(t, Scheduled{std::move(event), tag}); }

@@ -8,9 +8,10 @@
 // from the pending stores, the items of tags >= its tag that start at or
 // after its tick: queued requests are dropped, what the engine already
 // holds plays on (the session adds a release movement for a running one).
-// A cancel with a channel mask removes only the idle life's items (tag
-// kIdleTag) on those channels, from its tick on: the session's generated
-// blinks, gaze and head drift yield to a request that comes after them.
+// A cancel with a channel mask removes only the movements of its own tag
+// on those channels, from its tick on: the idle life's (kIdleTag: its
+// blinks, gaze and head drift) and a say's auto signals yield to a request
+// that comes after them.
 //
 // Lateness and order: an item the engine would refuse (a movement starting
 // before the head, or not after the last one taken on its channel, or on a
@@ -33,7 +34,7 @@ namespace mien::firmware {
 struct LiveItem {
   enum class Kind : std::uint8_t { movement, segment, cancel };
   Kind kind = Kind::movement;
-  std::uint8_t idle_channels = 0;  // cancel: 0, or bit index(c) per channel whose idle items it removes
+  std::uint8_t idle_channels = 0;  // cancel: 0, or bit index(c) per channel whose items of `tag` it removes
   std::uint32_t tag = 0;    // request serial (cancel: the first tag it removes); kIdleTag: the idle life's
   Tick cancel_from = 0;     // cancel: movements starting at or after this tick
   std::int32_t cancel_segments_from = 0;  // cancel: segments starting at or after this, Q8 ticks
