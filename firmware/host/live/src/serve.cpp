@@ -175,8 +175,12 @@ class Router {
   explicit Router(Outlet& out) : out_(&out) {}
   std::uint32_t current = 0;  // the client whose line is being handled
   void own(std::size_t request) { owner_[request] = current; }
+  // After a line: request's entry goes unless it plays on, and so does any
+  // other's that no longer plays (an audio_started that fails after taking
+  // its marks ends the marks request without an event).
   void release(const Session& s, std::size_t request) {
-    if (!s.playing(request)) owner_.erase(request);
+    (void)request;
+    std::erase_if(owner_, [&](const auto& o) { return !s.playing(o.first); });
   }
   void operator()(const Json& e, std::size_t request) {
     const auto o = owner_.find(request);
