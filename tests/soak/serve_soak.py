@@ -15,12 +15,13 @@ import json
 import os
 import random
 import re
+import socket
 import sys
 import threading
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from live_client import Server, Tcp, Ws  # noqa: E402
+from live_client import TIMEOUT, Server, Tcp, Ws  # noqa: E402
 
 WORDS = "hello there how are you today I think that is a fine idea let us see what happens next".split()
 TAGS = ['<BLINK time="0.1"/>',
@@ -122,7 +123,10 @@ def main():
 
     def read_frames():
         while True:
-            e = sub.event()
+            try:
+                e = sub.event()
+            except OSError:  # reset by the server's end
+                return
             if e is None:
                 return
             frames["n"] += e.get("event") == "frame"
@@ -147,6 +151,10 @@ def main():
     check.send({"type": "state", "id": "end"})
     _, st = check.until(lambda e: e.get("id") == "end")
     check.close()
+    # The frame reader ends on the shut-down socket's end of data; closing
+    # it under the blocked recv would raise OSError in that thread instead.
+    sub.s.shutdown(socket.SHUT_RDWR)
+    reader.join(TIMEOUT)
     sub.close()
     code, err = server.stop()
     m = re.search(r"mien serve: (\{.*\})", err)
