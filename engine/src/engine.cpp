@@ -165,7 +165,7 @@ Status EngineCore::add_movement(const MovementSpec& m) {
       static_cast<std::int64_t>(m.onset) + m.offset > static_cast<std::int64_t>(m.end) - m.start)
     return Status::invalid_movement;
   if (!targets_in_range(m.target.data())) return Status::invalid_movement;
-  if (m.start < head_) return Status::late_movement;
+  if (m.start < head_ && (m.start < next_emit_tick() || !late_admissible(m))) return Status::late_movement;
 
   const MovementSlot* prev = nullptr;
   if (count_[c] > 0) {
@@ -201,6 +201,21 @@ Status EngineCore::add_movement(const MovementSpec& m) {
   s.fall_at_release = fall_factor(at_release, s.prev_offset, s.recip_prev_offset);
   ++count_[c];
   return Status::ok;
+}
+
+bool EngineCore::late_admissible(const MovementSpec& m) const {
+  const std::size_t c = index(m.channel);
+  if (c >= kChannelCount) return false;
+  if (config_.priority[kChannelCount - 1] == m.channel) return true;  // blocks nobody
+  std::uint64_t touched = 0;
+  for (std::size_t p = 0; p < kParamCount; ++p)
+    if (m.target[p] != 0) touched |= std::uint64_t{1} << p;
+  if (count_[c] > 0) {  // the one it follows falls (or goes on) from m.start
+    const MovementSlot& prev = slot(c, count_[c] - 1);
+    for (std::size_t p = 0; p < kParamCount; ++p)
+      if (prev.target[p] != 0 || prev.excess[p] != 0) touched |= std::uint64_t{1} << p;
+  }
+  return (touched & conflicting_mask_) == 0;
 }
 
 Status EngineCore::add_segment(const LipSegment& s) {

@@ -77,8 +77,13 @@ TEST(EngineApi, LateMovementsAreRejected) {
     while (!e->frames().empty()) ASSERT_TRUE(e->frames().pop(f));
   }
   EXPECT_EQ(e->next_head_tick(), 50);
-  EXPECT_EQ(e->add_movement(movement(C::emotion, 0.49, 1, 0, 0, {})), Status::late_movement);
-  EXPECT_EQ(e->add_movement(movement(C::emotion, 0.50, 1, 0, 0, {})), Status::ok);
+  // A conflicting muscle needs the lookahead: at or after the head only.
+  EXPECT_EQ(e->add_movement(movement(C::emotion, 0.49, 1, 0, 0, {{P::zygomatic_major_l, 0.5}})), Status::late_movement);
+  EXPECT_EQ(e->add_movement(movement(C::emotion, 0.50, 1, 0, 0, {{P::zygomatic_major_l, 0.5}})), Status::ok);
+  // One that blocks nothing (eye angles) may start behind the head, down to
+  // the next emitted tick (20 = 50 − the 30-tick lookahead), not before.
+  EXPECT_EQ(e->add_movement(movement(C::gaze, 0.19, 1, 0, 0, {{P::eye_yaw, 0.3}})), Status::late_movement);
+  EXPECT_EQ(e->add_movement(movement(C::gaze, 0.20, 1, 0, 0, {{P::eye_yaw, 0.3}})), Status::ok);
 }
 
 TEST(EngineApi, CapacityIsReportedNotDropped) {

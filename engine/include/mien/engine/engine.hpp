@@ -164,8 +164,17 @@ class EngineCore {
   // Errors: invalid_movement (end <= start, negative or too long durations,
   // onset + offset > end − start, a target outside its range), out_of_order
   // / nested_movement (paper §5.2), late_movement (start < next_head_tick()),
-  // capacity_exceeded.
+  // capacity_exceeded. A movement that blocks no parameter of a lower
+  // channel (late_admissible) may start behind the head, down to
+  // next_emit_tick(): the lookahead ring's block masks stay exact without it,
+  // so it needs no Dmin− lookahead (a look's gaze and head).
   Status add_movement(const MovementSpec& m);
+  // m activates no parameter that conflicts with another (nor does the
+  // movement it follows on its channel), or its channel has the lowest
+  // priority: it changes no block mask the head has marked.
+  bool late_admissible(const MovementSpec& m) const;
+  // Parameters that conflict with another (blocked in lower channels when activated).
+  std::uint64_t conflicting_params() const { return conflicting_mask_; }
 
   // A phoneme segment for the speech channel's dominance model, in time
   // order. Segments starting at or before lip_horizon() (Q8 ticks) must be

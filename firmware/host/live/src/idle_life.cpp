@@ -87,7 +87,8 @@ void Session::offer_idle(const MovementSpec& m, Tick now) {
   if (held_at(q, m.start) > options_.slots_per_channel) return;
   Tick st = 0, en = 0;
   if (idle_view_->next_scripted(m.channel, m.start, st, en) && st < m.end) return;
-  q.push_back({m.start, m.end, m.offset, firmware::kIdleTag, false, true});
+  const bool blocking = blocks(m, q);
+  q.push_back({m.start, m.end, m.offset, firmware::kIdleTag, false, true, 0, blocking});
   firmware::LiveItem item;
   item.kind = firmware::LiveItem::Kind::movement;
   item.tag = firmware::kIdleTag;

@@ -237,6 +237,7 @@ std::int32_t lip_radius(const EngineCore& e) {
 SessionOptions with_engine(SessionOptions o, const EngineCore& e) {
   o.slots_per_channel = e.slots_per_channel();
   o.lookahead_ticks = e.lookahead_ticks();
+  o.conflicting_params = e.conflicting_params();
   o.output_delay_ticks = e.lookahead_ticks() + static_cast<Tick>(kLiveFrameRing) + hand_over_ticks(o.engine.tick_hz);
   return o;
 }

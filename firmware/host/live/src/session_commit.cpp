@@ -72,6 +72,7 @@ RequestError Session::slot_error(const Request& r, const MovementSpec& m) const 
 // the items and the events (send). Nothing changes when it is refused.
 std::optional<RequestError> Session::commit(const Request& r, script::Script& s, Tick base, Tick arrived) {
   if (auto e = check_queue(r, s, base)) return e;
+  base = early_base(s, base);
   Placed p;
   p.channels = channels_;
   p.yields.fill(kMaxMovementEndTick);
@@ -86,6 +87,41 @@ std::optional<RequestError> Session::commit(const Request& r, script::Script& s,
   for (const Placed::GaveWay& g : p.gave_way) cancel_movements(g.tag, g.channel, g.from);
   send(r, s, base, arrived, p);
   return std::nullopt;
+}
+
+// Whether m needs the Dmin− lookahead, as EngineCore::late_admissible
+// decides: it activates a conflicting parameter, or the movement before it
+// on its channel may (conservatively: a release or a rest is blocking).
+bool Session::blocks(const MovementSpec& m, const std::vector<Queued>& queue) const {
+  if (options_.engine.priority[kChannelCount - 1] == m.channel) return false;
+  for (std::size_t p = 0; p < kParamCount; ++p)
+    if (m.target[p] != 0 && ((options_.conflicting_params >> p) & 1u) != 0) return true;
+  for (auto q = queue.rbegin(); q != queue.rend(); ++q)
+    if (q->start < m.start) return q->blocking;
+  return false;
+}
+
+// The base of a request that needs no lookahead (docs/live.md, "Latency"):
+// no speech, placed at now (no after=), and every movement blocks nothing:
+// it may start from now − the lookahead, the engine's next emitted tick,
+// where the output shows it a frame ring and a hand-over after it arrives.
+// Not where a movement would start before one queued on its channel from
+// then to now (the engine may hold that one already; it cannot yield).
+// Only now is recorded: a replay gives the same base.
+Tick Session::early_base(const script::Script& s, Tick base) {
+  if (!s.segments.empty() || s.movements.empty() || base != now()) return base;
+  const Tick early = base - options_.lookahead_ticks;
+  if (early < 0) return base;
+  for (const script::SourcedMovement& m : s.movements) {
+    MovementSpec spec = m.spec;
+    spec.start += early;
+    spec.end += early;
+    const auto& queue = channels_[index(spec.channel)];
+    if (blocks(spec, queue)) return base;
+    for (const Queued& q : queue)
+      if (q.start >= spec.start && q.start <= base) return base;
+  }
+  return early;
 }
 
 // Each movement of the request against its channel's queue (paper §5.2):
@@ -136,7 +172,8 @@ std::optional<RequestError> Session::order(const Request& r, const script::Scrip
       if (!scripted) continue;
       return slot_error(r, spec);
     }
-    queue.push_back({spec.start, spec.end, m.spec.offset, tag, arrived >= 0, false, natural_end, !scripted});
+    const bool blocking = blocks(spec, queue);
+    queue.push_back({spec.start, spec.end, m.spec.offset, tag, arrived >= 0, false, natural_end, blocking, !scripted});
     p.kept.push_back(spec);
     p.last_end = std::max(p.last_end, natural_end);
   }

@@ -73,11 +73,18 @@ void LivePlanSource::drain() {
 void LivePlanSource::drop_late() {
   const Tick head = engine_->next_head_tick();
   head_.store(head, std::memory_order_release);
-  std::size_t late = 0;
-  while (late < movement_count_ && movements_[late].spec.start < head) ++late;
+  // Behind the head: late, unless the engine admits it there (a movement
+  // that blocks nothing, down to the next emitted tick: a look).
+  const Tick emit = engine_->next_emit_tick();
+  std::size_t late = 0, kept = 0, i = 0;
+  for (; i < movement_count_ && movements_[i].spec.start < head; ++i) {
+    const MovementSpec& m = movements_[i].spec;
+    if (m.start >= emit && engine_->late_admissible(m)) movements_[kept++] = movements_[i];
+    else ++late;
+  }
   if (late > 0) {
-    for (std::size_t i = late; i < movement_count_; ++i) movements_[i - late] = movements_[i];
-    movement_count_ -= late;
+    for (; i < movement_count_; ++i) movements_[kept++] = movements_[i];
+    movement_count_ = kept;
     late_movements_.fetch_add(static_cast<std::uint32_t>(late), std::memory_order_relaxed);
   }
   const std::int64_t evaluated = head > 0 ? engine_->lip_horizon() - 256 : -1;  // lip_time(head − 1) + radius
@@ -86,7 +93,7 @@ void LivePlanSource::drop_late() {
          (segments_[late].segment.start < evaluated || segments_[late].segment.start < last_segment_end_))
     ++late;
   if (late > 0) {
-    for (std::size_t i = late; i < segment_count_; ++i) segments_[i - late] = segments_[i];
+    for (std::size_t j = late; j < segment_count_; ++j) segments_[j - late] = segments_[j];
     segment_count_ -= late;
     late_segments_.fetch_add(static_cast<std::uint32_t>(late), std::memory_order_relaxed);
   }

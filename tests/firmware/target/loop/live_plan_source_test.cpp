@@ -130,6 +130,42 @@ TEST(LivePlanSource, DropsWhatIsTooLateAndCountsIt) {
   EXPECT_EQ(source->counters().late_segments, 1u);
 }
 
+// A movement that blocks nothing (a gaze turn: eye angles conflict with
+// no parameter) is admitted behind the head, down to the next emitted tick,
+// and shows from its start; a smile there needs the lookahead and is late.
+TEST(LivePlanSource, AdmitsAMovementThatBlocksNothingBehindTheHead) {
+  auto engine = std::make_unique<AppEngine>();
+  ASSERT_TRUE(ok(engine->configure(EngineConfig::at_rate(100))));
+  auto source = std::make_unique<LivePlanSource>(*engine);
+  HashSink sink;
+  ASSERT_TRUE(ok(run_to_end(*engine, *source, 40, sink).status));
+  const Tick start = engine->next_emit_tick() + 2;
+  ASSERT_LT(start + 10, engine->next_head_tick());
+  MovementSpec glance;
+  glance.channel = Channel::gaze;
+  glance.start = start;
+  glance.end = start + 50;
+  glance.onset = 3;
+  glance.offset = 3;
+  glance.target[static_cast<std::size_t>(Param::eye_yaw)] = 8000;
+  EXPECT_TRUE(engine->late_admissible(glance));
+  EXPECT_FALSE(engine->late_admissible(smile(start, start + 50)));
+  ASSERT_TRUE(source->push(movement_item(glance, 1)));
+  ASSERT_TRUE(source->push(movement_item(smile(start, start + 50), 2)));
+  struct Probe final : hal::FrameSink {
+    bool write(const Frame& f) override {
+      if (f.tick == at) yaw = f.value[static_cast<std::size_t>(Param::eye_yaw)];
+      return true;
+    }
+    Tick at = 0;
+    q14_storage yaw = 0;
+  } probe;
+  probe.at = start + 5;
+  ASSERT_TRUE(ok(run_to_end(*engine, *source, start + 20, probe).status));
+  EXPECT_EQ(source->counters().late_movements, 1u);  // the smile
+  EXPECT_GT(probe.yaw, 0);
+}
+
 // The same plan, all pushed before tick 0 or fed from arrays: the same frames.
 TEST(LivePlanSource, GivesTheFramesOfTheSamePlanAsArrays) {
   const std::vector<MovementSpec> plan = {smile(0, 60), smile(5, 40, Channel::gaze), smile(30, 120), smile(90, 150)};

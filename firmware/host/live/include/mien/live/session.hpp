@@ -46,6 +46,11 @@ struct SessionOptions {
   // Ticks the output shows behind `now` (the lookahead, the runner's frame
   // ring, the hand-over): a client's clock maps to the tick shown (marks).
   Tick output_delay_ticks = 36;
+  // The engine's conflicting parameters (EngineCore::conflicting_params):
+  // a request whose movements activate none of them (nor what they follow),
+  // or only move the lowest channel, and has no speech, needs no Dmin−
+  // lookahead and is placed up to lookahead_ticks earlier (a look).
+  std::uint64_t conflicting_params = ~std::uint64_t{0};
   // Idle life (plan_idle): random blinks, gaze and head drift of the
   // engine's generators whenever serving, around what requests queue.
   bool idle_life = true;
@@ -107,6 +112,7 @@ class Session {
     bool held = false;  // a look's: held until the next look, never released by an interrupt
     bool idle = false;  // the idle life's (tag kIdleTag): yields to what requests queue
     Tick natural_end = 0;  // a request's, before a running idle movement stretched it (0: end)
+    bool blocking = true;  // may activate a conflicting parameter (or follows one that does): needs the lookahead
     bool generated = false;  // an auto signal (a say's nod, its sentence-end blink): gives way to a request's own
   };
   class IdleView;  // the session's queue as the generators see it (PlanContext)
@@ -134,6 +140,8 @@ class Session {
   // session_commit.cpp: commit = order (each channel's order against the
   // queue, the idle life's yield and stretch) + send (to the source, events).
   std::optional<RequestError> commit(const Request& r, script::Script& s, Tick base, Tick arrived = -1);
+  bool blocks(const MovementSpec& m, const std::vector<Queued>& queue) const;
+  Tick early_base(const script::Script& s, Tick base);
   std::optional<RequestError> order(const Request& r, const script::Script& s, Tick base, Tick arrived, Placed& p) const;
   void send(const Request& r, const script::Script& s, Tick base, Tick arrived, const Placed& p);
   void announce(const Request& r, Tick first, Tick end);
