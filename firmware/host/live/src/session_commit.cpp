@@ -110,18 +110,23 @@ bool Session::blocks(const MovementSpec& m, const std::vector<Queued>& queue) co
 // Only now is recorded: a replay gives the same base.
 Tick Session::early_base(const script::Script& s, Tick base) {
   if (!s.segments.empty() || s.movements.empty() || base != now()) return base;
-  const Tick early = base - options_.lookahead_ticks;
-  if (early < 0) return base;
-  for (const script::SourcedMovement& m : s.movements) {
-    MovementSpec spec = m.spec;
-    spec.start += early;
-    spec.end += early;
-    const auto& queue = channels_[index(spec.channel)];
-    if (blocks(spec, queue)) return base;
-    for (const Queued& q : queue)
-      if (q.start >= spec.start && q.start <= base) return base;
+  Tick early = std::max<Tick>(0, base - options_.lookahead_ticks);
+  for (bool moved = true; moved && early < base;) {  // each pass only moves it later
+    moved = false;
+    for (const script::SourcedMovement& m : s.movements) {
+      MovementSpec spec = m.spec;
+      spec.start += early;
+      spec.end += early;
+      const auto& queue = channels_[index(spec.channel)];
+      if (blocks(spec, queue)) return base;
+      for (const Queued& q : queue)
+        if (q.start >= spec.start && q.start <= base) {  // after it (an idle saccade the engine may hold)
+          early = q.start + 1 - m.spec.start;
+          moved = true;
+        }
+    }
   }
-  return early;
+  return std::min(early, base);
 }
 
 // Each movement of the request against its channel's queue (paper §5.2):
