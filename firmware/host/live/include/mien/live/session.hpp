@@ -46,6 +46,11 @@ struct SessionOptions {
   // Ticks the output shows behind `now` (the lookahead, the runner's frame
   // ring, the hand-over): a client's clock maps to the tick shown (marks).
   Tick output_delay_ticks = 36;
+  // The engine's conflicting parameters (EngineCore::conflicting_params):
+  // a request whose movements activate none of them (nor what they follow),
+  // or only move the lowest channel, and has no speech, needs no Dmin−
+  // lookahead and is placed up to lookahead_ticks earlier (a look).
+  std::uint64_t conflicting_params = ~std::uint64_t{0};
   // Idle life (plan_idle): random blinks, gaze and head drift of the
   // engine's generators whenever serving, around what requests queue.
   bool idle_life = true;
@@ -127,6 +132,8 @@ class Session {
     bool held = false;  // a look's: held until the next look, never released by an interrupt
     bool idle = false;  // the idle life's (tag kIdleTag): yields to what requests queue
     Tick natural_end = 0;  // a request's, before a running idle movement stretched it (0: end)
+    bool blocking = true;  // may activate a conflicting parameter (or follows one that does): needs the lookahead
+    bool generated = false;  // an auto signal (a say's nod, its sentence-end blink): gives way to a request's own
   };
   class IdleView;  // the session's queue as the generators see it (PlanContext)
   struct Placed;  // a composed request, before it is committed
@@ -147,11 +154,18 @@ class Session {
   std::optional<RequestError> play_marks(const Request& marks, MarkTimeline timeline, Tick base);
   void drop_waiting_marks(std::uint32_t first_tag, Tick at);
   bool waiting_marks(std::size_t n) const;
-  // Markup text (times relative to the request's start) to a placed plan.
+  // session_compose.cpp: markup text (times relative to the request's start) to a placed plan.
   std::optional<RequestError> compose(const Request& r, const std::string& text, int column, script::Script& out,
                                       Tick& base);
   // arrived >= 0: ticks after base at which the request counts as ended (a held look).
+  // session_commit.cpp: commit = order (each channel's order against the
+  // queue, the idle life's yield and stretch) + send (to the source, events).
   std::optional<RequestError> commit(const Request& r, script::Script& s, Tick base, Tick arrived = -1);
+  bool blocks(const MovementSpec& m, const std::vector<Queued>& queue) const;
+  Tick early_base(const script::Script& s, Tick base);
+  std::optional<RequestError> order(const Request& r, const script::Script& s, Tick base, Tick arrived, Placed& p) const;
+  void send(const Request& r, const script::Script& s, Tick base, Tick arrived, const Placed& p);
+  void announce(const Request& r, Tick first, Tick end);
   std::optional<RequestError> after_tick(const Request& r, Tick& base) const;
   std::size_t held_at(const std::vector<Queued>& queue, Tick start) const;
   std::optional<RequestError> check_queue(const Request& r, const script::Script& s, Tick base);
@@ -168,6 +182,8 @@ class Session {
   // (yields: the channels a request's movements use, for cancel_idle).
   void yield_idle(std::vector<Queued>& queue, const MovementSpec& m, std::array<Tick, kChannelCount>& yields) const;
   void cancel_idle(const std::array<Tick, kChannelCount>& yields);
+  // Removes tag's movements on channel c from `from` on, here and in the source.
+  void cancel_movements(std::uint32_t tag, Channel c, Tick from);
   void stretch_rests(std::array<std::vector<Queued>, kChannelCount>& channels, const std::array<bool, kChannelCount>& stretched,
                      std::uint32_t tag, std::vector<MovementSpec>& kept) const;
   void schedule(Tick t, Json event, std::uint32_t tag) { scheduled_.emplace(t, Scheduled{std::move(event), tag}); }
