@@ -137,10 +137,19 @@ class LipChannel {
   // Forgets segments that can no longer influence ticks >= t.
   void retire(Tick t);
   // Forgets the segments starting before start8 (Q8 ticks): a speech cut.
+  // The last run's start moves with it: the dropped speech is not
+  // spoken, so the run (and the rest's depth into it) begins at the first
+  // segment left, as the walks in rest_depth() would find it.
   void drop_before(std::int32_t start8) {
     while (count_ > 0 && at(0).start < start8) {
       first_ = (first_ + 1) & (capacity_ - 1);
       --count_;
+    }
+    if (count_ == 0) {
+      run_start_ = -1;
+    } else if (run_start_ < at(0).start) {
+      run_start_ = at(0).start;
+      run_opens_silent_ = at(0).viseme == Viseme::sil;
     }
   }
 

@@ -81,7 +81,7 @@ Played run(const std::vector<std::pair<Tick, std::string>>& lines, Tick lag, Tic
   };
   for (const auto& [t, line] : lines) {
     advance(t - engine->lookahead_ticks() - 1 - lag);
-    session.handle_line(line, [t = t] { return t; });
+    session.handle_line(line, [t = t] { return t; }, [t = t, d = o.output_delay_ticks] { return t - d; });
   }
   advance(end);
   EXPECT_EQ(source->counters().late_cuts, 0u);
