@@ -3,6 +3,7 @@
 add_library(mien_engine STATIC
   src/engine.cpp
   src/resolve.cpp
+  src/resolve_graded.cpp
   src/fixed.cpp
   src/conflicts.cpp
   src/params.cpp

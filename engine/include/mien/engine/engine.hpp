@@ -314,6 +314,11 @@ class EngineCore {
   std::array<std::uint64_t, kChannelCount - 1> memo_active_{};
   std::array<std::uint64_t, kChannelCount - 1> memo_conflicts_{};
   std::uint32_t full_recip_ = 0;  // graded: 2^30 / full_activation
+  // Graded: the latest head tick that set a ceiling below 1 (it and the
+  // ticks before it may hold one), and whether every ceiling is at 1 with
+  // no flicker window open: then the emitted tick has nothing to do.
+  Tick graded_low_until_ = -1;
+  bool graded_rest_ = true;
   Pcg32 rng_{0};
   EngineObserver* observer_ = nullptr;
 };

@@ -1,0 +1,352 @@
+// The graded conflict resolution (docs/engine.md "Across channels", the
+// default rule): the activated values at the head and the levels and
+// ceilings they set into the lookahead ring; the shared ceiling at the
+// emitted tick and the caps on each channel's row.
+#include "resolve_lanes.hpp"
+
+namespace mien {
+namespace {
+
+using engine_src::ByteRow;
+using engine_src::Bytes16;
+using engine_src::Bytes8;
+using engine_src::ceiling_q14;
+using engine_src::evaluate_piece;
+using engine_src::keep_lanes;
+using engine_src::Lanes16;
+using engine_src::load_bytes8;
+using engine_src::load_lanes;
+using engine_src::load_row;
+using engine_src::lowest_bit;
+using engine_src::magnitude;
+using engine_src::Mask8;
+using engine_src::splat;
+using engine_src::store_lanes;
+using engine_src::store_row;
+
+constexpr q14 kFlickerStep = kOne / 10;
+// Graded: the level a strong (not full) need holds a conflicting muscle at, Q8 (0.55).
+constexpr q14 kStrongLevelQ8 = 140;
+
+// The graded level, Q8, of a conflicting activation r = a/full (Q14, [0, 1]):
+// max(1 − r², min(0.55, 3.5 · (1 − r))). A weak need lowers by its square
+// (a funneler at 0.43, the "v" of Figure 7, leaves a smile 0.81); a strong
+// one holds at 0.55 (a rounded vowel or bilabial at 0.8–0.84 leaves the
+// smile above half: with the square alone it kept half its apex only 49.7 %
+// of a sentence); from 0.84 on it falls linearly to 0 at full, where it
+// blocks fully (a blink under surprise).
+constexpr std::uint8_t graded_level_q8(q14 r) {
+  const q14 square = 255 - ((mul_q14(r, r) * 255 + (kOne / 2)) >> 14);
+  const q14 fall = (7 * 255 * (kOne - r) + kOne) >> 15;  // 3.5 · (1 − r), Q8, rounded
+  const q14 knee = fall < kStrongLevelQ8 ? fall : kStrongLevelQ8;
+  return static_cast<std::uint8_t>(square > knee ? square : knee);
+}
+
+// The same for every r, where flash is no object (cores with 128-bit lanes):
+// one load instead of the products (16 KiB, built at compile time).
+struct LevelTable {
+  std::array<std::uint8_t, kOne + 1> q8{};
+  constexpr LevelTable() {
+    for (q14 r = 0; r <= kOne; ++r) q8[static_cast<std::size_t>(r)] = graded_level_q8(r);
+  }
+};
+inline std::uint8_t graded_level_of(q14 r) {
+  if constexpr (detail::kSimdLanes) {
+    static constexpr LevelTable kLevels{};
+    return kLevels.q8[static_cast<std::size_t>(r)];
+  }
+  return graded_level_q8(r);
+}
+
+}  // namespace
+
+// Graded at the head: channel c's activated conflicting parameters (the same
+// test as head_activation, plus the blend's for speech) and, folded into
+// strongest (40 lanes, Q14), their values. The row is evaluated at most once:
+// at an apex it is PV itself; a transition or a curve is evaluated over the
+// conflicting parameters only.
+std::uint64_t EngineCore::graded_activation(std::size_t c, Tick h, const LookaheadEntry& entry,
+                                            std::uint64_t lips_active, q14_storage* strongest) const {
+  alignas(16) std::array<q14_storage, kParamCount> scratch;
+  const q14_storage* row = nullptr;
+  std::uint64_t active = 0;
+  const MovementSlot* s = piece_at(c, h);
+  if (s != nullptr && h < s->end && (h > s->start || s->overlap)) {
+    const bool release = h > s->end - s->offset;
+    const bool onset = !s->overlap && h - s->start < s->onset;
+    if (!release && !onset && !s->overlap) {  // the apex: every sure_active bit, nothing ambiguous
+      row = s->target.data();
+      active = s->sure_active;
+    } else if (release || onset) {  // a curve: every conflicting parameter is tested
+      if (conflicting_below_32_) {
+        evaluate_piece<32>(*s, h, scratch.data());
+        for (std::size_t p = 32; p < kParamCount; ++p) scratch[p] = 0;
+      } else {
+        evaluate_piece(*s, h, scratch.data());
+      }
+      row = scratch.data();
+      for (std::uint64_t m = conflicting_mask_; m != 0; m &= m - 1) {
+        const std::size_t q = lowest_bit(m);
+        if (magnitude(scratch[q]) > config_.threshold) active |= std::uint64_t{1} << q;
+      }
+    } else if (const std::uint64_t maybe = (s->sure_active | s->ambiguous) & conflicting_mask_; maybe != 0) {
+      // A transition, evaluated only if a conflicting parameter may be
+      // activated (the rest stays within ε, below any activated blend value
+      // it might be maxed with, and counts nowhere).
+      if (conflicting_below_32_) {
+        evaluate_piece<32>(*s, h, scratch.data());
+        for (std::size_t p = 32; p < kParamCount; ++p) scratch[p] = 0;
+      } else {
+        evaluate_piece(*s, h, scratch.data());
+      }
+      row = scratch.data();
+      active = s->sure_active;
+      for (std::uint64_t m = s->ambiguous & conflicting_mask_; m != 0; m &= m - 1) {
+        const std::size_t q = lowest_bit(m);
+        if (magnitude(scratch[q]) > config_.threshold) active |= std::uint64_t{1} << q;
+      }
+    }
+    active &= conflicting_mask_;
+  }
+  if (c == index(Channel::speech)) {
+    active |= lips_active & conflicting_mask_;
+    if (entry.speaking) {  // movements and blend by max
+      if (row == nullptr) scratch.fill(0);
+      else if (row != scratch.data()) __builtin_memcpy(scratch.data(), row, sizeof scratch);
+      LipChannel::apply(entry.lips, scratch.data());
+      row = scratch.data();
+    }
+  }
+  if (row == nullptr || active == 0) return active;
+  // Only the activated parameters count (the blend's tails do not block);
+  // conflicting parameters are muscles, >= 0.
+  if constexpr (!detail::kSimdLanes) {  // a scalar core: the set bits only (lane code costs flash there)
+    for (std::uint64_t m = active; m != 0; m &= m - 1) {
+      const std::size_t p = lowest_bit(m);
+      strongest[p] = row[p] > strongest[p] ? row[p] : strongest[p];
+    }
+    return active;
+  }
+  for (std::size_t b = 0; b < kParamCount / 8; ++b) {
+    const Lanes16 a = load_lanes(row + 8 * b) & ~keep_lanes(active, b);
+    const Lanes16 top = load_lanes(strongest + 8 * b);
+    store_lanes(strongest + 8 * b, a > top ? a : top);
+  }
+  return active;
+}
+
+// Graded: the level of every parameter a higher channel blocks at h, from
+// the strongest conflicting activation above it (strongest, over the set
+// any), into entry.ceiling; then the ceiling it sets on the earlier ticks
+// still in the ring, level + descent × distance, walking back only while it
+// lowers one: every ceiling in the ring rises by at most the descent a tick
+// toward the past (each is such a ramp), so the first tick it lowers nowhere
+// ends the walk.
+void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t any, LookaheadEntry& entry) {
+  alignas(16) std::array<std::uint8_t, kParamCount> level;
+  level.fill(255);
+  const q14 full = config_.full_activation;
+  for (std::uint64_t m = any; m != 0; m &= m - 1) {
+    const std::size_t q = lowest_bit(m);
+    const q14 a = strongest[q];
+    // a/full = a · (2^30/full) / 2^16 (full_recip_, set by configure).
+    const q14 r = a >= full ? kOne : static_cast<q14>((static_cast<std::uint64_t>(a) * full_recip_) >> 16);
+    const std::uint8_t l = graded_level_of(r);
+    for (std::uint64_t n = conflicts_[q]; n != 0; n &= n - 1) {
+      const std::size_t p = lowest_bit(n);
+      level[p] = l < level[p] ? l : level[p];
+    }
+  }
+  // The jaw always yields fully: its conflicts are articulation (lips that
+  // close or touch the teeth need the jaw closed). Conflicts are symmetric:
+  // the jaw is blocked by any activated parameter among its own conflicts.
+  if ((conflicts_[index(Param::masseter)] & any) != 0) level[index(Param::masseter)] = 0;
+  entry.ceiling = level;
+  if (any == 0) return;
+  graded_low_until_ = h;  // h and the ticks before it may be below 255
+  if constexpr (!detail::kSimdLanes) {
+    walk_back_scalar(h, level.data());
+    return;
+  }
+  // The walk in byte lanes: ramp + descent saturating at 255, the entry's
+  // ceiling lowered to it where higher.
+  ByteRow ramp = load_row(level.data());
+  const ByteRow descent = load_row(descent_q8_.data());
+  for (Tick t = h - 1; t >= 0 && t >= h - lookahead_; --t) {
+    std::uint8_t* e = lookahead_at(t).ceiling.data();
+    const ByteRow now = load_row(e);
+    Bytes16 sum = ramp.a + descent.a;
+    ramp.a = sum < ramp.a ? ~Bytes16{} : sum;
+    sum = ramp.b + descent.b;
+    ramp.b = sum < ramp.b ? ~Bytes16{} : sum;
+    const Bytes8 sum8 = ramp.c + descent.c;
+    ramp.c = sum8 < ramp.c ? ~Bytes8{} : sum8;
+    const auto lower_a = ramp.a < now.a;
+    const auto lower_b = ramp.b < now.b;
+    const Mask8 lower_c = ramp.c < now.c;
+    store_row(e, ByteRow{lower_a ? ramp.a : now.a, lower_b ? ramp.b : now.b, lower_c ? ramp.c : now.c});
+    std::uint64_t lowered[2];
+    std::uint64_t lowered_c;
+    const auto lower_ab = lower_a | lower_b;
+    __builtin_memcpy(lowered, &lower_ab, 16);
+    __builtin_memcpy(&lowered_c, &lower_c, 8);
+    if ((lowered[0] | lowered[1] | lowered_c) == 0) break;
+  }
+}
+
+// The walk of grade_head on a scalar core, one parameter at a time.
+void EngineCore::walk_back_scalar(Tick h, const std::uint8_t* level) {
+  std::array<std::uint16_t, kParamCount> ramp;
+  for (std::size_t p = 0; p < kParamCount; ++p) ramp[p] = level[p];
+  for (Tick t = h - 1; t >= 0 && t >= h - lookahead_; --t) {
+    LookaheadEntry& e = lookahead_at(t);
+    std::uint8_t lowered = 0;
+    for (std::size_t p = 0; p < kParamCount; ++p) {
+      const std::uint16_t r = static_cast<std::uint16_t>(ramp[p] + descent_q8_[p]);
+      ramp[p] = r > 255 ? std::uint16_t{255} : r;
+      const std::uint8_t now = e.ceiling[p];
+      lowered |= static_cast<std::uint8_t>(ramp[p] < now);
+      e.ceiling[p] = ramp[p] < now ? static_cast<std::uint8_t>(ramp[p]) : now;
+    }
+    if (lowered == 0) break;
+  }
+}
+
+// The recovery of advance_graded_ceiling on a scalar core, one parameter at
+// a time (the same values as the lanes).
+void EngineCore::recover_scalar(const LookaheadEntry& at_k, const std::uint8_t* in_view) {
+  bool rest = true;
+  for (std::size_t p = 0; p < kParamCount; ++p) {
+    const q14 ring = at_k.ceiling[p] == 255 ? kOne : static_cast<q14>(at_k.ceiling[p]) << 6;
+    const q14 view = in_view[p] == 255 ? kOne : static_cast<q14>(in_view[p]) << 6;
+    const q14 now = graded_ceiling_[p];
+    const q14 back = now + recovery_step_[p];
+    const q14 cap = view > now ? view : now;
+    const q14 up = back > cap ? cap : back;
+    q14 next = ring < up ? ring : up;
+    if (next < now) {
+      dip_bottom_[p] = static_cast<q14_storage>(next);
+      if (dip_top_[p] - next >= kFlickerStep) settle_[p] = settle_ticks_;
+    } else if (next > now) {
+      if (settle_[p] > 0 && next >= dip_bottom_[p] + kFlickerStep) next = dip_bottom_[p] + kFlickerStep - 1;
+      if (settle_[p] == 0 && next - dip_bottom_[p] > kOne / 64) dip_top_[p] = dip_bottom_[p] = static_cast<q14_storage>(next);
+      else if (next > dip_top_[p]) dip_top_[p] = static_cast<q14_storage>(next);
+    }
+    if (next >= now && settle_[p] > 0) --settle_[p];
+    graded_ceiling_[p] = static_cast<q14_storage>(next);
+    rest = rest && next == kOne && settle_[p] == 0;
+  }
+  graded_rest_ = rest;
+}
+
+// Graded at k: the shared ceiling. It is the ring's where that is lower;
+// else it comes back by the recovery step a tick, but not past the lowest
+// ceiling in view (k, head], so that it never rises only to fall again for
+// a block it can already see, and, within the flicker window after a fall
+// of 0.1 or more, not 0.1 past the bottom of that fall: no ceiling rises and
+// falls (or falls and rises) by 0.1 within 0.25 s. Per parameter, in 8 int16
+// lanes (Q14; the ceilings <= 1 and 0.1 past a bottom fit).
+void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
+  // At rest (every ceiling 1, no window open) with nothing lowered in
+  // [k, head): every value would stay as it is.
+  if (graded_rest_ && graded_low_until_ < k) return;
+  ByteRow view{~Bytes16{}, ~Bytes16{}, ~Bytes8{}};
+  for (Tick t = k + 1; t < head_; ++t) {
+    const ByteRow c = load_row(lookahead_at(t).ceiling.data());
+    view.a = c.a < view.a ? c.a : view.a;
+    view.b = c.b < view.b ? c.b : view.b;
+    view.c = c.c < view.c ? c.c : view.c;
+  }
+  alignas(16) std::array<std::uint8_t, kParamCount> in_view;
+  store_row(in_view.data(), view);
+  if constexpr (!detail::kSimdLanes) {
+    recover_scalar(at_k, in_view.data());
+    return;
+  }
+  const Lanes16 one = splat(kOne);
+  const Lanes16 flicker = splat(kFlickerStep);
+  const Lanes16 peak_step = splat(kOne / 64);
+  const Lanes16 window = splat(settle_ticks_);
+  Lanes16 unrested{};  // lanes of a ceiling below 1 or a window open
+  for (std::size_t b = 0; b < kParamCount / 8; ++b) {
+    const std::size_t p = 8 * b;
+    const Lanes16 ring = ceiling_q14(at_k.ceiling.data() + p);
+    const Lanes16 seen = ceiling_q14(in_view.data() + p);
+    const Lanes16 now = load_lanes(graded_ceiling_.data() + p);
+    const Lanes16 step = load_lanes(recovery_step_.data() + p);
+    const Lanes16 room = one - now;  // back = min(now + step, 1): no lane overflows
+    const Lanes16 back = now + (step < room ? step : room);
+    const Lanes16 cap = seen > now ? seen : now;
+    const Lanes16 up = back > cap ? cap : back;
+    Lanes16 next = ring < up ? ring : up;
+    Lanes16 top = load_lanes(dip_top_.data() + p);
+    Lanes16 bottom = load_lanes(dip_bottom_.data() + p);
+    Lanes16 settle = __builtin_convertvector(load_bytes8(settle_.data() + p), Lanes16);
+    const Lanes16 settling = settle > 0;
+    const Lanes16 fell = next < now;
+    const Lanes16 rose = next > now;
+    // A fall: the bottom follows it; 0.1 or more below the peak opens the window.
+    bottom = fell ? next : bottom;
+    settle = (fell & (top - next >= flicker)) ? window : settle;
+    // A rise: within the window not 0.1 past the bottom; free of a dip, a
+    // new peak (a rise of a few Q8 steps, not the ring's rounding).
+    const Lanes16 limit = bottom + splat(kFlickerStep - 1);
+    next = (rose & settling & (next > limit)) ? limit : next;
+    const Lanes16 peak = rose & ~settling & (next - bottom > peak_step);
+    top = (peak | (rose & (next > top))) ? next : top;
+    bottom = peak ? next : bottom;
+    settle = settle + ((next >= now) & (settle > 0));  // −1 a tick
+    unrested |= (next != one) | (settle != 0);
+    store_lanes(graded_ceiling_.data() + p, next);
+    store_lanes(dip_top_.data() + p, top);
+    store_lanes(dip_bottom_.data() + p, bottom);
+    const Bytes8 settle8 = __builtin_convertvector(settle, Bytes8);
+    __builtin_memcpy(settle_.data() + p, &settle8, 8);
+  }
+  std::uint64_t halves[2];
+  __builtin_memcpy(halves, &unrested, sizeof halves);
+  graded_rest_ = (halves[0] | halves[1]) == 0;
+}
+
+// Graded at k: channel c is capped by the shared ceiling where c itself is
+// blocked at k, has a block between k and the head, or had one within a
+// recovery's length.
+void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValues& vals, std::uint32_t live) {
+  advance_graded_ceiling(k, at_k);
+  const LookaheadEntry& at_h = lookahead_at(head_ - 1);
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    const std::uint64_t blocked = at_k.blocked[c].get();
+    const std::uint64_t released = blocked_prev_[c] & ~blocked;
+    for (std::uint64_t m = released; m != 0; m &= m - 1) last_block_[c][lowest_bit(m)] = k - 1;
+    recent_[c] |= released;
+    blocked_prev_[c] = blocked;
+    for (std::uint64_t m = recent_[c] & ~blocked; m != 0; m &= m - 1) {
+      const std::size_t p = lowest_bit(m);
+      if (k - last_block_[c][p] > recovery_ticks_[p]) recent_[c] &= ~(std::uint64_t{1} << p);
+    }
+    for (std::uint64_t m = ahead_[c]; m != 0; m &= m - 1) {
+      const std::size_t p = lowest_bit(m);
+      if (next_block_[c][p] < k) ahead_[c] &= ~(std::uint64_t{1} << p);
+    }
+    const std::uint64_t capped = blocked | at_h.blocked[c].get() | ahead_[c] | recent_[c];
+    // At rest every ceiling is 1: no muscle is above it.
+    if (((live >> c) & 1u) == 0 || capped == 0 || graded_rest_) continue;
+    q14_storage* v = vals[c].data();
+    if constexpr (!detail::kSimdLanes) {
+      for (std::uint64_t m = capped; m != 0; m &= m - 1) {
+        const std::size_t p = lowest_bit(m);  // conflicting parameters are muscles (>= 0)
+        v[p] = v[p] < graded_ceiling_[p] ? v[p] : graded_ceiling_[p];
+      }
+      continue;
+    }
+    for (std::size_t b = 0; b < kParamCount / 8; ++b) {
+      // Conflicting parameters are muscles (>= 0); elsewhere the cap is 2^15 − 1.
+      const Lanes16 keep = keep_lanes(capped, b);
+      const Lanes16 cap = (load_lanes(graded_ceiling_.data() + 8 * b) & ~keep) | (splat(0x7FFF) & keep);
+      const Lanes16 row = load_lanes(v + 8 * b);
+      store_lanes(v + 8 * b, row < cap ? row : cap);
+    }
+  }
+}
+
+}  // namespace mien

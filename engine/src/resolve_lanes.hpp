@@ -1,0 +1,74 @@
+// Private to the engine (engine/src): the lane helpers of the resolver,
+// shared by resolve.cpp (the paper's rule and the head) and
+// resolve_graded.cpp (the graded rule).
+#pragma once
+
+#include <cstdint>
+
+#include "piece.hpp"
+
+namespace mien::engine_src {
+
+// For each byte value, 8 int16 lanes: 0 where the bit is set, all ones where
+// it is not. Clearing the blocked parameters of a row is then 5 lookups and
+// an AND the compiler vectorises, instead of a loop over the set bits
+// (4 KiB of flash, built at compile time).
+struct ByteKeepMasks {
+  std::array<std::array<std::int16_t, 8>, 256> lanes{};
+  constexpr ByteKeepMasks() {
+    for (std::size_t b = 0; b < 256; ++b)
+      for (std::size_t i = 0; i < 8; ++i) lanes[b][i] = ((b >> i) & 1u) != 0 ? std::int16_t{0} : std::int16_t{-1};
+  }
+};
+inline constexpr ByteKeepMasks kByteKeepMasks{};
+
+// Explicit vectors (GCC/clang vector extensions): 8 int16 lanes, 16 and 8
+// bytes. SSE2 / NEON run them as one instruction each; a scalar core (the
+// Cortex-M4) gets them lowered lane by lane, the same values.
+using Lanes16 = std::int16_t __attribute__((vector_size(16)));
+using Bytes16 = std::uint8_t __attribute__((vector_size(16)));
+using Bytes8 = std::uint8_t __attribute__((vector_size(8)));
+using Mask8 = std::int8_t __attribute__((vector_size(8)));
+static_assert(kParamCount == 40);  // 5 blocks of 8 lanes; 16 + 16 + 8 bytes
+
+inline Lanes16 load_lanes(const q14_storage* p) {
+  Lanes16 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store_lanes(q14_storage* p, Lanes16 v) { __builtin_memcpy(p, &v, sizeof v); }
+inline Lanes16 splat(std::int16_t x) { return Lanes16{x, x, x, x, x, x, x, x}; }
+// All ones in the lanes of block b (parameters 8b..8b+7) not in set.
+inline Lanes16 keep_lanes(std::uint64_t set, std::size_t b) {
+  return load_lanes(kByteKeepMasks.lanes[(set >> (8 * b)) & 0xFFu].data());
+}
+inline Bytes8 load_bytes8(const std::uint8_t* p) {
+  Bytes8 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+// A ring ceiling (Q8, 255 = none) as Q14 in 8 lanes: 255 is 1, else c << 6.
+inline Lanes16 ceiling_q14(const std::uint8_t* p) {
+  const Lanes16 c = __builtin_convertvector(load_bytes8(p), Lanes16);
+  return c == splat(255) ? splat(kOne) : c << 6;
+}
+
+// 40 bytes as 16 + 16 + 8 lanes.
+struct ByteRow {
+  Bytes16 a, b;
+  Bytes8 c;
+};
+inline ByteRow load_row(const std::uint8_t* p) {
+  ByteRow r;
+  __builtin_memcpy(&r.a, p, 16);
+  __builtin_memcpy(&r.b, p + 16, 16);
+  __builtin_memcpy(&r.c, p + 32, 8);
+  return r;
+}
+inline void store_row(std::uint8_t* p, const ByteRow& r) {
+  __builtin_memcpy(p, &r.a, 16);
+  __builtin_memcpy(p + 16, &r.b, 16);
+  __builtin_memcpy(p + 32, &r.c, 8);
+}
+
+}  // namespace mien::engine_src
