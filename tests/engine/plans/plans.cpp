@@ -60,6 +60,7 @@ void figure5(Plan& p) {
 
 void figure6(Plan& p) {
   p.name = "figure6-priority";
+  p.config.resolution = Resolution::paper;  // the paper's figure, the paper's rule
   add(p, Channel::emotion, 0, 1200, 100, 100, Param::zygomatic_major_l, 800, Param::zygomatic_major_r, 800);
   add(p, Channel::speech, 300, 300, 100, 100, Param::orbicularis_oris_funneler, 1000);
 }

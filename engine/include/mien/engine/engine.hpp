@@ -50,10 +50,10 @@ struct MovementSpec {
 // How a higher channel's activated muscle holds back a conflicting muscle of
 // a lower channel (paper §6; docs/engine.md "Across channels").
 enum class Resolution : std::uint8_t {
-  // The paper's rule: blocked (0) while the higher muscle is activated,
-  // min(F, Ψ←, Ψ→) around it.
+  // The paper's rule (<CONFIG resolution="paper"/>): blocked (0) while the
+  // higher muscle is activated, min(F, Ψ←, Ψ→) around it.
   paper,
-  // Lowered only as far as needed: to the level
+  // The default. Lowered only as far as needed: to the level
   // max(1 − r², min(0.55, 3.5 · (1 − r))), r = a/full_activation, where the
   // strongest conflicting higher muscle's value is a (0 from
   // a = full_activation on; the jaw always to 0). The ceiling falls toward a
@@ -71,7 +71,7 @@ inline constexpr std::uint8_t kGradedReleaseQuarters = 4;
 
 struct EngineConfig {
   std::uint16_t tick_hz = 100;
-  Resolution resolution = Resolution::paper;
+  Resolution resolution = Resolution::graded;  // the default; paper on request
   q14 full_activation = kFullActivation;                   // graded: Q14, (0, 1]
   std::uint8_t graded_release = kGradedReleaseQuarters;    // graded: quarters of Dmin+, 1..255
   Priority priority = kDefaultPriority;  // high to low
