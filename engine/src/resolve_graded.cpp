@@ -320,9 +320,15 @@ void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValue
     for (std::uint64_t m = released; m != 0; m &= m - 1) last_block_[c][lowest_bit(m)] = k - 1;
     recent_[c] |= released;
     blocked_prev_[c] = blocked;
+    // A recovery's length after its block, the cap ends once the ceiling
+    // is back above the channel's value (a flicker window can hold the
+    // ceiling back longer: ending the cap below it was a jump, the soak's
+    // masseter 0.17 -> 1 in one tick).
+    const bool is_live = ((live >> c) & 1u) != 0;
     for (std::uint64_t m = recent_[c] & ~blocked; m != 0; m &= m - 1) {
       const std::size_t p = lowest_bit(m);
-      if (k - last_block_[c][p] > recovery_ticks_[p]) recent_[c] &= ~(std::uint64_t{1} << p);
+      if (k - last_block_[c][p] > recovery_ticks_[p] && (!is_live || graded_ceiling_[p] >= vals[c][p]))
+        recent_[c] &= ~(std::uint64_t{1} << p);
     }
     for (std::uint64_t m = ahead_[c]; m != 0; m &= m - 1) {
       const std::size_t p = lowest_bit(m);
@@ -330,7 +336,7 @@ void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValue
     }
     const std::uint64_t capped = blocked | at_h.blocked[c].get() | ahead_[c] | recent_[c];
     // At rest every ceiling is 1: no muscle is above it.
-    if (((live >> c) & 1u) == 0 || capped == 0 || graded_rest_) continue;
+    if (!is_live || capped == 0 || graded_rest_) continue;
     q14_storage* v = vals[c].data();
     if constexpr (!detail::kSimdLanes) {
       for (std::uint64_t m = capped; m != 0; m &= m - 1) {
