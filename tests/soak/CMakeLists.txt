@@ -18,8 +18,10 @@ mien_add_test(mien_soak_tests PREFIX "soak."
 # keeps the time ratio; docs/performance.md reports it).
 add_test(NAME soak.short
          COMMAND mien_soak 2 --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR}/out/short --time-ratio off)
+# Seed 3: another priority and the paper's rule (one seed in three; seed 1
+# plays the default, graded).
 add_test(NAME soak.short_other_priority
-         COMMAND mien_soak 1 --seed 7 --out ${CMAKE_CURRENT_BINARY_DIR}/out/short7 --time-ratio off)
+         COMMAND mien_soak 1 --seed 3 --out ${CMAKE_CURRENT_BINARY_DIR}/out/short3 --time-ratio off)
 
 # The heap and time checks can fail: a leak of 4 KiB a chunk and ticks that
 # get slower (on a fake clock: deterministic) must each be reported (the

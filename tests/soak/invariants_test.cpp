@@ -18,7 +18,13 @@ std::size_t pa(Param p) { return index(p); }
 
 class CheckerTest : public testing::Test {
  protected:
-  CheckerTest() : checker_(EngineConfig::at_rate(100)) {}
+  CheckerTest() : checker_(paper_at_100()) {}
+  // The paper's rule (blocked means 0); GradedChecker below checks the default's.
+  static EngineConfig paper_at_100() {
+    EngineConfig c = EngineConfig::at_rate(100);
+    c.resolution = Resolution::paper;
+    return c;
+  }
 
   // Tick k: the given channels live, the frame their max.
   TickRecord tick(Tick k) {

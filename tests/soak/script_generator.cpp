@@ -399,7 +399,10 @@ void speech_lane(Draw& d, const GeneratorOptions& o, const std::string& stem, in
 }  // namespace
 
 ScriptGenerator::ScriptGenerator(std::uint64_t run_seed, const GeneratorOptions& options)
-    : seed_(run_seed), options_(options), priority_(kDefaultPriority) {
+    : seed_(run_seed),
+      options_(options),
+      priority_(kDefaultPriority),
+      resolution_(run_seed % 3 == 0 ? Resolution::paper : Resolution::graded) {
   if (run_seed % 4 != 0) {
     Draw d(run_seed, 0x9e3779b97f4a7c15ULL);
     for (std::size_t i = kChannelCount - 1; i > 0; --i)
@@ -416,8 +419,8 @@ GeneratedChunk ScriptGenerator::chunk(std::size_t index, const std::string& stem
   std::string priority;
   for (const Channel c : priority_) priority += std::string(priority.empty() ? "" : ",") + kChannelNames[mien::index(c)];
   out.script = "<!-- soak chunk " + std::to_string(index) + " of seed " + std::to_string(seed_) + " -->\n";
-  out.script += "<CONFIG seed=\"" + std::to_string(d.bits64()) + "\" priority=\"" + priority +
-                "\" random_blinks=\"on\" idle_motion=\"on\" auto_signals=\"on\"/>\n";
+  out.script += "<CONFIG seed=\"" + std::to_string(d.bits64()) + "\" priority=\"" + priority + "\" resolution=\"" +
+                (resolution_ == Resolution::paper ? "paper" : "graded") + "\" random_blinks=\"on\" idle_motion=\"on\" auto_signals=\"on\"/>\n";
   speech_lane(d, options_, stem, end, out);
   speech_movement_lane(d, end, out.script);
   emotion_lane(d, end, max_gap, out.script);

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "mien/engine/channel.hpp"
+#include "mien/engine/engine.hpp"
 
 namespace mien::soak {
 
@@ -49,11 +50,17 @@ class ScriptGenerator {
   // engine plays them all): the default for seeds divisible by 4, else a
   // permutation drawn from the seed.
   const Priority& priority() const { return priority_; }
+  // The conflict resolution of the whole run (in every chunk's CONFIG, as
+  // the priority): the paper's rule for seeds divisible by 3, else the
+  // default graded one, so that both are soaked, in every priority (seeds
+  // mod 4 and mod 3 meet in every combination over 12 seeds).
+  Resolution resolution() const { return resolution_; }
 
  private:
   std::uint64_t seed_;
   GeneratorOptions options_;
   Priority priority_;
+  Resolution resolution_;
 };
 
 }  // namespace mien::soak

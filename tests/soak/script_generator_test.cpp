@@ -63,6 +63,20 @@ TEST(ScriptGenerator, PriorityFromTheSeed) {
   EXPECT_TRUE(other);
 }
 
+// Both rules are soaked: the default (graded) and the paper's, named in the
+// chunks' CONFIG so that the engine and the checker play the one drawn.
+TEST(ScriptGenerator, ResolutionFromTheSeed) {
+  int paper = 0;
+  for (std::uint64_t s = 1; s <= 12; ++s) {
+    const ScriptGenerator g(s, {});
+    const bool is_paper = g.resolution() == Resolution::paper;
+    paper += is_paper;
+    const std::string script = g.chunk(1, "x").script;
+    EXPECT_NE(script.find(is_paper ? "resolution=\"paper\"" : "resolution=\"graded\""), std::string::npos) << s;
+  }
+  EXPECT_EQ(paper, 4);
+}
+
 TEST(ScriptGenerator, ChunksAreValidScripts) {
   const fs::path dir = fs::path(MIEN_SOAK_OUT) / "generator_test";
   fs::create_directories(dir);
