@@ -55,6 +55,8 @@ void EngineCore::configure_resolution() {
   dip_bottom_.fill(kOne);
   head_prev_.fill(0);
   ahead_.fill(0);
+  capped_prev_.fill(0);
+  starting_.fill(0);
   pending_.fill(0);
   recent_.fill(0);
   blocked_prev_.fill(0);

@@ -308,6 +308,40 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
   graded_rest_ = (halves[0] | halves[1]) == 0;
 }
 
+// Graded at k: channel c's caps that begin where the shared ceiling is
+// already below c's value. The ceiling is shared by every channel blocked on
+// a parameter, so c's own or a lower channel's activation may have lowered
+// it for the channels under c (a smile's ceiling under its own
+// triangularis, the jaw's under speech's own pressor); capping c there at
+// once was a jump (the soak: a zygomatic minor 1 -> 0.28, a masseter 0.30 ->
+// 0 in one tick). There the cap falls from 1 at the descent a tick from the
+// tick it began (kept in last_block_, free until c's first block there is
+// emitted) and is the ceiling once that is higher: the block that began it
+// is a lookahead (>= Dmin−) away, so the fall is at or under the ring's ramp
+// to that block's level. Returns the parameters capped here.
+std::uint64_t EngineCore::begin_caps(std::size_t c, Tick k, std::uint64_t capped, q14_storage* v) {
+  const std::uint64_t fresh = capped & ~capped_prev_[c];
+  capped_prev_[c] = capped;
+  for (std::uint64_t m = fresh; m != 0; m &= m - 1) {
+    const std::size_t p = lowest_bit(m);
+    if (graded_ceiling_[p] >= v[p]) continue;
+    starting_[c] |= std::uint64_t{1} << p;
+    last_block_[c][p] = k;
+  }
+  starting_[c] &= capped & ~recent_[c];
+  for (std::uint64_t m = starting_[c]; m != 0; m &= m - 1) {
+    const std::size_t p = lowest_bit(m);
+    const std::int32_t fall = (k - last_block_[c][p] + 1) * (static_cast<std::int32_t>(descent_q8_[p]) << 6);
+    const q14 cap = fall >= kOne ? 0 : kOne - fall;
+    if (cap <= graded_ceiling_[p]) {  // the ceiling's from here
+      starting_[c] &= ~(std::uint64_t{1} << p);
+      continue;
+    }
+    v[p] = v[p] < cap ? v[p] : static_cast<q14_storage>(cap);
+  }
+  return starting_[c];
+}
+
 // Graded at k: channel c is capped by the shared ceiling where c itself is
 // blocked at k, has a block between k and the head, or had one within a
 // recovery's length.
@@ -334,10 +368,15 @@ void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValue
       const std::size_t p = lowest_bit(m);
       if (next_block_[c][p] < k) ahead_[c] &= ~(std::uint64_t{1} << p);
     }
-    const std::uint64_t capped = blocked | at_h.blocked[c].get() | ahead_[c] | recent_[c];
+    std::uint64_t capped = blocked | at_h.blocked[c].get() | ahead_[c] | recent_[c];
     // At rest every ceiling is 1: no muscle is above it.
-    if (!is_live || capped == 0 || graded_rest_) continue;
+    if (!is_live || capped == 0 || graded_rest_) {
+      capped_prev_[c] = capped;
+      starting_[c] = 0;
+      continue;
+    }
     q14_storage* v = vals[c].data();
+    capped &= ~begin_caps(c, k, capped, v);
     if constexpr (!detail::kSimdLanes) {
       for (std::uint64_t m = capped; m != 0; m &= m - 1) {
         const std::size_t p = lowest_bit(m);  // conflicting parameters are muscles (>= 0)

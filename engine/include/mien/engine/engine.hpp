@@ -250,6 +250,7 @@ class EngineCore {
   // recovers at its rate; each channel's rows are capped where a block of
   // its own is at k, ahead (up to the head) or recovering behind.
   void resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValues& vals, std::uint32_t live);
+  std::uint64_t begin_caps(std::size_t c, Tick k, std::uint64_t capped, q14_storage* v);
   void advance_graded_ceiling(Tick k, const LookaheadEntry& at_k);
   // Their loops on a scalar core (where lane code costs flash).
   void walk_back_scalar(Tick h, const std::uint8_t* level);
@@ -310,6 +311,14 @@ class EngineCore {
   std::array<Tick, kParamCount> recovery_ticks_{};
   std::array<std::uint64_t, kChannelCount> head_prev_{};
   std::array<std::uint64_t, kChannelCount> ahead_{};
+  // Graded, per channel: the parameters it was capped on at the previous
+  // emitted tick, and those whose cap began below the channel's value (the
+  // shared ceiling lowered for the channels under it, by its own or a lower
+  // channel's activation): there the cap falls from 1 at the descent a tick
+  // from the tick it began (in last_block_, free while a cap begins) and is
+  // the ceiling once that is higher.
+  std::array<std::uint64_t, kChannelCount> capped_prev_{};
+  std::array<std::uint64_t, kChannelCount> starting_{};
   // mark_head: per rank, the last activated set and the union of its conflicts.
   std::array<std::uint64_t, kChannelCount - 1> memo_active_{};
   std::array<std::uint64_t, kChannelCount - 1> memo_conflicts_{};
