@@ -151,6 +151,47 @@ TEST(GradedResolution, AFullyActivatedMuscleStillBlocksFully) {
   for (std::size_t k = 100; k < 300; ++k) EXPECT_LE(lid(k) - lid(k + 1), (kOne + dmin - 1) / dmin + 64) << k;
 }
 
+// Graded: the ceiling is shared by every channel blocked on a parameter, and
+// a channel's own activation lowers it for the channels under it; a cap of
+// that channel, begun later by a higher channel's block, falls from the
+// channel's value at Ψ's rate (1/Dmin− a tick), not to that ceiling at once.
+// Parameter p of the plan's only channel showing it must never step more.
+void expect_no_jump(const std::vector<MovementSpec>& plan, Param p, std::size_t from, std::size_t to) {
+  EngineConfig config = EngineConfig::at_rate(100);
+  config.resolution = Resolution::graded;
+  const auto run = testing::run_engine(config, plan);
+  ASSERT_GT(run.frames.size(), to);
+  const Tick dmin = config.dmin_offset[index(p)];
+  const int bound = (kOne + dmin - 1) / dmin + 64;
+  int lowest = kOne;
+  for (std::size_t k = from; k < to; ++k) {
+    const int v = run.frames[k].value[index(p)];
+    lowest = std::min(lowest, v);
+    EXPECT_LE(std::abs(run.frames[k + 1].value[index(p)] - v), bound) << "param " << index(p) << " at tick " << k;
+  }
+  EXPECT_LT(lowest, kOne * 9 / 10) << "param " << index(p) << " still yields to the higher block";
+}
+
+// Soak seed 4: an emotion's smile under its own triangularis (which lowers
+// the smile's ceiling to 0.28 for the gaze and head channels), then a
+// rounded vowel on the speech channel: the smile stepped 1 -> 0.28.
+TEST(GradedResolution, ACapBegunUnderTheChannelsOwnLevelFallsAtPsisRate) {
+  expect_no_jump({testing::movement(Channel::emotion, 0, 6, 1.0, 1.0,
+                                    {{Param::triangularis_l, 0.92}, {Param::zygomatic_minor_l, 1.0}}),
+                  testing::movement(Channel::speech, 3.0, 0.6, 0.2, 0.2, {{Param::orbicularis_oris_funneler, 0.8}})},
+                 Param::zygomatic_minor_l, 150, 450);
+}
+
+// Soak seed 5: the jaw always yields fully, so a channel's own pressor sets
+// the jaw's ceiling to 0 for the channels under it; a higher channel's
+// pressor then capped that channel's open jaw: 0.30 -> 0 in one tick.
+TEST(GradedResolution, AJawCapBegunUnderTheChannelsOwnPressorFallsAtPsisRate) {
+  expect_no_jump({testing::movement(Channel::conversational, 0, 6, 1.0, 1.0,
+                                    {{Param::orbicularis_oris_pressor, 0.6}, {Param::masseter, 0.8}}),
+                  testing::movement(Channel::speech, 3.0, 0.6, 0.2, 0.2, {{Param::orbicularis_oris_pressor, 0.8}})},
+                 Param::masseter, 150, 450);
+}
+
 TEST(LipChannel, InTheEngineSpeechTakesTheMaxWithMovementsAndBlocksTheSmile) {
   // "ou" rounds the lips; the funneler blocks an emotion channel's smile.
   std::vector<LipSegment> segs = {{0, 100 * 256, Viseme::sil, false, 0},
