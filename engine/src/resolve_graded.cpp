@@ -372,7 +372,7 @@ void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValue
     // At rest every ceiling is 1: no muscle is above it.
     if (!is_live || capped == 0 || graded_rest_) {
       capped_prev_[c] = capped;
-      starting_[c] = 0;
+      starting_[c] &= capped;  // a start kept while c is not live goes on from its tick
       continue;
     }
     q14_storage* v = vals[c].data();
