@@ -50,10 +50,10 @@ struct MovementSpec {
 // How a higher channel's activated muscle holds back a conflicting muscle of
 // a lower channel (paper §6; docs/engine.md "Across channels").
 enum class Resolution : std::uint8_t {
-  // The paper's rule: blocked (0) while the higher muscle is activated,
-  // min(F, Ψ←, Ψ→) around it.
+  // The paper's rule (<CONFIG resolution="paper"/>): blocked (0) while the
+  // higher muscle is activated, min(F, Ψ←, Ψ→) around it.
   paper,
-  // Lowered only as far as needed: to the level
+  // The default. Lowered only as far as needed: to the level
   // max(1 − r², min(0.55, 3.5 · (1 − r))), r = a/full_activation, where the
   // strongest conflicting higher muscle's value is a (0 from
   // a = full_activation on; the jaw always to 0). The ceiling falls toward a
@@ -78,7 +78,7 @@ struct SpeechCut {
 
 struct EngineConfig {
   std::uint16_t tick_hz = 100;
-  Resolution resolution = Resolution::paper;
+  Resolution resolution = Resolution::graded;  // the default; paper on request
   q14 full_activation = kFullActivation;                   // graded: Q14, (0, 1]
   std::uint8_t graded_release = kGradedReleaseQuarters;    // graded: quarters of Dmin+, 1..255
   Priority priority = kDefaultPriority;  // high to low
@@ -279,6 +279,7 @@ class EngineCore {
   // recovers at its rate; each channel's rows are capped where a block of
   // its own is at k, ahead (up to the head) or recovering behind.
   void resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValues& vals, std::uint32_t live);
+  std::uint64_t begin_caps(std::size_t c, Tick k, std::uint64_t capped, q14_storage* v);
   void advance_graded_ceiling(Tick k, const LookaheadEntry& at_k);
   // Their loops on a scalar core (where lane code costs flash).
   void walk_back_scalar(Tick h, const std::uint8_t* level);
@@ -354,10 +355,23 @@ class EngineCore {
   std::array<Tick, kParamCount> recovery_ticks_{};
   std::array<std::uint64_t, kChannelCount> head_prev_{};
   std::array<std::uint64_t, kChannelCount> ahead_{};
+  // Graded, per channel: the parameters it was capped on at the previous
+  // emitted tick, and those whose cap began below the channel's value (the
+  // shared ceiling lowered for the channels under it, by its own or a lower
+  // channel's activation): there the cap falls from 1 at the descent a tick
+  // from the tick it began (in last_block_, free while a cap begins) and is
+  // the ceiling once that is higher.
+  std::array<std::uint64_t, kChannelCount> capped_prev_{};
+  std::array<std::uint64_t, kChannelCount> starting_{};
   // mark_head: per rank, the last activated set and the union of its conflicts.
   std::array<std::uint64_t, kChannelCount - 1> memo_active_{};
   std::array<std::uint64_t, kChannelCount - 1> memo_conflicts_{};
   std::uint32_t full_recip_ = 0;  // graded: 2^30 / full_activation
+  // Graded: the latest head tick that set a ceiling below 1 (it and the
+  // ticks before it may hold one), and whether every ceiling is at 1 with
+  // no flicker window open: then the emitted tick has nothing to do.
+  Tick graded_low_until_ = -1;
+  bool graded_rest_ = true;
   Pcg32 rng_{0};
   EngineObserver* observer_ = nullptr;
 };
