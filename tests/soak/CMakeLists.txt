@@ -49,4 +49,6 @@ if(TARGET mien_live AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME soak.serve_short
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/serve_soak.py --mien $<TARGET_FILE:mien>
                    --seconds 6 --allow-refused 5 --rss-growth ${serve_soak_rss})
+  # say plays through SDL's audio: the dummy driver paces it like a sound card here.
+  set_tests_properties(soak.serve_short PROPERTIES ENVIRONMENT "SDL_AUDIODRIVER=dummy")
 endif()

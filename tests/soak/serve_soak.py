@@ -104,10 +104,11 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--clients", type=int, default=4)
     ap.add_argument("--rss-growth", type=float, default=16, help="MB allowed from the first quarter to the end")
+    ap.add_argument("--serve-arg", dest="serve_args", action="append", default=[], help="an option passed to mien serve")
     ap.add_argument("--allow-refused", type=int, default=0,
                     help="items the source may refuse (docs/live.md, 'Not yet': an interrupt placed on a stale head)")
     a = ap.parse_args()
-    server = Server(Runner(a.mien))
+    server = Server(Runner(a.mien), *a.serve_args)
     if server.port is None:
         print("FAILED: the server did not listen: %s" % server.first)
         return 1

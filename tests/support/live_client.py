@@ -16,10 +16,15 @@ TIMEOUT = 60  # s: a generous bound for a loaded machine; nothing here measures 
 class Server:
     def __init__(self, run, *extra):
         self.p = run.popen("serve", "--headless", "--listen", "127.0.0.1:0", *extra, stdout=-1)
-        line = self.p.stderr.readline().decode()
-        m = re.search(r"listening on 127\.0\.0\.1:(\d+)", line)
-        self.port = int(m.group(1)) if m else None
-        self.first = line
+        # Up to the line naming the port (a sound library may print first;
+        # the output ends at exit).
+        self.first, self.port = "", None
+        for line in iter(self.p.stderr.readline, b""):
+            self.first += line.decode(errors="replace")
+            m = re.search(r"listening on 127\.0\.0\.1:(\d+)", self.first)
+            if m:
+                self.port = int(m.group(1))
+                break
 
     def stop(self):
         self.p.send_signal(signal.SIGTERM)

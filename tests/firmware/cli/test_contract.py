@@ -329,7 +329,9 @@ def main():
         # The graded rule: from the v the smile is lowered, not to 0, by the speech channel.
         fig7_graded = os.path.join(tmp, "figure7-graded.xml")
         with open(fig7, encoding="utf-8") as src, open(fig7_graded, "w", encoding="utf-8") as dst:
-            dst.write(src.read() + '<CONFIG resolution="graded"/>\n')
+            text = src.read()
+            check("figure 7's example asks for the paper's rule", 'resolution="paper"' in text)
+            dst.write(text.replace('resolution="paper"', 'resolution="graded"'))
         rows = [ln.split("\t") for ln in run("trace", fig7_graded, "--param", "zygomatic_major_l", "--from", "1.3",
                                              "--to", "1.9").stdout.decode().splitlines()]
         body = [dict(zip(rows[0], t)) for t in rows[1:]] if rows else []

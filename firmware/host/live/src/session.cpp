@@ -180,9 +180,10 @@ Tick Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
   if (cut_from >= 0) {
     // The engine drops every segment starting before speech_at8: speech
     // that follows starts after them (and after the end of the last one
-    // it may hold, for the order of its lip store until the drop).
+    // it may hold, for the order of its lip store until the drop and the
+    // plan source's order for good). They stay listed until shown, so a
+    // later interrupt still knows that end.
     speech_end_q8_ = std::max(static_cast<std::int32_t>(speech_at8), segments_.empty() ? 0 : segments_.back().first.end);
-    segments_.clear();
   } else if (cut && !segments_.empty()) {
     // Speech cut mid-run: a rest after it, so the lips close through the
     // dominance model instead of dropping at the run's end.

@@ -167,7 +167,9 @@ TEST(CueDecoder, DecodesWhatWasEncoded) {
     EXPECT_EQ(got.conflicts.pairs[i].b, kDefaultConflicts.pairs[i].b);
   }
   EXPECT_EQ(got.visemes, &kDefaultVisemes);
-  EXPECT_EQ(c->flags(), plan.flags);
+  // The resolution travels as a flag of its own (from the config).
+  EXPECT_EQ(c->flags() & ~cue::kFlagGradedResolution, plan.flags);
+  EXPECT_EQ(got.resolution, plan.config.resolution);
   EXPECT_EQ(c->last_tick(), 120);
   EXPECT_EQ(c->needed_lookahead(), 20u);
   EXPECT_EQ(c->needed_slots(), needs.slots);
