@@ -71,6 +71,17 @@ std::uint64_t EngineCore::graded_activation(std::size_t c, Tick h, const Lookahe
   const q14_storage* row = nullptr;
   std::uint64_t active = 0;
   const MovementSlot* s = piece_at(c, h);
+  // The piece's row at h into scratch (only the conflicting parameters'
+  // part when they all lie below 32).
+  const auto evaluate_row = [&] {
+    if (conflicting_below_32_) {
+      evaluate_piece<32>(*s, h, scratch.data());
+      for (std::size_t p = 32; p < kParamCount; ++p) scratch[p] = 0;
+    } else {
+      evaluate_piece(*s, h, scratch.data());
+    }
+    return scratch.data();
+  };
   if (s != nullptr && h < s->end && (h > s->start || s->overlap)) {
     const bool release = h > s->end - s->offset;
     const bool onset = !s->overlap && h - s->start < s->onset;
@@ -78,13 +89,7 @@ std::uint64_t EngineCore::graded_activation(std::size_t c, Tick h, const Lookahe
       row = s->target.data();
       active = s->sure_active;
     } else if (release || onset) {  // a curve: every conflicting parameter is tested
-      if (conflicting_below_32_) {
-        evaluate_piece<32>(*s, h, scratch.data());
-        for (std::size_t p = 32; p < kParamCount; ++p) scratch[p] = 0;
-      } else {
-        evaluate_piece(*s, h, scratch.data());
-      }
-      row = scratch.data();
+      row = evaluate_row();
       for (std::uint64_t m = conflicting_mask_; m != 0; m &= m - 1) {
         const std::size_t q = lowest_bit(m);
         if (magnitude(scratch[q]) > config_.threshold) active |= std::uint64_t{1} << q;
@@ -93,13 +98,7 @@ std::uint64_t EngineCore::graded_activation(std::size_t c, Tick h, const Lookahe
       // A transition, evaluated only if a conflicting parameter may be
       // activated (the rest stays within ε, below any activated blend value
       // it might be maxed with, and counts nowhere).
-      if (conflicting_below_32_) {
-        evaluate_piece<32>(*s, h, scratch.data());
-        for (std::size_t p = 32; p < kParamCount; ++p) scratch[p] = 0;
-      } else {
-        evaluate_piece(*s, h, scratch.data());
-      }
-      row = scratch.data();
+      row = evaluate_row();
       active = s->sure_active;
       for (std::uint64_t m = s->ambiguous & conflicting_mask_; m != 0; m &= m - 1) {
         const std::size_t q = lowest_bit(m);
