@@ -389,12 +389,7 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
   if (files.record.is_open()) files.record << Json{{"end", end}}.dump() << '\n';
   Json summary = {{"requests", session.requests()}, {"ticks", end + 1}};
   add_pace(summary, result.pace);
-  const firmware::LiveCounters c = source->counters();
-  summary["late_movements"] = c.late_movements;
-  summary["late_segments"] = c.late_segments;
-  summary["late_cancels"] = c.late_cancels;
-  summary["late_cuts"] = c.late_cuts;
-  summary["refused_items"] = c.refused;
+  add_counters(summary, source->counters());
   summary["frames_dropped"] = sink.dropped_frames();
   if (board) summary["board_frames_dropped"] = board->dropped();
   if (audio) summary["audio"] = audio_state(*audio);

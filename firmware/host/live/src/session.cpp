@@ -171,33 +171,7 @@ Tick Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     // end, for the channel's order) keeps no one waiting.
     released = std::max(released, m.start + m.onset);
   }
-  const Tick cut_from = cut_speech(first_tag, at, tag);  // before the segments it looks at are dropped
-  const bool cut = std::any_of(segments_.begin(), segments_.end(),
-                               [&](const auto& s) { return s.second >= first_tag && s.first.start >= speech_at8; });
-  std::erase_if(segments_, [&](const auto& s) { return s.second >= first_tag && s.first.start >= speech_at8; });
-  if (!segments_.empty()) speech_end_q8_ = segments_.back().first.end;
-  else if (speech_end_q8_ > speech_at8) speech_end_q8_ = static_cast<std::int32_t>(speech_at8);
-  if (cut_from >= 0) {
-    // The engine drops every segment starting before speech_at8: speech
-    // that follows starts after them (and after the end of the last one
-    // it may hold, for the order of its lip store until the drop and the
-    // plan source's order for good). They stay listed until shown, so a
-    // later interrupt still knows that end.
-    speech_end_q8_ = std::max(static_cast<std::int32_t>(speech_at8), segments_.empty() ? 0 : segments_.back().first.end);
-  } else if (cut && !segments_.empty()) {
-    // Speech cut mid-run: a rest after it, so the lips close through the
-    // dominance model instead of dropping at the run's end.
-    LiveItem rest;
-    rest.kind = LiveItem::Kind::segment;
-    rest.tag = tag;
-    rest.segment.start = speech_end_q8_;
-    rest.segment.end = speech_end_q8_ + 256 * std::max(1, options_.engine.tick_hz * 3 / 10);
-    rest.segment.viseme = Viseme::sil;
-    outbox_.push_back(rest);
-    segments_.push_back({rest.segment, tag});
-    speech_end_q8_ = rest.segment.end;
-    busy_until_ = std::max(busy_until_, (speech_end_q8_ + 255) / 256);
-  }
+  const Tick cut_from = drop_speech(first_tag, at, tag, speech_at8);
   // Events: what was dropped never comes; a request cut short says so.
   std::map<std::uint32_t, bool> interrupted;
   for (auto it = scheduled_.begin(); it != scheduled_.end();) {
@@ -226,6 +200,15 @@ Tick Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
   return cut_from;
 }
 
+void add_counters(Json& e, const firmware::LiveCounters& c) {
+  e["late_movements"] = c.late_movements;
+  e["late_segments"] = c.late_segments;
+  e["late_cancels"] = c.late_cancels;
+  e["late_cuts"] = c.late_cuts;
+  e["cancelled_items"] = c.cancelled;
+  e["refused_items"] = c.refused;
+}
+
 void Session::state(const Request& r) {
   Json e = make_event("state", r.id);
   e["tick"] = shown_;
@@ -235,13 +218,7 @@ void Session::state(const Request& r) {
   for (const auto& [tag, known] : open_) playing = playing || known.end > shown_;
   e["playing"] = playing;
   e["speaking"] = speech_end_q8_ > static_cast<std::int64_t>(shown_) * 256;
-  const firmware::LiveCounters c = source_->counters();
-  e["late_movements"] = c.late_movements;
-  e["late_segments"] = c.late_segments;
-  e["late_cancels"] = c.late_cancels;
-  e["late_cuts"] = c.late_cuts;
-  e["cancelled_items"] = c.cancelled;
-  e["refused_items"] = c.refused;
+  add_counters(e, source_->counters());
   e["requests"] = count_;
   if (state_) state_(e);
   emit_(e, r.number);

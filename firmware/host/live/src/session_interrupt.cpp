@@ -42,4 +42,39 @@ Tick Session::cut_speech(std::uint32_t first_tag, Tick at, std::uint32_t tag) {
   return from;
 }
 
+// The speech from speech_at8 on (Q8 ticks: beyond the lip window of `at`)
+// dropped: what plays before it is cut at the interrupt's tick − the
+// lookahead (cut_speech), or, when a request kept by after= still speaks,
+// closed with a rest. Returns the cut's tick (−1: no cut).
+Tick Session::drop_speech(std::uint32_t first_tag, Tick at, std::uint32_t tag, std::int64_t speech_at8) {
+  const Tick cut_from = cut_speech(first_tag, at, tag);  // before the segments it looks at are dropped
+  const bool cut = std::any_of(segments_.begin(), segments_.end(),
+                               [&](const auto& s) { return s.second >= first_tag && s.first.start >= speech_at8; });
+  std::erase_if(segments_, [&](const auto& s) { return s.second >= first_tag && s.first.start >= speech_at8; });
+  if (!segments_.empty()) speech_end_q8_ = segments_.back().first.end;
+  else if (speech_end_q8_ > speech_at8) speech_end_q8_ = static_cast<std::int32_t>(speech_at8);
+  if (cut_from >= 0) {
+    // The engine drops every segment starting before speech_at8: speech
+    // that follows starts after them (and after the end of the last one
+    // it may hold, for the order of its lip store until the drop and the
+    // plan source's order for good). They stay listed until shown, so a
+    // later interrupt still knows that end.
+    speech_end_q8_ = std::max(static_cast<std::int32_t>(speech_at8), segments_.empty() ? 0 : segments_.back().first.end);
+  } else if (cut && !segments_.empty()) {
+    // Speech cut mid-run: a rest after it, so the lips close through the
+    // dominance model instead of dropping at the run's end.
+    firmware::LiveItem rest;
+    rest.kind = firmware::LiveItem::Kind::segment;
+    rest.tag = tag;
+    rest.segment.start = speech_end_q8_;
+    rest.segment.end = speech_end_q8_ + 256 * std::max(1, options_.engine.tick_hz * 3 / 10);
+    rest.segment.viseme = Viseme::sil;
+    outbox_.push_back(rest);
+    segments_.push_back({rest.segment, tag});
+    speech_end_q8_ = rest.segment.end;
+    busy_until_ = std::max(busy_until_, (speech_end_q8_ + 255) / 256);
+  }
+  return cut_from;
+}
+
 }  // namespace mien::live

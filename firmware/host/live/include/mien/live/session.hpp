@@ -71,6 +71,10 @@ using StateFn = std::function<void(Json&)>;
 // Every line the session takes, with its `now` tick (--record).
 // A handled line with the ticks it was placed at and, if it asked, the tick
 // the output showed (audio_started): a replay gives both back.
+// The plan source's counters (late, cancelled, refused items) into a state
+// event or the session's summary.
+void add_counters(Json& e, const firmware::LiveCounters& c);
+
 using RecordFn = std::function<void(Tick placed, std::optional<Tick> shown, const std::string& line)>;
 // A checked subscribe: the runner's frame stream for the requesting client
 // (rate: frames a second, 0 stops it; arkit: the 52 weights, else parameters).
@@ -172,9 +176,12 @@ class Session {
   RequestError slot_error(const Request& r, const MovementSpec& m) const;
   // Returns the speech cut's first tick (cut_speech), -1 if none was sent.
   Tick cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, bool release_emotions);
-  // session_interrupt.cpp: the speech cut of an interrupt at `at` (its lips
-  // fall from what the output shows then), unless a kept request still
-  // speaks past it; returns the cut's first tick, or -1.
+  // session_interrupt.cpp: the queued speech from speech_at8 on dropped,
+  // what plays cut (or closed with a rest); returns the cut's first tick, or -1.
+  Tick drop_speech(std::uint32_t first_tag, Tick at, std::uint32_t tag, std::int64_t speech_at8);
+  // The speech cut of an interrupt at `at` (its lips fall from what the
+  // output shows then), unless a kept request still speaks past it;
+  // returns the cut's first tick, or -1.
   Tick cut_speech(std::uint32_t first_tag, Tick at, std::uint32_t tag);
   Tick idle_window() const { return options_.engine.tick_hz; }  // 1 s
   void offer_idle(const MovementSpec& m, Tick now);
