@@ -71,9 +71,20 @@ struct Shader {
     const Floats half{0.0f, 0.5f, 0.5f, 0.5f};
     const Ints q = __builtin_convertvector(v + half, Ints);
     std::uint8_t* dst = rgb + pixel * 3;
+#if defined(__SSE2__)
+    // The lanes narrowed to bytes with saturation (the same bytes: r, g, b
+    // lie in [0, 255]; the depth lane, byte 0, is shifted out), stored as
+    // two bytes and one.
+    const __m128i q16 = _mm_packs_epi32(__builtin_bit_cast(__m128i, q), __builtin_bit_cast(__m128i, q));
+    const auto bytes = static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(q16, q16))) >> 8;
+    const auto rg = static_cast<std::uint16_t>(bytes);
+    std::memcpy(dst, &rg, sizeof rg);
+    dst[2] = static_cast<std::uint8_t>(bytes >> 16);
+#else
     dst[0] = static_cast<std::uint8_t>(q[1]);
     dst[1] = static_cast<std::uint8_t>(q[2]);
     dst[2] = static_cast<std::uint8_t>(q[3]);
+#endif
   }
 };
 
@@ -379,55 +390,65 @@ const Image& Rasterizer::render(const FaceMesh& mesh, const DeformedFace& face) 
 void Rasterizer::draw_triangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, long long area) {
   // The pixels whose centres (x·256 + 128) lie in the triangle's bounding
   // box, within the image: no other pixel can pass the edge test. (>> 8 is
-  // floor division by 256, negative values included.)
-  constexpr long long kHalf = kSubpixel / 2;
-  const long long min_x = std::max<long long>(0, -((kHalf - min3(a.x, b.x, c.x)) >> 8));
-  const long long max_x = std::min<long long>(width_ - 1, (max3(a.x, b.x, c.x) - kHalf) >> 8);
-  const long long min_y = std::max<long long>(0, -((kHalf - min3(a.y, b.y, c.y)) >> 8));
-  const long long max_y = std::min<long long>(height_ - 1, (max3(a.y, b.y, c.y) - kHalf) >> 8);
+  // floor division by 256, negative values included.) In ints: |x|, |y| <
+  // 2^30 (project_all). The coordinates are copied to locals once: the
+  // stores to dirty_ (ints) would otherwise make the compiler reload them.
+  constexpr int kHalf = static_cast<int>(kSubpixel) / 2;
+  const int ax = a.x, ay = a.y, bx = b.x, by = b.y, cx = c.x, cy = c.y;
+  const int lo_x = std::min(ax, std::min(bx, cx)), hi_x = std::max(ax, std::max(bx, cx));
+  const int lo_y = std::min(ay, std::min(by, cy)), hi_y = std::max(ay, std::max(by, cy));
+  const int min_x = std::max(0, -((kHalf - lo_x) >> 8)), max_x = std::min(width_ - 1, (hi_x - kHalf) >> 8);
+  const int min_y = std::max(0, -((kHalf - lo_y) >> 8)), max_y = std::min(height_ - 1, (hi_y - kHalf) >> 8);
   if (min_x > max_x || min_y > max_y) return;  // no pixel centre (a sliver between them)
-  dirty_.x0 = std::min(dirty_.x0, static_cast<int>(min_x));
-  dirty_.y0 = std::min(dirty_.y0, static_cast<int>(min_y));
-  dirty_.x1 = std::max(dirty_.x1, static_cast<int>(max_x));
-  dirty_.y1 = std::max(dirty_.y1, static_cast<int>(max_y));
+  Rect d = dirty_;
+  d.x0 = std::min(d.x0, min_x);
+  d.y0 = std::min(d.y0, min_y);
+  d.x1 = std::max(d.x1, max_x);
+  d.y1 = std::max(d.y1, max_y);
+  dirty_ = d;
 
   // Edge function of edge (p, q) at s: (q − p) × (s − p); inside when all ≥ 0.
   // Top-left rule: pixels exactly on an edge belong to it only if it is a
   // top or left edge (bias −1 on the others).
-  // (Bitwise & and |: no branch; the short-circuit form was one of the
-  // frame's most mispredicted branches.)
-  auto bias = [](const ScreenVertex& p, const ScreenVertex& q) {
-    const int dx = q.x - p.x, dy = q.y - p.y;
-    const bool top_left = (dy < 0) | ((dy == 0) & (dx > 0));
-    return static_cast<long long>(top_left) - 1;
+  // Top or left ⇔ dy < 0, or dy = 0 and dx > 0 ⇔ dy · 2^32 − dx < 0
+  // (|dx| ≤ 2^31): its sign bit, without a branch (the short-circuit form
+  // was one of the frame's most mispredicted branches) and in half the
+  // instructions of the compares.
+  auto bias = [](int dx, int dy) {
+    const long long key = static_cast<long long>(dy) * 4294967296LL - dx;
+    return static_cast<int>(~(key >> 63));
   };
-  const long long px0 = min_x * kSubpixel + kSubpixel / 2, py0 = min_y * kSubpixel + kSubpixel / 2;
-  auto edge_at = [](const ScreenVertex& p, const ScreenVertex& q, long long sx, long long sy) {
-    return static_cast<long long>(q.x - p.x) * (sy - p.y) - static_cast<long long>(q.y - p.y) * (sx - p.x);
-  };
-  long long e0_row = edge_at(b, c, px0, py0) + bias(b, c);  // weight of a
-  long long e1_row = edge_at(c, a, px0, py0) + bias(c, a);  // weight of b
-  long long e2_row = edge_at(a, b, px0, py0) + bias(a, b);  // weight of c
-  const long long e0_dx = -static_cast<long long>(c.y - b.y) * kSubpixel, e0_dy = static_cast<long long>(c.x - b.x) * kSubpixel;
-  const long long e1_dx = -static_cast<long long>(a.y - c.y) * kSubpixel, e1_dy = static_cast<long long>(a.x - c.x) * kSubpixel;
-  const long long e2_dx = -static_cast<long long>(b.y - a.y) * kSubpixel, e2_dy = static_cast<long long>(b.x - a.x) * kSubpixel;
-
+  const int px0 = min_x * static_cast<int>(kSubpixel) + kHalf, py0 = min_y * static_cast<int>(kSubpixel) + kHalf;
   // Attributes (1/depth, r, g, b) from the barycentric weights of the
   // pixels that pass the edge test only (most of a small triangle's box is
   // outside it).
   const Shader shader{a.attr, b.attr - a.attr, c.attr - a.attr, 1.0f / static_cast<float>(area),
                       depth_buffer_.data(), image_.rgb.data()};
   const auto w = static_cast<std::size_t>(width_);
-  constexpr long long kNear = 32 * kSubpixel;  // the small path's vertex extent
-  if (max_x - min_x < 8 && max_y - min_y < 16 && max3(a.x, b.x, c.x) - min3(a.x, b.x, c.x) < kNear &&
-      max3(a.y, b.y, c.y) - min3(a.y, b.y, c.y) < kNear) {
-    auto i32 = [](long long v) { return static_cast<std::int32_t>(v); };
-    const SmallEdges s{i32(e0_row), i32(e1_row), i32(e2_row), i32(e0_dx), i32(e1_dx),
-                       i32(e2_dx),  i32(e0_dy), i32(e1_dy), i32(e2_dy)};
-    draw_small(shader, s, static_cast<std::size_t>(min_y) * w + static_cast<std::size_t>(min_x), w,
-               static_cast<int>(max_x - min_x + 1), static_cast<int>(max_y - min_y + 1));
+  constexpr int kNear = 32 * static_cast<int>(kSubpixel);  // the small path's vertex extent
+  if (max_x - min_x < 8 && max_y - min_y < 16 && hi_x - lo_x < kNear && hi_y - lo_y < kNear) {
+    // In 32 bits: every difference below is < kNear + 256 (the box's
+    // centres lie within the vertices' extent), each product < 2^27.
+    auto edge = [&](int p_x, int p_y, int q_x, int q_y) {
+      return (q_x - p_x) * (py0 - p_y) - (q_y - p_y) * (px0 - p_x) + bias(q_x - p_x, q_y - p_y);
+    };
+    constexpr int kS = static_cast<int>(kSubpixel);
+    const SmallEdges s{edge(bx, by, cx, cy), edge(cx, cy, ax, ay), edge(ax, ay, bx, by),
+                       -(cy - by) * kS,      -(ay - cy) * kS,      -(by - ay) * kS,
+                       (cx - bx) * kS,       (ax - cx) * kS,       (bx - ax) * kS};
+    draw_small(shader, s, static_cast<std::size_t>(min_y) * w + static_cast<std::size_t>(min_x), w, max_x - min_x + 1,
+               max_y - min_y + 1);
     return;
   }
+  auto edge_at = [](const ScreenVertex& p, const ScreenVertex& q, long long sx, long long sy) {
+    return static_cast<long long>(q.x - p.x) * (sy - p.y) - static_cast<long long>(q.y - p.y) * (sx - p.x);
+  };
+  long long e0_row = edge_at(b, c, px0, py0) + bias(cx - bx, cy - by);  // weight of a
+  long long e1_row = edge_at(c, a, px0, py0) + bias(ax - cx, ay - cy);  // weight of b
+  long long e2_row = edge_at(a, b, px0, py0) + bias(bx - ax, by - ay);  // weight of c
+  const long long e0_dx = -static_cast<long long>(c.y - b.y) * kSubpixel, e0_dy = static_cast<long long>(c.x - b.x) * kSubpixel;
+  const long long e1_dx = -static_cast<long long>(a.y - c.y) * kSubpixel, e1_dy = static_cast<long long>(a.x - c.x) * kSubpixel;
+  const long long e2_dx = -static_cast<long long>(b.y - a.y) * kSubpixel, e2_dy = static_cast<long long>(b.x - a.x) * kSubpixel;
   // Each row's inside pixels are one run (the triangle is convex): a row
   // ends at the first outside pixel after its run. (Rows with pixels need
   // not be consecutive: a sliver can miss every pixel centre of a row.)
