@@ -45,9 +45,6 @@ int floor_to_int(float v) {
   return static_cast<float>(t) > v ? t - 1 : t;
 }
 
-long long min3(long long a, long long b, long long c) { return std::min(a, std::min(b, c)); }
-long long max3(long long a, long long b, long long c) { return std::max(a, std::max(b, c)); }
-
 using Floats = float __attribute__((vector_size(16)));  // the rasterizer's Attributes
 using Ints = std::int32_t __attribute__((vector_size(16)));
 
@@ -232,11 +229,13 @@ void Rasterizer::project_all(const DeformedFace& face) {
 }
 
 // The triangles in front of the camera, facing it (counter-clockwise in the
-// world is clockwise on screen, y down: negative signed area) and
-// overlapping the image; b and c swapped to counter-clockwise on screen.
+// world is clockwise on screen, y down: negative signed area); b and c
+// swapped to counter-clockwise on screen. Those outside the image are left
+// to draw_triangle, whose clipped box is empty for them: testing here cost
+// 0.6 M instructions a frame for the few there are (their vertices are lit
+// for nothing).
 void Rasterizer::collect_front_faces(const FaceMesh& mesh) {
   const auto& idx = mesh.indices;
-  const int w = width_ * static_cast<int>(kSubpixel), h = height_ * static_cast<int>(kSubpixel);
   if (drawn_.size() < idx.size() / 3) drawn_.resize(idx.size() / 3);
   used_.assign(screen_.size(), 0);
   std::size_t n = 0;
@@ -247,8 +246,6 @@ void Rasterizer::collect_front_faces(const FaceMesh& mesh) {
     const long long cross =
         static_cast<long long>(b.x - a.x) * (c.y - a.y) - static_cast<long long>(b.y - a.y) * (c.x - a.x);
     if (cross >= 0) continue;
-    if (max3(a.x, b.x, c.x) < 0 || min3(a.x, b.x, c.x) >= w || max3(a.y, b.y, c.y) < 0 || min3(a.y, b.y, c.y) >= h)
-      continue;
     drawn_[n++] = {ia, ic, ib, -cross};
     used_[ia] = used_[ib] = used_[ic] = 1;
   }
