@@ -56,6 +56,16 @@ int floor_to_int(float v) {
   return static_cast<float>(t) > v ? t - 1 : t;
 }
 
+// The top-left rule: pixels exactly on an edge (dx, dy) belong to it only
+// if it is a top or left edge (bias −1 on the others). Top or left ⇔
+// dy < 0, or dy = 0 and dx > 0 ⇔ dy · 2^32 − dx < 0 (|dx| ≤ 2^31): its sign
+// bit, without a branch (the short-circuit form was one of the frame's most
+// mispredicted branches) and in half the instructions of the compares.
+int top_left_bias(int dx, int dy) {
+  const long long key = static_cast<long long>(dy) * 4294967296LL - dx;
+  return static_cast<int>(~(key >> 63));
+}
+
 using Floats = float __attribute__((vector_size(16)));  // the rasterizer's Attributes
 using Ints = std::int32_t __attribute__((vector_size(16)));
 
@@ -417,17 +427,8 @@ void Rasterizer::draw_triangle(const ScreenVertex& a, const ScreenVertex& b, con
   d.y1 = std::max(d.y1, max_y);
   dirty_ = d;
 
-  // Edge function of edge (p, q) at s: (q − p) × (s − p); inside when all ≥ 0.
-  // Top-left rule: pixels exactly on an edge belong to it only if it is a
-  // top or left edge (bias −1 on the others).
-  // Top or left ⇔ dy < 0, or dy = 0 and dx > 0 ⇔ dy · 2^32 − dx < 0
-  // (|dx| ≤ 2^31): its sign bit, without a branch (the short-circuit form
-  // was one of the frame's most mispredicted branches) and in half the
-  // instructions of the compares.
-  auto bias = [](int dx, int dy) {
-    const long long key = static_cast<long long>(dy) * 4294967296LL - dx;
-    return static_cast<int>(~(key >> 63));
-  };
+  // Edge function of edge (p, q) at s: (q − p) × (s − p), plus the top-left
+  // bias; inside when all ≥ 0.
   const int px0 = min_x * static_cast<int>(kSubpixel) + kHalf, py0 = min_y * static_cast<int>(kSubpixel) + kHalf;
   // Attributes (1/depth, r, g, b) from the barycentric weights of the
   // pixels that pass the edge test only (most of a small triangle's box is
@@ -440,7 +441,7 @@ void Rasterizer::draw_triangle(const ScreenVertex& a, const ScreenVertex& b, con
     // In 32 bits: every difference below is < kNear + 256 (the box's
     // centres lie within the vertices' extent), each product < 2^27.
     auto edge = [&](int p_x, int p_y, int q_x, int q_y) {
-      return (q_x - p_x) * (py0 - p_y) - (q_y - p_y) * (px0 - p_x) + bias(q_x - p_x, q_y - p_y);
+      return (q_x - p_x) * (py0 - p_y) - (q_y - p_y) * (px0 - p_x) + top_left_bias(q_x - p_x, q_y - p_y);
     };
     constexpr int kS = static_cast<int>(kSubpixel);
     const SmallEdges s{edge(bx, by, cx, cy), edge(cx, cy, ax, ay), edge(ax, ay, bx, by),
@@ -453,9 +454,9 @@ void Rasterizer::draw_triangle(const ScreenVertex& a, const ScreenVertex& b, con
   auto edge_at = [](const ScreenVertex& p, const ScreenVertex& q, long long sx, long long sy) {
     return static_cast<long long>(q.x - p.x) * (sy - p.y) - static_cast<long long>(q.y - p.y) * (sx - p.x);
   };
-  long long e0_row = edge_at(b, c, px0, py0) + bias(cx - bx, cy - by);  // weight of a
-  long long e1_row = edge_at(c, a, px0, py0) + bias(ax - cx, ay - cy);  // weight of b
-  long long e2_row = edge_at(a, b, px0, py0) + bias(bx - ax, by - ay);  // weight of c
+  long long e0_row = edge_at(b, c, px0, py0) + top_left_bias(cx - bx, cy - by);  // weight of a
+  long long e1_row = edge_at(c, a, px0, py0) + top_left_bias(ax - cx, ay - cy);  // weight of b
+  long long e2_row = edge_at(a, b, px0, py0) + top_left_bias(bx - ax, by - ay);  // weight of c
   const long long e0_dx = -static_cast<long long>(c.y - b.y) * kSubpixel, e0_dy = static_cast<long long>(c.x - b.x) * kSubpixel;
   const long long e1_dx = -static_cast<long long>(a.y - c.y) * kSubpixel, e1_dy = static_cast<long long>(a.x - c.x) * kSubpixel;
   const long long e2_dx = -static_cast<long long>(b.y - a.y) * kSubpixel, e2_dy = static_cast<long long>(b.x - a.x) * kSubpixel;
