@@ -87,7 +87,6 @@ class AudioSchedule {
   int rate_, hz_;
   mutable std::mutex mutex_;
   std::vector<Playing> clips_;
-  std::uint32_t cut_from_ = 0;  // 0: none pending
   AudioStats stats_;
 };
 
