@@ -11,8 +11,6 @@
 namespace mien::soak {
 namespace {
 
-constexpr q14 kHalf = kOne / 2;
-
 std::size_t ch(Channel c) { return index(c); }
 std::size_t pa(Param p) { return index(p); }
 
