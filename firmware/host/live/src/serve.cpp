@@ -22,6 +22,7 @@
 #include "mien/live/frame_stream.hpp"
 #include "mien/live/line_reader.hpp"
 #include "mien/live/net.hpp"
+#include "mien/live/placement.hpp"
 #include "mien/live/speech_audio.hpp"
 
 namespace mien::live {
@@ -37,60 +38,6 @@ using firmware::kExitOk;
 // same whatever the ring's size.
 constexpr std::size_t kLiveFrameRing = 4;  // frames run_paced produces ahead of the output
 using LiveEngine = Engine<kDefaultSlotsPerChannel, firmware::kAppLookaheadCapacity, kLiveFrameRing, firmware::kAppSegmentCapacity>;
-
-// Ticks between the head the session reads and the first tick it may
-// place a request at: the hand-over through the queue (20 ms, at least 2).
-Tick hand_over_ticks(std::uint16_t hz) { return std::max<Tick>(2, hz / 50); }
-
-// Where the session places what it queues (its `now`), robust to a starved
-// tick thread and a starved session thread. The head the source publishes
-// is stale while the tick thread is descheduled, and run_paced then catches
-// up in a burst; the head can never get beyond the output tick the clock
-// has reached plus the lookahead and the frame ring, so placing at the
-// greater of the two is never late for the tick side. The margin covers the
-// session's own hand-over (from placing to the source's store): 2 ticks,
-// plus the longest recent gap between two rounds of the session loop (a
-// descheduled session thread; decaying, at most the lookahead); never
-// earlier than the tick placed last. Only
-// the tick placed is recorded, so a replay is exact whatever the margin was.
-class Placement {
- public:
-  Placement(const firmware::LivePlanSource& source, std::uint16_t hz, Tick ahead)
-      : source_(&source), hz_(hz), ahead_(ahead), start_(Steady::now()), last_(start_) {}
-  // Never earlier than the last: a margin that shrinks again must not
-  // place a request before the one placed just before it.
-  Tick now() {
-    placed_ = std::max(placed_, std::max(source_->head(), clock_head()) + margin());
-    return placed_;
-  }
-  // Each round of the session loop.
-  void round() {
-    const auto t = Steady::now();
-    const auto gap = t - last_;
-    worst_ = std::max(worst_ > gap / 10 ? worst_ - gap / 10 : Steady::duration::zero(), gap);
-    last_ = t;
-  }
-  Tick margin() const { return hand_over_ticks(hz_) + std::min(ahead_, ticks(worst_)); }
-  // The tick the pacer is due to show now (frame 0 at start_).
-  Tick shown() const { return ticks(Steady::now() - start_); }
-
- private:
-  using Steady = std::chrono::steady_clock;
-  Tick ticks(Steady::duration d) const {
-    return static_cast<Tick>(std::chrono::duration_cast<std::chrono::microseconds>(d).count() * hz_ / 1000000);
-  }
-  // The output tick the pacer is due at (frame 0 was shown at start_), plus
-  // the lookahead and the ring the producer may run ahead of it.
-  Tick clock_head() const { return shown() + ahead_; }
-  const firmware::LivePlanSource* source_;
-  std::uint16_t hz_;
-  Tick ahead_;
-  Steady::time_point start_, last_;
-  // The longest round seen, decaying by a tenth of the time since: the
-  // placement then still moves forward (0.9 tick a tick) as it shrinks.
-  Steady::duration worst_{};
-  Tick placed_ = 0;
-};
 
 // The output stage of a headless session: publishes the tick shown, writes
 // frames to a CSV when asked, hands frames to the session thread for its
@@ -269,6 +216,12 @@ void add_pace(Json& e, const firmware::PaceStats& p) {
                {"worst_step_us", p.worst_step_us}};
 }
 
+// The tick side's waits at the placement fence (placement.hpp): a wait is
+// a session thread held up past its margin; a timeout may have let items late.
+void add_fence(Json& e, const FencedSource::Counters& c) {
+  e["fence"] = {{"waits", c.waits}, {"timeouts", c.timeouts}, {"worst_wait_us", c.worst_wait_us}};
+}
+
 // mien's own audio output, unless --no-audio; no device is a note, not an error.
 std::unique_ptr<SpeechAudio> open_audio(const ServeOptions& o, std::function<double()> tick_now, std::ostream& err) {
   if (!o.audio) return nullptr;
@@ -310,12 +263,13 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
     return kExitBadInput;
   }
   auto source = std::make_unique<firmware::LivePlanSource>(*engine);
+  FencedSource fenced(*source, *engine);
   std::unique_ptr<BoardOutput> board;
   if (options.board != nullptr) board = std::make_unique<BoardOutput>(*options.board);
   LiveSink sink(files.csv.get(), board.get());
   hal::SteadyClock clock;
   firmware::PacedResult result;
-  std::thread ticker([&] { result = firmware::run_paced(*engine, *source, kMaxMovementEndTick - 1, sink, clock); });
+  std::thread ticker([&] { result = firmware::run_paced(*engine, fenced, kMaxMovementEndTick - 1, sink, clock); });
   while (sink.shown() < 0) std::this_thread::sleep_for(std::chrono::microseconds(200));  // primed: head() is live
 
   const int hz = options.session.engine.tick_hz;
@@ -334,7 +288,8 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
     sink.tap(subscribers.any());
   });
   session.set_state([&](Json& e) {
-    e["head"] = source->head();
+    e["head"] = fenced.head();
+    add_fence(e, fenced.counters());
     e["lookahead_ticks"] = engine->lookahead_ticks();
     e["frames_dropped"] = sink.dropped_frames();
     e["events_dropped"] = t.out->dropped(router.current);
@@ -342,7 +297,7 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
     if (audio) e["audio"] = audio_state(*audio);
     if (t.state) t.state(e);
   });
-  Placement placement(*source, options.session.engine.tick_hz,
+  Placement placement(fenced, options.session.engine.tick_hz,
                       engine->lookahead_ticks() + static_cast<Tick>(engine->frames().capacity()));
   const Session::NowFn now = [&] { return placement.now(); };
   const Session::NowFn shown = [&] { return placement.shown(); };
@@ -354,7 +309,9 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
     if (const Tick at = now(); session.idle_due(at)) {
       session.plan_idle(at);
       files.record_idle(at);
+      session.pump();
     }
+    placement.lift();
   };
   while ((!over || (!session.idle() && sink.shown() < deadline)) && !(board && board->stopped())) {
     placement.round();
@@ -368,7 +325,11 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
       if (in.what == Incoming::What::closed && !t.keep_subscribers) subscribers.drop(in.client);
       if (in.what != Incoming::What::closed) router.own(n);
       if (in.what == Incoming::What::too_long) session.refuse_line(in.text);
-      if (in.what == Incoming::What::line) session.handle_line(in.text, now, shown);
+      if (in.what == Incoming::What::line) {
+        session.handle_line(in.text, now, shown);
+        session.pump();
+        placement.lift();
+      }
       router.release(session, n);
       over = over || t.over(in);
     }
@@ -381,6 +342,7 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
     session.pump();
     session.shown(sink.shown());
   }
+  placement.lift();
   const Tick end = sink.shown() + 2;  // ahead of the tick being written now
   sink.stop_after(end);
   ticker.join();
@@ -390,6 +352,7 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
   Json summary = {{"requests", session.requests()}, {"ticks", end + 1}};
   add_pace(summary, result.pace);
   add_counters(summary, source->counters());
+  add_fence(summary, fenced.counters());
   summary["frames_dropped"] = sink.dropped_frames();
   if (board) summary["board_frames_dropped"] = board->dropped();
   if (audio) summary["audio"] = audio_state(*audio);
