@@ -3,9 +3,9 @@
 for SECONDS, clients over TCP and WebSocket send random requests (say,
 markup, look, interrupt, state, subscribe, bad ones) and come and go, while
 one subscriber reads frames. Checks at the end: the server is alive and
-answers, every client's requests were answered, no item was dropped as late
-or refused, and the server's memory (VmRSS) did not grow from the first
-quarter of the run to its end by more than --rss-growth MB.
+answers, every client's requests were answered, no item or cancel reached
+the tick side late, no more than --allow-refused were refused, and the server's memory (VmRSS) did
+not grow from the first quarter of the run to its end by more than --rss-growth MB.
 
     tests/soak/serve_soak.py --mien build/host/bin/mien [--seconds 600] [--seed N]
     scripts/soak --serve [SECONDS]                  (the 10-minute run: 600)
@@ -165,7 +165,7 @@ def main():
         failures.append("the server did not answer at the end")
     if code != 0 or not summary:
         failures.append("exit %s, stderr %s" % (code, err[-300:]))
-    for k in ("late_movements", "late_segments"):
+    for k in ("late_movements", "late_segments", "late_cancels", "late_cuts"):
         if summary.get(k, 0) != 0:
             failures.append("%s = %s" % (k, summary[k]))
     if summary.get("refused_items", 0) > a.allow_refused:

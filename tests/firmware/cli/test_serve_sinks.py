@@ -9,8 +9,8 @@
    video driver) presents frames.
  * say's audio (SDL's disk driver writes the samples to a file): the first
    sound falls where the audio state says the clip starts plus the first
-   word's time; an interrupt cuts it (silent from its stop sample on, which
-   is past the word the face had shown); --no-audio plays none.
+   word's time; an interrupt cuts it (silent from its stop sample on, heard
+   after the word the face had shown); --no-audio plays none.
 Prints 'N passed, N failed'."""
 import array
 import json
@@ -170,8 +170,12 @@ def check_audio(mien, check, tmp):
     check("audio: the first sound at the clip's start + the first word's time (5 ms; the file's lead)",
           -110 <= lead <= 2 * audio.get("buffer_samples", 0) + 110, (loud[0], expect))
     check("audio: silent from the cut on", 0 <= stop and loud[-1] < stop + lead + 110, (loud[-1], stop, lead))
-    check("audio: the cut comes after the word the face showed", stop - start >= (word1["time"] - 0.05) * RATE,
-          (stop - start, word1["time"] * RATE))
+    # In the device's heard times (wall clock): a loaded machine calls the fake device's callback late, so
+    # its sample count falls behind the clock the face keeps; the time the cut is heard only moves later.
+    sound_ns, silent_ns = last.get("sound_ns", 0), last.get("silent_ns", 0)
+    check("audio: the cut comes after the word the face showed",
+          sound_ns > 0 and (silent_ns - sound_ns) / 1e9 >= word1["time"] - words[0]["time"] - 0.05,
+          ((silent_ns - sound_ns) / 1e9, word1["time"] - words[0]["time"], audio))
     r = subprocess.run(mien.argv + ["serve", "--stdio", "--headless", "--no-audio"], input=lines([say]),
                        capture_output=True, timeout=120,
                        env=env_with(SDL_AUDIODRIVER="disk", SDL_DISKAUDIOFILE=raw + ".none"))

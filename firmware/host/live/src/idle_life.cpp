@@ -140,7 +140,11 @@ void Session::cancel_movements(std::uint32_t tag, Channel c, Tick from) {
   cancel.kind = firmware::LiveItem::Kind::cancel;
   cancel.tag = tag;
   cancel.idle_channels = static_cast<std::uint8_t>(1u << index(c));
-  cancel.cancel_from = from;
+  // From now at the earliest: a request placed behind now (early_base)
+  // starts after every movement queued on its channel up to now, so none
+  // is left to cancel before it, and the cancel then reaches the tick side
+  // ahead of its head (the placement's fence), never late.
+  cancel.cancel_from = std::max(from, now());
   outbox_.push_back(cancel);
 }
 
