@@ -24,20 +24,65 @@
 #include "mien/live/net.hpp"
 #include "mien/live/placement.hpp"
 #include "mien/live/speech_audio.hpp"
+#include "serve_detail.hpp"
 
 namespace mien::live {
+
+namespace detail {
+
+bool Files::open(const ServeOptions& o, std::ostream& err) {
+  if (!o.frames.empty()) {
+    frames = std::fopen(o.frames.c_str(), "w");
+    if (frames == nullptr) {
+      err << "mien: cannot write " << o.frames << "\n";
+      return false;
+    }
+    csv = std::make_unique<hal::CsvFrameSink>(frames, o.session.engine.tick_hz);
+    if (!csv->write_header()) return false;
+  }
+  if (!o.record.empty()) {
+    record.open(o.record);
+    if (!record) {
+      err << "mien: cannot write " << o.record << "\n";
+      return false;
+    }
+  }
+  return true;
+}
+
+void Files::record_line(Tick t, std::optional<Tick> shown, const std::string& line) {
+  if (!record.is_open()) return;
+  Json r = {{"tick", t}, {"line", line}};
+  if (shown) r["shown"] = *shown;
+  record << r.dump(-1, ' ', false, Json::error_handler_t::replace) << '\n';
+}
+
+void Files::record_idle(Tick t) {
+  if (record.is_open()) record << Json{{"tick", t}, {"idle", true}}.dump() << '\n';
+}
+
+std::int32_t lip_radius(const EngineCore& e) {
+  return static_cast<std::int32_t>(e.lip_horizon() - static_cast<std::int64_t>(lip_time(e.next_head_tick())));
+}
+
+// The session's view of the engine's capacity (SessionOptions).
+SessionOptions with_engine(SessionOptions o, const EngineCore& e) {
+  o.slots_per_channel = e.slots_per_channel();
+  o.lookahead_ticks = e.lookahead_ticks();
+  o.conflicting_params = e.conflicting_params();
+  o.output_delay_ticks = e.lookahead_ticks() + static_cast<Tick>(kLiveFrameRing) + hand_over_ticks(o.engine.tick_hz);
+  return o;
+}
+
+}  // namespace detail
+
 namespace {
+
+using namespace detail;
 
 using firmware::kExitBadInput;
 using firmware::kExitFailure;
 using firmware::kExitOk;
-
-// The application's engine with a ring of 4 frames: run_paced produces
-// only that far ahead of the output, so a request waits for the Dmin−
-// lookahead and 4 ticks, not 16 (docs/live.md, "Latency"). Frames are the
-// same whatever the ring's size.
-constexpr std::size_t kLiveFrameRing = 4;  // frames run_paced produces ahead of the output
-using LiveEngine = Engine<kDefaultSlotsPerChannel, firmware::kAppLookaheadCapacity, kLiveFrameRing, firmware::kAppSegmentCapacity>;
 
 // The output stage of a headless session: publishes the tick shown, writes
 // frames to a CSV when asked, hands frames to the session thread for its
@@ -85,56 +130,6 @@ class LiveSink final : public hal::FrameSink {
   std::atomic<std::uint64_t> dropped_{0};
 };
 
-// A replay's sink: the frame to the subscribers, then to the file or hash.
-class TapSink final : public hal::FrameSink {
- public:
-  TapSink(hal::FrameSink& inner, std::function<void(const Frame&)> tap) : inner_(inner), tap_(std::move(tap)) {}
-  bool write(const Frame& f) override {
-    tap_(f);
-    return inner_.write(f);
-  }
-
- private:
-  hal::FrameSink& inner_;
-  std::function<void(const Frame&)> tap_;
-};
-
-// Events to a FILE (stdout), one line each, flushed.
-class FileOutlet final : public Outlet {
- public:
-  explicit FileOutlet(std::FILE* out) : out_(out) {}
-  void send(std::uint32_t, const std::string& line) override {
-    std::fwrite(line.data(), 1, line.size(), out_);
-    std::fflush(out_);
-  }
-
- private:
-  std::FILE* out_;
-};
-
-// The subscriptions, one a client (a new subscribe replaces its last).
-class Subscribers {
- public:
-  void set(std::uint32_t client, const Json& id, int rate, bool arkit) {
-    if (rate == 0) subs_.erase(client);
-    else subs_[client] = {id, rate, arkit};
-  }
-  void drop(std::uint32_t client) { subs_.erase(client); }
-  bool any() const { return !subs_.empty(); }
-  void forward(const Frame& f, int tick_hz, Outlet& out) const {
-    for (const auto& [client, s] : subs_)
-      if (frame_due(f.tick, s.rate, tick_hz)) out.send(client, event_line(frame_event(f, tick_hz, s.arkit, s.id)));
-  }
-
- private:
-  struct Sub {
-    Json id;
-    int rate;
-    bool arkit;
-  };
-  std::map<std::uint32_t, Sub> subs_;
-};
-
 // Which client an event goes to: the one that sent the request it is about.
 class Router {
  public:
@@ -158,56 +153,6 @@ class Router {
   Outlet* out_;
   std::map<std::size_t, std::uint32_t> owner_;
 };
-
-struct Files {
-  std::FILE* frames = nullptr;
-  std::unique_ptr<hal::CsvFrameSink> csv;
-  std::ofstream record;
-  ~Files() {
-    if (frames != nullptr) std::fclose(frames);
-  }
-  bool open(const ServeOptions& o, std::ostream& err) {
-    if (!o.frames.empty()) {
-      frames = std::fopen(o.frames.c_str(), "w");
-      if (frames == nullptr) {
-        err << "mien: cannot write " << o.frames << "\n";
-        return false;
-      }
-      csv = std::make_unique<hal::CsvFrameSink>(frames, o.session.engine.tick_hz);
-      if (!csv->write_header()) return false;
-    }
-    if (!o.record.empty()) {
-      record.open(o.record);
-      if (!record) {
-        err << "mien: cannot write " << o.record << "\n";
-        return false;
-      }
-    }
-    return true;
-  }
-  void record_line(Tick t, std::optional<Tick> shown, const std::string& line) {
-    if (!record.is_open()) return;
-    Json r = {{"tick", t}, {"line", line}};
-    if (shown) r["shown"] = *shown;
-    record << r.dump(-1, ' ', false, Json::error_handler_t::replace) << '\n';
-  }
-  void record_idle(Tick t) {
-    if (record.is_open()) record << Json{{"tick", t}, {"idle", true}}.dump() << '\n';
-  }
-};
-
-std::int32_t lip_radius(const EngineCore& e) {
-  return static_cast<std::int32_t>(e.lip_horizon() - static_cast<std::int64_t>(lip_time(e.next_head_tick())));
-}
-
-// The session's view of the engine's capacity (SessionOptions).
-SessionOptions with_engine(SessionOptions o, const EngineCore& e) {
-  o.slots_per_channel = e.slots_per_channel();
-  o.lookahead_ticks = e.lookahead_ticks();
-  o.conflicting_params = e.conflicting_params();
-  o.output_delay_ticks = e.lookahead_ticks() + static_cast<Tick>(kLiveFrameRing) + hand_over_ticks(o.engine.tick_hz);
-  return o;
-}
 
 void add_pace(Json& e, const firmware::PaceStats& p) {
   e["pace"] = {{"ticks", p.ticks},           {"deadline_misses", p.deadline_misses},
@@ -254,83 +199,128 @@ struct Transport {
   bool keep_subscribers = false;              // stdin's end is no client leaving: its stream plays to the end
 };
 
+// What one live session runs on: the engine, its plan source behind the
+// placement fence, the output stage, and the tick thread (run_paced) until
+// the output's stop tick.
+struct LiveRig {
+  std::unique_ptr<LiveEngine> engine = std::make_unique<LiveEngine>();
+  std::unique_ptr<firmware::LivePlanSource> source;
+  std::unique_ptr<FencedSource> fenced;
+  std::unique_ptr<BoardOutput> board;
+  std::unique_ptr<LiveSink> sink;
+  hal::SteadyClock clock;
+  firmware::PacedResult result;
+  std::thread ticker;
+
+  bool start(const ServeOptions& options, Files& files, std::ostream& err) {
+    if (!ok(engine->configure(options.session.engine))) {
+      err << "mien: error: the engine refused the session's configuration\n";
+      return false;
+    }
+    source = std::make_unique<firmware::LivePlanSource>(*engine);
+    fenced = std::make_unique<FencedSource>(*source, *engine);
+    if (options.board != nullptr) board = std::make_unique<BoardOutput>(*options.board);
+    sink = std::make_unique<LiveSink>(files.csv.get(), board.get());
+    ticker = std::thread([this] { result = firmware::run_paced(*engine, *fenced, kMaxMovementEndTick - 1, *sink, clock); });
+    while (sink->shown() < 0) std::this_thread::sleep_for(std::chrono::microseconds(200));  // primed: head() is live
+    return true;
+  }
+  // The last tick shown: the output stops 2 ticks ahead of the one being written now.
+  Tick stop() {
+    const Tick end = sink->shown() + 2;
+    sink->stop_after(end);
+    ticker.join();
+    if (board) board->finish();
+    return end;
+  }
+  bool stopped() const { return board && board->stopped(); }
+};
+
+// The session's hooks into the live run: the record, the audio, the
+// subscriptions and the state event's live part.
+void wire(Session& session, LiveRig& run, Files& files, SpeechAudio* audio, Router& router, Subscribers& subscribers,
+          const Transport& t) {
+  session.set_record(
+      [&files](Tick tick, std::optional<Tick> shown, const std::string& line) { files.record_line(tick, shown, line); });
+  if (audio != nullptr)
+    session.set_audio([audio](std::uint32_t request, Tick start, std::vector<std::int16_t> samples) {
+      audio->schedule().add({request, start, std::move(samples)});
+    }, [audio](std::uint32_t first) { audio->schedule().silence(first); });
+  session.set_subscribe([&](const Json& id, int rate, bool arkit) {
+    subscribers.set(router.current, id, rate, arkit);
+    run.sink->tap(subscribers.any());
+  });
+  session.set_state([&run, audio, &router, &t](Json& e) {
+    e["head"] = run.fenced->head();
+    add_fence(e, run.fenced->counters());
+    e["lookahead_ticks"] = run.engine->lookahead_ticks();
+    e["frames_dropped"] = run.sink->dropped_frames();
+    e["events_dropped"] = t.out->dropped(router.current);
+    if (run.board) e["board_frames_dropped"] = run.board->dropped();
+    if (audio != nullptr) e["audio"] = audio_state(*audio);
+    if (t.state) t.state(e);
+  });
+}
+
+// One incoming of the transport's batch to the session.
+void handle(Session& session, Incoming& in, Router& router, Subscribers& subscribers, Placement& placement,
+            const Transport& t) {
+  router.current = in.client;
+  const std::size_t n = session.requests() + 1;
+  if (in.what == Incoming::What::closed && !t.keep_subscribers) subscribers.drop(in.client);
+  if (in.what != Incoming::What::closed) router.own(n);
+  if (in.what == Incoming::What::too_long) session.refuse_line(in.text);
+  if (in.what == Incoming::What::line) {
+    session.handle_line(in.text, [&] { return placement.now(); }, [&] { return placement.shown(); });
+    session.pump();
+    placement.lift();
+  }
+  router.release(session, n);
+}
+
+// The summary on stderr at the end (docs/live.md).
+void summarize(const Session& session, const LiveRig& run, const SpeechAudio* audio, Tick end, std::ostream& err) {
+  Json summary = {{"requests", session.requests()}, {"ticks", end + 1}};
+  add_pace(summary, run.result.pace);
+  add_counters(summary, run.source->counters());
+  add_fence(summary, run.fenced->counters());
+  summary["frames_dropped"] = run.sink->dropped_frames();
+  if (run.board) summary["board_frames_dropped"] = run.board->dropped();
+  if (audio != nullptr) summary["audio"] = audio_state(*audio);
+  err << "mien serve: " << summary.dump() << "\n";
+}
+
 int run_session(const ServeOptions& options, const Transport& t, std::ostream& err) {
   Files files;
   if (!files.open(options, err)) return kExitFailure;
-  auto engine = std::make_unique<LiveEngine>();
-  if (!ok(engine->configure(options.session.engine))) {
-    err << "mien: error: the engine refused the session's configuration\n";
-    return kExitBadInput;
-  }
-  auto source = std::make_unique<firmware::LivePlanSource>(*engine);
-  FencedSource fenced(*source, *engine);
-  std::unique_ptr<BoardOutput> board;
-  if (options.board != nullptr) board = std::make_unique<BoardOutput>(*options.board);
-  LiveSink sink(files.csv.get(), board.get());
-  hal::SteadyClock clock;
-  firmware::PacedResult result;
-  std::thread ticker([&] { result = firmware::run_paced(*engine, fenced, kMaxMovementEndTick - 1, sink, clock); });
-  while (sink.shown() < 0) std::this_thread::sleep_for(std::chrono::microseconds(200));  // primed: head() is live
-
+  LiveRig run;
+  if (!run.start(options, files, err)) return kExitBadInput;
+  LiveSink& sink = *run.sink;
   const int hz = options.session.engine.tick_hz;
   const std::unique_ptr<SpeechAudio> audio = open_audio(options, [&sink, hz] { return sink.tick_now(hz); }, err);
   Router router(*t.out);
   Subscribers subscribers;
-  Session session(with_engine(options.session, *engine), lip_radius(*engine), *source, std::ref(router));
-  session.set_record(
-      [&](Tick tick, std::optional<Tick> shown, const std::string& line) { files.record_line(tick, shown, line); });
-  if (audio)
-    session.set_audio([&](std::uint32_t request, Tick start, std::vector<std::int16_t> samples) {
-      audio->schedule().add({request, start, std::move(samples)});
-    }, [&](std::uint32_t first) { audio->schedule().silence(first); });
-  session.set_subscribe([&](const Json& id, int rate, bool arkit) {
-    subscribers.set(router.current, id, rate, arkit);
-    sink.tap(subscribers.any());
-  });
-  session.set_state([&](Json& e) {
-    e["head"] = fenced.head();
-    add_fence(e, fenced.counters());
-    e["lookahead_ticks"] = engine->lookahead_ticks();
-    e["frames_dropped"] = sink.dropped_frames();
-    e["events_dropped"] = t.out->dropped(router.current);
-    if (board) e["board_frames_dropped"] = board->dropped();
-    if (audio) e["audio"] = audio_state(*audio);
-    if (t.state) t.state(e);
-  });
-  Placement placement(fenced, options.session.engine.tick_hz,
-                      engine->lookahead_ticks() + static_cast<Tick>(engine->frames().capacity()));
-  const Session::NowFn now = [&] { return placement.now(); };
-  const Session::NowFn shown = [&] { return placement.shown(); };
+  Session session(with_engine(options.session, *run.engine), lip_radius(*run.engine), *run.source, std::ref(router));
+  wire(session, run, files, audio.get(), router, subscribers, t);
+  Placement placement(*run.fenced, options.session.engine.tick_hz,
+                      run.engine->lookahead_ticks() + static_cast<Tick>(run.engine->frames().capacity()));
   if (t.ready) t.ready();
   std::vector<Incoming> batch;
   bool over = false;
   Tick deadline = kMaxMovementEndTick;  // a signal: what is queued gets 2 s more, not all it would take
-  const auto live_idle = [&] {
-    if (const Tick at = now(); session.idle_due(at)) {
+  while ((!over || (!session.idle() && sink.shown() < deadline)) && !run.stopped()) {
+    placement.round();
+    if (const Tick at = placement.now(); session.idle_due(at)) {
       session.plan_idle(at);
       files.record_idle(at);
       session.pump();
     }
     placement.lift();
-  };
-  while ((!over || (!session.idle() && sink.shown() < deadline)) && !(board && board->stopped())) {
-    placement.round();
-    live_idle();
     batch.clear();
     t.inbox->take(batch, std::chrono::milliseconds(2));
     session.shown(sink.shown());
     for (Incoming& in : batch) {
-      router.current = in.client;
-      const std::size_t n = session.requests() + 1;
-      if (in.what == Incoming::What::closed && !t.keep_subscribers) subscribers.drop(in.client);
-      if (in.what != Incoming::What::closed) router.own(n);
-      if (in.what == Incoming::What::too_long) session.refuse_line(in.text);
-      if (in.what == Incoming::What::line) {
-        session.handle_line(in.text, now, shown);
-        session.pump();
-        placement.lift();
-      }
-      router.release(session, n);
+      handle(session, in, router, subscribers, placement, t);
       over = over || t.over(in);
     }
     if (!over && t.over(Incoming{0, Incoming::What::line, {}})) {
@@ -343,20 +333,10 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
     session.shown(sink.shown());
   }
   placement.lift();
-  const Tick end = sink.shown() + 2;  // ahead of the tick being written now
-  sink.stop_after(end);
-  ticker.join();
-  if (board) board->finish();
+  const Tick end = run.stop();
   if (options.end_tick != nullptr) *options.end_tick = end;
   if (files.record.is_open()) files.record << Json{{"end", end}}.dump() << '\n';
-  Json summary = {{"requests", session.requests()}, {"ticks", end + 1}};
-  add_pace(summary, result.pace);
-  add_counters(summary, source->counters());
-  add_fence(summary, fenced.counters());
-  summary["frames_dropped"] = sink.dropped_frames();
-  if (board) summary["board_frames_dropped"] = board->dropped();
-  if (audio) summary["audio"] = audio_state(*audio);
-  err << "mien serve: " << summary.dump() << "\n";
+  summarize(session, run, audio.get(), end, err);
   return kExitOk;
 }
 
@@ -421,102 +401,6 @@ int serve_listen(const ServeOptions& options, const ListenOptions& listen, std::
     err << "mien serve: listening on " << listen.address << ":" << server->port() << std::endl;
   };
   return run_session(options, t, err);
-}
-
-namespace {
-
-// The "end" tick of a recording (its last line), or the most a session can run.
-Tick recorded_end(const std::string& path) {
-  std::ifstream in(path);
-  Tick end = kMaxMovementEndTick;
-  for (std::string text; std::getline(in, text);) {
-    const Json r = Json::parse(text, nullptr, false);
-    if (r.is_object() && r.contains("end") && r["end"].is_number_integer()) end = r["end"].get<Tick>();
-  }
-  return end;
-}
-
-}  // namespace
-
-int serve_replay(const ServeOptions& options, const std::string& path, std::FILE* out, std::ostream& err) {
-  std::ifstream in(path);
-  if (!in) {
-    err << path << ":1:1: error: cannot read the recorded session\n";
-    return kExitBadInput;
-  }
-  Files files;
-  if (!files.open(options, err)) return kExitFailure;
-  auto engine = std::make_unique<LiveEngine>();
-  if (!ok(engine->configure(options.session.engine))) return kExitBadInput;
-  auto source = std::make_unique<firmware::LivePlanSource>(*engine);
-  hal::HashFrameSink hash;
-  FileOutlet outlet(out);
-  Subscribers subscribers;
-  TapSink sink(files.csv ? static_cast<hal::FrameSink&>(*files.csv) : hash, [&](const Frame& f) {
-    subscribers.forward(f, options.session.engine.tick_hz, outlet);
-    if (options.board != nullptr) options.board->write(f);  // a refusal (Ctrl-C) shows in the rig's finish
-  });
-  Session session(with_engine(options.session, *engine), lip_radius(*engine), *source,
-                  [&](const Json& e, std::size_t) { outlet.send(0, event_line(e)); });
-  session.set_subscribe([&](const Json& id, int rate, bool arkit) { subscribers.set(0, id, rate, arkit); });
-  const Tick delay = with_engine(options.session, *engine).output_delay_ticks;
-  // Steps until the engine's head is at `head` (nothing emitted past what
-  // that leaves), pumping the session's items in on the way.
-  // Never past the live run's last frame: the idle life records plans a
-  // lookahead ahead, after the end's tick (a rig's capture ends where the live one did).
-  const Tick last_shown = recorded_end(path);
-  const auto advance = [&](Tick to_frame) {
-    const Tick last_frame = std::min(to_frame, last_shown);
-    while (engine->next_emit_tick() <= last_frame) {
-      session.pump();
-      const Tick to = std::max<Tick>(engine->next_emit_tick(), 0);  // one frame at a time: events as they show
-      const firmware::RunResult r = firmware::run_to_end(*engine, *source, to, sink);
-      if (!ok(r.status) || r.sink_failed) {
-        err << "mien: internal error: the engine refused an item of the live source (" << status_name(r.status)
-            << (r.failed_on_segment ? ", a segment" : ", a movement") << ")\n";
-        return false;
-      }
-      session.shown(engine->next_emit_tick() - 1);
-    }
-    return true;
-  };
-  std::string text;
-  bool ended = false;
-  for (int line = 1; std::getline(in, text); ++line) {
-    Json r = Json::parse(text, nullptr, false);
-    if (r.is_discarded() || !r.is_object() || !(r.contains("line") || r.contains("end") || r.contains("idle"))) {
-      err << path << ":" << line << ":1: error: not a line of a recorded session ({\"tick\": N, \"line\": ...})\n";
-      return kExitBadInput;
-    }
-    if (r.contains("end")) {
-      if (!advance(r["end"].get<Tick>())) return kExitFailure;
-      if (options.end_tick != nullptr) *options.end_tick = r["end"].get<Tick>();
-      ended = true;  // the live run's last frame: nothing after it (a rig's capture ends where the live one did)
-      break;
-    }
-    if (r.contains("idle") && r.value("tick", Json()).is_number_integer()) {  // the idle life planned here (record_idle)
-      const Tick t = r["tick"].get<Tick>();
-      if (!advance(t - engine->lookahead_ticks() - 1)) return kExitFailure;
-      session.plan_idle(t);
-      continue;
-    }
-    if (!r["line"].is_string() || !r.value("tick", Json()).is_number_integer()) {
-      err << path << ":" << line << ":1: error: a recorded request needs \"tick\" (a whole number) and \"line\" (a string)\n";
-      return kExitBadInput;
-    }
-    const Tick t = r["tick"].get<Tick>();
-    if (!advance(t - engine->lookahead_ticks() - 1)) return kExitFailure;
-    // "shown": the wall-clock tick an audio_started mapped its clock to
-    // (recordings without it: the placement tick less the output's delay).
-    const Json& at = r.value("shown", Json());
-    const Tick shown = at.is_number_integer() ? at.get<Tick>() : t - delay;
-    session.handle_line(r["line"].get<std::string>(), [t] { return t; }, [shown] { return shown; });
-  }
-  while (!ended && !session.idle())
-    if (!advance(engine->next_emit_tick())) return kExitFailure;
-  if (options.end_tick != nullptr && *options.end_tick < 0) *options.end_tick = engine->next_emit_tick() - 1;
-  if (!files.csv) outlet.send(0, event_line(Json{{"event", "frames"}, {"hash", hal::format_hash(hash.value())}}));
-  return kExitOk;
 }
 
 }  // namespace mien::live
