@@ -161,6 +161,8 @@ int run_serve(const ServeCommand& c, std::ostream& err) {
   if (c.replay.empty() || !c.capture.empty() || c.board != "sim")
     if (const int code = open_board(c, board, err); code != firmware::kExitOk) return code;
   options.board = board.sink();
+  // A rig's Ctrl-C is the rig's (stops its output at once, failsafe, exit 130), as without --listen.
+  listen.take_signals = board.rig == nullptr;
   Tick end = -1;
   options.end_tick = &end;
   int status = firmware::kExitOk;

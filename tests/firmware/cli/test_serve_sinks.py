@@ -4,7 +4,8 @@
    the one `--replay` of the same recording writes, byte for byte (the same
    frames through the same rig), when the paced loop dropped no frame; the
    HID capture's reports are CRC-valid with the failsafe first and last.
- * Ctrl-C on a rig with stdin still open: exit 130, the failsafe sent last.
+ * Ctrl-C on a rig with stdin still open, and with --listen: exit 130, the
+   failsafe sent last.
  * The sim window (X11 under xvfb-run when there is one, else SDL's dummy
    video driver) presents frames.
  * say's audio (SDL's disk driver writes the samples to a file): the first
@@ -88,18 +89,22 @@ def check_rigs(mien, check, tmp, boards):
             check("hid: the jaw moves with the speech", max(jaw) > min(jaw), (min(jaw), max(jaw)))
 
 
-def check_interrupt(mien, check, tmp, boards):
-    cap = os.path.join(tmp, "sigint.hid")
-    proc = subprocess.Popen(mien.argv + ["serve", "--stdio", "--no-audio", "--board", "hid-servo-head",
-                                         "--capture", cap], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, env=env_with(MIEN_BOARDS_DIR=boards))
-    proc.stdin.write(lines(REQUESTS))
-    proc.stdin.flush()  # stdin stays open: only Ctrl-C ends it
-    mien_cli.interrupt_once_streaming(proc, cap)
+def check_interrupt(mien, check, tmp, boards, listen=False):
+    """--stdio with stdin still open, or --listen (the server would take the signal but for the rig)."""
+    what = "Ctrl-C on a rig with --listen" if listen else "Ctrl-C on a rig"
+    cap = os.path.join(tmp, "sigint-listen.hid" if listen else "sigint.hid")
+    via = ["--listen", "127.0.0.1:0"] if listen else ["--stdio"]
+    proc = subprocess.Popen(mien.argv + ["serve"] + via + ["--no-audio", "--board", "hid-servo-head",
+                                                           "--capture", cap], stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env_with(MIEN_BOARDS_DIR=boards))
+    if not listen:
+        proc.stdin.write(lines(REQUESTS))
+        proc.stdin.flush()  # stdin stays open: only Ctrl-C ends it
+    mien_cli.interrupt_once_streaming(proc, cap)  # the idle life moves the head: the capture grows
     _, err = proc.communicate(timeout=30)
-    check("Ctrl-C on a rig: exit 130", proc.returncode == 130, (proc.returncode, err[-300:]))
+    check(what + ": exit 130", proc.returncode == 130, (proc.returncode, err[-300:]))
     blob = mien_cli.read_bytes(cap)
-    check("Ctrl-C on a rig: the failsafe sent last", len(blob) >= 128 and len(blob) % 64 == 0 and blob[-64 + 2] & 4,
+    check(what + ": the failsafe sent last", len(blob) >= 128 and len(blob) % 64 == 0 and blob[-64 + 2] & 4,
           len(blob))
 
 
@@ -191,7 +196,8 @@ def main():
     sdl = b"has no SDL2" not in probe.stderr
     if not sdl:
         print("note  this build has no SDL2: the audio and the window not checked")
-    jobs = [(check_interrupt, (mien, check, tmp, args.boards))]
+    jobs = [(check_interrupt, (mien, check, tmp, args.boards)),
+            (check_interrupt, (mien, check, tmp, args.boards, True))]
     if sdl:
         jobs += [(check_audio, (mien, check, tmp)), (check_window, (mien, check))]
     threads = [threading.Thread(target=f, args=a) for f, a in jobs]

@@ -83,7 +83,7 @@ class Connection;
 struct NetServer::Impl {
   asio::io_context io;
   tcp::acceptor acceptor{io};
-  asio::signal_set signals{io, SIGINT, SIGTERM};
+  asio::signal_set signals{io};
   ListenOptions options;
   Inbox* inbox = nullptr;
   std::thread thread;
@@ -397,9 +397,17 @@ std::unique_ptr<NetServer> NetServer::open(const ListenOptions& options, Inbox& 
     return nullptr;
   }
   Impl& s = *impl;
-  s.signals.async_wait([&s](error_code e, int) {
-    if (!e) s.stop.store(true, std::memory_order_release);
-  });
+  if (options.take_signals) {
+    s.signals.add(SIGINT, ec);
+    if (!ec) s.signals.add(SIGTERM, ec);
+    if (ec) {
+      error = "--listen: cannot take SIGINT and SIGTERM: " + ec.message();
+      return nullptr;
+    }
+    s.signals.async_wait([&s](error_code e, int) {
+      if (!e) s.stop.store(true, std::memory_order_release);
+    });
+  }
   s.accept();
   s.thread = std::thread([&s] { s.io.run(); });
   return std::unique_ptr<NetServer>(new NetServer(std::move(impl)));

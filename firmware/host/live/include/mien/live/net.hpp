@@ -65,6 +65,9 @@ struct ListenOptions {
   std::string token;       // non-empty: each connection's first line (message) must be it
   std::size_t max_clients = 8;
   std::size_t queue_bytes = 1 << 20;  // a client's unsent events; more are dropped and counted
+  // SIGINT and SIGTERM stop the server (stopping()); false: someone else's
+  // (a rig's handler stops its output, and the session ends with it).
+  bool take_signals = true;
 };
 
 // "HOST:PORT" ([::1]:PORT for IPv6): false with a message when it is not one.

@@ -31,7 +31,8 @@ struct ServeOptions {
 // played. Returns the process exit status.
 int serve_live(const ServeOptions& options, int in_fd, std::FILE* out, std::ostream& err);
 
-// TCP and WebSocket clients on listen's address until SIGINT or SIGTERM,
+// TCP and WebSocket clients on listen's address until SIGINT or SIGTERM
+// (listen.take_signals; else until the board stops, a rig's Ctrl-C),
 // then until everything queued has played. The port chosen is printed on
 // err ("mien serve: listening on ADDRESS:PORT") once requests may come.
 int serve_listen(const ServeOptions& options, const ListenOptions& listen, std::ostream& err);
