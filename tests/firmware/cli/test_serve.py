@@ -296,7 +296,7 @@ def check_marks(run, check, tmp):
     recorded = [json.loads(x) for x in mien_cli.read_text(record).splitlines()]
     # The audio 1 s after the clock read: the tick the output showed on the
     # wall clock as audio_started was handled (recorded as "shown") + 100.
-    # It is not the placement tick - 36: that tick carries a margin that
+    # It is not the placement tick - 33: that tick carries a margin that
     # grows on a loaded machine, which would make the lips late by as much.
     # (The mapping itself: live.Marks.* with a fake clock, and the Rhubarb
     # replay below.)
@@ -324,21 +324,22 @@ def check_marks(run, check, tmp):
         print("note  marks: live run missed deadlines (%r): live = replay frames not compared" % s)
 
     # The visemes on their ticks: a Rhubarb cue list whose audio starts at
-    # tick 64 (a recording at tick 0: 0 - 36 + 100) against the script that
-    # plays the same cues from 0.64 s.
+    # tick 67 (a recording at tick 0 without "shown": 0 - 33 + 100, the
+    # output's delay L + R + M) against the script that plays the same cues
+    # from 0.67 s.
     cues = mien_cli.write(os.path.join(tmp, "cues.json"), json.dumps(CUES))
     rec = mien_cli.write(os.path.join(tmp, "cues.ndjson"), "".join(json.dumps({"tick": 0, "line": json.dumps(l)}) + "\n" for l in [
         {"type": "marks", "id": "r", "marks": CUES}, {"type": "audio_started", "marks": "r", "time": 1.0, "clock": 0.0}]))
     out = os.path.join(tmp, "cues.csv")
     r = run("serve", "--headless", "--replay", rec, "--frames", out, text=True)
     script = mien_cli.write(os.path.join(tmp, "cues.xml"), '<CONFIG random_blinks="off" idle_motion="off"/>\n'
-                            '<PHONEME time="0.64" rhubarb="%s"/>\n' % cues)
+                            '<PHONEME time="0.67" rhubarb="%s"/>\n' % cues)
     f = run("frames", script, text=True)
     live_rows, script_rows = mien_cli.read_text(out).splitlines(), f.stdout.splitlines()
     n = min(len(live_rows), len(script_rows))
     started = [e.get("tick") for e in map(json.loads, r.stdout.splitlines()) if e.get("event") == "started"]
-    check("rhubarb marks: the audio at tick 64, the frames = the script's with the cues at 0.64 s (%d frames)" % n,
-          r.returncode == 0 and f.returncode == 0 and started == [64] and n > 150 and live_rows[:n] == script_rows[:n],
+    check("rhubarb marks: the audio at tick 67, the frames = the script's with the cues at 0.67 s (%d frames)" % n,
+          r.returncode == 0 and f.returncode == 0 and started == [67] and n > 150 and live_rows[:n] == script_rows[:n],
           (started, next((i for i in range(n) if live_rows[i] != script_rows[i]), None), r.stderr[-200:] + f.stderr[-200:]))
 
 

@@ -5,7 +5,13 @@
 
 namespace mien::live {
 
-Tick hand_over_ticks(std::uint16_t hz) { return std::max<Tick>(2, hz / 50); }
+// One tick whatever the rate: the least the fence allows. The session must
+// place beyond the head it reads (the tick side may have checked the fence
+// for that head just before the session set it, and be feeding it), and
+// the fence makes one tick enough: a tick side that gets there before the
+// line's items are queued waits the session's commit (microseconds), with
+// the frame ring still showing.
+Tick hand_over_ticks(std::uint16_t) { return 1; }
 
 FencedSource::Counters FencedSource::counters() const {
   Counters c;

@@ -20,11 +20,14 @@
 
 namespace mien::live::detail {
 
-// The application's engine with a ring of 4 frames: run_paced produces
+// The application's engine with a ring of 2 frames: run_paced produces
 // only that far ahead of the output, so a request waits for the Dmin−
-// lookahead and 4 ticks, not 16 (docs/live.md, "Latency"). Frames are the
-// same whatever the ring's size.
-constexpr std::size_t kLiveFrameRing = 4;  // frames run_paced produces ahead of the output
+// lookahead and 2 ticks, not 16 (docs/live.md, "Latency"). Frames are the
+// same whatever the ring's size. 2, not 1: with one, run_paced counted
+// 4,446 of 4,568 frames late (scripts/bench-serve -n 300 --kind look at
+// load 12); 4 (40 ms) repeated fewer frames there (11 against 29 of 4,550)
+// for 20 ms more on every request (docs/performance.md, "Live session").
+constexpr std::size_t kLiveFrameRing = 2;  // frames run_paced produces ahead of the output
 using LiveEngine = Engine<kDefaultSlotsPerChannel, firmware::kAppLookaheadCapacity, kLiveFrameRing, firmware::kAppSegmentCapacity>;
 
 // Events to a FILE (stdout), one line each, flushed.

@@ -22,7 +22,7 @@ void add_cut_ticks(Json& e, Tick cut, std::uint16_t hz) {
 // have emitted when the interrupt reaches it (it is placed at `at`, no
 // earlier than the head), so a live session and its replay cut at the
 // same tick. Frames before it are in the runner's ring or shown (the ring
-// and the hand-over: 6 ticks at 100 Hz). The segments starting from the
+// and the hand-over: 3 ticks at 100 Hz). The segments starting from the
 // lip window of `at` + 1 on, which cancel_from removes, are left out of the
 // cut: speech that follows the interrupt starts there.
 Tick Session::cut_speech(std::uint32_t first_tag, Tick at, std::uint32_t tag) {

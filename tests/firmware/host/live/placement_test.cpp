@@ -91,5 +91,27 @@ TEST(Placement, TheFenceAheadOfTheHeadCostsNoWait) {
   EXPECT_EQ(rig.sink.frames.size(), 101u);
 }
 
+// The hand-over margin is one tick (placement.hpp): a session that keeps
+// up places a request just past the head the tick side feeds next. The
+// bound widens by the ticks the test itself took (a descheduled test
+// thread grows the placement's margin by its gap, and the clock's head),
+// so it holds on a loaded machine and fails for a margin of 2 whenever
+// the test runs within a tick.
+TEST(Placement, AKeptUpSessionPlacesOneTickPastTheHead) {
+  Rig rig;
+  FencedSource fenced(*rig.source, *rig.engine, std::chrono::hours(1));
+  firmware::run_to_end(*rig.engine, fenced, 500, rig.sink);  // the head well past any clock tick below
+  const Tick head = fenced.head();
+  const auto start = std::chrono::steady_clock::now();
+  Placement placement(fenced, 100, 0);
+  placement.round();
+  const Tick at = placement.now();
+  const auto took = std::chrono::steady_clock::now() - start;
+  placement.lift();
+  const auto took_ticks = static_cast<Tick>(std::chrono::duration_cast<std::chrono::milliseconds>(took).count() / 10);
+  EXPECT_GE(at, head + 1);
+  EXPECT_LE(at, head + 1 + took_ticks) << "took " << took_ticks << " ticks";
+}
+
 }  // namespace
 }  // namespace mien::live

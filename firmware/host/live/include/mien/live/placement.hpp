@@ -21,7 +21,8 @@
 namespace mien::live {
 
 // Ticks between the head the session reads and the first tick it may
-// place a request at: the hand-over through the queue (20 ms, at least 2).
+// place a request at: 1 (placing at the head itself would race the tick
+// side's fence check; beyond it the fence makes placement safe).
 Tick hand_over_ticks(std::uint16_t hz);
 
 // The live plan source as the tick thread sees it, behind the fence. Each
@@ -83,7 +84,7 @@ class FencedSource final : public firmware::PlanSource {
 // lookahead and the frame ring, so placing at the greater of the two plus a
 // margin is normally never late for the tick side, and the fence makes it
 // never late at all. The margin covers the session's own hand-over (from
-// placing to the source's store): 2 ticks, plus the longest recent gap
+// placing to the source's store): 1 tick, plus the longest recent gap
 // between two rounds of the session loop (decaying, at most the lookahead);
 // never earlier than the tick placed last. Only the tick placed is
 // recorded, so a replay is exact whatever the margin was.

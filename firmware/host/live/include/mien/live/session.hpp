@@ -45,7 +45,7 @@ struct SessionOptions {
   Tick lookahead_ticks = 30;
   // Ticks the output shows behind `now` (the lookahead, the runner's frame
   // ring, the hand-over): a client's clock maps to the tick shown (marks).
-  Tick output_delay_ticks = 36;
+  Tick output_delay_ticks = 33;
   // The engine's conflicting parameters (EngineCore::conflicting_params):
   // a request whose movements activate none of them (nor what they follow),
   // or only move the lowest channel, and has no speech, needs no Dmin−
