@@ -58,6 +58,41 @@ inline std::uint8_t graded_level_of(q14 r) {
   return graded_level_q8(r);
 }
 
+// For each byte value, 8 bytes: 0 where the bit is set, 0xFF where it is
+// not; a conflict mask's 40 bits as 40 byte lanes are 5 lookups (2 KiB,
+// built at compile time; only where there are 128-bit lanes).
+struct ByteFreeMasks {
+  std::array<std::uint64_t, 256> bytes{};
+  constexpr ByteFreeMasks() {
+    for (std::size_t b = 0; b < 256; ++b)
+      for (std::size_t i = 0; i < 8; ++i)
+        if (((b >> i) & 1u) == 0) bytes[b] |= std::uint64_t{0xFF} << (8 * i);
+  }
+};
+
+// The levels of grade_head in byte lanes: for each q in any, level l_q on
+// every parameter q conflicts with, level the lowest of them (255 elsewhere).
+// levels_of(q) gives l_q.
+template <typename LevelOf>
+void lower_levels(std::uint64_t any, const std::uint64_t* conflicts, LevelOf levels_of, std::uint8_t* level) {
+  static constexpr ByteFreeMasks kFree{};
+  ByteRow low = load_row(level);
+  for (std::uint64_t m = any; m != 0; m &= m - 1) {
+    const std::size_t q = lowest_bit(m);
+    const std::uint64_t n = conflicts[q];
+    // l_q in every byte; 255 where q does not conflict: no lane rises there.
+    const std::uint64_t l = levels_of(q) * std::uint64_t{0x0101010101010101};
+    const std::uint64_t row[5] = {kFree.bytes[n & 0xFFu] | l, kFree.bytes[(n >> 8) & 0xFFu] | l,
+                                  kFree.bytes[(n >> 16) & 0xFFu] | l, kFree.bytes[(n >> 24) & 0xFFu] | l,
+                                  kFree.bytes[(n >> 32) & 0xFFu] | l};
+    const ByteRow sel = load_row(reinterpret_cast<const std::uint8_t*>(row));
+    low.a = sel.a < low.a ? sel.a : low.a;
+    low.b = sel.b < low.b ? sel.b : low.b;
+    low.c = sel.c < low.c ? sel.c : low.c;
+  }
+  store_row(level, low);
+}
+
 }  // namespace
 
 // Graded at the head: channel c's activated conflicting parameters (the same
@@ -145,15 +180,22 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
   alignas(16) std::array<std::uint8_t, kParamCount> level;
   level.fill(255);
   const q14 full = config_.full_activation;
-  for (std::uint64_t m = any; m != 0; m &= m - 1) {
-    const std::size_t q = lowest_bit(m);
+  const auto level_of = [&](std::size_t q) {
     const q14 a = strongest[q];
     // a/full = a · (2^30/full) / 2^16 (full_recip_, set by configure).
     const q14 r = a >= full ? kOne : static_cast<q14>((static_cast<std::uint64_t>(a) * full_recip_) >> 16);
-    const std::uint8_t l = graded_level_of(r);
-    for (std::uint64_t n = conflicts_[q]; n != 0; n &= n - 1) {
-      const std::size_t p = lowest_bit(n);
-      level[p] = l < level[p] ? l : level[p];
+    return graded_level_of(r);
+  };
+  if constexpr (detail::kSimdLanes) {
+    lower_levels(any, conflicts_.data(), level_of, level.data());
+  } else {
+    for (std::uint64_t m = any; m != 0; m &= m - 1) {
+      const std::size_t q = lowest_bit(m);
+      const std::uint8_t l = level_of(q);
+      for (std::uint64_t n = conflicts_[q]; n != 0; n &= n - 1) {
+        const std::size_t p = lowest_bit(n);
+        level[p] = l < level[p] ? l : level[p];
+      }
     }
   }
   // The jaw always yields fully: its conflicts are articulation (lips that
