@@ -93,6 +93,27 @@ void lower_levels(std::uint64_t any, const std::uint64_t* conflicts, LevelOf lev
   store_row(level, low);
 }
 
+// The lowest ring ceiling over the ticks [from, to), per parameter: the
+// ring's slots as at most two runs of consecutive entries (a pointer step
+// each instead of an index masked and scaled), into out.
+void lowest_ceiling(const LookaheadEntry* ring, std::size_t mask, Tick from, Tick to, std::uint8_t* out) {
+  ByteRow view{~Bytes16{}, ~Bytes16{}, ~Bytes8{}};
+  for (Tick t = from; t < to;) {
+    const std::size_t first = static_cast<std::size_t>(t) & mask;
+    const std::size_t left = static_cast<std::size_t>(to - t);
+    const std::size_t run = left < mask + 1 - first ? left : mask + 1 - first;
+    const LookaheadEntry* e = ring + first;
+    for (const LookaheadEntry* end = e + run; e != end; ++e) {
+      const ByteRow c = load_row(e->ceiling.data());
+      view.a = c.a < view.a ? c.a : view.a;
+      view.b = c.b < view.b ? c.b : view.b;
+      view.c = c.c < view.c ? c.c : view.c;
+    }
+    t += static_cast<Tick>(run);
+  }
+  store_row(out, view);
+}
+
 }  // namespace
 
 // Graded at the head: channel c's activated conflicting parameters (the same
@@ -291,15 +312,8 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
   // At rest (every ceiling 1, no window open) with nothing lowered in
   // [k, head): every value would stay as it is.
   if (graded_rest_ && graded_low_until_ < k) return;
-  ByteRow view{~Bytes16{}, ~Bytes16{}, ~Bytes8{}};
-  for (Tick t = k + 1; t < head_; ++t) {
-    const ByteRow c = load_row(lookahead_at(t).ceiling.data());
-    view.a = c.a < view.a ? c.a : view.a;
-    view.b = c.b < view.b ? c.b : view.b;
-    view.c = c.c < view.c ? c.c : view.c;
-  }
   alignas(16) std::array<std::uint8_t, kParamCount> in_view;
-  store_row(in_view.data(), view);
+  lowest_ceiling(lookahead_ring_, lookahead_mask_, k + 1, head_, in_view.data());
   if constexpr (!detail::kSimdLanes) {
     recover_scalar(at_k, in_view.data());
     return;
