@@ -208,7 +208,10 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
     return graded_level_of(r);
   };
   if constexpr (detail::kSimdLanes) {
-    lower_levels(any, conflicts_.data(), level_of, level.data());
+    // full = 1 (the default): r = a, without the product.
+    const auto level_at_one = [&](std::size_t q) { return graded_level_of(strongest[q] < kOne ? strongest[q] : kOne); };
+    if (full == kOne) lower_levels(any, conflicts_.data(), level_at_one, level.data());
+    else lower_levels(any, conflicts_.data(), level_of, level.data());
   } else {
     for (std::uint64_t m = any; m != 0; m &= m - 1) {
       const std::size_t q = lowest_bit(m);
