@@ -43,6 +43,8 @@ void EngineCore::configure_resolution() {
   // (0, 1], Q14), so that a level is never above the exact one.
   const auto full = static_cast<std::uint64_t>(config_.full_activation);
   full_recip_ = static_cast<std::uint32_t>(((std::uint64_t{1} << 30) + full - 1) / full);
+  for (std::size_t q = 0; q < conflict_free_.size(); ++q)
+    for (std::size_t p = 0; p < kParamCount; ++p) conflict_free_[q][p] = ((conflicts_[q] >> p) & 1u) != 0 ? 0 : 0xFF;
   memo_active_.fill(0);
   memo_conflicts_.fill(0);
   // The flicker window: 0.25 s (a rise and a fall of 0.1 within it is a flicker).

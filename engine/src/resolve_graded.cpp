@@ -58,37 +58,27 @@ inline std::uint8_t graded_level_of(q14 r) {
   return graded_level_q8(r);
 }
 
-// For each byte value, 8 bytes: 0 where the bit is set, 0xFF where it is
-// not; a conflict mask's 40 bits as 40 byte lanes are 5 lookups (2 KiB,
-// built at compile time; only where there are 128-bit lanes).
-struct ByteFreeMasks {
-  std::array<std::uint64_t, 256> bytes{};
-  constexpr ByteFreeMasks() {
-    for (std::size_t b = 0; b < 256; ++b)
-      for (std::size_t i = 0; i < 8; ++i)
-        if (((b >> i) & 1u) == 0) bytes[b] |= std::uint64_t{0xFF} << (8 * i);
-  }
-};
-
 // The levels of grade_head in byte lanes: for each q in any, level l_q on
-// every parameter q conflicts with, level the lowest of them (255 elsewhere).
-// levels_of(q) gives l_q.
+// every parameter q conflicts with (free[q]: 0 there, 0xFF elsewhere: no
+// lane rises), level the lowest of them. levels_of(q) gives l_q.
 template <typename LevelOf>
-void lower_levels(std::uint64_t any, const std::uint64_t* conflicts, LevelOf levels_of, std::uint8_t* level) {
-  static constexpr ByteFreeMasks kFree{};
+void lower_levels(std::uint64_t any, const std::array<std::uint8_t, kParamCount>* free, LevelOf levels_of,
+                  std::uint8_t* level) {
   ByteRow low = load_row(level);
   for (std::uint64_t m = any; m != 0; m &= m - 1) {
     const std::size_t q = lowest_bit(m);
-    const std::uint64_t n = conflicts[q];
-    // l_q in every byte; 255 where q does not conflict: no lane rises there.
-    const std::uint64_t l = levels_of(q) * std::uint64_t{0x0101010101010101};
-    const std::uint64_t row[5] = {kFree.bytes[n & 0xFFu] | l, kFree.bytes[(n >> 8) & 0xFFu] | l,
-                                  kFree.bytes[(n >> 16) & 0xFFu] | l, kFree.bytes[(n >> 24) & 0xFFu] | l,
-                                  kFree.bytes[(n >> 32) & 0xFFu] | l};
-    const ByteRow sel = load_row(reinterpret_cast<const std::uint8_t*>(row));
-    low.a = sel.a < low.a ? sel.a : low.a;
-    low.b = sel.b < low.b ? sel.b : low.b;
-    low.c = sel.c < low.c ? sel.c : low.c;
+    const std::uint8_t l = levels_of(q);
+    const ByteRow sel = load_row(free[q].data());
+    const std::uint64_t splat8[2] = {l * std::uint64_t{0x0101010101010101}, l * std::uint64_t{0x0101010101010101}};
+    Bytes16 l16;
+    Bytes8 l8;
+    __builtin_memcpy(&l16, splat8, 16);
+    __builtin_memcpy(&l8, splat8, 8);
+    const Bytes16 a = sel.a | l16, b = sel.b | l16;
+    const Bytes8 c = sel.c | l8;
+    low.a = a < low.a ? a : low.a;
+    low.b = b < low.b ? b : low.b;
+    low.c = c < low.c ? c : low.c;
   }
   store_row(level, low);
 }
@@ -210,8 +200,8 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
   if constexpr (detail::kSimdLanes) {
     // full = 1 (the default): r = a, without the product.
     const auto level_at_one = [&](std::size_t q) { return graded_level_of(strongest[q] < kOne ? strongest[q] : kOne); };
-    if (full == kOne) lower_levels(any, conflicts_.data(), level_at_one, level.data());
-    else lower_levels(any, conflicts_.data(), level_of, level.data());
+    if (full == kOne) lower_levels(any, conflict_free_.data(), level_at_one, level.data());
+    else lower_levels(any, conflict_free_.data(), level_of, level.data());
   } else {
     for (std::uint64_t m = any; m != 0; m &= m - 1) {
       const std::size_t q = lowest_bit(m);

@@ -367,6 +367,10 @@ class EngineCore {
   std::array<std::uint64_t, kChannelCount - 1> memo_active_{};
   std::array<std::uint64_t, kChannelCount - 1> memo_conflicts_{};
   std::uint32_t full_recip_ = 0;  // graded: 2^30 / full_activation
+  // Graded, only where there are 128-bit lanes (the levels in byte lanes):
+  // per parameter q, 0 on the parameters q conflicts with, 0xFF elsewhere.
+  // Set by configure; no bytes on a scalar core.
+  [[no_unique_address]] std::array<std::array<std::uint8_t, kParamCount>, detail::kSimdLanes ? kParamCount : 0> conflict_free_{};
   // Graded: the latest head tick that set a ceiling below 1 (it and the
   // ticks before it may hold one), and whether every ceiling is at 1 with
   // no flicker window open: then the emitted tick has nothing to do.
