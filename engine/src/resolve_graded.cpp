@@ -83,25 +83,24 @@ void lower_levels(std::uint64_t any, const std::array<std::uint8_t, kParamCount>
   store_row(level, low);
 }
 
-// The lowest ring ceiling over the ticks [from, to), per parameter: the
-// ring's slots as at most two runs of consecutive entries (a pointer step
-// each instead of an index masked and scaled), into out.
-void lowest_ceiling(const LookaheadEntry* ring, std::size_t mask, Tick from, Tick to, std::uint8_t* out) {
-  ByteRow view{~Bytes16{}, ~Bytes16{}, ~Bytes8{}};
+inline ByteRow lower(ByteRow view, const std::uint8_t* row) {
+  const ByteRow c = load_row(row);
+  return ByteRow{c.a < view.a ? c.a : view.a, c.b < view.b ? c.b : view.b, c.c < view.c ? c.c : view.c};
+}
+
+// view lowered to the ring's ceilings over the ticks [from, to): the ring's
+// slots as at most two runs of consecutive entries (a pointer step each
+// instead of an index masked and scaled).
+inline ByteRow lower_by_ring(ByteRow view, const LookaheadEntry* ring, std::size_t mask, Tick from, Tick to) {
   for (Tick t = from; t < to;) {
     const std::size_t first = static_cast<std::size_t>(t) & mask;
     const std::size_t left = static_cast<std::size_t>(to - t);
     const std::size_t run = left < mask + 1 - first ? left : mask + 1 - first;
     const LookaheadEntry* e = ring + first;
-    for (const LookaheadEntry* end = e + run; e != end; ++e) {
-      const ByteRow c = load_row(e->ceiling.data());
-      view.a = c.a < view.a ? c.a : view.a;
-      view.b = c.b < view.b ? c.b : view.b;
-      view.c = c.c < view.c ? c.c : view.c;
-    }
+    for (const LookaheadEntry* end = e + run; e != end; ++e) view = lower(view, e->ceiling.data());
     t += static_cast<Tick>(run);
   }
-  store_row(out, view);
+  return view;
 }
 
 }  // namespace
@@ -217,6 +216,15 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
   // the jaw is blocked by any activated parameter among its own conflicts.
   if ((conflicts_[index(Param::masseter)] & any) != 0) level[index(Param::masseter)] = 0;
   entry.ceiling = level;
+  if constexpr (detail::kSimdLanes) {  // the block's lowest level
+    const auto tick = static_cast<std::size_t>(h);  // h >= 0
+    std::uint8_t* block = view_blocks_[tick / kViewBlockTicks % kViewBlocks].data();
+    if (tick % kViewBlockTicks == 0) {
+      store_row(block, load_row(level.data()));
+    } else {
+      store_row(block, lower(load_row(level.data()), block));
+    }
+  }
   if (any == 0) return;
   graded_low_until_ = h;  // h and the ticks before it may be below 255
   if constexpr (!detail::kSimdLanes) {
@@ -294,6 +302,33 @@ void EngineCore::recover_scalar(const LookaheadEntry& at_k, const std::uint8_t* 
   graded_rest_ = rest;
 }
 
+// Graded at k: the lowest ceiling over the ring's ticks (k, head_) into out.
+// It is the lowest level set at those ticks (each ceiling there is a level
+// of a tick at or after it up to the head plus a descent >= 0, and at most
+// its own tick's level), so whole blocks of head ticks may stand in for
+// their ticks: the ring's ceilings up to the end of k + 1's block, then a
+// row a block (the last one holds the levels up to the head). Where there
+// are no block rows, or the view spans more blocks than they hold, the
+// ring's ceilings.
+void EngineCore::lowest_in_view(Tick k, std::uint8_t* out) const {
+  ByteRow view{~Bytes16{}, ~Bytes16{}, ~Bytes8{}};
+  const Tick from = k + 1;
+  const Tick first_block = from / static_cast<Tick>(kViewBlockTicks);
+  const Tick last_block = (head_ - 1) / static_cast<Tick>(kViewBlockTicks);
+  if (!detail::kSimdLanes || from >= head_ || last_block - first_block >= static_cast<Tick>(kViewBlocks) ||
+      first_block == last_block) {
+    store_row(out, lower_by_ring(view, lookahead_ring_, lookahead_mask_, from, head_));
+    return;
+  }
+  if constexpr (detail::kSimdLanes) {
+    const Tick next = (first_block + 1) * static_cast<Tick>(kViewBlockTicks);
+    view = lower_by_ring(view, lookahead_ring_, lookahead_mask_, from, next);
+    for (Tick b = first_block + 1; b <= last_block; ++b)
+      view = lower(view, view_blocks_[static_cast<std::size_t>(b) % kViewBlocks].data());
+  }
+  store_row(out, view);
+}
+
 // Graded at k: the shared ceiling. It is the ring's where that is lower;
 // else it comes back by the recovery step a tick, but not past the lowest
 // ceiling in view (k, head], so that it never rises only to fall again for
@@ -306,7 +341,7 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
   // [k, head): every value would stay as it is.
   if (graded_rest_ && graded_low_until_ < k) return;
   alignas(16) std::array<std::uint8_t, kParamCount> in_view;
-  lowest_ceiling(lookahead_ring_, lookahead_mask_, k + 1, head_, in_view.data());
+  lowest_in_view(k, in_view.data());
   if constexpr (!detail::kSimdLanes) {
     recover_scalar(at_k, in_view.data());
     return;

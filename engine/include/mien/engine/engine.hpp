@@ -281,6 +281,7 @@ class EngineCore {
   void resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValues& vals, std::uint32_t live);
   std::uint64_t begin_caps(std::size_t c, Tick k, std::uint64_t capped, q14_storage* v);
   void advance_graded_ceiling(Tick k, const LookaheadEntry& at_k);
+  void lowest_in_view(Tick k, std::uint8_t* out) const;
   // Their loops on a scalar core (where lane code costs flash).
   void walk_back_scalar(Tick h, const std::uint8_t* level);
   void recover_scalar(const LookaheadEntry& at_k, const std::uint8_t* in_view);
@@ -371,6 +372,11 @@ class EngineCore {
   // per parameter q, 0 on the parameters q conflicts with, 0xFF elsewhere.
   // Set by configure; no bytes on a scalar core.
   [[no_unique_address]] std::array<std::array<std::uint8_t, kParamCount>, detail::kSimdLanes ? kParamCount : 0> conflict_free_{};
+  // Graded, only there too: per block of kViewBlockTicks head ticks (ring of
+  // kViewBlocks by tick / kViewBlockTicks), the lowest level set in it, so
+  // that the lowest ceiling in view takes a row a block (resolve_graded.cpp).
+  static constexpr std::size_t kViewBlockTicks = 8, kViewBlocks = 16;
+  [[no_unique_address]] std::array<std::array<std::uint8_t, kParamCount>, detail::kSimdLanes ? kViewBlocks : 0> view_blocks_{};
   // Graded: the latest head tick that set a ceiling below 1 (it and the
   // ticks before it may hold one), and whether every ceiling is at 1 with
   // no flicker window open: then the emitted tick has nothing to do.
