@@ -152,8 +152,10 @@ std::uint64_t EngineCore::graded_activation(std::size_t c, Tick h, const Lookahe
     }
     active &= conflicting_mask_;
   }
+  bool blended = false;  // the row holds the lip blend's tails (not activated, maybe above ε)
   if (c == index(Channel::speech)) {
     active |= lips_active & conflicting_mask_;
+    blended = entry.speaking;
     if (entry.speaking) {  // movements and blend by max
       if (row == nullptr) scratch.fill(0);
       else if (row != scratch.data()) __builtin_memcpy(scratch.data(), row, sizeof scratch);
@@ -168,6 +170,18 @@ std::uint64_t EngineCore::graded_activation(std::size_t c, Tick h, const Lookahe
     for (std::uint64_t m = active; m != 0; m &= m - 1) {
       const std::size_t p = lowest_bit(m);
       strongest[p] = row[p] > strongest[p] ? row[p] : strongest[p];
+    }
+    return active;
+  }
+  // A movement's row is within ε where it is not activated (a curve's and
+  // an apex's by the test; a transition's parameters neither sure nor
+  // ambiguous by their bounds), below the activated value > ε of any channel
+  // that sets strongest there: only the blend's row needs the mask.
+  if (!blended) {
+    for (std::size_t b = 0; b < kParamCount / 8; ++b) {
+      const Lanes16 a = load_lanes(row + 8 * b);
+      const Lanes16 top = load_lanes(strongest + 8 * b);
+      store_lanes(strongest + 8 * b, a > top ? a : top);
     }
     return active;
   }
