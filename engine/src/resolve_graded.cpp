@@ -473,7 +473,8 @@ void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValue
       continue;
     }
     q14_storage* v = vals[c].data();
-    capped &= ~begin_caps(c, k, capped, v);
+    if (((capped & ~capped_prev_[c]) | starting_[c]) != 0) capped &= ~begin_caps(c, k, capped, v);
+    else capped_prev_[c] = capped;  // no cap begins, none is under way
     if constexpr (!detail::kSimdLanes) {
       for (std::uint64_t m = capped; m != 0; m &= m - 1) {
         const std::size_t p = lowest_bit(m);  // conflicting parameters are muscles (>= 0)
