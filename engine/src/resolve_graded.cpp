@@ -483,9 +483,9 @@ void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValue
       continue;
     }
     for (std::size_t b = 0; b < kParamCount / 8; ++b) {
-      // Conflicting parameters are muscles (>= 0); elsewhere the cap is 2^15 − 1.
-      const Lanes16 keep = keep_lanes(capped, b);
-      const Lanes16 cap = (load_lanes(graded_ceiling_.data() + 8 * b) & ~keep) | (splat(0x7FFF) & keep);
+      // Conflicting parameters are muscles (>= 0); elsewhere the cap is 2^15 − 1
+      // (the ceiling, in [0, 1], OR 2^15 − 1 is 2^15 − 1).
+      const Lanes16 cap = load_lanes(graded_ceiling_.data() + 8 * b) | (splat(0x7FFF) & keep_lanes(capped, b));
       const Lanes16 row = load_lanes(v + 8 * b);
       store_lanes(v + 8 * b, row < cap ? row : cap);
     }
