@@ -249,15 +249,19 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
   // ceiling lowered to it where higher.
   ByteRow ramp = load_row(level.data());
   const ByteRow descent = load_row(descent_q8_.data());
-  for (Tick t = h - 1; t >= 0 && t >= h - lookahead_; --t) {
-    std::uint8_t* e = lookahead_at(t).ceiling.data();
+  // The ring's slots stepped back by pointer (wrapping at its start).
+  const Tick stop = h - lookahead_ > 0 ? h - lookahead_ : 0;
+  LookaheadEntry* slot = &lookahead_at(h);
+  for (Tick t = h - 1; t >= stop; --t) {
+    slot = slot == lookahead_ring_ ? lookahead_ring_ + lookahead_mask_ : slot - 1;
+    std::uint8_t* e = slot->ceiling.data();
     const ByteRow now = load_row(e);
-    Bytes16 sum = ramp.a + descent.a;
-    ramp.a = sum < ramp.a ? ~Bytes16{} : sum;
-    sum = ramp.b + descent.b;
-    ramp.b = sum < ramp.b ? ~Bytes16{} : sum;
-    const Bytes8 sum8 = ramp.c + descent.c;
-    ramp.c = sum8 < ramp.c ? ~Bytes8{} : sum8;
+    // ramp + min(descent, 255 − ramp): the sum saturated at 255.
+    const Bytes16 room_a = ~ramp.a, room_b = ~ramp.b;
+    const Bytes8 room_c = ~ramp.c;
+    ramp.a += descent.a < room_a ? descent.a : room_a;
+    ramp.b += descent.b < room_b ? descent.b : room_b;
+    ramp.c += descent.c < room_c ? descent.c : room_c;
     const auto lower_a = ramp.a < now.a;
     const auto lower_b = ramp.b < now.b;
     const Mask8 lower_c = ramp.c < now.c;
