@@ -173,10 +173,9 @@ std::uint64_t EngineCore::graded_activation(std::size_t c, Tick h, const Lookahe
     }
     return active;
   }
-  // A movement's row is within ε where it is not activated (a curve's and
-  // an apex's by the test; a transition's parameters neither sure nor
-  // ambiguous by their bounds), below the activated value > ε of any channel
-  // that sets strongest there: only the blend's row needs the mask.
+  // A movement's row is within ε where not activated (by the test, or a
+  // transition's bounds), below any activated value > ε: only the blend's
+  // row (its tails) needs the mask.
   if (!blended) {
     for (std::size_t b = 0; b < kParamCount / 8; ++b) {
       const Lanes16 a = load_lanes(row + 8 * b);
