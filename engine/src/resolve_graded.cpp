@@ -58,6 +58,51 @@ inline std::uint8_t graded_level_of(q14 r) {
   return graded_level_q8(r);
 }
 
+// The levels of grade_head in byte lanes: for each q in any, level l_q on
+// every parameter q conflicts with (free[q]: 0 there, 0xFF elsewhere: no
+// lane rises), level the lowest of them. levels_of(q) gives l_q.
+template <typename LevelOf>
+void lower_levels(std::uint64_t any, const std::array<std::uint8_t, kParamCount>* free, LevelOf levels_of,
+                  std::uint8_t* level) {
+  ByteRow low = load_row(level);
+  for (std::uint64_t m = any; m != 0; m &= m - 1) {
+    const std::size_t q = lowest_bit(m);
+    const std::uint8_t l = levels_of(q);
+    const ByteRow sel = load_row(free[q].data());
+    const std::uint64_t splat8[2] = {l * std::uint64_t{0x0101010101010101}, l * std::uint64_t{0x0101010101010101}};
+    Bytes16 l16;
+    Bytes8 l8;
+    __builtin_memcpy(&l16, splat8, 16);
+    __builtin_memcpy(&l8, splat8, 8);
+    const Bytes16 a = sel.a | l16, b = sel.b | l16;
+    const Bytes8 c = sel.c | l8;
+    low.a = a < low.a ? a : low.a;
+    low.b = b < low.b ? b : low.b;
+    low.c = c < low.c ? c : low.c;
+  }
+  store_row(level, low);
+}
+
+inline ByteRow lower(ByteRow view, const std::uint8_t* row) {
+  const ByteRow c = load_row(row);
+  return ByteRow{c.a < view.a ? c.a : view.a, c.b < view.b ? c.b : view.b, c.c < view.c ? c.c : view.c};
+}
+
+// view lowered to the ring's ceilings over the ticks [from, to): the ring's
+// slots as at most two runs of consecutive entries (a pointer step each
+// instead of an index masked and scaled).
+inline ByteRow lower_by_ring(ByteRow view, const LookaheadEntry* ring, std::size_t mask, Tick from, Tick to) {
+  for (Tick t = from; t < to;) {
+    const std::size_t first = static_cast<std::size_t>(t) & mask;
+    const std::size_t left = static_cast<std::size_t>(to - t);
+    const std::size_t run = left < mask + 1 - first ? left : mask + 1 - first;
+    const LookaheadEntry* e = ring + first;
+    for (const LookaheadEntry* end = e + run; e != end; ++e) view = lower(view, e->ceiling.data());
+    t += static_cast<Tick>(run);
+  }
+  return view;
+}
+
 }  // namespace
 
 // Graded at the head: channel c's activated conflicting parameters (the same
@@ -107,8 +152,10 @@ std::uint64_t EngineCore::graded_activation(std::size_t c, Tick h, const Lookahe
     }
     active &= conflicting_mask_;
   }
+  bool blended = false;  // the row holds the lip blend's tails (not activated, maybe above ε)
   if (c == index(Channel::speech)) {
     active |= lips_active & conflicting_mask_;
+    blended = entry.speaking;
     if (entry.speaking) {  // movements and blend by max
       if (row == nullptr) scratch.fill(0);
       else if (row != scratch.data()) __builtin_memcpy(scratch.data(), row, sizeof scratch);
@@ -123,6 +170,17 @@ std::uint64_t EngineCore::graded_activation(std::size_t c, Tick h, const Lookahe
     for (std::uint64_t m = active; m != 0; m &= m - 1) {
       const std::size_t p = lowest_bit(m);
       strongest[p] = row[p] > strongest[p] ? row[p] : strongest[p];
+    }
+    return active;
+  }
+  // A movement's row is within ε where not activated (by the test, or a
+  // transition's bounds), below any activated value > ε: only the blend's
+  // row (its tails) needs the mask.
+  if (!blended) {
+    for (std::size_t b = 0; b < kParamCount / 8; ++b) {
+      const Lanes16 a = load_lanes(row + 8 * b);
+      const Lanes16 top = load_lanes(strongest + 8 * b);
+      store_lanes(strongest + 8 * b, a > top ? a : top);
     }
     return active;
   }
@@ -145,15 +203,25 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
   alignas(16) std::array<std::uint8_t, kParamCount> level;
   level.fill(255);
   const q14 full = config_.full_activation;
-  for (std::uint64_t m = any; m != 0; m &= m - 1) {
-    const std::size_t q = lowest_bit(m);
+  const auto level_of = [&](std::size_t q) {
     const q14 a = strongest[q];
     // a/full = a · (2^30/full) / 2^16 (full_recip_, set by configure).
     const q14 r = a >= full ? kOne : static_cast<q14>((static_cast<std::uint64_t>(a) * full_recip_) >> 16);
-    const std::uint8_t l = graded_level_of(r);
-    for (std::uint64_t n = conflicts_[q]; n != 0; n &= n - 1) {
-      const std::size_t p = lowest_bit(n);
-      level[p] = l < level[p] ? l : level[p];
+    return graded_level_of(r);
+  };
+  if constexpr (detail::kSimdLanes) {
+    // full = 1 (the default): r = a, without the product.
+    const auto level_at_one = [&](std::size_t q) { return graded_level_of(strongest[q] < kOne ? strongest[q] : kOne); };
+    if (full == kOne) lower_levels(any, conflict_free_.data(), level_at_one, level.data());
+    else lower_levels(any, conflict_free_.data(), level_of, level.data());
+  } else {
+    for (std::uint64_t m = any; m != 0; m &= m - 1) {
+      const std::size_t q = lowest_bit(m);
+      const std::uint8_t l = level_of(q);
+      for (std::uint64_t n = conflicts_[q]; n != 0; n &= n - 1) {
+        const std::size_t p = lowest_bit(n);
+        level[p] = l < level[p] ? l : level[p];
+      }
     }
   }
   // The jaw always yields fully: its conflicts are articulation (lips that
@@ -161,6 +229,15 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
   // the jaw is blocked by any activated parameter among its own conflicts.
   if ((conflicts_[index(Param::masseter)] & any) != 0) level[index(Param::masseter)] = 0;
   entry.ceiling = level;
+  if constexpr (detail::kSimdLanes) {  // the block's lowest level
+    const auto tick = static_cast<std::size_t>(h);  // h >= 0
+    std::uint8_t* block = view_blocks_[tick / kViewBlockTicks % kViewBlocks].data();
+    if (tick % kViewBlockTicks == 0) {
+      store_row(block, load_row(level.data()));
+    } else {
+      store_row(block, lower(load_row(level.data()), block));
+    }
+  }
   if (any == 0) return;
   graded_low_until_ = h;  // h and the ticks before it may be below 255
   if constexpr (!detail::kSimdLanes) {
@@ -171,15 +248,19 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
   // ceiling lowered to it where higher.
   ByteRow ramp = load_row(level.data());
   const ByteRow descent = load_row(descent_q8_.data());
-  for (Tick t = h - 1; t >= 0 && t >= h - lookahead_; --t) {
-    std::uint8_t* e = lookahead_at(t).ceiling.data();
+  // The ring's slots stepped back by pointer (wrapping at its start).
+  const Tick stop = h - lookahead_ > 0 ? h - lookahead_ : 0;
+  LookaheadEntry* slot = &lookahead_at(h);
+  for (Tick t = h - 1; t >= stop; --t) {
+    slot = slot == lookahead_ring_ ? lookahead_ring_ + lookahead_mask_ : slot - 1;
+    std::uint8_t* e = slot->ceiling.data();
     const ByteRow now = load_row(e);
-    Bytes16 sum = ramp.a + descent.a;
-    ramp.a = sum < ramp.a ? ~Bytes16{} : sum;
-    sum = ramp.b + descent.b;
-    ramp.b = sum < ramp.b ? ~Bytes16{} : sum;
-    const Bytes8 sum8 = ramp.c + descent.c;
-    ramp.c = sum8 < ramp.c ? ~Bytes8{} : sum8;
+    // ramp + min(descent, 255 − ramp): the sum saturated at 255.
+    const Bytes16 room_a = ~ramp.a, room_b = ~ramp.b;
+    const Bytes8 room_c = ~ramp.c;
+    ramp.a += descent.a < room_a ? descent.a : room_a;
+    ramp.b += descent.b < room_b ? descent.b : room_b;
+    ramp.c += descent.c < room_c ? descent.c : room_c;
     const auto lower_a = ramp.a < now.a;
     const auto lower_b = ramp.b < now.b;
     const Mask8 lower_c = ramp.c < now.c;
@@ -238,6 +319,33 @@ void EngineCore::recover_scalar(const LookaheadEntry& at_k, const std::uint8_t* 
   graded_rest_ = rest;
 }
 
+// Graded at k: the lowest ceiling over the ring's ticks (k, head_) into out.
+// It is the lowest level set at those ticks (each ceiling there is a level
+// of a tick at or after it up to the head plus a descent >= 0, and at most
+// its own tick's level), so whole blocks of head ticks may stand in for
+// their ticks: the ring's ceilings up to the end of k + 1's block, then a
+// row a block (the last one holds the levels up to the head). Where there
+// are no block rows, or the view spans more blocks than they hold, the
+// ring's ceilings.
+void EngineCore::lowest_in_view(Tick k, std::uint8_t* out) const {
+  ByteRow view{~Bytes16{}, ~Bytes16{}, ~Bytes8{}};
+  const Tick from = k + 1;
+  const Tick first_block = from / static_cast<Tick>(kViewBlockTicks);
+  const Tick last_block = (head_ - 1) / static_cast<Tick>(kViewBlockTicks);
+  if (!detail::kSimdLanes || from >= head_ || last_block - first_block >= static_cast<Tick>(kViewBlocks) ||
+      first_block == last_block) {
+    store_row(out, lower_by_ring(view, lookahead_ring_, lookahead_mask_, from, head_));
+    return;
+  }
+  if constexpr (detail::kSimdLanes) {
+    const Tick next = (first_block + 1) * static_cast<Tick>(kViewBlockTicks);
+    view = lower_by_ring(view, lookahead_ring_, lookahead_mask_, from, next);
+    for (Tick b = first_block + 1; b <= last_block; ++b)
+      view = lower(view, view_blocks_[static_cast<std::size_t>(b) % kViewBlocks].data());
+  }
+  store_row(out, view);
+}
+
 // Graded at k: the shared ceiling. It is the ring's where that is lower;
 // else it comes back by the recovery step a tick, but not past the lowest
 // ceiling in view (k, head], so that it never rises only to fall again for
@@ -249,15 +357,8 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
   // At rest (every ceiling 1, no window open) with nothing lowered in
   // [k, head): every value would stay as it is.
   if (graded_rest_ && graded_low_until_ < k) return;
-  ByteRow view{~Bytes16{}, ~Bytes16{}, ~Bytes8{}};
-  for (Tick t = k + 1; t < head_; ++t) {
-    const ByteRow c = load_row(lookahead_at(t).ceiling.data());
-    view.a = c.a < view.a ? c.a : view.a;
-    view.b = c.b < view.b ? c.b : view.b;
-    view.c = c.c < view.c ? c.c : view.c;
-  }
   alignas(16) std::array<std::uint8_t, kParamCount> in_view;
-  store_row(in_view.data(), view);
+  lowest_in_view(k, in_view.data());
   if constexpr (!detail::kSimdLanes) {
     recover_scalar(at_k, in_view.data());
     return;
@@ -375,7 +476,8 @@ void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValue
       continue;
     }
     q14_storage* v = vals[c].data();
-    capped &= ~begin_caps(c, k, capped, v);
+    if (((capped & ~capped_prev_[c]) | starting_[c]) != 0) capped &= ~begin_caps(c, k, capped, v);
+    else capped_prev_[c] = capped;  // no cap begins, none is under way
     if constexpr (!detail::kSimdLanes) {
       for (std::uint64_t m = capped; m != 0; m &= m - 1) {
         const std::size_t p = lowest_bit(m);  // conflicting parameters are muscles (>= 0)
@@ -384,9 +486,9 @@ void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValue
       continue;
     }
     for (std::size_t b = 0; b < kParamCount / 8; ++b) {
-      // Conflicting parameters are muscles (>= 0); elsewhere the cap is 2^15 − 1.
-      const Lanes16 keep = keep_lanes(capped, b);
-      const Lanes16 cap = (load_lanes(graded_ceiling_.data() + 8 * b) & ~keep) | (splat(0x7FFF) & keep);
+      // Conflicting parameters are muscles (>= 0); elsewhere the cap is 2^15 − 1
+      // (the ceiling, in [0, 1], OR 2^15 − 1 is 2^15 − 1).
+      const Lanes16 cap = load_lanes(graded_ceiling_.data() + 8 * b) | (splat(0x7FFF) & keep_lanes(capped, b));
       const Lanes16 row = load_lanes(v + 8 * b);
       store_lanes(v + 8 * b, row < cap ? row : cap);
     }
