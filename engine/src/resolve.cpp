@@ -13,8 +13,10 @@ using engine_src::lowest_bit;
 using engine_src::magnitude;
 using engine_src::narrow;
 
-// v[p] = 0 for every p in the set (40 parameters: 5 bytes).
+// v[p] = 0 for every p in the set (40 parameters: 5 bytes; unrolled, the
+// loop's counter and branch were half of its instructions).
 inline void clear_params(q14_storage* __restrict v, std::uint64_t set) {
+  MIEN_LANES_UNROLL
   for (std::size_t byte = 0; byte < kParamCount / 8; ++byte) {
     const auto& keep = kByteKeepMasks.lanes[(set >> (8 * byte)) & 0xFFu];
     for (std::size_t i = 0; i < 8; ++i) v[8 * byte + i] = static_cast<q14_storage>(v[8 * byte + i] & keep[i]);

@@ -23,6 +23,16 @@ inline constexpr bool kSimdLanes = true;
 inline constexpr bool kSimdLanes = false;
 #endif
 
+// Before a loop over the 40 parameters in 16-bit lanes: its vectorised form
+// (5 blocks of 8) unrolled, without a counter, a compare and a branch per
+// block (GCC keeps the loop otherwise). A scalar core keeps the plain loop:
+// the Cortex-M4's flash is short.
+#if defined(__SSE2__) || defined(__ARM_NEON)
+#define MIEN_LANES_UNROLL _Pragma("GCC unroll 5")
+#else
+#define MIEN_LANES_UNROLL
+#endif
+
 // narrow(mul_q14(a, b)) = (int16)((a·b + 2^13) >> 14) for any int16 a, b.
 // With a·b = hi·2^16 + lo (hi the signed high half, lo the unsigned low
 // half), (a·b + 2^13) >> 14 = 4·hi + ((lo + 2^13) >> 14), and
