@@ -65,6 +65,7 @@ void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) 
     const q14_storage e = detail::lane_factor(static_cast<q14_storage>(phi_offset(ratio_q16(t - release, s.recip_offset))));  // [0, 1]
     if (s.overlap) {
       const detail::TransitionFactors f = detail::transition_factors(s.rise_at_release, s.fall_at_release);
+      MIEN_LANES_UNROLL
       for (std::size_t p = 0; p < Count; ++p)
         out[p] = detail::scale_q14(detail::transition_q14(target[p], excess[p], f), e);
     } else {
@@ -83,6 +84,7 @@ void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) 
     const q14 e_rise = x == 0 ? kOne : rise_factor(x, s.onset, s.recip_onset);
     const q14_storage e_fall = x == 0 ? q14_storage{kOne} : fall_factor(x, s.prev_offset, s.recip_prev_offset);
     const detail::TransitionFactors f = detail::transition_factors(e_rise, e_fall);
+    MIEN_LANES_UNROLL
     for (std::size_t p = 0; p < Count; ++p) out[p] = detail::transition_q14(target[p], excess[p], f);
   }
 }
