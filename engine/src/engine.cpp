@@ -30,27 +30,33 @@ inline bool targets_in_range(const q14_storage* __restrict target) {
   return bad == 0;
 }
 
-// 4 parameters in 32-bit lanes (SSE2 / NEON; element by element on a scalar
-// core): GCC's -O2 vectoriser does not take loops that mix int16 and int32.
-using Lanes16x4 = std::int16_t __attribute__((vector_size(8)));
-using Lanes32x4 = std::int32_t __attribute__((vector_size(16)));
+// 8 parameters in 16-bit lanes (SSE2 / NEON; element by element on a
+// scalar core, which takes store_targets_scalar instead).
+using Lanes16x8 = std::int16_t __attribute__((vector_size(16)));
 
-inline Lanes32x4 load4(const q14_storage* v) {
-  Lanes16x4 x;
+inline Lanes16x8 load8(const q14_storage* v) {
+  Lanes16x8 x;
   __builtin_memcpy(&x, v, sizeof x);
-  return __builtin_convertvector(x, Lanes32x4);
+  return x;
 }
 
-// Two masks of 4 lanes (0 or −1) as 8 bits: lane i of a at bit i, of b at bit 4 + i.
-inline std::uint32_t bits4x2(Lanes32x4 a, Lanes32x4 b) {
-  const Lanes32x4 w = (a & Lanes32x4{1, 2, 4, 8}) | (b & Lanes32x4{16, 32, 64, 128});
-  return static_cast<std::uint32_t>(w[0] | w[1] | w[2] | w[3]);
+// Two masks of 8 lanes (0 or −1) as 16 bits: lane i of a at bit i, of b at
+// bit 8 + i (the lanes' bits are disjoint: an OR across the lanes in three
+// halvings).
+inline std::uint32_t bits8x2(Lanes16x8 a, Lanes16x8 b) {
+  constexpr Lanes16x8 low = {1, 2, 4, 8, 16, 32, 64, 128};
+  constexpr Lanes16x8 high = {256, 512, 1024, 2048, 4096, 8192, 16384, static_cast<std::int16_t>(-32768)};
+  Lanes16x8 w = (a & low) | (b & high);
+  w |= __builtin_shufflevector(w, w, 4, 5, 6, 7, 0, 1, 2, 3);
+  w |= __builtin_shufflevector(w, w, 2, 3, 0, 1, 2, 3, 0, 1);
+  w |= __builtin_shufflevector(w, w, 1, 0, 1, 0, 1, 0, 1, 0);
+  return static_cast<std::uint16_t>(w[0]);
 }
 
 // The slot's PV, h − PV, sure_active and ambiguous (MovementSlot says what
 // they mean) from the movement's targets, the channel's curve h at its start
 // (0 where nothing overlaps) and eps, the activation threshold; branch-free,
-// 4 parameters at a time. h − PV spans [−2, 2]; +2 (a signed swing from 1 to
+// 8 parameters at a time. h − PV spans [−2, 2]; +2 (a signed swing from 1 to
 // −1) saturates to 32767/16384, 6e-5 short.
 inline void store_targets_scalar(MovementSlot& s, const q14_storage* target, const q14_storage* h, q14 eps) {
   s.sure_active = 0;
@@ -77,29 +83,39 @@ inline void store_targets(MovementSlot& s, const q14_storage* target, const q14_
   // A scalar core (no vectors) keeps the per-parameter loop: the same values.
   if (!detail::kSimdLanes) return store_targets_scalar(s, target, h, eps);
   __builtin_memcpy(s.target.data(), target, sizeof s.target);
-  const Lanes32x4 zero = {};
-  const Lanes32x4 top = zero + 32767, above = zero + eps, below = zero - eps;
+  // Every step in 16 bits, 8 parameters a vector (the 32-bit form narrowed
+  // and widened 4 lanes at a time: 3 times the instructions): PV and h lie
+  // in [−1, 1], and 0 < eps < 1.
+  const Lanes16x8 zero = {};
+  const Lanes16x8 above = zero + static_cast<q14_storage>(eps), below = zero - static_cast<q14_storage>(eps);
+  const Lanes16x8 lowest = zero + static_cast<q14_storage>(-32768);
   std::uint64_t sure = 0, ambiguous = 0;
-  for (std::size_t p = 0; p < kParamCount; p += 4) {
-    const Lanes32x4 pv = load4(target + p);
+  MIEN_LANES_UNROLL
+  for (std::size_t p = 0; p < kParamCount; p += 8) {
+    const Lanes16x8 pv = load8(target + p);
     if (!s.overlap) {  // the apex: |PV| > eps; h = 0
-      const Lanes16x4 excess = __builtin_convertvector(zero - pv, Lanes16x4);
+      const Lanes16x8 excess = zero - pv;
       __builtin_memcpy(s.excess.data() + p, &excess, sizeof excess);
-      sure |= static_cast<std::uint64_t>(bits4x2((pv > above) | (pv < below), zero)) << p;
+      sure |= static_cast<std::uint64_t>(bits8x2((pv > above) | (pv < below), zero)) << p;
       continue;
     }
-    const Lanes32x4 wide = load4(h + p) - pv;
-    const Lanes16x4 narrow = __builtin_convertvector(wide > top ? top : wide, Lanes16x4);
-    __builtin_memcpy(s.excess.data() + p, &narrow, sizeof narrow);
+    // h − PV wraps only at +2 (h = 1, PV = −1), to −2^15: that lane takes
+    // 32767 (−2^15 − 1 modulo 2^16), the saturation of the 32-bit form; −2
+    // itself (h = −1) has h < 0.
+    const Lanes16x8 hv = load8(h + p);
+    const Lanes16x8 wrapped = hv - pv;
+    const Lanes16x8 excess = wrapped + ((wrapped == lowest) & (hv > zero));
+    __builtin_memcpy(s.excess.data() + p, &excess, sizeof excess);
     // The transition runs between h_eff = PV + excess (its start as it is
-    // evaluated, with the stored excess) and PV: lo = min(h_eff, PV), hi = max.
-    const Lanes32x4 excess = __builtin_convertvector(narrow, Lanes32x4);
-    const Lanes32x4 lo = pv + (excess < zero ? excess : zero);
-    const Lanes32x4 hi = pv + (excess > zero ? excess : zero);
-    const Lanes32x4 is_sure = (lo > above) | (hi < below);
-    const std::uint32_t b = bits4x2(is_sure, ((lo < below) | (hi > above)) & ~is_sure);
-    sure |= static_cast<std::uint64_t>(b & 15u) << p;
-    ambiguous |= static_cast<std::uint64_t>(b >> 4) << p;
+    // evaluated, with the stored excess: h, or h − 2^−14 where saturated,
+    // in [−1, 1]) and PV: lo = min(h_eff, PV), hi = max.
+    const Lanes16x8 h_eff = pv + excess;
+    const Lanes16x8 lo = h_eff < pv ? h_eff : pv;
+    const Lanes16x8 hi = h_eff < pv ? pv : h_eff;
+    const Lanes16x8 is_sure = (lo > above) | (hi < below);
+    const std::uint32_t b = bits8x2(is_sure, ((lo < below) | (hi > above)) & ~is_sure);
+    sure |= static_cast<std::uint64_t>(b & 0xFFu) << p;
+    ambiguous |= static_cast<std::uint64_t>(b >> 8) << p;
   }
   s.sure_active = sure;
   s.ambiguous = ambiguous;
