@@ -318,6 +318,70 @@ std::int64_t LipChannel::rest_depth(std::int64_t t8, std::size_t i) const {
   return from_start < to_end ? from_start : to_end;
 }
 
+// The first segment of t8's window (here: the first ending after t8). Only
+// the segments within window_ of t can have a dominance above the cut there
+// (their apex lies within half_apex_ of their extent, their D is exactly 0
+// from reach_ on): the window starts at the first segment ending after
+// t − window_ and ends before the first starting at t + window_ or later,
+// and holds at most kLipBlendSide segments on each side of `here`. Its first
+// segment by a walk back from `here` (ends increase): at most kLipBlendSide
+// steps, fewer than a search over every segment held.
+inline std::size_t LipChannel::window_first(std::int64_t t8, std::size_t here) const {
+  const std::int64_t window_start = t8 - window_;
+  const std::size_t lowest = here > kLipBlendSide ? here - kLipBlendSide : 0;
+  std::size_t j = here;
+  while (j > lowest && at(j - 1).end > window_start) --j;
+  return j;
+}
+
+// Segment s's D at t8 into the sums: its distance to the apex interval, one
+// 2^−y per distinct rate of that side, then every lip parameter without a
+// branch. Inlined into evaluate()'s loop, where the sums are locals (an
+// out-of-line call made them memory that may alias the terms: +200 a tick).
+[[gnu::always_inline]] inline void LipChannel::add_segment(const LipSegment& s, std::int64_t t8, BlendSums& sum_d, BlendSums& sum_dt,
+                                                         BlendSums& sum_need) const {
+  const std::size_t v = static_cast<std::size_t>(s.viseme);
+  // end > start (add() refuses others): half the length as a shift.
+  const auto half_length = static_cast<std::int32_t>(static_cast<std::uint32_t>(s.end - s.start) >> 1);
+  const std::int64_t centre = s.start + half_length;
+  const std::int32_t hold = half_length - hold_margin_;
+  const std::int32_t half = hold > half_apex_[v] ? hold : half_apex_[v];
+  const bool before = t8 < centre - half;
+  const std::int64_t tau64 = before ? centre - half - t8 : (t8 > centre + half ? t8 - centre - half : 0);
+  if (tau64 >= reach_[v]) return;
+  const auto tau = static_cast<std::int32_t>(tau64);
+  const SideRates& sr = side_rates_[v][before ? 0 : 1];
+  // Each 2^−y (Q28) below 2^28: 32 bits (64-bit stores of the apex's
+  // constant took a VFP register on the Cortex-M4).
+  std::array<std::uint32_t, kLipParamCount> e;
+  if (tau == 0) {
+    // In the apex interval every rate gives 2^0 − 2^−12.
+    for (std::size_t k = 0; k < sr.count; ++k) e[k] = kApexFalloff;
+  } else if (sr.linear) {
+    // falloff()'s linear case, its test taken once per segment instead of once per rate.
+    for (std::size_t k = 0; k < sr.count; ++k)
+      e[k] = soft_exp2(static_cast<std::int64_t>((static_cast<std::uint64_t>(tau) * static_cast<std::uint32_t>(sr.rate[k])) >> 8));
+  } else {
+    for (std::size_t k = 0; k < sr.count; ++k) e[k] = falloff(v, sr.rate[k], tau);
+  }
+  // D = α·e >> 8, halved for a reduced segment: one shift of 9 (the floor
+  // of a floor by 2^8 then 2 is the floor by 2^9). Past a rate's reach e is
+  // 0 and so are its parameters' terms.
+  const unsigned shift = s.reduced ? 9u : 8u;
+  const ParamTerms& pt = terms_[v];
+#pragma GCC unroll 5
+  for (std::size_t g = 0; g < kLipParamCount; ++g) {
+    const std::uint64_t d = (static_cast<std::uint64_t>(e[sr.of_param[g]]) * pt.magnitude[g]) >> shift;
+    sum_d[g] += d;
+    sum_dt[g] += d * pt.target[g];
+    if constexpr (detail::kSimdLanes) {
+      sum_need[g] += d & pt.need_mask[g];
+    } else {
+      sum_need[g] += pt.need_mask[g] != 0 ? d : 0;  // a 16-bit mask must not cut d
+    }
+  }
+}
+
 bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
   out.fill(0);
   if (needed != nullptr) *needed = 0;
@@ -325,71 +389,18 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
   const std::int64_t t8 = lip_time(t);
   const std::size_t here = here_at(t8);
   const std::int64_t depth = rest_depth(t8, here);
-
-  // D as Q28 (up to 2^36 with α), D·T up to 2^50: 64-bit sums hold
-  // thousands of segments.
-  std::array<std::uint64_t, kLipParamCount> sum_dt{};
-  std::array<std::uint64_t, kLipParamCount> sum_d{};
-  std::array<std::uint64_t, kLipParamCount> sum_need{};  // D of the segments whose viseme uses g
-  // Only the segments within window_ of t can have a dominance above the
-  // cut there (their apex lies within half_apex_ of their extent, their D is
-  // exactly 0 from reach_ on): the window starts at the first segment ending
-  // after t − window_ and ends before the first starting at t + window_ or
-  // later, and holds at most kLipBlendSide segments on each side of `here`.
-  // The window's first segment by a walk back from `here` (ends increase):
-  // at most kLipBlendSide steps, fewer than a search over every segment held.
-  const std::int64_t window_start = t8 - window_;
-  const std::size_t lowest = here > kLipBlendSide ? here - kLipBlendSide : 0;
-  std::size_t j = here;
-  while (j > lowest && at(j - 1).end > window_start) --j;
+  // Three arrays, not one struct: zeroing the struct took a VFP register on the Cortex-M4.
+  BlendSums sum_d{}, sum_dt{}, sum_need{};
   const std::size_t past = here + kLipBlendSide + 1 < count_ ? here + kLipBlendSide + 1 : count_;
   // The ring, its mask and the window's end in locals: the loop's bounds
   // are then registers, not members reloaded after every store to the sums.
   const LipSegment* const ring = storage_;
   const std::size_t base = first_, mask = capacity_ - 1;
   const std::int64_t window_end = t8 + window_;
-  for (; j < past; ++j) {
+  for (std::size_t j = window_first(t8, here); j < past; ++j) {
     const LipSegment& s = ring[(base + j) & mask];
     if (s.start >= window_end) break;
-    const std::size_t v = static_cast<std::size_t>(s.viseme);
-    // end > start (add() refuses others): half the length as a shift.
-    const auto half_length = static_cast<std::int32_t>(static_cast<std::uint32_t>(s.end - s.start) >> 1);
-    const std::int64_t centre = s.start + half_length;
-    const std::int32_t hold = half_length - hold_margin_;
-    const std::int32_t half = hold > half_apex_[v] ? hold : half_apex_[v];
-    const bool before = t8 < centre - half;
-    const std::int64_t tau64 = before ? centre - half - t8 : (t8 > centre + half ? t8 - centre - half : 0);
-    if (tau64 >= reach_[v]) continue;
-    const auto tau = static_cast<std::int32_t>(tau64);
-    const std::size_t side = before ? 0 : 1;
-    const SideRates& sr = side_rates_[v][side];
-    std::array<std::uint64_t, kLipParamCount> e;
-    if (tau == 0) {
-      // In the apex interval every rate gives 2^0 − 2^−12.
-      for (std::size_t k = 0; k < sr.count; ++k) e[k] = kApexFalloff;
-    } else if (sr.linear) {
-      // falloff()'s linear case, its test taken once per segment instead of once per rate.
-      for (std::size_t k = 0; k < sr.count; ++k)
-        e[k] = soft_exp2(static_cast<std::int64_t>((static_cast<std::uint64_t>(tau) * static_cast<std::uint32_t>(sr.rate[k])) >> 8));
-    } else {
-      for (std::size_t k = 0; k < sr.count; ++k) e[k] = falloff(v, sr.rate[k], tau);
-    }
-    // D = α·e >> 8, halved for a reduced segment: one shift of 9 (the
-    // floor of a floor by 2^8 then 2 is the floor by 2^9). Past a rate's
-    // reach e is 0 and so are its parameters' terms.
-    const unsigned shift = s.reduced ? 9u : 8u;
-    const ParamTerms& pt = terms_[v];
-#pragma GCC unroll 5
-    for (std::size_t g = 0; g < kLipParamCount; ++g) {
-      const std::uint64_t d = (e[sr.of_param[g]] * pt.magnitude[g]) >> shift;
-      sum_d[g] += d;
-      sum_dt[g] += d * pt.target[g];
-      if constexpr (detail::kSimdLanes) {
-        sum_need[g] += d & pt.need_mask[g];
-      } else {
-        sum_need[g] += pt.need_mask[g] != 0 ? d : 0;  // a 16-bit mask must not cut d
-      }
-    }
+    add_segment(s, t8, sum_d, sum_dt, sum_need);
   }
   // Every D is >= 0: some segment has a D above 0 where a sum is.
   bool any = false;

@@ -171,6 +171,14 @@ class LipChannel {
   // The depth of t8 into the run of contiguous segments around it, i the
   // first segment ending after t8; 0 outside every run, exact below rest_reach_.
   std::int64_t rest_depth(std::int64_t t8, std::size_t i) const;
+  // The blend's sums over a window, per lip parameter: D as Q28 with α (up
+  // to 2^36 a segment), D·T up to 2^50: 64 bits hold thousands of segments.
+  using BlendSums = std::array<std::uint64_t, kLipParamCount>;
+  // The first segment of t8's window, here the first ending after t8.
+  std::size_t window_first(std::int64_t t8, std::size_t here) const;
+  // Segment s's dominance terms at t8 into the sums of D, D·T and the D of
+  // the segments whose viseme uses the parameter (none beyond its reach).
+  void add_segment(const LipSegment& s, std::int64_t t8, BlendSums& sum_d, BlendSums& sum_dt, BlendSums& sum_need) const;
 
   const VisemeTable* table_ = nullptr;
   LipSegment* storage_ = nullptr;
