@@ -33,6 +33,7 @@ inline bool targets_in_range(const q14_storage* __restrict target) {
 // 8 parameters in 16-bit lanes (SSE2 / NEON; element by element on a
 // scalar core, which takes store_targets_scalar instead).
 using Lanes16x8 = std::int16_t __attribute__((vector_size(16)));
+using Unsigned16x8 = std::uint16_t __attribute__((vector_size(16)));  // where a lane wraps (modulo 2^16)
 
 inline Lanes16x8 load8(const q14_storage* v) {
   Lanes16x8 x;
@@ -103,8 +104,9 @@ inline void store_targets(MovementSlot& s, const q14_storage* target, const q14_
     // 32767 (−2^15 − 1 modulo 2^16), the saturation of the 32-bit form; −2
     // itself (h = −1) has h < 0.
     const Lanes16x8 hv = load8(h + p);
-    const Lanes16x8 wrapped = hv - pv;
-    const Lanes16x8 excess = wrapped + ((wrapped == lowest) & (hv > zero));
+    const Lanes16x8 wrapped = reinterpret_cast<Lanes16x8>(reinterpret_cast<Unsigned16x8>(hv) - reinterpret_cast<Unsigned16x8>(pv));
+    const Lanes16x8 fix = (wrapped == lowest) & (hv > zero);
+    const Lanes16x8 excess = reinterpret_cast<Lanes16x8>(reinterpret_cast<Unsigned16x8>(wrapped) + reinterpret_cast<Unsigned16x8>(fix));
     __builtin_memcpy(s.excess.data() + p, &excess, sizeof excess);
     // The transition runs between h_eff = PV + excess (its start as it is
     // evaluated, with the stored excess: h, or h − 2^−14 where saturated,
