@@ -12,6 +12,22 @@ using engine_src::magnitude;
 using engine_src::narrow;
 using engine_src::rise_factor;
 
+// The vestibulo-ocular reflex (EngineConfig::vor): the eyes, given as a
+// direction in the world, turned back by the head as this frame shows it,
+// each angle in its own degrees per unit (limits.hpp: eye yaw and head yaw
+// 40°, so 1:1; head pitch 40° against the eyes' 30°, so 4/3), clamped to the
+// eyes' range [−1, 1]. Q14 in and out; from this tick's values only (no
+// state), so it is as smooth as the head itself.
+inline void counter_rotate(Frame& f) {
+  static_assert(kHeadYawDegreesPerUnit == kEyeYawDegreesPerUnit && kHeadPitchDegreesPerUnit * 3 == kEyePitchDegreesPerUnit * 4,
+                "the integer ratios below");
+  q14_storage* v = f.value.data();
+  const q14 yaw = v[index(Param::eye_yaw)] - v[index(Param::head_yaw)];
+  const q14 pitch = v[index(Param::eye_pitch)] - v[index(Param::head_pitch)] * 4 / 3;
+  v[index(Param::eye_yaw)] = narrow(yaw < -kOne ? -kOne : (yaw > kOne ? kOne : yaw));
+  v[index(Param::eye_pitch)] = narrow(pitch < -kOne ? -kOne : (pitch > kOne ? kOne : pitch));
+}
+
 // Each parameter's lowest value (Q14): 0 for a muscle, −1 for a signed one.
 struct ParamFloors {
   std::array<q14_storage, kParamCount> lo{};
@@ -378,7 +394,8 @@ Status EngineCore::step() {
   ChannelValues vals;
   const std::uint32_t live = channel_curves(k, at_k, vals);
   resolve(k, at_k, vals, live);
-  const Frame frame = combine(k, vals, live);
+  Frame frame = combine(k, vals, live);
+  if (config_.vor) counter_rotate(frame);
   if (observer_ != nullptr) observer_->on_emit(k, vals, live, frame);
   if (!frames_->push(frame)) mien_fatal("frame ring full after the check in step()");
   retire(k + 1);

@@ -113,7 +113,58 @@ TEST(Generators, SaccadesLastTheMainSequenceOnTheFrames) {
 // Vestibulo-ocular reflex: with the head drifting and nodding (100 scripted
 // nods), the eyes counter-rotate so the gaze stays on its target between
 // saccades. Measured as the retinal slip: how fast the world gaze moves
-// between saccades, against the same without the reflex.
+// between saccades, against the same without the reflex; three ways: none,
+// the generator's pursuit steps (EngineConfig::vor off, the eyes planned
+// against the head's frames), and the engine's reflex every tick (vor on).
+struct Slip {
+  double slip = 0;        // °/s of world gaze over half-second windows free of saccades
+  double world_tick = 0;  // the largest world gaze change in one tick outside saccades, °
+  double eye_tick = 0;    // the largest eye step in one tick outside saccades, °
+  double head_speed = 0;  // °/s of head over the same windows
+};
+// saccade_plan: movements that are all saccades (the reflex's: they start
+// when the pursuit steps' saccades start, the same draws).
+Slip slip_of(const std::vector<Frame>& eyes, const std::vector<Frame>& h, const std::vector<MovementSpec>& saccade_plan) {
+  // Over every half second free of saccades (the eyes turning faster than
+  // 30°/s in the head): how far the world gaze moved, per second (one Q14
+  // step a tick is 0.24°/s of quantisation: hence windows, not ticks).
+  const std::size_t w = 50;
+  Slip s;
+  std::vector<std::size_t> saccades(eyes.size() + 1, 0);  // prefix count of saccade ticks
+  for (std::size_t k = 1; k < eyes.size(); ++k) {
+    const double ey = (eyes[k].value[index(Param::eye_yaw)] - eyes[k - 1].value[index(Param::eye_yaw)]) * 40.0 / kOne;
+    const double ep = (eyes[k].value[index(Param::eye_pitch)] - eyes[k - 1].value[index(Param::eye_pitch)]) * 30.0 / kOne;
+    const bool saccade = std::hypot(ey, ep) * 100 > 30;
+    saccades[k + 1] = saccades[k] + saccade;
+  }
+  // Per tick: outside the saccades' first 120 ms (the main sequence's
+  // longest, 25°, is 76 ms; a small one turns slower than 30°/s).
+  std::vector<bool> landing(eyes.size(), false);
+  for (const MovementSpec& m : saccade_plan)
+    for (Tick t = m.start; t <= m.start + 12 && t < static_cast<Tick>(eyes.size()); ++t) landing[static_cast<std::size_t>(t)] = true;
+  for (std::size_t k = 1; k < eyes.size(); ++k) {
+    if (landing[k]) continue;
+    const double ey = (eyes[k].value[index(Param::eye_yaw)] - eyes[k - 1].value[index(Param::eye_yaw)]) * 40.0 / kOne;
+    const double ep = (eyes[k].value[index(Param::eye_pitch)] - eyes[k - 1].value[index(Param::eye_pitch)]) * 30.0 / kOne;
+    s.eye_tick = std::max(s.eye_tick, std::hypot(ey, ep));
+    s.world_tick = std::max(s.world_tick, std::hypot(world_yaw(eyes[k], h[k]) - world_yaw(eyes[k - 1], h[k - 1]),
+                                                     world_pitch(eyes[k], h[k]) - world_pitch(eyes[k - 1], h[k - 1])));
+  }
+  double world = 0, moved = 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k + w < eyes.size(); ++k) {
+    if (saccades[k + w + 1] != saccades[k + 1]) continue;
+    world += std::hypot(world_yaw(eyes[k + w], h[k + w]) - world_yaw(eyes[k], h[k]),
+                        world_pitch(eyes[k + w], h[k + w]) - world_pitch(eyes[k], h[k])) * 2;
+    moved += std::hypot(h[k + w].value[index(Param::head_yaw)] - h[k].value[index(Param::head_yaw)],
+                        h[k + w].value[index(Param::head_pitch)] - h[k].value[index(Param::head_pitch)]) * 80.0 / kOne;
+    ++n;
+  }
+  s.head_speed = moved / static_cast<double>(n);
+  s.slip = world / static_cast<double>(n);
+  return s;
+}
+
 TEST(Generators, EyesCounterRotateAsTheHeadMoves) {
   const Tick end = 60000;
   FakeContext ctx;
@@ -131,42 +182,67 @@ TEST(Generators, EyesCounterRotateAsTheHeadMoves) {
   head.insert(head.end(), ctx.scripted.begin(), ctx.scripted.end());
   std::sort(head.begin(), head.end(), [](const auto& a, const auto& b) { return a.start < b.start; });
   const auto h = frames_of(head, end - 1);
-  // Over every half second free of saccades (the eyes turning faster than
-  // 30°/s in the head): how far the world gaze moved, per second (one Q14
-  // step a tick is 0.24°/s of quantisation: hence windows, not ticks).
-  const auto slip = [&](const std::vector<Frame>& eyes, double& head_speed) {
-    const std::size_t w = 50;
-    std::vector<std::size_t> saccades(eyes.size() + 1, 0);  // prefix count of saccade ticks
-    for (std::size_t k = 1; k < eyes.size(); ++k) {
-      const double ey = (eyes[k].value[index(Param::eye_yaw)] - eyes[k - 1].value[index(Param::eye_yaw)]) * 40.0 / kOne;
-      const double ep = (eyes[k].value[index(Param::eye_pitch)] - eyes[k - 1].value[index(Param::eye_pitch)]) * 30.0 / kOne;
-      saccades[k + 1] = saccades[k] + (std::hypot(ey, ep) * 100 > 30);
-    }
-    double world = 0, moved = 0;
-    std::size_t n = 0;
-    for (std::size_t k = 0; k + w < eyes.size(); ++k) {
-      if (saccades[k + w + 1] != saccades[k + 1]) continue;
-      world += std::hypot(world_yaw(eyes[k + w], h[k + w]) - world_yaw(eyes[k], h[k]),
-                          world_pitch(eyes[k + w], h[k + w]) - world_pitch(eyes[k], h[k])) * 2;
-      moved += std::hypot(h[k + w].value[index(Param::head_yaw)] - h[k].value[index(Param::head_yaw)],
-                          h[k + w].value[index(Param::head_pitch)] - h[k].value[index(Param::head_pitch)]) * 80.0 / kOne;
-      ++n;
-    }
-    head_speed = moved / static_cast<double>(n);
-    return world / static_cast<double>(n);
-  };
-  double head_speed = 0, head_speed_vor = 0;
-  const double without = slip(frames_of(on(generate(ctx, end, 21, false, true), Channel::gaze), end - 1), head_speed);
+  // The engine's reflex: world targets, the head subtracted every tick.
+  const auto world = on(generate(ctx, end, 21, false, true, 100, true), Channel::gaze);
+  std::vector<MovementSpec> plan = head;
+  plan.insert(plan.end(), world.begin(), world.end());
+  EngineConfig cfg = EngineConfig::at_rate(100);
+  cfg.vor = true;
+  const auto run = testing::run_engine<firmware::AppEngine>(cfg, plan, end - 1);
+  ASSERT_EQ(run.result.status, Status::ok);
+  ASSERT_EQ(run.frames.size(), static_cast<std::size_t>(end));
+  const Slip vor = slip_of(run.frames, run.frames, world);
+  const Slip without = slip_of(frames_of(on(generate(ctx, end, 21, false, true), Channel::gaze), end - 1), h, world);
+  // The pursuit steps: the generator plans the eyes against the head's frames.
   ctx.head = h;
   const auto gaze = on(generate(ctx, end, 21, false, true), Channel::gaze);
-  const auto e = frames_of(gaze, end - 1);
-  const double with = slip(e, head_speed_vor);
-  std::printf("retinal slip between saccades: %.3f deg/s without the reflex, %.3f with (the head moving %.3f deg/s); %zu gaze movements\n",
-              without, with, head_speed, gaze.size());
-  EXPECT_GT(without, 0.5 * head_speed) << "the test's head moves the gaze without the reflex";
-  EXPECT_LT(with, 0.125 * without) << "pursuit steps of 110 ms or more (at most three in a lookahead)";
+  const Slip steps = slip_of(frames_of(gaze, end - 1), h, world);
+  for (std::size_t k = 0; k < run.frames.size(); ++k)  // the head as it was without the eyes beside it
+    ASSERT_EQ(run.frames[k].value[index(Param::head_pitch)], h[k].value[index(Param::head_pitch)]) << k;
+  std::printf("retinal slip between saccades (the head moving %.3f deg/s): %.3f deg/s without the reflex, %.3f with pursuit "
+              "steps, %.3f with the engine's reflex; largest world gaze change in a tick %.4f / %.4f / %.4f deg, largest "
+              "eye step in a tick %.4f / %.4f / %.4f deg; %zu gaze movements with steps, %zu with the engine's reflex\n",
+              without.head_speed, without.slip, steps.slip, vor.slip, without.world_tick, steps.world_tick, vor.world_tick,
+              without.eye_tick, steps.eye_tick, vor.eye_tick, gaze.size(), world.size());
+  EXPECT_GT(without.slip, 0.5 * without.head_speed) << "the test's head moves the gaze without the reflex";
+  EXPECT_LT(steps.slip, 0.125 * without.slip) << "pursuit steps of 110 ms or more (at most three in a lookahead)";
+  // Every tick compensated: only the Q14 rounding of eye and head is left.
+  EXPECT_LT(vor.slip, 0.04) << "the engine's counter-rotation every tick";
+  EXPECT_LT(vor.world_tick, 0.01) << "no tick where the gaze slides with the head";
+  EXPECT_LT(vor.eye_tick, without.world_tick + 0.01) << "the eyes step no further in a tick than the head";
+  EXPECT_LT(world.size(), gaze.size() / 3) << "no pursuit steps: saccades only";
   // Every generated movement still fits the engine (five per channel at once, in order).
   for (std::size_t i = 1; i < gaze.size(); ++i) EXPECT_GT(gaze[i].end, gaze[i - 1].end);
+}
+
+// The engine's reflex on its own: eyes = world − head in each one's degrees
+// (head pitch 40° a unit, eye pitch 30°), clamped to the eyes' range; off,
+// the eyes are as the channels combine them (the paper's rule).
+TEST(Generators, TheEnginesReflexTurnsTheEyesBackWithinRange) {
+  MovementSpec head{}, gaze{};
+  head.channel = Channel::head;
+  head.start = 0;
+  head.end = 200;
+  head.onset = head.offset = 50;
+  head.target[index(Param::head_yaw)] = testing::q(0.9);
+  head.target[index(Param::head_pitch)] = testing::q(-0.3);
+  gaze.channel = Channel::gaze;
+  gaze.start = 0;
+  gaze.end = 200;
+  gaze.onset = gaze.offset = 10;
+  gaze.target[index(Param::eye_yaw)] = testing::q(-0.5);
+  gaze.target[index(Param::eye_pitch)] = testing::q(0.2);
+  for (const bool vor : {false, true}) {
+    EngineConfig cfg = EngineConfig::at_rate(100);
+    cfg.vor = vor;
+    const auto run = testing::run_engine<firmware::AppEngine>(cfg, {head, gaze}, 199);
+    ASSERT_EQ(run.result.status, Status::ok);
+    const Frame& f = run.frames[100];  // both at their targets
+    ASSERT_EQ(f.value[index(Param::head_yaw)], testing::q(0.9));
+    EXPECT_EQ(f.value[index(Param::eye_yaw)], vor ? -kOne : testing::q(-0.5)) << "−0.5 − 0.9, clamped";
+    EXPECT_EQ(f.value[index(Param::eye_pitch)],
+              vor ? testing::q(0.2) + testing::q(0.3) * 4 / 3 : testing::q(0.2)) << "0.2 + 0.3 · 40/30";
+  }
 }
 
 // Gaze on the partner's face (world gaze within 3.5° of straight ahead):

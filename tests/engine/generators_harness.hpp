@@ -53,8 +53,9 @@ class FakeContext final : public PlanContext {
 };
 
 inline std::vector<MovementSpec> generate(const FakeContext& ctx, Tick end, std::uint64_t seed, bool blinks = true,
-                                   bool idle = true, std::uint16_t hz = 100) {
+                                   bool idle = true, std::uint16_t hz = 100, bool vor = false) {
   GeneratorConfig cfg;
+  cfg.vor = vor;
   cfg.blinks = blinks;
   cfg.idle_motion = idle;
   cfg.seed = seed;

@@ -63,7 +63,9 @@ void GazeGenerator::close(Tick s, Tick rest_by, Tick horizon) {
 
 void GazeGenerator::eyes_at(Tick t, std::int16_t* out) const {
   std::int16_t head[3]{};
-  if (!context_->head_at(t, head)) head[0] = head[1] = head[2] = 0;
+  // With the engine's reflex the eyes are emitted as world directions: it
+  // subtracts the head each tick.
+  if (config_.vor || !context_->head_at(t, head)) head[0] = head[1] = head[2] = 0;
   // Eye = world direction − head (the simulator turns both the same way),
   // each in its own degrees per unit (limits.hpp).
   const std::int32_t yaw = to_q14(yaw_, kEyeYawDegreesPerUnit) - head[1] * kHeadYawDegreesPerUnit / kEyeYawDegreesPerUnit;
@@ -184,7 +186,7 @@ void GazeGenerator::step() {
   if (hypot_tenths(yaw - was_yaw, pitch - was_pitch) >= kLargeTenths && blinks_ != nullptr && rng_.below(100) < 60)
     blinks_->request(s);
   std::int16_t head[3]{};
-  tracking_ = context_->head_at(s, head);
+  tracking_ = !config_.vor && context_->head_at(s, head);
   tracked_ = s + transition;
   horizon_ = horizon;
   eyes_[0] = values[0];

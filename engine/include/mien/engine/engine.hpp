@@ -79,6 +79,13 @@ struct SpeechCut {
 struct EngineConfig {
   std::uint16_t tick_hz = 100;
   Resolution resolution = Resolution::graded;  // the default; paper on request
+  // The vestibulo-ocular reflex (docs/engine.md "The eyes' counter-rotation"):
+  // when set, the gaze channel's eye angles are directions in the world and
+  // each frame's eyes are them minus the head as combined at that tick
+  // (eye_yaw − head_yaw, eye_pitch − head_pitch · 40/30, clamped to ±1). Off
+  // (the paper's rule: eye angles in the head) unless the front-end sets it,
+  // which it does where the gaze is generated only.
+  bool vor = false;
   q14 full_activation = kFullActivation;                   // graded: Q14, (0, 1]
   std::uint8_t graded_release = kGradedReleaseQuarters;    // graded: quarters of Dmin+, 1..255
   Priority priority = kDefaultPriority;  // high to low

@@ -69,6 +69,10 @@ struct GeneratorConfig {
   // starting within it is held at once, so the gaze's pursuit steps keep
   // more than half of it apart (none when that exceeds 600 ms).
   Tick lookahead = 0;
+  // The engine counter-rotates the eyes itself every tick (EngineConfig::vor):
+  // the gaze's targets are then world directions as they stand, with no
+  // pursuit steps and no need of PlanContext::head_at.
+  bool vor = false;
 };
 
 namespace detail {
@@ -168,9 +172,11 @@ class BlinkGenerator {
 // 21 ms + 2.2 ms per degree (Carpenter 1988); on the partner's face 75 % of
 // the fixations listening, 40 % speaking, otherwise a look away. Targets
 // are directions in the world (the head's frame at rest) within ±15° yaw
-// and ±10° pitch: where PlanContext::head_at knows the head, the eyes
-// counter-rotate as it moves (vestibulo-ocular reflex), in small pursuit
-// steps during each fixation, so the gaze stays on its target. Scripted
+// and ±10° pitch. The eyes counter-rotate as the head moves
+// (vestibulo-ocular reflex), so the gaze stays on its target: with
+// GeneratorConfig::vor the engine does it every tick and the targets are
+// emitted as they are; otherwise, where PlanContext::head_at knows the
+// head, in small pursuit steps during each fixation. Scripted
 // gaze movements take over: the idle chain ends before them and starts
 // again after them.
 class GazeGenerator {
