@@ -52,7 +52,8 @@ Expected<void> write_config(const CuePlan& plan, Writer& w) {
     return plan_error("the cue format stores only the graded resolution's default full activation and release");
   w.u16(c.tick_hz);
   w.i16(c.threshold);
-  w.u32((plan.flags & ~kFlagGradedResolution) | (c.resolution == Resolution::graded ? kFlagGradedResolution : 0u));
+  w.u32((plan.flags & ~(kFlagGradedResolution | kFlagVor)) | (c.resolution == Resolution::graded ? kFlagGradedResolution : 0u) |
+        (c.vor ? kFlagVor : 0u));
   w.u64(c.seed);
   for (const Channel ch : c.priority) w.u8(static_cast<std::uint32_t>(index(ch)));
   w.u8(0);  // the default viseme table

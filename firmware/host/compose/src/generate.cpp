@@ -186,6 +186,13 @@ std::size_t drop_misfits(std::vector<SourcedMovement>& movements, const std::vec
   return dropped;
 }
 
+// Whether a scripted movement, on any channel, moves the eyes.
+bool scripts_eyes(const Script& script) {
+  return std::any_of(script.movements.begin(), script.movements.end(), [](const SourcedMovement& m) {
+    return m.spec.target[index(Param::eye_yaw)] != 0 || m.spec.target[index(Param::eye_pitch)] != 0;
+  });
+}
+
 }  // namespace
 
 void add_generated_movements(Script& script) {
@@ -196,7 +203,13 @@ void add_generated_movements(Script& script) {
   const std::size_t nod_count = nods.size();
   ScriptContext context(script);
   context.set_nods(std::move(nods));
+  // The engine's reflex where the gaze is the generator's only (docs/generators.md
+  // "The vestibulo-ocular reflex"): a script's own eye angles keep the
+  // paper's rule, eyes in the head, and the idle gaze then compensates in
+  // pursuit steps.
+  script.config.vor = script.idle_motion && !scripts_eyes(script);
   GeneratorConfig config;
+  config.vor = script.config.vor;
   config.blinks = script.random_blinks;
   config.idle_motion = script.idle_motion;
   config.seed = script.config.seed;
@@ -219,7 +232,7 @@ void add_generated_movements(Script& script) {
     return generated;
   };
   std::vector<SourcedMovement> generated = generate();
-  if (script.idle_motion) {
+  if (script.idle_motion && !config.vor) {
     // Twice: the head (drift, nods, scripted turns) as the first pass moves
     // it, then the gaze again counter-rotating against it. The head's
     // generator draws the same movements both times (a stream of its own,

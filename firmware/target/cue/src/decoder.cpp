@@ -94,6 +94,7 @@ CueStatus Cue::read_config(const std::uint8_t* c, std::size_t size, std::size_t 
   flags_ = read_u32(c + config::flags);
   if ((flags_ & ~kKnownFlags) != 0) return fail(CueStatus::bad_config, at + config::flags);
   cfg.resolution = (flags_ & kFlagGradedResolution) != 0 ? Resolution::graded : Resolution::paper;
+  cfg.vor = (flags_ & kFlagVor) != 0;
   cfg.seed = read_u64(c + config::seed);
   std::uint32_t seen = 0;
   for (std::size_t i = 0; i < kChannelCount; ++i) {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <unistd.h>
@@ -112,6 +113,21 @@ TEST(Generate, NoDiagnosticNamesLineZero) {
     std::string err;
     load(xml, out, err);
     EXPECT_EQ(err.find(":0:"), std::string::npos) << err;
+  }
+}
+
+// The engine's reflex (EngineConfig::vor) where the gaze is the generators'
+// only; a script that moves the eyes itself keeps the paper's eye angles (in
+// the head) and the idle gaze's pursuit steps; idle motion off, none.
+TEST(Generate, TheEnginesReflexOnlyWhereTheGazeIsGenerated) {
+  const std::string head = R"(<HEAD time="0.5" duration="3" yaw="0.1"/>)";
+  for (const auto& [xml, vor] : {std::pair<std::string, bool>{head, true},
+                                 {head + R"(<GAZE time="4" duration="1" yaw="0.2"/>)", false},
+                                 {R"(<CONFIG idle_motion="off"/>)" + head, false}}) {
+    LoadedScript out;
+    std::string err;
+    ASSERT_EQ(load(xml, out, err), 0) << err;
+    EXPECT_EQ(out.script.config.vor, vor) << xml;
   }
 }
 

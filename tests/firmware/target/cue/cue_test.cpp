@@ -220,6 +220,24 @@ TEST(CueDecoder, TheResolutionRoundTripsInFlagBit3) {
   }
 }
 
+// Flag bit 4 carries the eyes' counter-rotation (EngineConfig::vor): clear
+// (the default, and every cue written before it) plays the paper's eyes.
+TEST(CueDecoder, TheReflexRoundTripsInFlagBit4) {
+  for (const bool vor : {false, true}) {
+    cue::CuePlan plan = sample_plan();
+    plan.config.vor = vor;
+    const Result<cue::Needs> needs = cue::measure_needs(plan);
+    ASSERT_TRUE(needs.ok()) << status_name(needs.error());
+    const auto bytes = cue::encode_cue(plan, *needs);
+    ASSERT_TRUE(bytes.ok()) << bytes.error().message;
+    const std::vector<std::uint8_t>& b = *bytes;
+    auto c = std::make_unique<cue::Cue>();
+    ASSERT_EQ(c->open(b.data(), b.size(), {}), CueStatus::ok);
+    EXPECT_EQ(c->config().vor, vor);
+    EXPECT_EQ((c->flags() & cue::kFlagVor) != 0, vor);
+  }
+}
+
 TEST(CueDecoder, TargetsAreStoredSparsely) {
   const auto bytes = sample_cue();
   // 8 movements of 2 targets: 18 + 2 * 3 bytes each, not 40 targets.

@@ -53,7 +53,12 @@ inline constexpr std::uint32_t kFlagAutoSignals = 1u << 2;
 // The engine's conflict resolution: set = graded, clear = paper. A cue
 // written before the graded rule existed has it clear and plays as it did.
 inline constexpr std::uint32_t kFlagGradedResolution = 1u << 3;
-inline constexpr std::uint32_t kKnownFlags = kFlagRandomBlinks | kFlagIdleMotion | kFlagAutoSignals | kFlagGradedResolution;
+// The engine's vestibulo-ocular reflex (EngineConfig::vor): set = the eye
+// angles are world directions, turned back by the head each tick. A cue
+// written before it existed has it clear and plays as it did.
+inline constexpr std::uint32_t kFlagVor = 1u << 4;
+inline constexpr std::uint32_t kKnownFlags =
+    kFlagRandomBlinks | kFlagIdleMotion | kFlagAutoSignals | kFlagGradedResolution | kFlagVor;
 
 // Movement record: 18 bytes + 3 per target.
 namespace movement {
