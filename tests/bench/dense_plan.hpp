@@ -70,12 +70,14 @@ inline void add_generated(std::vector<MovementSpec>& plan, Tick end, std::uint64
 
 // The engine configuration the benches measure: mien's defaults at 100 Hz,
 // with the conflict resolution MIEN_BENCH_RESOLUTION names ("graded" or
-// "paper"; otherwise the default, paper).
+// "paper"; otherwise the default, paper), and the reflex if MIEN_BENCH_VOR=1.
 inline EngineConfig bench_config() {
   EngineConfig c = EngineConfig::at_rate(100);
   const char* r = std::getenv("MIEN_BENCH_RESOLUTION");
   if (r != nullptr && std::string(r) == "graded") c.resolution = Resolution::graded;
   if (r != nullptr && std::string(r) == "paper") c.resolution = Resolution::paper;
+  const char* v = std::getenv("MIEN_BENCH_VOR");  // "1": the eyes' counter-rotation each tick
+  c.vor = v != nullptr && std::string(v) == "1";
   return c;
 }
 
