@@ -174,6 +174,11 @@ void InvariantChecker::check_frame_combination(const TickRecord& r) {
   // Muscles: the max; signed: the largest positive plus the most negative
   // value (the largest magnitude where the channels agree in sign).
   for (std::size_t p = kMuscleParamCount; p < kParamCount; ++p) out[p] = std::clamp<q14>(out[p] + low[p], -kOne, kOne);
+  if (config_.vor) {  // the eyes turned back by the frame's head (eye pitch 30° a unit, head pitch 40°)
+    const std::size_t ey = index(Param::eye_yaw), ep = index(Param::eye_pitch);
+    out[ey] = std::clamp<q14>(out[ey] - out[index(Param::head_yaw)], -kOne, kOne);
+    out[ep] = std::clamp<q14>(out[ep] - out[index(Param::head_pitch)] * 4 / 3, -kOne, kOne);
+  }
   for (std::size_t p = 0; p < kParamCount; ++p) {
     if (out[p] != r.frame.value[p]) {
       fail(r.tick, describe(r.tick, kChannelCount, p, "frame is not the max of the resolved channels",
@@ -204,9 +209,14 @@ void InvariantChecker::check_steps(const TickRecord& r) {
         fail(r.tick, describe(r.tick, c, p, "step larger than its curves allow", step / kQ14, bound));
     }
   }
+  std::array<double, kParamCount> reflex{};  // the eyes also move with the head where the engine counter-rotates them
+  if (config_.vor) {
+    reflex[index(Param::eye_yaw)] = frame_bound[index(Param::head_yaw)] + negative_bound[index(Param::head_yaw)];
+    reflex[index(Param::eye_pitch)] = (frame_bound[index(Param::head_pitch)] + negative_bound[index(Param::head_pitch)]) * 4 / 3;
+  }
   for (std::size_t p = 0; p < kParamCount; ++p) {
     const int step = std::abs(r.frame.value[p] - previous_.frame.value[p]);
-    const double bound = frame_bound[p] + negative_bound[p];
+    const double bound = frame_bound[p] + negative_bound[p] + reflex[p];
     const double limit = bound * (1 + kToleranceRelative) * kQ14 + kToleranceLsb;
     if (step > limit) fail(r.tick, describe(r.tick, kChannelCount, p, "step larger than its curves allow", step / kQ14, bound));
     const bool lip = ((lip_mask_ >> p) & 1u) != 0;
