@@ -203,10 +203,10 @@ void add_generated_movements(Script& script) {
   const std::size_t nod_count = nods.size();
   ScriptContext context(script);
   context.set_nods(std::move(nods));
-  // The engine's reflex where the gaze is the generator's only (docs/generators.md
-  // "The vestibulo-ocular reflex"): a script's own eye angles keep the
-  // paper's rule, eyes in the head, and the idle gaze then compensates in
-  // pursuit steps.
+  // The engine's reflex where the gaze is the generators' only
+  // (docs/generators.md, "Eyes and head together"): a script's own eye
+  // angles keep the paper's rule, eyes in the head, and the idle gaze then
+  // compensates in pursuit steps.
   script.config.vor = script.idle_motion && !scripts_eyes(script);
   GeneratorConfig config;
   config.vor = script.config.vor;
