@@ -31,6 +31,7 @@ endif()
 add_library(mien_speech STATIC
   src/espeak.cpp
   src/espeak_events.cpp
+  src/espeak_words.cpp
   src/ipa.cpp
   src/json_reader.cpp
   src/phones.cpp
