@@ -14,7 +14,7 @@ if(NOT Boost_FOUND)
   message(STATUS "mien: Boost (libboost-dev) not found: no live session (mien serve) in this build")
   return()
 endif()
-add_library(mien_live STATIC src/protocol.cpp src/session.cpp src/session_compose.cpp src/session_commit.cpp src/idle_life.cpp
+add_library(mien_live STATIC src/protocol.cpp src/session.cpp src/session_compose.cpp src/session_clauses.cpp src/session_commit.cpp src/idle_life.cpp
                       src/serve.cpp src/frame_stream.cpp src/net.cpp src/marks.cpp src/session_marks.cpp
                       src/session_interrupt.cpp src/board_output.cpp src/speech_audio.cpp)
 target_include_directories(mien_live PUBLIC include)

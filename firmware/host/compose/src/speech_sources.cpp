@@ -54,6 +54,7 @@ bool read_text(const UtteranceSpec& u, const SpeechOptions& options, PendingUtte
                std::vector<Diagnostic>& errors) {
   speech::SynthOptions so;
   so.keep_audio = options.audio;
+  so.lead_in_s = options.lead_in_s;
   auto r = speech::synthesize(u.source, u.voice, u.rate, so);
   if (!r) {
     errors.push_back({u.at, r.error().message});
@@ -140,6 +141,7 @@ void synthesize_batch(const std::vector<speech::SynthRequest>& requests, const s
                       std::vector<Diagnostic>& errors) {
   speech::SynthOptions so;
   so.keep_audio = options.audio;
+  so.lead_in_s = options.lead_in_s;
   auto r = speech::synthesize_with_mnemonics(requests, so);
   if (!r) {
     errors.push_back({pending[request_of.front()].spec->at, r.error().message});

@@ -247,6 +247,9 @@ struct Files {
   void record_idle(Tick t) {
     if (record.is_open()) record << Json{{"tick", t}, {"idle", true}}.dump() << '\n';
   }
+  void record_clause(Tick t) {  // a say's later clause placed (Session::next_clause)
+    if (record.is_open()) record << Json{{"tick", t}, {"clause", true}}.dump() << '\n';
+  }
 };
 
 std::int32_t lip_radius(const EngineCore& e) {
@@ -325,6 +328,7 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
   Session session(with_engine(options.session, *engine), lip_radius(*engine), *source, std::ref(router));
   session.set_record(
       [&](Tick tick, std::optional<Tick> shown, const std::string& line) { files.record_line(tick, shown, line); });
+  session.set_record_clause([&](Tick tick) { files.record_clause(tick); });
   if (audio)
     session.set_audio([&](std::uint32_t request, Tick start, std::vector<std::int16_t> samples) {
       audio->schedule().add({request, start, std::move(samples)});
@@ -376,6 +380,7 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
       over = true;
       deadline = sink.shown() + 2 * hz;
     }
+    if (session.clause_due()) session.next_clause(now);  // one clause a round: an interrupt waits for one at most
     sink.tap(subscribers.any());
     for (Frame f; sink.next_frame(f);) subscribers.forward(f, hz, *t.out);
     session.pump();
@@ -521,7 +526,7 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
   bool ended = false;
   for (int line = 1; std::getline(in, text); ++line) {
     Json r = Json::parse(text, nullptr, false);
-    if (r.is_discarded() || !r.is_object() || !(r.contains("line") || r.contains("end") || r.contains("idle"))) {
+    if (r.is_discarded() || !r.is_object() || !(r.contains("line") || r.contains("end") || r.contains("idle") || r.contains("clause"))) {
       err << path << ":" << line << ":1: error: not a line of a recorded session ({\"tick\": N, \"line\": ...})\n";
       return kExitBadInput;
     }
@@ -537,6 +542,12 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
       session.plan_idle(t);
       continue;
     }
+    if (r.contains("clause") && r.value("tick", Json()).is_number_integer()) {  // a say's later clause (record_clause)
+      const Tick t = r["tick"].get<Tick>();
+      if (!advance(t - engine->lookahead_ticks() - 1)) return kExitFailure;
+      session.next_clause([t] { return t; });
+      continue;
+    }
     if (!r["line"].is_string() || !r.value("tick", Json()).is_number_integer()) {
       err << path << ":" << line << ":1: error: a recorded request needs \"tick\" (a whole number) and \"line\" (a string)\n";
       return kExitBadInput;
@@ -549,8 +560,12 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
     const Tick shown = at.is_number_integer() ? at.get<Tick>() : t - delay;
     session.handle_line(r["line"].get<std::string>(), [t] { return t; }, [shown] { return shown; });
   }
-  while (!ended && !session.idle())
+  while (!ended && !session.idle()) {
+    // A hand-written recording has no clause lines: its say's later clauses at the head.
+    if (const Tick head = engine->next_emit_tick() + engine->lookahead_ticks(); session.clause_due())
+      session.next_clause([head] { return head; });
     if (!advance(engine->next_emit_tick())) return kExitFailure;
+  }
   if (options.end_tick != nullptr && *options.end_tick < 0) *options.end_tick = engine->next_emit_tick() - 1;
   if (!files.csv) outlet.send(0, event_line(Json{{"event", "frames"}, {"hash", hal::format_hash(hash.value())}}));
   return kExitOk;

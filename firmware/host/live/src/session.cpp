@@ -76,6 +76,9 @@ Tick Session::now() {
 }
 
 std::optional<RequestError> Session::dispatch(const Request& r) {
+  // What a request may follow (speech queued, after='s end) is final once a say's clauses are placed.
+  if (clauses_ && r.kind != Kind::interrupt && r.kind != Kind::state && r.kind != Kind::subscribe)
+    place_waiting_clauses();
   switch (r.kind) {
     case Kind::say: return say(r);
     case Kind::markup: return markup(r);
@@ -182,6 +185,11 @@ Tick Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
       ++it;
     }
   }
+  // A say dropped before its later clauses were synthesised: they never come.
+  if (clauses_ && clauses_->request.number >= first_tag) {
+    interrupted[static_cast<std::uint32_t>(clauses_->request.number)] = true;
+    clauses_.reset();
+  }
   for (const auto& [t, _] : interrupted) {
     const auto open = open_.find(t);
     if (open == open_.end()) continue;
@@ -257,7 +265,11 @@ void Session::shown(Tick k) {
   while (!scheduled_.empty() && scheduled_.begin()->first <= k) {
     Scheduled s = std::move(scheduled_.begin()->second);
     scheduled_.erase(scheduled_.begin());
-    if (s.event["event"] == "ended") open_.erase(s.tag);
+    if (s.event["event"] == "ended") {
+      // A say whose later clauses wait ends with them (extend schedules it again).
+      if (clauses_ && clauses_->request.number == s.tag) continue;
+      open_.erase(s.tag);
+    }
     emit_(s.event, s.tag);
   }
   // What the session still needs of each channel: the movements the engine

@@ -209,8 +209,8 @@ void Session::send(const Request& r, const script::Script& s, Tick base, Tick ar
     outbox_.push_back(item);
   }
   for (LipSegment seg : s.segments) {
-    seg.start += base * 256;
-    seg.end += base * 256;
+    seg.start += base * 256 + clause_.shift_q8;
+    seg.end += base * 256 + clause_.shift_q8;
     segments_.push_back({seg, tag});
     speech_end_q8_ = seg.end;
     end = std::max(end, static_cast<Tick>((seg.end + 255) / 256));
@@ -223,7 +223,8 @@ void Session::send(const Request& r, const script::Script& s, Tick base, Tick ar
   }
   if (arrived >= 0) end = base + arrived;  // a held movement (look): ended when it has arrived
   busy_until_ = std::max(busy_until_, end);
-  announce(r, first, end);
+  if (clause_.later) extend(r, end);  // a say's later clause: its ended moves, nothing else comes
+  else announce(r, first, end);
   pump();
 }
 

@@ -19,20 +19,6 @@ namespace {
 using detail::number_text;
 using detail::seconds;
 
-std::string xml_escaped(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 // The code points [begin, begin + length) of UTF-8 text.
 std::string code_points(const std::string& text, std::size_t begin, std::size_t length) {
   std::size_t i = 0, cp = 0, from = text.size(), to = text.size();
@@ -49,39 +35,6 @@ std::string code_points(const std::string& text, std::size_t begin, std::size_t 
 }
 
 }  // namespace
-
-std::optional<RequestError> Session::say(const Request& r) {
-  const auto text = r.body.find("text");
-  if (text == r.body.end()) return error_at(r, 1, "a say request needs \"text\"");
-  std::string tag = "<PHONEME time=\"0\" text=\"" + xml_escaped(text->get<std::string>()) + "\"";
-  if (const auto v = r.body.find("voice"); v != r.body.end()) tag += " voice=\"" + xml_escaped(v->get<std::string>()) + "\"";
-  if (const auto v = r.body.find("rate"); v != r.body.end()) {
-    if (!v->is_number_integer() || *v < 80 || *v > 450)
-      return error_at(r, column_of_field(r.line, "rate"), "'rate' is words per minute, a whole number 80..450");
-    tag += " rate=\"" + std::to_string(v->get<int>()) + "\"";
-  }
-  tag += "/>";
-  script::Script s;
-  Tick base = 0;
-  if (auto e = compose(r, tag, column_of_field(r.line, "text"), s, base)) return e;
-  if (const auto emotion = r.body.find("emotion"); emotion != r.body.end()) {
-    // Over the utterance and a little after it (0.5 s), as a script would write it.
-    std::string display = "<EMOTIONDISPLAY time=\"0\" duration=\"" +
-                          number_text(seconds(s.last_tick, s.config.tick_hz) + 0.5) + "\"";
-    for (const auto& [name, value] : emotion->items()) {
-      if (!value.is_number())
-        return error_at(r, column_of_field(r.line, "emotion"), "emotion intensities are numbers in [0, 1]");
-      display += " " + xml_escaped(name) + "=\"" + number_text(value.get<double>()) + "\"";
-    }
-    display += "/>";
-    script::ParseResult parsed = script::parse_script("emotion", display);
-    if (!parsed.errors.empty())
-      return error_at(r, column_of_field(r.line, "emotion"), parsed.errors.front().message);
-    script::merge_movements(s, parsed.script.movements);
-    s.last_tick = std::max(s.last_tick, parsed.script.last_tick);
-  }
-  return commit(r, s, base);
-}
 
 std::optional<RequestError> Session::markup(const Request& r) {
   const auto text = r.body.find("markup");
@@ -108,6 +61,7 @@ std::optional<RequestError> Session::compose(const Request& r, const std::string
   compose::SpeechResult speech;
   compose::SpeechOptions speech_options;
   speech_options.audio = static_cast<bool>(audio_);  // mien's own audio output plays the samples
+  if (clause_.later) speech_options.lead_in_s = 0;  // the clause before it ends in its pause
   if (auto errors = compose::resolve_speech(parsed.script, speech_options, speech); !errors.empty())
     return at_value(errors.front());
   audio_samples_ = std::move(speech.track.samples);
@@ -118,7 +72,8 @@ std::optional<RequestError> Session::compose(const Request& r, const std::string
   // Placed now that espeak-ng is done: what it took delays the request, never makes it late.
   const Tick placed = now();
   base = placed;
-  if (auto e = after_tick(r, base)) return e;
+  if (!clause_.later)
+    if (auto e = after_tick(r, base)) return e;
   if (!out.segments.empty()) {
     // Beyond the lip window of every tick evaluated (EngineCore::add_segment),
     // and after the speech already queued.
@@ -126,8 +81,19 @@ std::optional<RequestError> Session::compose(const Request& r, const std::string
     earliest = std::max<std::int64_t>(earliest, speech_end_q8_);
     const std::int64_t first = out.segments.front().start;
     const std::int64_t need = earliest - first;  // Q8 ticks the base must reach
-    if (need > static_cast<std::int64_t>(base) * 256) base = static_cast<Tick>((need + 255) / 256);
+    if (clause_.later) {
+      // A say's later clause: its time 0 exactly where the speech queued
+      // (the clause before it) ends, to the 1/256 tick; later only when the
+      // lip window of now has passed that.
+      const std::int64_t at = std::max<std::int64_t>(need, static_cast<std::int64_t>(placed) * 256);
+      base = static_cast<Tick>(at / 256);
+      clause_.shift_q8 = static_cast<std::int32_t>(at - static_cast<std::int64_t>(base) * 256);
+    } else if (need > static_cast<std::int64_t>(base) * 256) {
+      base = static_cast<Tick>((need + 255) / 256);
+    }
   }
+  clause_.start_q8 = static_cast<std::int64_t>(base) * 256 + clause_.shift_q8;
+  if (clause_.several) fit_clause_audio(out, speech.track.sample_rate);
   // Signals after the base is known, around what the session has queued
   // (in this request's ticks), as a script's avoid its scripted movements.
   if (options_.auto_signals) {
@@ -139,6 +105,9 @@ std::optional<RequestError> Session::compose(const Request& r, const std::string
   }
   // Words for the events.
   const std::uint16_t hz = options_.engine.tick_hz;
+  // A later clause's words count on from the say's, their times from its start.
+  const double from_say = clause_.later ? static_cast<double>(clause_.start_q8 - clause_.say_start_q8) / (256.0 * hz) : 0;
+  clause_.words = 0;
   for (const compose::ResolvedUtterance& u : speech.utterances) {
     for (std::size_t i = 0; i < u.words.size(); ++i) {
       const speech::Word& w = u.words[i];
@@ -151,14 +120,29 @@ std::optional<RequestError> Session::compose(const Request& r, const std::string
           break;
         }
       Json e = make_event("word", r.id);
-      e["index"] = i;
+      e["index"] = clause_.first_word + i;
       e["text"] = code_points(u.spec->source, w.text_begin, w.text_length);
-      e["time"] = std::round((start - u.spec->time) * 1000.0) / 1000.0;
-      e["tick"] = static_cast<Tick>(std::llround(start * hz));  // from the request's base; commit adds it
+      e["time"] = std::round((start - u.spec->time + from_say) * 1000.0) / 1000.0;
+      // From the request's base (commit adds it); a later clause's time 0 is shift_q8 past it.
+      e["tick"] = static_cast<Tick>(std::llround(start * hz + clause_.shift_q8 / 256.0));
       words_.push_back(std::move(e));
+      ++clause_.words;
     }
   }
   return std::nullopt;
+}
+
+// A clause of a say of several: its audio up to the end of its speech (the
+// track runs on to where the lips are at rest, which the next clause's
+// audio overlaps), and for a later clause its sub-tick start as zeros in
+// front, so each clip's sample 0 is heard at a whole tick.
+void Session::fit_clause_audio(const script::Script& s, int sample_rate) {
+  if (audio_samples_.empty() || s.segments.empty()) return;
+  const double per_q8 = sample_rate / (256.0 * options_.engine.tick_hz);  // samples a Q8 tick
+  const auto end = static_cast<std::size_t>(std::llround(s.segments.back().end * per_q8));
+  if (end < audio_samples_.size()) audio_samples_.resize(end);
+  const auto lead = static_cast<std::size_t>(std::llround(clause_.shift_q8 * per_q8));
+  audio_samples_.insert(audio_samples_.begin(), lead, std::int16_t{0});
 }
 
 std::optional<RequestError> Session::look(const Request& r) {

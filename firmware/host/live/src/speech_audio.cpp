@@ -43,17 +43,24 @@ void AudioSchedule::mix(Playing& p, std::int16_t* out, std::size_t n, double at_
       p.position = std::min(offset, size);
       if (offset > 0) ++stats_.late;
     }
+    // A say's later clause continues its request's clip: "last" keeps the
+    // first clause's start and first sound, and stops with the last clause.
+    const bool continues = stats_.clips > 0 && p.clip.request == stats_.last_request;
     ++stats_.clips;
-    stats_.last_request = p.clip.request;
-    stats_.last_tick = p.clip.tick;
-    stats_.last_start = static_cast<std::int64_t>(stats_.samples + i) - p.position;
+    if (!continues) {
+      stats_.last_request = p.clip.request;
+      stats_.last_tick = p.clip.tick;
+      stats_.last_start = static_cast<std::int64_t>(stats_.samples + i) - p.position;
+      stats_.last_sound_ns = 0;
+    }
     stats_.last_stop = -1;
-    stats_.last_sound_ns = stats_.last_silent_ns = 0;
+    stats_.last_silent_ns = 0;
   }
   const std::size_t ramp = p.cut ? std::min(kCutRampSamples, n) : n;
   for (std::size_t r = 0; i < n && p.position < size; ++i, ++p.position, ++r) {
     if (r >= ramp) break;
-    if (p.position == p.first_loud && p.clip.request == stats_.last_request) stats_.last_sound_ns = heard(i);
+    if (p.position == p.first_loud && p.clip.request == stats_.last_request && stats_.last_sound_ns == 0)
+      stats_.last_sound_ns = heard(i);
     std::int32_t v = s[static_cast<std::size_t>(p.position)];
     if (p.cut) v = static_cast<std::int32_t>(v * static_cast<std::int64_t>(ramp - r) / static_cast<std::int64_t>(ramp + 1));
     out[i] = static_cast<std::int16_t>(std::clamp<std::int32_t>(out[i] + v, -32768, 32767));

@@ -16,6 +16,7 @@ namespace mien::compose {
 struct SpeechOptions {
   bool mnemonics = false;  // also espeak-ng's mnemonics (mien phonemes); synthesises twice
   bool audio = false;      // build the audio track (mien speak)
+  double lead_in_s = 0.05; // espeak-ng text: silence before the first sound (SynthOptions::lead_in_s)
 };
 
 struct ResolvedUtterance {

@@ -75,6 +75,16 @@ using StateFn = std::function<void(Json&)>;
 // event or the session's summary.
 void add_counters(Json& e, const firmware::LiveCounters& c);
 
+// A say's clauses (session_clauses.cpp): the text up to each clause
+// punctuation (, . ; : ! ?) that a space or the end follows; a piece with
+// no letter or digit stays with the clause before it; text with espeak-ng
+// phoneme input ([[...]]) is one clause.
+struct SayClause {
+  std::string text;
+  int column = 0;  // code points before it in the say's text
+};
+std::vector<SayClause> split_clauses(const std::string& text);
+
 using RecordFn = std::function<void(Tick placed, std::optional<Tick> shown, const std::string& line)>;
 // A checked subscribe: the runner's frame stream for the requesting client
 // (rate: frames a second, 0 stops it; arkit: the 52 weights, else parameters).
@@ -122,8 +132,22 @@ class Session {
   }
   void plan_idle(Tick now);
 
+  // A say of several clauses (session_clauses.cpp; docs/live.md, "say"):
+  // its first clause is synthesised and placed as the request is handled,
+  // each later one by next_clause, which a runner calls while clause_due()
+  // (one clause a call, between requests). It synthesises, then asks now()
+  // once and places the clause where the speech queued ends (or beyond the
+  // lip window of now), and records {"tick": now, "clause": true}
+  // (set_record_clause), so a replay continues at the same points. A
+  // request (not state, subscribe or interrupt) that comes while clauses
+  // wait places them first, each recorded the same way; an interrupt that
+  // drops the say drops them.
+  bool clause_due() const { return clauses_.has_value(); }
+  void next_clause(const NowFn& now);
+  void set_record_clause(std::function<void(Tick)> f) { record_clause_ = std::move(f); }
+
   // Nothing queued, playing or due: a runner may end.
-  bool idle() const { return scheduled_.empty() && outbox_.empty() && shown_ >= busy_until_; }
+  bool idle() const { return !clauses_ && scheduled_.empty() && outbox_.empty() && shown_ >= busy_until_; }
   std::size_t requests() const { return count_; }
   // Request n was accepted and its last event has not come yet.
   // (Or, marks, waits for its audio_started.)
@@ -147,6 +171,11 @@ class Session {
   Tick shown_now();
   std::optional<RequestError> dispatch(const Request& r);
   std::optional<RequestError> say(const Request& r);
+  // session_clauses.cpp: one clause of a say composed, placed and committed.
+  std::optional<RequestError> say_clause(const Request& r, const SayClause& clause);
+  void place_waiting_clauses();
+  void fit_clause_audio(const script::Script& s, int sample_rate);
+  void extend(const Request& r, Tick end);
   std::optional<RequestError> markup(const Request& r);
   std::optional<RequestError> look(const Request& r);
   std::optional<RequestError> interrupt(const Request& r);
@@ -237,6 +266,26 @@ class Session {
   };
   std::map<std::string, WaitingMarks> waiting_marks_;  // by id (JSON text), until their audio_started
   std::map<std::string, Tick> started_marks_;          // by id: the tick their audio started at (the newest)
+  // A say's clauses not yet synthesised (next_clause), and where the one
+  // being composed continues it (compose, send).
+  struct WaitingSay {
+    Request request;
+    std::vector<SayClause> clauses;
+    std::size_t next = 1;             // the next clause's index
+    std::size_t words = 0;            // words so far: the next clause's first word index
+    std::int64_t start_q8 = 0;        // the say's time 0 (Q8 ticks): word times count from it
+  };
+  std::optional<WaitingSay> clauses_;
+  struct ClauseAt {
+    bool later = false;        // a later clause: placed where the speech queued ends, no events of its own but words and ended
+    bool several = false;      // of a say of several clauses: its audio ends with its speech
+    std::size_t first_word = 0;
+    std::size_t words = 0;      // the clause's words (compose)
+    std::int64_t say_start_q8 = 0;
+    std::int32_t shift_q8 = 0;  // its time 0 is this far past its base tick (0..255)
+    std::int64_t start_q8 = 0;  // its time 0, as placed (compose)
+  } clause_;
+  std::function<void(Tick)> record_clause_;
   std::shared_ptr<IdleView> idle_view_;
   std::unique_ptr<Generators> idle_;  // one stream for the session, seeded from --seed
   MovementSpec idle_next_{};          // drawn, not yet before the window's end

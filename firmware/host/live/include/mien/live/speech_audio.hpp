@@ -53,7 +53,8 @@ struct AudioStats {
   std::uint32_t late = 0;     // started after their first sample's time (the part past skipped)
   // The newest clip started: its request, tick, the device sample its
   // sample 0 fell on (negative when it started late), and where it stopped
-  // (-1 while it plays).
+  // (-1 while it plays). A later clip of the same request (a say's later
+  // clause) continues it: the first clip's start and sound, the last's stop.
   std::uint32_t last_request = 0;
   Tick last_tick = 0;
   std::int64_t last_start = 0;
