@@ -3,7 +3,8 @@
 // --replay` steps it. Each case runs twice: with the engine's head at the
 // request's tick when it is handled (as a replay) and some ticks short of
 // it (as live, where the tick thread is behind the placement), and the
-// frames must be equal bit for bit.
+// frames must be equal bit for bit. The same harness runs a say's clauses
+// (Clauses.*: "clause" lines are serve's recorded next_clause calls).
 //
 // N: the lips (the speech channel's lip parameters) are at rest (<= 0.01)
 // from cut_tick + fall on, fall = interrupt_fall_ticks (10 at 100 Hz): the
@@ -81,7 +82,8 @@ Played run(const std::vector<std::pair<Tick, std::string>>& lines, Tick lag, Tic
   };
   for (const auto& [t, line] : lines) {
     advance(t - engine->lookahead_ticks() - 1 - lag);
-    session.handle_line(line, [t = t] { return t; }, [t = t, d = o.output_delay_ticks] { return t - d; });
+    if (line == "clause") session.next_clause([t = t] { return t; });  // a say's later clause (serve's record)
+    else session.handle_line(line, [t = t] { return t; }, [t = t, d = o.output_delay_ticks] { return t - d; });
   }
   advance(end);
   EXPECT_EQ(source->counters().late_cuts, 0u);
@@ -294,6 +296,77 @@ TEST(Interrupt, DISABLED_Benchmark) {
   std::sort(ticks.begin(), ticks.end());
   std::printf("interrupt -> lips at rest, ticks from arrival (1000): median %d p99 %d max %d\n", ticks[500], ticks[990],
               ticks.back());
+}
+
+}  // namespace
+}  // namespace mien::live
+
+namespace mien::live {
+namespace {
+
+std::vector<Json> of(const Played& r, const std::string& kind, const std::string& id = "a") {
+  std::vector<Json> out;
+  for (const Json& e : r.events)
+    if (e["event"] == kind && e.value("id", Json()) == id) out.push_back(e);
+  return out;
+}
+
+TEST(Clauses, SplitAtClausePunctuationThatASpaceFollows) {
+  const std::vector<SayClause> c = split_clauses("Hello there, how are you? I'm fine... 3.5 is pi-ish. , ok");
+  ASSERT_EQ(c.size(), 5u);
+  EXPECT_EQ(c[0].text, "Hello there,");
+  EXPECT_EQ(c[1].text, " how are you?");
+  EXPECT_EQ(c[1].column, 12);
+  EXPECT_EQ(c[2].text, " I'm fine...");
+  EXPECT_EQ(c[3].text, " 3.5 is pi-ish. ,");  // " ," has no letter: it stays with the clause before
+  EXPECT_EQ(c[4].text, " ok");
+  EXPECT_EQ(split_clauses("One clause.").size(), 1u);
+  EXPECT_EQ(split_clauses("[[h@'loU]], there.").size(), 1u);  // espeak-ng phoneme input: one clause
+}
+
+// The later clauses continue the first exactly, whenever they are
+// synthesised (in time): the same events at the same ticks (±1: two
+// syntheses of a text in one process differ by up to a millisecond).
+TEST(Clauses, ContinueWhereTheSpeechBeforeEnds) {
+  const Played soon = run({{50, kSay}, {51, "clause"}, {52, "clause"}}, 0, 700);
+  const Played later = run({{50, kSay}, {80, "clause"}, {95, "clause"}}, 0, 700);
+  ASSERT_EQ(soon.events.size(), later.events.size());
+  for (std::size_t i = 0; i < soon.events.size(); ++i) {
+    EXPECT_EQ(soon.events[i]["event"], later.events[i]["event"]);
+    EXPECT_EQ(soon.events[i].value("index", -1), later.events[i].value("index", -1));
+    EXPECT_NEAR(soon.events[i]["tick"].get<double>(), later.events[i]["tick"].get<double>(), 1.0) << i;
+  }
+  const std::vector<Json> words = of(soon, "word");
+  ASSERT_EQ(words.size(), 11u);
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    EXPECT_EQ(words[i]["index"], i);
+    if (i > 0) {
+      EXPECT_GT(words[i]["tick"].get<Tick>(), words[i - 1]["tick"].get<Tick>());
+    }
+  }
+  ASSERT_EQ(of(soon, "accepted").size(), 1u);
+  ASSERT_EQ(of(soon, "ended").size(), 1u);
+  EXPECT_GT(of(soon, "ended")[0]["tick"].get<Tick>(), words.back()["tick"].get<Tick>());
+}
+
+// An interrupt while the later clauses wait drops them: no word of them, the say interrupted.
+TEST(Clauses, AnInterruptDropsTheWaitingOnes) {
+  const Played r = run({{50, kSay}, {160, kInterrupt}, {161, "clause"}, {162, "clause"}}, 0, 700);
+  EXPECT_EQ(of(r, "interrupted").size(), 1u);
+  EXPECT_TRUE(of(r, "ended").empty());
+  for (const Json& w : of(r, "word")) EXPECT_LT(w["index"].get<int>(), 2) << w.dump();
+}
+
+// A request handled while clauses wait places them first: after= and a say
+// queued behind wait for the last clause.
+TEST(Clauses, ARequestAfterTheSayWaitsForItsLastClause) {
+  const std::string b = R"({"type":"say","id":"b","text":"Yes.","after":"a"})";
+  const Played r = run({{50, kSay}, {52, b}}, 0, 900);
+  const Played alone = run({{50, kSay}, {51, "clause"}, {52, "clause"}}, 0, 900);
+  ASSERT_EQ(of(r, "word").size(), 11u);
+  ASSERT_EQ(of(r, "started", "b").size(), 1u);
+  EXPECT_EQ(of(r, "ended"), of(alone, "ended"));
+  EXPECT_GE(of(r, "started", "b")[0]["tick"].get<Tick>(), of(r, "ended")[0]["tick"].get<Tick>());
 }
 
 }  // namespace
