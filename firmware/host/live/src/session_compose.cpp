@@ -74,6 +74,13 @@ std::optional<RequestError> Session::compose(const Request& r, const std::string
   base = placed;
   if (!clause_.later)
     if (auto e = after_tick(r, base)) return e;
+  // The lead-in silence (espeak-ng's 50 ms before the first sound) keeps no
+  // segment while the face runs (placed > 0): the ticks within the lip
+  // window before the first sound are not evaluated when it is placed, so
+  // the lips anticipate it there without one, and the first sound comes
+  // at the window, 50 ms sooner. At tick 0 (a script's start) it stays.
+  if (placed > 0 && !clause_.later && out.segments.size() > 1 && out.segments.front().viseme == Viseme::sil)
+    out.segments.erase(out.segments.begin());
   if (!out.segments.empty()) {
     // Beyond the lip window of every tick evaluated (EngineCore::add_segment),
     // and after the speech already queued.
