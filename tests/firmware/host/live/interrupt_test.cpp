@@ -365,7 +365,10 @@ TEST(Clauses, ARequestAfterTheSayWaitsForItsLastClause) {
   const Played alone = run({{50, kSay}, {51, "clause"}, {52, "clause"}}, 0, 900);
   ASSERT_EQ(of(r, "word").size(), 11u);
   ASSERT_EQ(of(r, "started", "b").size(), 1u);
-  EXPECT_EQ(of(r, "ended"), of(alone, "ended"));
+  ASSERT_EQ(of(r, "ended").size(), 1u);
+  ASSERT_EQ(of(alone, "ended").size(), 1u);
+  // The last clause's end (±1 tick: syntheses of a text in one process differ by up to a ms).
+  EXPECT_NEAR(of(r, "ended")[0]["tick"].get<double>(), of(alone, "ended")[0]["tick"].get<double>(), 1.0);
   EXPECT_GE(of(r, "started", "b")[0]["tick"].get<Tick>(), of(r, "ended")[0]["tick"].get<Tick>());
 }
 
