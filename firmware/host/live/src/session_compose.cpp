@@ -50,30 +50,10 @@ std::optional<RequestError> Session::markup(const Request& r) {
   return commit(r, s, base);
 }
 
-std::optional<RequestError> Session::compose(const Request& r, const std::string& text, int column,
-                                             script::Script& out, Tick& base) {
-  script::ParseResult parsed = script::parse_script("request", text);
-  const auto at_value = [&](const Diagnostic& d) {
-    // The markup's line 1 column c is the JSON string's character c (exact unless escapes come before it).
-    return error_at(r, d.at.line <= 1 ? column + std::max(1, d.at.column) : column, d.message);
-  };
-  if (!parsed.errors.empty()) return at_value(parsed.errors.front());
-  compose::SpeechResult speech;
-  compose::SpeechOptions speech_options;
-  speech_options.audio = static_cast<bool>(audio_);  // mien's own audio output plays the samples
-  if (clause_.later) speech_options.lead_in_s = 0;  // the clause before it ends in its pause
-  if (auto errors = compose::resolve_speech(parsed.script, speech_options, speech); !errors.empty())
-    return at_value(errors.front());
-  audio_samples_ = std::move(speech.track.samples);
-  out = std::move(parsed.script);
-  out.config = options_.engine;
-  // The request's own movements are its; what add_auto_signals adds may be left out (commit).
-  for (script::SourcedMovement& m : out.movements) m.at.line = detail::kScripted;
-  // Placed now that espeak-ng is done: what it took delays the request, never makes it late.
-  const Tick placed = now();
-  base = placed;
-  if (!clause_.later)
-    if (auto e = after_tick(r, base)) return e;
+// The base of a request with speech: beyond the lip window of every tick
+// evaluated (EngineCore::add_segment) and after the speech queued; a say's
+// later clause exactly where the speech before it ends.
+void Session::place_speech(script::Script& out, Tick placed, Tick& base) {
   // The lead-in silence (espeak-ng's 50 ms before the first sound) keeps no
   // segment while the face runs (placed > 0): the ticks within the lip
   // window before the first sound are not evaluated when it is placed, so
@@ -99,6 +79,33 @@ std::optional<RequestError> Session::compose(const Request& r, const std::string
       base = static_cast<Tick>((need + 255) / 256);
     }
   }
+}
+
+std::optional<RequestError> Session::compose(const Request& r, const std::string& text, int column,
+                                             script::Script& out, Tick& base) {
+  script::ParseResult parsed = script::parse_script("request", text);
+  const auto at_value = [&](const Diagnostic& d) {
+    // The markup's line 1 column c is the JSON string's character c (exact unless escapes come before it).
+    return error_at(r, d.at.line <= 1 ? column + std::max(1, d.at.column) : column, d.message);
+  };
+  if (!parsed.errors.empty()) return at_value(parsed.errors.front());
+  compose::SpeechResult speech;
+  compose::SpeechOptions speech_options;
+  speech_options.audio = static_cast<bool>(audio_);  // mien's own audio output plays the samples
+  if (clause_.later) speech_options.lead_in_s = 0;  // the clause before it ends in its pause
+  if (auto errors = compose::resolve_speech(parsed.script, speech_options, speech); !errors.empty())
+    return at_value(errors.front());
+  audio_samples_ = std::move(speech.track.samples);
+  out = std::move(parsed.script);
+  out.config = options_.engine;
+  // The request's own movements are its; what add_auto_signals adds may be left out (commit).
+  for (script::SourcedMovement& m : out.movements) m.at.line = detail::kScripted;
+  // Placed now that espeak-ng is done: what it took delays the request, never makes it late.
+  const Tick placed = now();
+  base = placed;
+  if (!clause_.later)
+    if (auto e = after_tick(r, base)) return e;
+  place_speech(out, placed, base);
   clause_.start_q8 = static_cast<std::int64_t>(base) * 256 + clause_.shift_q8;
   if (clause_.several) fit_clause_audio(out, speech.track.sample_rate);
   // Signals after the base is known, around what the session has queued

@@ -175,6 +175,7 @@ class Session {
   std::optional<RequestError> say_clause(const Request& r, const SayClause& clause);
   void place_waiting_clauses();
   void fit_clause_audio(const script::Script& s, int sample_rate);
+  void place_speech(script::Script& out, Tick placed, Tick& base);
   void extend(const Request& r, Tick end);
   std::optional<RequestError> markup(const Request& r);
   std::optional<RequestError> look(const Request& r);
