@@ -61,6 +61,10 @@ void Files::record_idle(Tick t) {
   if (record.is_open()) record << Json{{"tick", t}, {"idle", true}}.dump() << '\n';
 }
 
+void Files::record_clause(Tick t) {
+  if (record.is_open()) record << Json{{"tick", t}, {"clause", true}}.dump() << '\n';
+}
+
 std::int32_t lip_radius(const EngineCore& e) {
   return static_cast<std::int32_t>(e.lip_horizon() - static_cast<std::int64_t>(lip_time(e.next_head_tick())));
 }
@@ -242,6 +246,7 @@ void wire(Session& session, LiveRig& run, Files& files, SpeechAudio* audio, Rout
           const Transport& t) {
   session.set_record(
       [&files](Tick tick, std::optional<Tick> shown, const std::string& line) { files.record_line(tick, shown, line); });
+  session.set_record_clause([&files](Tick tick) { files.record_clause(tick); });
   if (audio != nullptr)
     session.set_audio([audio](std::uint32_t request, Tick start, std::vector<std::int16_t> samples) {
       audio->schedule().add({request, start, std::move(samples)});
@@ -326,6 +331,11 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
     if (!over && t.over(Incoming{0, Incoming::What::line, {}})) {
       over = true;
       deadline = sink.shown() + 2 * hz;
+    }
+    if (session.clause_due()) {  // one clause a round: an interrupt waits for one at most
+      session.next_clause([&] { return placement.now(); });
+      session.pump();
+      placement.lift();
     }
     sink.tap(subscribers.any());
     for (Frame f; sink.next_frame(f);) subscribers.forward(f, hz, *t.out);

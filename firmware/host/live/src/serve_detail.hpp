@@ -81,6 +81,7 @@ struct Files {
   bool open(const ServeOptions& o, std::ostream& err);
   void record_line(Tick t, std::optional<Tick> shown, const std::string& line);
   void record_idle(Tick t);
+  void record_clause(Tick t);  // a say's later clause placed (Session::next_clause)
 };
 
 // The lip window's radius in the engine's lip time (Session's lip_radius).
