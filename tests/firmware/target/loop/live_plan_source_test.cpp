@@ -246,3 +246,54 @@ TEST(LivePlanSource, SpeechCutConditionsAndALateCut) {
 
 }  // namespace
 }  // namespace mien::firmware
+
+namespace mien::firmware {
+namespace {
+
+// The session's thread, simulated: it queues a cut for the head being fed
+// and a movement due there after the feeder has asked for the cut but
+// before it asks for the items (the live source drains its queue at each
+// peek). Both go in at this head: the cut is not held for the next, where
+// it and the movement behind it would be late.
+class CutMidAdmission final : public PlanSource {
+ public:
+  CutMidAdmission(LivePlanSource& inner, const EngineCore& engine) : inner_(&inner), engine_(&engine) {}
+  const MovementSpec* peek_movement() override { return inner_->peek_movement(); }
+  void take_movement() override { inner_->take_movement(); }
+  const LipSegment* peek_segment() override {
+    if (!pushed_ && engine_->next_head_tick() == kAt) {
+      pushed_ = true;
+      LiveItem cut;
+      cut.kind = LiveItem::Kind::cut;
+      cut.tag = 2;
+      cut.cut = {kAt - engine_->lookahead_ticks(), 10, static_cast<std::int32_t>(engine_->lip_horizon() + 256)};
+      EXPECT_TRUE(inner_->push(cut));
+      EXPECT_TRUE(inner_->push(movement_item(smile(kAt, kAt + 30), 2)));
+    }
+    return inner_->peek_segment();
+  }
+  void take_segment() override { inner_->take_segment(); }
+  const SpeechCut* peek_cut() override { return inner_->peek_cut(); }
+  void take_cut() override { inner_->take_cut(); }
+  static constexpr Tick kAt = 60;
+
+ private:
+  LivePlanSource* inner_;
+  const EngineCore* engine_;
+  bool pushed_ = false;
+};
+
+TEST(LivePlanSource, ACutQueuedDuringAdmissionGoesInAtThatHead) {
+  auto engine = std::make_unique<AppEngine>();
+  ASSERT_TRUE(ok(engine->configure(EngineConfig::at_rate(100))));
+  auto source = std::make_unique<LivePlanSource>(*engine);
+  CutMidAdmission session(*source, *engine);
+  HashSink sink;
+  ASSERT_TRUE(ok(run_to_end(*engine, session, 100, sink).status));
+  EXPECT_EQ(source->counters().late_cuts, 0u);
+  EXPECT_EQ(source->counters().late_movements, 0u);
+  EXPECT_EQ(source->peek_cut(), nullptr);
+}
+
+}  // namespace
+}  // namespace mien::firmware

@@ -2,8 +2,9 @@
 // segment starting within the lip channel's look-ahead (lip_horizon()) and
 // every movement starting at or before the head tick (next_head_tick()), and
 // nothing later, so the engine holds only what it needs (fixed memory for a
-// plan of any length). A source's speech cut goes in first (a refused one
-// fails as a segment would, at the segments admitted so far).
+// plan of any length). A source's speech cut goes in first, and again
+// whenever one came in while the items were admitted (a refused one fails
+// as a segment would, at the segments admitted so far).
 #pragma once
 #include <cstddef>
 
@@ -30,6 +31,8 @@ class Feeder {
   std::size_t segments_admitted() const { return segments_; }
 
  private:
+  // The segments and movements due; false when the engine refused one (r says which).
+  bool admit_items(EngineCore& engine, FeedResult& r);
   PlanSource* source_;
   std::size_t movements_ = 0;
   std::size_t segments_ = 0;
