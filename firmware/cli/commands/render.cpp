@@ -162,27 +162,9 @@ int run_render(const RenderOptions& o, std::ostream& out, std::ostream& err) {
     return firmware::kExitFailure;
   }
 
-  std::string error;
-  if (!sim::write_png((dir / "contact.png").string(), sim::contact_sheet(display.thumbnails(), 6), error)) {
-    err << "mien: " << error << '\n';
-    return firmware::kExitFailure;
-  }
-
-  out << o.dir << ": " << display.written() << " frames (frame_00000.png ...) at " << fps << " fps, contact.png"
-      << (speaks ? ", audio.wav" : "");
-  if (ffmpeg.empty()) {
-    out << '\n';
-    err << "mien: ffmpeg is not on PATH: no video.mp4 (frames, contact.png" << (speaks ? " and audio.wav" : "")
-        << " are written)\n";
-    return firmware::kExitOk;
-  }
-  if (!video_started || !video.finish(video_error)) {
-    out << '\n';
-    err << "mien: no video.mp4: " << video_error << '\n';
-    return firmware::kExitFailure;
-  }
-  out << ", video.mp4\n";
-  return firmware::kExitOk;
+  return finish_render({dir, o.dir, display.written(), fps, speaks, display.thumbnails(), !ffmpeg.empty(), video_started,
+                        video, video_error},
+                       out, err);
 }
 
 }  // namespace mien::cli

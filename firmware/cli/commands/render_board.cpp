@@ -186,28 +186,34 @@ int write_preview(const BoardPreviewOptions& o, const compose::LoadedScript& loa
   if (!paint_frames(frames, dir, o, loaded.script.config.tick_hz, paint, video_started ? &video : nullptr, sheet,
                     err))
     return kExitFailure;
-  if (!sim::write_png((dir / "contact.png").string(), sim::contact_sheet(sheet, 6), error)) {
+  return finish_render({dir, o.dir, frames.size(), board_hz, speaks, sheet, !ffmpeg.empty(), video_started, video, error},
+                       out, err);
+}
+
+}  // namespace
+
+int finish_render(const RenderEnd& r, std::ostream& out, std::ostream& err) {
+  std::string error;
+  if (!sim::write_png((r.dir / "contact.png").string(), sim::contact_sheet(r.thumbnails, 6), error)) {
     err << "mien: " << error << '\n';
     return kExitFailure;
   }
-  out << o.dir << ": " << frames.size() << " frames (frame_00000.png ...) at " << board_hz << " fps, contact.png"
-      << (speaks ? ", audio.wav" : "");
-  if (ffmpeg.empty()) {
+  out << r.name << ": " << r.frames << " frames (frame_00000.png ...) at " << r.fps << " fps, contact.png"
+      << (r.speaks ? ", audio.wav" : "");
+  if (!r.ffmpeg_found) {
     out << '\n';
-    err << "mien: ffmpeg is not on PATH: no video.mp4 (frames, contact.png" << (speaks ? " and audio.wav" : "")
+    err << "mien: ffmpeg is not on PATH: no video.mp4 (frames, contact.png" << (r.speaks ? " and audio.wav" : "")
         << " are written)\n";
     return kExitOk;
   }
-  if (!video_started || !video.finish(error)) {
+  if (!r.video_started || !r.video.finish(r.video_error)) {
     out << '\n';
-    err << "mien: no video.mp4: " << error << '\n';
+    err << "mien: no video.mp4: " << r.video_error << '\n';
     return kExitFailure;
   }
   out << ", video.mp4\n";
   return kExitOk;
 }
-
-}  // namespace
 
 bool render_board_preview(const BoardPreviewOptions& o, std::ostream& out, std::ostream& err, int& code) {
   std::string path;

@@ -6,8 +6,15 @@
 // and a video (docs/simulator.md).
 #pragma once
 #include <cstddef>
+#include <filesystem>
 #include <ostream>
 #include <string>
+#include <vector>
+
+namespace mien::sim {
+struct ContactFrame;
+class VideoPipe;
+}  // namespace mien::sim
 
 namespace mien::cli {
 
@@ -23,5 +30,24 @@ struct BoardPreviewOptions {
 // True when the board is the simulator (`mien render` draws the face as usual).
 // Otherwise writes nothing when false is returned; code is the exit status.
 bool render_board_preview(const BoardPreviewOptions& options, std::ostream& out, std::ostream& err, int& code);
+
+// The end of a render, the face's (render.cpp) or a board's: DIR/contact.png
+// from the thumbnails, the summary line on `out` (DIR: N frames ... at FPS
+// fps, contact.png[, audio.wav][, video.mp4]) and the video closed. video
+// was fed only when video_started; video_error holds why it did not start.
+struct RenderEnd {
+  const std::filesystem::path& dir;
+  const std::string& name;  // DIR as the user wrote it
+  std::size_t frames;
+  unsigned fps;
+  bool speaks;  // audio.wav was written
+  const std::vector<sim::ContactFrame>& thumbnails;
+  bool ffmpeg_found;
+  bool video_started;
+  sim::VideoPipe& video;
+  std::string& video_error;
+};
+// The exit status: 0, or 1 when the contact sheet or the video failed.
+int finish_render(const RenderEnd& end, std::ostream& out, std::ostream& err);
 
 }  // namespace mien::cli
