@@ -179,6 +179,24 @@ void note_choices(const HardwareApps& h, const ServoApps& s, HardwareCommands& h
   servo.which = chosen<SV>({{s.set, SV::set}, {s.sweep, SV::sweep}, {s.center, SV::center}}, SV::none);
 }
 
+// Parses the command line: -1 when a command is to run, else the exit status
+// (help or the version printed: 0; a parse error: 2, said in one line).
+int parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "mien: error: " << e.what() << "\nRun 'mien --help' for usage.\n";
+    return mien::firmware::kExitBadInput;
+  }
+  return -1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -234,18 +252,7 @@ int main(int argc, char** argv) {
   CLI::App* serve_app = add_serve(app, serve);
 #endif
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "mien: error: " << e.what() << "\nRun 'mien --help' for usage.\n";
-    return kExitBadInput;
-  }
+  if (const int code = parse_command_line(app, argc, argv); code >= 0) return code;
   mien::compose::set_verbose(verbose);
   render.size_given = sim.render_size->count() > 0;
   play.size_given = sim.play_size->count() > 0;
