@@ -37,6 +37,7 @@ add_library(mien_speech STATIC
   src/rhubarb.cpp
   src/segment.cpp
   src/textgrid.cpp
+  src/textgrid_tokens.cpp
   src/utf8.cpp
   src/viseme.cpp
   src/wav.cpp
