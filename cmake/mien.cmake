@@ -43,6 +43,31 @@ function(mien_precompile target)
   endif()
 endfunction()
 
+# The order ctest starts tests in with -j2: by falling COST, else as defined,
+# and a clean clone has no timings of earlier runs. The suites of tens of
+# seconds (cli.*, the golden examples, the soak) get their seconds in the
+# slowest preset (host-asan or rpi-arm64 under qemu), so they start first and
+# the hundreds of short tests fill the other job; one of them started last
+# kept one core idle for up to half a minute (docs/performance.md, "CI time").
+# mien_test_cost(<test> <seconds> [<test> <seconds>]...): tests of this folder.
+function(mien_test_cost)
+  set(args ${ARGN})
+  while(args)
+    list(POP_FRONT args name seconds)
+    set_tests_properties(${name} PROPERTIES COST ${seconds})
+  endwhile()
+endfunction()
+
+# mien_discovered_test_cost(<test> <seconds>): the same for a test that
+# gtest_discover_tests (PRE_TEST) adds at ctest time: set after the folder's
+# discovery scripts have run (TEST_INCLUDE_FILES run in order).
+function(mien_discovered_test_cost name seconds)
+  string(MAKE_C_IDENTIFIER ${name} id)
+  set(file ${CMAKE_CURRENT_BINARY_DIR}/cost_${id}.cmake)
+  file(WRITE ${file} "set_tests_properties(${name} PROPERTIES COST ${seconds})\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${file})
+endfunction()
+
 # Every target defined in DIR and below that builds code, as "name|dir" pairs.
 function(_mien_collect_targets dir out)
   get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
@@ -106,6 +131,9 @@ function(mien_add_test target)
   if(arg_PROPERTIES)
     set(properties PROPERTIES ${arg_PROPERTIES})
   endif()
-  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST TEST_PREFIX "${arg_PREFIX}"
+  # A DISABLED_ test is a benchmark run by hand (docs/performance.md gives
+  # its --gtest_also_run_disabled_tests command): ctest does not list it, so
+  # no run shows it as "Not Run".
+  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST TEST_PREFIX "${arg_PREFIX}" TEST_FILTER "-*DISABLED_*"
                        DISCOVERY_TIMEOUT ${arg_DISCOVERY_TIMEOUT} ${properties})
 endfunction()
