@@ -3,11 +3,13 @@
 set(MIEN_EMULATOR ${CMAKE_CROSSCOMPILING_EMULATOR})
 # The slowest suites (cli.contract, engine.Golden.RandomDensePlans) run about
 # one case in MIEN_TEST_SAMPLE, chosen by a fixed hash: 4 under the
-# sanitizers, where they cost the most (docs/performance.md, "CI time"), so
-# scripts/test stays under 20 minutes; their whole sets are the *.full tests,
-# labelled long and left out of the normal run (ctest --preset host-asan-long,
-# scripts/long-tests). 1 (everything) in every other preset.
-if(MIEN_SANITIZE)
+# sanitizers and under a cross build's emulator (qemu-aarch64), where they
+# cost the most (docs/performance.md, "CI time"); their whole sets are the
+# *.full tests, labelled long and left out of the normal run (ctest --preset
+# host-asan-long / rpi-arm64-long, scripts/long-tests). 1 (everything) in
+# every other preset: host runs both whole sets natively, and rpi-arm64's
+# determinism checks (the plan, example and pixel hashes) are not sampled.
+if(MIEN_SANITIZE OR CMAKE_CROSSCOMPILING)
   set(MIEN_TEST_SAMPLE 4)
 else()
   set(MIEN_TEST_SAMPLE 1)
@@ -55,6 +57,7 @@ add_test(NAME engine.plans_match_golden
 add_test(NAME cli.example_hashes_match_golden
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/check-example-hashes.sh
                  ${CMAKE_CURRENT_SOURCE_DIR}/golden/example-hashes.txt ${CMAKE_SOURCE_DIR} -- ${MIEN_EMULATOR} $<TARGET_FILE:mien>)
+mien_test_cost(cli.example_hashes_match_golden 33)
 
 # The simulator (golden pixel hashes are a determinism check: before the cut).
 add_subdirectory(sim)
@@ -81,7 +84,8 @@ mien_add_test(mien_engine_tests PREFIX "engine."
           engine/generators_blinks_test.cpp engine/generators_gaze_test.cpp engine/generators_head_test.cpp
   LIBS mien_reference mien_firmware INCLUDES engine
   PROPERTIES ENVIRONMENT "MIEN_TEST_SAMPLE=${MIEN_TEST_SAMPLE}")
-if(MIEN_SANITIZE)
+mien_discovered_test_cost(engine.Golden.RandomDensePlans 26)
+if(MIEN_TEST_SAMPLE GREATER 1)
   # The whole set of random plans, for the long runs (scripts/long-tests).
   add_test(NAME engine.Golden.RandomDensePlans.full
            COMMAND mien_engine_tests --gtest_filter=Golden.RandomDensePlans)

@@ -51,4 +51,5 @@ if(TARGET mien_live AND NOT CMAKE_CROSSCOMPILING)
                    --seconds 6 --allow-refused 5 --rss-growth ${serve_soak_rss})
   # say plays through SDL's audio: the dummy driver paces it like a sound card here.
   set_tests_properties(soak.serve_short PROPERTIES ENVIRONMENT "SDL_AUDIODRIVER=dummy")
+  mien_test_cost(soak.serve_short 15)
 endif()

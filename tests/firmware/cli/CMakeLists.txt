@@ -10,7 +10,7 @@ endfunction()
 
 mien_add_cli_test(contract --examples ${CMAKE_SOURCE_DIR}/examples)
 set_tests_properties(cli.contract PROPERTIES ENVIRONMENT "MIEN_TEST_SAMPLE=${MIEN_TEST_SAMPLE}")
-if(MIEN_SANITIZE)
+if(MIEN_TEST_SAMPLE GREATER 1)
   # The whole contract, for the long runs (tests/CMakeLists.txt, MIEN_TEST_SAMPLE).
   add_test(NAME cli.contract.full
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_contract.py
@@ -18,6 +18,7 @@ if(MIEN_SANITIZE)
   set_tests_properties(cli.contract.full PROPERTIES LABELS long ENVIRONMENT "MIEN_TEST_SAMPLE=1")
 endif()
 mien_add_cli_test(cue --examples ${CMAKE_SOURCE_DIR}/examples)
+mien_test_cost(cli.contract 60 cli.cue 50)
 if(NOT MIEN_FULL_TESTS)
   return()
 endif()
@@ -34,4 +35,8 @@ if(TARGET mien_live)
   mien_add_cli_test(serve_sinks --boards ${CMAKE_SOURCE_DIR}/boards)
   # say's audio plays to SDL's dummy driver (no sound device in CI); serve_sinks picks its own.
   set_tests_properties(cli.serve cli.serve_net PROPERTIES ENVIRONMENT "SDL_AUDIODRIVER=dummy")
+endif()
+mien_test_cost(cli.hardware 38 cli.servo 29 cli.export 22 cli.sim 30 cli.preview 45 cli.markup_docs 8)
+if(TARGET mien_live)
+  mien_test_cost(cli.serve 30 cli.serve_net 35)
 endif()
