@@ -128,7 +128,10 @@ struct LiveWindow::State final : hal::Clock {
         default: break;
       }
     }
-    if (options.quit_after_s > 0 && wall_seconds() - opened_wall >= options.quit_after_s) quit = true;
+    // Not before the first frame is up: on a loaded machine opening the
+    // window and drawing may take longer than the time asked for.
+    if (options.quit_after_s > 0 && report.frames_presented > 0 && wall_seconds() - opened_wall >= options.quit_after_s)
+      quit = true;
   }
 
   std::uint32_t now_us() override { return stopping() ? skip_us : to_us(script_clock->now()); }

@@ -149,7 +149,8 @@ def main():
             if m:
                 check("play window size", (m.group(1), m.group(2)) == ("640", "480"), m.group(0))
                 # How many frames a second of wall clock presents depends on the
-                # machine's load; that at least one was presented does not.
+                # machine's load; that at least one was presented does not
+                # (--quit-after waits for the first).
                 check("play presented frames", int(m.group(3)) > 0, m.group(0))
 
     shutil.rmtree(work, ignore_errors=True)

@@ -20,7 +20,7 @@ namespace mien::sim {
 struct LiveWindowOptions {
   int width = 640;
   int height = 480;
-  double quit_after_s = -1;  // > 0: close after this long (wall clock), for tests and demos
+  double quit_after_s = -1;  // > 0: close after this long (wall clock; once a frame is shown), for tests and demos
   bool exit_at_end = false;  // close when the script ends instead of holding the last frame
 };
 
