@@ -36,14 +36,18 @@ compose::LoadedScript load(const std::string& path) {
   return loaded;
 }
 
-std::vector<std::uint8_t> compile(const script::Script& script) {
-  const cue::CuePlan plan = compose::cue_plan_of(script);
+// The plan's cue (empty, with a failure, when it does not encode).
+std::vector<std::uint8_t> encoded(const cue::CuePlan& plan, cue::Needs* needs_out = nullptr) {
   const Result<cue::Needs> needs = cue::measure_needs(plan);
   EXPECT_TRUE(needs.ok()) << status_name(needs.error());
+  if (!needs.ok()) return {};
+  if (needs_out != nullptr) *needs_out = *needs;
   auto bytes = cue::encode_cue(plan, *needs);
   EXPECT_TRUE(bytes.ok()) << bytes.error().message;
   return bytes.ok() ? std::move(bytes).value() : std::vector<std::uint8_t>{};
 }
+
+std::vector<std::uint8_t> compile(const script::Script& script) { return encoded(compose::cue_plan_of(script)); }
 
 // The frames of a loaded script as CSV text and as the hash.
 std::pair<std::string, std::uint64_t> frames_of(const script::Script& script) {
@@ -117,15 +121,7 @@ cue::CuePlan sample_plan() {
   return p;
 }
 
-std::vector<std::uint8_t> sample_cue(cue::Needs* needs_out = nullptr) {
-  const cue::CuePlan plan = sample_plan();
-  const Result<cue::Needs> needs = cue::measure_needs(plan);
-  EXPECT_TRUE(needs.ok()) << status_name(needs.error());
-  if (needs_out != nullptr) *needs_out = *needs;
-  auto bytes = cue::encode_cue(plan, *needs);
-  EXPECT_TRUE(bytes.ok()) << bytes.error().message;
-  return bytes.ok() ? std::move(bytes).value() : std::vector<std::uint8_t>{};
-}
+std::vector<std::uint8_t> sample_cue(cue::Needs* needs_out = nullptr) { return encoded(sample_plan(), needs_out); }
 
 // Rewrites both CRCs, so a test reaches the check after them.
 void reseal(std::vector<std::uint8_t>& b) {
@@ -201,19 +197,24 @@ TEST(CueDecoder, DecodesWhatWasEncoded) {
   EXPECT_EQ(source.peek_segment(), nullptr);
 }
 
+// The plan encoded and opened again (nullptr, with a failure, if either fails).
+std::unique_ptr<cue::Cue> round_trip(const cue::CuePlan& plan, std::vector<std::uint8_t>& bytes) {
+  bytes = encoded(plan);
+  if (bytes.empty()) return nullptr;
+  auto c = std::make_unique<cue::Cue>();
+  EXPECT_EQ(c->open(bytes.data(), bytes.size(), {}), CueStatus::ok);
+  return c;
+}
+
 // Flag bit 3 carries the resolution: clear for paper (the default, and every
 // cue written before the graded rule), set for graded.
 TEST(CueDecoder, TheResolutionRoundTripsInFlagBit3) {
   for (const Resolution resolution : {Resolution::paper, Resolution::graded}) {
     cue::CuePlan plan = sample_plan();
     plan.config.resolution = resolution;
-    const Result<cue::Needs> needs = cue::measure_needs(plan);
-    ASSERT_TRUE(needs.ok()) << status_name(needs.error());
-    const auto bytes = cue::encode_cue(plan, *needs);
-    ASSERT_TRUE(bytes.ok()) << bytes.error().message;
-    const std::vector<std::uint8_t>& b = *bytes;
-    auto c = std::make_unique<cue::Cue>();
-    ASSERT_EQ(c->open(b.data(), b.size(), {}), CueStatus::ok);
+    std::vector<std::uint8_t> bytes;
+    const std::unique_ptr<cue::Cue> c = round_trip(plan, bytes);
+    ASSERT_NE(c, nullptr);
     EXPECT_EQ(c->config().resolution, resolution);
     EXPECT_EQ((c->flags() & cue::kFlagGradedResolution) != 0, resolution == Resolution::graded);
     EXPECT_EQ(c->flags() & ~cue::kFlagGradedResolution, plan.flags);
@@ -226,13 +227,9 @@ TEST(CueDecoder, TheReflexRoundTripsInFlagBit4) {
   for (const bool vor : {false, true}) {
     cue::CuePlan plan = sample_plan();
     plan.config.vor = vor;
-    const Result<cue::Needs> needs = cue::measure_needs(plan);
-    ASSERT_TRUE(needs.ok()) << status_name(needs.error());
-    const auto bytes = cue::encode_cue(plan, *needs);
-    ASSERT_TRUE(bytes.ok()) << bytes.error().message;
-    const std::vector<std::uint8_t>& b = *bytes;
-    auto c = std::make_unique<cue::Cue>();
-    ASSERT_EQ(c->open(b.data(), b.size(), {}), CueStatus::ok);
+    std::vector<std::uint8_t> bytes;
+    const std::unique_ptr<cue::Cue> c = round_trip(plan, bytes);
+    ASSERT_NE(c, nullptr);
     EXPECT_EQ(c->config().vor, vor);
     EXPECT_EQ((c->flags() & cue::kFlagVor) != 0, vor);
   }
