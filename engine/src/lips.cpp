@@ -220,7 +220,7 @@ Status LipChannel::add(const LipSegment& s) {
     return Status::invalid_movement;
   if (count_ > 0 && s.start < last_end_) return Status::out_of_order;
   if (count_ == capacity_) return Status::capacity_exceeded;
-  if (run_start_ < 0 || s.start != last_end_) {  // a gap: a new run opens with s
+  if (run_start_ < 0 || s.start != last_end_) {  // a gap: s opens a run of its own
     run_start_ = s.start;
     run_opens_silent_ = s.viseme == Viseme::sil;
   }

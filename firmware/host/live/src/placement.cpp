@@ -5,14 +5,6 @@
 
 namespace mien::live {
 
-// One tick whatever the rate: the least the fence allows. The session must
-// place beyond the head it reads (the tick side may have checked the fence
-// for that head just before the session set it, and be feeding it), and
-// the fence makes one tick enough: a tick side that gets there before the
-// line's items are queued waits the session's commit (microseconds), with
-// the frame ring still showing.
-Tick hand_over_ticks(std::uint16_t) { return 1; }
-
 FencedSource::Counters FencedSource::counters() const {
   Counters c;
   c.waits = waits_.load(std::memory_order_relaxed);

@@ -74,7 +74,7 @@ SessionOptions with_engine(SessionOptions o, const EngineCore& e) {
   o.slots_per_channel = e.slots_per_channel();
   o.lookahead_ticks = e.lookahead_ticks();
   o.conflicting_params = e.conflicting_params();
-  o.output_delay_ticks = e.lookahead_ticks() + static_cast<Tick>(kLiveFrameRing) + hand_over_ticks(o.engine.tick_hz);
+  o.output_delay_ticks = e.lookahead_ticks() + static_cast<Tick>(kLiveFrameRing) + kHandOverTicks;
   return o;
 }
 

@@ -21,9 +21,13 @@
 namespace mien::live {
 
 // Ticks between the head the session reads and the first tick it may
-// place a request at: 1 (placing at the head itself would race the tick
-// side's fence check; beyond it the fence makes placement safe).
-Tick hand_over_ticks(std::uint16_t hz);
+// place a request at, whatever the rate: the least the fence allows. The
+// session must place beyond the head it reads (the tick side may have
+// checked the fence for that head just before the session set it, and be
+// feeding it), and the fence makes one tick enough: a tick side that gets
+// there before the line's items are queued waits the session's commit
+// (microseconds), with the frame ring still showing.
+inline constexpr Tick kHandOverTicks = 1;
 
 // The live plan source as the tick thread sees it, behind the fence. Each
 // peek publishes the head it is about to feed, then waits while a
@@ -105,7 +109,7 @@ class Placement {
 
  private:
   using Steady = std::chrono::steady_clock;
-  Tick margin() const { return hand_over_ticks(hz_) + std::min(ahead_, ticks(worst_)); }
+  Tick margin() const { return kHandOverTicks + std::min(ahead_, ticks(worst_)); }
   Tick ticks(Steady::duration d) const {
     return static_cast<Tick>(std::chrono::duration_cast<std::chrono::microseconds>(d).count() * hz_ / 1000000);
   }
