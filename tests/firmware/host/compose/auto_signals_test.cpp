@@ -14,6 +14,7 @@
 
 #include "mien/compose/session.hpp"
 #include "mien/hal/memory_frame_sink.hpp"
+#include "scratch.hpp"
 
 namespace mien::compose {
 
@@ -29,7 +30,7 @@ struct Played {
 };
 
 Played run(const std::string& xml) {
-  const std::string path = ::testing::TempDir() + "auto_signals.xml";
+  const std::string path = test::scratch_path("auto_signals.xml");
   std::ofstream(path) << xml;
   Played r;
   std::ostringstream err;
@@ -216,7 +217,7 @@ TEST(Notes, PrintedOnlyWhenVerbose) {
   std::ostringstream err;
   print_notes("a.xml", s, err);
   EXPECT_EQ(err.str(), "a.xml: note: 3 generated movements dropped: no room beside the script's own on its channel\n");
-  const std::string path = ::testing::TempDir() + "notes.xml";
+  const std::string path = test::scratch_path("notes.xml");
   std::ofstream(path) << R"(<PHONEME time="0" text="Hello."/>)";
   // Quiet by default: a load prints no note, whatever the script's notes.
   LoadedScript loaded;

@@ -12,10 +12,9 @@
 #include <utility>
 #include <vector>
 
-#include <unistd.h>
-
 #include "mien/compose/generate.hpp"
 #include "mien/compose/session.hpp"
+#include "scratch.hpp"
 
 namespace mien::compose {
 namespace {
@@ -57,9 +56,7 @@ TEST(Generate, MisfitsAreDroppedAndCounted) {
 // script (ANodTheDriftCannotCarry... failed so, loading the busy script of
 // NoDiagnosticNamesLineZero written between its write and its read).
 int load(const std::string& xml, LoadedScript& out, std::string& err) {
-  const std::string path = ::testing::TempDir() + "generate-" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "-" +
-                           std::to_string(::getpid()) + ".xml";
+  const std::string path = test::scratch_path("generate.xml");
   std::ofstream(path) << xml;
   std::ostringstream e;
   set_verbose(true);

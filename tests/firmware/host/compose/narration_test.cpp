@@ -13,6 +13,7 @@
 
 #include "mien/compose/session.hpp"
 #include "mien/hal/memory_frame_sink.hpp"
+#include "scratch.hpp"
 
 namespace mien::compose {
 namespace {
@@ -43,7 +44,7 @@ std::string with_generators_off(const std::string& path) {
   const auto at = xml.find(config);
   EXPECT_NE(at, std::string::npos);
   xml.replace(at, config.size(), R"(<CONFIG tick_hz="100" random_blinks="off" idle_motion="off"/>)");
-  const std::string out = ::testing::TempDir() + "narration_off.xml";
+  const std::string out = test::scratch_path("narration_off.xml");
   std::ofstream(out) << xml;
   return out;
 }
@@ -103,7 +104,7 @@ TEST(Narration, HeadDriftCarriesTheNods) {
 TEST(Narration, LastFrameAtRestOver60Seeds) {
   int off = 0;
   for (int seed = 0; seed < 60; ++seed) {
-    const std::string path = ::testing::TempDir() + "seed.xml";
+    const std::string path = test::scratch_path("seed.xml");
     std::ofstream(path) << "<CONFIG seed=\"" << seed
                         << "\"/><PHONEME time=\"0\" text=\"We finished the whole project last week, and it went well.\"/>";
     const Played r = run_file(path);
