@@ -324,22 +324,22 @@ def check_marks(run, check, tmp):
         print("note  marks: live run missed deadlines (%r): live = replay frames not compared" % s)
 
     # The visemes on their ticks: a Rhubarb cue list whose audio starts at
-    # tick 67 (a recording at tick 0 without "shown": 0 - 33 + 100, the
-    # output's delay L + R + M) against the script that plays the same cues
-    # from 0.67 s.
+    # tick 69 (a recording at tick 0 without "shown": 0 - 31 + 100, the
+    # output's delay L + M, each frame computed just in time) against the
+    # script that plays the same cues from 0.69 s.
     cues = mien_cli.write(os.path.join(tmp, "cues.json"), json.dumps(CUES))
     rec = mien_cli.write(os.path.join(tmp, "cues.ndjson"), "".join(json.dumps({"tick": 0, "line": json.dumps(l)}) + "\n" for l in [
         {"type": "marks", "id": "r", "marks": CUES}, {"type": "audio_started", "marks": "r", "time": 1.0, "clock": 0.0}]))
     out = os.path.join(tmp, "cues.csv")
     r = run("serve", "--headless", "--replay", rec, "--frames", out, text=True)
     script = mien_cli.write(os.path.join(tmp, "cues.xml"), '<CONFIG random_blinks="off" idle_motion="off"/>\n'
-                            '<PHONEME time="0.67" rhubarb="%s"/>\n' % cues)
+                            '<PHONEME time="0.69" rhubarb="%s"/>\n' % cues)
     f = run("frames", script, text=True)
     live_rows, script_rows = mien_cli.read_text(out).splitlines(), f.stdout.splitlines()
     n = min(len(live_rows), len(script_rows))
     started = [e.get("tick") for e in map(json.loads, r.stdout.splitlines()) if e.get("event") == "started"]
-    check("rhubarb marks: the audio at tick 67, the frames = the script's with the cues at 0.67 s (%d frames)" % n,
-          r.returncode == 0 and f.returncode == 0 and started == [67] and n > 150 and live_rows[:n] == script_rows[:n],
+    check("rhubarb marks: the audio at tick 69, the frames = the script's with the cues at 0.69 s (%d frames)" % n,
+          r.returncode == 0 and f.returncode == 0 and started == [69] and n > 150 and live_rows[:n] == script_rows[:n],
           (started, next((i for i in range(n) if live_rows[i] != script_rows[i]), None), r.stderr[-200:] + f.stderr[-200:]))
 
 

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "mien/firmware/app_engine.hpp"
+#include "mien/firmware/compute_budget.hpp"
 #include "mien/firmware/exit_codes.hpp"
 #include "mien/firmware/tick_loop.hpp"
 #include "mien/hal/file_sinks.hpp"
@@ -74,7 +75,7 @@ SessionOptions with_engine(SessionOptions o, const EngineCore& e) {
   o.slots_per_channel = e.slots_per_channel();
   o.lookahead_ticks = e.lookahead_ticks();
   o.conflicting_params = e.conflicting_params();
-  o.output_delay_ticks = e.lookahead_ticks() + static_cast<Tick>(kLiveFrameRing) + kHandOverTicks;
+  o.output_delay_ticks = e.lookahead_ticks() + kHandOverTicks;  // each frame computed just in time: no ring ahead
   return o;
 }
 
@@ -171,6 +172,14 @@ void add_fence(Json& e, const FencedSource::Counters& c) {
   e["fence"] = {{"waits", c.waits}, {"timeouts", c.timeouts}, {"worst_wait_us", c.worst_wait_us}};
 }
 
+// The tick thread's compute budget: at least 1 ms (a step and a wake-up
+// take ~0.1 ms on an idle machine), the ~p99 of recent steps + 0.5 ms, at
+// most the frame ring's 2 periods (where run_paced's 2-frame ring was).
+std::unique_ptr<firmware::ComputeBudget> live_budget(int hz) {
+  const auto period_us = static_cast<std::uint32_t>(1000000 / hz);
+  return std::make_unique<firmware::ComputeBudget>(1000, static_cast<std::uint32_t>(kLiveFrameRing) * period_us, 500);
+}
+
 // mien's own audio output, unless --no-audio; no device is a note, not an error.
 std::unique_ptr<SpeechAudio> open_audio(const ServeOptions& o, std::function<double()> tick_now, std::ostream& err) {
   if (!o.audio) return nullptr;
@@ -204,8 +213,9 @@ struct Transport {
 };
 
 // What one live session runs on: the engine, its plan source behind the
-// placement fence, the output stage, and the tick thread (run_paced) until
-// the output's stop tick.
+// placement fence, the output stage, and the tick thread (run_just_in_time:
+// each frame computed a budget before its deadline) until the output's stop
+// tick.
 struct LiveRig {
   std::unique_ptr<LiveEngine> engine = std::make_unique<LiveEngine>();
   std::unique_ptr<firmware::LivePlanSource> source;
@@ -214,6 +224,7 @@ struct LiveRig {
   std::unique_ptr<LiveSink> sink;
   hal::SteadyClock clock;
   firmware::PacedResult result;
+  std::unique_ptr<firmware::ComputeBudget> budget;  // the tick thread's until it ends
   std::thread ticker;
 
   bool start(const ServeOptions& options, Files& files, std::ostream& err) {
@@ -225,7 +236,10 @@ struct LiveRig {
     fenced = std::make_unique<FencedSource>(*source, *engine);
     if (options.board != nullptr) board = std::make_unique<BoardOutput>(*options.board);
     sink = std::make_unique<LiveSink>(files.csv.get(), board.get());
-    ticker = std::thread([this] { result = firmware::run_paced(*engine, *fenced, kMaxMovementEndTick - 1, *sink, clock); });
+    budget = live_budget(options.session.engine.tick_hz);
+    ticker = std::thread([this] {
+      result = firmware::run_just_in_time(*engine, *fenced, kMaxMovementEndTick - 1, *sink, clock, *budget);
+    });
     while (sink->shown() < 0) std::this_thread::sleep_for(std::chrono::microseconds(200));  // primed: head() is live
     return true;
   }
@@ -287,6 +301,7 @@ void handle(Session& session, Incoming& in, Router& router, Subscribers& subscri
 void summarize(const Session& session, const LiveRig& run, const SpeechAudio* audio, Tick end, std::ostream& err) {
   Json summary = {{"requests", session.requests()}, {"ticks", end + 1}};
   add_pace(summary, run.result.pace);
+  summary["pace"]["budget_us"] = run.budget->us();  // the tick thread has ended
   add_counters(summary, run.source->counters());
   add_fence(summary, run.fenced->counters());
   summary["frames_dropped"] = run.sink->dropped_frames();
@@ -307,8 +322,7 @@ int run_session(const ServeOptions& options, const Transport& t, std::ostream& e
   Subscribers subscribers;
   Session session(with_engine(options.session, *run.engine), lip_radius(*run.engine), *run.source, std::ref(router));
   wire(session, run, files, audio.get(), router, subscribers, t);
-  Placement placement(*run.fenced, options.session.engine.tick_hz,
-                      run.engine->lookahead_ticks() + static_cast<Tick>(run.engine->frames().capacity()));
+  Placement placement(*run.fenced, options.session.engine.tick_hz, run.engine->lookahead_ticks());
   if (t.ready) t.ready();
   std::vector<Incoming> batch;
   bool over = false;

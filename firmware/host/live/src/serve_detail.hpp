@@ -20,14 +20,17 @@
 
 namespace mien::live::detail {
 
-// The application's engine with a ring of 2 frames: run_paced produces
-// only that far ahead of the output, so a request waits for the Dmin−
-// lookahead and 2 ticks, not 16 (docs/live.md, "Latency"). Frames are the
-// same whatever the ring's size. 2, not 1: with one, run_paced counted
-// 4,446 of 4,568 frames late (scripts/bench-serve -n 300 --kind look at
-// load 12); 4 (40 ms) repeated fewer frames there (11 against 29 of 4,550)
-// for 20 ms more on every request (docs/performance.md, "Live session").
-constexpr std::size_t kLiveFrameRing = 2;  // frames run_paced produces ahead of the output
+// The application's engine with a ring of 2 frames. The tick thread
+// (run_just_in_time) computes each frame a budget before its deadline, so
+// a request waits for the Dmin− lookahead (when it needs it) and the next
+// frame not yet computed, not for a ring of frames (docs/live.md,
+// "Latency"); the ring only lets a budget of up to 2 periods (a loaded
+// machine) compute a frame before the one before it is shown. Frames are
+// the same whatever the ring's size and the budget. run_paced, which
+// produced as far ahead as the ring let it, cost R = 2 ticks on every
+// request; with a ring of 1 it counted 4,446 of 4,568 frames late
+// (scripts/bench-serve -n 300 --kind look at load 12).
+constexpr std::size_t kLiveFrameRing = 2;  // frames the tick thread may hold computed ahead of the output
 using LiveEngine = Engine<kDefaultSlotsPerChannel, firmware::kAppLookaheadCapacity, kLiveFrameRing, firmware::kAppSegmentCapacity>;
 
 // Events to a FILE (stdout), one line each, flushed.

@@ -8,6 +8,6 @@ set(loop_definitions "")
 if(MIEN_SANITIZE OR CMAKE_BUILD_TYPE STREQUAL "Debug")
   set(loop_definitions MIEN_NO_DAY_OF_TICKS)
 endif()
-mien_add_test(mien_loop_tests PREFIX "loop." SOURCES pacing_test.cpp LIBS mien_firmware INCLUDES ${CMAKE_SOURCE_DIR}/tests/engine ${CMAKE_SOURCE_DIR}/tests/support
+mien_add_test(mien_loop_tests PREFIX "loop." SOURCES pacing_test.cpp just_in_time_test.cpp LIBS mien_firmware INCLUDES ${CMAKE_SOURCE_DIR}/tests/engine ${CMAKE_SOURCE_DIR}/tests/support
   DEFINITIONS ${loop_definitions})
 mien_add_test(mien_live_source_tests PREFIX "loop.live." SOURCES live_plan_source_test.cpp LIBS mien_firmware INCLUDES ${CMAKE_SOURCE_DIR}/tests/engine)

@@ -8,10 +8,12 @@
 // thread (a loaded machine) may let the tick thread's head pass the placed
 // tick first, and the engine then refuses or drops what arrives. The fence
 // closes that race: the session publishes the tick it places at, and the
-// tick side does not feed that tick while the fence stands. Normally the
-// tick side never reaches it (the placement is ahead of what the frame ring
-// lets it produce by the margin), so it waits only while the session is
-// held up, and then the output shows the frames already in the ring.
+// tick side does not feed that tick while the fence stands. The session
+// places at the first head the tick side has not claimed, so the tick side
+// reaches the fence whenever its next wake-up (run_just_in_time: a compute
+// budget before the frame's deadline) falls between the session's placing
+// and its commit; it then waits that commit (tens of µs), and the adaptive
+// budget covers the wait like any slow step.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -20,20 +22,26 @@
 
 namespace mien::live {
 
-// Ticks between the head the session reads and the first tick it may
-// place a request at, whatever the rate: the least the fence allows. The
-// session must place beyond the head it reads (the tick side may have
-// checked the fence for that head just before the session set it, and be
-// feeding it), and the fence makes one tick enough: a tick side that gets
-// there before the line's items are queued waits the session's commit
-// (microseconds), with the frame ring still showing.
+// Ticks between the head the session reads (FencedSource::head: the head
+// the tick side feeds now or fed last, published before its fence check)
+// and the first tick it may place a request at: the first head not yet
+// claimed, so no margin beyond it. The session cannot place at the head it
+// reads: the tick side may have checked the fence for that head just before
+// the session set it, and be feeding it. A head it reads as less than its
+// placement has not been claimed: the tick side publishes a head before
+// checking the fence, both sequentially consistent, so it will see the
+// fence there and wait for the session's commit.
 inline constexpr Tick kHandOverTicks = 1;
 
 // The live plan source as the tick thread sees it, behind the fence. Each
 // peek publishes the head it is about to feed, then waits while a
 // placement at or before that head stands (sequentially consistent on both
-// sides: either the session sees the head past its placement and places
-// later, or the tick side sees the fence and waits).
+// sides, the Dekker pattern: the session stores the fence then loads the
+// head, the tick side stores the head then loads the fence, so either the
+// session sees the head at or past its placement and places later, or the
+// tick side sees the fence and waits). Between steps the published head
+// stays the one fed last: run_just_in_time publishes the next one only
+// when it wakes to compute its frame.
 class FencedSource final : public firmware::PlanSource {
  public:
   // The longest the tick side waits for one placement: a session thread
@@ -57,7 +65,7 @@ class FencedSource final : public firmware::PlanSource {
   // at or beyond it), then lifted once the items placed there are queued.
   void hold_at(Tick tick) { fence_.store(tick, std::memory_order_seq_cst); }
   void lift() { fence_.store(kLifted, std::memory_order_seq_cst); }
-  // The head the tick side feeds next (or is waiting to feed).
+  // The head the tick side feeds now, is waiting to feed, or fed last.
   Tick head() const { return head_.load(std::memory_order_seq_cst); }
 
   // How often the tick side waited at the fence, the longest wait, and the
@@ -83,14 +91,14 @@ class FencedSource final : public firmware::PlanSource {
 
 // The session's `now`: robust to a starved tick thread and a starved
 // session thread. The head the tick side publishes is stale while the tick
-// thread is descheduled, and run_paced then catches up in a burst; the head
-// can never get beyond the output tick the clock has reached plus the
-// lookahead and the frame ring, so placing at the greater of the two plus a
-// margin is normally never late for the tick side, and the fence makes it
-// never late at all. The margin covers the session's own hand-over (from
-// placing to the source's store): 1 tick, plus the longest recent gap
-// between two rounds of the session loop (decaying, at most the lookahead);
-// never earlier than the tick placed last. Only the tick placed is
+// thread is descheduled, and the tick loop then catches up in a burst; the
+// clock's head (the output tick due now plus the lookahead: the head of the
+// next frame computed just in time) bounds where it catches up to, so
+// placing after the greater of the two is normally never late for the tick
+// side, and the fence makes it never late at all. The margin: the hand-over
+// (the next head after the one read), plus the longest recent gap between
+// two rounds of the session loop (decaying, at most the lookahead); never
+// earlier than the tick placed last. Only the tick placed is
 // recorded, so a replay is exact whatever the margin was.
 class Placement {
  public:
@@ -115,7 +123,7 @@ class Placement {
   }
   FencedSource* source_;
   std::uint16_t hz_;
-  Tick ahead_;  // the lookahead and the frame ring the producer may run ahead of the output
+  Tick ahead_;  // the lookahead: the head of the frame due now
   Steady::time_point start_, last_;
   // The longest round seen, decaying by a tenth of the time since: the
   // placement then still moves forward (0.9 tick a tick) as it shrinks.

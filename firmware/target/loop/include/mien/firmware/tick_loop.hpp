@@ -6,7 +6,10 @@
 //   rehearse    only checks that the plan fits (EngineCore::rehearse_step):
 //               no frames, no sink;
 //   run_paced   real time: produces ahead while the frame ring has room and
-//               presents one frame per output tick from the HAL clock.
+//               presents one frame per output tick from the HAL clock;
+//   run_just_in_time  the same output, but each frame computed just before
+//               its deadline (the live server: what was queued until then
+//               shows at once, not a ring of frames later).
 //
 // Pacing policy (run_paced), the same on every board:
 //  * Output tick k is due at start + k/tick_hz (OutputPacer), start being the
@@ -27,11 +30,20 @@
 //  * Between deadlines the loop steps the engine one tick at a time while
 //    the ring has room, checking the clock after each step, and waits on
 //    the clock when the ring is full or the plan is done.
+//  * run_just_in_time steps the engine for frame j only from j's deadline
+//    less the budget (ComputeBudget: a high percentile of the recent times
+//    from that wake target to the frame being ready, plus a margin), and
+//    feeds it what the source holds then; between, it waits on the clock.
+//    A producer late (a step past the deadline, a starved thread) shows as
+//    in run_paced, and raises the budget of the frames after it. The
+//    frames are the same whatever the budget: only the wall time of each
+//    step moves, and the source alone decides what each tick is fed.
 #pragma once
 #include <cstddef>
 #include <cstdint>
 
 #include "mien/engine/engine.hpp"
+#include "mien/firmware/compute_budget.hpp"
 #include "mien/firmware/feeder.hpp"
 #include "mien/firmware/plan_source.hpp"
 #include "mien/hal/clock.hpp"
@@ -68,5 +80,8 @@ RunResult run_to_end(EngineCore& engine, PlanSource& source, Tick last_tick, hal
 RunResult rehearse(EngineCore& engine, PlanSource& source, Tick last_tick);
 // Output rate: the engine's tick_hz.
 PacedResult run_paced(EngineCore& engine, PlanSource& source, Tick last_tick, hal::FrameSink& sink, hal::Clock& clock);
+// The budget adapts as it runs (its last value stays in it).
+PacedResult run_just_in_time(EngineCore& engine, PlanSource& source, Tick last_tick, hal::FrameSink& sink,
+                             hal::Clock& clock, ComputeBudget& budget);
 
 }  // namespace mien::firmware
