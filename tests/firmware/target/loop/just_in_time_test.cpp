@@ -105,23 +105,22 @@ struct JitRun {
   }
 };
 
-TEST(ComputeBudget, IsTheThirdLongestRecentSamplePlusTheMarginWithinBounds) {
+TEST(ComputeBudget, IsAHighPercentileOfRecentSamplesPlusTheMarginWithinBounds) {
+  constexpr std::size_t n = ComputeBudget::kSpared;
   ComputeBudget b(1000, 20000, 500);
   EXPECT_EQ(b.us(), 1000u);
-  b.record(100);
-  EXPECT_EQ(b.us(), 1000u);  // 600: under the floor
-  b.record(4000);
-  EXPECT_EQ(b.us(), 1000u);  // the 2nd of 2 samples, 100
-  b.record(3000);
-  EXPECT_EQ(b.us(), 1000u);  // the 3rd, 100
+  for (std::size_t i = 0; i < ComputeBudget::kWindow; ++i) b.record(200);
+  EXPECT_EQ(b.us(), 1000u);  // 700: under the floor
+  for (std::size_t i = 0; i + 1 < n; ++i) b.record(5000);
+  EXPECT_EQ(b.us(), 1000u);  // the kSpared-th longest is still 200
   b.record(5000);
-  EXPECT_EQ(b.us(), 3500u);  // 5000, 4000, 3000: 3000 + 500
-  for (int i = 0; i < 3; ++i) b.record(90000);
+  EXPECT_EQ(b.us(), 5500u);  // now 5000: + the margin
+  for (std::size_t i = 0; i < n; ++i) b.record(90000);
   EXPECT_EQ(b.us(), 20000u);  // the ceiling
-  for (std::size_t i = 0; i < ComputeBudget::kWindow - 3; ++i) b.record(200);
-  EXPECT_EQ(b.us(), 20000u);  // the window: the three 90 ms samples and 253 of 0.2 ms
+  for (std::size_t i = 0; i < ComputeBudget::kWindow - n; ++i) b.record(200);
+  EXPECT_EQ(b.us(), 20000u);  // the window: the kSpared 90 ms samples and 0.2 ms ones
   b.record(200);
-  EXPECT_EQ(b.us(), 1000u);  // the first of them out: the 3rd longest is 0.2 ms
+  EXPECT_EQ(b.us(), 1000u);  // the first of them out: the kSpared-th longest is 0.2 ms
 }
 
 TEST(RunJustInTime, ComputesEachFrameABudgetBeforeItsDeadline) {
@@ -156,10 +155,11 @@ TEST(RunJustInTime, SlowStepsRaiseTheBudgetThenItFallsBack) {
   EXPECT_EQ(r.pace.worst_lateness_us, 2000u);
   EXPECT_GE(r.pace.worst_step_us, 3000u);
   run.expect_engine_frames();  // the budget moves the steps in time, never what they compute
-  // Three frames late by 2 ms (the percentile needs three samples), then
-  // a 3.5 ms budget: on time.
-  for (Tick k = 100; k < 103; ++k) EXPECT_EQ(run.sink.times[static_cast<std::size_t>(k)], deadline(1000, k) + 2000);
-  for (Tick k = 103; k < 300; ++k) EXPECT_EQ(run.sink.times[static_cast<std::size_t>(k)], deadline(1000, k));
+  // kSpared frames late by 2 ms (the percentile needs that many samples),
+  // then a 3.5 ms budget: on time.
+  const Tick adapted = 100 + static_cast<Tick>(ComputeBudget::kSpared);
+  for (Tick k = 100; k < adapted; ++k) EXPECT_EQ(run.sink.times[static_cast<std::size_t>(k)], deadline(1000, k) + 2000);
+  for (Tick k = adapted; k < 300; ++k) EXPECT_EQ(run.sink.times[static_cast<std::size_t>(k)], deadline(1000, k));
   const Tick lookahead = run.engine->lookahead_ticks();
   EXPECT_EQ(run.source->fed.at(200 + lookahead), deadline(1000, 200) - 3500);
   // A window after the last slow frame, the budget is the floor again.

@@ -15,8 +15,12 @@ class ComputeBudget {
   // Samples kept: 256 frames, 2.56 s at 100 Hz.
   static constexpr std::size_t kWindow = 256;
   // The budget covers all but the kSpared - 1 longest samples of the
-  // window: the 3rd longest of 256, ≈ p99.
-  static constexpr std::size_t kSpared = 3;
+  // window: the 13th longest of 256, ≈ p95. p99 (the 3rd) kept the budget
+  // at its 2-tick ceiling on the shared machine at a load of 10 (look
+  // median 21 ms, 2 % of frames repeated; p95: 12 ms, 4.5 %): there the
+  // tick thread is descheduled for tens of ms, which no budget short of
+  // the old frame ring covers (docs/performance.md, "Live session").
+  static constexpr std::size_t kSpared = 13;
 
   // µs: the least and the most budget, and what is added to the percentile.
   ComputeBudget(std::uint32_t min_us, std::uint32_t max_us, std::uint32_t margin_us)
