@@ -18,6 +18,7 @@
 // only in plan_idle(now), which the runner records with its tick; a replay
 // makes the same calls in the same order, so the same movements.
 #include <algorithm>
+#include <cstdlib>
 
 #include "mien/live/session.hpp"
 
@@ -80,15 +81,36 @@ void Session::plan_idle(Tick now) {
 // An idle movement joins the queue if it keeps its channel's order (paper
 // §5.2) and a slot, and keeps clear of the requests' movements there;
 // otherwise it is left out, as a script's generated misfits are.
-void Session::offer_idle(const MovementSpec& m, Tick now) {
-  if (m.start < now) return;  // the session fell behind (a starved thread): too late to show
-  auto& q = channels_[index(m.channel)];
-  if (!q.empty() && (m.start <= q.back().start || m.end <= q.back().end)) return;
-  if (held_at(q, m.start) > options_.slots_per_channel) return;
+void Session::offer_idle(const MovementSpec& drawn, Tick now) {
+  if (drawn.start < now) return;  // the session fell behind (a starved thread): too late to show
+  auto& q = channels_[index(drawn.channel)];
   Tick st = 0, en = 0;
-  if (idle_view_->next_scripted(m.channel, m.start, st, en) && st < m.end) return;
+  if (idle_view_->next_scripted(drawn.channel, drawn.start, st, en) && st < drawn.end) return;
+  MovementSpec m = drawn;
+  // The head drift after a request held to a drift piece's far end (commit:
+  // the stretch and its rest), or after a drift piece stretched so: its
+  // pieces end after it, as the request did. A chain piece only holds its
+  // targets until the next takes over, so its end matters only to the
+  // channel's order (a blink or a saccade is not stretched: left out).
+  if (m.channel == Channel::head && !q.empty() && m.start > q.back().start && m.end <= q.back().end) {
+    m.end = q.back().end + 1;
+    // After a request's rest the chain starts again from rest, its first
+    // piece planned to rise over its onset (paper §4); it follows the rest
+    // instead (§5.2), which would rise in a tenth of that and hold: the
+    // onset that makes the rise last as planned (the rest's offset paces
+    // the falls the same way, stretch_rests).
+    if (!q.back().idle) {
+      std::int32_t largest = 0;
+      for (std::size_t p = 0; p < kParamCount; ++p) largest = std::max<std::int32_t>(largest, std::abs(m.target[p]));
+      m.onset = std::max(m.onset, mien::detail::concatenated_duration(m.onset, largest, m.end - m.start - m.offset));
+    }
+  }
+  if (!q.empty() && (m.start <= q.back().start || m.end <= q.back().end)) return;
+  if (m.end > kMaxMovementEndTick || held_at(q, m.start) > options_.slots_per_channel) return;
   const bool blocking = blocks(m, q);
   q.push_back({m.start, m.end, m.offset, firmware::kIdleTag, false, true, 0, blocking});
+  for (std::size_t i = 0; i < 3; ++i) q.back().drift[i] = m.target[index(Param::head_pitch) + i];
+  q.back().drift_onset = m.onset;
   firmware::LiveItem item;
   item.kind = firmware::LiveItem::Kind::movement;
   item.tag = firmware::kIdleTag;
@@ -101,29 +123,6 @@ void Session::yield_idle(std::vector<Queued>& queue, const MovementSpec& m, std:
   std::erase_if(queue, [&](const Queued& q) { return q.idle && q.start >= m.start; });
   Tick& y = yields[index(m.channel)];
   if (queue.size() != before) y = std::min(y, m.start);
-}
-
-// A request's movement held to a running idle one's end (commit): a rest
-// movement (every target 0) from when its own fall would have started, over
-// its own offset, so the face shows the request as asked; the idle life
-// follows the rest.
-void Session::stretch_rests(std::array<std::vector<Queued>, kChannelCount>& channels,
-                            const std::array<bool, kChannelCount>& stretched, std::uint32_t tag,
-                            std::vector<MovementSpec>& kept) const {
-  for (std::size_t c = 0; c < kChannelCount; ++c) {
-    auto& q = channels[c];
-    if (!stretched[c] || q.empty()) continue;
-    const Queued last = q.back();
-    MovementSpec rest;
-    rest.channel = static_cast<Channel>(c);
-    rest.onset = std::max<Tick>(1, last.offset);
-    rest.start = std::max(last.start + 1, last.natural_end - last.offset);
-    rest.end = last.end + 1;
-    rest.offset = 0;
-    if (rest.start + rest.onset >= rest.end || held_at(q, rest.start) > options_.slots_per_channel) continue;
-    q.push_back({rest.start, rest.end, 0, tag, false, false, rest.start + rest.onset});
-    kept.push_back(rest);
-  }
 }
 
 // What yield_idle dropped, from the outbox and from the source's stores.

@@ -161,7 +161,10 @@ Tick Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     MovementSpec m;
     m.channel = channel;
     m.start = from;
-    m.onset = std::max<Tick>(1, q.back().offset);
+    // On the head at most 2 s: a return to the idle drift after a
+    // request's head movement keeps the drift's offset (tens of seconds).
+    m.onset = channel == Channel::head ? std::clamp<Tick>(q.back().offset, 1, 2 * options_.engine.tick_hz)
+                                       : std::max<Tick>(1, q.back().offset);
     m.end = std::max(from + m.onset + 1, q.back().end + 1);
     m.offset = 0;
     LiveItem item;

@@ -5,6 +5,7 @@
 
 #include "mien/live/session.hpp"
 #include "session_detail.hpp"
+#include "mien/engine/generators.hpp"
 
 namespace mien::live {
 
@@ -23,7 +24,88 @@ struct Session::Placed {
     Tick from;
   };
   std::vector<GaveWay> gave_way;  // earlier requests' auto signals dropped for it
+  std::array<Tick, kChannelCount> shift{};  // ticks its movements there start later: after a bridge (bridge_drift)
+  // Per channel: the index in kept of its last movement held to a running
+  // idle one's end (-1: none) and that movement's own offset (pace_stretched).
+  std::array<int, kChannelCount> last_stretched = [] {
+    std::array<int, kChannelCount> a{};
+    a.fill(-1);
+    return a;
+  }();
+  std::array<Tick, kChannelCount> stretched_offset{};
+  Queued bridged{};  // the head drift piece bridge_drift took over from (its targets, onset and offset)
+  bool has_bridged = false;
 };
+
+namespace {
+constexpr std::int32_t kDriftReach = 1311;  // Q14: the idle drift's widest parameter (head_yaw ±0.08)
+constexpr Param kHeadParams[3] = {Param::head_pitch, Param::head_yaw, Param::head_roll};
+constexpr Tick kRestFall = 25;  // seconds: the offset of a request's rest the idle drift comes back from
+}  // namespace
+
+// A request's movement held to a drift piece's end (commit's stretch)
+// follows the one before it on the channel (paper §5.2) where it would
+// have risen from rest: a nod's upswing then snapped by 0.09 a tick. Its
+// rise (and the fall of the one before it) paced so that the transition
+// lasts what the two would have taken from rest, the one's offset and the
+// other's onset (detail::concatenated_duration, as the drift's own chain).
+void Session::pace_stretched(MovementSpec& spec, Placed& p) const {
+  const std::size_t c = index(spec.channel);
+  std::int32_t rise = 0, fall = 0;
+  Tick transition = std::max<Tick>(1, spec.onset);
+  if (p.last_stretched[c] < 0) {  // after the bridge: from the drift's level
+    for (const Param q : kHeadParams) rise = std::max<std::int32_t>(rise, spec.target[static_cast<std::size_t>(q)] + kDriftReach);
+  } else {
+    MovementSpec& before = p.kept[static_cast<std::size_t>(p.last_stretched[c])];
+    for (const Param q : kHeadParams) {
+      const auto i = static_cast<std::size_t>(q);
+      rise = std::max<std::int32_t>(rise, spec.target[i] - before.target[i]);
+      fall = std::max<std::int32_t>(fall, before.target[i] - spec.target[i]);
+    }
+    // From where the one before would have started to fall (its own
+    // release), so the upswing peaks when it would have.
+    transition += p.stretched_offset[c];
+    spec.start = std::max(before.start + 1, spec.start - p.stretched_offset[c]);
+    before.offset = mien::detail::concatenated_duration(transition, fall, before.end - before.start - before.onset);
+  }
+  p.stretched_offset[c] = spec.offset;
+  spec.onset = mien::detail::concatenated_duration(transition, rise, spec.end - spec.start - spec.offset);
+  p.last_stretched[c] = static_cast<int>(p.kept.size());
+}
+
+// A request's head movement that starts inside a running piece of the idle
+// drift follows it (paper §5.2): its falls would be paced by the piece's
+// offset, which a slow drift makes tens of seconds long (a nod down 0.1
+// then moves the head by 0.005). A bridge movement at its start, tick s,
+// takes over from the piece for one tick (targets 0 and an onset as long
+// as it can be: within 0.002 of the level that tick) and gives the
+// request's movement, from s + 1, an offset to fall by: the fall to its
+// target (at most its largest target plus the drift's 0.08 yaw) lasts its
+// own onset, as a rise from rest would.
+bool Session::bridge_drift(std::vector<Queued>& queue, const MovementSpec& spec, std::uint32_t tag, Placed& p) const {
+  const std::size_t c = index(spec.channel);
+  if (spec.channel != Channel::head || p.shift[c] != 0 || queue.empty()) return false;
+  // A drift piece, or a rest the drift came back from (stretch_rests: both slow to fall from).
+  const Queued& drift = queue.back();
+  if (!drift.idle && drift.offset <= options_.engine.tick_hz) return false;
+  const Tick s = spec.start, end = drift.end + 1;
+  // Only where the piece runs on for a while (an onset of 4 s or more).
+  if (s <= drift.start || end - s < 4 * options_.engine.tick_hz || held_at(queue, s) > options_.slots_per_channel) return false;
+  std::int32_t largest = 0;
+  for (const Param q : {Param::head_pitch, Param::head_yaw, Param::head_roll})
+    largest = std::max<std::int32_t>(largest, std::abs(spec.target[static_cast<std::size_t>(q)]));
+  MovementSpec b;
+  b.channel = spec.channel;
+  b.start = s;
+  b.end = end;
+  b.offset = mien::detail::concatenated_duration(std::max<Tick>(1, spec.onset), largest + 1311, end - s - 1);
+  b.onset = std::min<Tick>(kMaxDurationTicks, end - s - b.offset);
+  p.bridged = drift;
+  p.has_bridged = drift.idle || drift.drift_onset > 0;  // a piece, or a return to one (stretch_rests)
+  queue.push_back({b.start, b.end, b.offset, tag, false, false, spec.end + 1, false});
+  p.kept.push_back(b);
+  return true;
+}
 
 // Movements the engine holds on a channel when one starting at `start` is
 // fed: it, those queued that start within the window before it (fed, not
@@ -67,6 +149,59 @@ RequestError Session::slot_error(const Request& r, const MovementSpec& m) const 
                       "start until the next starts): time it later or use after=");
 }
 
+// A request's movement held to a running idle one's end (commit): a rest
+// movement (every target 0) from when its own fall would have started, over
+// its own offset, so the face shows the request as asked (on the head,
+// paced as pace_stretched paces: the fall into it by the movement's
+// offset, a rise by its onset); the idle life follows the rest.
+void Session::stretch_rests(Placed& p, std::uint32_t tag) const {
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    auto& q = p.channels[c];
+    if (!p.stretched[c] || q.empty()) continue;
+    const Queued last = q.back();
+    MovementSpec rest;
+    rest.channel = static_cast<Channel>(c);
+    rest.onset = std::max<Tick>(1, last.offset);
+    rest.start = std::max(last.start + 1, last.natural_end - last.offset);
+    rest.end = last.end + 1;
+    // The idle drift comes back from it (offer_idle): its falls are paced
+    // by this offset, 25 s (a fall of 0.05 over 1.8 s, as the drift's
+    // own; with none they would drop at once). A request's head movement
+    // after it takes a bridge (bridge_drift).
+    rest.offset = std::max<Tick>(0, std::min<Tick>(kRestFall * options_.engine.tick_hz, rest.end - rest.start - rest.onset));
+    if (rest.start + rest.onset >= rest.end || held_at(q, rest.start) > options_.slots_per_channel) continue;
+    if (p.last_stretched[c] >= 0) {
+      // On the head, after a bridge: back to where the drift piece was
+      // going, its rises at the piece's own pace (the head keeps drifting
+      // until the chain's next piece takes over from there, as planned).
+      MovementSpec& before = p.kept[static_cast<std::size_t>(p.last_stretched[c])];
+      std::int32_t rise = 0, fall = 0;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const auto i = static_cast<std::size_t>(kHeadParams[k]);
+        if (p.has_bridged) rest.target[i] = p.bridged.drift[k];
+        rise = std::max<std::int32_t>(rise, rest.target[i] - before.target[i]);
+        fall = std::max<std::int32_t>(fall, before.target[i] - rest.target[i]);
+      }
+      // The return lasts until the piece would have been handed over at
+      // the latest (the drift's longest step, 5 s, from its start), at
+      // least a second; the chain's next piece takes over from where it is.
+      Tick transition = rest.onset;
+      if (p.has_bridged) {
+        transition = std::max<Tick>(options_.engine.tick_hz * 5 / 2, p.bridged.start + 5 * options_.engine.tick_hz - rest.start);
+        rest.offset = std::min(p.bridged.offset, rest.offset);
+      }
+      before.offset = mien::detail::concatenated_duration(transition, fall, before.end - before.start - before.onset);
+      rest.onset = mien::detail::concatenated_duration(transition, rise, rest.end - rest.start - rest.offset);
+    }
+    q.push_back({rest.start, rest.end, rest.offset, tag, false, false, rest.start + std::max<Tick>(1, last.offset)});
+    if (p.last_stretched[c] >= 0 && p.has_bridged) {  // a return: the next request's bridge returns there too
+      q.back().drift = p.bridged.drift;
+      q.back().drift_onset = std::max<Tick>(1, rest.onset);
+    }
+    p.kept.push_back(rest);
+  }
+}
+
 // A composed request into the queue and the source: each channel's order
 // against what is queued (order), the idle life's yield and stretch, then
 // the items and the events (send). Nothing changes when it is refused.
@@ -83,7 +218,7 @@ std::optional<RequestError> Session::commit(const Request& r, script::Script& s,
     words_.clear();
     return e;
   }
-  stretch_rests(p.channels, p.stretched, static_cast<std::uint32_t>(r.number), p.kept);
+  stretch_rests(p, static_cast<std::uint32_t>(r.number));
   channels_ = std::move(p.channels);
   cancel_idle(p.yields);
   for (const Placed::GaveWay& g : p.gave_way) cancel_movements(g.tag, g.channel, g.from);
@@ -151,6 +286,12 @@ std::optional<RequestError> Session::order(const Request& r, const script::Scrip
     // that end, so are this request's next movements on the channel, and a
     // rest after them falls as their own offsets would (stretch_rests).
     bool& stretch = p.stretched[index(spec.channel)];
+    if (scripted && bridge_drift(queue, spec, tag, p)) {
+      ++p.shift[index(spec.channel)];
+      stretch = true;  // it ends after the bridge: held to its end, with a rest after it (stretch_rests)
+    }
+    spec.start += p.shift[index(spec.channel)];
+    spec.end += p.shift[index(spec.channel)];
     const Tick natural_end = spec.end;
     if (!queue.empty() && (queue.back().idle || stretch) && spec.start > queue.back().start &&
         spec.end <= queue.back().end) {
@@ -180,6 +321,7 @@ std::optional<RequestError> Session::order(const Request& r, const script::Scrip
       if (!scripted) continue;
       return slot_error(r, spec);
     }
+    if (stretch && spec.channel == Channel::head) pace_stretched(spec, p);
     const bool blocking = blocks(spec, queue);
     queue.push_back({spec.start, spec.end, m.spec.offset, tag, arrived >= 0, false, natural_end, blocking, !scripted});
     p.kept.push_back(spec);

@@ -162,6 +162,10 @@ class Session {
     Tick natural_end = 0;  // a request's, before a running idle movement stretched it (0: end)
     bool blocking = true;  // may activate a conflicting parameter (or follows one that does): needs the lookahead
     bool generated = false;  // an auto signal (a say's nod, its sentence-end blink): gives way to a request's own
+    // An idle head drift piece's targets (pitch, yaw, roll, Q14) and onset: a
+    // request's head movement inside it returns to them (stretch_rests).
+    std::array<std::int16_t, 3> drift{};
+    Tick drift_onset = 0;
   };
   class IdleView;  // the session's queue as the generators see it (PlanContext)
   struct Placed;  // a composed request, before it is committed
@@ -196,6 +200,7 @@ class Session {
   // queue, the idle life's yield and stretch) + send (to the source, events).
   std::optional<RequestError> commit(const Request& r, script::Script& s, Tick base, Tick arrived = -1);
   bool blocks(const MovementSpec& m, const std::vector<Queued>& queue) const;
+  bool bridge_drift(std::vector<Queued>& queue, const MovementSpec& spec, std::uint32_t tag, Placed& p) const;
   Tick early_base(const script::Script& s, Tick base);
   std::optional<RequestError> order(const Request& r, const script::Script& s, Tick base, Tick arrived, Placed& p) const;
   void send(const Request& r, const script::Script& s, Tick base, Tick arrived, const Placed& p);
@@ -221,8 +226,8 @@ class Session {
   void cancel_idle(const std::array<Tick, kChannelCount>& yields);
   // Removes tag's movements on channel c from `from` on, here and in the source.
   void cancel_movements(std::uint32_t tag, Channel c, Tick from);
-  void stretch_rests(std::array<std::vector<Queued>, kChannelCount>& channels, const std::array<bool, kChannelCount>& stretched,
-                     std::uint32_t tag, std::vector<MovementSpec>& kept) const;
+  void stretch_rests(Placed& p, std::uint32_t tag) const;
+  void pace_stretched(MovementSpec& spec, Placed& p) const;
   void schedule(Tick t, Json event, std::uint32_t tag) { scheduled_.emplace(t, Scheduled{std::move(event), tag}); }
 
   struct Scheduled {
