@@ -185,6 +185,10 @@ Status EngineCore::configure(const EngineConfig& config) {
   first_.fill(0);
   count_.fill(0);
   configure_resolution();
+  // The head rows for graded (the paper's head evaluates few curves: its
+  // rows would cost it more than the second evaluation they save).
+  if constexpr (detail::kSimdLanes)
+    head_rows_[0].on = config.resolution == Resolution::graded && static_cast<std::size_t>(lookahead) < head_rows_[0].capacity;
   frames_->clear();
   rng_.reseed(config.seed, 0xda3e39cb94b95bdbULL);
   configured_ = true;
@@ -235,6 +239,10 @@ Status EngineCore::add_movement(const MovementSpec& m) {
   s.rise_at_release = rise_factor(at_release, s.onset, s.recip_onset);
   s.fall_at_release = fall_factor(at_release, s.prev_offset, s.recip_prev_offset);
   ++count_[c];
+  // Behind the head (late): the head rows of c from its start on are not
+  // the ones the emitted ticks need any more.
+  for (Tick t = m.start; t < head_; ++t)
+    if (HeadRow* row = head_row(t); row != nullptr) row->fresh &= ~(1u << c);
   return Status::ok;
 }
 
@@ -302,9 +310,19 @@ Status EngineCore::rehearse_step() {
 // Concatenation (paper §5.2) and the lip blend (§5.1): every channel's own
 // curve at k into vals; returns the mask of live channels (the others' rows
 // are not written).
-std::uint32_t EngineCore::channel_curves(Tick k, const LookaheadEntry& at_k, ChannelValues& vals) const {
+std::uint32_t EngineCore::channel_curves(Tick k, const LookaheadEntry& at_k, HeadRow* row, ChannelValues& vals) const {
   const std::size_t speech = index(Channel::speech);
-  std::uint32_t live = evaluate_channels(k, vals);
+  std::uint32_t live = row == nullptr ? evaluate_channels(k, vals) : row->live;
+  // vals is row->value, from the head: a late movement's channels again.
+  for (std::uint32_t m = row == nullptr ? 0 : ((1u << kChannelCount) - 1) & ~row->fresh; m != 0; m &= m - 1) {
+    const std::size_t c = lowest_bit(m);
+    const MovementSlot* s = piece_at(c, k);
+    live &= ~(1u << c);
+    if (s != nullptr && k < s->end) {
+      evaluate_piece(*s, k, vals[c].data());
+      live |= 1u << c;
+    }
+  }
   if (at_k.speaking) {
     if (((live >> speech) & 1u) == 0) vals[speech].fill(0);
     LipChannel::apply(at_k.lips, vals[speech].data());
@@ -409,8 +427,10 @@ Status EngineCore::step() {
 
   const Tick k = h - lookahead_;  // the emitted tick
   const LookaheadEntry& at_k = lookahead_at(k);
-  ChannelValues vals;
-  const std::uint32_t live = channel_curves(k, at_k, vals);
+  HeadRow* row = head_row(k);
+  ChannelValues own;  // where there are no head rows
+  ChannelValues& vals = row != nullptr ? row->value : own;
+  const std::uint32_t live = channel_curves(k, at_k, row, vals);
   resolve(k, at_k, vals, live);
   Frame frame = combine(k, vals, live);
   if (config_.vor) counter_rotate(frame);

@@ -108,6 +108,11 @@ void EngineCore::find_next_block(std::size_t c, std::size_t p, Tick after) {
 void EngineCore::mark_head(Tick h) {
   LookaheadEntry& entry = lookahead_at(h);
   const std::uint64_t lips_active = lips_activation(h, entry);
+  HeadRow* row = head_row(h);  // graded: every channel's own row at h, for h and for its emission
+  if (row != nullptr) {
+    row->live = evaluate_channels(h, row->value);
+    row->fresh = (1u << kChannelCount) - 1;
+  }
   const bool graded = config_.resolution == Resolution::graded;
   std::uint64_t blocked_below = 0;  // conflicts of everything activated in higher channels
   std::array<std::uint64_t, kChannelCount> active_in{};  // for the observer
@@ -121,7 +126,8 @@ void EngineCore::mark_head(Tick h) {
     // where either is (both are >= 0 on the lip parameters).
     std::uint64_t active = 0;
     if (graded) {
-      active = graded_activation(c, h, entry, lips_active, strongest.data());
+      active = row != nullptr ? graded_activation_row(c, *row, entry, lips_active, strongest.data())
+                              : graded_activation(c, h, entry, lips_active, strongest.data());
     } else {
       active = head_activation(c, h);
       if (c == index(Channel::speech)) active |= lips_active & conflicting_mask_;

@@ -103,6 +103,35 @@ inline ByteRow lower_by_ring(ByteRow view, const LookaheadEntry* ring, std::size
   return view;
 }
 
+// The activated values of a row (those in active) folded into strongest
+// (40 lanes, Q14). Only the activated parameters count (the blend's tails do
+// not block); conflicting parameters are muscles, >= 0.
+inline void fold_strongest(const q14_storage* row, std::uint64_t active, bool blended, q14_storage* strongest) {
+  if constexpr (!detail::kSimdLanes) {  // a scalar core: the set bits only (lane code costs flash there)
+    for (std::uint64_t m = active; m != 0; m &= m - 1) {
+      const std::size_t p = lowest_bit(m);
+      strongest[p] = row[p] > strongest[p] ? row[p] : strongest[p];
+    }
+    return;
+  }
+  // A movement's row is within ε where not activated (by the test, or a
+  // transition's bounds), below any activated value > ε: only the blend's
+  // row (its tails) needs the mask.
+  if (!blended) {
+    for (std::size_t b = 0; b < kParamCount / 8; ++b) {
+      const Lanes16 a = load_lanes(row + 8 * b);
+      const Lanes16 top = load_lanes(strongest + 8 * b);
+      store_lanes(strongest + 8 * b, a > top ? a : top);
+    }
+    return;
+  }
+  for (std::size_t b = 0; b < kParamCount / 8; ++b) {
+    const Lanes16 a = load_lanes(row + 8 * b) & ~keep_lanes(active, b);
+    const Lanes16 top = load_lanes(strongest + 8 * b);
+    store_lanes(strongest + 8 * b, a > top ? a : top);
+  }
+}
+
 }  // namespace
 
 // Graded at the head: channel c's activated conflicting parameters (the same
@@ -163,32 +192,29 @@ std::uint64_t EngineCore::graded_activation(std::size_t c, Tick h, const Lookahe
       row = scratch.data();
     }
   }
-  if (row == nullptr || active == 0) return active;
-  // Only the activated parameters count (the blend's tails do not block);
-  // conflicting parameters are muscles, >= 0.
-  if constexpr (!detail::kSimdLanes) {  // a scalar core: the set bits only (lane code costs flash there)
-    for (std::uint64_t m = active; m != 0; m &= m - 1) {
-      const std::size_t p = lowest_bit(m);
-      strongest[p] = row[p] > strongest[p] ? row[p] : strongest[p];
+  if (row != nullptr && active != 0) fold_strongest(row, active, blended, strongest);
+  return active;
+}
+
+// Graded at the head where the rows are evaluated already (HeadRow): the
+// same set and values as graded_activation, the test on the row itself.
+std::uint64_t EngineCore::graded_activation_row(std::size_t c, const HeadRow& head, const LookaheadEntry& entry,
+                                                std::uint64_t lips_active, q14_storage* strongest) const {
+  const bool live = ((head.live >> c) & 1u) != 0;
+  const q14_storage* row = head.value[c].data();
+  std::uint64_t active = live ? engine_src::above_bits(row, config_.threshold) & conflicting_mask_ : 0;
+  if (c == index(Channel::speech)) {
+    active |= lips_active & conflicting_mask_;
+    if (entry.speaking) {  // movements and blend by max
+      alignas(16) std::array<q14_storage, kParamCount> scratch;
+      if (live) __builtin_memcpy(scratch.data(), row, sizeof scratch);
+      else scratch.fill(0);
+      LipChannel::apply(entry.lips, scratch.data());
+      if (active != 0) fold_strongest(scratch.data(), active, true, strongest);
+      return active;
     }
-    return active;
   }
-  // A movement's row is within ε where not activated (by the test, or a
-  // transition's bounds), below any activated value > ε: only the blend's
-  // row (its tails) needs the mask.
-  if (!blended) {
-    for (std::size_t b = 0; b < kParamCount / 8; ++b) {
-      const Lanes16 a = load_lanes(row + 8 * b);
-      const Lanes16 top = load_lanes(strongest + 8 * b);
-      store_lanes(strongest + 8 * b, a > top ? a : top);
-    }
-    return active;
-  }
-  for (std::size_t b = 0; b < kParamCount / 8; ++b) {
-    const Lanes16 a = load_lanes(row + 8 * b) & ~keep_lanes(active, b);
-    const Lanes16 top = load_lanes(strongest + 8 * b);
-    store_lanes(strongest + 8 * b, a > top ? a : top);
-  }
+  if (active != 0) fold_strongest(row, active, false, strongest);
   return active;
 }
 

@@ -53,6 +53,23 @@ inline Lanes16 ceiling_q14(const std::uint8_t* p) {
   return c == splat(255) ? splat(kOne) : c << 6;
 }
 
+// The parameters of a row (40 lanes, Q14) whose magnitude is above eps
+// (0 < eps < 1), as bits: each block's 8 lane masks narrowed to bytes, one
+// bit a byte gathered by a multiply (no carries: the bits are distinct).
+inline std::uint64_t above_bits(const q14_storage* v, q14 eps) {
+  const Lanes16 above = splat(static_cast<std::int16_t>(eps)), below = splat(static_cast<std::int16_t>(-eps));
+  std::uint64_t out = 0;
+  MIEN_LANES_UNROLL
+  for (std::size_t b = 0; b < kParamCount / 8; ++b) {
+    const Lanes16 x = load_lanes(v + 8 * b);
+    const Mask8 m = __builtin_convertvector((x > above) | (x < below), Mask8);
+    std::uint64_t w;
+    __builtin_memcpy(&w, &m, sizeof w);
+    out |= (((w & 0x8040201008040201u) * 0x0101010101010101u) >> 56) << (8 * b);
+  }
+  return out;
+}
+
 // 40 bytes as 16 + 16 + 8 lanes.
 struct ByteRow {
   Bytes16 a, b;

@@ -86,6 +86,38 @@ TEST(EngineApi, LateMovementsAreRejected) {
   EXPECT_EQ(e->add_movement(movement(C::gaze, 0.20, 1, 0, 0, {{P::eye_yaw, 0.3}})), Status::ok);
 }
 
+// A movement admitted behind the head plays as if it had come in time: the
+// ticks the head has evaluated (their rows kept for emission where there are
+// 128-bit lanes) are evaluated again for its channel.
+TEST(EngineApi, ALateMovementPlaysAsIfInTime) {
+  const auto run = [](bool late) {
+    auto e = configured();
+    EXPECT_EQ(e->add_movement(movement(C::gaze, 0.1, 0.3, 0.1, 0.1, {{P::eye_yaw, -0.4}})), Status::ok);
+    const MovementSpec look = movement(C::gaze, 0.25, 0.5, 0.1, 0.1, {{P::eye_yaw, 0.6}, {P::eye_pitch, 0.2}});
+    if (!late) {
+      EXPECT_EQ(e->add_movement(look), Status::ok);
+    }
+    std::vector<Frame> frames;
+    Frame f;
+    for (int i = 0; i < 120; ++i) {
+      if (late && i == 40) {  // head 40, next emitted tick 10
+        EXPECT_EQ(e->add_movement(look), Status::ok);
+      }
+      EXPECT_EQ(e->step(), Status::ok);
+      while (e->frames().pop(f)) frames.push_back(f);
+    }
+    return frames;
+  };
+  const std::vector<Frame> in_time = run(false), late = run(true);
+  ASSERT_EQ(in_time.size(), late.size());
+  bool moved = false;
+  for (std::size_t i = 0; i < in_time.size(); ++i) {
+    EXPECT_EQ(in_time[i].value, late[i].value) << "tick " << in_time[i].tick;
+    moved = moved || in_time[i].value[index(P::eye_yaw)] > kOne / 2;
+  }
+  EXPECT_TRUE(moved);  // the look is in the frames
+}
+
 TEST(EngineApi, CapacityIsReportedNotDropped) {
   auto e = configured();
   // Six movements starting within the lookahead window in one channel.

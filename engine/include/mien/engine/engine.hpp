@@ -25,6 +25,7 @@
 
 #include "mien/engine/channel.hpp"
 #include "mien/engine/conflicts.hpp"
+#include "mien/engine/detail/q14_lanes.hpp"
 #include "mien/engine/fixed.hpp"
 #include "mien/engine/frame.hpp"
 #include "mien/engine/limits.hpp"
@@ -164,6 +165,25 @@ struct LookaheadEntry {
   bool speaking;
 };
 
+// Where there are 128-bit lanes (not on the Cortex-M4, whose RAM is short):
+// every channel's own row as the head evaluated it, kept in a ring until the
+// tick is emitted, so that each curve is evaluated once (at the head) and
+// not again L ticks later. A movement admitted behind the head (late) clears
+// its channel's bit of fresh in the ticks it reaches; those rows are
+// evaluated again at the emitted tick. The M4 evaluates at both ticks.
+struct HeadRow {
+  ChannelValues value;  // Q14; rows of channels not in live hold no values
+  std::uint32_t live;   // channels with a movement under way at the tick
+  std::uint32_t fresh;  // channels whose row is the one the emitted tick needs
+};
+// The head rows an Engine<..., LookaheadCapacity, ...> holds: enough for a
+// lookahead of up to 63 ticks (0.3 s up to 210 Hz), fewer where the ring is
+// smaller, none on a scalar core. A longer lookahead evaluates at both ticks.
+inline constexpr std::size_t kMaxHeadRowTicks = 64;
+constexpr std::size_t head_row_ticks(std::size_t lookahead_capacity) {
+  return !detail::kSimdLanes ? 0 : (lookahead_capacity < kMaxHeadRowTicks ? lookahead_capacity : kMaxHeadRowTicks);
+}
+
 class EngineCore {
  public:
   EngineCore(const EngineCore&) = delete;
@@ -239,14 +259,16 @@ class EngineCore {
  protected:
   EngineCore(MovementSlot* slots, std::size_t slots_per_channel, LookaheadEntry* lookahead,
              std::size_t lookahead_capacity, LipSegment* segments, std::size_t segment_capacity,
-             RingBufferBase<Frame>& frames)
+             RingBufferBase<Frame>& frames, HeadRow* head_rows = nullptr, std::size_t head_row_capacity = 0)
       : segments_(segments),
         segment_capacity_(segment_capacity),
         slots_(slots),
         slots_per_channel_(slots_per_channel),
         lookahead_ring_(lookahead),
         lookahead_mask_(lookahead_capacity - 1),
-        frames_(&frames) {}
+        frames_(&frames) {
+    if constexpr (detail::kSimdLanes) head_rows_[0] = HeadRowRing{head_rows, head_row_capacity, false};
+  }
   ~EngineCore() = default;
 
  private:
@@ -260,6 +282,15 @@ class EngineCore {
   // with a movement under way. The others are all 0 and their rows of out
   // are not written.
   std::uint32_t evaluate_channels(Tick t, ChannelValues& out) const;
+  // Tick t's head row, nullptr where there are none (a scalar core, or a
+  // lookahead longer than the ring of them).
+  HeadRow* head_row(Tick t) const {
+    if constexpr (detail::kSimdLanes) {
+      const HeadRowRing& r = head_rows_[0];
+      return r.on ? &r.rows[static_cast<std::size_t>(t) & (r.capacity - 1)] : nullptr;
+    }
+    return nullptr;
+  }
   // The parameters of channel c activated at the head tick h (|F| > ε),
   // among the conflicting ones, mostly without evaluating a curve.
   std::uint64_t head_activation(std::size_t c, Tick h) const;
@@ -269,7 +300,7 @@ class EngineCore {
   // channel; the combination across channels into the frame.
   void mark_head(Tick h);
   std::uint64_t lips_activation(Tick h, LookaheadEntry& entry) const;
-  std::uint32_t channel_curves(Tick k, const LookaheadEntry& at_k, ChannelValues& vals) const;
+  std::uint32_t channel_curves(Tick k, const LookaheadEntry& at_k, HeadRow* row, ChannelValues& vals) const;
   void track_block_ends(std::size_t c, Tick k, std::uint64_t blocked);
   void resolve_channel(std::size_t c, Tick k, std::uint64_t blocked, q14_storage* v);
   Frame combine(Tick k, const ChannelValues& vals, std::uint32_t live) const;
@@ -282,6 +313,8 @@ class EngineCore {
   void grade_head(Tick h, const q14_storage* strongest, std::uint64_t any, LookaheadEntry& entry);
   std::uint64_t graded_activation(std::size_t c, Tick h, const LookaheadEntry& entry, std::uint64_t lips_active,
                                   q14_storage* strongest) const;
+  std::uint64_t graded_activation_row(std::size_t c, const HeadRow& row, const LookaheadEntry& entry,
+                                      std::uint64_t lips_active, q14_storage* strongest) const;
   // Graded resolution at k: the shared ceiling follows the ring's down and
   // recovers at its rate; each channel's rows are capped where a block of
   // its own is at k, ahead (up to the head) or recovering behind.
@@ -389,6 +422,14 @@ class EngineCore {
   // no flicker window open: then the emitted tick has nothing to do.
   Tick graded_low_until_ = -1;
   bool graded_rest_ = true;
+  // The head rows (HeadRow), only where there are 128-bit lanes: the ring
+  // (capacity a power of two) and whether the lookahead fits in it.
+  struct HeadRowRing {
+    HeadRow* rows = nullptr;
+    std::size_t capacity = 0;
+    bool on = false;
+  };
+  [[no_unique_address]] std::array<HeadRowRing, detail::kSimdLanes ? 1 : 0> head_rows_{};
   Pcg32 rng_{0};
   EngineObserver* observer_ = nullptr;
 };
@@ -401,6 +442,7 @@ struct EngineStorage {
   std::array<LookaheadEntry, LookaheadCapacity> lookahead_storage_{};
   std::array<LipSegment, Segments> segment_storage_{};
   RingBuffer<Frame, RingFrames> ring_{};
+  [[no_unique_address]] std::array<HeadRow, head_row_ticks(LookaheadCapacity)> head_row_storage_{};
 };
 }  // namespace detail
 
@@ -419,7 +461,8 @@ class Engine : private detail::EngineStorage<SlotsPerChannel, LookaheadCapacity,
  public:
   Engine()
       : EngineCore(Storage::slot_storage_.data(), SlotsPerChannel, Storage::lookahead_storage_.data(),
-                   LookaheadCapacity, Storage::segment_storage_.data(), Segments, Storage::ring_) {}
+                   LookaheadCapacity, Storage::segment_storage_.data(), Segments, Storage::ring_,
+                   Storage::head_row_storage_.data(), head_row_ticks(LookaheadCapacity)) {}
 };
 
 }  // namespace mien
