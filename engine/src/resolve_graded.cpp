@@ -118,6 +118,7 @@ inline void fold_strongest(const q14_storage* row, std::uint64_t active, bool bl
   // transition's bounds), below any activated value > ε: only the blend's
   // row (its tails) needs the mask.
   if (!blended) {
+    MIEN_LANES_UNROLL
     for (std::size_t b = 0; b < kParamCount / 8; ++b) {
       const Lanes16 a = load_lanes(row + 8 * b);
       const Lanes16 top = load_lanes(strongest + 8 * b);
@@ -125,6 +126,7 @@ inline void fold_strongest(const q14_storage* row, std::uint64_t active, bool bl
     }
     return;
   }
+  MIEN_LANES_UNROLL
   for (std::size_t b = 0; b < kParamCount / 8; ++b) {
     const Lanes16 a = load_lanes(row + 8 * b) & ~keep_lanes(active, b);
     const Lanes16 top = load_lanes(strongest + 8 * b);
@@ -200,6 +202,7 @@ std::uint64_t EngineCore::graded_activation(std::size_t c, Tick h, const Lookahe
 // same set and values as graded_activation, the test on the row itself.
 std::uint64_t EngineCore::graded_activation_row(std::size_t c, const HeadRow& head, const LookaheadEntry& entry,
                                                 std::uint64_t lips_active, q14_storage* strongest) const {
+  if constexpr (!detail::kSimdLanes) return 0;  // no head rows there: graded_activation
   const bool live = ((head.live >> c) & 1u) != 0;
   const q14_storage* row = head.value[c].data();
   std::uint64_t active = live ? engine_src::above_bits(row, config_.threshold) & conflicting_mask_ : 0;
@@ -394,6 +397,7 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
   const Lanes16 peak_step = splat(kOne / 64);
   const Lanes16 window = splat(settle_ticks_);
   Lanes16 unrested{};  // lanes of a ceiling below 1 or a window open
+  MIEN_LANES_UNROLL
   for (std::size_t b = 0; b < kParamCount / 8; ++b) {
     const std::size_t p = 8 * b;
     const Lanes16 ring = ceiling_q14(at_k.ceiling.data() + p);
@@ -511,6 +515,7 @@ void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValue
       }
       continue;
     }
+    MIEN_LANES_UNROLL
     for (std::size_t b = 0; b < kParamCount / 8; ++b) {
       // Conflicting parameters are muscles (>= 0); elsewhere the cap is 2^15 − 1
       // (the ceiling, in [0, 1], OR 2^15 − 1 is 2^15 − 1).

@@ -54,20 +54,32 @@ inline Lanes16 ceiling_q14(const std::uint8_t* p) {
 }
 
 // The parameters of a row (40 lanes, Q14) whose magnitude is above eps
-// (0 < eps < 1), as bits: each block's 8 lane masks narrowed to bytes, one
-// bit a byte gathered by a multiply (no carries: the bits are distinct).
+// (0 < eps < 1), as bits. On x86 two blocks' lane masks packed to 16 bytes
+// and their sign bits taken (packsswb, pmovmskb); elsewhere each block's 8
+// masks narrowed to bytes, one bit a byte gathered by a multiply (no
+// carries: the bits are distinct).
 inline std::uint64_t above_bits(const q14_storage* v, q14 eps) {
   const Lanes16 above = splat(static_cast<std::int16_t>(eps)), below = splat(static_cast<std::int16_t>(-eps));
+  const auto test = [&](std::size_t b) {
+    const Lanes16 x = load_lanes(v + 8 * b);
+    return (x > above) | (x < below);
+  };
+#if defined(__SSE2__)
+  const auto bits16 = [](Lanes16 lo, Lanes16 hi) {
+    return std::uint64_t{static_cast<std::uint16_t>(__builtin_ia32_pmovmskb128(__builtin_ia32_packsswb128(lo, hi)))};
+  };
+  return bits16(test(0), test(1)) | bits16(test(2), test(3)) << 16 | bits16(test(4), Lanes16{}) << 32;
+#else
   std::uint64_t out = 0;
   MIEN_LANES_UNROLL
   for (std::size_t b = 0; b < kParamCount / 8; ++b) {
-    const Lanes16 x = load_lanes(v + 8 * b);
-    const Mask8 m = __builtin_convertvector((x > above) | (x < below), Mask8);
+    const Mask8 m = __builtin_convertvector(test(b), Mask8);
     std::uint64_t w;
     __builtin_memcpy(&w, &m, sizeof w);
     out |= (((w & 0x8040201008040201u) * 0x0101010101010101u) >> 56) << (8 * b);
   }
   return out;
+#endif
 }
 
 // 40 bytes as 16 + 16 + 8 lanes.

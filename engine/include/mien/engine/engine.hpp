@@ -435,6 +435,17 @@ class EngineCore {
 };
 
 namespace detail {
+// The head rows' storage; none (no bytes) where there are none.
+template <std::size_t Ticks>
+struct HeadRowStorage {
+  std::array<HeadRow, Ticks> rows{};
+  HeadRow* data() { return rows.data(); }
+};
+template <>
+struct HeadRowStorage<0> {
+  HeadRow* data() { return nullptr; }
+};
+
 // Storage as a base constructed before EngineCore (see Engine).
 template <std::size_t SlotsPerChannel, std::size_t LookaheadCapacity, std::size_t RingFrames, std::size_t Segments>
 struct EngineStorage {
@@ -442,7 +453,7 @@ struct EngineStorage {
   std::array<LookaheadEntry, LookaheadCapacity> lookahead_storage_{};
   std::array<LipSegment, Segments> segment_storage_{};
   RingBuffer<Frame, RingFrames> ring_{};
-  [[no_unique_address]] std::array<HeadRow, head_row_ticks(LookaheadCapacity)> head_row_storage_{};
+  [[no_unique_address]] HeadRowStorage<head_row_ticks(LookaheadCapacity)> head_row_storage_{};
 };
 }  // namespace detail
 
