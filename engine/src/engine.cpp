@@ -310,17 +310,22 @@ Status EngineCore::rehearse_step() {
 // Concatenation (paper §5.2) and the lip blend (§5.1): every channel's own
 // curve at k into vals; returns the mask of live channels (the others' rows
 // are not written).
-std::uint32_t EngineCore::channel_curves(Tick k, const LookaheadEntry& at_k, HeadRow* row, ChannelValues& vals) const {
+std::uint32_t EngineCore::channel_curves(Tick k, const LookaheadEntry& at_k, ChannelValues& vals) const {
   const std::size_t speech = index(Channel::speech);
-  std::uint32_t live = row == nullptr ? evaluate_channels(k, vals) : row->live;
-  // vals is row->value, from the head: a late movement's channels again.
-  for (std::uint32_t m = row == nullptr ? 0 : ((1u << kChannelCount) - 1) & ~row->fresh; m != 0; m &= m - 1) {
-    const std::size_t c = lowest_bit(m);
-    const MovementSlot* s = piece_at(c, k);
-    live &= ~(1u << c);
-    if (s != nullptr && k < s->end) {
-      evaluate_piece(*s, k, vals[c].data());
-      live |= 1u << c;
+  HeadRow* row = head_row(k);
+  std::uint32_t live = 0;
+  if (!detail::kSimdLanes || row == nullptr) {  // (a scalar core has no head rows)
+    live = evaluate_channels(k, vals);
+  } else {  // vals is row->value, from the head: a late movement's channels again
+    live = row->live;
+    for (std::uint32_t m = ((1u << kChannelCount) - 1) & ~row->fresh; m != 0; m &= m - 1) {
+      const std::size_t c = lowest_bit(m);
+      const MovementSlot* s = piece_at(c, k);
+      live &= ~(1u << c);
+      if (s != nullptr && k < s->end) {
+        evaluate_piece(*s, k, vals[c].data());
+        live |= 1u << c;
+      }
     }
   }
   if (at_k.speaking) {
@@ -429,8 +434,8 @@ Status EngineCore::step() {
   const LookaheadEntry& at_k = lookahead_at(k);
   HeadRow* row = head_row(k);
   ChannelValues own;  // where there are no head rows
-  ChannelValues& vals = row != nullptr ? row->value : own;
-  const std::uint32_t live = channel_curves(k, at_k, row, vals);
+  ChannelValues& vals = row != nullptr ? row->value : own;  // channel_curves' row
+  const std::uint32_t live = channel_curves(k, at_k, vals);
   resolve(k, at_k, vals, live);
   Frame frame = combine(k, vals, live);
   if (config_.vor) counter_rotate(frame);

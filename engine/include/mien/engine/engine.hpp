@@ -300,7 +300,8 @@ class EngineCore {
   // channel; the combination across channels into the frame.
   void mark_head(Tick h);
   std::uint64_t lips_activation(Tick h, LookaheadEntry& entry) const;
-  std::uint32_t channel_curves(Tick k, const LookaheadEntry& at_k, HeadRow* row, ChannelValues& vals) const;
+  // vals is k's head row where there is one (head_row), evaluated at the head.
+  std::uint32_t channel_curves(Tick k, const LookaheadEntry& at_k, ChannelValues& vals) const;
   void track_block_ends(std::size_t c, Tick k, std::uint64_t blocked);
   void resolve_channel(std::size_t c, Tick k, std::uint64_t blocked, q14_storage* v);
   Frame combine(Tick k, const ChannelValues& vals, std::uint32_t live) const;
