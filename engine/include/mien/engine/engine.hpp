@@ -10,7 +10,9 @@
 // at k it evaluates the channels again for their values and applies
 // aF = min(F, Ψ←, Ψ→), Ψ→ being known because the blocks up to k + L are.
 // Evaluating twice costs less RAM than a delay line of 240 curve values per
-// tick (the masks are 48 bytes a tick).
+// tick (the masks are 48 bytes a tick); where there are 128-bit lanes (not
+// the Cortex-M4) the graded rule keeps that delay line (HeadRow) and
+// evaluates once, at the head.
 //
 // Feeding. The caller adds each channel's movements in order of start before
 // the head reaches them: every movement with start <= next_head_tick() must be
