@@ -185,6 +185,10 @@ Status EngineCore::configure(const EngineConfig& config) {
   first_.fill(0);
   count_.fill(0);
   configure_resolution();
+  // The head rows for graded (the paper's head evaluates few curves: its
+  // rows would cost it more than the second evaluation they save).
+  if constexpr (detail::kSimdLanes)
+    head_rows_[0].on = config.resolution == Resolution::graded && static_cast<std::size_t>(lookahead) < head_rows_[0].capacity;
   frames_->clear();
   rng_.reseed(config.seed, 0xda3e39cb94b95bdbULL);
   configured_ = true;
@@ -235,6 +239,10 @@ Status EngineCore::add_movement(const MovementSpec& m) {
   s.rise_at_release = rise_factor(at_release, s.onset, s.recip_onset);
   s.fall_at_release = fall_factor(at_release, s.prev_offset, s.recip_prev_offset);
   ++count_[c];
+  // Behind the head (late): the head rows of c from its start on are not
+  // the ones the emitted ticks need any more.
+  for (Tick t = m.start; t < head_; ++t)
+    if (HeadRow* row = head_row(t); row != nullptr) row->fresh &= ~(1u << c);
   return Status::ok;
 }
 
@@ -304,7 +312,22 @@ Status EngineCore::rehearse_step() {
 // are not written).
 std::uint32_t EngineCore::channel_curves(Tick k, const LookaheadEntry& at_k, ChannelValues& vals) const {
   const std::size_t speech = index(Channel::speech);
-  std::uint32_t live = evaluate_channels(k, vals);
+  HeadRow* row = head_row(k);
+  std::uint32_t live = 0;
+  if (!detail::kSimdLanes || row == nullptr) {  // (a scalar core has no head rows)
+    live = evaluate_channels(k, vals);
+  } else {  // vals is row->value, from the head: a late movement's channels again
+    live = row->live;
+    for (std::uint32_t m = ((1u << kChannelCount) - 1) & ~row->fresh; m != 0; m &= m - 1) {
+      const std::size_t c = lowest_bit(m);
+      const MovementSlot* s = piece_at(c, k);
+      live &= ~(1u << c);
+      if (s != nullptr && k < s->end) {
+        evaluate_piece(*s, k, vals[c].data());
+        live |= 1u << c;
+      }
+    }
+  }
   if (at_k.speaking) {
     if (((live >> speech) & 1u) == 0) vals[speech].fill(0);
     LipChannel::apply(at_k.lips, vals[speech].data());
@@ -409,7 +432,9 @@ Status EngineCore::step() {
 
   const Tick k = h - lookahead_;  // the emitted tick
   const LookaheadEntry& at_k = lookahead_at(k);
-  ChannelValues vals;
+  HeadRow* row = head_row(k);
+  ChannelValues own;  // where there are no head rows
+  ChannelValues& vals = row != nullptr ? row->value : own;  // channel_curves' row
   const std::uint32_t live = channel_curves(k, at_k, vals);
   resolve(k, at_k, vals, live);
   Frame frame = combine(k, vals, live);
