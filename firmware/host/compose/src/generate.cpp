@@ -196,6 +196,15 @@ bool scripts_eyes(const Script& script) {
 }  // namespace
 
 void add_generated_movements(Script& script) {
+  // The engine's reflex (docs/generators.md, "Eyes and head together")
+  // wherever eye angles are directions in the world (CONFIG gaze_frame,
+  // "world" by default): the script's and the idle gaze's alike, so they
+  // mix, and the eyes at rest look straight ahead as the head moves. With
+  // gaze_frame="head" a script's own eye angles keep the paper's rule, eyes
+  // in the head, the idle gaze then compensating in pursuit steps; where the
+  // gaze is the generators' only, the reflex still (the frames as before
+  // gaze_frame existed).
+  script.config.vor = script.gaze_in_world || (script.idle_motion && !scripts_eyes(script));
   if (!script.random_blinks && !script.idle_motion) return;
   // With idle motion the head drift carries the auto signals' nods: they
   // come back as part of its chain.
@@ -203,11 +212,6 @@ void add_generated_movements(Script& script) {
   const std::size_t nod_count = nods.size();
   ScriptContext context(script);
   context.set_nods(std::move(nods));
-  // The engine's reflex where the gaze is the generators' only
-  // (docs/generators.md, "Eyes and head together"): a script's own eye
-  // angles keep the paper's rule, eyes in the head, and the idle gaze then
-  // compensates in pursuit steps.
-  script.config.vor = script.idle_motion && !scripts_eyes(script);
   GeneratorConfig config;
   config.vor = script.config.vor;
   config.blinks = script.random_blinks;

@@ -1,5 +1,5 @@
 // <CONFIG tick_hz= seed= threshold= priority= dmin_onset[.PARAM]= dmin_offset[.PARAM]=
-//         resolution= random_blinks= idle_motion= auto_signals=/>: the engine's configuration.
+//         resolution= random_blinks= idle_motion= auto_signals= gaze_frame=/>: the engine's configuration.
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -125,6 +125,20 @@ bool read_resolution(const ElementReader& r, const pugi::xml_attribute& a, Confi
   return true;
 }
 
+// gaze_frame="world|head": where eye angles point from (docs/markup.md):
+// the world, the engine's reflex turning the eyes back by the head, or the
+// head (the paper's rule).
+bool read_gaze_frame(const ElementReader& r, const pugi::xml_attribute& a, ConfigState& s) {
+  const std::string_view v = trim(a.value());
+  if (v == "world") s.context.script.gaze_in_world = true;
+  else if (v == "head") s.context.script.gaze_in_world = false;
+  else {
+    r.error(a, "gaze_frame must be 'world' or 'head', not '" + std::string(a.value()) + "'");
+    return false;
+  }
+  return true;
+}
+
 // The generators' switches (on by default; docs/generators.md).
 bool read_generator_switch(const ElementReader& r, const pugi::xml_attribute& a, ConfigState&, bool& flag) {
   const auto v = r.on_off(a);
@@ -146,7 +160,7 @@ constexpr AttributeHandler<ConfigState> kConfigAttributes[] = {
     {"tick_hz", read_tick_hz},           {"seed", read_seed},
     {"dmin_onset", read_dmin_onset},     {"dmin_offset", read_dmin_offset},
     {"threshold", read_threshold},       {"priority", read_priority},
-    {"resolution", read_resolution},
+    {"resolution", read_resolution},     {"gaze_frame", read_gaze_frame},
     {"random_blinks", read_random_blinks}, {"idle_motion", read_idle_motion},
     {"auto_signals", read_auto_signals},
 };

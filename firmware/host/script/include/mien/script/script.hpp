@@ -48,6 +48,11 @@ struct Script {
   bool random_blinks = true;
   bool idle_motion = true;
   bool auto_signals = true;
+  // CONFIG gaze_frame: eye angles (GAZE, any movement's eye_yaw/eye_pitch)
+  // are directions in the world, the engine's reflex keeping them there as
+  // the head moves (true, "world", the default), or angles in the head
+  // (false, "head": the paper's rule). docs/markup.md, "CONFIG".
+  bool gaze_in_world = true;
   // Sorted by start tick (stable: file order among equal starts), all channels.
   std::vector<SourcedMovement> movements;
   Tick last_tick = 0;  // the last tick to output: the end of the last movement or utterance
