@@ -151,6 +151,10 @@ int run_serve(const ServeCommand& c, std::ostream& err) {
   live::ServeOptions options;
   options.session.engine = EngineConfig::at_rate(static_cast<std::uint16_t>(c.tick_hz));
   options.session.engine.seed = c.seed;
+  // The eyes' reflex (docs/live.md, "look"): eye angles, a look's and the
+  // idle gaze's, are directions in the world; the engine turns the eyes
+  // back by the head every tick, so idle drift and nods do not slide them.
+  options.session.engine.vor = true;
   options.session.auto_signals = !c.no_auto_signals;
   options.session.idle_life = !c.no_idle;
   options.record = c.record;

@@ -421,12 +421,24 @@ def check_idle_life(run, check, tmp):
     check("idle with requests: no error, every request ends", code == 0 and not of(events, "error") and
           len(of(events, "ended")) == 3, of(events, "error")[:2] or err[-300:])
     if rows:
-        ey, hp = col["eye_yaw"], col["head_pitch"]
-        check("idle with requests: the look holds the gaze at its target (0.4) until the next look",
-              all(abs(r[ey] - 0.4) < 1e-3 for r in rows[600:4000]), [rows[i][ey] for i in (600, 2000, 3900)])
+        ey, ep, hy, hp = col["eye_yaw"], col["eye_pitch"], col["head_yaw"], col["head_pitch"]
+        # The eyes' reflex: the world gaze (eye + head; pitch in degrees, the
+        # eyes' 30 a unit against the head's 40) stays on the look's target
+        # while the idle head drifts and the markup nods.
+        off = max(max(abs(r[ey] + r[hy] - 0.4) * 40, abs(r[ep] * 30 + r[hp] * 40)) for r in rows[600:4000])
+        drift = max(r[hy] for r in rows[600:4000]) - min(r[hy] for r in rows[600:4000])
+        check("idle with requests: the look holds the world gaze on its target (0.4) while the head drifts by %.1f deg "
+              "(off by %.3f deg at most)" % (drift * 40, off), off < 0.05 and drift * 40 > 0.5)
         end = of(events, "ended", "s")[0]["tick"] if of(events, "ended", "s") else 4000
         check("idle with requests: the head drifts on after the say (from tick %d)" % end,
               len({round(r[hp], 4) for r in rows[end + 100:]}) > 20)
+    # A look that turns the head by a share: the eyes end at the target − the head.
+    events, (header, rows), code, err = replay(run, tmp, "look-head", [(100, {"type": "look", "yaw": 0.4, "head": 0.5})],
+                                               idle_until=10 * HZ)
+    if rows:
+        at = rows[300:900]
+        check("a look with head 0.5: head at 0.2, eyes at 0.4 - the head (%.4f, %.4f)" % (at[0][hy], at[0][ey]),
+              all(abs(r[hy] - 0.2) < 1e-3 and abs(r[ey] + r[hy] - 0.4) < 1e-3 for r in at), err[-300:])
     events, (header, rows), code, err = replay(run, tmp, "still", [], "--no-idle", idle_until=10 * HZ)
     check("--no-idle: the face stays at rest", code == 0 and rows and
           all(v == 0 for r in rows for v in r[2:]), err[-300:])

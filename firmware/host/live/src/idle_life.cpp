@@ -60,6 +60,10 @@ void Session::plan_idle(Tick now) {
     idle_view_ = std::make_shared<IdleView>(*this);
     GeneratorConfig config;
     config.seed = options_.engine.seed;
+    // With the engine's reflex the idle gaze's targets go out as world
+    // directions; without it they are angles in the head (the session
+    // knows no future head to plan pursuit steps against).
+    config.vor = options_.engine.vor;
     config.tick_hz = options_.engine.tick_hz;
     config.end = kMaxMovementEndTick - 1;  // as long as the session lasts
     for (const Tick d : options_.engine.dmin_offset) config.lookahead = std::max(config.lookahead, d);
