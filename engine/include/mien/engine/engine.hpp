@@ -84,7 +84,8 @@ struct EngineConfig {
   // each frame's eyes are them minus the head as combined at that tick
   // (eye_yaw − head_yaw, eye_pitch − head_pitch · 40/30, clamped to ±1). Off
   // (the paper's rule: eye angles in the head) unless the front-end sets it,
-  // which it does where the gaze is generated only.
+  // which it does wherever a script's eye angles are world directions (CONFIG
+  // gaze_frame="world", the default), and mien serve always.
   bool vor = false;
   q14 full_activation = kFullActivation;                   // graded: Q14, (0, 1]
   std::uint8_t graded_release = kGradedReleaseQuarters;    // graded: quarters of Dmin+, 1..255
