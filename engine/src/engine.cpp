@@ -182,6 +182,7 @@ Status EngineCore::configure(const EngineConfig& config) {
   lookahead_ = lookahead;
   head_ = 0;
   cut_ = CutState{};
+  quiet8_ = 0;
   first_.fill(0);
   count_.fill(0);
   configure_resolution();
@@ -253,12 +254,33 @@ bool EngineCore::late_admissible(const MovementSpec& m) const {
   return (touched & conflicting_mask_) == 0;
 }
 
-Status EngineCore::add_segment(const LipSegment& s) {
-  if (!configured_) return Status::not_configured;
+bool EngineCore::segment_admissible(const LipSegment& s) const {
   // Ticks up to head_ − 1 are evaluated already: a segment may have
   // influenced them if it starts within the radius of the last one.
-  if (head_ > 0 && s.start < static_cast<std::int64_t>(lip_time(head_ - 1)) + lips_.radius()) return Status::late_movement;
-  return lips_.add(s);
+  if (head_ == 0) return true;
+  const std::int64_t evaluated = lip_time(head_ - 1);
+  if (s.start >= evaluated + lips_.radius()) return true;
+  if (s.start <= evaluated) return false;
+  // Speech from rest, or the rest of it while its start is ahead.
+  const std::int32_t gate = lips_.gate();
+  return s.start >= quiet8_ || (gate > evaluated && s.start >= gate);
+}
+
+Status EngineCore::add_segment(const LipSegment& s) {
+  if (!configured_) return Status::not_configured;
+  if (!segment_admissible(s)) return Status::late_movement;
+  const bool opens = head_ > 0 && s.start < static_cast<std::int64_t>(lip_time(head_ - 1)) + lips_.radius() &&
+                     s.start >= quiet8_ && !(lips_.gate() > lip_time(head_ - 1) && s.start >= lips_.gate());
+  const Status st = lips_.add(s);
+  if (!ok(st)) return st;
+  if (opens) lips_.set_gate(s.start);
+  // A segment a speech cut drops (before its keep_from) makes no speech
+  // that lasts: the cut set where its speech is quiet.
+  if (s.start >= cut_.keep_from) {
+    const std::int64_t quiet = static_cast<std::int64_t>(s.end) + lips_.radius();
+    if (quiet > quiet8_) quiet8_ = quiet;
+  }
+  return st;
 }
 
 const MovementSlot* EngineCore::piece_at(std::size_t c, Tick t) const {

@@ -113,6 +113,7 @@ Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, Li
   last_end_ = 0;
   run_start_ = -1;
   run_opens_silent_ = false;
+  gate8_ = -1;
   log2_q8_tick_per_second_ = (8 << 16) + log2_q16(tick_hz);
   for (std::size_t v = 0; v < kVisemeCount; ++v) {
     const VisemeShape& shape = table.viseme[v];
@@ -396,7 +397,8 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
   // are then registers, not members reloaded after every store to the sums.
   const LipSegment* const ring = storage_;
   const std::size_t base = first_, mask = capacity_ - 1;
-  const std::int64_t window_end = t8 + window_;
+  // Before a gate (speech from rest) the segments from it on are not there.
+  const std::int64_t window_end = t8 < gate8_ && gate8_ < t8 + window_ ? gate8_ : t8 + window_;
   for (std::size_t j = window_first(t8, here); j < past; ++j) {
     const LipSegment& s = ring[(base + j) & mask];
     if (s.start >= window_end) break;

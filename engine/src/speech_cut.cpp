@@ -25,6 +25,11 @@ Status EngineCore::cut_speech(const SpeechCut& cut) {
   cut_.dropped = false;  // keep_from is past the lip window: nothing kept is held yet
   cut_.active = true;
   cut_.level_known = false;
+  // Quiet from the fall's end and keep_from on: the segments held or to
+  // come before keep_from are dropped, and none held starts after it
+  // (keep_from > lip_horizon()).
+  quiet8_ = static_cast<std::int64_t>(cut.from + cut.fall) * 256;
+  if (cut.keep_from > quiet8_) quiet8_ = cut.keep_from;
   if (cut.from > head_) return Status::ok;  // the level is taken when the head gets there
   // from − 1 is evaluated (or before tick 0: the lips were at rest) and, at
   // or after next_emit_tick() − 1 >= head − lookahead − 1, still in the ring.

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <vector>
 
@@ -336,6 +338,115 @@ TEST(LipChannel, LateSegmentsAreRejected) {
   EXPECT_EQ(engine->add_segment({5 * 256, 20 * 256, Viseme::sil, false, 0}), Status::late_movement);
   const auto horizon = static_cast<std::int32_t>(engine->lip_horizon());
   EXPECT_EQ(engine->add_segment({horizon, horizon + 256, Viseme::sil, false, 0}), Status::ok);
+}
+
+// Speech from rest (EngineCore::segment_admissible): an utterance whose
+// first segment starts `lead` ticks after the head, the face at rest
+// before it, added when the head is `head_short` ticks short of `at`.
+// Returns the frames from the tick 40 before `at` on.
+std::vector<Frame> speech_from_rest(Viseme first, Tick lead, Tick head_short, Status* added = nullptr) {
+  auto engine = std::make_unique<Engine<>>();
+  EXPECT_EQ(engine->configure(EngineConfig::at_rate(100)), Status::ok);
+  constexpr Tick kAt = 200;
+  std::vector<Frame> out;
+  Frame f;
+  const auto drain = [&] {
+    while (!engine->frames().empty()) {
+      EXPECT_TRUE(engine->frames().pop(f));
+      if (f.tick >= kAt - 40) out.push_back(f);
+    }
+  };
+  while (engine->next_head_tick() < kAt - head_short) {
+    EXPECT_EQ(engine->step(), Status::ok);
+    drain();
+  }
+  const std::int32_t s0 = (kAt + lead) * 256;
+  const std::vector<LipSegment> utterance = {{s0, s0 + 9 * 256 + 77, first, false, 1},
+                                             {s0 + 9 * 256 + 77, s0 + 21 * 256, Viseme::aa, false, 1},
+                                             {s0 + 21 * 256, s0 + 30 * 256, Viseme::PP, false, 1},
+                                             {s0 + 30 * 256, s0 + 60 * 256, Viseme::sil, false, 1}};
+  Status status = Status::ok;
+  for (const LipSegment& s : utterance)
+    if (const Status st = engine->add_segment(s); !ok(st) && ok(status)) status = st;
+  if (added != nullptr) *added = status;
+  while (engine->next_emit_tick() < kAt + 120) {
+    EXPECT_EQ(engine->step(), Status::ok);
+    drain();
+  }
+  return out;
+}
+
+// The largest step a tick of any lip parameter's muscles, Q14.
+int largest_lip_step(const std::vector<Frame>& frames) {
+  int worst = 0;
+  for (std::size_t i = 1; i < frames.size(); ++i)
+    for (std::size_t g = 0; g < kLipParamCount; ++g)
+      for (std::size_t p = 0; p < kParamCount; ++p)
+        if (((kLipParamMask[g] >> p) & 1u) != 0)
+          worst = std::max(worst, std::abs(frames[i].value[p] - frames[i - 1].value[p]));
+  return worst;
+}
+
+TEST(LipChannel, SpeechFromRestStartsAtTheHeadAndRampsIn) {
+  // The face at rest: the first segment may start at the head, well inside
+  // the lip window of the ticks evaluated (41 ticks at 100 Hz), and sounds
+  // there; its anticipation before that start is left out (those ticks keep
+  // the rest), and the lips ramp in without a step over 0.2 a tick.
+  int worst = 0;
+  for (std::size_t v = 0; v < kVisemeCount; ++v) {
+    const Viseme first = static_cast<Viseme>(v);
+    if (first == Viseme::sil) continue;
+    Status added = Status::invalid_config;
+    const std::vector<Frame> frames = speech_from_rest(first, 0, 0, &added);
+    ASSERT_EQ(added, Status::ok) << "viseme " << v;
+    const int step = largest_lip_step(frames);
+    worst = std::max(worst, step);
+    EXPECT_LE(step, testing::q(0.2)) << "viseme " << v;
+    // Rest before the head, the lips moving within 2 ticks of it.
+    Tick moving = -1;
+    for (const Frame& f : frames) {
+      int lips = 0;
+      for (std::size_t p = 0; p < kParamCount; ++p)
+        if (((kLipParamMask[0] | kLipParamMask[1] | kLipParamMask[2] | kLipParamMask[3] | kLipParamMask[4]) >> p) & 1u)
+          lips = std::max<int>(lips, f.value[p]);
+      if (f.tick < 200) {
+        EXPECT_EQ(lips, 0) << "tick " << f.tick;
+      }
+      if (moving < 0 && lips > 164) moving = f.tick;
+    }
+    EXPECT_GE(moving, 200);
+    EXPECT_LE(moving, 202) << "viseme " << v;
+  }
+  std::printf("largest lip step from rest: %.3f a tick\n", worst / 16384.0);
+}
+
+TEST(LipChannel, SpeechFromRestDoesNotDependOnWhereTheHeadWas) {
+  // Added with the head at the segment's start, or 1, 5 or 30 ticks short
+  // of it: the same frames (the ticks before the start keep the rest).
+  const std::vector<Frame> at_head = speech_from_rest(Viseme::PP, 0, 0);
+  for (const Tick shorter : {1, 5, 30}) {
+    const std::vector<Frame> early = speech_from_rest(Viseme::PP, 0, shorter);
+    ASSERT_EQ(early.size(), at_head.size());
+    for (std::size_t i = 0; i < early.size(); ++i)
+      ASSERT_EQ(early[i].value, at_head[i].value) << "tick " << early[i].tick << ", head " << shorter << " short";
+  }
+}
+
+TEST(LipChannel, SpeechNotFromRestStillWaitsForTheLipWindow) {
+  auto engine = std::make_unique<Engine<>>();
+  ASSERT_EQ(engine->configure(EngineConfig::at_rate(100)), Status::ok);
+  ASSERT_EQ(engine->add_segment({10 * 256, 50 * 256, Viseme::aa, false, 0}), Status::ok);
+  ASSERT_EQ(engine->add_segment({50 * 256, 60 * 256, Viseme::sil, false, 0}), Status::ok);
+  for (int i = 0; i < 70; ++i) {
+    ASSERT_EQ(engine->step(), Status::ok);
+    Frame f;
+    while (!engine->frames().empty()) ASSERT_TRUE(engine->frames().pop(f));
+  }
+  // The last segment ended at 60, its reach runs to 60 + the radius: a
+  // segment before that would blend with what the ticks before 70 had.
+  const auto radius = static_cast<std::int32_t>(engine->lip_horizon() - lip_time(engine->next_head_tick()));
+  EXPECT_EQ(engine->add_segment({71 * 256, 80 * 256, Viseme::aa, false, 1}), Status::late_movement);
+  EXPECT_EQ(engine->add_segment({60 * 256 + radius, 80 * 256 + radius, Viseme::aa, false, 1}), Status::ok);
 }
 
 }  // namespace

@@ -193,8 +193,20 @@ class EngineCore {
   // A phoneme segment for the speech channel's dominance model, in time
   // order. Segments starting at or before lip_horizon() (Q8 ticks) must be
   // added before the next step(): anticipatory coarticulation looks ahead.
-  // Errors: late_movement, out_of_order, invalid_movement, capacity_exceeded.
+  // Errors: late_movement (segment_admissible), out_of_order,
+  // invalid_movement, capacity_exceeded.
   Status add_segment(const LipSegment& s);
+  // Whether s may be added now: beyond the lip window of every tick
+  // evaluated (lip_time(head − 1) + radius), or speech from rest: s starts
+  // after every tick evaluated, and no speech before it reaches it (each
+  // segment added ends at least the radius before it, and the fall of a
+  // speech cut is over and its dropped segments lie before it), or s
+  // follows such a segment whose start is not evaluated yet. Speech from
+  // rest has no anticipation before its first segment's start (the lip
+  // gate, LipChannel::set_gate): the ticks before it keep the lips they
+  // have, whenever it comes, so the frames do not depend on how far ahead
+  // the head was. Its lips ramp in from rest from that start on.
+  bool segment_admissible(const LipSegment& s) const;
 
   // Cuts the speech held and to come that starts before cut.keep_from: from
   // cut.from on its lips fall from their value at from − 1 to 0 as a cut
@@ -312,6 +324,10 @@ class EngineCore {
     bool active = false, level_known = false, dropped = false;
   };
   CutState cut_{};
+  // Q8 ticks: where speech from rest may start (segment_admissible): each
+  // segment added ends the lip radius before it, and a cut's fall and
+  // dropped segments are behind it.
+  std::int64_t quiet8_ = 0;
 
   LipSegment* segments_;
   std::size_t segment_capacity_;

@@ -155,6 +155,13 @@ class LipChannel {
 
   std::size_t held() const { return count_; }
 
+  // Speech from rest (EngineCore::add_segment): the segments starting at
+  // or after start8 (Q8 ticks) have no influence on the ticks before it,
+  // so they may be added after ticks within their anticipation are
+  // evaluated (those keep the lips they had). -1: no such gate.
+  void set_gate(std::int32_t start8) { gate8_ = start8; }
+  std::int32_t gate() const { return gate8_; }
+
  private:
   const LipSegment& at(std::size_t i) const { return storage_[(first_ + i) & (capacity_ - 1)]; }
   // (exp(−θ·τ^c) − 2^−12)⁺ as Q28 for viseme v at distance tau (Q8 ticks),
@@ -193,6 +200,7 @@ class LipChannel {
   // from the end must keep these with last_end_.
   std::int32_t run_start_ = -1;
   bool run_opens_silent_ = false;
+  std::int32_t gate8_ = -1;  // set_gate(): Q8 ticks
   // The ring position of the last here_at() answer: a hint for the next,
   // which checks it, so any value gives the same blend.
   mutable std::size_t here_hint_ = 0;

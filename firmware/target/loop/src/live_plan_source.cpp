@@ -98,10 +98,13 @@ void LivePlanSource::drop_late() {
     movement_count_ = kept;
     late_movements_.fetch_add(static_cast<std::uint32_t>(late), std::memory_order_relaxed);
   }
-  const std::int64_t evaluated = head > 0 ? engine_->lip_horizon() - 256 : -1;  // lip_time(head − 1) + radius
+  // Beyond the lip window of what the engine evaluated, or speech from
+  // rest (EngineCore::segment_admissible), which a cut not yet taken may
+  // allow (it ends the speech before it): judged once it is.
+  if (have_cut_) return;
   late = 0;
-  while (late < segment_count_ &&
-         (segments_[late].segment.start < evaluated || segments_[late].segment.start < last_segment_end_))
+  while (late < segment_count_ && (!engine_->segment_admissible(segments_[late].segment) ||
+                                   segments_[late].segment.start < last_segment_end_))
     ++late;
   if (late > 0) {
     for (std::size_t j = late; j < segment_count_; ++j) segments_[j - late] = segments_[j];
@@ -146,7 +149,8 @@ void LivePlanSource::take_movement() {
 const LipSegment* LivePlanSource::peek_segment() {
   drain();
   drop_late();
-  return segment_count_ > 0 ? &segments_[0].segment : nullptr;
+  // A cut goes in before the segments after it (the feeder takes it first).
+  return segment_count_ > 0 && !have_cut_ ? &segments_[0].segment : nullptr;
 }
 
 void LivePlanSource::take_segment() {
