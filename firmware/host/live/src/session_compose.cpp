@@ -51,21 +51,28 @@ std::optional<RequestError> Session::markup(const Request& r) {
 }
 
 // The base of a request with speech: beyond the lip window of every tick
-// evaluated (EngineCore::add_segment) and after the speech queued; a say's
-// later clause exactly where the speech before it ends.
+// evaluated (EngineCore::segment_admissible) and after the speech queued,
+// or, from rest, at its placement; a say's later clause exactly where the
+// speech before it ends.
 void Session::place_speech(script::Script& out, Tick placed, Tick& base) {
   // The lead-in silence (espeak-ng's 50 ms before the first sound) keeps no
-  // segment while the face runs (placed > 0): the ticks within the lip
-  // window before the first sound are not evaluated when it is placed, so
-  // the lips anticipate it there without one, and the first sound comes
-  // at the window, 50 ms sooner. At tick 0 (a script's start) it stays.
+  // segment while the face runs (placed > 0): the lips need none to ramp
+  // in (they anticipate the sound within the lip window, or, from rest,
+  // ramp in from the first sound's start). At tick 0 (a script's start) it stays.
   if (placed > 0 && !clause_.later && out.segments.size() > 1 && out.segments.front().viseme == Viseme::sil)
     out.segments.erase(out.segments.begin());
   if (!out.segments.empty()) {
-    // Beyond the lip window of every tick evaluated (EngineCore::add_segment),
-    // and after the speech already queued.
+    // Beyond the lip window of every tick evaluated, and after the speech
+    // already queued. From rest (no speech reaches the placement: the
+    // engine's quiet point is at or before it, as the session counts it),
+    // the first segment may start at the placement itself: the engine has
+    // evaluated no tick from there on (the placement is at or past its
+    // head), and leaves out the anticipation before it.
     std::int64_t earliest = placed > 0 ? static_cast<std::int64_t>(placed - 1) * 256 + lip_radius_q8_ : 0;
     earliest = std::max<std::int64_t>(earliest, speech_end_q8_);
+    if (placed > 0 && !clause_.later)
+      earliest = std::min(earliest, std::max({static_cast<std::int64_t>(placed) * 256,
+                                              static_cast<std::int64_t>(speech_end_q8_), quiet_q8_}));
     const std::int64_t first = out.segments.front().start;
     const std::int64_t need = earliest - first;  // Q8 ticks the base must reach
     if (clause_.later) {

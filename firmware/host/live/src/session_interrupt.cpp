@@ -74,6 +74,11 @@ Tick Session::drop_speech(std::uint32_t first_tag, Tick at, std::uint32_t tag, s
     speech_end_q8_ = rest.segment.end;
     busy_until_ = std::max(busy_until_, (speech_end_q8_ + 255) / 256);
   }
+  // Where speech from rest may start again (EngineCore::segment_admissible):
+  // after a cut, its keep_from (past the fall; what it drops lies before);
+  // else the lip radius after the last segment left.
+  if (cut_from >= 0) quiet_q8_ = speech_at8;
+  else if (!segments_.empty()) quiet_q8_ = static_cast<std::int64_t>(segments_.back().first.end) + lip_radius_q8_;
   return cut_from;
 }
 

@@ -351,7 +351,8 @@ TEST(Clauses, ContinueWhereTheSpeechBeforeEnds) {
 
 // An interrupt while the later clauses wait drops them: no word of them, the say interrupted.
 TEST(Clauses, AnInterruptDropsTheWaitingOnes) {
-  const Played r = run({{50, kSay}, {160, kInterrupt}, {161, "clause"}, {162, "clause"}}, 0, 700);
+  // (The first clause, from rest, sounds from tick 55 to about 140.)
+  const Played r = run({{50, kSay}, {120, kInterrupt}, {121, "clause"}, {122, "clause"}}, 0, 700);
   EXPECT_EQ(of(r, "interrupted").size(), 1u);
   EXPECT_TRUE(of(r, "ended").empty());
   for (const Json& w : of(r, "word")) EXPECT_LT(w["index"].get<int>(), 2) << w.dump();
@@ -370,6 +371,55 @@ TEST(Clauses, ARequestAfterTheSayWaitsForItsLastClause) {
   // The last clause's end (±1 tick: syntheses of a text in one process differ by up to a ms).
   EXPECT_NEAR(of(r, "ended")[0]["tick"].get<double>(), of(alone, "ended")[0]["tick"].get<double>(), 1.0);
   EXPECT_GE(of(r, "started", "b")[0]["tick"].get<Tick>(), of(r, "ended")[0]["tick"].get<Tick>());
+}
+
+// A say from rest (no speech reaching its placement): its first sound is
+// placed at the placement plus espeak-ng's lead-in (<= 6 ticks), not beyond
+// the lip window (41 ticks at 100 Hz); the lips ramp in from there with no
+// step over 0.2 a tick.
+void expect_from_rest(const std::vector<std::pair<Tick, std::string>>& lines, Tick placed, const std::string& id,
+                      Tick end) {
+  // (Not compared with the head short of it: espeak-ng's times move by a
+  // millisecond between two syntheses in a process; the engine's test
+  // LipChannel.SpeechFromRestDoesNotDependOnWhereTheHeadWas does that.)
+  const Played r = run(lines, 3, end);
+  // The first word's tick: its first sound (accepted's is the emotion's start, the placement).
+  const std::vector<Json> words = of(r, "word", id);
+  ASSERT_FALSE(words.empty());
+  const Tick first = words[0]["tick"].get<Tick>();
+  EXPECT_GE(first, placed);
+  EXPECT_LE(first, placed + 6) << "the first sound is not at the placement";
+  // At rest before it (the anticipation is left out), moving within 2 ticks of it.
+  Tick moving = -1;
+  for (Tick k = placed - 40; k < end && moving < 0; ++k)
+    if (r.lips[static_cast<std::size_t>(k)] > kRest) moving = k;
+  EXPECT_GE(moving, first);
+  EXPECT_LE(moving, first + 2);
+  EXPECT_LE(largest_lip_step(r, placed - 40, end), kStep);
+}
+
+const std::string kHello = R"({"type":"say","id":"h","text":"Hello there.","emotion":{"happiness":0.6}})";
+
+TEST(SayFromRest, FirstSoundAtThePlacement) { expect_from_rest({{100, kHello}}, 100, "h", 400); }
+
+TEST(SayFromRest, AfterASayHasEnded) {
+  // The say before it has ended (its lips at rest a lip radius after its last segment).
+  const Played before = run({{50, kSay}, {51, "clause"}, {52, "clause"}}, 0, 900);
+  const Tick ended = of(before, "ended")[0]["tick"].get<Tick>();
+  expect_from_rest({{50, kSay}, {51, "clause"}, {52, "clause"}, {ended + 50, kHello}}, ended + 50, "h", ended + 400);
+}
+
+TEST(SayFromRest, AfterAnInterrupt) {
+  // The cut's keep_from (the lip window of its tick) passed: from rest again.
+  expect_from_rest({{50, kSay}, {120, kInterrupt}, {170, kHello}}, 170, "h", 500);
+}
+
+TEST(SayFromRest, NotWithinAnInterruptsLipWindow) {
+  // Just after an interrupt the say waits for the cut's keep_from (what the
+  // cut drops lies before it), as speech waits for the lip window.
+  const Played r = run({{50, kSay}, {120, kInterrupt}, {125, kHello}}, 0, 500);
+  ASSERT_FALSE(of(r, "word", "h").empty());
+  EXPECT_GE(of(r, "word", "h")[0]["tick"].get<Tick>(), 120 + 42);
 }
 
 }  // namespace

@@ -255,6 +255,10 @@ class Session {
   std::array<std::vector<Queued>, kChannelCount> channels_{};  // per channel, in start order
   std::vector<std::pair<LipSegment, std::uint32_t>> segments_;  // queued speech, in time order
   std::int32_t speech_end_q8_ = 0;
+  // Q8 ticks: where speech from rest may start, as the engine counts it
+  // (EngineCore::segment_admissible): the last segment's end plus the lip
+  // radius, or a speech cut's keep_from.
+  std::int64_t quiet_q8_ = 0;
   double look_yaw_ = 0, look_pitch_ = 0;  // the last look's target
   std::vector<Json> words_;  // the request being composed: word events, ticks from its base
   std::deque<firmware::LiveItem> outbox_;
