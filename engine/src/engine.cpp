@@ -254,26 +254,26 @@ bool EngineCore::late_admissible(const MovementSpec& m) const {
   return (touched & conflicting_mask_) == 0;
 }
 
-bool EngineCore::segment_admissible(const LipSegment& s) const {
+EngineCore::SegmentFit EngineCore::segment_fit(const LipSegment& s) const {
   // Ticks up to head_ − 1 are evaluated already: a segment may have
   // influenced them if it starts within the radius of the last one.
-  if (head_ == 0) return true;
+  if (head_ == 0) return SegmentFit::window;
   const std::int64_t evaluated = lip_time(head_ - 1);
-  if (s.start >= evaluated + lips_.radius()) return true;
-  if (s.start <= evaluated) return false;
-  // Speech from rest, or the rest of it while its start is ahead.
+  if (s.start >= evaluated + lips_.radius()) return SegmentFit::window;
+  if (s.start <= evaluated) return SegmentFit::late;
+  // The rest of speech from rest while its start is ahead, or speech from rest.
   const std::int32_t gate = lips_.gate();
-  return s.start >= quiet8_ || (gate > evaluated && s.start >= gate);
+  if (gate > evaluated && s.start >= gate) return SegmentFit::in_gate;
+  return s.start >= quiet8_ ? SegmentFit::opens_gate : SegmentFit::late;
 }
 
 Status EngineCore::add_segment(const LipSegment& s) {
   if (!configured_) return Status::not_configured;
-  if (!segment_admissible(s)) return Status::late_movement;
-  const bool opens = head_ > 0 && s.start < static_cast<std::int64_t>(lip_time(head_ - 1)) + lips_.radius() &&
-                     s.start >= quiet8_ && !(lips_.gate() > lip_time(head_ - 1) && s.start >= lips_.gate());
+  const SegmentFit fit = segment_fit(s);
+  if (fit == SegmentFit::late) return Status::late_movement;
   const Status st = lips_.add(s);
   if (!ok(st)) return st;
-  if (opens) lips_.set_gate(s.start);
+  if (fit == SegmentFit::opens_gate) lips_.set_gate(s.start);
   // A segment a speech cut drops (before its keep_from) makes no speech
   // that lasts: the cut set where its speech is quiet.
   if (s.start >= cut_.keep_from) {

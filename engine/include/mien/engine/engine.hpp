@@ -206,7 +206,7 @@ class EngineCore {
   // gate, LipChannel::set_gate): the ticks before it keep the lips they
   // have, whenever it comes, so the frames do not depend on how far ahead
   // the head was. Its lips ramp in from rest from that start on.
-  bool segment_admissible(const LipSegment& s) const;
+  bool segment_admissible(const LipSegment& s) const { return segment_fit(s) != SegmentFit::late; }
 
   // Cuts the speech held and to come that starts before cut.keep_from: from
   // cut.from on its lips fall from their value at from − 1 to 0 as a cut
@@ -263,6 +263,12 @@ class EngineCore {
 
  private:
   static constexpr Tick kNone = -0x7FFFFFFF;  // "no such tick"
+
+  // How a segment fits (segment_admissible): refused, beyond the lip
+  // window, opening speech from rest (its start the lip gate), or after
+  // such a start not yet evaluated.
+  enum class SegmentFit : std::uint8_t { late, window, opens_gate, in_gate };
+  SegmentFit segment_fit(const LipSegment& s) const;
 
   MovementSlot& slot(std::size_t c, std::size_t i) const {
     return slots_[c * slots_per_channel_ + (first_[c] + i) % slots_per_channel_];
