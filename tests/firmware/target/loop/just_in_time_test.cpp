@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "busy_plan.hpp"
 #include "engine_harness.hpp"
 #include "fake_clock.hpp"
 #include "mien/firmware/compute_budget.hpp"
@@ -66,15 +67,7 @@ class TimedSink final : public hal::FrameSink {
   test::FakeClock& clock_;
 };
 
-std::vector<MovementSpec> busy_plan() {
-  std::vector<MovementSpec> plan;
-  for (int i = 0; i < 12; ++i) {
-    plan.push_back(testing::movement(Channel::emotion, 0.5 * i, 0.8, 0.2, 0.3, {{Param::zygomatic_major_l, 0.7}}));
-    plan.push_back(testing::movement(Channel::head, 0.5 * i + 0.1, 0.6, 0.2, 0.2, {{Param::head_yaw, i % 2 ? 0.4 : -0.4}}));
-  }
-  testing::sort_plan(plan);
-  return plan;
-}
+std::vector<MovementSpec> busy_plan() { return test::busy_plan(12); }
 
 // Frame k is due at the start + the first budget + k periods.
 std::uint32_t deadline(std::uint32_t first_budget, Tick k) {

@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "busy_plan.hpp"
 #include "engine_harness.hpp"
 #include "fake_clock.hpp"
 #include "mien/firmware/pacer.hpp"
@@ -101,15 +102,7 @@ class TimedSink final : public hal::FrameSink {
   test::FakeClock& clock_;
 };
 
-std::vector<MovementSpec> busy_plan() {
-  std::vector<MovementSpec> plan;
-  for (int i = 0; i < 20; ++i) {
-    plan.push_back(testing::movement(Channel::emotion, 0.5 * i, 0.8, 0.2, 0.3, {{Param::zygomatic_major_l, 0.7}}));
-    plan.push_back(testing::movement(Channel::head, 0.5 * i + 0.1, 0.6, 0.2, 0.2, {{Param::head_yaw, i % 2 ? 0.4 : -0.4}}));
-  }
-  testing::sort_plan(plan);
-  return plan;
-}
+std::vector<MovementSpec> busy_plan() { return test::busy_plan(20); }
 
 std::vector<Frame> reference_frames(const std::vector<MovementSpec>& plan, Tick last) {
   return testing::run_engine(EngineConfig::at_rate(100), plan, last).frames;
