@@ -92,13 +92,13 @@ bool Session::bridge_drift(std::vector<Queued>& queue, const MovementSpec& spec,
   // Only where the piece runs on for a while (an onset of 4 s or more).
   if (s <= drift.start || end - s < 4 * options_.engine.tick_hz || held_at(queue, s) > options_.slots_per_channel) return false;
   std::int32_t largest = 0;
-  for (const Param q : {Param::head_pitch, Param::head_yaw, Param::head_roll})
+  for (const Param q : kHeadParams)
     largest = std::max<std::int32_t>(largest, std::abs(spec.target[static_cast<std::size_t>(q)]));
   MovementSpec b;
   b.channel = spec.channel;
   b.start = s;
   b.end = end;
-  b.offset = mien::detail::concatenated_duration(std::max<Tick>(1, spec.onset), largest + 1311, end - s - 1);
+  b.offset = mien::detail::concatenated_duration(std::max<Tick>(1, spec.onset), largest + kDriftReach, end - s - 1);
   b.onset = std::min<Tick>(kMaxDurationTicks, end - s - b.offset);
   p.bridged = drift;
   p.has_bridged = drift.idle || drift.drift_onset > 0;  // a piece, or a return to one (stretch_rests)
