@@ -175,6 +175,19 @@ const SpeechCut* LivePlanSource::peek_cut() {
   return &cut_;
 }
 
-void LivePlanSource::take_cut() { have_cut_ = false; }
+// The engine drops every segment starting before keep_from, held or to
+// come (EngineCore::cut_speech): those still pending here go with them,
+// removed rather than refused as late once the cut has made their speech
+// no longer speech from rest (a say placed from rest just before the
+// interrupt that cuts it).
+void LivePlanSource::take_cut() {
+  have_cut_ = false;
+  std::size_t cut = 0;
+  while (cut < segment_count_ && segments_[cut].segment.start < cut_.keep_from) ++cut;
+  if (cut == 0) return;
+  for (std::size_t j = cut; j < segment_count_; ++j) segments_[j - cut] = segments_[j];
+  segment_count_ -= cut;
+  cancelled_.fetch_add(static_cast<std::uint32_t>(cut), std::memory_order_relaxed);
+}
 
 }  // namespace mien::firmware

@@ -244,6 +244,37 @@ TEST(LivePlanSource, SpeechCutConditionsAndALateCut) {
   EXPECT_EQ(source->peek_cut(), nullptr);
 }
 
+// Speech placed from rest at the head, and in the same batch an interrupt's
+// cut whose keep_from lies beyond it: the engine drops every segment before
+// keep_from, held or to come, so the source removes the pending ones with
+// the cut (counted as cancelled) instead of refusing them as late: after
+// the cut they are no longer speech from rest.
+TEST(LivePlanSource, ACutRemovesThePendingSegmentsItWouldDrop) {
+  auto engine = std::make_unique<AppEngine>();
+  ASSERT_TRUE(ok(engine->configure(EngineConfig::at_rate(100))));
+  auto source = std::make_unique<LivePlanSource>(*engine);
+  HashSink sink;
+  ASSERT_TRUE(ok(run_to_end(*engine, *source, 20, sink).status));
+  const auto start = static_cast<std::int32_t>(engine->next_head_tick() * 256);
+  for (int i = 0; i < 3; ++i) {
+    LiveItem seg;
+    seg.kind = LiveItem::Kind::segment;
+    seg.tag = 1;
+    seg.segment = {start + 1500 * i, start + 1500 * (i + 1), i == 1 ? Viseme::aa : Viseme::PP};
+    ASSERT_TRUE(source->push(seg));
+  }
+  LiveItem cut;
+  cut.kind = LiveItem::Kind::cut;
+  cut.tag = 2;
+  cut.cut = {engine->next_emit_tick(), 10, static_cast<std::int32_t>(engine->lip_horizon() + 256)};
+  ASSERT_GT(cut.cut.keep_from, start + 3000);
+  ASSERT_TRUE(source->push(cut));
+  EXPECT_TRUE(ok(run_to_end(*engine, *source, 60, sink).status));
+  EXPECT_EQ(source->counters().late_segments, 0u);
+  EXPECT_EQ(source->counters().cancelled, 3u);
+  EXPECT_EQ(source->pending_segments(), 0u);
+}
+
 }  // namespace
 }  // namespace mien::firmware
 

@@ -56,7 +56,7 @@ inline constexpr std::size_t kLivePendingSegments = 512;
 struct LiveCounters {
   std::uint32_t late_movements = 0;  // dropped: start < the engine's head when they arrived
   std::uint32_t late_segments = 0;   // dropped: within the lip window of an evaluated tick
-  std::uint32_t cancelled = 0;       // removed by cancel items
+  std::uint32_t cancelled = 0;       // removed by cancel items, and pending segments a cut drops
   std::uint32_t refused = 0;         // dropped: out of order on their channel, or no slot free
   // Cancels that arrived with the engine's head past their tick: it may
   // have taken what they meant to remove (a replay, whose head is exactly
