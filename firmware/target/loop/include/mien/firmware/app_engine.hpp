@@ -9,7 +9,8 @@
 //    at espeak-ng's fastest rate (450 words a minute, ≈ 30 segments a
 //    second) and the longest lookahead;
 //  * movements per channel and ring frames as the defaults.
-// About 52 KiB: allocate it, don't put it on a stack.
+// About 131 KiB on the host (134,480 B; 31 KiB of it the graded resolver's head rows, which
+// the Cortex-M4 build has none of): allocate it, don't put it on a stack.
 #pragma once
 #include <cstddef>
 
