@@ -9,7 +9,7 @@
 #include <memory>
 #include <vector>
 
-#include "busy_plan.hpp"
+#include "loop_fixtures.hpp"
 #include "engine_harness.hpp"
 #include "fake_clock.hpp"
 #include "mien/firmware/compute_budget.hpp"
@@ -52,20 +52,7 @@ class ClockedSource final : public firmware::PlanSource {
   test::FakeClock& clock_;
 };
 
-class TimedSink final : public hal::FrameSink {
- public:
-  explicit TimedSink(test::FakeClock& clock) : clock_(clock) {}
-  bool write(const Frame& f) override {
-    frames.push_back(f);
-    times.push_back(clock_.now_us());
-    return true;
-  }
-  std::vector<Frame> frames;
-  std::vector<std::uint32_t> times;
-
- private:
-  test::FakeClock& clock_;
-};
+using test::TimedSink;
 
 std::vector<MovementSpec> busy_plan() { return test::busy_plan(12); }
 

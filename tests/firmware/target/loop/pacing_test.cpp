@@ -8,7 +8,7 @@
 #include <memory>
 #include <vector>
 
-#include "busy_plan.hpp"
+#include "loop_fixtures.hpp"
 #include "engine_harness.hpp"
 #include "fake_clock.hpp"
 #include "mien/firmware/pacer.hpp"
@@ -78,28 +78,22 @@ class SlowSource final : public firmware::PlanSource {
 };
 
 // Records the clock at every write, and optionally makes one write slow.
-class TimedSink final : public hal::FrameSink {
+class TimedSink final : public test::TimedSink {
  public:
-  explicit TimedSink(test::FakeClock& clock) : clock_(clock) {}
+  using test::TimedSink::TimedSink;
   bool write(const Frame& f) override {
-    frames.push_back(f);
-    times.push_back(clock_.now_us());
+    test::TimedSink::write(f);
     if (f.tick == slow_tick) clock_.advance_us(slow_us);
     if (f.tick == fail_tick) return false;
     if (f.tick == slow_source_from && slow_source != nullptr) slow_source->slow_reads = slow_source_reads;
     return true;
   }
-  std::vector<Frame> frames;
-  std::vector<std::uint32_t> times;
   Tick slow_tick = -1;
   std::uint32_t slow_us = 0;
   Tick fail_tick = -1;
   SlowSource* slow_source = nullptr;  // made slow once slow_source_from is written
   Tick slow_source_from = -1;
   int slow_source_reads = 0;
-
- private:
-  test::FakeClock& clock_;
 };
 
 std::vector<MovementSpec> busy_plan() { return test::busy_plan(20); }
