@@ -102,7 +102,7 @@ std::optional<RequestError> Session::say_clause(const Request& r, const SayClaus
       display += " " + xml_escaped(name) + "=\"" + number_text(value.get<double>()) + "\"";
     }
     display += "/>";
-    script::ParseResult parsed = script::parse_script("emotion", display);
+    script::ParseResult parsed = script::parse_script("emotion", display, options_.engine.tick_hz);
     if (!parsed.errors.empty())
       return error_at(r, column_of_field(r.line, "emotion"), parsed.errors.front().message);
     script::merge_movements(s, parsed.script.movements);

@@ -90,7 +90,7 @@ void Session::place_speech(script::Script& out, Tick placed, Tick& base) {
 
 std::optional<RequestError> Session::compose(const Request& r, const std::string& text, int column,
                                              script::Script& out, Tick& base) {
-  script::ParseResult parsed = script::parse_script("request", text);
+  script::ParseResult parsed = script::parse_script("request", text, options_.engine.tick_hz);
   const auto at_value = [&](const Diagnostic& d) {
     // The markup's line 1 column c is the JSON string's character c (exact unless escapes come before it).
     return error_at(r, d.at.line <= 1 ? column + std::max(1, d.at.column) : column, d.message);
@@ -188,7 +188,7 @@ std::optional<RequestError> Session::look(const Request& r) {
   if (share > 0)
     tags += "<HEAD time=\"0\" duration=\"" + number_text(kHold) + "\" yaw=\"" + number_text(yaw * share) +
             "\" pitch=\"" + number_text(pitch * share) + "\" onset=\"0.4\" offset=\"0.4\"/>";
-  script::ParseResult parsed = script::parse_script("look", tags);
+  script::ParseResult parsed = script::parse_script("look", tags, options_.engine.tick_hz);
   if (!parsed.errors.empty()) return error_at(r, 1, parsed.errors.front().message);
   parsed.script.config = options_.engine;
   const double arrival = share > 0 ? 0.4 : saccade;  // s: the head's onset, or the eyes'

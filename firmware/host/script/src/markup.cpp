@@ -139,7 +139,7 @@ std::optional<std::size_t> first_open_tag(const std::string& text) {
 }
 
 void parse(const std::string& path, const SourceMap& map, std::string& buffer, Script& script,
-           std::vector<Diagnostic>& errors) {
+           std::vector<Diagnostic>& errors, int tick_hz) {
   pugi::xml_document doc;
   const unsigned flags = (pugi::parse_default | pugi::parse_fragment) & ~pugi::parse_eol;
   const pugi::xml_parse_result res = doc.load_buffer_inplace(buffer.data(), buffer.size(), flags, pugi::encoding_utf8);
@@ -164,7 +164,7 @@ void parse(const std::string& path, const SourceMap& map, std::string& buffer, S
   }
   const char* base = buffer.data();
   const std::vector<Element> elements = collect_elements(doc, base, map, errors);
-  MarkupContext context{path, script, {}, std::nullopt, 100};
+  MarkupContext context{path, script, {}, std::nullopt, tick_hz};
   const auto is_config = [](const Element& e) { return e.reader->read == read_config; };
   std::vector<Diagnostic> warnings;
   for (const Element& e : elements)
@@ -182,9 +182,10 @@ void parse(const std::string& path, const SourceMap& map, std::string& buffer, S
 
 }  // namespace
 
-ParseResult parse_script(const std::string& path, std::string text) {
+ParseResult parse_script(const std::string& path, std::string text, std::uint16_t tick_hz) {
   ParseResult result;
   result.script.path = path;
+  result.script.config = EngineConfig::at_rate(tick_hz);
   const std::string original = text;
   const SourceMap map(original);
   if (const auto bad = find_binary(original)) {
@@ -202,7 +203,7 @@ ParseResult parse_script(const std::string& path, std::string text) {
     return result;
   }
   straighten_quotes(text);
-  parse(path, map, text, result.script, result.errors);
+  parse(path, map, text, result.script, result.errors, tick_hz);
   return result;
 }
 

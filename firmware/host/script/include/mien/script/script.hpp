@@ -80,8 +80,10 @@ struct ParseResult {
 };
 
 // Parses text (the file's bytes) named path. Never throws on bad input:
-// every problem becomes a Diagnostic.
-ParseResult parse_script(const std::string& path, std::string text);
+// every problem becomes a Diagnostic. Times become ticks at tick_hz unless
+// a CONFIG says another rate (a live request's markup has none: the
+// session's rate).
+ParseResult parse_script(const std::string& path, std::string text, std::uint16_t tick_hz = 100);
 
 // Reads and parses a file; an unreadable file is a Diagnostic at 1:1.
 ParseResult load_script(const std::string& path);
