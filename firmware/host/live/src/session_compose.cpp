@@ -166,6 +166,44 @@ void Session::fit_clause_audio(const script::Script& s, int sample_rate) {
   audio_samples_.insert(audio_samples_.begin(), lead, std::int16_t{0});
 }
 
+// A look follows the movement before it on the gaze channel (paper §5.2):
+// a component that rises gets there in log2(1 + its step) of the look's
+// onset, and one that falls in that share of the offset of the movement it
+// follows (a look held for an hour, offset 0.3 s: a 26° saccade took
+// 212 ms against the main sequence's 78). So the onset is planned from the
+// largest rise (detail::concatenated_duration, as the gaze generator's
+// chain), and where a component falls a bridge takes over for one tick: a
+// movement at the last look's target (the eyes are there or on the way)
+// whose offset is planned from the largest fall, which the look follows a
+// tick later. Both end after what they follow: one movement after another.
+bool Session::pace_look(script::Script& s, double yaw, double pitch, Tick saccade) {
+  const auto at = std::find_if(s.movements.begin(), s.movements.end(),
+                               [](const script::SourcedMovement& m) { return m.spec.channel == Channel::gaze; });
+  const auto& queue = channels_[index(Channel::gaze)];
+  if (queue.empty() || queue.back().end <= now()) return false;  // from rest: it rises over its onset
+  std::int32_t rise = 0, fall = 0;  // Q14: the largest step up and down
+  for (const auto& [to, from] : {std::pair{yaw, look_yaw_}, std::pair{pitch, look_pitch_}}) {
+    const auto step = static_cast<std::int32_t>(std::lround((to - from) * kOne));
+    rise = std::max(rise, step);
+    fall = std::max(fall, -step);
+  }
+  MovementSpec& look = at->spec;
+  if (rise > 0) look.onset = mien::detail::concatenated_duration(saccade, rise, look.end - look.start - look.offset);
+  if (fall == 0) return false;
+  const Tick base = early_base(s, now());
+  MovementSpec bridge = look;
+  bridge.end = std::max(look.end, queue.back().end - base + 1);
+  bridge.onset = 10 * options_.engine.tick_hz;  // s: it barely moves a rising component in its one tick
+  bridge.offset = mien::detail::concatenated_duration(saccade, fall, bridge.end - bridge.onset);
+  bridge.target[index(Param::eye_yaw)] = static_cast<q14_storage>(std::lround(look_yaw_ * kOne));
+  bridge.target[index(Param::eye_pitch)] = static_cast<q14_storage>(std::lround(look_pitch_ * kOne));
+  look.start += 1;
+  look.end = bridge.end + 1;
+  s.last_tick = std::max(s.last_tick, look.end);
+  s.movements.insert(at, script::SourcedMovement{bridge, at->at, false});
+  return true;
+}
+
 std::optional<RequestError> Session::look(const Request& r) {
   const auto get = [&](const char* name, double fallback) {
     const auto v = r.body.find(name);
@@ -180,7 +218,8 @@ std::optional<RequestError> Session::look(const Request& r) {
   // A saccade's duration from the main sequence, as the gaze generator's: 21 ms + 2.2 ms a degree.
   const double degrees = std::hypot((yaw - look_yaw_) * kEyeYawDegreesPerUnit,
                                     (pitch - look_pitch_) * kEyePitchDegreesPerUnit);
-  const double saccade = std::max(0.021 + 0.0022 * degrees, 1.0 / options_.engine.tick_hz);
+  const std::uint16_t hz = options_.engine.tick_hz;
+  const double saccade = std::max(0.021 + 0.0022 * degrees, 1.0 / hz);
   // Held for an hour: the next look starts later and so ends later (one channel, one movement after another).
   constexpr double kHold = 3600;
   std::string tags = "<GAZE time=\"0\" duration=\"" + number_text(kHold) + "\" yaw=\"" + number_text(yaw) +
@@ -188,12 +227,13 @@ std::optional<RequestError> Session::look(const Request& r) {
   if (share > 0)
     tags += "<HEAD time=\"0\" duration=\"" + number_text(kHold) + "\" yaw=\"" + number_text(yaw * share) +
             "\" pitch=\"" + number_text(pitch * share) + "\" onset=\"0.4\" offset=\"0.4\"/>";
-  script::ParseResult parsed = script::parse_script("look", tags, options_.engine.tick_hz);
+  script::ParseResult parsed = script::parse_script("look", tags, hz);
   if (!parsed.errors.empty()) return error_at(r, 1, parsed.errors.front().message);
   parsed.script.config = options_.engine;
+  const auto saccade_ticks = std::max<Tick>(1, static_cast<Tick>(std::lround(saccade * hz)));
+  const Tick bridge = pace_look(parsed.script, yaw, pitch, saccade_ticks) ? 1 : 0;
   const double arrival = share > 0 ? 0.4 : saccade;  // s: the head's onset, or the eyes'
-  if (auto e = commit(r, parsed.script, now(), static_cast<Tick>(std::lround(arrival * options_.engine.tick_hz))))
-    return e;
+  if (auto e = commit(r, parsed.script, now(), static_cast<Tick>(std::lround(arrival * hz)) + bridge)) return e;
   look_yaw_ = yaw;
   look_pitch_ = pitch;
   return std::nullopt;

@@ -1,5 +1,8 @@
 // Timing of the live requests' movements (session_compose.cpp), at the
-// session's tick rate.
+// session's tick rate. A look's saccade (Session::look, pace_look): the
+// eyes reach the target in the main sequence's time (21 ms + 2.2 ms a
+// degree, as the idle gaze generator's saccades), whichever way they move
+// and however far, at 1000 Hz where a tick is a millisecond.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +16,23 @@
 
 namespace mien::live {
 namespace {
+
+struct Look {
+  double yaw, pitch;
+};
+
+std::string look_line(const Look& l) {
+  char b[96];
+  std::snprintf(b, sizeof b, R"({"type":"look","yaw":%.3f,"pitch":%.3f,"head":0})", l.yaw, l.pitch);
+  return b;
+}
+
+// Degrees of the eyes' direction at frame k.
+std::pair<double, double> eyes(const test::Played& r, Tick k) {
+  const Frame& f = r.frames[static_cast<std::size_t>(k)];
+  return {f.value[index(Param::eye_yaw)] * double(kEyeYawDegreesPerUnit) / kOne,
+          f.value[index(Param::eye_pitch)] * double(kEyePitchDegreesPerUnit) / kOne};
+}
 
 // A request's markup is in seconds at the session's tick rate (it has no
 // CONFIG of its own): a second-long smile lasts a second at 1000 Hz too.
@@ -34,6 +54,57 @@ TEST(Markup, TimesAreSecondsAtTheSessionsRate) {
     EXPECT_NEAR(last - first + 1, hz, 2) << hz << " Hz: the smile lasts a second";
     EXPECT_NEAR(apex - first + 1, hz / 5, 2) << hz << " Hz: its onset is 0.2 s";
   }
+}
+
+// The saccades of a run of looks, each 600 ms after the one before, from
+// the eyes at rest (idle off) or in the idle gaze (on: the first look's
+// start is where the idle gaze is, which the test does not know, so it is
+// left out). Duration: from the last tick before the eyes move to the first
+// within max(0.05°, 2 %) of the target, as the gaze generator's test.
+void expect_main_sequence(std::uint16_t hz, bool idle) {
+  const std::vector<Look> looks = {{0.3, 0},     {0.35, 0},    {-0.3, 0},    {-0.2, 0.2}, {0.5, -0.3},
+                                   {0.05, -0.25}, {0.06, -0.25}, {-0.6, 0.4}, {0, 0},      {0.9, 0}};
+  const Tick every = hz * 6 / 10, lookahead = hz * 3 / 10, ms = 1000 / hz;
+  std::vector<std::pair<Tick, std::string>> lines;
+  for (std::size_t i = 0; i < looks.size(); ++i) lines.push_back({hz + every * static_cast<Tick>(i), look_line(looks[i])});
+  const Tick end = hz + every * static_cast<Tick>(looks.size());
+  const test::Played r = test::run(lines, end, 0, idle, hz);
+  ASSERT_GE(r.frames.size(), static_cast<std::size_t>(end));
+  double y = 0, p = 0, peak = 0;  // where the eyes are (degrees); the fastest step (degrees a second)
+  for (std::size_t i = 0; i < looks.size(); ++i) {
+    const double y1 = looks[i].yaw * kEyeYawDegreesPerUnit, p1 = looks[i].pitch * kEyePitchDegreesPerUnit;
+    const double amplitude = std::hypot(y1 - y, p1 - p), tol = std::max(0.05, 0.02 * amplitude);
+    // From the look's arrival less the lookahead (it blocks nothing: placed up to L early).
+    const Tick from = lines[i].first - lookahead - 10, to = from + every;
+    Tick moved = -1, there = -1;
+    for (Tick k = from + 1; k < to && there < 0; ++k) {
+      const auto [a, b] = eyes(r, k);
+      const auto [a0, b0] = eyes(r, k - 1);
+      if (moved < 0 && std::hypot(a - a0, b - b0) > 1e-6) moved = k;
+      if (moved >= 0) peak = std::max(peak, std::hypot(a - a0, b - b0) * hz);
+      if (moved >= 0 && std::hypot(a - y1, b - p1) <= tol) there = k;
+    }
+    ASSERT_GE(moved, 0) << "look " << i << " did not move the eyes";
+    ASSERT_GE(there, 0) << "look " << i << " did not reach its target";
+    const double duration = static_cast<double>((there - (moved - 1)) * ms), expected = 21 + 2.2 * amplitude;
+    std::printf("%u Hz, idle %s, look %zu: %.1f deg in %.0f ms, main sequence %.0f ms (%.2f)\n", hz, idle ? "on" : "off",
+                i, amplitude, duration, expected, duration / expected);
+    if (!idle || i > 0) {  // a tick's rounding at 100 Hz on top of the ±25 %
+      EXPECT_LE(std::fabs(duration - expected), 0.25 * expected + (hz < 1000 ? ms : 0)) << hz << " Hz, look " << i;
+    }
+    y = y1;
+    p = p1;
+  }
+  std::printf("%u Hz: peak %.0f deg/s\n", hz, peak);
+  if (hz == 1000) {
+    EXPECT_LT(peak, 600);
+  }
+}
+
+TEST(Look, SaccadesFollowTheMainSequenceInEveryDirection) {
+  expect_main_sequence(1000, false);
+  expect_main_sequence(100, false);
+  expect_main_sequence(100, true);
 }
 
 }  // namespace

@@ -202,6 +202,7 @@ class Session {
   bool blocks(const MovementSpec& m, const std::vector<Queued>& queue) const;
   bool bridge_drift(std::vector<Queued>& queue, const MovementSpec& spec, std::uint32_t tag, Placed& p) const;
   Tick early_base(const script::Script& s, Tick base);
+  bool pace_look(script::Script& s, double yaw, double pitch, Tick saccade);  // true: with a bridge
   std::optional<RequestError> order(const Request& r, const script::Script& s, Tick base, Tick arrived, Placed& p) const;
   void send(const Request& r, const script::Script& s, Tick base, Tick arrived, const Placed& p);
   void announce(const Request& r, Tick first, Tick end);
