@@ -33,6 +33,7 @@ if(TARGET mien_live)
   mien_add_cli_test(serve --doc ${CMAKE_SOURCE_DIR}/docs/live.md)
   mien_add_cli_test(serve_net)
   mien_add_cli_test(serve_sinks --boards ${CMAKE_SOURCE_DIR}/boards)
+  mien_add_cli_test(serve_replay)
   # say's audio plays to SDL's dummy driver (no sound device in CI); serve_sinks picks its own.
   set_tests_properties(cli.serve cli.serve_net PROPERTIES ENVIRONMENT "SDL_AUDIODRIVER=dummy")
 endif()

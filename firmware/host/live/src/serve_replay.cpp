@@ -92,6 +92,11 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
     }
     return true;
   };
+  // To where a line recorded at t is handed over: the head at t. Before
+  // frame 0 there is nothing to step: the first step primes the whole
+  // lookahead (frame 0 out, the head at L + 1), which would leave a line
+  // recorded at 1..L (only a hand-written recording has one) behind it.
+  const auto advance_before = [&](Tick t) { return t <= engine->lookahead_ticks() || advance(t - engine->lookahead_ticks() - 1); };
   std::string text;
   bool ended = false;
   for (int line = 1; std::getline(in, text); ++line) {
@@ -108,13 +113,13 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
     }
     if (r.contains("idle") && r.value("tick", Json()).is_number_integer()) {  // the idle life planned here (record_idle)
       const Tick t = r["tick"].get<Tick>();
-      if (!advance(t - engine->lookahead_ticks() - 1)) return kExitFailure;
+      if (!advance_before(t)) return kExitFailure;
       session.plan_idle(t);
       continue;
     }
     if (r.contains("clause") && r.value("tick", Json()).is_number_integer()) {  // a say's later clause (record_clause)
       const Tick t = r["tick"].get<Tick>();
-      if (!advance(t - engine->lookahead_ticks() - 1)) return kExitFailure;
+      if (!advance_before(t)) return kExitFailure;
       session.next_clause([t] { return t; });
       continue;
     }
@@ -123,7 +128,7 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
       return kExitBadInput;
     }
     const Tick t = r["tick"].get<Tick>();
-    if (!advance(t - engine->lookahead_ticks() - 1)) return kExitFailure;
+    if (!advance_before(t)) return kExitFailure;
     // "shown": the wall-clock tick an audio_started mapped its clock to
     // (recordings without it: the placement tick less the output's delay).
     const Json& at = r.value("shown", Json());
