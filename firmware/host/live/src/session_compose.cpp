@@ -166,42 +166,55 @@ void Session::fit_clause_audio(const script::Script& s, int sample_rate) {
   audio_samples_.insert(audio_samples_.begin(), lead, std::int16_t{0});
 }
 
-// A look follows the movement before it on the gaze channel (paper §5.2):
-// a component that rises gets there in log2(1 + its step) of the look's
+// A look follows the movement before it on its channels (paper §5.2): a
+// component that rises gets there in log2(1 + its step) of the movement's
 // onset, and one that falls in that share of the offset of the movement it
 // follows (a look held for an hour, offset 0.3 s: a 26° saccade took
-// 212 ms against the main sequence's 78). So the onset is planned from the
-// largest rise (detail::concatenated_duration, as the gaze generator's
-// chain), and where a component falls a bridge takes over for one tick: a
-// movement at the last look's target (the eyes are there or on the way)
-// whose offset is planned from the largest fall, which the look follows a
-// tick later. Both end after what they follow: one movement after another.
-bool Session::pace_look(script::Script& s, double yaw, double pitch, Tick saccade) {
+// 212 ms against the main sequence's 78; the head 0 → 0.45 in 0.21 s,
+// 0.025 a tick). So the onset is planned from the largest rise
+// (detail::concatenated_duration, as the generators' chains), and where a
+// component falls a bridge takes over for one tick: a movement at the
+// targets it follows (the eyes or head are there or on the way) whose
+// offset is planned from the largest fall, which the look follows a tick
+// later. Both end after what they follow: one movement after another.
+bool Session::pace_follow(script::Script& s, const LookPart& part, Tick base) {
   const auto at = std::find_if(s.movements.begin(), s.movements.end(),
-                               [](const script::SourcedMovement& m) { return m.spec.channel == Channel::gaze; });
-  const auto& queue = channels_[index(Channel::gaze)];
-  if (queue.empty() || queue.back().end <= now()) return false;  // from rest: it rises over its onset
+                               [&](const script::SourcedMovement& m) { return m.spec.channel == part.channel; });
+  const auto& queue = channels_[index(part.channel)];
+  if (at == s.movements.end() || queue.empty() || queue.back().end <= now()) return false;  // from rest: over its onset
+  MovementSpec& look = at->spec;
   std::int32_t rise = 0, fall = 0;  // Q14: the largest step up and down
-  for (const auto& [to, from] : {std::pair{yaw, look_yaw_}, std::pair{pitch, look_pitch_}}) {
-    const auto step = static_cast<std::int32_t>(std::lround((to - from) * kOne));
+  for (std::size_t i = 0; i < 2; ++i) {
+    const std::int32_t step = look.target[index(part.params[i])] - part.from[i];
     rise = std::max(rise, step);
     fall = std::max(fall, -step);
   }
-  MovementSpec& look = at->spec;
-  if (rise > 0) look.onset = mien::detail::concatenated_duration(saccade, rise, look.end - look.start - look.offset);
+  if (rise > 0) look.onset = mien::detail::concatenated_duration(part.transition, rise, look.end - look.start - look.offset);
   if (fall == 0) return false;
-  const Tick base = early_base(s, now());
   MovementSpec bridge = look;
-  bridge.end = std::max(look.end, queue.back().end - base + 1);
+  bridge.end = std::max(look.end, queue.back().end - base + 2);  // + 2: after it whatever tick commit places at
   bridge.onset = 10 * options_.engine.tick_hz;  // s: it barely moves a rising component in its one tick
-  bridge.offset = mien::detail::concatenated_duration(saccade, fall, bridge.end - bridge.onset);
-  bridge.target[index(Param::eye_yaw)] = static_cast<q14_storage>(std::lround(look_yaw_ * kOne));
-  bridge.target[index(Param::eye_pitch)] = static_cast<q14_storage>(std::lround(look_pitch_ * kOne));
+  bridge.offset = mien::detail::concatenated_duration(part.transition, fall, bridge.end - bridge.onset);
+  for (std::size_t i = 0; i < 2; ++i) bridge.target[index(part.params[i])] = part.from[i];
   look.start += 1;
   look.end = bridge.end + 1;
   s.last_tick = std::max(s.last_tick, look.end);
   s.movements.insert(at, script::SourcedMovement{bridge, at->at, false});
   return true;
+}
+
+// The eyes from the last look's target; the head too where the head's last
+// movement is the last look's (elsewhere, e.g. the idle drift, where it is
+// is not known here: it rises over its onset as before).
+Tick Session::pace_look(script::Script& s, Tick saccade) {
+  const auto q14_of = [](double v) { return static_cast<q14_storage>(std::lround(v * kOne)); };
+  const Tick base = early_base(s, now());
+  bool bridged = pace_follow(s, {Channel::gaze, {Param::eye_yaw, Param::eye_pitch}, {q14_of(look_yaw_), q14_of(look_pitch_)}, saccade}, base);
+  const auto& head = channels_[index(Channel::head)];
+  if (!head.empty() && head.back().end == look_head_end_)
+    bridged |= pace_follow(s, {Channel::head, {Param::head_yaw, Param::head_pitch}, {q14_of(look_head_[0]), q14_of(look_head_[1])},
+                               static_cast<Tick>(std::lround(kLookHeadOnset * options_.engine.tick_hz))}, base);
+  return bridged ? 1 : 0;
 }
 
 std::optional<RequestError> Session::look(const Request& r) {
@@ -226,16 +239,20 @@ std::optional<RequestError> Session::look(const Request& r) {
                      "\" pitch=\"" + number_text(pitch) + "\" onset=\"" + number_text(saccade) + "\" offset=\"0.3\"/>";
   if (share > 0)
     tags += "<HEAD time=\"0\" duration=\"" + number_text(kHold) + "\" yaw=\"" + number_text(yaw * share) +
-            "\" pitch=\"" + number_text(pitch * share) + "\" onset=\"0.4\" offset=\"0.4\"/>";
+            "\" pitch=\"" + number_text(pitch * share) + "\" onset=\"" + number_text(kLookHeadOnset) + "\" offset=\"0.4\"/>";
   script::ParseResult parsed = script::parse_script("look", tags, hz);
   if (!parsed.errors.empty()) return error_at(r, 1, parsed.errors.front().message);
   parsed.script.config = options_.engine;
   const auto saccade_ticks = std::max<Tick>(1, static_cast<Tick>(std::lround(saccade * hz)));
-  const Tick bridge = pace_look(parsed.script, yaw, pitch, saccade_ticks) ? 1 : 0;
-  const double arrival = share > 0 ? 0.4 : saccade;  // s: the head's onset, or the eyes'
+  const Tick bridge = pace_look(parsed.script, saccade_ticks);
+  const double arrival = share > 0 ? kLookHeadOnset : saccade;  // s: the head's onset, or the eyes'
   if (auto e = commit(r, parsed.script, now(), static_cast<Tick>(std::lround(arrival * hz)) + bridge)) return e;
   look_yaw_ = yaw;
   look_pitch_ = pitch;
+  if (share > 0) {
+    look_head_ = {yaw * share, pitch * share};
+    look_head_end_ = channels_[index(Channel::head)].back().end;
+  }
   return std::nullopt;
 }
 

@@ -21,11 +21,14 @@ struct Look {
   double yaw, pitch;
 };
 
-std::string look_line(const Look& l) {
-  char b[96];
-  std::snprintf(b, sizeof b, R"({"type":"look","yaw":%.3f,"pitch":%.3f,"head":0})", l.yaw, l.pitch);
+std::string look_line(const Look& l, double head = 0) {
+  char b[112];
+  std::snprintf(b, sizeof b, R"({"type":"look","yaw":%.3f,"pitch":%.3f,"head":%.2f})", l.yaw, l.pitch, head);
   return b;
 }
+
+const std::vector<Look> kLooks = {{0.3, 0},      {0.35, 0},     {-0.3, 0},   {-0.2, 0.2}, {0.5, -0.3},
+                                  {0.05, -0.25}, {0.06, -0.25}, {-0.6, 0.4}, {0, 0},      {0.9, 0}};
 
 // Degrees of the eyes' direction at frame k.
 std::pair<double, double> eyes(const test::Played& r, Tick k) {
@@ -62,8 +65,7 @@ TEST(Markup, TimesAreSecondsAtTheSessionsRate) {
 // left out). Duration: from the last tick before the eyes move to the first
 // within max(0.05°, 2 %) of the target, as the gaze generator's test.
 void expect_main_sequence(std::uint16_t hz, bool idle) {
-  const std::vector<Look> looks = {{0.3, 0},     {0.35, 0},    {-0.3, 0},    {-0.2, 0.2}, {0.5, -0.3},
-                                   {0.05, -0.25}, {0.06, -0.25}, {-0.6, 0.4}, {0, 0},      {0.9, 0}};
+  const std::vector<Look>& looks = kLooks;
   const Tick every = hz * 6 / 10, lookahead = hz * 3 / 10, ms = 1000 / hz;
   std::vector<std::pair<Tick, std::string>> lines;
   for (std::size_t i = 0; i < looks.size(); ++i) lines.push_back({hz + every * static_cast<Tick>(i), look_line(looks[i])});
@@ -105,6 +107,44 @@ TEST(Look, SaccadesFollowTheMainSequenceInEveryDirection) {
   expect_main_sequence(1000, false);
   expect_main_sequence(100, false);
   expect_main_sequence(100, true);
+}
+
+// With a head share the head turns in the look's 0.4 s whichever way and
+// however far (within ±25 % and a tick), and never steps by more than 0.02
+// a tick at 100 Hz (it took 0.21 s for 0 → 0.45, 0.025 a tick).
+TEST(Look, TheHeadTurnsInItsOnsetWithoutASnap) {
+  constexpr Tick kEvery = 100;  // ticks at 100 Hz
+  std::vector<std::pair<Tick, std::string>> lines;
+  for (std::size_t i = 0; i < kLooks.size(); ++i) lines.push_back({100 + kEvery * static_cast<Tick>(i), look_line(kLooks[i], 0.5)});
+  const Tick end = 100 + kEvery * static_cast<Tick>(kLooks.size());
+  const test::Played r = test::run(lines, end, 0, false, 100);
+  ASSERT_GE(r.frames.size(), static_cast<std::size_t>(end));
+  const auto head = [&](Tick k, Param p) { return double(r.frames[static_cast<std::size_t>(k)].value[index(p)]) / kOne; };
+  double largest = 0;
+  for (Tick k = 1; k < end; ++k)
+    for (const Param p : {Param::head_yaw, Param::head_pitch}) largest = std::max(largest, std::fabs(head(k, p) - head(k - 1, p)));
+  std::printf("largest head step %.4f a tick\n", largest);
+  EXPECT_LE(largest, 0.02);
+  Look at{0, 0};
+  for (std::size_t i = 0; i < kLooks.size(); ++i) {
+    const Look to{kLooks[i].yaw * 0.5, kLooks[i].pitch * 0.5};
+    const double step = std::max(std::fabs(to.yaw - at.yaw), std::fabs(to.pitch - at.pitch)), tol = std::max(0.002, 0.02 * step);
+    Tick moved = -1, there = -1;
+    for (Tick k = lines[i].first - 40; k < lines[i].first + kEvery - 40 && there < 0; ++k) {
+      const bool moving = std::fabs(head(k, Param::head_yaw) - head(k - 1, Param::head_yaw)) +
+                              std::fabs(head(k, Param::head_pitch) - head(k - 1, Param::head_pitch)) > 1e-6;
+      if (moved < 0 && moving) moved = k;
+      if (moved >= 0 && std::fabs(head(k, Param::head_yaw) - to.yaw) <= tol && std::fabs(head(k, Param::head_pitch) - to.pitch) <= tol)
+        there = k;
+    }
+    ASSERT_GE(there, 0) << "look " << i;
+    const double seconds = (there - (moved - 1)) / 100.0;
+    std::printf("look %zu: head step %.3f in %.2f s\n", i, step, seconds);
+    if (step > 0.02) {  // a small step reaches its ±2 % band early in the curve's tail
+      EXPECT_NEAR(seconds, 0.4, 0.1 + 0.01) << "look " << i;
+    }
+    at = to;
+  }
 }
 
 }  // namespace

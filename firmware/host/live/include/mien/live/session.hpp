@@ -202,7 +202,15 @@ class Session {
   bool blocks(const MovementSpec& m, const std::vector<Queued>& queue) const;
   bool bridge_drift(std::vector<Queued>& queue, const MovementSpec& spec, std::uint32_t tag, Placed& p) const;
   Tick early_base(const script::Script& s, Tick base);
-  bool pace_look(script::Script& s, double yaw, double pitch, Tick saccade);  // true: with a bridge
+  // A look's movement on one channel and where that channel's last look left it (pace_follow).
+  struct LookPart {
+    Channel channel;
+    std::array<Param, 2> params;
+    std::array<q14_storage, 2> from;  // Q14
+    Tick transition;                  // ticks the move is to take
+  };
+  bool pace_follow(script::Script& s, const LookPart& part, Tick base);  // true: with a bridge
+  Tick pace_look(script::Script& s, Tick saccade);                       // ticks the bridges delay the look (0 or 1)
   std::optional<RequestError> order(const Request& r, const script::Script& s, Tick base, Tick arrived, Placed& p) const;
   void send(const Request& r, const script::Script& s, Tick base, Tick arrived, const Placed& p);
   void announce(const Request& r, Tick first, Tick end);
@@ -266,6 +274,9 @@ class Session {
   // radius, or a speech cut's keep_from.
   std::int64_t quiet_q8_ = 0;
   double look_yaw_ = 0, look_pitch_ = 0;  // the last look's target
+  std::array<double, 2> look_head_{};      // the last look's head (yaw, pitch) with a head share
+  Tick look_head_end_ = -1;                // the end of that look's head movement (-1: none)
+  static constexpr double kLookHeadOnset = 0.4;  // s: a look's head turn
   std::vector<Json> words_;  // the request being composed: word events, ticks from its base
   std::deque<firmware::LiveItem> outbox_;
   std::multimap<Tick, Scheduled> scheduled_;
