@@ -159,6 +159,10 @@ CLI::App* add_serve(CLI::App& app, ServeCommand& c) {
   a->add_option("--tick-hz", c.tick_hz, "ticks per second, as CONFIG tick_hz")->check(CLI::Range(10, 1000));
   a->add_flag("--no-auto-signals", c.no_auto_signals, "no conversational signals from the words spoken");
   a->add_flag("--no-idle", c.no_idle, "no blinks, gaze or head drift of the face's own between and around requests");
+  a->add_option("--realtime", c.realtime,
+                "auto: the tick thread SCHED_FIFO and memory locked when the OS allows, else a note; on: exit 2 if "
+                "refused; off (default auto; docs/live.md, \"Real time\")")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   return a;
 }
 #endif

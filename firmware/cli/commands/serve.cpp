@@ -160,6 +160,7 @@ int run_serve(const ServeCommand& c, std::ostream& err) {
   options.record = c.record;
   options.frames = c.frames;
   options.audio = !c.no_audio && c.replay.empty();
+  if (c.replay.empty()) live::parse_realtime(c.realtime, options.realtime);  // a replay has no tick thread
   BoardSink board;
   // A replay plays to a rig's capture (the live run's, byte for byte), never to a window.
   if (c.replay.empty() || !c.capture.empty() || c.board != "sim")

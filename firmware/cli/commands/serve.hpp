@@ -24,6 +24,7 @@ struct ServeCommand {
   std::string capture;           // a rig's output to FILE instead of the hardware
   bool require_hardware = false;
   bool no_audio = false;
+  std::string realtime = "auto";  // auto, on, off (live::parse_realtime)
 };
 
 // Exit status: 0 after the input ends and everything queued has played;

@@ -16,7 +16,7 @@ if(NOT Boost_FOUND)
 endif()
 add_library(mien_live STATIC src/protocol.cpp src/session.cpp src/session_compose.cpp src/session_clauses.cpp src/session_commit.cpp src/idle_life.cpp
                       src/serve.cpp src/serve_replay.cpp src/frame_stream.cpp src/net.cpp src/marks.cpp src/session_marks.cpp
-                      src/session_interrupt.cpp src/placement.cpp src/board_output.cpp src/speech_audio.cpp)
+                      src/session_interrupt.cpp src/placement.cpp src/board_output.cpp src/speech_audio.cpp src/realtime.cpp)
 target_include_directories(mien_live PUBLIC include)
 target_link_libraries(mien_live PUBLIC mien_compose mien_firmware mien_export nlohmann_json::nlohmann_json mien_hal_file mien_hal_host
                                        Boost::boost

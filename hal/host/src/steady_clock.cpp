@@ -13,11 +13,10 @@ std::uint32_t SteadyClock::now_us() {
 }
 
 void SteadyClock::wait_until_us(std::uint32_t deadline_us) {
-  constexpr std::int32_t kSpinUs = 1000;
   for (;;) {
     const std::int32_t left = static_cast<std::int32_t>(deadline_us - now_us());
     if (left <= 0) return;
-    if (left > kSpinUs) std::this_thread::sleep_for(std::chrono::microseconds(left - kSpinUs));
+    if (left > spin_us_) std::this_thread::sleep_for(std::chrono::microseconds(left - spin_us_));
     else std::this_thread::yield();
   }
 }

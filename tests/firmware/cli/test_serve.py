@@ -478,6 +478,28 @@ def check_docs(run, check, tmp, doc):
           kinds >= {"say", "markup", "look", "interrupt", "state", "marks", "audio_started"}, kinds)
 
 
+def check_realtime(run, check):
+    """--realtime: the summary and the state event say what the OS granted;
+    auto never fails (refused: one note on stderr, and the note in both),
+    off asks for nothing, a value other than auto|on|off is exit 2."""
+    state = [{"type": "state", "id": "s"}]
+    events, err, code = serve(run, state, "--no-audio", "--realtime", "auto")
+    rt = summary(err).get("realtime", {})
+    st = (of(events, "state", "s") or [{}])[0].get("realtime")
+    granted = rt.get("scheduling") == "SCHED_FIFO" and rt.get("memory_locked") is True and "note" not in rt
+    refused = "note" in rt and err.count("mien serve: note: not real-time: ") == 1
+    check("--realtime auto: exit 0, granted (SCHED_FIFO 20 over 10, memory locked) or one note",
+          code == 0 and rt.get("mode") == "auto" and (granted or refused) and st == rt and
+          (not granted or (rt.get("tick_priority"), rt.get("session_priority")) == (20, 10)), (rt, st, err[-300:]))
+    events, err, code = serve(run, state, "--no-audio", "--realtime", "off")
+    rt = summary(err).get("realtime", {})
+    check("--realtime off: SCHED_OTHER, no note", code == 0 and rt == {
+        "mode": "off", "scheduling": "SCHED_OTHER", "tick_priority": 0, "session_priority": 0, "memory_locked": False} and
+        "not real-time" not in err, (rt, err[-300:]))
+    r = run("serve", "--headless", "--realtime", "always", text=True)
+    check("--realtime always: exit 2 naming the option", r.returncode == 2 and "--realtime" in r.stderr, r.stderr[-300:])
+
+
 def check_clients(run, check, doc):
     """examples/live/say.py (stdlib only) drives the server and prints its events."""
     say = os.path.join(os.path.dirname(os.path.abspath(doc)), "..", "examples", "live", "say.py")
@@ -522,7 +544,7 @@ def main():
                              check_script_equivalence(run, c, tmp), check_idle_life(run, c, tmp),
                              check_blink_gives_way(run, c, tmp),
                              check_docs(run, c, tmp, args.doc)),
-                  lambda c: (check_marks(run, c, tmp), check_bad_marks(run, c))]
+                  lambda c: (check_marks(run, c, tmp), check_bad_marks(run, c), check_realtime(run, c))]
         checks = [Buffered() for _ in groups]
         threads = [threading.Thread(target=g, args=(c,)) for g, c in zip(groups, checks)]
         for t in threads:

@@ -24,6 +24,7 @@
 #include "mien/live/line_reader.hpp"
 #include "mien/live/net.hpp"
 #include "mien/live/placement.hpp"
+#include "mien/live/realtime.hpp"
 #include "mien/live/speech_audio.hpp"
 #include "serve_detail.hpp"
 
@@ -180,11 +181,16 @@ std::unique_ptr<firmware::ComputeBudget> live_budget(int hz) {
   return std::make_unique<firmware::ComputeBudget>(1000, static_cast<std::uint32_t>(kLiveFrameRing) * period_us, 500);
 }
 
-// mien's own audio output, unless --no-audio; no device is a note, not an error.
-std::unique_ptr<SpeechAudio> open_audio(const ServeOptions& o, std::function<double()> tick_now, std::ostream& err) {
+// mien's own audio output, unless --no-audio; no device is a note, not an
+// error. Its threads (SDL's) start with the session thread's real-time
+// priority dropped, so they keep the scheduling SDL gives them.
+std::unique_ptr<SpeechAudio> open_audio(const ServeOptions& o, const RealtimeState& rt, RealtimeOs& os,
+                                        std::function<double()> tick_now, std::ostream& err) {
   if (!o.audio) return nullptr;
   std::string error;
+  if (rt.fifo) (void)os.set_fifo(0);
   auto audio = SpeechAudio::open(o.session.engine.tick_hz, std::move(tick_now), error);
+  if (rt.fifo) (void)os.set_fifo(kIoPriority);  // granted before: lowered and raised again, as granted
   if (!audio) err << "mien serve: " << error << ": say plays without sound (--no-audio: no sound asked for)\n";
   return audio;
 }
@@ -226,8 +232,11 @@ struct LiveRig {
   firmware::PacedResult result;
   std::unique_ptr<firmware::ComputeBudget> budget;  // the tick thread's until it ends
   std::thread ticker;
+  const RealtimeState* realtime = nullptr;
+  std::string tick_refused;  // the tick thread's SCHED_FIFO refused (realtime.hpp), set before it runs a tick
 
-  bool start(const ServeOptions& options, Files& files, std::ostream& err) {
+  bool start(const ServeOptions& options, const RealtimeState& rt, RealtimeOs& os, Files& files, std::ostream& err) {
+    realtime = &rt;
     if (!ok(engine->configure(options.session.engine))) {
       err << "mien: error: the engine refused the session's configuration\n";
       return false;
@@ -237,7 +246,9 @@ struct LiveRig {
     if (options.board != nullptr) board = std::make_unique<BoardOutput>(*options.board);
     sink = std::make_unique<LiveSink>(files.csv.get(), board.get());
     budget = live_budget(options.session.engine.tick_hz);
-    ticker = std::thread([this] {
+    clock.set_spin_us(rt.fifo ? 0 : 1000);  // a real-time thread sleeps all the way (steady_clock.hpp)
+    ticker = std::thread([this, &rt, &os] {
+      tick_refused = enter_tick_thread(rt, os);
       result = firmware::run_just_in_time(*engine, *fenced, kMaxMovementEndTick - 1, *sink, clock, *budget);
     });
     while (sink->shown() < 0) std::this_thread::sleep_for(std::chrono::microseconds(200));  // primed: head() is live
@@ -253,6 +264,13 @@ struct LiveRig {
   }
   bool stopped() const { return board && board->stopped(); }
 };
+
+// The state event's and summary's "realtime" (docs/live.md, "Real time").
+Json realtime_part(const LiveRig& run) {
+  Json j = realtime_json(*run.realtime);
+  if (!run.tick_refused.empty()) j["tick_thread"] = run.tick_refused;
+  return j;
+}
 
 // The session's hooks into the live run: the record, the audio, the
 // subscriptions and the state event's live part.
@@ -273,6 +291,7 @@ void wire(Session& session, LiveRig& run, Files& files, SpeechAudio* audio, Rout
     e["head"] = run.fenced->head();
     add_fence(e, run.fenced->counters());
     e["lookahead_ticks"] = run.engine->lookahead_ticks();
+    e["realtime"] = realtime_part(run);
     e["frames_dropped"] = run.sink->dropped_frames();
     e["events_dropped"] = t.out->dropped(router.current);
     if (run.board) e["board_frames_dropped"] = run.board->dropped();
@@ -297,6 +316,8 @@ void handle(Session& session, Incoming& in, Router& router, Subscribers& subscri
   router.release(session, n);
 }
 
+RealtimeOs& realtime_os(const ServeOptions& o) { return o.realtime_os != nullptr ? *o.realtime_os : system_realtime(); }
+
 // The summary on stderr at the end (docs/live.md).
 void summarize(const Session& session, const LiveRig& run, const SpeechAudio* audio, Tick end, std::ostream& err) {
   Json summary = {{"requests", session.requests()}, {"ticks", end + 1}};
@@ -304,20 +325,24 @@ void summarize(const Session& session, const LiveRig& run, const SpeechAudio* au
   summary["pace"]["budget_us"] = run.budget->us();  // the tick thread has ended
   add_counters(summary, run.source->counters());
   add_fence(summary, run.fenced->counters());
+  summary["realtime"] = realtime_part(run);
   summary["frames_dropped"] = run.sink->dropped_frames();
   if (run.board) summary["board_frames_dropped"] = run.board->dropped();
   if (audio != nullptr) summary["audio"] = audio_state(*audio);
   err << "mien serve: " << summary.dump() << "\n";
 }
 
-int run_session(const ServeOptions& options, const Transport& t, std::ostream& err) {
+int run_session(const ServeOptions& options, const RealtimeState& rt, const Transport& t, std::ostream& err) {
   Files files;
   if (!files.open(options, err)) return kExitFailure;
+  RealtimeOs& os = realtime_os(options);
   LiveRig run;
-  if (!run.start(options, files, err)) return kExitBadInput;
+  if (!run.start(options, rt, os, files, err)) return kExitBadInput;
+  if (!run.tick_refused.empty()) err << "mien serve: note: the tick thread is not real-time: " << run.tick_refused << "\n";
   LiveSink& sink = *run.sink;
   const int hz = options.session.engine.tick_hz;
-  const std::unique_ptr<SpeechAudio> audio = open_audio(options, [&sink, hz] { return sink.tick_now(hz); }, err);
+  const std::unique_ptr<SpeechAudio> audio =
+      open_audio(options, rt, os, [&sink, hz] { return sink.tick_now(hz); }, err);
   Router router(*t.out);
   Subscribers subscribers;
   Session session(with_engine(options.session, *run.engine), lip_radius(*run.engine), *run.source, std::ref(router));
@@ -377,6 +402,9 @@ void pass_lines(LineReader& reader, Inbox& inbox) {
 }  // namespace
 
 int serve_live(const ServeOptions& options, int in_fd, std::FILE* out, std::ostream& err) {
+  // Before any thread starts: the reader inherits the session's priority.
+  RealtimeState rt;
+  if (!start_realtime(options.realtime, realtime_os(options), rt, err)) return kExitBadInput;
   // Shared with the reader: a board that stops (Ctrl-C on a rig, the window
   // closed) ends the session while stdin may stay open, the reader blocked in read().
   auto inbox = std::make_shared<Inbox>();
@@ -402,13 +430,16 @@ int serve_live(const ServeOptions& options, int in_fd, std::FILE* out, std::ostr
   t.out = &outlet;
   t.over = [](const Incoming& in) { return in.what == Incoming::What::closed; };
   t.keep_subscribers = true;
-  const int status = run_session(options, t, err);
+  const int status = run_session(options, rt, t, err);
   if (read_all->load()) reader.join();
   else reader.detach();  // the process ends; the reader holds its own inbox
   return status;
 }
 
 int serve_listen(const ServeOptions& options, const ListenOptions& listen, std::ostream& err) {
+  // Before any thread starts: the network thread inherits the session's priority.
+  RealtimeState rt;
+  if (!start_realtime(options.realtime, realtime_os(options), rt, err)) return kExitBadInput;
   Inbox inbox;
   std::string error;
   std::unique_ptr<NetServer> server = NetServer::open(listen, inbox, error);
@@ -424,7 +455,7 @@ int serve_listen(const ServeOptions& options, const ListenOptions& listen, std::
   t.ready = [&] {
     err << "mien serve: listening on " << listen.address << ":" << server->port() << std::endl;
   };
-  return run_session(options, t, err);
+  return run_session(options, rt, t, err);
 }
 
 }  // namespace mien::live

@@ -12,6 +12,7 @@
 
 #include "mien/hal/frame_sink.hpp"
 #include "mien/live/net.hpp"
+#include "mien/live/realtime.hpp"
 #include "mien/live/session.hpp"
 
 namespace mien::live {
@@ -25,6 +26,10 @@ struct ServeOptions {
   hal::FrameSink* board = nullptr;
   bool audio = true;         // live: say's samples to the sound device (speech_audio.hpp)
   Tick* end_tick = nullptr;  // set to the last tick shown (a rig's finish takes it)
+  // live: --realtime (realtime.hpp); the OS's calls through realtime_os
+  // (nullptr: the system's; a test's fake otherwise).
+  RealtimeMode realtime = RealtimeMode::off;
+  RealtimeOs* realtime_os = nullptr;
 };
 
 // Requests from in_fd until end of input, then until everything queued has
