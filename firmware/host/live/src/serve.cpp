@@ -76,7 +76,6 @@ SessionOptions with_engine(SessionOptions o, const EngineCore& e) {
   o.slots_per_channel = e.slots_per_channel();
   o.lookahead_ticks = e.lookahead_ticks();
   o.conflicting_params = e.conflicting_params();
-  o.output_delay_ticks = e.lookahead_ticks() + kHandOverTicks;  // each frame computed just in time: no ring ahead
   return o;
 }
 

@@ -71,7 +71,7 @@ int serve_replay(const ServeOptions& options, const std::string& path, std::FILE
   Session session(with_engine(options.session, *engine), lip_radius(*engine), *source,
                   [&](const Json& e, std::size_t) { outlet.send(0, event_line(e)); });
   session.set_subscribe([&](const Json& id, int rate, bool arkit) { subscribers.set(0, id, rate, arkit); });
-  const Tick delay = with_engine(options.session, *engine).output_delay_ticks;
+  const Tick delay = with_engine(options.session, *engine).output_delay_ticks();
   // Steps until the engine's head is at `head` (nothing emitted past what
   // that leaves), pumping the session's items in on the way.
   // Never past the live run's last frame: the idle life records plans a

@@ -123,7 +123,7 @@ std::optional<RequestError> Session::audio_started(const Request& r) {
   MarkTimeline timeline = std::move(waiting->second.timeline);
   const Request request = std::move(waiting->second.request);
   waiting_marks_.erase(waiting);
-  const double lead = static_cast<double>(options_.output_delay_ticks) / hz + static_cast<double>(lip_radius_q8_) / (256.0 * hz);
+  const double lead = static_cast<double>(options_.output_delay_ticks()) / hz + static_cast<double>(lip_radius_q8_) / (256.0 * hz);
   if (p.late_s > 0) {
     drop_before(timeline, p.late_s);
     const bool any = std::any_of(timeline.segments.begin(), timeline.segments.end(),

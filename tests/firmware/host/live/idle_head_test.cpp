@@ -61,7 +61,7 @@ Played run(const std::vector<std::pair<Tick, std::string>>& lines, Tick end, std
   };
   for (const auto& [t, line] : lines) {
     advance(t - lookahead - 1);
-    session.handle_line(line, [t = t] { return t; }, [t = t, d = o.output_delay_ticks] { return t - d; });
+    session.handle_line(line, [t = t] { return t; }, [t = t, d = o.output_delay_ticks()] { return t - d; });
   }
   advance(end);
   const firmware::LiveCounters c = source->counters();

@@ -83,7 +83,7 @@ Played run(const std::vector<std::pair<Tick, std::string>>& lines, Tick lag, Tic
   for (const auto& [t, line] : lines) {
     advance(t - engine->lookahead_ticks() - 1 - lag);
     if (line == "clause") session.next_clause([t = t] { return t; });  // a say's later clause (serve's record)
-    else session.handle_line(line, [t = t] { return t; }, [t = t, d = o.output_delay_ticks] { return t - d; });
+    else session.handle_line(line, [t = t] { return t; }, [t = t, d = o.output_delay_ticks()] { return t - d; });
   }
   advance(end);
   EXPECT_EQ(source->counters().late_cuts, 0u);

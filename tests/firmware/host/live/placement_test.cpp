@@ -16,6 +16,7 @@
 #include "mien/firmware/tick_loop.hpp"
 #include "mien/hal/memory_frame_sink.hpp"
 #include "mien/live/placement.hpp"
+#include "mien/live/session.hpp"
 
 namespace mien::live {
 namespace {
@@ -111,6 +112,16 @@ TEST(Placement, AKeptUpSessionPlacesOneTickPastTheHead) {
   const auto took_ticks = static_cast<Tick>(std::chrono::duration_cast<std::chrono::milliseconds>(took).count() / 10);
   EXPECT_GE(at, head + 1);
   EXPECT_LE(at, head + 1 + took_ticks) << "took " << took_ticks << " ticks";
+}
+
+// The output shows the lookahead and the hand-over behind `now` (frames
+// computed just in time), whichever runner and whatever the lookahead: the
+// defaults too (they said 33 while serve used 31 at 100 Hz).
+TEST(Placement, OutputDelayIsTheLookaheadAndTheHandOver) {
+  SessionOptions o;
+  EXPECT_EQ(o.output_delay_ticks(), 31);
+  o.lookahead_ticks = 60;
+  EXPECT_EQ(o.output_delay_ticks(), 60 + kHandOverTicks);
 }
 
 }  // namespace

@@ -30,6 +30,7 @@
 #include "mien/engine/generators.hpp"
 #include "mien/firmware/live_plan_source.hpp"
 #include "mien/live/marks.hpp"
+#include "mien/live/placement.hpp"
 #include "mien/live/protocol.hpp"
 #include "mien/script/script.hpp"
 
@@ -43,9 +44,10 @@ struct SessionOptions {
   // the next one starts; the session refuses what would need more.
   std::size_t slots_per_channel = kDefaultSlotsPerChannel;
   Tick lookahead_ticks = 30;
-  // Ticks the output shows behind `now` (the lookahead, the runner's frame
-  // ring, the hand-over): a client's clock maps to the tick shown (marks).
-  Tick output_delay_ticks = 33;
+  // Ticks the output shows behind `now`: the lookahead and the hand-over
+  // (placement.hpp; each frame computed just in time, no ring ahead). A
+  // client's clock maps to the tick shown (marks).
+  Tick output_delay_ticks() const { return lookahead_ticks + kHandOverTicks; }
   // The engine's conflicting parameters (EngineCore::conflicting_params):
   // a request whose movements activate none of them (nor what they follow),
   // or only move the lowest channel, and has no speech, needs no Dmin−
