@@ -193,6 +193,9 @@ Tick Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     interrupted[static_cast<std::uint32_t>(clauses_->request.number)] = true;
     clauses_.reset();
   }
+  // An interrupted request's last event is its interrupted: an ended
+  // scheduled before `at` (a say's first clause, its later ones dropped) goes too.
+  std::erase_if(scheduled_, [&](const auto& s) { return interrupted.count(s.second.tag) != 0 && s.second.event["event"] == "ended"; });
   for (const auto& [t, _] : interrupted) {
     const auto open = open_.find(t);
     if (open == open_.end()) continue;

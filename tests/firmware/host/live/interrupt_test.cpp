@@ -358,6 +358,21 @@ TEST(Clauses, AnInterruptDropsTheWaitingOnes) {
   for (const Json& w : of(r, "word")) EXPECT_LT(w["index"].get<int>(), 2) << w.dump();
 }
 
+// An interrupt placed after the first clause's end while the later ones
+// still wait: the say is interrupted, and its first clause's end (before
+// the interrupt's tick) is no ended of it (docs/live.md: interrupted, not
+// ended, is the last event of a request cut short).
+// (The first clause ends at about tick 145: some interrupts here come
+// with it shown, some with it between the tick shown and the placement.)
+TEST(Clauses, AnInterruptAfterTheFirstClauseEndedSendsNoEnded) {
+  for (Tick t = 120; t <= 200; t += 5) {
+    const Played r = run({{50, kSay}, {t, kInterrupt}}, 0, 500);
+    EXPECT_EQ(of(r, "interrupted").size(), 1u) << t;
+    EXPECT_TRUE(of(r, "ended").empty()) << t << ": " << of(r, "ended")[0].dump();
+    EXPECT_LT(of(r, "word").size(), 11u) << t;  // the later clauses' words never came
+  }
+}
+
 // A request handled while clauses wait places them first: after= and a say
 // queued behind wait for the last clause.
 TEST(Clauses, ARequestAfterTheSayWaitsForItsLastClause) {
