@@ -79,13 +79,18 @@ inline TransitionFactors transition_factors(q14 e_rise, q14_storage e_fall) {
 //                       (an unsigned saturating subtraction: −excess <= 2^15 fits uint16)
 //   fall (excess >= 0): max(PV + e_fall − 1 + excess·e_fall, PV) = PV + max(e_fall − 1 + excess·e_fall, 0)
 //                       (e_fall − 1 + excess·e_fall lies in [−1, 2): int16)
+// Both terms without a select: with up = max(excess, 0) and down = up − excess
+// = max(−excess, 0), the rise's term of down is 0 on a fall (down = 0) and
+// the fall's term of up is max(e_fall − 1, 0) = 0 on a rise (up = 0,
+// e_fall <= 1), so the value is PV − rise term + fall term: half the lane
+// operations of computing both and selecting.
 inline q14_storage transition_lane(q14_storage pv, q14_storage excess, const TransitionFactors& f) {
-  const auto neg_excess = static_cast<std::uint16_t>(-excess);
-  const auto short_of_pv = static_cast<std::uint16_t>(neg_excess > f.rise ? neg_excess - f.rise : 0);
-  const auto rise = static_cast<std::uint16_t>(static_cast<std::uint16_t>(pv) - short_of_pv);
-  const auto over = static_cast<q14_storage>(f.fall_minus_one + mul_q14_lane(excess, f.fall));
-  const auto fall = static_cast<std::uint16_t>(static_cast<std::uint16_t>(pv) + (over > 0 ? over : 0));
-  return static_cast<q14_storage>(excess < 0 ? rise : fall);
+  const q14_storage up = excess > 0 ? excess : q14_storage{0};
+  const auto down = static_cast<std::uint16_t>(static_cast<std::uint16_t>(up) - static_cast<std::uint16_t>(excess));
+  const auto short_of_pv = static_cast<std::uint16_t>(down > f.rise ? down - f.rise : 0);
+  const auto over = static_cast<q14_storage>(f.fall_minus_one + mul_q14_lane(up, f.fall));
+  return static_cast<q14_storage>(static_cast<std::uint16_t>(static_cast<std::uint16_t>(pv) - short_of_pv +
+                                                             static_cast<std::uint16_t>(over > 0 ? over : 0)));
 }
 
 // The int32 forms (engine.cpp's comment on the transition derives it).
