@@ -43,6 +43,22 @@ inline q14_storage fall_factor(Tick x, Tick prev_offset, std::uint32_t recip) {
 // and SSE2 handles 8 of them per instruction on x86.
 inline q14_storage narrow(q14 v) { return static_cast<q14_storage>(v); }
 
+// The transition of the first Count parameters (a multiple of 8) into out:
+// 8 at a time in SSE2's instructions on x86 (detail::transition_x8), the
+// lane form GCC vectorises on NEON, the int32 form on a scalar core.
+template <std::size_t Count>
+inline void transition_row(const q14_storage* __restrict target, const q14_storage* __restrict excess,
+                           const detail::TransitionFactors& f, q14_storage* __restrict out) {
+  static_assert(Count % 8 == 0);
+#if defined(__SSE2__)
+  MIEN_LANES_UNROLL
+  for (std::size_t p = 0; p < Count; p += 8) detail::transition_x8(target + p, excess + p, f, out + p);
+#else
+  MIEN_LANES_UNROLL
+  for (std::size_t p = 0; p < Count; ++p) out[p] = detail::transition_q14(target[p], excess[p], f);
+#endif
+}
+
 // F_p(t) of the channel while s is its latest movement (s.start <= t), for
 // all 40 parameters: paper-notes §2 for a movement that follows a finished
 // one, §3 for one that overlaps its predecessor, including the release from
@@ -65,9 +81,9 @@ void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) 
     const q14_storage e = detail::lane_factor(static_cast<q14_storage>(phi_offset(ratio_q16(t - release, s.recip_offset))));  // [0, 1]
     if (s.overlap) {
       const detail::TransitionFactors f = detail::transition_factors(s.rise_at_release, s.fall_at_release);
+      transition_row<Count>(target, excess, f, out);
       MIEN_LANES_UNROLL
-      for (std::size_t p = 0; p < Count; ++p)
-        out[p] = detail::scale_q14(detail::transition_q14(target[p], excess[p], f), e);
+      for (std::size_t p = 0; p < Count; ++p) out[p] = detail::scale_q14(out[p], e);
     } else {
       for (std::size_t p = 0; p < Count; ++p) out[p] = detail::scale_q14(target[p], e);
     }
@@ -84,8 +100,7 @@ void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) 
     const q14 e_rise = x == 0 ? kOne : rise_factor(x, s.onset, s.recip_onset);
     const q14_storage e_fall = x == 0 ? q14_storage{kOne} : fall_factor(x, s.prev_offset, s.recip_prev_offset);
     const detail::TransitionFactors f = detail::transition_factors(e_rise, e_fall);
-    MIEN_LANES_UNROLL
-    for (std::size_t p = 0; p < Count; ++p) out[p] = detail::transition_q14(target[p], excess[p], f);
+    transition_row<Count>(target, excess, f, out);
   }
 }
 

@@ -4,6 +4,7 @@
 // frames stay bit-identical on every target whichever form it uses.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdint>
 
 #include "mien/engine/detail/q14_lanes.hpp"
@@ -43,8 +44,18 @@ TEST(Q14Lanes, TransitionEqualsInt32) {
       for (std::int32_t pv = -kOne; pv <= kOne; pv += 1021)
         for (std::int32_t e = -32768; e <= 32767; ++e) {
           const auto pv16 = static_cast<q14_storage>(pv), e16 = static_cast<q14_storage>(e);
-          mismatches += detail::transition_lane(pv16, e16, factors) !=
-                        transition_int32(pv16, e16, r, f);
+          const q14_storage want = transition_int32(pv16, e16, r, f);
+          mismatches += detail::transition_lane(pv16, e16, factors) != want;
+#if defined(__SSE2__)
+          // The SSE2 form, 8 consecutive excesses at a time.
+          if ((e & 7) == 0) {
+            std::array<q14_storage, 8> pvs, es, out;
+            pvs.fill(pv16);
+            for (std::size_t i = 0; i < 8; ++i) es[i] = static_cast<q14_storage>(e + static_cast<std::int32_t>(i));
+            detail::transition_x8(pvs.data(), es.data(), factors, out.data());
+            for (std::size_t i = 0; i < 8; ++i) mismatches += out[i] != transition_int32(pv16, es[i], r, f);
+          }
+#endif
           ++checked;
         }
     }

@@ -64,13 +64,19 @@ struct TransitionFactors {
   std::uint16_t rise;  // e_rise − 1 as Q14, capped at 2 (2^15): >= every −(h − PV) of a rise
   q14_storage fall;    // e_fall, Q14 in [0, 1]
   q14_storage fall_minus_one;  // e_fall − 1, Q14 in [−1, 0]
+  std::uint16_t fall_twice;    // 2·e_fall, Q14 in [0, 2^15] (transition_x8's product)
+  std::uint16_t fall_gap;      // 1 − e_fall, Q14 in [0, 1]
 };
 
 // e_rise = 2^(x/Do) >= 1 (Q14, up to 4), e_fall = 2^(−x/Dr1) in [0, 1] (Q14).
 inline TransitionFactors transition_factors(q14 e_rise, q14_storage e_fall) {
   const q14 rise = e_rise - kOne;  // >= 0: exp2_q14 of a non-negative exponent is >= 1
-  return {e_rise, static_cast<std::uint16_t>(lane_factor(static_cast<q14_storage>(rise > 0x8000 ? 0x8000 : rise))),
-          lane_factor(e_fall), lane_factor(static_cast<q14_storage>(e_fall - kOne))};
+  return {e_rise,
+          static_cast<std::uint16_t>(lane_factor(static_cast<q14_storage>(rise > 0x8000 ? 0x8000 : rise))),
+          lane_factor(e_fall),
+          lane_factor(static_cast<q14_storage>(e_fall - kOne)),
+          static_cast<std::uint16_t>(2 * e_fall),
+          static_cast<std::uint16_t>(kOne - e_fall)};
 }
 
 // The transition of paper-notes §3 (engine.cpp's comment on it gives the
@@ -92,6 +98,50 @@ inline q14_storage transition_lane(q14_storage pv, q14_storage excess, const Tra
   return static_cast<q14_storage>(static_cast<std::uint16_t>(static_cast<std::uint16_t>(pv) - short_of_pv +
                                                              static_cast<std::uint16_t>(over > 0 ? over : 0)));
 }
+
+#if defined(__SSE2__)
+// transition_lane on 8 parameters in SSE2's own instructions, which GCC does
+// not find in the form above: the rise's term max(down − (e_rise − 1), 0) and
+// the fall's max(up·e_fall − (1 − e_fall), 0) as unsigned saturating
+// subtractions (psubusw), and the product, up·e_fall rounded (Q14; up in
+// [0, 2^15), e_fall in [0, 1]), as the unsigned high half of 2·up × 2·e_fall
+// (both fit 16 bits unsigned: (4·up·e_fall + 2^15) >> 16 is (up·e_fall +
+// 2^13) >> 14) plus bit 15 of its low half (pmulhuw, pmullw). The same
+// values as transition_lane (tests/engine/q14_lanes_test.cpp).
+using Q14x8 = q14_storage __attribute__((vector_size(16)));
+using U16x8 = std::uint16_t __attribute__((vector_size(16)));
+inline U16x8 saturating_sub_x8(U16x8 a, U16x8 b) {
+#if __has_builtin(__builtin_ia32_psubusw128)
+  return reinterpret_cast<U16x8>(__builtin_ia32_psubusw128(reinterpret_cast<Q14x8>(a), reinterpret_cast<Q14x8>(b)));
+#else
+  return a > b ? a - b : U16x8{};
+#endif
+}
+inline U16x8 high_half_x8(U16x8 a, U16x8 b) {  // (a·b) >> 16, unsigned
+#if __has_builtin(__builtin_ia32_pmulhuw128)
+  return reinterpret_cast<U16x8>(__builtin_ia32_pmulhuw128(reinterpret_cast<Q14x8>(a), reinterpret_cast<Q14x8>(b)));
+#else
+  using U32x8 = std::uint32_t __attribute__((vector_size(32)));
+  return __builtin_convertvector((__builtin_convertvector(a, U32x8) * __builtin_convertvector(b, U32x8)) >> 16, U16x8);
+#endif
+}
+inline void transition_x8(const q14_storage* pv, const q14_storage* excess, const TransitionFactors& f,
+                          q14_storage* out) {
+  Q14x8 p, e;
+  __builtin_memcpy(&p, pv, sizeof p);
+  __builtin_memcpy(&e, excess, sizeof e);
+  const Q14x8 zero{};
+  const U16x8 up = reinterpret_cast<U16x8>(e > zero ? e : zero);  // max(excess, 0), in [0, 2^15)
+  const U16x8 down = up - reinterpret_cast<U16x8>(e);               // max(−excess, 0), in [0, 2^15]
+  const U16x8 rise = saturating_sub_x8(down, U16x8{} + f.rise);
+  const U16x8 up2 = up + up;
+  const U16x8 fall2 = U16x8{} + f.fall_twice;
+  const U16x8 product = high_half_x8(up2, fall2) + ((up2 * fall2) >> 15);
+  const U16x8 fall = saturating_sub_x8(product, U16x8{} + f.fall_gap);
+  const U16x8 v = reinterpret_cast<U16x8>(p) - rise + fall;
+  __builtin_memcpy(out, &v, sizeof v);
+}
+#endif
 
 // The int32 forms (engine.cpp's comment on the transition derives it).
 inline q14_storage mul_q14_int32(q14_storage a, q14_storage b) { return static_cast<q14_storage>(mul_q14(a, b)); }
