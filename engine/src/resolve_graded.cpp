@@ -19,7 +19,6 @@ using engine_src::load_lanes;
 using engine_src::load_row;
 using engine_src::lowest_bit;
 using engine_src::magnitude;
-using engine_src::Mask8;
 using engine_src::splat;
 using engine_src::store_lanes;
 using engine_src::store_row;
@@ -274,32 +273,43 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
     return;
   }
   // The walk in byte lanes: ramp + descent saturating at 255, the entry's
-  // ceiling lowered to it where higher.
-  ByteRow ramp = load_row(level.data());
-  const ByteRow descent = load_row(descent_q8_.data());
+  // ceiling lowered to it where higher; it ends at the first tick left as it
+  // was. Parameters 32..39 in the low half of a third vector (its high half
+  // 0 throughout).
+  const auto load8 = [](const std::uint8_t* p) {
+    Bytes16 v{};
+    __builtin_memcpy(&v, p, 8);
+    return v;
+  };
+  Bytes16 ramp_a, ramp_b, ramp_c = load8(level.data() + 32);
+  Bytes16 descent_a, descent_b, descent_c = load8(descent_q8_.data() + 32);
+  __builtin_memcpy(&ramp_a, level.data(), 16);
+  __builtin_memcpy(&ramp_b, level.data() + 16, 16);
+  __builtin_memcpy(&descent_a, descent_q8_.data(), 16);
+  __builtin_memcpy(&descent_b, descent_q8_.data() + 16, 16);
   // The ring's slots stepped back by pointer (wrapping at its start).
   const Tick stop = h - lookahead_ > 0 ? h - lookahead_ : 0;
   LookaheadEntry* slot = &lookahead_at(h);
   for (Tick t = h - 1; t >= stop; --t) {
     slot = slot == lookahead_ring_ ? lookahead_ring_ + lookahead_mask_ : slot - 1;
     std::uint8_t* e = slot->ceiling.data();
-    const ByteRow now = load_row(e);
-    // ramp + min(descent, 255 − ramp): the sum saturated at 255.
-    const Bytes16 room_a = ~ramp.a, room_b = ~ramp.b;
-    const Bytes8 room_c = ~ramp.c;
-    ramp.a += descent.a < room_a ? descent.a : room_a;
-    ramp.b += descent.b < room_b ? descent.b : room_b;
-    ramp.c += descent.c < room_c ? descent.c : room_c;
-    const auto lower_a = ramp.a < now.a;
-    const auto lower_b = ramp.b < now.b;
-    const Mask8 lower_c = ramp.c < now.c;
-    store_row(e, ByteRow{lower_a ? ramp.a : now.a, lower_b ? ramp.b : now.b, lower_c ? ramp.c : now.c});
-    std::uint64_t lowered[2];
-    std::uint64_t lowered_c;
-    const auto lower_ab = lower_a | lower_b;
-    __builtin_memcpy(lowered, &lower_ab, 16);
-    __builtin_memcpy(&lowered_c, &lower_c, 8);
-    if ((lowered[0] | lowered[1] | lowered_c) == 0) break;
+    Bytes16 now_a, now_b;
+    __builtin_memcpy(&now_a, e, 16);
+    __builtin_memcpy(&now_b, e + 16, 16);
+    const Bytes16 now_c = load8(e + 32);
+    ramp_a = engine_src::add_saturated(ramp_a, descent_a);
+    ramp_b = engine_src::add_saturated(ramp_b, descent_b);
+    ramp_c = engine_src::add_saturated(ramp_c, descent_c);
+    const Bytes16 new_a = ramp_a < now_a ? ramp_a : now_a;
+    const Bytes16 new_b = ramp_b < now_b ? ramp_b : now_b;
+    const Bytes16 new_c = ramp_c < now_c ? ramp_c : now_c;
+    __builtin_memcpy(e, &new_a, 16);
+    __builtin_memcpy(e + 16, &new_b, 16);
+    __builtin_memcpy(e + 32, &new_c, 8);
+    const auto same = (new_a == now_a) & (new_b == now_b) & (new_c == now_c);
+    std::uint64_t halves[2];
+    __builtin_memcpy(halves, &same, 16);
+    if ((halves[0] & halves[1]) == ~std::uint64_t{0}) break;
   }
 }
 

@@ -82,6 +82,18 @@ inline std::uint64_t above_bits(const q14_storage* v, q14 eps) {
 #endif
 }
 
+// a + b saturated at 255 in each byte (paddusb on x86; GCC 12 does not find
+// it in the compare-and-select form, which NEON and a scalar core get).
+inline Bytes16 add_saturated(Bytes16 a, Bytes16 b) {
+#if defined(__SSE2__) && __has_builtin(__builtin_ia32_paddusb128)
+  using Chars16 = char __attribute__((vector_size(16)));
+  return reinterpret_cast<Bytes16>(__builtin_ia32_paddusb128(reinterpret_cast<Chars16>(a), reinterpret_cast<Chars16>(b)));
+#else
+  const Bytes16 room = ~a;
+  return a + (b < room ? b : room);
+#endif
+}
+
 // 40 bytes as 16 + 16 + 8 lanes.
 struct ByteRow {
   Bytes16 a, b;
