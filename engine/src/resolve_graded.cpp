@@ -14,7 +14,6 @@ using engine_src::ceiling_q14;
 using engine_src::evaluate_piece;
 using engine_src::keep_lanes;
 using engine_src::Lanes16;
-using engine_src::load_bytes8;
 using engine_src::load_lanes;
 using engine_src::load_row;
 using engine_src::lowest_bit;
@@ -276,11 +275,7 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
   // ceiling lowered to it where higher; it ends at the first tick left as it
   // was. Parameters 32..39 in the low half of a third vector (its high half
   // 0 throughout).
-  const auto load8 = [](const std::uint8_t* p) {
-    Bytes16 v{};
-    __builtin_memcpy(&v, p, 8);
-    return v;
-  };
+  const auto load8 = engine_src::load_low8;
   Bytes16 ramp_a, ramp_b, ramp_c = load8(level.data() + 32);
   Bytes16 descent_a, descent_b, descent_c = load8(descent_q8_.data() + 32);
   __builtin_memcpy(&ramp_a, level.data(), 16);
@@ -421,7 +416,7 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
     Lanes16 next = ring < up ? ring : up;
     Lanes16 top = load_lanes(dip_top_.data() + p);
     Lanes16 bottom = load_lanes(dip_bottom_.data() + p);
-    Lanes16 settle = __builtin_convertvector(load_bytes8(settle_.data() + p), Lanes16);
+    Lanes16 settle = engine_src::widen_bytes8(settle_.data() + p);
     const Lanes16 settling = settle > 0;
     const Lanes16 fell = next < now;
     const Lanes16 rose = next > now;

@@ -42,14 +42,30 @@ inline Lanes16 splat(std::int16_t x) { return Lanes16{x, x, x, x, x, x, x, x}; }
 inline Lanes16 keep_lanes(std::uint64_t set, std::size_t b) {
   return load_lanes(kByteKeepMasks.lanes[(set >> (8 * b)) & 0xFFu].data());
 }
-inline Bytes8 load_bytes8(const std::uint8_t* p) {
-  Bytes8 v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
+// 8 bytes widened to 8 int16 lanes (0..255): interleaved with zeros
+// (punpcklbw; GCC 12's __builtin_convertvector of 8 bytes loads them twice
+// and shuffles). The targets with lanes are little-endian.
+// 8 bytes into the low half of 16, the high half 0 (movq; a memcpy into a
+// zeroed vector went through the stack).
+inline Bytes16 load_low8(const std::uint8_t* p) {
+  using Words2 = std::uint64_t __attribute__((vector_size(16)));
+  std::uint64_t x;
+  __builtin_memcpy(&x, p, sizeof x);
+  const Words2 v = {x, 0};
+  Bytes16 out;
+  __builtin_memcpy(&out, &v, sizeof out);
+  return out;
+}
+inline Lanes16 widen_bytes8(const std::uint8_t* p) {
+  const Bytes16 v = load_low8(p);
+  const Bytes16 w = __builtin_shufflevector(v, Bytes16{}, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23);
+  Lanes16 out;
+  __builtin_memcpy(&out, &w, sizeof out);
+  return out;
 }
 // A ring ceiling (Q8, 255 = none) as Q14 in 8 lanes: 255 is 1, else c << 6.
 inline Lanes16 ceiling_q14(const std::uint8_t* p) {
-  const Lanes16 c = __builtin_convertvector(load_bytes8(p), Lanes16);
+  const Lanes16 c = widen_bytes8(p);
   return c == splat(255) ? splat(kOne) : c << 6;
 }
 
