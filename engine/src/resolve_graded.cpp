@@ -203,6 +203,7 @@ std::uint64_t EngineCore::graded_activation_row(std::size_t c, const HeadRow& he
   if constexpr (!detail::kSimdLanes) return 0;  // no head rows there: graded_activation
   const bool live = ((head.live >> c) & 1u) != 0;
   const q14_storage* row = head.value[c].data();
+  // Conflicting parameters are muscles: activated where above ε.
   std::uint64_t active = live ? engine_src::above_bits(row, config_.threshold) & conflicting_mask_ : 0;
   if (c == index(Channel::speech)) {
     active |= lips_active & conflicting_mask_;

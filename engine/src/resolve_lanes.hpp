@@ -69,17 +69,16 @@ inline Lanes16 ceiling_q14(const std::uint8_t* p) {
   return c == splat(255) ? splat(kOne) : c << 6;
 }
 
-// The parameters of a row (40 lanes, Q14) whose magnitude is above eps
-// (0 < eps < 1), as bits. On x86 two blocks' lane masks packed to 16 bytes
-// and their sign bits taken (packsswb, pmovmskb); elsewhere each block's 8
-// masks narrowed to bytes, one bit a byte gathered by a multiply (no
-// carries: the bits are distinct).
+// The parameters of a row (40 lanes, Q14) whose value is above eps
+// (0 < eps < 1), as bits: the activated ones (|F| > eps) among the muscles,
+// whose curves are >= 0 (their targets and the values they start from are),
+// so among the conflicting parameters. On x86 two blocks' lane masks packed
+// to 16 bytes and their sign bits taken (packsswb, pmovmskb); elsewhere each
+// block's 8 masks narrowed to bytes, one bit a byte gathered by a multiply
+// (no carries: the bits are distinct).
 inline std::uint64_t above_bits(const q14_storage* v, q14 eps) {
-  const Lanes16 above = splat(static_cast<std::int16_t>(eps)), below = splat(static_cast<std::int16_t>(-eps));
-  const auto test = [&](std::size_t b) {
-    const Lanes16 x = load_lanes(v + 8 * b);
-    return (x > above) | (x < below);
-  };
+  const Lanes16 above = splat(static_cast<std::int16_t>(eps));
+  const auto test = [&](std::size_t b) { return load_lanes(v + 8 * b) > above; };
 #if defined(__SSE2__)
   const auto bits16 = [](Lanes16 lo, Lanes16 hi) {
     return std::uint64_t{static_cast<std::uint16_t>(__builtin_ia32_pmovmskb128(__builtin_ia32_packsswb128(lo, hi)))};
