@@ -118,7 +118,9 @@ void EngineCore::mark_head(Tick h) {
   std::array<std::uint64_t, kChannelCount> active_in{};  // for the observer
   alignas(16) std::array<q14_storage, kParamCount> strongest{};  // graded: per parameter, the largest activation
   std::uint64_t any = 0;
-  for (std::size_t r = 0; r < kChannelCount; ++r) {
+  const bool rows = graded && row != nullptr;  // graded with the head rows: graded_head_rows
+  if (rows) any = graded_head_rows(*row, entry, lips_active, strongest.data(), active_in.data());
+  for (std::size_t r = 0; !rows && r < kChannelCount; ++r) {
     const std::size_t c = index(config_.priority[r]);
     entry.blocked[c].set(blocked_below);
     if (r == kChannelCount - 1) break;
@@ -126,8 +128,7 @@ void EngineCore::mark_head(Tick h) {
     // where either is (both are >= 0 on the lip parameters).
     std::uint64_t active = 0;
     if (graded) {
-      active = row != nullptr ? graded_activation_row(c, *row, entry, lips_active, strongest.data())
-                              : graded_activation(c, h, entry, lips_active, strongest.data());
+      active = graded_activation(c, h, entry, lips_active, strongest.data());
     } else {
       active = head_activation(c, h);
       if (c == index(Channel::speech)) active |= lips_active & conflicting_mask_;

@@ -335,8 +335,9 @@ class EngineCore {
   void grade_head(Tick h, const q14_storage* strongest, std::uint64_t any, LookaheadEntry& entry);
   std::uint64_t graded_activation(std::size_t c, Tick h, const LookaheadEntry& entry, std::uint64_t lips_active,
                                   q14_storage* strongest) const;
-  std::uint64_t graded_activation_row(std::size_t c, const HeadRow& row, const LookaheadEntry& entry,
-                                      std::uint64_t lips_active, q14_storage* strongest) const;
+  // The same over every channel where the head rows are evaluated (mark_head's loop).
+  std::uint64_t graded_head_rows(const HeadRow& row, LookaheadEntry& entry, std::uint64_t lips_active,
+                                 q14_storage* strongest, std::uint64_t* active_in);
   // Graded resolution at k: the shared ceiling follows the ring's down and
   // recovers at its rate; each channel's rows are capped where a block of
   // its own is at k, ahead (up to the head) or recovering behind.
