@@ -438,7 +438,7 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
   const Lanes16 flicker = splat(kFlickerStep);
   const Lanes16 peak_step = splat(kOne / 64);
   const Lanes16 window = splat(settle_ticks_);
-  Lanes16 unrested{};  // lanes of a ceiling below 1 or a window open
+  Lanes16 rested = ~Lanes16{};  // lanes of a ceiling at 1 with no window open
   MIEN_LANES_UNROLL
   for (std::size_t b = 0; b < kParamCount / 8; ++b) {
     const std::size_t p = 8 * b;
@@ -446,8 +446,8 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
     const Lanes16 seen = ceiling_q14(in_view.data() + p);
     const Lanes16 now = load_lanes(graded_ceiling_.data() + p);
     const Lanes16 step = load_lanes(recovery_step_.data() + p);
-    const Lanes16 room = one - now;  // back = min(now + step, 1): no lane overflows
-    const Lanes16 back = now + (step < room ? step : room);
+    const Lanes16 sum = engine_src::add_saturated(now, step);  // now, step in [0, 1]: 2 saturates to 2^15 − 1
+    const Lanes16 back = sum < one ? sum : one;
     const Lanes16 cap = seen > now ? seen : now;
     const Lanes16 up = back > cap ? cap : back;
     Lanes16 next = ring < up ? ring : up;
@@ -463,12 +463,13 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
     // A rise: within the window not 0.1 past the bottom; free of a dip, a
     // new peak (a rise of a few Q8 steps, not the ring's rounding).
     const Lanes16 limit = bottom + splat(kFlickerStep - 1);
-    next = (rose & settling & (next > limit)) ? limit : next;
+    // (limit > 0: where the lane is not rising in a window the bound is 2^15 − 1)
+    next = engine_src::min_lanes(next, limit | (splat(0x7FFF) & ~(rose & settling)));
     const Lanes16 peak = rose & ~settling & (next - bottom > peak_step);
     top = (peak | (rose & (next > top))) ? next : top;
     bottom = peak ? next : bottom;
-    settle = settle + ((next >= now) & (settle > 0));  // −1 a tick
-    unrested |= (next != one) | (settle != 0);
+    settle = settle + (settling & ~(next < now));  // −1 a tick (where it did not fall: settle was settle there)
+    rested &= (next == one) & (settle == 0);
     store_lanes(graded_ceiling_.data() + p, next);
     store_lanes(dip_top_.data() + p, top);
     store_lanes(dip_bottom_.data() + p, bottom);
@@ -476,8 +477,8 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
     __builtin_memcpy(settle_.data() + p, &settle8, 8);
   }
   std::uint64_t halves[2];
-  __builtin_memcpy(halves, &unrested, sizeof halves);
-  graded_rest_ = (halves[0] | halves[1]) == 0;
+  __builtin_memcpy(halves, &rested, sizeof halves);
+  graded_rest_ = (halves[0] & halves[1]) == ~std::uint64_t{0};
 }
 
 // Graded at k: channel c's caps that begin where the shared ceiling is

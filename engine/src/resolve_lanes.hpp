@@ -63,10 +63,21 @@ inline Lanes16 widen_bytes8(const std::uint8_t* p) {
   __builtin_memcpy(&out, &w, sizeof out);
   return out;
 }
-// A ring ceiling (Q8, 255 = none) as Q14 in 8 lanes: 255 is 1, else c << 6.
+// A ring ceiling (Q8, 255 = none) as Q14 in 8 lanes: 255 is 1, else c << 6
+// ((c + 1) >> 8 is 1 for 255 only: no select).
 inline Lanes16 ceiling_q14(const std::uint8_t* p) {
   const Lanes16 c = widen_bytes8(p);
-  return c == splat(255) ? splat(kOne) : c << 6;
+  return (c + ((c + 1) >> 8)) << 6;
+}
+inline Lanes16 min_lanes(Lanes16 a, Lanes16 b) { return a < b ? a : b; }
+// a + b saturated at 2^15 − 1 (paddsw on x86; a and b >= 0 here).
+inline Lanes16 add_saturated(Lanes16 a, Lanes16 b) {
+#if defined(__SSE2__) && __has_builtin(__builtin_ia32_paddsw128)
+  return __builtin_ia32_paddsw128(a, b);
+#else
+  const Lanes16 room = splat(0x7FFF) - a;
+  return a + (b < room ? b : room);
+#endif
 }
 
 // The parameters of a row (40 lanes, Q14) whose value is above eps
