@@ -47,6 +47,12 @@ void EngineCore::configure_resolution() {
   full_recip_ = static_cast<std::uint32_t>(((std::uint64_t{1} << 30) + full - 1) / full);
   for (std::size_t q = 0; q < conflict_free_.size(); ++q)
     for (std::size_t p = 0; p < kParamCount; ++p) conflict_free_[q][p] = ((conflicts_[q] >> p) & 1u) != 0 ? 0 : 0xFF;
+  level_classes_.fill(0);
+  for (std::size_t q = 0; q < kParamCount && !level_classes_.empty(); ++q) {
+    const std::uint64_t m = conflicts_[q];
+    const unsigned v = ((m & 0xFFFFu) != 0 ? 1u : 0u) | ((m & 0xFFFF0000u) != 0 ? 2u : 0u) | ((m >> 32) != 0 ? 4u : 0u);
+    if (v != 0) level_classes_[v] |= std::uint64_t{1} << q;
+  }
   memo_active_.fill(0);
   memo_conflicts_.fill(0);
   // The flicker window: 0.25 s (a rise and a fall of 0.1 within it is a flicker).

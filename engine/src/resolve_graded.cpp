@@ -56,29 +56,57 @@ inline std::uint8_t graded_level_of(q14 r) {
   return graded_level_q8(r);
 }
 
-// The levels of grade_head in byte lanes: for each q in any, level l_q on
+// The levels of grade_head in byte lanes: for each q in set, level l_q on
 // every parameter q conflicts with (free[q]: 0 there, 0xFF elsewhere: no
-// lane rises), level the lowest of them. levels_of(q) gives l_q.
-template <typename LevelOf>
-void lower_levels(std::uint64_t any, const std::array<std::uint8_t, kParamCount>* free, LevelOf levels_of,
-                  std::uint8_t* level) {
-  ByteRow low = load_row(level);
-  for (std::uint64_t m = any; m != 0; m &= m - 1) {
+// lane rises), each of a, b, c (parameters 0..15, 16..31 and 32..39, in the
+// low half of c) the lowest of them; levels_of(q) gives l_q. Vectors (bits
+// 1, 2, 4 for a, b, c) are those q's conflicts fall in: the others are left.
+template <unsigned Vectors, typename LevelOf>
+inline void lower_class(std::uint64_t set, const std::array<std::uint8_t, kParamCount>* free, LevelOf& levels_of,
+                        Bytes16& a, Bytes16& b, Bytes16& c) {
+  for (std::uint64_t m = set; m != 0; m &= m - 1) {
     const std::size_t q = lowest_bit(m);
-    const std::uint8_t l = levels_of(q);
-    const ByteRow sel = load_row(free[q].data());
-    const std::uint64_t splat8[2] = {l * std::uint64_t{0x0101010101010101}, l * std::uint64_t{0x0101010101010101}};
-    Bytes16 l16;
-    Bytes8 l8;
-    __builtin_memcpy(&l16, splat8, 16);
-    __builtin_memcpy(&l8, splat8, 8);
-    const Bytes16 a = sel.a | l16, b = sel.b | l16;
-    const Bytes8 c = sel.c | l8;
-    low.a = a < low.a ? a : low.a;
-    low.b = b < low.b ? b : low.b;
-    low.c = c < low.c ? c : low.c;
+    const std::uint64_t l8 = levels_of(q) * std::uint64_t{0x0101010101010101};
+    const std::uint64_t splat8[2] = {l8, l8};
+    Bytes16 l;
+    __builtin_memcpy(&l, splat8, 16);
+    const std::uint8_t* row = free[q].data();
+    if constexpr ((Vectors & 1u) != 0) {
+      Bytes16 x;
+      __builtin_memcpy(&x, row, 16);
+      x |= l;
+      a = x < a ? x : a;
+    }
+    if constexpr ((Vectors & 2u) != 0) {
+      Bytes16 x;
+      __builtin_memcpy(&x, row + 16, 16);
+      x |= l;
+      b = x < b ? x : b;
+    }
+    if constexpr ((Vectors & 4u) != 0) {
+      const Bytes16 x = engine_src::load_low8(row + 32) | l;
+      c = x < c ? x : c;
+    }
   }
-  store_row(level, low);
+}
+// lower_class over the classes of any (classes[v]: the parameters whose
+// conflicts fall in the vectors v), into level (40 bytes).
+template <typename LevelOf>
+void lower_levels(std::uint64_t any, const std::array<std::uint8_t, kParamCount>* free, const std::uint64_t* classes,
+                  LevelOf levels_of, std::uint8_t* level) {
+  Bytes16 a, b, c = engine_src::load_low8(level + 32);
+  __builtin_memcpy(&a, level, 16);
+  __builtin_memcpy(&b, level + 16, 16);
+  lower_class<1>(any & classes[1], free, levels_of, a, b, c);
+  lower_class<2>(any & classes[2], free, levels_of, a, b, c);
+  lower_class<3>(any & classes[3], free, levels_of, a, b, c);
+  lower_class<4>(any & classes[4], free, levels_of, a, b, c);
+  lower_class<5>(any & classes[5], free, levels_of, a, b, c);
+  lower_class<6>(any & classes[6], free, levels_of, a, b, c);
+  lower_class<7>(any & classes[7], free, levels_of, a, b, c);
+  __builtin_memcpy(level, &a, 16);
+  __builtin_memcpy(level + 16, &b, 16);
+  __builtin_memcpy(level + 32, &c, 8);
 }
 
 inline ByteRow lower(ByteRow view, const std::uint8_t* row) {
@@ -276,8 +304,8 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
   if constexpr (detail::kSimdLanes) {
     // full = 1 (the default): r = a, without the product.
     const auto level_at_one = [&](std::size_t q) { return graded_level_of(strongest[q] < kOne ? strongest[q] : kOne); };
-    if (full == kOne) lower_levels(any, conflict_free_.data(), level_at_one, level.data());
-    else lower_levels(any, conflict_free_.data(), level_of, level.data());
+    if (full == kOne) lower_levels(any, conflict_free_.data(), level_classes_.data(), level_at_one, level.data());
+    else lower_levels(any, conflict_free_.data(), level_classes_.data(), level_of, level.data());
   } else {
     for (std::uint64_t m = any; m != 0; m &= m - 1) {
       const std::size_t q = lowest_bit(m);

@@ -439,6 +439,9 @@ class EngineCore {
   // per parameter q, 0 on the parameters q conflicts with, 0xFF elsewhere.
   // Set by configure; no bytes on a scalar core.
   [[no_unique_address]] std::array<std::array<std::uint8_t, kParamCount>, detail::kSimdLanes ? kParamCount : 0> conflict_free_{};
+  // And by the 16-, 16- and 8-byte vectors (bits 1, 2, 4 of the index) that
+  // the parameters of their rows fall in, the parameters q (bits).
+  [[no_unique_address]] std::array<std::uint64_t, detail::kSimdLanes ? 8 : 0> level_classes_{};
   // Graded, only there too: per block of kViewBlockTicks head ticks (ring of
   // kViewBlocks by tick / kViewBlockTicks), the lowest level set in it, so
   // that the lowest ceiling in view takes a row a block (resolve_graded.cpp).
