@@ -64,19 +64,25 @@ struct TransitionFactors {
   std::uint16_t rise;  // e_rise − 1 as Q14, capped at 2 (2^15): >= every −(h − PV) of a rise
   q14_storage fall;    // e_fall, Q14 in [0, 1]
   q14_storage fall_minus_one;  // e_fall − 1, Q14 in [−1, 0]
-  std::uint16_t fall_twice;    // 2·e_fall, Q14 in [0, 2^15] (transition_x8's product)
-  std::uint16_t fall_gap;      // 1 − e_fall, Q14 in [0, 1]
+#if defined(__SSE2__)
+  std::uint16_t fall_twice;  // 2·e_fall, Q14 in [0, 2^15] (transition_x8's product)
+  std::uint16_t fall_gap;    // 1 − e_fall, Q14 in [0, 1]
+#endif
 };
 
 // e_rise = 2^(x/Do) >= 1 (Q14, up to 4), e_fall = 2^(−x/Dr1) in [0, 1] (Q14).
 inline TransitionFactors transition_factors(q14 e_rise, q14_storage e_fall) {
   const q14 rise = e_rise - kOne;  // >= 0: exp2_q14 of a non-negative exponent is >= 1
-  return {e_rise,
-          static_cast<std::uint16_t>(lane_factor(static_cast<q14_storage>(rise > 0x8000 ? 0x8000 : rise))),
-          lane_factor(e_fall),
-          lane_factor(static_cast<q14_storage>(e_fall - kOne)),
-          static_cast<std::uint16_t>(2 * e_fall),
-          static_cast<std::uint16_t>(kOne - e_fall)};
+  TransitionFactors f;
+  f.e_rise = e_rise;
+  f.rise = static_cast<std::uint16_t>(lane_factor(static_cast<q14_storage>(rise > 0x8000 ? 0x8000 : rise)));
+  f.fall = lane_factor(e_fall);
+  f.fall_minus_one = lane_factor(static_cast<q14_storage>(e_fall - kOne));
+#if defined(__SSE2__)
+  f.fall_twice = static_cast<std::uint16_t>(2 * e_fall);
+  f.fall_gap = static_cast<std::uint16_t>(kOne - e_fall);
+#endif
+  return f;
 }
 
 // The transition of paper-notes §3 (engine.cpp's comment on it gives the
