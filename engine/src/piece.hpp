@@ -45,9 +45,10 @@ inline q14_storage narrow(q14 v) { return static_cast<q14_storage>(v); }
 
 // The transition of the first Count parameters (a multiple of 8) into out:
 // 8 at a time in SSE2's instructions on x86 (detail::transition_x8), the
-// lane form GCC vectorises on NEON, the int32 form on a scalar core.
+// lane form GCC vectorises on NEON, the int32 form on a scalar core (inlined:
+// out of line on the Cortex-M4 it cost flash).
 template <std::size_t Count>
-inline void transition_row(const q14_storage* __restrict target, const q14_storage* __restrict excess,
+[[gnu::always_inline]] inline void transition_row(const q14_storage* __restrict target, const q14_storage* __restrict excess,
                            const detail::TransitionFactors& f, q14_storage* __restrict out) {
   static_assert(Count % 8 == 0);
 #if defined(__SSE2__)
@@ -81,9 +82,15 @@ void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) 
     const q14_storage e = detail::lane_factor(static_cast<q14_storage>(phi_offset(ratio_q16(t - release, s.recip_offset))));  // [0, 1]
     if (s.overlap) {
       const detail::TransitionFactors f = detail::transition_factors(s.rise_at_release, s.fall_at_release);
+#if defined(__SSE2__)
       transition_row<Count>(target, excess, f, out);
       MIEN_LANES_UNROLL
       for (std::size_t p = 0; p < Count; ++p) out[p] = detail::scale_q14(out[p], e);
+#else
+      MIEN_LANES_UNROLL
+      for (std::size_t p = 0; p < Count; ++p)
+        out[p] = detail::scale_q14(detail::transition_q14(target[p], excess[p], f), e);
+#endif
     } else {
       for (std::size_t p = 0; p < Count; ++p) out[p] = detail::scale_q14(target[p], e);
     }
