@@ -47,6 +47,12 @@ void EngineCore::configure_resolution() {
   full_recip_ = static_cast<std::uint32_t>(((std::uint64_t{1} << 30) + full - 1) / full);
   for (std::size_t q = 0; q < conflict_free_.size(); ++q)
     for (std::size_t p = 0; p < kParamCount; ++p) conflict_free_[q][p] = ((conflicts_[q] >> p) & 1u) != 0 ? 0 : 0xFF;
+  level_classes_.fill(0);
+  for (std::size_t q = 0; q < kParamCount && !level_classes_.empty(); ++q) {
+    const std::uint64_t m = conflicts_[q];
+    const unsigned v = ((m & 0xFFFFu) != 0 ? 1u : 0u) | ((m & 0xFFFF0000u) != 0 ? 2u : 0u) | ((m >> 32) != 0 ? 4u : 0u);
+    if (v != 0) level_classes_[v] |= std::uint64_t{1} << q;
+  }
   memo_active_.fill(0);
   memo_conflicts_.fill(0);
   // The flicker window: 0.25 s (a rise and a fall of 0.1 within it is a flicker).
@@ -118,7 +124,9 @@ void EngineCore::mark_head(Tick h) {
   std::array<std::uint64_t, kChannelCount> active_in{};  // for the observer
   alignas(16) std::array<q14_storage, kParamCount> strongest{};  // graded: per parameter, the largest activation
   std::uint64_t any = 0;
-  for (std::size_t r = 0; r < kChannelCount; ++r) {
+  const bool rows = graded && row != nullptr;  // graded with the head rows: graded_head_rows
+  if (rows) any = graded_head_rows(*row, entry, lips_active, strongest.data(), active_in.data());
+  for (std::size_t r = 0; !rows && r < kChannelCount; ++r) {
     const std::size_t c = index(config_.priority[r]);
     entry.blocked[c].set(blocked_below);
     if (r == kChannelCount - 1) break;
@@ -126,8 +134,7 @@ void EngineCore::mark_head(Tick h) {
     // where either is (both are >= 0 on the lip parameters).
     std::uint64_t active = 0;
     if (graded) {
-      active = row != nullptr ? graded_activation_row(c, *row, entry, lips_active, strongest.data())
-                              : graded_activation(c, h, entry, lips_active, strongest.data());
+      active = graded_activation(c, h, entry, lips_active, strongest.data());
     } else {
       active = head_activation(c, h);
       if (c == index(Channel::speech)) active |= lips_active & conflicting_mask_;

@@ -14,12 +14,10 @@ using engine_src::ceiling_q14;
 using engine_src::evaluate_piece;
 using engine_src::keep_lanes;
 using engine_src::Lanes16;
-using engine_src::load_bytes8;
 using engine_src::load_lanes;
 using engine_src::load_row;
 using engine_src::lowest_bit;
 using engine_src::magnitude;
-using engine_src::Mask8;
 using engine_src::splat;
 using engine_src::store_lanes;
 using engine_src::store_row;
@@ -58,29 +56,57 @@ inline std::uint8_t graded_level_of(q14 r) {
   return graded_level_q8(r);
 }
 
-// The levels of grade_head in byte lanes: for each q in any, level l_q on
+// The levels of grade_head in byte lanes: for each q in set, level l_q on
 // every parameter q conflicts with (free[q]: 0 there, 0xFF elsewhere: no
-// lane rises), level the lowest of them. levels_of(q) gives l_q.
-template <typename LevelOf>
-void lower_levels(std::uint64_t any, const std::array<std::uint8_t, kParamCount>* free, LevelOf levels_of,
-                  std::uint8_t* level) {
-  ByteRow low = load_row(level);
-  for (std::uint64_t m = any; m != 0; m &= m - 1) {
+// lane rises), each of a, b, c (parameters 0..15, 16..31 and 32..39, in the
+// low half of c) the lowest of them; levels_of(q) gives l_q. Vectors (bits
+// 1, 2, 4 for a, b, c) are those q's conflicts fall in: the others are left.
+template <unsigned Vectors, typename LevelOf>
+inline void lower_class(std::uint64_t set, const std::array<std::uint8_t, kParamCount>* free, LevelOf& levels_of,
+                        Bytes16& a, Bytes16& b, Bytes16& c) {
+  for (std::uint64_t m = set; m != 0; m &= m - 1) {
     const std::size_t q = lowest_bit(m);
-    const std::uint8_t l = levels_of(q);
-    const ByteRow sel = load_row(free[q].data());
-    const std::uint64_t splat8[2] = {l * std::uint64_t{0x0101010101010101}, l * std::uint64_t{0x0101010101010101}};
-    Bytes16 l16;
-    Bytes8 l8;
-    __builtin_memcpy(&l16, splat8, 16);
-    __builtin_memcpy(&l8, splat8, 8);
-    const Bytes16 a = sel.a | l16, b = sel.b | l16;
-    const Bytes8 c = sel.c | l8;
-    low.a = a < low.a ? a : low.a;
-    low.b = b < low.b ? b : low.b;
-    low.c = c < low.c ? c : low.c;
+    const std::uint64_t l8 = levels_of(q) * std::uint64_t{0x0101010101010101};
+    const std::uint64_t splat8[2] = {l8, l8};
+    Bytes16 l;
+    __builtin_memcpy(&l, splat8, 16);
+    const std::uint8_t* row = free[q].data();
+    if constexpr ((Vectors & 1u) != 0) {
+      Bytes16 x;
+      __builtin_memcpy(&x, row, 16);
+      x |= l;
+      a = x < a ? x : a;
+    }
+    if constexpr ((Vectors & 2u) != 0) {
+      Bytes16 x;
+      __builtin_memcpy(&x, row + 16, 16);
+      x |= l;
+      b = x < b ? x : b;
+    }
+    if constexpr ((Vectors & 4u) != 0) {
+      const Bytes16 x = engine_src::load_low8(row + 32) | l;
+      c = x < c ? x : c;
+    }
   }
-  store_row(level, low);
+}
+// lower_class over the classes of any (classes[v]: the parameters whose
+// conflicts fall in the vectors v), into level (40 bytes).
+template <typename LevelOf>
+void lower_levels(std::uint64_t any, const std::array<std::uint8_t, kParamCount>* free, const std::uint64_t* classes,
+                  LevelOf levels_of, std::uint8_t* level) {
+  Bytes16 a, b, c = engine_src::load_low8(level + 32);
+  __builtin_memcpy(&a, level, 16);
+  __builtin_memcpy(&b, level + 16, 16);
+  lower_class<1>(any & classes[1], free, levels_of, a, b, c);
+  lower_class<2>(any & classes[2], free, levels_of, a, b, c);
+  lower_class<3>(any & classes[3], free, levels_of, a, b, c);
+  lower_class<4>(any & classes[4], free, levels_of, a, b, c);
+  lower_class<5>(any & classes[5], free, levels_of, a, b, c);
+  lower_class<6>(any & classes[6], free, levels_of, a, b, c);
+  lower_class<7>(any & classes[7], free, levels_of, a, b, c);
+  __builtin_memcpy(level, &a, 16);
+  __builtin_memcpy(level + 16, &b, 16);
+  __builtin_memcpy(level + 32, &c, 8);
 }
 
 inline ByteRow lower(ByteRow view, const std::uint8_t* row) {
@@ -198,27 +224,64 @@ std::uint64_t EngineCore::graded_activation(std::size_t c, Tick h, const Lookahe
   return active;
 }
 
-// Graded at the head where the rows are evaluated already (HeadRow): the
-// same set and values as graded_activation, the test on the row itself.
-std::uint64_t EngineCore::graded_activation_row(std::size_t c, const HeadRow& head, const LookaheadEntry& entry,
-                                                std::uint64_t lips_active, q14_storage* strongest) const {
+// Graded at the head where the rows are evaluated already (HeadRow): mark_head's
+// loop over the channels by priority, each one's blocks (the conflicts of
+// what the channels above it activate) into entry, its activated conflicting
+// parameters (the test on its row, and the blend's for speech) into
+// active_in and, folded into strongest (40 lanes, Q14), their values: the
+// same sets and values as graded_activation on each channel, the strongest
+// values kept in 5 vectors across the channels. Returns the union of the sets.
+std::uint64_t EngineCore::graded_head_rows(const HeadRow& head, LookaheadEntry& entry, std::uint64_t lips_active,
+                                           q14_storage* strongest, std::uint64_t* active_in) {
   if constexpr (!detail::kSimdLanes) return 0;  // no head rows there: graded_activation
-  const bool live = ((head.live >> c) & 1u) != 0;
-  const q14_storage* row = head.value[c].data();
-  std::uint64_t active = live ? engine_src::above_bits(row, config_.threshold) & conflicting_mask_ : 0;
-  if (c == index(Channel::speech)) {
-    active |= lips_active & conflicting_mask_;
-    if (entry.speaking) {  // movements and blend by max
-      alignas(16) std::array<q14_storage, kParamCount> scratch;
-      if (live) __builtin_memcpy(scratch.data(), row, sizeof scratch);
-      else scratch.fill(0);
-      LipChannel::apply(entry.lips, scratch.data());
-      if (active != 0) fold_strongest(scratch.data(), active, true, strongest);
-      return active;
+  Lanes16 top[kParamCount / 8] = {};
+  // The activated values of a row folded into top: a movement's row is within
+  // ε where not activated (below any activated value > ε), so unmasked; the
+  // blend's row (its tails) masked by the set.
+  const auto fold = [&top](const q14_storage* row, std::uint64_t active, bool blended) {
+    MIEN_LANES_UNROLL
+    for (std::size_t b = 0; b < kParamCount / 8; ++b) {
+      Lanes16 a = load_lanes(row + 8 * b);
+      if (blended) a &= ~keep_lanes(active, b);
+      top[b] = a > top[b] ? a : top[b];
     }
+  };
+  std::uint64_t blocked_below = 0, any = 0;
+  for (std::size_t r = 0; r < kChannelCount; ++r) {
+    const std::size_t c = index(config_.priority[r]);
+    entry.blocked[c].set(blocked_below);
+    if (r == kChannelCount - 1) break;
+    const bool live = ((head.live >> c) & 1u) != 0;
+    const q14_storage* row = head.value[c].data();
+    // Conflicting parameters are muscles: activated where above ε.
+    std::uint64_t active = live ? engine_src::above_bits(row, config_.threshold) & conflicting_mask_ : 0;
+    if (c == index(Channel::speech)) {
+      active |= lips_active & conflicting_mask_;
+      if (entry.speaking) {  // movements and blend by max
+        alignas(16) std::array<q14_storage, kParamCount> scratch;
+        if (live) __builtin_memcpy(scratch.data(), row, sizeof scratch);
+        else scratch.fill(0);
+        LipChannel::apply(entry.lips, scratch.data());
+        if (active != 0) fold(scratch.data(), active, true);
+      } else if (active != 0) {
+        fold(row, active, false);
+      }
+    } else if (active != 0) {
+      fold(row, active, false);
+    }
+    active_in[c] = active;
+    any |= active;
+    // The union of the conflicts of a set, kept per rank (mark_head).
+    if (active != memo_active_[r]) {
+      std::uint64_t u = 0;
+      for (std::uint64_t m = active; m != 0; m &= m - 1) u |= conflicts_[lowest_bit(m)];
+      memo_active_[r] = active;
+      memo_conflicts_[r] = u;
+    }
+    blocked_below |= memo_conflicts_[r];
   }
-  if (active != 0) fold_strongest(row, active, false, strongest);
-  return active;
+  for (std::size_t b = 0; b < kParamCount / 8; ++b) store_lanes(strongest + 8 * b, top[b]);
+  return any;
 }
 
 // Graded: the level of every parameter a higher channel blocks at h, from
@@ -241,8 +304,8 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
   if constexpr (detail::kSimdLanes) {
     // full = 1 (the default): r = a, without the product.
     const auto level_at_one = [&](std::size_t q) { return graded_level_of(strongest[q] < kOne ? strongest[q] : kOne); };
-    if (full == kOne) lower_levels(any, conflict_free_.data(), level_at_one, level.data());
-    else lower_levels(any, conflict_free_.data(), level_of, level.data());
+    if (full == kOne) lower_levels(any, conflict_free_.data(), level_classes_.data(), level_at_one, level.data());
+    else lower_levels(any, conflict_free_.data(), level_classes_.data(), level_of, level.data());
   } else {
     for (std::uint64_t m = any; m != 0; m &= m - 1) {
       const std::size_t q = lowest_bit(m);
@@ -274,32 +337,39 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
     return;
   }
   // The walk in byte lanes: ramp + descent saturating at 255, the entry's
-  // ceiling lowered to it where higher.
-  ByteRow ramp = load_row(level.data());
-  const ByteRow descent = load_row(descent_q8_.data());
+  // ceiling lowered to it where higher; it ends at the first tick left as it
+  // was. Parameters 32..39 in the low half of a third vector (its high half
+  // 0 throughout).
+  const auto load8 = engine_src::load_low8;
+  Bytes16 ramp_a, ramp_b, ramp_c = load8(level.data() + 32);
+  Bytes16 descent_a, descent_b, descent_c = load8(descent_q8_.data() + 32);
+  __builtin_memcpy(&ramp_a, level.data(), 16);
+  __builtin_memcpy(&ramp_b, level.data() + 16, 16);
+  __builtin_memcpy(&descent_a, descent_q8_.data(), 16);
+  __builtin_memcpy(&descent_b, descent_q8_.data() + 16, 16);
   // The ring's slots stepped back by pointer (wrapping at its start).
   const Tick stop = h - lookahead_ > 0 ? h - lookahead_ : 0;
   LookaheadEntry* slot = &lookahead_at(h);
   for (Tick t = h - 1; t >= stop; --t) {
     slot = slot == lookahead_ring_ ? lookahead_ring_ + lookahead_mask_ : slot - 1;
     std::uint8_t* e = slot->ceiling.data();
-    const ByteRow now = load_row(e);
-    // ramp + min(descent, 255 − ramp): the sum saturated at 255.
-    const Bytes16 room_a = ~ramp.a, room_b = ~ramp.b;
-    const Bytes8 room_c = ~ramp.c;
-    ramp.a += descent.a < room_a ? descent.a : room_a;
-    ramp.b += descent.b < room_b ? descent.b : room_b;
-    ramp.c += descent.c < room_c ? descent.c : room_c;
-    const auto lower_a = ramp.a < now.a;
-    const auto lower_b = ramp.b < now.b;
-    const Mask8 lower_c = ramp.c < now.c;
-    store_row(e, ByteRow{lower_a ? ramp.a : now.a, lower_b ? ramp.b : now.b, lower_c ? ramp.c : now.c});
-    std::uint64_t lowered[2];
-    std::uint64_t lowered_c;
-    const auto lower_ab = lower_a | lower_b;
-    __builtin_memcpy(lowered, &lower_ab, 16);
-    __builtin_memcpy(&lowered_c, &lower_c, 8);
-    if ((lowered[0] | lowered[1] | lowered_c) == 0) break;
+    Bytes16 now_a, now_b;
+    __builtin_memcpy(&now_a, e, 16);
+    __builtin_memcpy(&now_b, e + 16, 16);
+    const Bytes16 now_c = load8(e + 32);
+    ramp_a = engine_src::add_saturated(ramp_a, descent_a);
+    ramp_b = engine_src::add_saturated(ramp_b, descent_b);
+    ramp_c = engine_src::add_saturated(ramp_c, descent_c);
+    const Bytes16 new_a = ramp_a < now_a ? ramp_a : now_a;
+    const Bytes16 new_b = ramp_b < now_b ? ramp_b : now_b;
+    const Bytes16 new_c = ramp_c < now_c ? ramp_c : now_c;
+    __builtin_memcpy(e, &new_a, 16);
+    __builtin_memcpy(e + 16, &new_b, 16);
+    __builtin_memcpy(e + 32, &new_c, 8);
+    const auto same = (new_a == now_a) & (new_b == now_b) & (new_c == now_c);
+    std::uint64_t halves[2];
+    __builtin_memcpy(halves, &same, 16);
+    if ((halves[0] & halves[1]) == ~std::uint64_t{0}) break;
   }
 }
 
@@ -396,7 +466,7 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
   const Lanes16 flicker = splat(kFlickerStep);
   const Lanes16 peak_step = splat(kOne / 64);
   const Lanes16 window = splat(settle_ticks_);
-  Lanes16 unrested{};  // lanes of a ceiling below 1 or a window open
+  Lanes16 rested = ~Lanes16{};  // lanes of a ceiling at 1 with no window open
   MIEN_LANES_UNROLL
   for (std::size_t b = 0; b < kParamCount / 8; ++b) {
     const std::size_t p = 8 * b;
@@ -404,14 +474,14 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
     const Lanes16 seen = ceiling_q14(in_view.data() + p);
     const Lanes16 now = load_lanes(graded_ceiling_.data() + p);
     const Lanes16 step = load_lanes(recovery_step_.data() + p);
-    const Lanes16 room = one - now;  // back = min(now + step, 1): no lane overflows
-    const Lanes16 back = now + (step < room ? step : room);
+    const Lanes16 sum = engine_src::add_saturated(now, step);  // now, step in [0, 1]: 2 saturates to 2^15 − 1
+    const Lanes16 back = sum < one ? sum : one;
     const Lanes16 cap = seen > now ? seen : now;
     const Lanes16 up = back > cap ? cap : back;
     Lanes16 next = ring < up ? ring : up;
     Lanes16 top = load_lanes(dip_top_.data() + p);
     Lanes16 bottom = load_lanes(dip_bottom_.data() + p);
-    Lanes16 settle = __builtin_convertvector(load_bytes8(settle_.data() + p), Lanes16);
+    Lanes16 settle = engine_src::widen_bytes8(settle_.data() + p);
     const Lanes16 settling = settle > 0;
     const Lanes16 fell = next < now;
     const Lanes16 rose = next > now;
@@ -421,12 +491,13 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
     // A rise: within the window not 0.1 past the bottom; free of a dip, a
     // new peak (a rise of a few Q8 steps, not the ring's rounding).
     const Lanes16 limit = bottom + splat(kFlickerStep - 1);
-    next = (rose & settling & (next > limit)) ? limit : next;
+    // (limit > 0: where the lane is not rising in a window the bound is 2^15 − 1)
+    next = engine_src::min_lanes(next, limit | (splat(0x7FFF) & ~(rose & settling)));
     const Lanes16 peak = rose & ~settling & (next - bottom > peak_step);
     top = (peak | (rose & (next > top))) ? next : top;
     bottom = peak ? next : bottom;
-    settle = settle + ((next >= now) & (settle > 0));  // −1 a tick
-    unrested |= (next != one) | (settle != 0);
+    settle = settle + (settling & ~(next < now));  // −1 a tick (where it did not fall: settle was settle there)
+    rested &= (next == one) & (settle == 0);
     store_lanes(graded_ceiling_.data() + p, next);
     store_lanes(dip_top_.data() + p, top);
     store_lanes(dip_bottom_.data() + p, bottom);
@@ -434,8 +505,8 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
     __builtin_memcpy(settle_.data() + p, &settle8, 8);
   }
   std::uint64_t halves[2];
-  __builtin_memcpy(halves, &unrested, sizeof halves);
-  graded_rest_ = (halves[0] | halves[1]) == 0;
+  __builtin_memcpy(halves, &rested, sizeof halves);
+  graded_rest_ = (halves[0] & halves[1]) == ~std::uint64_t{0};
 }
 
 // Graded at k: channel c's caps that begin where the shared ceiling is

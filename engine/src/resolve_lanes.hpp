@@ -42,28 +42,54 @@ inline Lanes16 splat(std::int16_t x) { return Lanes16{x, x, x, x, x, x, x, x}; }
 inline Lanes16 keep_lanes(std::uint64_t set, std::size_t b) {
   return load_lanes(kByteKeepMasks.lanes[(set >> (8 * b)) & 0xFFu].data());
 }
-inline Bytes8 load_bytes8(const std::uint8_t* p) {
-  Bytes8 v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
+// 8 bytes widened to 8 int16 lanes (0..255): interleaved with zeros
+// (punpcklbw; GCC 12's __builtin_convertvector of 8 bytes loads them twice
+// and shuffles). The targets with lanes are little-endian.
+// 8 bytes into the low half of 16, the high half 0 (movq; a memcpy into a
+// zeroed vector went through the stack).
+inline Bytes16 load_low8(const std::uint8_t* p) {
+  using Words2 = std::uint64_t __attribute__((vector_size(16)));
+  std::uint64_t x;
+  __builtin_memcpy(&x, p, sizeof x);
+  const Words2 v = {x, 0};
+  Bytes16 out;
+  __builtin_memcpy(&out, &v, sizeof out);
+  return out;
 }
-// A ring ceiling (Q8, 255 = none) as Q14 in 8 lanes: 255 is 1, else c << 6.
+inline Lanes16 widen_bytes8(const std::uint8_t* p) {
+  const Bytes16 v = load_low8(p);
+  const Bytes16 w = __builtin_shufflevector(v, Bytes16{}, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23);
+  Lanes16 out;
+  __builtin_memcpy(&out, &w, sizeof out);
+  return out;
+}
+// A ring ceiling (Q8, 255 = none) as Q14 in 8 lanes: 255 is 1, else c << 6
+// ((c + 1) >> 8 is 1 for 255 only: no select).
 inline Lanes16 ceiling_q14(const std::uint8_t* p) {
-  const Lanes16 c = __builtin_convertvector(load_bytes8(p), Lanes16);
-  return c == splat(255) ? splat(kOne) : c << 6;
+  const Lanes16 c = widen_bytes8(p);
+  return (c + ((c + 1) >> 8)) << 6;
+}
+inline Lanes16 min_lanes(Lanes16 a, Lanes16 b) { return a < b ? a : b; }
+// a + b saturated at 2^15 − 1 (paddsw on x86; a and b >= 0 here).
+inline Lanes16 add_saturated(Lanes16 a, Lanes16 b) {
+#if defined(__SSE2__) && __has_builtin(__builtin_ia32_paddsw128)
+  return __builtin_ia32_paddsw128(a, b);
+#else
+  const Lanes16 room = splat(0x7FFF) - a;
+  return a + (b < room ? b : room);
+#endif
 }
 
-// The parameters of a row (40 lanes, Q14) whose magnitude is above eps
-// (0 < eps < 1), as bits. On x86 two blocks' lane masks packed to 16 bytes
-// and their sign bits taken (packsswb, pmovmskb); elsewhere each block's 8
-// masks narrowed to bytes, one bit a byte gathered by a multiply (no
-// carries: the bits are distinct).
+// The parameters of a row (40 lanes, Q14) whose value is above eps
+// (0 < eps < 1), as bits: the activated ones (|F| > eps) among the muscles,
+// whose curves are >= 0 (their targets and the values they start from are),
+// so among the conflicting parameters. On x86 two blocks' lane masks packed
+// to 16 bytes and their sign bits taken (packsswb, pmovmskb); elsewhere each
+// block's 8 masks narrowed to bytes, one bit a byte gathered by a multiply
+// (no carries: the bits are distinct).
 inline std::uint64_t above_bits(const q14_storage* v, q14 eps) {
-  const Lanes16 above = splat(static_cast<std::int16_t>(eps)), below = splat(static_cast<std::int16_t>(-eps));
-  const auto test = [&](std::size_t b) {
-    const Lanes16 x = load_lanes(v + 8 * b);
-    return (x > above) | (x < below);
-  };
+  const Lanes16 above = splat(static_cast<std::int16_t>(eps));
+  const auto test = [&](std::size_t b) { return load_lanes(v + 8 * b) > above; };
 #if defined(__SSE2__)
   const auto bits16 = [](Lanes16 lo, Lanes16 hi) {
     return std::uint64_t{static_cast<std::uint16_t>(__builtin_ia32_pmovmskb128(__builtin_ia32_packsswb128(lo, hi)))};
@@ -79,6 +105,18 @@ inline std::uint64_t above_bits(const q14_storage* v, q14 eps) {
     out |= (((w & 0x8040201008040201u) * 0x0101010101010101u) >> 56) << (8 * b);
   }
   return out;
+#endif
+}
+
+// a + b saturated at 255 in each byte (paddusb on x86; GCC 12 does not find
+// it in the compare-and-select form, which NEON and a scalar core get).
+inline Bytes16 add_saturated(Bytes16 a, Bytes16 b) {
+#if defined(__SSE2__) && __has_builtin(__builtin_ia32_paddusb128)
+  using Chars16 = char __attribute__((vector_size(16)));
+  return reinterpret_cast<Bytes16>(__builtin_ia32_paddusb128(reinterpret_cast<Chars16>(a), reinterpret_cast<Chars16>(b)));
+#else
+  const Bytes16 room = ~a;
+  return a + (b < room ? b : room);
 #endif
 }
 

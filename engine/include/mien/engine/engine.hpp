@@ -335,8 +335,9 @@ class EngineCore {
   void grade_head(Tick h, const q14_storage* strongest, std::uint64_t any, LookaheadEntry& entry);
   std::uint64_t graded_activation(std::size_t c, Tick h, const LookaheadEntry& entry, std::uint64_t lips_active,
                                   q14_storage* strongest) const;
-  std::uint64_t graded_activation_row(std::size_t c, const HeadRow& row, const LookaheadEntry& entry,
-                                      std::uint64_t lips_active, q14_storage* strongest) const;
+  // The same over every channel where the head rows are evaluated (mark_head's loop).
+  std::uint64_t graded_head_rows(const HeadRow& row, LookaheadEntry& entry, std::uint64_t lips_active,
+                                 q14_storage* strongest, std::uint64_t* active_in);
   // Graded resolution at k: the shared ceiling follows the ring's down and
   // recovers at its rate; each channel's rows are capped where a block of
   // its own is at k, ahead (up to the head) or recovering behind.
@@ -438,6 +439,9 @@ class EngineCore {
   // per parameter q, 0 on the parameters q conflicts with, 0xFF elsewhere.
   // Set by configure; no bytes on a scalar core.
   [[no_unique_address]] std::array<std::array<std::uint8_t, kParamCount>, detail::kSimdLanes ? kParamCount : 0> conflict_free_{};
+  // And by the 16-, 16- and 8-byte vectors (bits 1, 2, 4 of the index) that
+  // the parameters of their rows fall in, the parameters q (bits).
+  [[no_unique_address]] std::array<std::uint64_t, detail::kSimdLanes ? 8 : 0> level_classes_{};
   // Graded, only there too: per block of kViewBlockTicks head ticks (ring of
   // kViewBlocks by tick / kViewBlockTicks), the lowest level set in it, so
   // that the lowest ceiling in view takes a row a block (resolve_graded.cpp).
