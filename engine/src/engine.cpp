@@ -186,6 +186,13 @@ Status EngineCore::configure(const EngineConfig& config) {
   first_.fill(0);
   count_.fill(0);
   configure_resolution();
+  if constexpr (detail::kSimdLanes) {
+    Behind& b = behind_[0];
+    b = Behind{};
+    for (std::size_t g = 0; g < kLipParamCount; ++g)
+      for (std::uint64_t m = kLipParamMask[g]; m != 0; m &= m - 1) b.reach |= conflicts_[lowest_bit(m)];
+    for (std::size_t p = 0; p < kParamCount; ++p) b.reach_lanes[p] = static_cast<q14_storage>(((b.reach >> p) & 1u) != 0 ? -1 : 0);
+  }
   // The head rows for graded (the paper's head evaluates few curves: its
   // rows would cost it more than the second evaluation they save).
   if constexpr (detail::kSimdLanes)
@@ -267,10 +274,22 @@ EngineCore::SegmentFit EngineCore::segment_fit(const LipSegment& s) const {
   // influenced them if it starts within the radius of the last one.
   if (head_ == 0) return SegmentFit::window;
   const std::int64_t evaluated = lip_time(head_ - 1);
-  if (s.start >= evaluated + lips_.radius()) return SegmentFit::window;
-  if (s.start <= evaluated) return SegmentFit::late;
-  // The rest of speech from rest while its start is ahead, or speech from rest.
   const std::int32_t gate = lips_.gate();
+  if constexpr (detail::kSimdLanes) {
+    // The rest of speech from rest behind the head, before the step that marks it again.
+    if (behind_[0].remark_from != kNone) return s.start >= gate ? SegmentFit::in_gate : SegmentFit::late;
+  }
+  if (s.start >= evaluated + lips_.radius()) return SegmentFit::window;
+  if (s.start <= evaluated) {
+    if constexpr (detail::kSimdLanes) {
+      // Speech from rest behind the head: its first tick after the next emitted one.
+      const Tick from = static_cast<Tick>((static_cast<std::int64_t>(s.start) + 255) / 256);
+      if (s.start >= quiet8_ && s.start >= 0 && from > next_emit_tick() && behind_admissible(from))
+        return SegmentFit::behind;
+    }
+    return SegmentFit::late;
+  }
+  // The rest of speech from rest while its start is ahead, or speech from rest.
   if (gate > evaluated && s.start >= gate) return SegmentFit::in_gate;
   return s.start >= quiet8_ ? SegmentFit::opens_gate : SegmentFit::late;
 }
@@ -281,7 +300,9 @@ Status EngineCore::add_segment(const LipSegment& s) {
   if (fit == SegmentFit::late) return Status::late_movement;
   const Status st = lips_.add(s);
   if (!ok(st)) return st;
-  if (fit == SegmentFit::opens_gate) lips_.set_gate(s.start);
+  if (fit == SegmentFit::opens_gate || fit == SegmentFit::behind) lips_.set_gate(s.start);
+  if constexpr (detail::kSimdLanes)
+    if (fit == SegmentFit::behind) behind_[0].remark_from = static_cast<Tick>((static_cast<std::int64_t>(s.start) + 255) / 256);
   // A segment a speech cut drops (before its keep_from) makes no speech
   // that lasts: the cut set where its speech is quiet.
   if (s.start >= cut_.keep_from) {
@@ -315,6 +336,7 @@ void EngineCore::retire(Tick next_emit) {
   lips_.retire(next_emit);
   for (std::size_t c = 0; c < kChannelCount; ++c) {
     while (count_[c] >= 2 && slot(c, 1).start <= next_emit) {
+      if constexpr (detail::kSimdLanes) note_retired(c, slot(c, 0));
       first_[c] = (first_[c] + 1) % slots_per_channel_;
       --count_[c];
     }
@@ -324,6 +346,7 @@ void EngineCore::retire(Tick next_emit) {
 Status EngineCore::rehearse_step() {
   if (!configured_) return Status::not_configured;
   rehearsed_ = true;
+  if constexpr (detail::kSimdLanes) behind_[0].remark_from = kNone;  // nothing is marked in a rehearsal
   const Tick h = head_++;
   if (h >= lookahead_) retire(h - lookahead_ + 1);
   return Status::ok;
@@ -446,6 +469,8 @@ Status EngineCore::step() {
   const bool emits = head_ >= lookahead_;
   if (emits && frames_->full()) return Status::ring_full;
   const Tick h = head_;
+  if constexpr (detail::kSimdLanes)
+    if (behind_[0].remark_from != kNone) remark_behind();
   if (cut_.active) cut_before_head(h);
   mark_head(h);
   if (cut_.active) cut_after_head(h, lookahead_at(h));

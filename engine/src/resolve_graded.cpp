@@ -228,9 +228,8 @@ std::uint64_t EngineCore::graded_activation_row(std::size_t c, const HeadRow& he
 // lowers one: every ceiling in the ring rises by at most the descent a tick
 // toward the past (each is such a ramp), so the first tick it lowers nowhere
 // ends the walk.
-void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t any, LookaheadEntry& entry) {
-  alignas(16) std::array<std::uint8_t, kParamCount> level;
-  level.fill(255);
+void EngineCore::graded_levels(const q14_storage* strongest, std::uint64_t any, std::uint8_t* level) const {
+  for (std::size_t p = 0; p < kParamCount; ++p) level[p] = 255;
   const q14 full = config_.full_activation;
   const auto level_of = [&](std::size_t q) {
     const q14 a = strongest[q];
@@ -241,8 +240,8 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
   if constexpr (detail::kSimdLanes) {
     // full = 1 (the default): r = a, without the product.
     const auto level_at_one = [&](std::size_t q) { return graded_level_of(strongest[q] < kOne ? strongest[q] : kOne); };
-    if (full == kOne) lower_levels(any, conflict_free_.data(), level_at_one, level.data());
-    else lower_levels(any, conflict_free_.data(), level_of, level.data());
+    if (full == kOne) lower_levels(any, conflict_free_.data(), level_at_one, level);
+    else lower_levels(any, conflict_free_.data(), level_of, level);
   } else {
     for (std::uint64_t m = any; m != 0; m &= m - 1) {
       const std::size_t q = lowest_bit(m);
@@ -257,6 +256,11 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
   // close or touch the teeth need the jaw closed). Conflicts are symmetric:
   // the jaw is blocked by any activated parameter among its own conflicts.
   if ((conflicts_[index(Param::masseter)] & any) != 0) level[index(Param::masseter)] = 0;
+}
+
+void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t any, LookaheadEntry& entry) {
+  alignas(16) std::array<std::uint8_t, kParamCount> level;
+  graded_levels(strongest, any, level.data());
   entry.ceiling = level;
   if constexpr (detail::kSimdLanes) {  // the block's lowest level
     const auto tick = static_cast<std::size_t>(h);  // h >= 0
@@ -273,12 +277,17 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
     walk_back_scalar(h, level.data());
     return;
   }
-  // The walk in byte lanes: ramp + descent saturating at 255, the entry's
-  // ceiling lowered to it where higher.
-  ByteRow ramp = load_row(level.data());
+  walk_back(h, level.data(), h - lookahead_ > 0 ? h - lookahead_ : 0);
+}
+
+// The walk in byte lanes: ramp + descent saturating at 255, the entry's
+// ceiling lowered to it where higher, from h − 1 down to stop; it ends at
+// the first tick it lowers nowhere (every entry is such a ramp).
+void EngineCore::walk_back(Tick h, const std::uint8_t* level, Tick stop) {
+  if constexpr (!detail::kSimdLanes) return;  // walk_back_scalar there (lane code costs flash)
+  ByteRow ramp = load_row(level);
   const ByteRow descent = load_row(descent_q8_.data());
   // The ring's slots stepped back by pointer (wrapping at its start).
-  const Tick stop = h - lookahead_ > 0 ? h - lookahead_ : 0;
   LookaheadEntry* slot = &lookahead_at(h);
   for (Tick t = h - 1; t >= stop; --t) {
     slot = slot == lookahead_ring_ ? lookahead_ring_ + lookahead_mask_ : slot - 1;
@@ -397,6 +406,7 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
   const Lanes16 peak_step = splat(kOne / 64);
   const Lanes16 window = splat(settle_ticks_);
   Lanes16 unrested{};  // lanes of a ceiling below 1 or a window open
+  Lanes16 near{};      // the same among the lips' reach (behind_admissible)
   MIEN_LANES_UNROLL
   for (std::size_t b = 0; b < kParamCount / 8; ++b) {
     const std::size_t p = 8 * b;
@@ -427,6 +437,11 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
     bottom = peak ? next : bottom;
     settle = settle + ((next >= now) & (settle > 0));  // −1 a tick
     unrested |= (next != one) | (settle != 0);
+    // Following the ring without a rise, and with no window closing while
+    // it holds (late_speech.cpp: the speech's ramp may then join in late).
+    if constexpr (detail::kSimdLanes)
+      near |= ~((next == ring) & (next <= now) & ((next < now) | (settle == 0))) &
+              load_lanes(behind_[0].reach_lanes.data() + p);
     store_lanes(graded_ceiling_.data() + p, next);
     store_lanes(dip_top_.data() + p, top);
     store_lanes(dip_bottom_.data() + p, bottom);
@@ -436,6 +451,10 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
   std::uint64_t halves[2];
   __builtin_memcpy(halves, &unrested, sizeof halves);
   graded_rest_ = (halves[0] | halves[1]) == 0;
+  if constexpr (detail::kSimdLanes) {
+    __builtin_memcpy(halves, &near, sizeof halves);
+    if ((halves[0] | halves[1]) != 0) behind_[0].unrest_at = k;
+  }
 }
 
 // Graded at k: channel c's caps that begin where the shared ceiling is

@@ -229,6 +229,21 @@ class EngineCore {
   // gate, LipChannel::set_gate): the ticks before it keep the lips they
   // have, whenever it comes, so the frames do not depend on how far ahead
   // the head was. Its lips ramp in from rest from that start on.
+  //
+  // Speech from rest may also start behind the head, down to the tick after
+  // next_emit_tick() (where there are 128-bit lanes; not on the Cortex-M4):
+  // the next step() marks the ticks from its start to the head again (lip
+  // blend, block masks, graded levels and the ceilings they set back to the
+  // next emitted tick), and the frames are those of the speech added in
+  // time, whenever the condition holds that makes the blocks it would have
+  // set before its start change nothing already emitted (behind_admissible):
+  // speech is the highest channel, no speech cut is under way, no other
+  // channel holds a movement on a parameter the lips may block or lower
+  // (conflicts of a lip parameter) in the two lookaheads before the start,
+  // and (graded) the shared ceilings of those parameters followed the
+  // ring without rising (holding still only with no flicker window open:
+  // at rest, they do) at every tick emitted from a lookahead before it. The segments after it in the same feed (before the next
+  // step()) follow it there (tests/engine/late_speech_test.cpp).
   bool segment_admissible(const LipSegment& s) const { return segment_fit(s) != SegmentFit::late; }
 
   // Cuts the speech held and to come that starts before cut.keep_from: from
@@ -292,8 +307,19 @@ class EngineCore {
   // How a segment fits (segment_admissible): refused, beyond the lip
   // window, opening speech from rest (its start the lip gate), or after
   // such a start not yet evaluated.
-  enum class SegmentFit : std::uint8_t { late, window, opens_gate, in_gate };
+  enum class SegmentFit : std::uint8_t { late, window, opens_gate, in_gate, behind };
   SegmentFit segment_fit(const LipSegment& s) const;
+  // Speech from rest behind the head (segment_admissible), where there are
+  // 128-bit lanes: whether its first tick `from` may be, the parameters the
+  // lips may block or lower (reach), a retired movement's reach; the
+  // re-marking of [from, head) at the next step() and the block runs'
+  // bookkeeping after it (engine/src/late_speech.cpp).
+  bool behind_admissible(Tick from) const;
+  bool touches_reach(const MovementSlot& s) const;
+  void note_retired(std::size_t c, const MovementSlot& s);
+  void remark_behind();
+  void remark_tick(Tick t);
+  void retrack_blocks();
 
   MovementSlot& slot(std::size_t c, std::size_t i) const {
     return slots_[c * slots_per_channel_ + (first_[c] + i) % slots_per_channel_];
@@ -333,6 +359,10 @@ class EngineCore {
   // (entry.ceiling and back); graded_activation: one channel's activated
   // set at the head, its values folded into strongest.
   void grade_head(Tick h, const q14_storage* strongest, std::uint64_t any, LookaheadEntry& entry);
+  // grade_head's parts: the levels of one tick, and their ramps back over the
+  // ring's ticks from h − 1 down to stop (lowering only).
+  void graded_levels(const q14_storage* strongest, std::uint64_t any, std::uint8_t* level) const;
+  void walk_back(Tick h, const std::uint8_t* level, Tick stop);
   std::uint64_t graded_activation(std::size_t c, Tick h, const LookaheadEntry& entry, std::uint64_t lips_active,
                                   q14_storage* strongest) const;
   std::uint64_t graded_activation_row(std::size_t c, const HeadRow& row, const LookaheadEntry& entry,
@@ -448,6 +478,19 @@ class EngineCore {
   // no flicker window open: then the emitted tick has nothing to do.
   Tick graded_low_until_ = -1;
   bool graded_rest_ = true;
+  // Speech from rest behind the head (behind_admissible), only where there
+  // are 128-bit lanes: the first tick to mark again at the next step()
+  // (kNone: none); the latest end of a retired movement of another channel
+  // on a parameter in reach; the latest emitted tick at which a shared
+  // ceiling in reach left the ring's value, rose, or held still with its
+  // flicker window open; reach, the
+  // conflicts of the lip parameters, and the same as lanes (0 / −1).
+  struct Behind {
+    Tick remark_from = kNone, busy_until = kNone, unrest_at = kNone;
+    std::uint64_t reach = 0;
+    std::array<q14_storage, kParamCount> reach_lanes{};
+  };
+  [[no_unique_address]] std::array<Behind, detail::kSimdLanes ? 1 : 0> behind_{};
   // The head rows (HeadRow), only where there are 128-bit lanes: the ring
   // (capacity a power of two) and whether the lookahead fits in it.
   struct HeadRowRing {

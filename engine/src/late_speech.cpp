@@ -1,0 +1,153 @@
+// Speech from rest admitted behind the head (EngineCore::segment_admissible,
+// docs/engine.md "Speech from rest behind the head"), where there are
+// 128-bit lanes: when it gives the frames of the same speech added in time,
+// and the marking again of the ticks the head evaluated from its start on.
+//
+// Why the frames are the same. Added in time, at the head, the speech's
+// lips from its first tick `from` on would have set blocks and graded
+// levels there, and the ceilings those levels set reach back up to a
+// lookahead L before `from`: the ticks emitted since from − L (and the
+// head's blocks and levels in view of them) would have seen them. They
+// change nothing there when (behind_admissible)
+//  * no other channel holds a movement on a parameter in reach (the
+//    conflicts of the lip parameters: what the lips block or lower) in the
+//    2·L ticks before `from` (then every value they would have capped is 0,
+//    and a cap that began earlier has fallen to 0 by from − L), and
+//  * (graded) every shared ceiling in reach followed the ring's value at
+//    every tick emitted from from − L on without rising, and held still
+//    only with no flicker window open (a ceiling at rest does): the ring
+//    with the speech's ramp is the lower of two ramps that do not rise
+//    there, so added in time the ceiling would have followed it down; at
+//    the next emitted tick it is the ring's value either way, fallen there
+//    from the same peak (the window open or not alike).
+// The ticks not emitted are marked again (remark_tick: lips, blocks,
+// levels, ceilings back to the next emitted tick; the levels only fall, so
+// the ring's minimum is the one marking in time gives) and the block runs'
+// bookkeeping is set from the ring as marking in time leaves it by the
+// next emitted tick (retrack_blocks). tests/engine/late_speech_test.cpp
+// holds the frames to those of the speech added in time, bit for bit.
+#include "mien/engine/engine.hpp"
+#include "piece.hpp"
+
+namespace mien {
+
+using engine_src::lowest_bit;
+
+bool EngineCore::touches_reach(const MovementSlot& s) const {
+  if constexpr (detail::kSimdLanes) {
+    std::uint64_t touched = 0;  // the parameters its curve may be off 0 on (its own or the fall into it)
+    for (std::size_t p = 0; p < kParamCount; ++p)
+      if (s.target[p] != 0 || s.excess[p] != 0) touched |= std::uint64_t{1} << p;
+    return (touched & behind_[0].reach) != 0;
+  }
+  return true;
+}
+
+void EngineCore::note_retired(std::size_t c, const MovementSlot& s) {
+  if constexpr (detail::kSimdLanes) {
+    Behind& b = behind_[0];
+    if (c != index(Channel::speech) && s.end > b.busy_until && touches_reach(s)) b.busy_until = s.end;
+  }
+}
+
+bool EngineCore::behind_admissible(Tick from) const {
+  if constexpr (detail::kSimdLanes) {
+    const Behind& b = behind_[0];
+    if (config_.priority[0] != Channel::speech || cut_.active || from >= head_) return false;
+    const Tick quiet = from - 2 * lookahead_;  // the other channels off reach from here
+    if (b.busy_until > quiet) return false;
+    for (std::size_t c = 0; c < kChannelCount; ++c) {
+      if (c == index(Channel::speech)) continue;
+      for (std::size_t i = 0; i < count_[c]; ++i) {
+        const MovementSlot& s = slot(c, i);
+        if (s.start < from && s.end > quiet && touches_reach(s)) return false;
+      }
+    }
+    return config_.resolution != Resolution::graded || b.unrest_at < from - lookahead_;
+  }
+  return false;
+}
+
+void EngineCore::remark_behind() {
+  if constexpr (detail::kSimdLanes) {
+    Behind& b = behind_[0];
+    const Tick from = b.remark_from;
+    b.remark_from = kNone;
+    for (Tick t = from; t < head_; ++t) remark_tick(t);
+    retrack_blocks();
+  }
+}
+
+// Tick t (evaluated, not emitted) marked again as mark_head marks it, with
+// the speech now held: its lips, every channel's blocks, and (graded) its
+// levels, lowered into the ceilings there and back to the next emitted tick.
+void EngineCore::remark_tick(Tick t) {
+  if constexpr (!detail::kSimdLanes) return;  // never called there (behind_admissible)
+  LookaheadEntry& entry = lookahead_at(t);
+  const std::uint64_t lips_active = lips_activation(t, entry);
+  const HeadRow* row = head_row(t);  // a channel's row there is the one marked if it is fresh
+  const bool graded = config_.resolution == Resolution::graded;
+  std::uint64_t blocked_below = 0, any = 0;
+  alignas(16) std::array<q14_storage, kParamCount> strongest{};
+  for (std::size_t r = 0; r < kChannelCount; ++r) {
+    const std::size_t c = index(config_.priority[r]);
+    entry.blocked[c].set(blocked_below);
+    if (r == kChannelCount - 1) break;
+    std::uint64_t active = 0;
+    if (graded) {
+      active = row != nullptr && ((row->fresh >> c) & 1u) != 0
+                   ? graded_activation_row(c, *row, entry, lips_active, strongest.data())
+                   : graded_activation(c, t, entry, lips_active, strongest.data());
+    } else {
+      active = head_activation(c, t);
+      if (c == index(Channel::speech)) active |= lips_active & conflicting_mask_;
+    }
+    any |= active;
+    for (std::uint64_t m = active; m != 0; m &= m - 1) blocked_below |= conflicts_[lowest_bit(m)];
+  }
+  if (!graded) return;
+  alignas(16) std::array<std::uint8_t, kParamCount> level;
+  graded_levels(strongest.data(), any, level.data());
+  // The levels only fall with the speech (activations only add): the
+  // ceiling there is the lower of the one marked and the new level.
+  for (std::size_t p = 0; p < kParamCount; ++p) entry.ceiling[p] = level[p] < entry.ceiling[p] ? level[p] : entry.ceiling[p];
+  if constexpr (detail::kSimdLanes) {
+    std::uint8_t* block = view_blocks_[static_cast<std::size_t>(t) / kViewBlockTicks % kViewBlocks].data();
+    for (std::size_t p = 0; p < kParamCount; ++p) block[p] = level[p] < block[p] ? level[p] : block[p];
+  }
+  if (any == 0) return;
+  if (t > graded_low_until_) graded_low_until_ = t;
+  const Tick emit = next_emit_tick();
+  walk_back(t, level.data(), t - lookahead_ > emit ? t - lookahead_ : emit);
+}
+
+// The block runs' bookkeeping from the ring's masks as marking them in time
+// leaves it at the next emitted tick E: graded, per channel the head's
+// blocks and, where a block run ended at E or later, its last tick (ahead_;
+// an earlier end is dropped at E); the paper's rule, the earliest block at
+// E or later (pending_), which is what it looks up there.
+void EngineCore::retrack_blocks() {
+  if constexpr (!detail::kSimdLanes) return;  // never called there (behind_admissible)
+  const Tick emit = next_emit_tick();
+  const bool graded = config_.resolution == Resolution::graded;
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    if (graded) {
+      head_prev_[c] = lookahead_at(head_ - 1).blocked[c].get();
+      ahead_[c] = 0;
+      for (Tick t = emit + 1; t < head_; ++t) {
+        const std::uint64_t ended = lookahead_at(t - 1).blocked[c].get() & ~lookahead_at(t).blocked[c].get();
+        for (std::uint64_t m = ended; m != 0; m &= m - 1) next_block_[c][lowest_bit(m)] = t - 1;
+        ahead_[c] |= ended;
+      }
+      continue;
+    }
+    pending_[c] = 0;
+    for (Tick t = emit; t < head_; ++t) {
+      const std::uint64_t fresh = lookahead_at(t).blocked[c].get() & ~pending_[c];
+      for (std::uint64_t m = fresh; m != 0; m &= m - 1) next_block_[c][lowest_bit(m)] = t;
+      pending_[c] |= fresh;
+    }
+  }
+}
+
+}  // namespace mien

@@ -1,0 +1,204 @@
+// Speech from rest admitted behind the head (EngineCore::segment_admissible,
+// engine/src/late_speech.cpp): the same plan fed in time and fed with the
+// head 1, 2, 5, 15 or 29 ticks past the speech's first tick gives the same
+// frames, bit for bit, under both resolutions and at two tick rates, with
+// other channels' movements (a smile, a surprise's jaw, a brow signal, a
+// blink, a look) before, during and after it; where the condition fails
+// (a smile on the face before it) the engine refuses the speech there.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine_harness.hpp"
+
+namespace mien {
+namespace {
+
+using testing::q;
+
+struct Plan {
+  EngineConfig config;
+  std::vector<MovementSpec> movements;  // by start
+  std::vector<LipSegment> speech;       // from rest, in time order
+  Tick from = 0;                        // the speech's first tick
+  Tick last = 0;                        // frames up to here
+};
+
+struct Fed {
+  Status speech = Status::ok;  // the first refusal of a segment, if any
+  std::vector<Frame> frames;
+};
+
+// The plan's movements fed as the head reaches their start; its speech
+// when the head is at from + behind (0: at its first tick, in time).
+Fed run(const Plan& plan, Tick behind) {
+  auto engine = std::make_unique<Engine<>>();
+  EXPECT_EQ(engine->configure(plan.config), Status::ok);
+  Fed out;
+  std::size_t next = 0;
+  bool spoken = false;
+  Frame f;
+  while (engine->next_emit_tick() <= plan.last) {
+    const Tick head = engine->next_head_tick();
+    if (!spoken && head == plan.from + behind) {
+      spoken = true;
+      for (const LipSegment& s : plan.speech)
+        if (const Status st = engine->add_segment(s); !ok(st) && ok(out.speech)) out.speech = st;
+    }
+    for (; next < plan.movements.size() && plan.movements[next].start <= head; ++next)
+      EXPECT_EQ(engine->add_movement(plan.movements[next]), Status::ok) << "movement " << next;
+    EXPECT_EQ(engine->step(), Status::ok);
+    while (!engine->frames().empty()) {
+      EXPECT_TRUE(engine->frames().pop(f));
+      out.frames.push_back(f);
+    }
+  }
+  return out;
+}
+
+// A sentence's lips from tick `from` (+ 77/256 tick): rounded, closed,
+// open and f/v sounds, which block or lower every lip conflict.
+std::vector<LipSegment> sentence(Tick from, int hz) {
+  const Viseme shapes[] = {Viseme::PP, Viseme::aa, Viseme::FF, Viseme::ou, Viseme::E,  Viseme::PP,
+                           Viseme::oh, Viseme::SS, Viseme::ih, Viseme::DD, Viseme::aa, Viseme::sil};
+  std::vector<LipSegment> out;
+  std::int32_t t = from * 256 + 77;
+  for (const Viseme v : shapes) {
+    const std::int32_t length = (v == Viseme::sil ? 40 : 9) * 256 * hz / 100 + 31;
+    out.push_back({t, t + length, v, false, 1});
+    t += length;
+  }
+  return out;
+}
+
+// What else moves, in seconds from the speech's first tick.
+enum class Other { none, smile_before, smile_during, smile_after, jaw_during, brow_before, brow_during, brow_after, blink_look };
+
+const char* name(Other o) {
+  const char* names[] = {"none", "smile before", "smile during", "smile after", "jaw during",
+                         "brow before", "brow during", "brow after", "blink and look"};
+  return names[static_cast<int>(o)];
+}
+
+Plan plan_of(int hz, Resolution resolution, Other other) {
+  Plan p;
+  p.config = EngineConfig::at_rate(static_cast<std::uint16_t>(hz));
+  p.config.resolution = resolution;
+  p.from = 3 * hz;
+  p.speech = sentence(p.from, hz);
+  p.last = p.from + 4 * hz;
+  const double at = 3.0;  // the speech's first tick, s
+  const auto add = [&](Channel c, double time, double duration, double onset, double offset,
+                       std::initializer_list<std::pair<Param, double>> targets) {
+    p.movements.push_back(testing::movement(c, at + time, duration, onset, offset, targets, hz));
+  };
+  const std::initializer_list<std::pair<Param, double>> smile = {
+      {Param::zygomatic_major_l, 1.0}, {Param::zygomatic_major_r, 1.0}, {Param::zygomatic_minor_l, 0.6}};
+  const std::initializer_list<std::pair<Param, double>> brow = {
+      {Param::frontalis_medialis_l, 0.8}, {Param::frontalis_medialis_r, 0.8}, {Param::frontalis_lateralis_l, 0.6}};
+  switch (other) {
+    case Other::none: break;
+    case Other::smile_before: add(Channel::emotion, -1.0, 3.0, 0.3, 0.4, smile); break;
+    case Other::smile_during: add(Channel::emotion, 5.0 / hz, 2.0, 0.3, 0.4, smile); break;
+    case Other::smile_after: add(Channel::emotion, 0.6, 1.5, 0.3, 0.4, smile); break;
+    case Other::jaw_during: add(Channel::emotion, 0.12, 1.5, 0.2, 0.3, {{Param::masseter, 0.6}, {Param::frontalis_lateralis_r, 0.5}}); break;
+    case Other::brow_before: add(Channel::conversational, -0.5, 0.4, 0.1, 0.1, brow); break;
+    case Other::brow_during: add(Channel::conversational, 0.05, 0.5, 0.1, 0.15, brow); break;
+    case Other::brow_after: add(Channel::conversational, 0.7, 0.5, 0.1, 0.15, brow); break;
+    case Other::blink_look:
+      add(Channel::conversational, -0.2, 0.25, 0.08, 0.15,
+          {{Param::orbicularis_oculi_palpebralis_l, 1.0}, {Param::orbicularis_oculi_palpebralis_r, 1.0}});
+      add(Channel::gaze, -0.1, 2.0, 0.05, 0.3, {{Param::eye_yaw, 0.4}});
+      add(Channel::conversational, 0.1, 0.25, 0.08, 0.15,
+          {{Param::orbicularis_oculi_palpebralis_l, 1.0}, {Param::orbicularis_oculi_palpebralis_r, 1.0}});
+      break;
+  }
+  testing::sort_plan(p.movements);
+  return p;
+}
+
+// Whether the engine takes the speech: in time with the head 1 past its
+// start (its first tick is the one after it, 77/256 into the tick), behind
+// the head down to the tick after the next emitted one (lookahead behind),
+// and not where the condition fails: a smile on the face before it (the
+// lips would have lowered it from a lookahead before their start, in
+// frames emitted already), or (graded) a brow raise just before it, whose
+// level on the nose wrinkler (which the rounded lips also lower) is coming
+// back up in the ticks emitted already.
+bool admissible(Other o, Resolution r, Tick behind, Tick lookahead) {
+  if (behind <= 1) return true;
+  if (o == Other::smile_before || (o == Other::brow_before && r == Resolution::graded)) return false;
+  return behind <= lookahead;
+}
+
+TEST(LateSpeech, SameFramesAsInTime) {
+  if (!detail::kSimdLanes) GTEST_SKIP() << "speech behind the head needs 128-bit lanes";
+  int compared = 0, refused = 0;
+  for (const int hz : {100, 60}) {
+    const Tick lookahead = EngineConfig::at_rate(static_cast<std::uint16_t>(hz)).dmin_offset[index(Param::zygomatic_major_l)];
+    for (const Resolution resolution : {Resolution::graded, Resolution::paper}) {
+      for (int o = 0; o <= static_cast<int>(Other::blink_look); ++o) {
+        const Other other = static_cast<Other>(o);
+        const Plan plan = plan_of(hz, resolution, other);
+        const Fed in_time = run(plan, 0);
+        ASSERT_EQ(in_time.speech, Status::ok) << name(other);
+        for (const Tick behind : {Tick{1}, Tick{2}, Tick{5}, Tick{15}, lookahead - 1, lookahead, lookahead + 1}) {
+          const std::string what = std::string(name(other)) + ", " + std::to_string(hz) + " Hz, " +
+                                   (resolution == Resolution::graded ? "graded" : "paper") + ", head " +
+                                   std::to_string(behind) + " past the speech";
+          const Fed late = run(plan, behind);
+          if (!admissible(other, resolution, behind, lookahead)) {
+            EXPECT_EQ(late.speech, Status::late_movement) << what;
+            ++refused;
+            continue;
+          }
+          EXPECT_EQ(late.speech, Status::ok) << what;
+          ASSERT_EQ(late.frames.size(), in_time.frames.size()) << what;
+          std::size_t i = 0;
+          while (i < late.frames.size() && late.frames[i].value == in_time.frames[i].value) ++i;
+          EXPECT_EQ(i, late.frames.size()) << what << ": from tick " << (i < late.frames.size() ? late.frames[i].tick : -1);
+          ++compared;
+        }
+      }
+    }
+  }
+  std::printf("late speech: %d runs the same as in time, %d refused\n", compared, refused);
+}
+
+// The lips of the speech behind the head do move (the test above compares
+// something), and the ticks before its start keep the rest.
+TEST(LateSpeech, LipsMoveFromTheirStart) {
+  if (!detail::kSimdLanes) GTEST_SKIP() << "speech behind the head needs 128-bit lanes";
+  const Plan plan = plan_of(100, Resolution::graded, Other::none);
+  const Fed late = run(plan, 29);
+  ASSERT_EQ(late.speech, Status::ok);
+  int before = 0, after = 0;
+  for (const Frame& f : late.frames) {
+    int& worst = f.tick < plan.from ? before : after;
+    worst = std::max<int>(worst, f.value[index(Param::orbicularis_oris_pressor)]);
+  }
+  EXPECT_EQ(before, 0);
+  EXPECT_GT(after, q(0.3));
+}
+
+// Not down to the next emitted tick itself, nor while a speech cut is under way.
+TEST(LateSpeech, RefusedAtTheEmittedTick) {
+  if (!detail::kSimdLanes) GTEST_SKIP() << "speech behind the head needs 128-bit lanes";
+  auto engine = std::make_unique<Engine<>>();
+  ASSERT_EQ(engine->configure(EngineConfig::at_rate(100)), Status::ok);
+  Frame f;
+  while (engine->next_head_tick() < 200) {
+    ASSERT_EQ(engine->step(), Status::ok);
+    while (!engine->frames().empty()) ASSERT_TRUE(engine->frames().pop(f));
+  }
+  const Tick emit = engine->next_emit_tick();
+  EXPECT_FALSE(engine->segment_admissible({emit * 256, emit * 256 + 2000, Viseme::aa, false, 1}));
+  EXPECT_TRUE(engine->segment_admissible({(emit + 1) * 256, (emit + 1) * 256 + 2000, Viseme::aa, false, 1}));
+}
+
+}  // namespace
+}  // namespace mien
