@@ -331,7 +331,10 @@ TEST(LipChannel, LateSegmentsAreRejected) {
   auto engine = std::make_unique<Engine<>>();
   ASSERT_EQ(engine->configure(EngineConfig::at_rate(100)), Status::ok);
   Frame f;
-  for (int i = 0; i < 10; ++i) {
+  // 40 ticks evaluated, 10 emitted: a segment from tick 5 is late (speech
+  // from rest may start behind the head only after the next emitted tick,
+  // tests/engine/late_speech_test.cpp).
+  for (int i = 0; i < 40; ++i) {
     ASSERT_EQ(engine->step(), Status::ok);
     while (!engine->frames().empty()) ASSERT_TRUE(engine->frames().pop(f));
   }
