@@ -173,6 +173,9 @@ Tick Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     item.movement = m;
     outbox_.push_back(item);
     q.push_back({m.start, m.end, 0, tag});
+    // Its fall may be near the lips (Session::speech_lead; the engine counts
+    // a movement to its end).
+    if (channel != Channel::head) near_lips_until_ = std::max(near_lips_until_, m.end);
     // At 0 from start + onset on: what is left of it (to a long movement's
     // end, for the channel's order) keeps no one waiting.
     released = std::max(released, m.start + m.onset);

@@ -92,7 +92,10 @@ std::optional<RequestError> Session::say_clause(const Request& r, const SayClaus
   tag += "/>";
   script::Script s;
   Tick base = 0;
-  if (auto e = compose(r, tag, column_of_field(r.line, "text") + clause.column, s, base)) return e;
+  say_has_emotion_ = r.body.find("emotion") != r.body.end();
+  std::optional<RequestError> composed = compose(r, tag, column_of_field(r.line, "text") + clause.column, s, base);
+  say_has_emotion_ = false;
+  if (composed) return composed;
   if (const auto emotion = r.body.find("emotion"); emotion != r.body.end()) {
     std::string display = "<EMOTIONDISPLAY time=\"0\" duration=\"" +
                           number_text(seconds(s.last_tick, s.config.tick_hz) + 0.5) + "\"";

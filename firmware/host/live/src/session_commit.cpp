@@ -344,6 +344,7 @@ void Session::send(const Request& r, const script::Script& s, Tick base, Tick ar
   Tick first = p.kept.empty() ? base : p.kept.front().start;
   Tick end = p.last_end;
   for (const MovementSpec& m : p.kept) {
+    if (m.end > near_lips_until_ && near_lips(m)) near_lips_until_ = m.end;
     LiveItem item;
     item.kind = LiveItem::Kind::movement;
     item.tag = tag;

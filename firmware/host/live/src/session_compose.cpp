@@ -5,6 +5,7 @@
 // (session_commit.cpp).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "mien/compose/auto_signals.hpp"
 #include "mien/compose/speech_plan.hpp"
@@ -61,6 +62,10 @@ void Session::place_speech(script::Script& out, Tick placed, Tick& base) {
   // ramp in from the first sound's start). At tick 0 (a script's start) it stays.
   if (placed > 0 && !clause_.later && out.segments.size() > 1 && out.segments.front().viseme == Viseme::sil)
     out.segments.erase(out.segments.begin());
+  if (const Tick lead = speech_lead(out, placed, base); lead < base) {
+    base = lead;
+    return;
+  }
   if (!out.segments.empty()) {
     // Beyond the lip window of every tick evaluated, and after the speech
     // already queued. From rest (no speech reaches the placement: the
@@ -86,6 +91,61 @@ void Session::place_speech(script::Script& out, Tick placed, Tick& base) {
       base = static_cast<Tick>((need + 255) / 256);
     }
   }
+}
+
+bool Session::near_lips(const MovementSpec& m) const {
+  std::uint64_t conflicts[kParamCount];
+  if (!expand_conflicts(options_.engine.conflicts, conflicts)) return true;
+  std::uint64_t reach = 0, near = 0;  // what the lips block or lower; what lowers that
+  for (std::size_t g = 0; g < kLipParamCount; ++g)
+    for (std::size_t p = 0; p < kParamCount; ++p)
+      if (((kLipParamMask[g] >> p) & 1u) != 0) reach |= conflicts[p];
+  near = reach;
+  for (std::size_t p = 0; p < kParamCount; ++p)
+    if (((reach >> p) & 1u) != 0) near |= conflicts[p];
+  for (std::size_t p = 0; p < kParamCount; ++p)
+    if (m.target[p] != 0 && ((near >> p) & 1u) != 0) return true;
+  return false;
+}
+
+// Speech from rest whose first sound may start behind the engine's head,
+// at the tick after the one it emits next (EngineCore::segment_admissible):
+// from the placement less the lookahead on, its base that much earlier, so
+// its first sound comes the output's hand-over after it arrives instead of
+// the lookahead later. Only where the engine takes it there and the frames
+// are those of speech placed in time, whatever its head was when it took
+// it (a replay's differs): the lips' reach untouched by any movement a
+// request queued for two lookaheads and a ceiling's recovery (Dmin+ and the
+// 0.25 s flicker window) before it, and the speech before it quiet a
+// lookahead and a recovery before it; speech the highest channel; a say without after= and without an
+// emotion (the display would start behind the head: it needs the
+// lookahead), a markup request with speech and no movement. Its auto
+// signals keep clear of the ticks before the placement (compose). Only the
+// placement is recorded: a replay gives the same base.
+Tick Session::speech_lead(const script::Script& out, Tick placed, Tick base) const {
+  const Tick lookahead = options_.lookahead_ticks;
+  if (clause_.later || placed <= lookahead + 1 || base != placed || out.segments.empty() || !out.movements.empty() ||
+      say_has_emotion_ || options_.engine.priority[0] != Channel::speech)
+    return base;
+  const Tick first_tick = placed - lookahead + 1;  // after the tick the engine emits next (the fence holds its head at placed)
+  Tick onset = 0;  // the longest Dmin+, ticks
+  for (const Tick d : options_.engine.dmin_onset) onset = std::max(onset, d);
+  const Tick recovery = (onset * options_.engine.graded_release + 3) / 4 + options_.engine.tick_hz / 4 + 2;
+  // The speech before it: its lips block nothing from its quiet point on
+  // (a lip radius after its end, or a cut's keep_from), and the ceilings
+  // they lowered are back a recovery later, a lookahead before the first
+  // tick. Another channel's movement: off the lips' reach two lookaheads
+  // and a recovery before it (EngineCore::behind_admissible).
+  const Tick speech_quiet = first_tick - lookahead - recovery;
+  const Tick movements_quiet = first_tick - 2 * lookahead - recovery;
+  if (quiet_q8_ > static_cast<std::int64_t>(speech_quiet) * 256 || near_lips_until_ > movements_quiet) return base;
+  // The earliest base whose first segment's first tick is first_tick: the
+  // lead-in before it plays from the tick the output shows next on.
+  const std::int32_t first = out.segments.front().start;
+  Tick lead = first_tick - first / 256;
+  while (lead > 0 && (static_cast<std::int64_t>(lead - 1) * 256 + first + 255) / 256 >= first_tick) --lead;
+  while ((static_cast<std::int64_t>(lead) * 256 + first + 255) / 256 < first_tick) ++lead;
+  return lead < 0 ? base : std::min(lead, base);
 }
 
 std::optional<RequestError> Session::compose(const Request& r, const std::string& text, int column,
@@ -119,9 +179,12 @@ std::optional<RequestError> Session::compose(const Request& r, const std::string
   // (in this request's ticks), as a script's avoid its scripted movements.
   if (options_.auto_signals) {
     compose::TakenSpans queued;
-    for (std::size_t c = 0; c < kChannelCount; ++c)
+    for (std::size_t c = 0; c < kChannelCount; ++c) {
       for (const Queued& q : channels_[c])
         if (!q.idle) queued[c].push_back({q.start - base, q.end - base});  // the idle life yields to signals
+      // Speech behind the head (speech_lead): no signal before the placement.
+      if (base < placed) queued[c].push_back({std::numeric_limits<Tick>::min() / 2, placed + 1 - base});
+    }
     compose::add_auto_signals(out, speech, queued);
   }
   // Words for the events.

@@ -422,5 +422,51 @@ TEST(SayFromRest, NotWithinAnInterruptsLipWindow) {
   EXPECT_GE(of(r, "word", "h")[0]["tick"].get<Tick>(), 120 + 42);
 }
 
+// A say from rest without an emotion, on a face quiet for a second or more
+// (no speech, nothing a request moved near the lips): its first sound
+// starts behind the engine's head, at the tick after the one it emits next
+// (placement − lookahead + 1), not at the placement; the lips ramp in from
+// there as from the placement, with the head on time or 3 ticks short
+// (a live session's head; a replay's is on time). Session::speech_lead.
+const std::string kPlain = R"({"type":"say","id":"p","text":"Hello there."})";
+
+void expect_behind(const std::vector<std::pair<Tick, std::string>>& lines, Tick placed, Tick end) {
+  for (const Tick lag : {Tick{0}, Tick{3}}) {
+    const Played r = run(lines, lag, end);
+    const std::vector<Json> words = of(r, "word", "p");
+    ASSERT_FALSE(words.empty());
+    const Tick first = words[0]["tick"].get<Tick>();
+    // The lookahead at 100 Hz: 30 ticks; the word's tick is its first
+    // sound's start rounded, the lips' first tick that start rounded up.
+    EXPECT_GE(first, placed - 30) << "lag " << lag;
+    EXPECT_LE(first, placed - 30 + 1) << "lag " << lag;
+    Tick moving = -1;
+    for (Tick k = placed - 80; k < end && moving < 0; ++k)
+      if (r.lips[static_cast<std::size_t>(k)] > kRest) moving = k;
+    EXPECT_GE(moving, first);
+    EXPECT_LE(moving, first + 2);
+    EXPECT_LE(largest_lip_step(r, placed - 80, end), kStep);
+  }
+}
+
+TEST(SayFromRest, BehindTheHeadOnAQuietFace) { expect_behind({{300, kPlain}}, 300, 600); }
+
+TEST(SayFromRest, BehindTheHeadASecondAfterAnInterrupt) {
+  expect_behind({{50, kSay}, {120, kInterrupt}, {400, kPlain}}, 400, 700);
+}
+
+TEST(SayFromRest, AtThePlacementSoonAfterSpeechOrAnEmotion) {
+  // Within a second of an interrupt's lip window, or with a smile queued
+  // by a markup request: placed as before (the first sound 5 ticks on).
+  const std::string smile = R"({"type":"markup","markup":"<EMOTIONDISPLAY time=\"0\" duration=\"1\" happiness=\"0.8\"/>"})";
+  for (const auto& lines : {std::vector<std::pair<Tick, std::string>>{{50, kSay}, {120, kInterrupt}, {200, kPlain}},
+                            std::vector<std::pair<Tick, std::string>>{{100, smile}, {300, kPlain}}}) {
+    const Played r = run(lines, 0, 700);
+    const std::vector<Json> words = of(r, "word", "p");
+    ASSERT_FALSE(words.empty());
+    EXPECT_GE(words[0]["tick"].get<Tick>(), lines.back().first);
+  }
+}
+
 }  // namespace
 }  // namespace mien::live

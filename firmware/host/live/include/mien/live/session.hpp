@@ -180,6 +180,13 @@ class Session {
   void place_waiting_clauses();
   void fit_clause_audio(const script::Script& s, int sample_rate);
   void place_speech(script::Script& out, Tick placed, Tick& base);
+  // session_compose.cpp: speech from rest behind the engine's head, where
+  // the engine gives it the frames of speech placed in time (docs/live.md
+  // "Latency"): the base (< placed), or placed where it may not.
+  Tick speech_lead(const script::Script& out, Tick placed, Tick base) const;
+  // Whether m moves a parameter the lips may block or lower, or one that
+  // lowers those (the conflicts of the lip parameters' conflicts).
+  bool near_lips(const MovementSpec& m) const;
   void extend(const Request& r, Tick end);
   std::optional<RequestError> markup(const Request& r);
   std::optional<RequestError> look(const Request& r);
@@ -257,6 +264,8 @@ class Session {
   std::optional<Tick> shown_at_;  // asked by the line being handled
   Tick shown_ = -1;
   Tick busy_until_ = 0;  // the end of the last thing queued (a look: its arrival)
+  Tick near_lips_until_ = -(1 << 30);  // the latest end of a request movement queued near_lips
+  bool say_has_emotion_ = false;  // the say being composed has an emotion (placed in time)
   std::array<std::vector<Queued>, kChannelCount> channels_{};  // per channel, in start order
   std::vector<std::pair<LipSegment, std::uint32_t>> segments_;  // queued speech, in time order
   std::int32_t speech_end_q8_ = 0;
