@@ -139,13 +139,11 @@ Tick Session::speech_lead(const script::Script& out, Tick placed, Tick base) con
   const Tick speech_quiet = first_tick - lookahead - recovery;
   const Tick movements_quiet = first_tick - 2 * lookahead - recovery;
   if (quiet_q8_ > static_cast<std::int64_t>(speech_quiet) * 256 || near_lips_until_ > movements_quiet) return base;
-  // The earliest base whose first segment's first tick is first_tick: the
-  // lead-in before it plays from the tick the output shows next on.
-  const std::int32_t first = out.segments.front().start;
-  Tick lead = first_tick - first / 256;
-  while (lead > 0 && (static_cast<std::int64_t>(lead - 1) * 256 + first + 255) / 256 >= first_tick) --lead;
-  while ((static_cast<std::int64_t>(lead) * 256 + first + 255) / 256 < first_tick) ++lead;
-  return lead < 0 ? base : std::min(lead, base);
+  // Its time 0 (the audio's first sample, espeak-ng's lead-in before the
+  // first sound) there too: the audio plays a clip from its start tick, and
+  // one whose start the output has passed starts into it (its first sound
+  // may then be cut).
+  return std::min(first_tick, base);
 }
 
 std::optional<RequestError> Session::compose(const Request& r, const std::string& text, int column,

@@ -423,9 +423,10 @@ TEST(SayFromRest, NotWithinAnInterruptsLipWindow) {
 }
 
 // A say from rest without an emotion, on a face quiet for a second or more
-// (no speech, nothing a request moved near the lips): its first sound
-// starts behind the engine's head, at the tick after the one it emits next
-// (placement − lookahead + 1), not at the placement; the lips ramp in from
+// (no speech, nothing a request moved near the lips): it starts behind the
+// engine's head, at the tick after the one it emits next (placement −
+// lookahead + 1; its first sound espeak-ng's lead-in later), not at the
+// placement; the lips ramp in from
 // there as from the placement, with the head on time or 3 ticks short
 // (a live session's head; a replay's is on time). Session::speech_lead.
 const std::string kPlain = R"({"type":"say","id":"p","text":"Hello there."})";
@@ -436,10 +437,10 @@ void expect_behind(const std::vector<std::pair<Tick, std::string>>& lines, Tick 
     const std::vector<Json> words = of(r, "word", "p");
     ASSERT_FALSE(words.empty());
     const Tick first = words[0]["tick"].get<Tick>();
-    // The lookahead at 100 Hz: 30 ticks; the word's tick is its first
-    // sound's start rounded, the lips' first tick that start rounded up.
-    EXPECT_GE(first, placed - 30) << "lag " << lag;
-    EXPECT_LE(first, placed - 30 + 1) << "lag " << lag;
+    // The lookahead at 100 Hz: 30 ticks; then espeak-ng's lead-in (5
+    // ticks; the word's tick its first sound's start rounded).
+    EXPECT_GE(first, placed - 30 + 1 + 4) << "lag " << lag;
+    EXPECT_LE(first, placed - 30 + 1 + 6) << "lag " << lag;
     Tick moving = -1;
     for (Tick k = placed - 80; k < end && moving < 0; ++k)
       if (r.lips[static_cast<std::size_t>(k)] > kRest) moving = k;
