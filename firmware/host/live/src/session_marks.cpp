@@ -115,10 +115,15 @@ std::optional<RequestError> Session::audio_started(const Request& r) {
   const ClockMapping mapping{shown_now(), clock, hz};
   const Tick audio = mapping.tick_of(t);
   // The lips' earliest start, as a say's: beyond the lip window of every
-  // tick evaluated, after the speech queued.
+  // tick evaluated, after the speech queued; from rest (no speech reaches
+  // the placement), at the placement itself (EngineCore::segment_admissible:
+  // speech from rest has no anticipation before its first segment).
   const Tick placed = now();
   std::int64_t earliest = placed > 0 ? static_cast<std::int64_t>(placed - 1) * 256 + lip_radius_q8_ : 0;
   earliest = std::max<std::int64_t>(earliest, speech_end_q8_);
+  if (placed > 0)
+    earliest = std::min(earliest, std::max({static_cast<std::int64_t>(placed) * 256,
+                                            static_cast<std::int64_t>(speech_end_q8_), quiet_q8_}));
   const MarksPlacement p = place_marks(audio, earliest, hz);
   MarkTimeline timeline = std::move(waiting->second.timeline);
   const Request request = std::move(waiting->second.request);
