@@ -469,5 +469,22 @@ TEST(SayFromRest, AtThePlacementSoonAfterSpeechOrAnEmotion) {
   }
 }
 
+// Marks from rest: their lips may start at the placement, so audio that
+// starts the output's delay (+ 4 ticks) after audio_started is in sync,
+// no warning (before, they waited for the lip window: 0.41 s late).
+TEST(SayFromRest, MarksFromRestStartAtThePlacement) {
+  const std::string marks =
+      R"({"type":"marks","id":"m","marks":[{"time":0,"type":"word","value":"Bob"},{"time":0,"type":"viseme","value":"p"},)"
+      R"({"time":100,"type":"viseme","value":"a"},{"time":250,"type":"viseme","value":"p"},{"time":320,"type":"viseme","value":"sil"}]})";
+  const std::string started = R"({"type":"audio_started","marks":"m","time":10.35,"clock":10.0})";
+  const Played r = run({{300, marks}, {301, started}}, 0, 700);
+  EXPECT_TRUE(of(r, "warning").empty()) << (of(r, "warning").empty() ? "" : of(r, "warning")[0].dump());
+  const std::vector<Json> words = of(r, "word", "m");
+  ASSERT_EQ(words.size(), 1u);
+  // The audio's tick: shown (now − the output's delay) + 0.35 s, at or after the placement.
+  EXPECT_GE(words[0]["tick"].get<Tick>(), 301);
+  EXPECT_LE(words[0]["tick"].get<Tick>(), 301 + 5);
+}
+
 }  // namespace
 }  // namespace mien::live
