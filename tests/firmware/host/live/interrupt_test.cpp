@@ -437,5 +437,69 @@ TEST(SayFromRest, NotWithinAnInterruptsLipWindow) {
   EXPECT_GE(of(r, "word", "h")[0]["tick"].get<Tick>(), 120 + 42);
 }
 
+// A say from rest without an emotion, on a face quiet for a second or more
+// (no speech, nothing a request moved near the lips): it starts behind the
+// engine's head, at the tick after the one it emits next (placement −
+// lookahead + 1; its first sound espeak-ng's lead-in later), not at the
+// placement; the lips ramp in from
+// there as from the placement, with the head on time or 3 ticks short
+// (a live session's head; a replay's is on time). Session::speech_lead.
+const std::string kPlain = R"({"type":"say","id":"p","text":"Hello there."})";
+
+void expect_behind(const std::vector<std::pair<Tick, std::string>>& lines, Tick placed, Tick end) {
+  for (const Tick lag : {Tick{0}, Tick{3}}) {
+    const Played r = run(lines, lag, end);
+    const std::vector<Json> words = of(r, "word", "p");
+    ASSERT_FALSE(words.empty());
+    const Tick first = words[0]["tick"].get<Tick>();
+    // The lookahead at 100 Hz: 30 ticks; then espeak-ng's lead-in (5
+    // ticks; the word's tick its first sound's start rounded).
+    EXPECT_GE(first, placed - 30 + 1 + 4) << "lag " << lag;
+    EXPECT_LE(first, placed - 30 + 1 + 6) << "lag " << lag;
+    Tick moving = -1;
+    for (Tick k = placed - 80; k < end && moving < 0; ++k)
+      if (r.lips[static_cast<std::size_t>(k)] > kRest) moving = k;
+    EXPECT_GE(moving, first);
+    EXPECT_LE(moving, first + 2);
+    EXPECT_LE(largest_lip_step(r, placed - 80, end), kStep);
+  }
+}
+
+TEST(SayFromRest, BehindTheHeadOnAQuietFace) { expect_behind({{300, kPlain}}, 300, 600); }
+
+TEST(SayFromRest, BehindTheHeadASecondAfterAnInterrupt) {
+  expect_behind({{50, kSay}, {120, kInterrupt}, {400, kPlain}}, 400, 700);
+}
+
+TEST(SayFromRest, AtThePlacementSoonAfterSpeechOrAnEmotion) {
+  // Within a second of an interrupt's lip window, or with a smile queued
+  // by a markup request: placed as before (the first sound 5 ticks on).
+  const std::string smile = R"({"type":"markup","markup":"<EMOTIONDISPLAY time=\"0\" duration=\"1\" happiness=\"0.8\"/>"})";
+  for (const auto& lines : {std::vector<std::pair<Tick, std::string>>{{50, kSay}, {120, kInterrupt}, {200, kPlain}},
+                            std::vector<std::pair<Tick, std::string>>{{100, smile}, {300, kPlain}}}) {
+    const Played r = run(lines, 0, 700);
+    const std::vector<Json> words = of(r, "word", "p");
+    ASSERT_FALSE(words.empty());
+    EXPECT_GE(words[0]["tick"].get<Tick>(), lines.back().first);
+  }
+}
+
+// Marks from rest: their lips may start at the placement, so audio that
+// starts the output's delay (+ 4 ticks) after audio_started is in sync,
+// no warning (before, they waited for the lip window: 0.41 s late).
+TEST(SayFromRest, MarksFromRestStartAtThePlacement) {
+  const std::string marks =
+      R"({"type":"marks","id":"m","marks":[{"time":0,"type":"word","value":"Bob"},{"time":0,"type":"viseme","value":"p"},)"
+      R"({"time":100,"type":"viseme","value":"a"},{"time":250,"type":"viseme","value":"p"},{"time":320,"type":"viseme","value":"sil"}]})";
+  const std::string started = R"({"type":"audio_started","marks":"m","time":10.35,"clock":10.0})";
+  const Played r = run({{300, marks}, {301, started}}, 0, 700);
+  EXPECT_TRUE(of(r, "warning").empty()) << (of(r, "warning").empty() ? "" : of(r, "warning")[0].dump());
+  const std::vector<Json> words = of(r, "word", "m");
+  ASSERT_EQ(words.size(), 1u);
+  // The audio's tick: shown (now − the output's delay) + 0.35 s, at or after the placement.
+  EXPECT_GE(words[0]["tick"].get<Tick>(), 301);
+  EXPECT_LE(words[0]["tick"].get<Tick>(), 301 + 5);
+}
+
 }  // namespace
 }  // namespace mien::live
