@@ -28,6 +28,7 @@
 // holds the frames to those of the speech added in time, bit for bit.
 #include "mien/engine/engine.hpp"
 #include "piece.hpp"
+#include "resolve_lanes.hpp"
 
 namespace mien {
 
@@ -35,10 +36,16 @@ using engine_src::lowest_bit;
 
 bool EngineCore::touches_reach(const MovementSlot& s) const {
   if constexpr (detail::kSimdLanes) {
-    std::uint64_t touched = 0;  // the parameters its curve may be off 0 on (its own or the fall into it)
-    for (std::size_t p = 0; p < kParamCount; ++p)
-      if (s.target[p] != 0 || s.excess[p] != 0) touched |= std::uint64_t{1} << p;
-    return (touched & behind_[0].reach) != 0;
+    // The parameters its curve may be off 0 on (its own or the fall into
+    // it) among the reach, 8 lanes at a time (a retire's test, every tick
+    // on a dense plan).
+    const q14_storage* reach = behind_[0].reach_lanes.data();
+    engine_src::Lanes16 touched{};
+    for (std::size_t p = 0; p < kParamCount; p += 8)
+      touched |= (engine_src::load_lanes(s.target.data() + p) | engine_src::load_lanes(s.excess.data() + p)) & engine_src::load_lanes(reach + p);
+    std::uint64_t halves[2];
+    __builtin_memcpy(halves, &touched, sizeof halves);
+    return (halves[0] | halves[1]) != 0;
   }
   return true;
 }
