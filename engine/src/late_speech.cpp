@@ -27,6 +27,7 @@
 // next emitted tick (retrack_blocks). tests/engine/late_speech_test.cpp
 // holds the frames to those of the speech added in time, bit for bit.
 #include "mien/engine/engine.hpp"
+#include "mark_blocks.hpp"
 #include "piece.hpp"
 #include "resolve_lanes.hpp"
 
@@ -94,28 +95,12 @@ void EngineCore::remark_tick(Tick t) {
   const std::uint64_t lips_active = lips_activation(t, entry);
   const HeadRow* row = head_row(t);
   const bool graded = config_.resolution == Resolution::graded;
-  std::uint64_t blocked_below = 0, any = 0;
   alignas(16) std::array<q14_storage, kParamCount> strongest{};
-  // Every channel's row there fresh: the head's own fold over them
-  // (graded_head_rows); else each channel's curve (graded_activation: the
-  // same sets and values).
-  const bool rows = graded && row != nullptr && row->fresh == (1u << kChannelCount) - 1;
   std::array<std::uint64_t, kChannelCount> active_in{};
-  if (rows) any = graded_head_rows(*row, entry, lips_active, strongest.data(), active_in.data());
-  for (std::size_t r = 0; !rows && r < kChannelCount; ++r) {
-    const std::size_t c = index(config_.priority[r]);
-    entry.blocked[c].set(blocked_below);
-    if (r == kChannelCount - 1) break;
-    std::uint64_t active = 0;
-    if (graded) {
-      active = graded_activation(c, t, entry, lips_active, strongest.data());
-    } else {
-      active = head_activation(c, t);
-      if (c == index(Channel::speech)) active |= lips_active & conflicting_mask_;
-    }
-    any |= active;
-    for (std::uint64_t m = active; m != 0; m &= m - 1) blocked_below |= conflicts_[lowest_bit(m)];
-  }
+  // The head rows' fold where every channel's row there is fresh; else each
+  // channel's curve (mark_blocks: the same sets and values).
+  const bool rows = graded && row != nullptr && row->fresh == (1u << kChannelCount) - 1;
+  const std::uint64_t any = mark_blocks(t, entry, lips_active, rows ? row : nullptr, strongest.data(), active_in.data());
   if (!graded) return;
   alignas(16) std::array<std::uint8_t, kParamCount> level;
   graded_levels(strongest.data(), any, level.data());

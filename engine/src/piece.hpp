@@ -11,6 +11,20 @@ namespace mien::engine_src {
 inline std::size_t lowest_bit(std::uint64_t m) { return static_cast<std::size_t>(__builtin_ctzll(m)); }
 inline q14 magnitude(q14 v) { return v < 0 ? -v : v; }
 
+// The union of the conflicts of a channel's activated set, kept per rank in
+// (memo_active, memo_union): from one tick to the next the set mostly stays
+// the same (mark_blocks, graded_head_rows).
+inline std::uint64_t conflicts_of(std::uint64_t active, std::uint64_t& memo_active, std::uint64_t& memo_union,
+                                  const std::uint64_t* conflicts) {
+  if (active != memo_active) {
+    std::uint64_t u = 0;
+    for (std::uint64_t m = active; m != 0; m &= m - 1) u |= conflicts[lowest_bit(m)];
+    memo_active = active;
+    memo_union = u;
+  }
+  return memo_union;
+}
+
 // The in-channel transition of paper-notes §3 for one parameter, from the
 // curve's value h at Ts2 toward PV, given the excess e = h − PV,
 // e_rise = 2^(x/Do2) and e_fall = 2^(−x/Dr1) at x = t − Ts2 (all Q14):

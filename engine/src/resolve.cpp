@@ -2,6 +2,7 @@
 // "Across channels"): the head's block masks into the lookahead ring, the
 // paper's resolver on each channel's row at the emitted tick, and the
 // dispatch to the graded rule (resolve_graded.cpp).
+#include "mark_blocks.hpp"
 #include "resolve_lanes.hpp"
 
 namespace mien {
@@ -120,37 +121,9 @@ void EngineCore::mark_head(Tick h) {
     row->fresh = (1u << kChannelCount) - 1;
   }
   const bool graded = config_.resolution == Resolution::graded;
-  std::uint64_t blocked_below = 0;  // conflicts of everything activated in higher channels
   std::array<std::uint64_t, kChannelCount> active_in{};  // for the observer
   alignas(16) std::array<q14_storage, kParamCount> strongest{};  // graded: per parameter, the largest activation
-  std::uint64_t any = 0;
-  const bool rows = graded && row != nullptr;  // graded with the head rows: graded_head_rows
-  if (rows) any = graded_head_rows(*row, entry, lips_active, strongest.data(), active_in.data());
-  for (std::size_t r = 0; !rows && r < kChannelCount; ++r) {
-    const std::size_t c = index(config_.priority[r]);
-    entry.blocked[c].set(blocked_below);
-    if (r == kChannelCount - 1) break;
-    // The speech channel is the max of its movements and the blend: active
-    // where either is (both are >= 0 on the lip parameters).
-    std::uint64_t active = 0;
-    if (graded) {
-      active = graded_activation(c, h, entry, lips_active, strongest.data());
-    } else {
-      active = head_activation(c, h);
-      if (c == index(Channel::speech)) active |= lips_active & conflicting_mask_;
-    }
-    active_in[c] = active;
-    any |= active;
-    // The union of the conflicts of a set, kept per rank: from one tick to
-    // the next a channel's activated set mostly stays the same.
-    if (active != memo_active_[r]) {
-      std::uint64_t u = 0;
-      for (std::uint64_t m = active; m != 0; m &= m - 1) u |= conflicts_[lowest_bit(m)];
-      memo_active_[r] = active;
-      memo_conflicts_[r] = u;
-    }
-    blocked_below |= memo_conflicts_[r];
-  }
+  const std::uint64_t any = mark_blocks(h, entry, lips_active, graded ? row : nullptr, strongest.data(), active_in.data());
   if (graded) {
     grade_head(h, strongest.data(), any, entry);
     if (observer_ != nullptr) observer_->on_head(h, active_in, entry);

@@ -139,14 +139,7 @@ std::uint64_t EngineCore::graded_head_rows(const HeadRow& head, LookaheadEntry& 
     }
     active_in[c] = active;
     any |= active;
-    // The union of the conflicts of a set, kept per rank (mark_head).
-    if (active != memo_active_[r]) {
-      std::uint64_t u = 0;
-      for (std::uint64_t m = active; m != 0; m &= m - 1) u |= conflicts_[lowest_bit(m)];
-      memo_active_[r] = active;
-      memo_conflicts_[r] = u;
-    }
-    blocked_below |= memo_conflicts_[r];
+    blocked_below |= engine_src::conflicts_of(active, memo_active_[r], memo_conflicts_[r], conflicts_.data());
   }
   for (std::size_t b = 0; b < kParamCount / 8; ++b) store_lanes(strongest + 8 * b, top[b]);
   return any;

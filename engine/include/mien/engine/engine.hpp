@@ -365,7 +365,10 @@ class EngineCore {
   void walk_back(Tick h, const std::uint8_t* level, Tick stop);
   std::uint64_t graded_activation(std::size_t c, Tick h, const LookaheadEntry& entry, std::uint64_t lips_active,
                                   q14_storage* strongest) const;
-  // The same over every channel where the head rows are evaluated (mark_head's loop).
+  // mark_head's blocks and activations at t over the channels (rows: graded with fresh head rows).
+  inline std::uint64_t mark_blocks(Tick t, LookaheadEntry& entry, std::uint64_t lips_active, const HeadRow* rows,
+                                   q14_storage* strongest, std::uint64_t* active_in);  // engine/src/mark_blocks.hpp
+  // The same over every channel where the head rows are evaluated (mark_blocks).
   std::uint64_t graded_head_rows(const HeadRow& row, LookaheadEntry& entry, std::uint64_t lips_active,
                                  q14_storage* strongest, std::uint64_t* active_in);
   // Graded resolution at k: the shared ceiling follows the ring's down and
