@@ -1,7 +1,9 @@
 """Clients of `mien serve --listen` for the tests and the soak: the server
 started on a free port, an NDJSON-over-TCP client and a WebSocket client
-(the RFC 6455 handshake and framing with the standard library)."""
+(the RFC 6455 handshake and framing with the standard library); and
+`replay`, a hand-written recording played through `mien serve --replay`."""
 import base64
+import csv
 import hashlib
 import json
 import os
@@ -135,3 +137,27 @@ class Ws(Tcp):
                 return None
             if opcode == 1:
                 return json.loads(payload)
+
+
+def frames(path):
+    """A `mien frames` CSV: (header, rows of floats)."""
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], [[float(v) for v in r] for r in rows[1:]]
+
+
+def replay(run, tmp, name, lines, *flags, idle_until=None, hz=100):
+    """A hand-written recording: (tick, request) lines, and the idle life
+    planned every half second up to idle_until as a live run records it.
+    Returns (events, frames (header, rows), exit, stderr)."""
+    items = [(t, 1, json.dumps({"tick": t, "line": json.dumps(r)})) for t, r in lines]
+    if idle_until is not None:
+        items += [(t, 0, json.dumps({"tick": t, "idle": True})) for t in range(0, idle_until, hz // 2)]
+        items.append((idle_until, 2, json.dumps({"end": idle_until})))
+    rec = os.path.join(tmp, name + ".ndjson")
+    with open(rec, "w") as f:
+        f.write("".join(x[2] + "\n" for x in sorted(items)))
+    out = os.path.join(tmp, name + ".csv")
+    r = run("serve", "--headless", *flags, "--replay", rec, "--frames", out, text=True)
+    events = [json.loads(x) for x in r.stdout.splitlines() if x.strip()]
+    return events, frames(out) if r.returncode == 0 else ([], []), r.returncode, r.stderr

@@ -6,7 +6,6 @@ record/replay equality, and every request example of docs/live.md (the
 replays of hand-written recordings: test_serve_replay.py). Frame checks
 use --replay (no wall clock); live runs are only checked for events.
 Prints 'N passed, N failed'."""
-import csv
 import json
 import os
 import re
@@ -17,6 +16,7 @@ import threading
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 import mien_cli  # noqa: E402
+from live_client import frames, replay  # noqa: E402
 
 HZ = 100
 
@@ -32,12 +32,6 @@ def serve(run, requests, *extra, raw=None):
 
 def of(events, kind, rid=None):
     return [e for e in events if e.get("event") == kind and (rid is None or e.get("id") == rid)]
-
-
-def frames(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    return rows[0], [[float(v) for v in r] for r in rows[1:]]
 
 
 def summary(stderr):
@@ -423,7 +417,13 @@ def main():
                              check_docs(run, c, tmp, args.doc)),
                   lambda c: (check_marks(run, c, tmp), check_bad_marks(run, c), check_realtime(run, c))]
         checks = [Buffered() for _ in groups]
-        threads = [threading.Thread(target=g, args=(c,)) for g, c in zip(groups, checks)]
+        def guarded(group, c):  # a group that raises is a failure, not a shorter list
+            try:
+                group(c)
+            except Exception as e:  # noqa: BLE001
+                c("group ran to its end", False, "%s: %s" % (type(e).__name__, e))
+
+        threads = [threading.Thread(target=guarded, args=(g, c)) for g, c in zip(groups, checks)]
         for t in threads:
             t.start()
         for t in threads:

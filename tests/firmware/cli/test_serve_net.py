@@ -310,7 +310,12 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         check_subscribe_replay(run, check, tmp)
         check_capacity(run, check, tmp)
-        server = Server(run)
+        # Not real-time: this server takes a flood and 40,000 requests from a
+        # slow reader, and with --realtime auto (as root) its session thread,
+        # SCHED_FIFO, then kept this client (SCHED_OTHER) off both cores
+        # under ASan until its socket timed out. The protocol is what is
+        # checked here; cli.serve runs real-time.
+        server = Server(run, "--realtime", "off")
         check("listens on 127.0.0.1, port printed", server.port is not None, server.first)
         if server.port is not None:
             for part in (check_tcp, check_ws, check_slow_reader, check_cycles, check_ninth, check_say_client):

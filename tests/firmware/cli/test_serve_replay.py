@@ -14,6 +14,7 @@ import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 import mien_cli  # noqa: E402
+from live_client import replay  # noqa: E402
 
 HZ = 100
 LOOK = json.dumps({"type": "look", "yaw": 0.3, "head": 0})
@@ -22,12 +23,6 @@ STATE = json.dumps({"type": "state"})
 
 def of(events, kind, rid=None):
     return [e for e in events if e.get("event") == kind and (rid is None or e.get("id") == rid)]
-
-
-def frames(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    return rows[0], [[float(v) for v in r] for r in rows[1:]]
 
 
 def check_script_equivalence(run, check, tmp):
@@ -64,21 +59,6 @@ def check_script_equivalence(run, check, tmp):
         check("%s: requests at tick 0 = the script, frame for frame (%d frames, then %d at rest)" % (name, n, len(tail)),
               n > 100 and live_rows[:n] == script_rows[:n] and at_rest,
               next((i for i in range(n) if live_rows[i] != script_rows[i]), "lengths %d %d" % (len(live_rows), len(script_rows))))
-
-
-def replay(run, tmp, name, lines, *flags, idle_until=None):
-    """A hand-written recording: (tick, request) lines, and the idle life
-    planned every half second up to idle_until as a live run records it.
-    Returns (events, frames (header, rows), exit, stderr)."""
-    items = [(t, 1, json.dumps({"tick": t, "line": json.dumps(r)})) for t, r in lines]
-    if idle_until is not None:
-        items += [(t, 0, json.dumps({"tick": t, "idle": True})) for t in range(0, idle_until, HZ // 2)]
-        items.append((idle_until, 2, json.dumps({"end": idle_until})))
-    rec = mien_cli.write(os.path.join(tmp, name + ".ndjson"), "".join(x[2] + "\n" for x in sorted(items)))
-    out = os.path.join(tmp, name + ".csv")
-    r = run("serve", "--headless", *flags, "--replay", rec, "--frames", out, text=True)
-    events = [json.loads(x) for x in r.stdout.splitlines() if x.strip()]
-    return events, frames(out) if r.returncode == 0 else ([], []), r.returncode, r.stderr
 
 
 def check_idle_life(run, check, tmp):
