@@ -351,6 +351,23 @@ def check_docs(run, check, tmp, doc):
           kinds >= {"say", "markup", "look", "interrupt", "state", "marks", "audio_started"}, kinds)
 
 
+def running_threads(run):
+    """(policy, rt_priority, nice) of each thread of a live `mien serve
+    --realtime auto`, read from /proc once its state event is out (the tick
+    thread runs by then)."""
+    p = run.popen("serve", "--headless", "--stdio", "--no-audio", "--realtime", "auto", stdin=-1, stdout=-1)
+    p.stdin.write(b'{"type":"state","id":"s"}\n')
+    p.stdin.flush()
+    p.stdout.readline()
+    threads = []
+    for tid in sorted(os.listdir("/proc/%d/task" % p.pid)):
+        with open("/proc/%d/task/%s/stat" % (p.pid, tid)) as f:
+            rest = f.read().rsplit(")", 1)[1].split()  # the fields after comm, from field 3 (state) on
+        threads.append((int(rest[38]), int(rest[37]), int(rest[16])))  # policy (41), rt_priority (40), nice (19)
+    p.communicate(timeout=120)
+    return threads
+
+
 def check_realtime(run, check):
     """--realtime: the summary and the state event say what the OS granted;
     auto never fails (refused: one note on stderr, and the note in both),
@@ -361,13 +378,20 @@ def check_realtime(run, check):
     st = (of(events, "state", "s") or [{}])[0].get("realtime")
     granted = rt.get("scheduling") == "SCHED_FIFO" and rt.get("memory_locked") is True and "note" not in rt
     refused = "note" in rt and err.count("mien serve: note: not real-time: ") == 1
-    check("--realtime auto: exit 0, granted (SCHED_FIFO 20 over 10, memory locked) or one note",
+    check("--realtime auto: exit 0, granted (SCHED_FIFO 20, memory locked) or one note",
           code == 0 and rt.get("mode") == "auto" and (granted or refused) and st == rt and
-          (not granted or (rt.get("tick_priority"), rt.get("session_priority")) == (20, 10)), (rt, st, err[-300:]))
+          (not granted or rt.get("tick_priority") == 20), (rt, st, err[-300:]))
+    if granted:
+        threads = running_threads(run)
+        fifo = [t[:2] for t in threads if t[0] != 0]  # its nice (inherited) does not apply to SCHED_FIFO
+        check("--realtime auto granted: the tick thread alone SCHED_FIFO 20, the others SCHED_OTHER at the "
+              "session's nice (a flood keeps them busy: real-time they would starve the machine)",
+              fifo == [(1, 20)] and len(threads) >= 3 and
+              all(t == (0, 0, rt.get("session_nice")) for t in threads if t[0] == 0), (threads, rt))
     events, err, code = serve(run, state, "--no-audio", "--realtime", "off")
     rt = summary(err).get("realtime", {})
     check("--realtime off: SCHED_OTHER, no note", code == 0 and rt == {
-        "mode": "off", "scheduling": "SCHED_OTHER", "tick_priority": 0, "session_priority": 0, "memory_locked": False} and
+        "mode": "off", "scheduling": "SCHED_OTHER", "tick_priority": 0, "session_nice": 0, "memory_locked": False} and
         "not real-time" not in err, (rt, err[-300:]))
     r = run("serve", "--headless", "--realtime", "always", text=True)
     check("--realtime always: exit 2 naming the option", r.returncode == 2 and "--realtime" in r.stderr, r.stderr[-300:])

@@ -4,6 +4,7 @@
 #include <sched.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -57,6 +58,11 @@ class SystemRealtime final : public RealtimeOs {
     return "SCHED_FIFO priority " + std::to_string(priority) + ": " + std::strerror(e) + " (RLIMIT_RTPRIO " +
            limit_text(RLIMIT_RTPRIO, "") + ")";
   }
+  std::string set_nice(int nice) override {
+    if (::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), nice) == 0) return {};
+    return "nice " + std::to_string(nice) + ": " + std::strerror(errno) + " (RLIMIT_NICE " + limit_text(RLIMIT_NICE, "") +
+           ")";
+  }
   std::string lock_memory() override {
     rlimit l{};
     if (::getrlimit(RLIMIT_MEMLOCK, &l) == 0 && l.rlim_cur != RLIM_INFINITY && !can_lock_past_limit())
@@ -86,11 +92,12 @@ bool start_realtime(RealtimeMode mode, RealtimeOs& os, RealtimeState& out, std::
   if (mode == RealtimeMode::off) return true;
   const std::string memory = os.lock_memory();
   out.locked = memory.empty();
-  // The tick thread's priority first: granted, the session's lower one is
-  // too (lowering is always allowed), and the tick thread may take its own.
+  // The tick thread's priority probed on this thread, then dropped (always
+  // allowed): granted once, the tick thread may take it again itself.
   std::string scheduling = os.set_fifo(kTickPriority);
-  if (scheduling.empty()) scheduling = os.set_fifo(kIoPriority);
   out.fifo = scheduling.empty();
+  if (out.fifo) (void)os.set_fifo(0);
+  out.niced = os.set_nice(kIoNice).empty();  // a refusal leaves nice 0: only the state says so
   if (out.fifo) (void)os.limit_runaway();  // a guard: without it the kernel's RT throttling still holds
   out.note = scheduling.empty() ? memory : memory.empty() ? scheduling : scheduling + "; " + memory;
   if (out.note.empty()) return true;
@@ -113,7 +120,7 @@ Json realtime_json(const RealtimeState& state) {
   Json j = {{"mode", realtime_name(state.mode)},
             {"scheduling", state.fifo ? "SCHED_FIFO" : "SCHED_OTHER"},
             {"tick_priority", state.fifo ? kTickPriority : 0},
-            {"session_priority", state.fifo ? kIoPriority : 0},
+            {"session_nice", state.niced ? kIoNice : 0},
             {"memory_locked", state.locked}};
   if (!state.note.empty()) j["note"] = state.note;
   return j;

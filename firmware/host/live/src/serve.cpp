@@ -181,15 +181,11 @@ std::unique_ptr<firmware::ComputeBudget> live_budget(int hz) {
 }
 
 // mien's own audio output, unless --no-audio; no device is a note, not an
-// error. Its threads (SDL's) start with the session thread's real-time
-// priority dropped, so they keep the scheduling SDL gives them.
-std::unique_ptr<SpeechAudio> open_audio(const ServeOptions& o, const RealtimeState& rt, RealtimeOs& os,
-                                        std::function<double()> tick_now, std::ostream& err) {
+// error. Its threads (SDL's) inherit the session thread's scheduling.
+std::unique_ptr<SpeechAudio> open_audio(const ServeOptions& o, std::function<double()> tick_now, std::ostream& err) {
   if (!o.audio) return nullptr;
   std::string error;
-  if (rt.fifo) (void)os.set_fifo(0);
   auto audio = SpeechAudio::open(o.session.engine.tick_hz, std::move(tick_now), error);
-  if (rt.fifo) (void)os.set_fifo(kIoPriority);  // granted before: lowered and raised again, as granted
   if (!audio) err << "mien serve: " << error << ": say plays without sound (--no-audio: no sound asked for)\n";
   return audio;
 }
@@ -340,8 +336,7 @@ int run_session(const ServeOptions& options, const RealtimeState& rt, const Tran
   if (!run.tick_refused.empty()) err << "mien serve: note: the tick thread is not real-time: " << run.tick_refused << "\n";
   LiveSink& sink = *run.sink;
   const int hz = options.session.engine.tick_hz;
-  const std::unique_ptr<SpeechAudio> audio =
-      open_audio(options, rt, os, [&sink, hz] { return sink.tick_now(hz); }, err);
+  const std::unique_ptr<SpeechAudio> audio = open_audio(options, [&sink, hz] { return sink.tick_now(hz); }, err);
   Router router(*t.out);
   Subscribers subscribers;
   Session session(with_engine(options.session, *run.engine), lip_radius(*run.engine), *run.source, std::ref(router));

@@ -1,9 +1,9 @@
 // --realtime (firmware/host/live realtime.hpp) through a fake of the OS's
 // calls, so neither the machine's permissions nor its speed matter: auto
 // refused runs with one note (and says so in the state event), on refused
-// is exit 2 naming the option and what to do, granted puts the session
-// thread at kIoPriority and the tick thread at kTickPriority, off asks
-// nothing of the OS.
+// is exit 2 naming the option and what to do, granted puts the tick thread
+// at kTickPriority and leaves the session's threads SCHED_OTHER at nice
+// kIoNice, off asks nothing of the OS.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -30,6 +30,11 @@ class FakeOs final : public RealtimeOs {
     asked_.push_back(priority);
     return grant_ || priority == 0 ? std::string() : "SCHED_FIFO priority " + std::to_string(priority) + ": refused";
   }
+  std::string set_nice(int nice) override {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    nices_.push_back(nice);
+    return grant_ || nice >= 0 ? std::string() : "nice " + std::to_string(nice) + ": refused";
+  }
   std::string lock_memory() override {
     ++locks;
     return grant_ ? std::string() : "memory not locked: refused";
@@ -42,6 +47,10 @@ class FakeOs final : public RealtimeOs {
     const std::lock_guard<std::mutex> lock(mutex_);
     return asked_;
   }
+  std::vector<int> nices() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return nices_;
+  }
   int locks = 0;
   int runaway_limits = 0;
 
@@ -49,6 +58,7 @@ class FakeOs final : public RealtimeOs {
   bool grant_;
   mutable std::mutex mutex_;
   std::vector<int> asked_;
+  std::vector<int> nices_;
 };
 
 TEST(Realtime, AutoRefusedRunsWithOneNote) {
@@ -66,6 +76,7 @@ TEST(Realtime, AutoRefusedRunsWithOneNote) {
   EXPECT_EQ(j["mode"], "auto");
   EXPECT_EQ(j["scheduling"], "SCHED_OTHER");
   EXPECT_EQ(j["tick_priority"], 0);
+  EXPECT_EQ(j["session_nice"], 0);  // refused too
   EXPECT_EQ(j["memory_locked"], false);
   EXPECT_EQ(j["note"], s.note);
 }
@@ -81,7 +92,7 @@ TEST(Realtime, OnRefusedIsAnErrorNamingTheOptionAndWhatToDo) {
     EXPECT_NE(e.find(what), std::string::npos) << what << " in " << e;
 }
 
-TEST(Realtime, GrantedPutsTheSessionBelowTheTickThread) {
+TEST(Realtime, GrantedLeavesTheSessionThreadsOffRealTime) {
   FakeOs os(true);
   RealtimeState s;
   std::ostringstream err;
@@ -90,14 +101,18 @@ TEST(Realtime, GrantedPutsTheSessionBelowTheTickThread) {
   EXPECT_TRUE(s.fifo);
   EXPECT_TRUE(s.locked);
   EXPECT_EQ(os.runaway_limits, 1);
-  // The tick thread's priority probed first, then the session's below it.
-  EXPECT_EQ(os.asked(), (std::vector<int>{kTickPriority, kIoPriority}));
-  EXPECT_LT(kIoPriority, kTickPriority);
+  // The tick thread's priority probed, then dropped: a flood of requests
+  // keeps the session's threads busy, and real-time they would starve the
+  // machine. They run ahead of its other work at nice kIoNice.
+  EXPECT_EQ(os.asked(), (std::vector<int>{kTickPriority, 0}));
+  EXPECT_EQ(os.nices(), (std::vector<int>{kIoNice}));
+  EXPECT_TRUE(s.niced);
+  EXPECT_LT(kIoNice, 0);
   EXPECT_EQ(enter_tick_thread(s, os), "");
   const Json j = realtime_json(s);
   EXPECT_EQ(j["scheduling"], "SCHED_FIFO");
   EXPECT_EQ(j["tick_priority"], kTickPriority);
-  EXPECT_EQ(j["session_priority"], kIoPriority);
+  EXPECT_EQ(j["session_nice"], kIoNice);
   EXPECT_FALSE(j.contains("note"));
 }
 
@@ -107,6 +122,7 @@ TEST(Realtime, OffAsksNothing) {
   std::ostringstream err;
   EXPECT_TRUE(start_realtime(RealtimeMode::off, os, s, err));
   EXPECT_TRUE(os.asked().empty());
+  EXPECT_TRUE(os.nices().empty());
   EXPECT_EQ(os.locks, 0);
   EXPECT_EQ(enter_tick_thread(s, os), "");
   EXPECT_TRUE(os.asked().empty());
@@ -154,8 +170,8 @@ TEST(Realtime, ServeGrantedRunsTheTickThreadAtItsPriority) {
   FakeOs os(true);
   const Served r = serve_state(RealtimeMode::automatic, os);
   EXPECT_EQ(r.status, 0) << r.err;
-  // The probe, the session's, then the tick thread's own.
-  EXPECT_EQ(os.asked(), (std::vector<int>{kTickPriority, kIoPriority, kTickPriority}));
+  // The probe, dropped on the session thread, then the tick thread's own.
+  EXPECT_EQ(os.asked(), (std::vector<int>{kTickPriority, 0, kTickPriority}));
   const Json* s = state_event(r);
   ASSERT_NE(s, nullptr);
   EXPECT_EQ((*s)["realtime"]["scheduling"], "SCHED_FIFO");

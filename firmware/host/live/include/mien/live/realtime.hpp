@@ -1,18 +1,19 @@
 // A real-time tick thread for `mien serve` (docs/live.md, "Real time"):
 // --realtime auto|on|off. Granted, the tick thread runs SCHED_FIFO at
-// kTickPriority, the session's threads (the session, the request reader or
-// network thread, the board output) SCHED_FIFO at kIoPriority below it, so
-// a request is read and placed promptly on a loaded machine, and the
-// process's memory is locked (mlockall MCL_CURRENT | MCL_FUTURE) so the
-// tick path takes no page faults. The audio device's thread keeps the
-// scheduling SDL gives it (opened with the session thread's policy dropped).
+// kTickPriority and the process's memory is locked (mlockall MCL_CURRENT |
+// MCL_FUTURE) so the tick path takes no page faults. The session's threads
+// (the session, the request reader or network thread, the board output,
+// the audio device's) stay SCHED_OTHER at nice kIoNice: ahead of the
+// machine's other work, yet never able to take a core from it. Their work
+// is the clients' to make (a flood of requests keeps them busy for as long
+// as it lasts), so real-time they would starve everything else on the
+// machine, and RLIMIT_RTTIME would end serve.
 //
-// Every one of these threads blocks each round (the tick thread sleeps to
-// each wake-up and deadline, SteadyClock with no spin; the others wait on a
-// queue, a socket or a futex), so none can starve the machine; the kernel's
-// RT throttling (sched_rt_runtime_us, 95% by default) and RLIMIT_RTTIME
-// (kRunawayLimitUs: SIGXCPU to a thread that runs that long without
-// blocking) are the guards if one ever stops blocking.
+// The tick thread blocks each tick (it sleeps to each wake-up and deadline,
+// SteadyClock with no spin); the kernel's RT throttling
+// (sched_rt_runtime_us, 95% by default) and RLIMIT_RTTIME (kRunawayLimitUs:
+// SIGXCPU to a thread that runs that long without blocking) are the guards
+// if it ever stops blocking.
 #pragma once
 #include <cstdint>
 #include <ostream>
@@ -33,7 +34,10 @@ const char* realtime_name(RealtimeMode mode);
 // RLIMIT_RTPRIO (limits.conf rtprio, systemd LimitRTPRIO=) must be at least
 // kTickPriority for a user other than root (or CAP_SYS_NICE).
 inline constexpr int kTickPriority = 20;
-inline constexpr int kIoPriority = 10;
+// The session's threads' nice value (−20..19; below 0 needs CAP_SYS_NICE or
+// RLIMIT_NICE, limits.conf nice): CFS gives a nice −10 thread about ten
+// times the share of a nice 0 one.
+inline constexpr int kIoNice = -10;
 // A real-time thread that runs 10 s without blocking is a runaway (a tick
 // is 10 ms; a session round a few, one clause of a say's synthesis at most
 // a second or so for the longest line taken): the kernel sends it SIGXCPU.
@@ -47,6 +51,9 @@ class RealtimeOs {
   // The calling thread to SCHED_FIFO at priority (0: back to SCHED_OTHER).
   // Threads it starts afterwards inherit it.
   virtual std::string set_fifo(int priority) = 0;
+  // The calling thread's nice value (Linux: per thread); threads it starts
+  // afterwards inherit it.
+  virtual std::string set_nice(int nice) = 0;
   // mlockall(MCL_CURRENT | MCL_FUTURE), refused when RLIMIT_MEMLOCK would
   // make later allocations fail (a limit other than unlimited, no CAP_IPC_LOCK).
   virtual std::string lock_memory() = 0;
@@ -58,7 +65,8 @@ RealtimeOs& system_realtime();
 // What the OS granted the session: the state event's and summary's "realtime".
 struct RealtimeState {
   RealtimeMode mode = RealtimeMode::off;
-  bool fifo = false;    // the tick thread SCHED_FIFO at kTickPriority, the session's at kIoPriority
+  bool fifo = false;    // the tick thread SCHED_FIFO at kTickPriority
+  bool niced = false;   // the session's threads at nice kIoNice
   bool locked = false;  // memory locked
   std::string note;     // auto: what the OS refused, and why
 };
