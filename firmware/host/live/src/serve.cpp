@@ -115,6 +115,9 @@ class LiveSink final : public hal::FrameSink {
     return static_cast<double>(steady_ns() - start_ns_.load(std::memory_order_acquire)) * hz / 1e9;
   }
   void stop_after(Tick t) { stop_at_.store(t, std::memory_order_release); }
+  // Steady-clock (CLOCK_MONOTONIC) ns at which tick 0 was shown (0 before):
+  // tick k is due k / hz s later.
+  std::int64_t start_ns() const { return start_ns_.load(std::memory_order_acquire); }
   // Session side.
   void tap(bool on) { tap_.store(on, std::memory_order_release); }
   bool next_frame(Frame& f) { return !frames_.empty() && frames_.pop(f); }
@@ -286,6 +289,7 @@ void wire(Session& session, LiveRig& run, Files& files, SpeechAudio* audio, Rout
     e["head"] = run.fenced->head();
     add_fence(e, run.fenced->counters());
     e["lookahead_ticks"] = run.engine->lookahead_ticks();
+    e["tick0_ns"] = run.sink->start_ns();
     e["realtime"] = realtime_part(run);
     e["frames_dropped"] = run.sink->dropped_frames();
     e["events_dropped"] = t.out->dropped(router.current);
