@@ -71,7 +71,7 @@ Tick Placement::now() {
 void Placement::round() {
   const auto t = Steady::now();
   const auto gap = t - last_;
-  worst_ = std::max(worst_ > gap / 10 ? worst_ - gap / 10 : Steady::duration::zero(), gap);
+  worst_ = std::max(worst_ > gap / 2 ? worst_ - gap / 2 : Steady::duration::zero(), gap);
   last_ = t;
 }
 

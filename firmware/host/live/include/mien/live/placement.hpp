@@ -125,8 +125,10 @@ class Placement {
   std::uint16_t hz_;
   Tick ahead_;  // the lookahead: the head of the frame due now
   Steady::time_point start_, last_;
-  // The longest round seen, decaying by a tenth of the time since: the
-  // placement then still moves forward (0.9 tick a tick) as it shrinks.
+  // The longest round seen, decaying by half the time since: the placement
+  // then still moves forward (0.5 tick a tick) as it shrinks, and a stall
+  // of the whole machine (~95 ms, a few times a minute on the shared VM)
+  // delays the requests of the next ~0.2 s, not of the next second.
   Steady::duration worst_{};
   Tick placed_ = 0;
 };
