@@ -19,15 +19,27 @@ constexpr std::uint32_t kFloorQ28 = 1u << 16;  // 2^−12 as Q28
 // SS's nearly closed jaw (0.07) does not need the jaw open.
 constexpr std::uint64_t kNeedTarget = 1638;
 
-// (2^−y − 2^−12)⁺ as Q28, y the exponent of 2 as Q16.
-inline std::uint32_t soft_exp2(std::int64_t y) {
-  if (y >= kNegligibleY) return 0;
+// The largest y (Q16) soft_exp2_near() takes: its shift is then at most 31.
+constexpr std::int32_t kNearY = (29 << 16) - 1;
+
+// (2^−y − 2^−12)⁺ as Q28, y the exponent of 2 as Q16 in [0, kNearY].
+inline std::uint32_t soft_exp2_near(std::int32_t y) {
   // 2^−y as Q28 keeps 16 significant bits down to the cut (y < 12): small
   // dominances still weigh right where every segment is far from its apex.
-  const auto n = static_cast<std::uint32_t>(y >> 16);
-  const auto f = static_cast<std::uint32_t>(y) & 0xFFFFu;
-  const std::uint32_t e = f == 0 ? (1u << 28) >> n : exp2_mantissa_q30(0x10000u - f) >> (3 + n);  // 2^(1−f)·2^(−n−1)
+  // With u = −y, 2^u = 2^frac(u) · 2^floor(u): the Q30 mantissa of
+  // frac(u) = 1 − frac(y) (0 where y is whole: 2^30 itself, the table's
+  // first entry) shifted by 2 − floor(u), the same value as
+  // 2^(1−frac(y))·2^(−floor(y)−1) and, where y is whole, 2^(−y) exactly,
+  // without a branch. From y >= 12 on the shifted mantissa is at most
+  // 2^16 = the floor (the table rises to 2^31), so the result is 0 there.
+  const std::int32_t u = -y;
+  const std::uint32_t e = exp2_mantissa_q30(static_cast<std::uint32_t>(u) & 0xFFFFu) >> (2 - (u >> 16));
   return e > kFloorQ28 ? e - kFloorQ28 : 0;
+}
+
+// The same for any y >= 0 (Q16): 0 from 12 on.
+inline std::uint32_t soft_exp2(std::int64_t y) {
+  return soft_exp2_near(static_cast<std::int32_t>(y < kNearY ? y : kNearY));
 }
 
 // soft_exp2(0): a segment's falloff over its apex interval (τ = 0), any rate.
@@ -169,13 +181,19 @@ Status LipChannel::configure(const VisemeTable& table, std::uint16_t tick_hz, Li
     for (std::size_t side = 0; side < 2; ++side) {
       SideRates& sr = side_rates_[v][side];
       sr.count = 0;
-      sr.linear = table.viseme[v].exponent == kExponentOne;
+      // The blend's linear loop takes y = τ·rate >> 8 to soft_exp2_near()
+      // uncapped (τ < reach_[v]); a table whose rates span too much for
+      // that (y beyond 29 within the viseme's reach) takes falloff().
+      std::int64_t widest = 0;
       for (std::size_t g = 0; g < kLipParamCount; ++g) {
         std::uint8_t k = 0;
         while (k < sr.count && sr.rate[k] != rate_[v][g][side]) ++k;
         if (k == sr.count) sr.rate[sr.count++] = rate_[v][g][side];
         sr.of_param[g] = k;
+        const std::int64_t y = (static_cast<std::int64_t>(reach_[v]) * rate_[v][g][side]) >> 8;
+        if (y > widest) widest = y;
       }
+      sr.linear = table.viseme[v].exponent == kExponentOne && widest <= kNearY;
     }
     for (std::size_t g = 0; g < kLipParamCount; ++g) {
       const Dominance& d = table.viseme[v].param[g];
@@ -206,6 +224,14 @@ inline std::uint32_t LipChannel::falloff(std::size_t v, std::int32_t rate, std::
 
 inline std::uint64_t LipChannel::dominance(std::size_t v, std::size_t g, bool before, std::int32_t tau) const {
   return with_magnitude(falloff(v, rate_[v][g][before ? 0 : 1], tau), table_->viseme[v].param[g].magnitude);
+}
+
+// c != 1: falloff() per distinct rate, out of line so that the blend's
+// linear loop (every default viseme) stays apart from it: merged, the two
+// took a test of the exponent and of τ per rate.
+[[gnu::noinline]] void LipChannel::general_falloffs(std::size_t v, const SideRates& sr, std::int32_t tau,
+                                                    std::uint32_t* e) const {
+  for (std::size_t k = 0; k < sr.count; ++k) e[k] = falloff(v, sr.rate[k], tau);
 }
 
 inline std::uint64_t LipChannel::rest_dominance(std::int64_t depth) const {
@@ -360,10 +386,11 @@ inline std::size_t LipChannel::window_first(std::int64_t t8, std::size_t here) c
     for (std::size_t k = 0; k < sr.count; ++k) e[k] = kApexFalloff;
   } else if (sr.linear) {
     // falloff()'s linear case, its test taken once per segment instead of once per rate.
+    const auto tau_u = static_cast<std::uint64_t>(tau);
     for (std::size_t k = 0; k < sr.count; ++k)
-      e[k] = soft_exp2(static_cast<std::int64_t>((static_cast<std::uint64_t>(tau) * static_cast<std::uint32_t>(sr.rate[k])) >> 8));
+      e[k] = soft_exp2_near(static_cast<std::int32_t>((tau_u * static_cast<std::uint32_t>(sr.rate[k])) >> 8));
   } else {
-    for (std::size_t k = 0; k < sr.count; ++k) e[k] = falloff(v, sr.rate[k], tau);
+    general_falloffs(v, sr, tau, e.data());
   }
   // D = α·e >> 8, halved for a reduced segment: one shift of 9 (the floor
   // of a floor by 2^8 then 2 is the floor by 2^9). Past a rate's reach e is

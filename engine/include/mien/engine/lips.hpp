@@ -228,6 +228,8 @@ class LipChannel {
     bool linear = false;  // c = 1: y = τ·rate >> 8 (in the struct's padding)
   };
   std::array<std::array<SideRates, 2>, kVisemeCount> side_rates_{};
+  // e[k] = falloff() for every rate of sr (c != 1), tau > 0 (Q8 ticks).
+  void general_falloffs(std::size_t v, const SideRates& sr, std::int32_t tau, std::uint32_t* e) const;
   // Per viseme and lip parameter: α (Q8), T (Q14), and all ones where the
   // viseme uses the parameter (target >= 0.1), for the "needed" sums.
   // 64-bit lanes where the blend's loop vectorises (hosts); 16 bits on a
