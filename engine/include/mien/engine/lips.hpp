@@ -221,7 +221,8 @@ class LipChannel {
   // rate_) and which of them each lip parameter takes, so the blend
   // computes one 2^−y per distinct rate (the "don't care" parameters all
   // share one) and then every parameter without a branch.
-  struct SideRates {
+  // 32 bytes on hosts (28 + padding): the blend indexes it by a shift.
+  struct alignas(detail::kSimdLanes ? 32 : 4) SideRates {
     std::array<std::int32_t, kLipParamCount> rate{};
     std::array<std::uint8_t, kLipParamCount> of_param{};  // index into rate
     std::uint8_t count = 0;
@@ -239,7 +240,9 @@ class LipChannel {
   struct ParamTerms {
     std::array<Term, kLipParamCount> magnitude{};
     std::array<Term, kLipParamCount> target{};
-    std::array<Term, kLipParamCount> need_mask{};  // all ones where needed, else 0
+    // All ones where needed, else 0; on hosts one more (unused), for 128
+    // bytes a viseme: the blend indexes terms_ by a shift.
+    std::array<Term, kLipParamCount + (detail::kSimdLanes ? 1 : 0)> need_mask{};
   };
   std::array<ParamTerms, kVisemeCount> terms_{};
   std::int32_t log2_q8_tick_per_second_ = 0;            // log2(256·hz), Q16
