@@ -450,6 +450,12 @@ bool LipChannel::evaluate(Tick t, LipValues& out, std::uint8_t* needed) const {
 }
 
 void LipChannel::apply(const LipValues& lips, q14_storage* out) {
+  // Unrolled where flash is plenty: the 7 pairs are constants, so each is a
+  // load, a max and a store (the loop took 50 instructions a tick of its
+  // own, twice a tick under the graded resolution).
+#if defined(__SSE2__) || defined(__ARM_NEON)
+#pragma GCC unroll 16
+#endif
   for (std::size_t i = 0; i < kLipTargets.count; ++i) {
     const q14_storage v = lips[kLipTargets.lip[i]];
     q14_storage& o = out[kLipTargets.param[i]];
