@@ -387,7 +387,7 @@ inline std::size_t LipChannel::window_first(std::int64_t t8, std::size_t here) c
   } else if (sr.linear) {
     // falloff()'s linear case, its test taken once per segment instead of once per rate.
     const auto tau_u = static_cast<std::uint64_t>(tau);
-#pragma GCC unroll 5
+    MIEN_LANES_UNROLL  // count <= 5; unrolled on hosts only (the Cortex-M4's flash is short)
     for (std::size_t k = 0; k < sr.count; ++k)
       e[k] = soft_exp2_near(static_cast<std::int32_t>((tau_u * static_cast<std::uint32_t>(sr.rate[k])) >> 8));
   } else {
