@@ -36,20 +36,62 @@ inline std::uint64_t conflicts_of(std::uint64_t active, std::uint64_t& memo_acti
 // 16-bit lanes (tests/engine/q14_lanes_test.cpp checks it against this
 // int32 form over the whole input ranges).
 
+// The factors below for durations up to kFactorTableTicks, where there are
+// 128-bit lanes (flash is no object there): 2^(x/D) − 1 and 2^(−x/D) for
+// x = 0..2D (beyond 2D both are clamped), Q14, built at compile time from
+// the same exp2_q14(ratio_q16(x, reciprocal_q31(D))), so one load gives the
+// same value as the interpolation (a dense tick evaluates 12 of them).
+// Row D starts at D² − 1 (rows 1..D−1 hold 2d + 1 entries each); 16.5 KiB.
+inline constexpr Tick kFactorTableTicks = 64;
+struct FactorTable {
+  static constexpr std::size_t kSize = kFactorTableTicks * kFactorTableTicks - 1 + 2 * kFactorTableTicks + 1;
+  std::array<std::uint16_t, kSize> rise{};  // 2^(x/D) − 1, Q14 in [0, 3]
+  std::array<q14_storage, kSize> fall{};    // 2^(−x/D), Q14 in [0, 1]
+  constexpr FactorTable() {
+    for (Tick d = 1; d <= kFactorTableTicks; ++d) {
+      const std::uint32_t recip = reciprocal_q31(d);
+      for (Tick x = 0; x <= 2 * d; ++x) {
+        const auto i = static_cast<std::size_t>(d * d - 1 + x);
+        rise[i] = static_cast<std::uint16_t>(exp2_q14(ratio_q16(x, recip)) - kOne);
+        fall[i] = static_cast<q14_storage>(exp2_q14(-ratio_q16(x, recip)));
+      }
+    }
+  }
+};
+inline constexpr std::size_t factor_index(Tick x, Tick d) { return static_cast<std::size_t>(d * d - 1 + x); }
+inline const FactorTable& factor_table() {  // one copy for both factors
+  static constexpr FactorTable kFactors{};
+  return kFactors;
+}
+
 // 2^(x/Do); beyond x = 2·Do every rise (at most 2, signed) has ended, and a
-// step (Do = 0) is done at once: 4 stands for "already there".
+// step (Do = 0) is done at once: 4 stands for "already there". x >= 0.
 inline q14 rise_factor(Tick x, Tick onset, std::uint32_t recip) {
   if (onset == 0) return 4 * kOne;
   if (x > 2 * onset) x = 2 * onset;
+  if constexpr (detail::kSimdLanes) {
+    if (onset <= kFactorTableTicks) return factor_table().rise[factor_index(x, onset)] + kOne;
+  }
   return exp2_q14(ratio_q16(x, recip));
 }
 
 // 2^(−x/Dr1); beyond x = 2·Dr1 the factor (1 + h − PV)/4 < 1 and every fall
-// has reached PV; Dr1 = 0 drops at once.
+// has reached PV; Dr1 = 0 drops at once. x >= 0.
 inline q14_storage fall_factor(Tick x, Tick prev_offset, std::uint32_t recip) {
   if (prev_offset == 0) return 0;
   if (x > 2 * prev_offset) x = 2 * prev_offset;
+  if constexpr (detail::kSimdLanes) {
+    if (prev_offset <= kFactorTableTicks) return factor_table().fall[factor_index(x, prev_offset)];
+  }
   return static_cast<q14_storage>(exp2_q14(-ratio_q16(x, recip)));  // <= 1
+}
+
+// φ+(x, Do) = 2^(x/Do) − 1 of an onset at 0 <= x < Do (phi_onset's r < 1
+// there: the table's rise row).
+inline q14 onset_factor(Tick x, Tick onset, std::uint32_t recip) {
+  if constexpr (detail::kSimdLanes)
+    if (onset <= kFactorTableTicks) return factor_table().rise[factor_index(x, onset)];
+  return phi_onset(ratio_q16(x, recip));
 }
 
 // Curve values stay within [-1, 1] (transitions are capped at PV, releases
@@ -113,7 +155,7 @@ void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) 
       for (std::size_t p = 0; p < Count; ++p) out[p] = target[p];
       return;
     }
-    const q14_storage e = detail::lane_factor(static_cast<q14_storage>(phi_onset(ratio_q16(x, s.recip_onset))));  // [0, 1]
+    const q14_storage e = detail::lane_factor(static_cast<q14_storage>(onset_factor(x, s.onset, s.recip_onset)));  // [0, 1]
     for (std::size_t p = 0; p < Count; ++p) out[p] = detail::scale_q14(target[p], e);
   } else {
     // At x = 0 both factors are 1 and the curve is h, except after a step
