@@ -137,6 +137,10 @@ inline void store_targets(MovementSlot& s, const q14_storage* target, const q14_
   }
   s.sure_active = sure;
   s.ambiguous = ambiguous;
+#if defined(__SSE2__)
+  MIEN_LANES_UNROLL
+  for (std::size_t p = 0; p < kParamCount; p += 8) detail::transition_parts_x8(s.excess.data() + p, s.down.data() + p, s.up2.data() + p);
+#endif
 }
 
 }  // namespace

@@ -100,17 +100,21 @@ inline q14 onset_factor(Tick x, Tick onset, std::uint32_t recip) {
 inline q14_storage narrow(q14 v) { return static_cast<q14_storage>(v); }
 
 // The transition of the first Count parameters (a multiple of 8) into out:
-// 8 at a time in SSE2's instructions on x86 (detail::transition_x8), the
+// 8 at a time in SSE2's instructions on x86 (detail::transition_split_x8
+// on the slot's parts of the excess), the
 // lane form GCC vectorises on NEON, the int32 form on a scalar core (inlined:
 // out of line on the Cortex-M4 it cost flash).
 template <std::size_t Count>
-[[gnu::always_inline]] inline void transition_row(const q14_storage* __restrict target, const q14_storage* __restrict excess,
-                           const detail::TransitionFactors& f, q14_storage* __restrict out) {
+[[gnu::always_inline]] inline void transition_row(const MovementSlot& s, const detail::TransitionFactors& f,
+                                                  q14_storage* __restrict out) {
   static_assert(Count % 8 == 0);
 #if defined(__SSE2__)
   MIEN_LANES_UNROLL
-  for (std::size_t p = 0; p < Count; p += 8) detail::transition_x8(target + p, excess + p, f, out + p);
+  for (std::size_t p = 0; p < Count; p += 8)
+    detail::transition_split_x8(s.target.data() + p, s.down.data() + p, s.up2.data() + p, f, out + p);
 #else
+  const q14_storage* __restrict target = s.target.data();
+  const q14_storage* __restrict excess = s.excess.data();
   MIEN_LANES_UNROLL
   for (std::size_t p = 0; p < Count; ++p) out[p] = detail::transition_q14(target[p], excess[p], f);
 #endif
@@ -132,17 +136,17 @@ void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) 
   // The loops use detail/q14_lanes.hpp: the transition and narrow(mul_q14()),
   // in 16-bit lanes where the target has 128-bit vectors (8 per register).
   const q14_storage* __restrict target = s.target.data();
-  const q14_storage* __restrict excess = s.excess.data();
   const Tick release = s.end - s.offset;
   if (t > release) {
     const q14_storage e = detail::lane_factor(static_cast<q14_storage>(phi_offset(ratio_q16(t - release, s.recip_offset))));  // [0, 1]
     if (s.overlap) {
       const detail::TransitionFactors f = detail::transition_factors(s.rise_at_release, s.fall_at_release);
 #if defined(__SSE2__)
-      transition_row<Count>(target, excess, f, out);
+      transition_row<Count>(s, f, out);
       MIEN_LANES_UNROLL
       for (std::size_t p = 0; p < Count; ++p) out[p] = detail::scale_q14(out[p], e);
 #else
+      const q14_storage* __restrict excess = s.excess.data();
       MIEN_LANES_UNROLL
       for (std::size_t p = 0; p < Count; ++p)
         out[p] = detail::scale_q14(detail::transition_q14(target[p], excess[p], f), e);
@@ -163,7 +167,7 @@ void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) 
     const q14 e_rise = x == 0 ? kOne : rise_factor(x, s.onset, s.recip_onset);
     const q14_storage e_fall = x == 0 ? q14_storage{kOne} : fall_factor(x, s.prev_offset, s.recip_prev_offset);
     const detail::TransitionFactors f = detail::transition_factors(e_rise, e_fall);
-    transition_row<Count>(target, excess, f, out);
+    transition_row<Count>(s, f, out);
   }
 }
 

@@ -37,6 +37,12 @@ struct MovementSlot {
   std::uint64_t ambiguous;    // overlap only: the interval [h, PV] straddles ε; evaluate
   std::array<q14_storage, kParamCount> target;  // PV, Q14
   std::array<q14_storage, kParamCount> excess;  // h − PV, h = channel curve at Ts (overlap only), Q14
+#if defined(__SSE2__)
+  // x86: the excess as detail::transition_x8 takes it (transition_parts_x8):
+  // max(−excess, 0) and 2·max(excess, 0), unsigned Q14, once at admission.
+  std::array<std::uint16_t, kParamCount> down;
+  std::array<std::uint16_t, kParamCount> up2;
+#endif
 };
 
 // A set of the 40 parameters in 5 bytes: bits 0..31 and 32..39 apart (the

@@ -131,21 +131,38 @@ inline U16x8 high_half_x8(U16x8 a, U16x8 b) {  // (a·b) >> 16, unsigned
   return __builtin_convertvector((__builtin_convertvector(a, U32x8) * __builtin_convertvector(b, U32x8)) >> 16, U16x8);
 #endif
 }
-inline void transition_x8(const q14_storage* pv, const q14_storage* excess, const TransitionFactors& f,
-                          q14_storage* out) {
-  Q14x8 p, e;
-  __builtin_memcpy(&p, pv, sizeof p);
+// The excess's two parts as transition_x8 takes them, which depend on the
+// movement only (the engine keeps them with it): down = max(−excess, 0) in
+// [0, 2^15] and up2 = 2·max(excess, 0) in [0, 2^16 − 2], unsigned Q14.
+inline void transition_parts_x8(const q14_storage* excess, std::uint16_t* down, std::uint16_t* up2) {
+  Q14x8 e;
   __builtin_memcpy(&e, excess, sizeof e);
   const Q14x8 zero{};
   const U16x8 up = reinterpret_cast<U16x8>(e > zero ? e : zero);  // max(excess, 0), in [0, 2^15)
-  const U16x8 down = up - reinterpret_cast<U16x8>(e);               // max(−excess, 0), in [0, 2^15]
-  const U16x8 rise = saturating_sub_x8(down, U16x8{} + f.rise);
-  const U16x8 up2 = up + up;
+  const U16x8 d = up - reinterpret_cast<U16x8>(e);                  // max(−excess, 0), in [0, 2^15]
+  const U16x8 u2 = up + up;
+  __builtin_memcpy(down, &d, sizeof d);
+  __builtin_memcpy(up2, &u2, sizeof u2);
+}
+// transition_x8 from those parts (5 lane operations fewer than from the excess).
+inline void transition_split_x8(const q14_storage* pv, const std::uint16_t* down, const std::uint16_t* up2,
+                                const TransitionFactors& f, q14_storage* out) {
+  U16x8 p, d, up2v;
+  __builtin_memcpy(&p, pv, sizeof p);
+  __builtin_memcpy(&d, down, sizeof d);
+  __builtin_memcpy(&up2v, up2, sizeof up2v);
+  const U16x8 rise = saturating_sub_x8(d, U16x8{} + f.rise);
   const U16x8 fall2 = U16x8{} + f.fall_twice;
-  const U16x8 product = high_half_x8(up2, fall2) + ((up2 * fall2) >> 15);
+  const U16x8 product = high_half_x8(up2v, fall2) + ((up2v * fall2) >> 15);
   const U16x8 fall = saturating_sub_x8(product, U16x8{} + f.fall_gap);
-  const U16x8 v = reinterpret_cast<U16x8>(p) - rise + fall;
+  const U16x8 v = p - rise + fall;
   __builtin_memcpy(out, &v, sizeof v);
+}
+inline void transition_x8(const q14_storage* pv, const q14_storage* excess, const TransitionFactors& f,
+                          q14_storage* out) {
+  alignas(16) std::uint16_t down[8], up2[8];
+  transition_parts_x8(excess, down, up2);
+  transition_split_x8(pv, down, up2, f, out);
 }
 #endif
 
