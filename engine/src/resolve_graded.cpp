@@ -7,6 +7,7 @@
 namespace mien {
 namespace {
 
+using engine_src::all_lanes;
 using engine_src::ByteRow;
 using engine_src::Bytes16;
 using engine_src::Bytes8;
@@ -352,6 +353,14 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
     Lanes16 top = load_lanes(dip_top_.data() + p);
     Lanes16 bottom = load_lanes(dip_bottom_.data() + p);
     Lanes16 settle = engine_src::widen_bytes8(settle_.data() + p);
+    // The last block holds the 5 signed parameters (never in a conflict)
+    // and 3 muscles: mostly steady (the jaw held at 0 under speech's lips).
+    // Where the ring is the ceiling, the view no lower and no window open,
+    // every value stays as it is (next = now) and nothing is near.
+    if (b == kParamCount / 8 - 1 && all_lanes((ring == now) & (seen >= now) & (settle == 0))) {
+      rested &= now == one;
+      continue;
+    }
     const Lanes16 settling = settle > 0;
     const Lanes16 fell = next < now;
     const Lanes16 rose = next > now;

@@ -70,6 +70,12 @@ inline Lanes16 ceiling_q14(const std::uint8_t* p) {
   return (c + ((c + 1) >> 8)) << 6;
 }
 inline Lanes16 min_lanes(Lanes16 a, Lanes16 b) { return a < b ? a : b; }
+// Every lane of a mask (0 or −1 lanes) set.
+inline bool all_lanes(Lanes16 mask) {
+  std::uint64_t halves[2];
+  __builtin_memcpy(halves, &mask, sizeof halves);
+  return (halves[0] & halves[1]) == ~std::uint64_t{0};
+}
 // a + b saturated at 2^15 − 1 (paddsw on x86; a and b >= 0 here).
 inline Lanes16 add_saturated(Lanes16 a, Lanes16 b) {
 #if defined(__SSE2__) && __has_builtin(__builtin_ia32_paddsw128)
