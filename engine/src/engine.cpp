@@ -201,6 +201,12 @@ Status EngineCore::configure(const EngineConfig& config) {
   // rows would cost it more than the second evaluation they save).
   if constexpr (detail::kSimdLanes)
     head_rows_[0].on = config.resolution == Resolution::graded && static_cast<std::size_t>(lookahead) < head_rows_[0].capacity;
+  if constexpr (detail::kSimdLanes) {  // no run of the view known yet (view_by_runs)
+    HeadRowRing& r = head_rows_[0];
+    r.prefix_from = r.suffix_from = kNone;
+    r.next_prefix = 0;
+    r.next_suffix = lookahead;
+  }
   frames_->clear();
   rng_.reseed(config.seed, 0xda3e39cb94b95bdbULL);
   configured_ = true;
@@ -474,7 +480,12 @@ Status EngineCore::step() {
   if (emits && frames_->full()) return Status::ring_full;
   const Tick h = head_;
   if constexpr (detail::kSimdLanes)
-    if (behind_[0].remark_from != kNone) remark_behind();
+    if (behind_[0].remark_from != kNone) {
+      // The levels behind the head fall: the view's runs are built again
+      // from their next first ticks (view_by_runs).
+      head_rows_[0].prefix_from = head_rows_[0].suffix_from = kNone;
+      remark_behind();
+    }
   if (cut_.active) cut_before_head(h);
   mark_head(h);
   if (cut_.active) cut_after_head(h, lookahead_at(h));

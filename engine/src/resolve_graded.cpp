@@ -196,6 +196,16 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
       store_row(block, lower(load_row(level.data()), block));
     }
   }
+  if constexpr (detail::kSimdLanes) {  // the lowest level of the head's run (view_by_runs)
+    HeadRowRing& r = head_rows_[0];
+    if (h == r.next_prefix) {
+      r.prefix = level;
+      r.prefix_from = h;
+      r.next_prefix = h + (lookahead_ > 0 ? lookahead_ : 1);
+    } else {
+      store_row(r.prefix.data(), lower(load_row(level.data()), r.prefix.data()));
+    }
+  }
   if (any == 0) return;
   graded_low_until_ = h;  // h and the ticks before it may be below 255
   if constexpr (!detail::kSimdLanes) {
@@ -315,6 +325,54 @@ void EngineCore::lowest_in_view(Tick k, std::uint8_t* out) const {
   store_row(out, view);
 }
 
+// Graded, at the emitted tick whose view (from − 1, head) begins a run of L
+// ticks (the lookahead; runs begin at multiples of L): each of the run's
+// rows (all at the head or behind it) the lowest ceiling from it to the
+// run's end, as the ring holds them now, if build (else none known).
+void EngineCore::start_view_run(Tick from, bool build) {
+  if constexpr (detail::kSimdLanes) {
+    HeadRowRing& r = head_rows_[0];
+    r.next_suffix = from + lookahead_;
+    r.suffix_from = build ? from : kNone;
+    if (!build) return;
+    ByteRow low{~Bytes16{}, ~Bytes16{}, ~Bytes8{}};
+    const std::size_t rows_mask = r.capacity - 1;
+    for (Tick t = from + lookahead_ - 1; t >= from; --t) {
+      const auto i = static_cast<std::size_t>(t);  // t > 0
+      low = lower(low, lookahead_ring_[i & lookahead_mask_].ceiling.data());
+      store_row(r.rows[i & rows_mask].view_suffix.data(), low);
+    }
+  }
+}
+
+// Graded at k: lowest_in_view's row from the runs (van Herk / Gil-Werman):
+// the view (k, head) spans the end of one run from k + 1, whose rows hold
+// their lowest ceilings to its end, and the start of the next up to the
+// head, whose lowest level is the prefix. Each such ceiling is at least the
+// lowest level set in the view (a level of its tick or a later one, plus a
+// descent >= 0) and at most its own tick's level, so the two rows give the
+// lowest level in view, as lowest_in_view does. False where a run is not
+// known (a lookahead longer than the head rows, the first run, at rest when
+// a run began, or levels lowered behind the head since).
+bool EngineCore::view_by_runs(Tick k, std::uint8_t* out) const {
+  if constexpr (detail::kSimdLanes) {
+    // (suffix_from is kNone where the head rows are off; from < head: L > 0 there)
+    const HeadRowRing& r = head_rows_[0];
+    const Tick from = k + 1;
+    const Tick into = from - r.suffix_from;  // from's place in the run, >= 0
+    if (r.suffix_from == kNone || into >= lookahead_) return false;
+    const std::uint8_t* suffix = r.rows[static_cast<std::size_t>(from) & (r.capacity - 1)].view_suffix.data();
+    if (into == 0) {
+      store_row(out, load_row(suffix));
+      return true;
+    }
+    if (r.prefix_from != r.suffix_from + lookahead_) return false;  // the head's run
+    store_row(out, lower(load_row(suffix), r.prefix.data()));
+    return true;
+  }
+  return false;
+}
+
 // Graded at k: the shared ceiling. It is the ring's where that is lower;
 // else it comes back by the recovery step a tick, but not past the lowest
 // ceiling in view (k, head], so that it never rises only to fall again for
@@ -325,9 +383,12 @@ void EngineCore::lowest_in_view(Tick k, std::uint8_t* out) const {
 void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
   // At rest (every ceiling 1, no window open) with nothing lowered in
   // [k, head): every value would stay as it is.
-  if (graded_rest_ && graded_low_until_ < k) return;
+  const bool rest = graded_rest_ && graded_low_until_ < k;
+  if constexpr (detail::kSimdLanes)
+    if (head_rows_[0].on && k + 1 == head_rows_[0].next_suffix) start_view_run(k + 1, !rest);
+  if (rest) return;
   alignas(16) std::array<std::uint8_t, kParamCount> in_view;
-  lowest_in_view(k, in_view.data());
+  if (!view_by_runs(k, in_view.data())) lowest_in_view(k, in_view.data());
   if constexpr (!detail::kSimdLanes) {
     recover_scalar(at_k, in_view.data());
     return;

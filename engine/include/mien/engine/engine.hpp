@@ -309,6 +309,8 @@ class EngineCore {
   std::uint64_t begin_caps(std::size_t c, Tick k, std::uint64_t capped, q14_storage* v);
   void advance_graded_ceiling(Tick k, const LookaheadEntry& at_k);
   void lowest_in_view(Tick k, std::uint8_t* out) const;
+  bool view_by_runs(Tick k, std::uint8_t* out) const;
+  void start_view_run(Tick from, bool build);
   // Their loops on a scalar core (where lane code costs flash).
   void walk_back_scalar(Tick h, const std::uint8_t* level);
   void recover_scalar(const LookaheadEntry& at_k, const std::uint8_t* in_view);
@@ -435,6 +437,13 @@ class EngineCore {
     HeadRow* rows = nullptr;
     std::size_t capacity = 0;
     bool on = false;
+    // Graded, the view by runs of L ticks (view_by_runs, L the lookahead;
+    // runs begin at multiples of L): the lowest level set from the head's
+    // run's first tick prefix_from (kNone: not known) up to the head, and
+    // the first tick of the run whose rows' view_suffix are built
+    // (suffix_from, kNone: none); the next run's first tick for each.
+    std::array<std::uint8_t, kParamCount> prefix{};
+    Tick prefix_from = kNone, next_prefix = 0, suffix_from = kNone, next_suffix = 0;
   };
   [[no_unique_address]] std::array<HeadRowRing, detail::kSimdLanes ? 1 : 0> head_rows_{};
   Pcg32 rng_{0};

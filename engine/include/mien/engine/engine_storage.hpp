@@ -88,6 +88,9 @@ struct HeadRow {
   ChannelValues value;  // Q14; rows of channels not in live hold no values
   std::uint32_t live;   // channels with a movement under way at the tick
   std::uint32_t fresh;  // channels whose row is the one the emitted tick needs
+  // Graded: the lowest ceiling (Q8) of the ring's ticks from this one to the
+  // end of its run of L ticks, once the emitted tick reaches the run (EngineCore::view_by_runs).
+  std::array<std::uint8_t, kParamCount> view_suffix;
 };
 // The head rows an Engine<..., LookaheadCapacity, ...> holds: enough for a
 // lookahead of up to 63 ticks (0.3 s up to 210 Hz), fewer where the ring is
