@@ -117,7 +117,7 @@ void EngineCore::mark_head(Tick h) {
   const std::uint64_t lips_active = lips_activation(h, entry);
   HeadRow* row = head_row(h);  // graded: every channel's own row at h, for h and for its emission
   if (row != nullptr) {
-    row->live = evaluate_channels(h, row->value);
+    row->live = evaluate_head_channels(h, row->value);
     row->fresh = (1u << kChannelCount) - 1;
   }
   const bool graded = config_.resolution == Resolution::graded;

@@ -260,6 +260,7 @@ class EngineCore {
   // with a movement under way. The others are all 0 and their rows of out
   // are not written.
   std::uint32_t evaluate_channels(Tick t, ChannelValues& out) const;
+  std::uint32_t evaluate_head_channels(Tick h, ChannelValues& out);
   // Tick t's head row, nullptr where there are none (a scalar core, or a
   // lookahead longer than the ring of them).
   HeadRow* head_row(Tick t) const {
@@ -446,6 +447,19 @@ class EngineCore {
     Tick prefix_from = kNone, next_prefix = 0, suffix_from = kNone, next_suffix = 0;
   };
   [[no_unique_address]] std::array<HeadRowRing, detail::kSimdLanes ? 1 : 0> head_rows_{};
+  // Each channel's piece at the head (evaluate_head_channels), only there
+  // too: the latest movement started at or before the head and the tick up
+  // to which it stays so (the next one's start; kMaxTick for the latest);
+  // none after a retirement on the channel.
+  static constexpr Tick kMaxTick = 0x7FFFFFFF;
+  struct HeadPiece {
+    const MovementSlot* slot = nullptr;
+    Tick until = 0;
+  };
+  [[no_unique_address]] std::array<HeadPiece, detail::kSimdLanes ? kChannelCount : 0> head_piece_{};
+  // The earliest start of a channel's second movement (retire's first
+  // retirement: none before it), kMaxTick if none; only there too.
+  [[no_unique_address]] std::array<Tick, detail::kSimdLanes ? 1 : 0> retire_at_{};
   Pcg32 rng_{0};
   EngineObserver* observer_ = nullptr;
 };
