@@ -41,6 +41,16 @@ inline std::uint8_t graded_level_of(q14 r) {
   return graded_level_q8(r);
 }
 
+// Each byte value in all 16 lanes (4 KiB, built at compile time): one load
+// for a level's splat.
+struct ByteSplats {
+  std::array<std::array<std::uint8_t, 16>, 256> rows{};
+  constexpr ByteSplats() {
+    for (std::size_t v = 0; v < 256; ++v) rows[v].fill(static_cast<std::uint8_t>(v));
+  }
+};
+inline constexpr ByteSplats kByteSplats{};
+
 // The levels of grade_head in byte lanes: for each q in set, level l_q on
 // every parameter q conflicts with (free[q]: 0 there, 0xFF elsewhere: no
 // lane rises), each of a, b, c (parameters 0..15, 16..31 and 32..39, in the
@@ -51,10 +61,8 @@ inline void lower_class(std::uint64_t set, const std::array<std::uint8_t, kParam
                         Bytes16& a, Bytes16& b, Bytes16& c) {
   for (std::uint64_t m = set; m != 0; m &= m - 1) {
     const std::size_t q = lowest_bit(m);
-    const std::uint64_t l8 = levels_of(q) * std::uint64_t{0x0101010101010101};
-    const std::uint64_t splat8[2] = {l8, l8};
     Bytes16 l;
-    __builtin_memcpy(&l, splat8, 16);
+    __builtin_memcpy(&l, kByteSplats.rows[levels_of(q)].data(), 16);
     const std::uint8_t* row = free[q].data();
     if constexpr ((Vectors & 1u) != 0) {
       Bytes16 x;
