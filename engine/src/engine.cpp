@@ -190,8 +190,8 @@ Status EngineCore::configure(const EngineConfig& config) {
   first_.fill(0);
   count_.fill(0);
   if constexpr (detail::kSimdLanes) {
-    head_piece_.fill(HeadPiece{});
-    retire_at_[0] = kMaxTick;
+    head_rows_[0].piece.fill(HeadPiece{});
+    head_rows_[0].retire_at = kMaxTick;
   }
   configure_resolution();
   if constexpr (detail::kSimdLanes) {
@@ -262,8 +262,8 @@ Status EngineCore::add_movement(const MovementSpec& m) {
   s.fall_at_release = fall_factor(at_release, s.prev_offset, s.recip_prev_offset);
   ++count_[c];
   if constexpr (detail::kSimdLanes) {
-    if (head_piece_[c].until > m.start) head_piece_[c].until = m.start;  // the piece before it ends where it starts
-    if (count_[c] == 2 && m.start < retire_at_[0]) retire_at_[0] = m.start;  // it is the second
+    if (head_rows_[0].piece[c].until > m.start) head_rows_[0].piece[c].until = m.start;  // the piece before it ends where it starts
+    if (count_[c] == 2 && m.start < head_rows_[0].retire_at) head_rows_[0].retire_at = m.start;  // it is the second
   }
   // Behind the head (late): the head rows of c from its start on are not
   // the ones the emitted ticks need any more.
@@ -351,13 +351,13 @@ std::uint32_t EngineCore::evaluate_channels(Tick t, ChannelValues& out) const {
 }
 
 // evaluate_channels at the head tick h (mark_head: h rises by one a step),
-// each channel's piece from head_piece_ while h is before its until, else
+// each channel's piece from head_rows_[0].piece while h is before its until, else
 // looked up (from the latest back) and kept with the next one's start.
 std::uint32_t EngineCore::evaluate_head_channels(Tick h, ChannelValues& out) {
   if constexpr (!detail::kSimdLanes) return evaluate_channels(h, out);
   std::uint32_t live = 0;
   for (std::size_t c = 0; c < kChannelCount; ++c) {
-    HeadPiece& hp = head_piece_[c];
+    HeadPiece& hp = head_rows_[0].piece[c];
     const MovementSlot* s = hp.slot;
     if (s == nullptr || h >= hp.until || h < s->start) {
       s = nullptr;
@@ -381,18 +381,18 @@ std::uint32_t EngineCore::evaluate_head_channels(Tick h, ChannelValues& out) {
 void EngineCore::retire(Tick next_emit) {
   lips_.retire(next_emit);
   if constexpr (detail::kSimdLanes)
-    if (next_emit < retire_at_[0]) return;  // no second movement has started
+    if (next_emit < head_rows_[0].retire_at) return;  // no second movement has started
   Tick next = kMaxTick;
   for (std::size_t c = 0; c < kChannelCount; ++c) {
     while (count_[c] >= 2 && slot(c, 1).start <= next_emit) {
       if constexpr (detail::kSimdLanes) note_retired(c, slot(c, 0));
       first_[c] = (first_[c] + 1) % slots_per_channel_;
       --count_[c];
-      if constexpr (detail::kSimdLanes) head_piece_[c].slot = nullptr;
+      if constexpr (detail::kSimdLanes) head_rows_[0].piece[c].slot = nullptr;
     }
     if (count_[c] >= 2 && slot(c, 1).start < next) next = slot(c, 1).start;
   }
-  if constexpr (detail::kSimdLanes) retire_at_[0] = next;
+  if constexpr (detail::kSimdLanes) head_rows_[0].retire_at = next;
 }
 
 Status EngineCore::rehearse_step() {

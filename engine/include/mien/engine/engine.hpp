@@ -228,7 +228,10 @@ class EngineCore {
         lookahead_ring_(lookahead),
         lookahead_mask_(lookahead_capacity - 1),
         frames_(&frames) {
-    if constexpr (detail::kSimdLanes) head_rows_[0] = HeadRowRing{head_rows, head_row_capacity, false};
+    if constexpr (detail::kSimdLanes) {
+      head_rows_[0].rows = head_rows;
+      head_rows_[0].capacity = head_row_capacity;
+    }
   }
   ~EngineCore() = default;
 
@@ -434,7 +437,22 @@ class EngineCore {
   [[no_unique_address]] std::array<Behind, detail::kSimdLanes ? 1 : 0> behind_{};
   // The head rows (HeadRow), only where there are 128-bit lanes: the ring
   // (capacity a power of two) and whether the lookahead fits in it.
+  // Each channel's piece at the head (evaluate_head_channels): the latest
+  // movement started at or before the head and the tick up to which it
+  // stays so (the next one's start; kMaxTick for the latest); none after a
+  // retirement on the channel.
+  static constexpr Tick kMaxTick = 0x7FFFFFFF;
+  struct HeadPiece {
+    const MovementSlot* slot = nullptr;
+    Tick until = 0;
+  };
   struct HeadRowRing {
+    // (with the head rows, where there are lanes: one empty member on a
+    // scalar core, not three, which took it 8 B)
+    std::array<HeadPiece, kChannelCount> piece{};
+    // The earliest start of a channel's second movement (retire's first
+    // retirement: none before it), kMaxTick if none.
+    Tick retire_at = kMaxTick;
     HeadRow* rows = nullptr;
     std::size_t capacity = 0;
     bool on = false;
@@ -447,19 +465,6 @@ class EngineCore {
     Tick prefix_from = kNone, next_prefix = 0, suffix_from = kNone, next_suffix = 0;
   };
   [[no_unique_address]] std::array<HeadRowRing, detail::kSimdLanes ? 1 : 0> head_rows_{};
-  // Each channel's piece at the head (evaluate_head_channels), only there
-  // too: the latest movement started at or before the head and the tick up
-  // to which it stays so (the next one's start; kMaxTick for the latest);
-  // none after a retirement on the channel.
-  static constexpr Tick kMaxTick = 0x7FFFFFFF;
-  struct HeadPiece {
-    const MovementSlot* slot = nullptr;
-    Tick until = 0;
-  };
-  [[no_unique_address]] std::array<HeadPiece, detail::kSimdLanes ? kChannelCount : 0> head_piece_{};
-  // The earliest start of a channel's second movement (retire's first
-  // retirement: none before it), kMaxTick if none; only there too.
-  [[no_unique_address]] std::array<Tick, detail::kSimdLanes ? 1 : 0> retire_at_{};
   Pcg32 rng_{0};
   EngineObserver* observer_ = nullptr;
 };
