@@ -2,6 +2,15 @@
 
 #include "piece.hpp"
 
+// The tick's own parts inlined into step() and the head's rows where
+// flash is no object (no call each: the six rows' curves, the combination,
+// the retirement); the Cortex-M4 keeps them apart.
+#if defined(__SSE2__) || defined(__ARM_NEON)
+#define MIEN_TICK_FLATTEN [[gnu::flatten]]
+#else
+#define MIEN_TICK_FLATTEN
+#endif
+
 namespace mien {
 namespace {
 
@@ -353,7 +362,7 @@ std::uint32_t EngineCore::evaluate_channels(Tick t, ChannelValues& out) const {
 // evaluate_channels at the head tick h (mark_head: h rises by one a step),
 // each channel's piece from head_rows_[0].piece while h is before its until, else
 // looked up (from the latest back) and kept with the next one's start.
-std::uint32_t EngineCore::evaluate_head_channels(Tick h, ChannelValues& out) {
+MIEN_TICK_FLATTEN std::uint32_t EngineCore::evaluate_head_channels(Tick h, ChannelValues& out) {
   if constexpr (!detail::kSimdLanes) return evaluate_channels(h, out);
   std::uint32_t live = 0;
   for (std::size_t c = 0; c < kChannelCount; ++c) {
@@ -516,7 +525,7 @@ Frame EngineCore::combine_scalar(Tick k, const ChannelValues& vals, std::uint32_
   return frame;
 }
 
-Status EngineCore::step() {
+MIEN_TICK_FLATTEN Status EngineCore::step() {
   if (!configured_ || rehearsed_) return Status::not_configured;
   const bool emits = head_ >= lookahead_;
   if (emits && frames_->full()) return Status::ring_full;

@@ -112,6 +112,9 @@ void EngineCore::find_next_block(std::size_t c, std::size_t p, Tick after) {
 // Graded also needs the activated values: each higher channel's row at h is
 // evaluated once (graded_activation), and its conflicts' levels set
 // (grade_head).
+#if defined(__SSE2__) || defined(__ARM_NEON)
+[[gnu::flatten]]  // its parts inlined where flash is no object (the M4 keeps them apart)
+#endif
 void EngineCore::mark_head(Tick h) {
   LookaheadEntry& entry = lookahead_at(h);
   const std::uint64_t lips_active = lips_activation(h, entry);

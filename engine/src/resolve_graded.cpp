@@ -31,6 +31,14 @@ using engine_src::store_row;
 constexpr q14 kFlickerStep = kOne / 10;
 }  // namespace
 
+// The graded tick's own parts inlined into it where flash is no object (no
+// call each; the Cortex-M4 keeps them apart).
+#if defined(__SSE2__) || defined(__ARM_NEON)
+#define MIEN_GRADED_FLATTEN [[gnu::flatten]]
+#else
+#define MIEN_GRADED_FLATTEN
+#endif
+
 // Graded at the head: channel c's activated conflicting parameters (the same
 // test as head_activation, plus the blend's for speech) and, folded into
 // strongest (40 lanes, Q14), their values. The row is evaluated at most once:
@@ -183,7 +191,7 @@ void EngineCore::graded_levels(const q14_storage* strongest, std::uint64_t any, 
   if ((conflicts_[index(Param::masseter)] & any) != 0) level[index(Param::masseter)] = 0;
 }
 
-void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t any, LookaheadEntry& entry) {
+MIEN_GRADED_FLATTEN void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t any, LookaheadEntry& entry) {
   alignas(16) std::array<std::uint8_t, kParamCount> level;
   graded_levels(strongest, any, level.data());
   entry.ceiling = level;
@@ -492,7 +500,7 @@ std::uint64_t EngineCore::begin_caps(std::size_t c, Tick k, std::uint64_t capped
 // Graded at k: channel c is capped by the shared ceiling where c itself is
 // blocked at k, has a block between k and the head, or had one within a
 // recovery's length.
-void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValues& vals, std::uint32_t live) {
+MIEN_GRADED_FLATTEN void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValues& vals, std::uint32_t live) {
   advance_graded_ceiling(k, at_k);
   const LookaheadEntry& at_h = lookahead_at(head_ - 1);
   for (std::size_t c = 0; c < kChannelCount; ++c) {
