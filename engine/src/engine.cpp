@@ -2,6 +2,15 @@
 
 #include "piece.hpp"
 
+// The tick's own parts inlined into step() and the head's rows where
+// flash is no object (no call each: the six rows' curves, the combination,
+// the retirement); the Cortex-M4 keeps them apart.
+#if defined(__SSE2__) || defined(__ARM_NEON)
+#define MIEN_TICK_FLATTEN [[gnu::flatten]]
+#else
+#define MIEN_TICK_FLATTEN
+#endif
+
 namespace mien {
 namespace {
 
@@ -137,6 +146,10 @@ inline void store_targets(MovementSlot& s, const q14_storage* target, const q14_
   }
   s.sure_active = sure;
   s.ambiguous = ambiguous;
+#if defined(__SSE2__)
+  MIEN_LANES_UNROLL
+  for (std::size_t p = 0; p < kParamCount; p += 8) detail::transition_parts_x8(s.excess.data() + p, s.down.data() + p, s.up2.data() + p);
+#endif
 }
 
 }  // namespace
@@ -185,6 +198,10 @@ Status EngineCore::configure(const EngineConfig& config) {
   quiet8_ = 0;
   first_.fill(0);
   count_.fill(0);
+  if constexpr (detail::kSimdLanes) {
+    head_rows_[0].piece.fill(HeadPiece{});
+    head_rows_[0].retire_at = kMaxTick;
+  }
   configure_resolution();
   if constexpr (detail::kSimdLanes) {
     Behind& b = behind_[0];
@@ -197,6 +214,12 @@ Status EngineCore::configure(const EngineConfig& config) {
   // rows would cost it more than the second evaluation they save).
   if constexpr (detail::kSimdLanes)
     head_rows_[0].on = config.resolution == Resolution::graded && static_cast<std::size_t>(lookahead) < head_rows_[0].capacity;
+  if constexpr (detail::kSimdLanes) {  // no run of the view known yet (view_by_runs)
+    HeadRowRing& r = head_rows_[0];
+    r.prefix_from = r.suffix_from = kNone;
+    r.next_prefix = 0;
+    r.next_suffix = lookahead;
+  }
   frames_->clear();
   rng_.reseed(config.seed, 0xda3e39cb94b95bdbULL);
   configured_ = true;
@@ -247,6 +270,10 @@ Status EngineCore::add_movement(const MovementSpec& m) {
   s.rise_at_release = rise_factor(at_release, s.onset, s.recip_onset);
   s.fall_at_release = fall_factor(at_release, s.prev_offset, s.recip_prev_offset);
   ++count_[c];
+  if constexpr (detail::kSimdLanes) {
+    if (head_rows_[0].piece[c].until > m.start) head_rows_[0].piece[c].until = m.start;  // the piece before it ends where it starts
+    if (count_[c] == 2 && m.start < head_rows_[0].retire_at) head_rows_[0].retire_at = m.start;  // it is the second
+  }
   // Behind the head (late): the head rows of c from its start on are not
   // the ones the emitted ticks need any more.
   for (Tick t = m.start; t < head_; ++t)
@@ -332,15 +359,49 @@ std::uint32_t EngineCore::evaluate_channels(Tick t, ChannelValues& out) const {
   return live;  // channels not in it are left as they were: callers skip them
 }
 
+// evaluate_channels at the head tick h (mark_head: h rises by one a step),
+// each channel's piece from head_rows_[0].piece while h is before its until, else
+// looked up (from the latest back) and kept with the next one's start.
+MIEN_TICK_FLATTEN std::uint32_t EngineCore::evaluate_head_channels(Tick h, ChannelValues& out) {
+  if constexpr (!detail::kSimdLanes) return evaluate_channels(h, out);
+  std::uint32_t live = 0;
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    HeadPiece& hp = head_rows_[0].piece[c];
+    const MovementSlot* s = hp.slot;
+    if (s == nullptr || h >= hp.until || h < s->start) {
+      s = nullptr;
+      Tick until = kMaxTick;
+      for (std::size_t i = count_[c]; i-- > 0; until = slot(c, i).start) {
+        if (slot(c, i).start <= h) {
+          s = &slot(c, i);
+          break;
+        }
+      }
+      hp = HeadPiece{s, until};
+    }
+    if (s != nullptr && h < s->end) {
+      evaluate_piece(*s, h, out[c].data());
+      live |= 1u << c;
+    }
+  }
+  return live;
+}
+
 void EngineCore::retire(Tick next_emit) {
   lips_.retire(next_emit);
+  if constexpr (detail::kSimdLanes)
+    if (next_emit < head_rows_[0].retire_at) return;  // no second movement has started
+  Tick next = kMaxTick;
   for (std::size_t c = 0; c < kChannelCount; ++c) {
     while (count_[c] >= 2 && slot(c, 1).start <= next_emit) {
       if constexpr (detail::kSimdLanes) note_retired(c, slot(c, 0));
       first_[c] = (first_[c] + 1) % slots_per_channel_;
       --count_[c];
+      if constexpr (detail::kSimdLanes) head_rows_[0].piece[c].slot = nullptr;
     }
+    if (count_[c] >= 2 && slot(c, 1).start < next) next = slot(c, 1).start;
   }
+  if constexpr (detail::kSimdLanes) head_rows_[0].retire_at = next;
 }
 
 Status EngineCore::rehearse_step() {
@@ -464,13 +525,18 @@ Frame EngineCore::combine_scalar(Tick k, const ChannelValues& vals, std::uint32_
   return frame;
 }
 
-Status EngineCore::step() {
+MIEN_TICK_FLATTEN Status EngineCore::step() {
   if (!configured_ || rehearsed_) return Status::not_configured;
   const bool emits = head_ >= lookahead_;
   if (emits && frames_->full()) return Status::ring_full;
   const Tick h = head_;
   if constexpr (detail::kSimdLanes)
-    if (behind_[0].remark_from != kNone) remark_behind();
+    if (behind_[0].remark_from != kNone) {
+      // The levels behind the head fall: the view's runs are built again
+      // from their next first ticks (view_by_runs).
+      head_rows_[0].prefix_from = head_rows_[0].suffix_from = kNone;
+      remark_behind();
+    }
   if (cut_.active) cut_before_head(h);
   mark_head(h);
   if (cut_.active) cut_after_head(h, lookahead_at(h));

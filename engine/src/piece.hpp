@@ -36,20 +36,62 @@ inline std::uint64_t conflicts_of(std::uint64_t active, std::uint64_t& memo_acti
 // 16-bit lanes (tests/engine/q14_lanes_test.cpp checks it against this
 // int32 form over the whole input ranges).
 
+// The factors below for durations up to kFactorTableTicks, where there are
+// 128-bit lanes (flash is no object there): 2^(x/D) − 1 and 2^(−x/D) for
+// x = 0..2D (beyond 2D both are clamped), Q14, built at compile time from
+// the same exp2_q14(ratio_q16(x, reciprocal_q31(D))), so one load gives the
+// same value as the interpolation (a dense tick evaluates 12 of them).
+// Row D starts at D² − 1 (rows 1..D−1 hold 2d + 1 entries each); 16.5 KiB.
+inline constexpr Tick kFactorTableTicks = 64;
+struct FactorTable {
+  static constexpr std::size_t kSize = kFactorTableTicks * kFactorTableTicks - 1 + 2 * kFactorTableTicks + 1;
+  std::array<std::uint16_t, kSize> rise{};  // 2^(x/D) − 1, Q14 in [0, 3]
+  std::array<q14_storage, kSize> fall{};    // 2^(−x/D), Q14 in [0, 1]
+  constexpr FactorTable() {
+    for (Tick d = 1; d <= kFactorTableTicks; ++d) {
+      const std::uint32_t recip = reciprocal_q31(d);
+      for (Tick x = 0; x <= 2 * d; ++x) {
+        const auto i = static_cast<std::size_t>(d * d - 1 + x);
+        rise[i] = static_cast<std::uint16_t>(exp2_q14(ratio_q16(x, recip)) - kOne);
+        fall[i] = static_cast<q14_storage>(exp2_q14(-ratio_q16(x, recip)));
+      }
+    }
+  }
+};
+inline constexpr std::size_t factor_index(Tick x, Tick d) { return static_cast<std::size_t>(d * d - 1 + x); }
+inline const FactorTable& factor_table() {  // one copy for both factors
+  static constexpr FactorTable kFactors{};
+  return kFactors;
+}
+
 // 2^(x/Do); beyond x = 2·Do every rise (at most 2, signed) has ended, and a
-// step (Do = 0) is done at once: 4 stands for "already there".
+// step (Do = 0) is done at once: 4 stands for "already there". x >= 0.
 inline q14 rise_factor(Tick x, Tick onset, std::uint32_t recip) {
   if (onset == 0) return 4 * kOne;
   if (x > 2 * onset) x = 2 * onset;
+  if constexpr (detail::kSimdLanes) {
+    if (onset <= kFactorTableTicks) return factor_table().rise[factor_index(x, onset)] + kOne;
+  }
   return exp2_q14(ratio_q16(x, recip));
 }
 
 // 2^(−x/Dr1); beyond x = 2·Dr1 the factor (1 + h − PV)/4 < 1 and every fall
-// has reached PV; Dr1 = 0 drops at once.
+// has reached PV; Dr1 = 0 drops at once. x >= 0.
 inline q14_storage fall_factor(Tick x, Tick prev_offset, std::uint32_t recip) {
   if (prev_offset == 0) return 0;
   if (x > 2 * prev_offset) x = 2 * prev_offset;
+  if constexpr (detail::kSimdLanes) {
+    if (prev_offset <= kFactorTableTicks) return factor_table().fall[factor_index(x, prev_offset)];
+  }
   return static_cast<q14_storage>(exp2_q14(-ratio_q16(x, recip)));  // <= 1
+}
+
+// φ+(x, Do) = 2^(x/Do) − 1 of an onset at 0 <= x < Do (phi_onset's r < 1
+// there: the table's rise row).
+inline q14 onset_factor(Tick x, Tick onset, std::uint32_t recip) {
+  if constexpr (detail::kSimdLanes)
+    if (onset <= kFactorTableTicks) return factor_table().rise[factor_index(x, onset)];
+  return phi_onset(ratio_q16(x, recip));
 }
 
 // Curve values stay within [-1, 1] (transitions are capped at PV, releases
@@ -58,17 +100,21 @@ inline q14_storage fall_factor(Tick x, Tick prev_offset, std::uint32_t recip) {
 inline q14_storage narrow(q14 v) { return static_cast<q14_storage>(v); }
 
 // The transition of the first Count parameters (a multiple of 8) into out:
-// 8 at a time in SSE2's instructions on x86 (detail::transition_x8), the
+// 8 at a time in SSE2's instructions on x86 (detail::transition_split_x8
+// on the slot's parts of the excess), the
 // lane form GCC vectorises on NEON, the int32 form on a scalar core (inlined:
 // out of line on the Cortex-M4 it cost flash).
 template <std::size_t Count>
-[[gnu::always_inline]] inline void transition_row(const q14_storage* __restrict target, const q14_storage* __restrict excess,
-                           const detail::TransitionFactors& f, q14_storage* __restrict out) {
+[[gnu::always_inline]] inline void transition_row(const MovementSlot& s, const detail::TransitionFactors& f,
+                                                  q14_storage* __restrict out) {
   static_assert(Count % 8 == 0);
 #if defined(__SSE2__)
   MIEN_LANES_UNROLL
-  for (std::size_t p = 0; p < Count; p += 8) detail::transition_x8(target + p, excess + p, f, out + p);
+  for (std::size_t p = 0; p < Count; p += 8)
+    detail::transition_split_x8(s.target.data() + p, s.down.data() + p, s.up2.data() + p, f, out + p);
 #else
+  const q14_storage* __restrict target = s.target.data();
+  const q14_storage* __restrict excess = s.excess.data();
   MIEN_LANES_UNROLL
   for (std::size_t p = 0; p < Count; ++p) out[p] = detail::transition_q14(target[p], excess[p], f);
 #endif
@@ -90,17 +136,17 @@ void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) 
   // The loops use detail/q14_lanes.hpp: the transition and narrow(mul_q14()),
   // in 16-bit lanes where the target has 128-bit vectors (8 per register).
   const q14_storage* __restrict target = s.target.data();
-  const q14_storage* __restrict excess = s.excess.data();
   const Tick release = s.end - s.offset;
   if (t > release) {
     const q14_storage e = detail::lane_factor(static_cast<q14_storage>(phi_offset(ratio_q16(t - release, s.recip_offset))));  // [0, 1]
     if (s.overlap) {
       const detail::TransitionFactors f = detail::transition_factors(s.rise_at_release, s.fall_at_release);
 #if defined(__SSE2__)
-      transition_row<Count>(target, excess, f, out);
+      transition_row<Count>(s, f, out);
       MIEN_LANES_UNROLL
       for (std::size_t p = 0; p < Count; ++p) out[p] = detail::scale_q14(out[p], e);
 #else
+      const q14_storage* __restrict excess = s.excess.data();
       MIEN_LANES_UNROLL
       for (std::size_t p = 0; p < Count; ++p)
         out[p] = detail::scale_q14(detail::transition_q14(target[p], excess[p], f), e);
@@ -113,7 +159,7 @@ void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) 
       for (std::size_t p = 0; p < Count; ++p) out[p] = target[p];
       return;
     }
-    const q14_storage e = detail::lane_factor(static_cast<q14_storage>(phi_onset(ratio_q16(x, s.recip_onset))));  // [0, 1]
+    const q14_storage e = detail::lane_factor(static_cast<q14_storage>(onset_factor(x, s.onset, s.recip_onset)));  // [0, 1]
     for (std::size_t p = 0; p < Count; ++p) out[p] = detail::scale_q14(target[p], e);
   } else {
     // At x = 0 both factors are 1 and the curve is h, except after a step
@@ -121,7 +167,7 @@ void evaluate_piece(const MovementSlot& s, Tick t, q14_storage* __restrict out) 
     const q14 e_rise = x == 0 ? kOne : rise_factor(x, s.onset, s.recip_onset);
     const q14_storage e_fall = x == 0 ? q14_storage{kOne} : fall_factor(x, s.prev_offset, s.recip_prev_offset);
     const detail::TransitionFactors f = detail::transition_factors(e_rise, e_fall);
-    transition_row<Count>(target, excess, f, out);
+    transition_row<Count>(s, f, out);
   }
 }
 

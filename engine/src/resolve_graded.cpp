@@ -7,6 +7,7 @@
 namespace mien {
 namespace {
 
+using engine_src::all_lanes;
 using engine_src::ByteRow;
 using engine_src::Bytes16;
 using engine_src::Bytes8;
@@ -29,6 +30,14 @@ using engine_src::store_row;
 
 constexpr q14 kFlickerStep = kOne / 10;
 }  // namespace
+
+// The graded tick's own parts inlined into it where flash is no object (no
+// call each; the Cortex-M4 keeps them apart).
+#if defined(__SSE2__) || defined(__ARM_NEON)
+#define MIEN_GRADED_FLATTEN [[gnu::flatten]]
+#else
+#define MIEN_GRADED_FLATTEN
+#endif
 
 // Graded at the head: channel c's activated conflicting parameters (the same
 // test as head_activation, plus the blend's for speech) and, folded into
@@ -92,59 +101,6 @@ std::uint64_t EngineCore::graded_activation(std::size_t c, Tick h, const Lookahe
   return active;
 }
 
-// Graded at the head where the rows are evaluated already (HeadRow): mark_head's
-// loop over the channels by priority, each one's blocks (the conflicts of
-// what the channels above it activate) into entry, its activated conflicting
-// parameters (the test on its row, and the blend's for speech) into
-// active_in and, folded into strongest (40 lanes, Q14), their values: the
-// same sets and values as graded_activation on each channel, the strongest
-// values kept in 5 vectors across the channels. Returns the union of the sets.
-std::uint64_t EngineCore::graded_head_rows(const HeadRow& head, LookaheadEntry& entry, std::uint64_t lips_active,
-                                           q14_storage* strongest, std::uint64_t* active_in) {
-  if constexpr (!detail::kSimdLanes) return 0;  // no head rows there: graded_activation
-  Lanes16 top[kParamCount / 8] = {};
-  // The activated values of a row folded into top: a movement's row is within
-  // ε where not activated (below any activated value > ε), so unmasked; the
-  // blend's row (its tails) masked by the set.
-  const auto fold = [&top](const q14_storage* row, std::uint64_t active, bool blended) {
-    MIEN_LANES_UNROLL
-    for (std::size_t b = 0; b < kParamCount / 8; ++b) {
-      Lanes16 a = load_lanes(row + 8 * b);
-      if (blended) a &= ~keep_lanes(active, b);
-      top[b] = a > top[b] ? a : top[b];
-    }
-  };
-  std::uint64_t blocked_below = 0, any = 0;
-  for (std::size_t r = 0; r < kChannelCount; ++r) {
-    const std::size_t c = index(config_.priority[r]);
-    entry.blocked[c].set(blocked_below);
-    if (r == kChannelCount - 1) break;
-    const bool live = ((head.live >> c) & 1u) != 0;
-    const q14_storage* row = head.value[c].data();
-    // Conflicting parameters are muscles: activated where above ε.
-    std::uint64_t active = live ? engine_src::above_bits(row, config_.threshold) & conflicting_mask_ : 0;
-    if (c == index(Channel::speech)) {
-      active |= lips_active & conflicting_mask_;
-      if (entry.speaking) {  // movements and blend by max
-        alignas(16) std::array<q14_storage, kParamCount> scratch;
-        if (live) __builtin_memcpy(scratch.data(), row, sizeof scratch);
-        else scratch.fill(0);
-        LipChannel::apply(entry.lips, scratch.data());
-        if (active != 0) fold(scratch.data(), active, true);
-      } else if (active != 0) {
-        fold(row, active, false);
-      }
-    } else if (active != 0) {
-      fold(row, active, false);
-    }
-    active_in[c] = active;
-    any |= active;
-    blocked_below |= engine_src::conflicts_of(active, memo_active_[r], memo_conflicts_[r], conflicts_.data());
-  }
-  for (std::size_t b = 0; b < kParamCount / 8; ++b) store_lanes(strongest + 8 * b, top[b]);
-  return any;
-}
-
 // Graded: the level of every parameter a higher channel blocks at h, from
 // the strongest conflicting activation above it (strongest, over the set
 // any), into entry.ceiling; then the ceiling it sets on the earlier ticks
@@ -182,7 +138,7 @@ void EngineCore::graded_levels(const q14_storage* strongest, std::uint64_t any, 
   if ((conflicts_[index(Param::masseter)] & any) != 0) level[index(Param::masseter)] = 0;
 }
 
-void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t any, LookaheadEntry& entry) {
+MIEN_GRADED_FLATTEN void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t any, LookaheadEntry& entry) {
   alignas(16) std::array<std::uint8_t, kParamCount> level;
   graded_levels(strongest, any, level.data());
   entry.ceiling = level;
@@ -193,6 +149,16 @@ void EngineCore::grade_head(Tick h, const q14_storage* strongest, std::uint64_t 
       store_row(block, load_row(level.data()));
     } else {
       store_row(block, lower(load_row(level.data()), block));
+    }
+  }
+  if constexpr (detail::kSimdLanes) {  // the lowest level of the head's run (view_by_runs)
+    HeadRowRing& r = head_rows_[0];
+    if (h == r.next_prefix) {
+      r.prefix = level;
+      r.prefix_from = h;
+      r.next_prefix = h + (lookahead_ > 0 ? lookahead_ : 1);
+    } else {
+      store_row(r.prefix.data(), lower(load_row(level.data()), r.prefix.data()));
     }
   }
   if (any == 0) return;
@@ -314,6 +280,54 @@ void EngineCore::lowest_in_view(Tick k, std::uint8_t* out) const {
   store_row(out, view);
 }
 
+// Graded, at the emitted tick whose view (from − 1, head) begins a run of L
+// ticks (the lookahead; runs begin at multiples of L): each of the run's
+// rows (all at the head or behind it) the lowest ceiling from it to the
+// run's end, as the ring holds them now, if build (else none known).
+void EngineCore::start_view_run(Tick from, bool build) {
+  if constexpr (detail::kSimdLanes) {
+    HeadRowRing& r = head_rows_[0];
+    r.next_suffix = from + lookahead_;
+    r.suffix_from = build ? from : kNone;
+    if (!build) return;
+    ByteRow low{~Bytes16{}, ~Bytes16{}, ~Bytes8{}};
+    const std::size_t rows_mask = r.capacity - 1;
+    for (Tick t = from + lookahead_ - 1; t >= from; --t) {
+      const auto i = static_cast<std::size_t>(t);  // t > 0
+      low = lower(low, lookahead_ring_[i & lookahead_mask_].ceiling.data());
+      store_row(r.rows[i & rows_mask].view_suffix.data(), low);
+    }
+  }
+}
+
+// Graded at k: lowest_in_view's row from the runs (van Herk / Gil-Werman):
+// the view (k, head) spans the end of one run from k + 1, whose rows hold
+// their lowest ceilings to its end, and the start of the next up to the
+// head, whose lowest level is the prefix. Each such ceiling is at least the
+// lowest level set in the view (a level of its tick or a later one, plus a
+// descent >= 0) and at most its own tick's level, so the two rows give the
+// lowest level in view, as lowest_in_view does. False where a run is not
+// known (a lookahead longer than the head rows, the first run, at rest when
+// a run began, or levels lowered behind the head since).
+bool EngineCore::view_by_runs(Tick k, std::uint8_t* out) const {
+  if constexpr (detail::kSimdLanes) {
+    // (suffix_from is kNone where the head rows are off; from < head: L > 0 there)
+    const HeadRowRing& r = head_rows_[0];
+    const Tick from = k + 1;
+    const Tick into = from - r.suffix_from;  // from's place in the run, >= 0
+    if (r.suffix_from == kNone || into >= lookahead_) return false;
+    const std::uint8_t* suffix = r.rows[static_cast<std::size_t>(from) & (r.capacity - 1)].view_suffix.data();
+    if (into == 0) {
+      store_row(out, load_row(suffix));
+      return true;
+    }
+    if (r.prefix_from != r.suffix_from + lookahead_) return false;  // the head's run
+    store_row(out, lower(load_row(suffix), r.prefix.data()));
+    return true;
+  }
+  return false;
+}
+
 // Graded at k: the shared ceiling. It is the ring's where that is lower;
 // else it comes back by the recovery step a tick, but not past the lowest
 // ceiling in view (k, head], so that it never rises only to fall again for
@@ -324,9 +338,12 @@ void EngineCore::lowest_in_view(Tick k, std::uint8_t* out) const {
 void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
   // At rest (every ceiling 1, no window open) with nothing lowered in
   // [k, head): every value would stay as it is.
-  if (graded_rest_ && graded_low_until_ < k) return;
+  const bool rest = graded_rest_ && graded_low_until_ < k;
+  if constexpr (detail::kSimdLanes)
+    if (head_rows_[0].on && k + 1 == head_rows_[0].next_suffix) start_view_run(k + 1, !rest);
+  if (rest) return;
   alignas(16) std::array<std::uint8_t, kParamCount> in_view;
-  lowest_in_view(k, in_view.data());
+  if (!view_by_runs(k, in_view.data())) lowest_in_view(k, in_view.data());
   if constexpr (!detail::kSimdLanes) {
     recover_scalar(at_k, in_view.data());
     return;
@@ -352,6 +369,14 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
     Lanes16 top = load_lanes(dip_top_.data() + p);
     Lanes16 bottom = load_lanes(dip_bottom_.data() + p);
     Lanes16 settle = engine_src::widen_bytes8(settle_.data() + p);
+    // The last block holds the 5 signed parameters (never in a conflict)
+    // and 3 muscles: mostly steady (the jaw held at 0 under speech's lips).
+    // Where the ring is the ceiling, the view no lower and no window open,
+    // every value stays as it is (next = now) and nothing is near.
+    if (b == kParamCount / 8 - 1 && all_lanes((ring == now) & (seen >= now) & (settle == 0))) {
+      rested &= now == one;
+      continue;
+    }
     const Lanes16 settling = settle > 0;
     const Lanes16 fell = next < now;
     const Lanes16 rose = next > now;
@@ -422,7 +447,7 @@ std::uint64_t EngineCore::begin_caps(std::size_t c, Tick k, std::uint64_t capped
 // Graded at k: channel c is capped by the shared ceiling where c itself is
 // blocked at k, has a block between k and the head, or had one within a
 // recovery's length.
-void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValues& vals, std::uint32_t live) {
+MIEN_GRADED_FLATTEN void EngineCore::resolve_graded(Tick k, const LookaheadEntry& at_k, ChannelValues& vals, std::uint32_t live) {
   advance_graded_ceiling(k, at_k);
   const LookaheadEntry& at_h = lookahead_at(head_ - 1);
   for (std::size_t c = 0; c < kChannelCount; ++c) {

@@ -228,7 +228,10 @@ class EngineCore {
         lookahead_ring_(lookahead),
         lookahead_mask_(lookahead_capacity - 1),
         frames_(&frames) {
-    if constexpr (detail::kSimdLanes) head_rows_[0] = HeadRowRing{head_rows, head_row_capacity, false};
+    if constexpr (detail::kSimdLanes) {
+      head_rows_[0].rows = head_rows;
+      head_rows_[0].capacity = head_row_capacity;
+    }
   }
   ~EngineCore() = default;
 
@@ -260,6 +263,7 @@ class EngineCore {
   // with a movement under way. The others are all 0 and their rows of out
   // are not written.
   std::uint32_t evaluate_channels(Tick t, ChannelValues& out) const;
+  std::uint32_t evaluate_head_channels(Tick h, ChannelValues& out);
   // Tick t's head row, nullptr where there are none (a scalar core, or a
   // lookahead longer than the ring of them).
   HeadRow* head_row(Tick t) const {
@@ -309,6 +313,8 @@ class EngineCore {
   std::uint64_t begin_caps(std::size_t c, Tick k, std::uint64_t capped, q14_storage* v);
   void advance_graded_ceiling(Tick k, const LookaheadEntry& at_k);
   void lowest_in_view(Tick k, std::uint8_t* out) const;
+  bool view_by_runs(Tick k, std::uint8_t* out) const;
+  void start_view_run(Tick from, bool build);
   // Their loops on a scalar core (where lane code costs flash).
   void walk_back_scalar(Tick h, const std::uint8_t* level);
   void recover_scalar(const LookaheadEntry& at_k, const std::uint8_t* in_view);
@@ -431,10 +437,32 @@ class EngineCore {
   [[no_unique_address]] std::array<Behind, detail::kSimdLanes ? 1 : 0> behind_{};
   // The head rows (HeadRow), only where there are 128-bit lanes: the ring
   // (capacity a power of two) and whether the lookahead fits in it.
+  // Each channel's piece at the head (evaluate_head_channels): the latest
+  // movement started at or before the head and the tick up to which it
+  // stays so (the next one's start; kMaxTick for the latest); none after a
+  // retirement on the channel.
+  static constexpr Tick kMaxTick = 0x7FFFFFFF;
+  struct HeadPiece {
+    const MovementSlot* slot = nullptr;
+    Tick until = 0;
+  };
   struct HeadRowRing {
+    // (with the head rows, where there are lanes: one empty member on a
+    // scalar core, not three, which took it 8 B)
+    std::array<HeadPiece, kChannelCount> piece{};
+    // The earliest start of a channel's second movement (retire's first
+    // retirement: none before it), kMaxTick if none.
+    Tick retire_at = kMaxTick;
     HeadRow* rows = nullptr;
     std::size_t capacity = 0;
     bool on = false;
+    // Graded, the view by runs of L ticks (view_by_runs, L the lookahead;
+    // runs begin at multiples of L): the lowest level set from the head's
+    // run's first tick prefix_from (kNone: not known) up to the head, and
+    // the first tick of the run whose rows' view_suffix are built
+    // (suffix_from, kNone: none); the next run's first tick for each.
+    std::array<std::uint8_t, kParamCount> prefix{};
+    Tick prefix_from = kNone, next_prefix = 0, suffix_from = kNone, next_suffix = 0;
   };
   [[no_unique_address]] std::array<HeadRowRing, detail::kSimdLanes ? 1 : 0> head_rows_{};
   Pcg32 rng_{0};

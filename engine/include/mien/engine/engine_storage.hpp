@@ -37,6 +37,12 @@ struct MovementSlot {
   std::uint64_t ambiguous;    // overlap only: the interval [h, PV] straddles ε; evaluate
   std::array<q14_storage, kParamCount> target;  // PV, Q14
   std::array<q14_storage, kParamCount> excess;  // h − PV, h = channel curve at Ts (overlap only), Q14
+#if defined(__SSE2__)
+  // x86: the excess as detail::transition_x8 takes it (transition_parts_x8):
+  // max(−excess, 0) and 2·max(excess, 0), unsigned Q14, once at admission.
+  std::array<std::uint16_t, kParamCount> down;
+  std::array<std::uint16_t, kParamCount> up2;
+#endif
 };
 
 // A set of the 40 parameters in 5 bytes: bits 0..31 and 32..39 apart (the
@@ -82,6 +88,9 @@ struct HeadRow {
   ChannelValues value;  // Q14; rows of channels not in live hold no values
   std::uint32_t live;   // channels with a movement under way at the tick
   std::uint32_t fresh;  // channels whose row is the one the emitted tick needs
+  // Graded: the lowest ceiling (Q8) of the ring's ticks from this one to the
+  // end of its run of L ticks, once the emitted tick reaches the run (EngineCore::view_by_runs).
+  std::array<std::uint8_t, kParamCount> view_suffix;
 };
 // The head rows an Engine<..., LookaheadCapacity, ...> holds: enough for a
 // lookahead of up to 63 ticks (0.3 s up to 210 Hz), fewer where the ring is
