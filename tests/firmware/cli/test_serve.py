@@ -13,6 +13,7 @@ import subprocess
 import sys
 import tempfile
 import threading
+import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 import mien_cli  # noqa: E402
@@ -354,18 +355,25 @@ def check_docs(run, check, tmp, doc):
 def running_threads(run):
     """(policy, rt_priority, nice) of each thread of a live `mien serve
     --realtime auto`, read from /proc once its state event is out (the tick
-    thread runs by then)."""
+    thread runs by then); and that state event, with the steady clock's ns
+    before the server started and after the event was read."""
+    before = time.monotonic_ns()
     p = run.popen("serve", "--headless", "--stdio", "--no-audio", "--realtime", "auto", stdin=-1, stdout=-1)
-    p.stdin.write(b'{"type":"state","id":"s"}\n')
-    p.stdin.flush()
-    p.stdout.readline()
+    for _ in range(200):  # until the output has shown tick 0 (0 before it)
+        p.stdin.write(b'{"type":"state","id":"s"}\n')
+        p.stdin.flush()
+        state = json.loads(p.stdout.readline())
+        if state.get("tick0_ns"):
+            break
+        time.sleep(0.05)
+    after = time.monotonic_ns()
     threads = []
     for tid in sorted(os.listdir("/proc/%d/task" % p.pid)):
         with open("/proc/%d/task/%s/stat" % (p.pid, tid)) as f:
             rest = f.read().rsplit(")", 1)[1].split()  # the fields after comm, from field 3 (state) on
         threads.append((int(rest[38]), int(rest[37]), int(rest[16])))  # policy (41), rt_priority (40), nice (19)
     p.communicate(timeout=120)
-    return threads
+    return threads, (before, state, after)
 
 
 def check_realtime(run, check):
@@ -381,8 +389,10 @@ def check_realtime(run, check):
     check("--realtime auto: exit 0, granted (SCHED_FIFO 20, memory locked) or one note",
           code == 0 and rt.get("mode") == "auto" and (granted or refused) and st == rt and
           (not granted or rt.get("tick_priority") == 20), (rt, st, err[-300:]))
+    threads, (before, st, after) = running_threads(run)
+    check("state's tick0_ns: when the output showed tick 0, on the client's steady clock (CLOCK_MONOTONIC)",
+          st.get("event") == "state" and before < st.get("tick0_ns", 0) < after, (before, st, after))
     if granted:
-        threads = running_threads(run)
         fifo = [t[:2] for t in threads if t[0] != 0]  # its nice (inherited) does not apply to SCHED_FIFO
         check("--realtime auto granted: the tick thread alone SCHED_FIFO 20, the others SCHED_OTHER at the "
               "session's nice (a flood keeps them busy: real-time they would starve the machine)",
