@@ -169,6 +169,57 @@ TEST(LateSpeech, SameFramesAsInTime) {
   std::printf("late speech: %d runs the same as in time, %d refused\n", compared, refused);
 }
 
+// A say's own emotion (Session::say_clause): its speech behind the head,
+// its display (a smile with the cheeks, the lips' reach) fed with it in the
+// same feed, starting at the head, the first tick the engine admits it at
+// (it conflicts: it needs the lookahead). The speech blocks and lowers it
+// from its first tick, so its frames depend on the speech; they are those
+// of the same items fed in time, the head 1 to L past the speech's first
+// tick (L: the speech at the tick after the next emitted one, as a live
+// say behind the head), both resolutions, 100 and 60 Hz.
+TEST(LateSpeech, TheSaysEmotionAtTheHead) {
+  if (!detail::kSimdLanes) GTEST_SKIP() << "speech behind the head needs 128-bit lanes";
+  int compared = 0;
+  for (const int hz : {100, 60}) {
+    const Tick lookahead = EngineConfig::at_rate(static_cast<std::uint16_t>(hz)).dmin_offset[index(Param::zygomatic_major_l)];
+    for (const Resolution resolution : {Resolution::graded, Resolution::paper}) {
+      for (const Tick behind : {Tick{1}, Tick{2}, Tick{5}, Tick{15}, lookahead - 1, lookahead}) {
+        Plan plan = plan_of(hz, resolution, Other::none);
+        MovementSpec display = testing::movement(Channel::emotion, 0, 1.5, 0.3, 0.3,
+                                                 {{Param::zygomatic_major_l, 0.8}, {Param::zygomatic_major_r, 0.8},
+                                                  {Param::orbicularis_oculi_orbitalis_l, 0.4}}, hz);
+        display.start += plan.from + behind;
+        display.end += plan.from + behind;
+        plan.movements.push_back(display);
+        const std::string what = std::to_string(hz) + " Hz, " + (resolution == Resolution::graded ? "graded" : "paper") +
+                                 ", head " + std::to_string(behind) + " past the speech";
+        const Fed in_time = run(plan, 0);
+        const Fed late = run(plan, behind);
+        ASSERT_EQ(in_time.speech, Status::ok) << what;
+        EXPECT_EQ(late.speech, Status::ok) << what;
+        ASSERT_EQ(late.frames.size(), in_time.frames.size()) << what;
+        std::size_t i = 0;
+        while (i < late.frames.size() && late.frames[i].value == in_time.frames[i].value) ++i;
+        EXPECT_EQ(i, late.frames.size()) << what << ": from tick " << (i < late.frames.size() ? late.frames[i].tick : -1);
+        // The speech lowers the smile (the comparison sees the blocks): without it the smile is higher somewhere.
+        Plan alone = plan;
+        alone.speech.clear();
+        const Fed smile = run(alone, 0);
+        int lowered = 0, up = 0;
+        for (std::size_t k = 0; k < smile.frames.size() && k < late.frames.size(); ++k) {
+          const auto z = index(Param::zygomatic_major_l);
+          lowered += late.frames[k].value[z] < smile.frames[k].value[z];
+          up = std::max<int>(up, late.frames[k].value[z]);
+        }
+        EXPECT_GT(lowered, 0) << what;
+        EXPECT_GT(up, q(0.2)) << what;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 24);
+}
+
 // The lips of the speech behind the head do move (the test above compares
 // something), and the ticks before its start keep the rest.
 TEST(LateSpeech, LipsMoveFromTheirStart) {

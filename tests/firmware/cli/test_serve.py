@@ -13,6 +13,7 @@ import subprocess
 import sys
 import tempfile
 import threading
+import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 import mien_cli  # noqa: E402
@@ -171,6 +172,50 @@ def check_interrupt_and_replay(run, check, tmp):
           cols and worst <= 0.2)
     final = [max(abs(rows[-1][c]) for c in cols)] if rows else [1]
     check("lips at rest at the end", final[0] < 0.01, final)
+
+
+def check_behind_and_replay(run, check, tmp):
+    """A say with an emotion on a quiet face (2 s after the start): its speech
+    behind the engine's head (the first word a lookahead before its
+    placement), its smile from the placement on, and the recording replays
+    to the same frames (docs/live.md, "Latency")."""
+    record = os.path.join(tmp, "behind.ndjson")
+    live_frames = os.path.join(tmp, "behind_live.csv")
+    p = run.popen("serve", "--headless", "--stdio", "--no-audio", "--record", record, "--frames", live_frames,
+                  stdin=-1, stdout=-1)
+    time.sleep(2.0)
+    say = {"type": "say", "id": "e", "text": "Hello there.", "emotion": {"happiness": 0.7}}
+    out, err = p.communicate((json.dumps(say) + "\n").encode(), timeout=120)
+    events = [json.loads(x) for x in out.decode().splitlines() if x.strip()]
+    err = err.decode(errors="replace")
+    check("behind: session ends (exit 0), no error", p.returncode == 0 and not of(events, "error"), err[-300:])
+    recorded = [json.loads(x) for x in mien_cli.read_text(record).splitlines()]
+    placed = [x["tick"] for x in recorded if json.loads(x.get("line", "{}")).get("type") == "say"]
+    words = of(events, "word", "e")
+    first = words[0]["tick"] if words else None
+    # Behind the head: time 0 at placed - 30 + 1 (100 Hz), the first sound espeak-ng's lead-in (5 ticks) later.
+    check("behind: a say with an emotion sounds a lookahead before its placement (word at %s, placed %s)" % (first, placed),
+          placed and first is not None and placed[0] - 26 <= first <= placed[0] - 24, words[:1])
+    a, b = (os.path.join(tmp, "behind_replay_%s.csv" % k) for k in "ab")
+    ra = run("serve", "--headless", "--replay", record, "--frames", a, text=True)
+    rb = run("serve", "--headless", "--replay", record, "--frames", b, text=True)
+    check("behind: the recording replays to the same frames twice, and the same events",
+          ra.returncode == 0 and rb.returncode == 0 and mien_cli.read_bytes(a) == mien_cli.read_bytes(b) and
+          sorted(ra.stdout.splitlines()) == sorted(json.dumps(e, separators=(",", ":")) for e in events),
+          ra.stderr[-300:])
+    s = summary(err)
+    if kept_every_deadline(s):
+        check("behind: replay = the live run's frames, bit for bit", mien_cli.read_bytes(live_frames) == mien_cli.read_bytes(a))
+    else:
+        print("note  behind: live run missed deadlines (%r): live = replay frames not compared" % s)
+    header, rows = frames(a)
+    z = header.index("zygomatic_major_l") if "zygomatic_major_l" in header else None
+    t = header.index("tick") if "tick" in header else 0
+    at = placed[0] if placed else 0
+    before = max((r[z] for r in rows if r[t] <= at), default=1) if z is not None else 1
+    after = max((r[z] for r in rows if r[t] > at), default=0) if z is not None else 0
+    check("behind: the smile from the placement on (%.3f up to it, %.3f after)" % (before, after),
+          before == 0 and after > 0.2)
 
 
 def check_barge_in(run, check, tmp):
@@ -412,6 +457,7 @@ def main():
         groups = [lambda c: check_kinds(run, c, tmp),
                   lambda c: check_bad_requests(run, c),
                   lambda c: check_interrupt_and_replay(run, c, tmp),
+                  lambda c: check_behind_and_replay(run, c, tmp),
                   lambda c: check_clients(run, c, args.doc),
                   lambda c: (check_barge_in(run, c, tmp), check_bad_requests_leave_the_face(run, c, tmp),
                              check_docs(run, c, tmp, args.doc)),

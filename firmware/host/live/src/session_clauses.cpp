@@ -92,13 +92,18 @@ std::optional<RequestError> Session::say_clause(const Request& r, const SayClaus
   tag += "/>";
   script::Script s;
   Tick base = 0;
-  say_has_emotion_ = r.body.find("emotion") != r.body.end();
-  std::optional<RequestError> composed = compose(r, tag, column_of_field(r.line, "text") + clause.column, s, base);
-  say_has_emotion_ = false;
-  if (composed) return composed;
+  if (auto e = compose(r, tag, column_of_field(r.line, "text") + clause.column, s, base)) return e;
   if (const auto emotion = r.body.find("emotion"); emotion != r.body.end()) {
+    // Speech placed behind the engine's head (speech_lead): the display from
+    // the placement on, the first head the session may still place at. An
+    // emotion activates muscles that conflict (a smile's zygomatic), so it
+    // needs the lookahead (EngineCore::late_admissible); at the placement it
+    // is admitted in time, after the speech that blocks it, and the frames
+    // are those of the same items placed in time (engine.LateSpeech.*). It
+    // ends where it would have: 0.5 s after the speech.
+    const Tick lead = std::clamp<Tick>(now() - base, 0, s.last_tick);
     std::string display = "<EMOTIONDISPLAY time=\"0\" duration=\"" +
-                          number_text(seconds(s.last_tick, s.config.tick_hz) + 0.5) + "\"";
+                          number_text(seconds(s.last_tick - lead, s.config.tick_hz) + 0.5) + "\"";
     for (const auto& [name, value] : emotion->items()) {
       if (!value.is_number())
         return error_at(r, column_of_field(r.line, "emotion"), "emotion intensities are numbers in [0, 1]");
@@ -108,8 +113,12 @@ std::optional<RequestError> Session::say_clause(const Request& r, const SayClaus
     script::ParseResult parsed = script::parse_script("emotion", display, options_.engine.tick_hz);
     if (!parsed.errors.empty())
       return error_at(r, column_of_field(r.line, "emotion"), parsed.errors.front().message);
+    for (script::SourcedMovement& m : parsed.script.movements) {
+      m.spec.start += lead;
+      m.spec.end += lead;
+    }
     script::merge_movements(s, parsed.script.movements);
-    s.last_tick = std::max(s.last_tick, parsed.script.last_tick);
+    s.last_tick = std::max(s.last_tick, parsed.script.last_tick + lead);
   }
   return commit(r, s, base);
 }

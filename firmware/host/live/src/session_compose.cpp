@@ -117,15 +117,15 @@ bool Session::near_lips(const MovementSpec& m) const {
 // it (a replay's differs): the lips' reach untouched by any movement a
 // request queued for two lookaheads and a ceiling's recovery (Dmin+ and the
 // 0.25 s flicker window) before it, and the speech before it quiet a
-// lookahead and a recovery before it; speech the highest channel; a say without after= and without an
-// emotion (the display would start behind the head: it needs the
-// lookahead), a markup request with speech and no movement. Its auto
+// lookahead and a recovery before it; speech the highest channel; a say
+// without after= (its emotion, added after compose, from the placement on:
+// say_clause), a markup request with speech and no movement. Its auto
 // signals keep clear of the ticks before the placement (compose). Only the
 // placement is recorded: a replay gives the same base.
 Tick Session::speech_lead(const script::Script& out, Tick placed, Tick base) const {
   const Tick lookahead = options_.lookahead_ticks;
   if (clause_.later || placed <= lookahead + 1 || base != placed || out.segments.empty() || !out.movements.empty() ||
-      say_has_emotion_ || options_.engine.priority[0] != Channel::speech)
+      options_.engine.priority[0] != Channel::speech)
     return base;
   const Tick first_tick = placed - lookahead + 1;  // after the tick the engine emits next (the fence holds its head at placed)
   Tick onset = 0;  // the longest Dmin+, ticks

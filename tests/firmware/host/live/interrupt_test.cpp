@@ -471,6 +471,24 @@ TEST(SayFromRest, BehindTheHeadASecondAfterAnInterrupt) {
   expect_behind({{50, kSay}, {120, kInterrupt}, {400, kPlain}}, 400, 700);
 }
 
+// A say with its own emotion on a quiet face: its speech behind the head
+// as a say without one; its display from the placement on (it needs the
+// lookahead: the smile conflicts with the lips), up to a lookahead after
+// the first sound, and up there. Session::say_clause.
+TEST(SayFromRest, BehindTheHeadWithItsEmotion) {
+  const std::string happy = R"({"type":"say","id":"p","text":"Hello there.","emotion":{"happiness":0.7}})";
+  expect_behind({{300, happy}}, 300, 600);
+  for (const Tick lag : {Tick{0}, Tick{3}}) {
+    const Played r = run({{300, happy}}, lag, 600);
+    const auto smile = [&](Tick k) { return int{r.frames[static_cast<std::size_t>(k)].value[index(Param::zygomatic_major_l)]}; };
+    int before = 0, after = 0;
+    for (Tick k = 200; k <= 300; ++k) before = std::max(before, smile(k));
+    for (Tick k = 301; k < 400; ++k) after = std::max(after, smile(k));
+    EXPECT_EQ(before, 0) << "lag " << lag << ": the display starts at the placement";
+    EXPECT_GT(after, 3277) << "lag " << lag;
+  }
+}
+
 TEST(SayFromRest, AtThePlacementSoonAfterSpeechOrAnEmotion) {
   // Within a second of an interrupt's lip window, or with a smile queued
   // by a markup request: placed as before (the first sound 5 ticks on).

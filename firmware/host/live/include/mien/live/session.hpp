@@ -276,7 +276,6 @@ class Session {
   Tick shown_ = -1;
   Tick busy_until_ = 0;  // the end of the last thing queued (a look: its arrival)
   Tick near_lips_until_ = -(1 << 30);  // the latest end of a request movement queued near_lips
-  bool say_has_emotion_ = false;  // the say being composed has an emotion (placed in time)
   std::array<std::vector<Queued>, kChannelCount> channels_{};  // per channel, in start order
   std::vector<std::pair<LipSegment, std::uint32_t>> segments_;  // queued speech, in time order
   std::int32_t speech_end_q8_ = 0;
