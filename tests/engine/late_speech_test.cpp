@@ -26,6 +26,10 @@ struct Plan {
   std::vector<LipSegment> speech;       // from rest, in time order
   Tick from = 0;                        // the speech's first tick
   Tick last = 0;                        // frames up to here
+  std::vector<LipSegment> earlier;      // speech before it, fed in time at earlier_at
+  Tick earlier_at = -1;
+  SpeechCut cut{};                      // an interrupt's cut of it, fed when the head is at cut_at (-1: none)
+  Tick cut_at = -1;
 };
 
 struct Fed {
@@ -44,6 +48,12 @@ Fed run(const Plan& plan, Tick behind) {
   Frame f;
   while (engine->next_emit_tick() <= plan.last) {
     const Tick head = engine->next_head_tick();
+    if (head == plan.earlier_at) {
+      for (const LipSegment& s : plan.earlier) EXPECT_EQ(engine->add_segment(s), Status::ok);
+    }
+    if (head == plan.cut_at) {
+      EXPECT_EQ(engine->cut_speech(plan.cut), Status::ok);
+    }
     if (!spoken && head == plan.from + behind) {
       spoken = true;
       for (const LipSegment& s : plan.speech)
@@ -218,6 +228,134 @@ TEST(LateSpeech, TheSaysEmotionAtTheHead) {
     }
   }
   EXPECT_EQ(compared, 24);
+}
+
+// Speech after speech, and after an interrupt's cut, behind the head
+// (Session::speech_lead's windows): the frames of the same items fed in
+// time at the window's edge, the head 2 to L − 1 past the speech's first
+// tick (L − 1: at the tick after the next emitted one, as speech_lead
+// places it); after a cut a window a lookahead tighter is refused there
+// (graded), which is what the recovery in it is for. The window: the earlier speech's lips block nothing from A on
+// (a lip radius after its last segment; after a cut, the tick after the
+// interrupt's placement `at`: the engine drops the cut segments before it
+// marks at + 1, keep_from being the lip window of at, + 1 tick), and the
+// ceilings they lowered are back a recovery (Dmin+ · graded_release/4, the
+// 0.25 s flicker window, 2) later, a lookahead before the first tick.
+Tick recovery_of(const EngineConfig& c) {
+  Tick onset = 0;
+  for (const Tick d : c.dmin_onset) onset = std::max(onset, d);
+  return (onset * c.graded_release + 3) / 4 + c.tick_hz / 4 + 2;
+}
+
+std::int32_t radius_q8(const EngineConfig& c) {
+  auto engine = std::make_unique<Engine<>>();
+  EXPECT_EQ(engine->configure(c), Status::ok);
+  return static_cast<std::int32_t>(engine->lip_horizon() - lip_time(engine->next_head_tick()));
+}
+
+Plan after_speech(int hz, Resolution resolution, bool cut, Tick tighter) {
+  Plan p = plan_of(hz, resolution, Other::none);
+  const Tick lookahead = p.config.dmin_offset[index(Param::zygomatic_major_l)];
+  const auto radius = static_cast<Tick>((radius_q8(p.config) + 255) / 256);
+  p.earlier_at = hz / 2;
+  p.earlier = sentence(p.earlier_at, hz);
+  Tick quiet = static_cast<Tick>((p.earlier.back().end + 255) / 256) + radius;  // A, no cut
+  if (cut) {
+    const Tick at = p.earlier_at + hz / 2;  // mid-sentence
+    p.cut_at = at;
+    p.cut = {at - lookahead, std::max<Tick>(7, static_cast<Tick>(hz / 10)), at * 256 + radius_q8(p.config) + 256};
+    quiet = at + 1;
+    // The session cancels the segments from keep_from on (they never reach the engine).
+    std::erase_if(p.earlier, [&](const LipSegment& s) { return s.start >= p.cut.keep_from; });
+  }
+  p.from = quiet + lookahead + recovery_of(p.config) - tighter;
+  p.speech = sentence(p.from - 1, hz);  // its first tick: p.from (77/256 into the tick before)
+  p.last = p.from + 4 * hz;
+  return p;
+}
+
+TEST(LateSpeech, AfterSpeechAndAfterACut) {
+  if (!detail::kSimdLanes) GTEST_SKIP() << "speech behind the head needs 128-bit lanes";
+  int compared = 0, refused = 0;
+  for (const int hz : {100, 60})
+    for (const Resolution resolution : {Resolution::graded, Resolution::paper})
+      for (const bool cut : {false, true}) {
+        const Plan plan = after_speech(hz, resolution, cut, 0);
+        const Tick lookahead = plan.config.dmin_offset[index(Param::zygomatic_major_l)];
+        const Fed in_time = run(plan, 1);
+        ASSERT_EQ(in_time.speech, Status::ok);
+        for (const Tick behind : {Tick{2}, Tick{5}, Tick{15}, lookahead - 2, lookahead - 1}) {
+          const std::string what = std::string(cut ? "after a cut, " : "after speech, ") + std::to_string(hz) + " Hz, " +
+                                   (resolution == Resolution::graded ? "graded" : "paper") + ", head " +
+                                   std::to_string(behind) + " past the speech";
+          const Fed late = run(plan, behind);
+          EXPECT_EQ(late.speech, Status::ok) << what;
+          ASSERT_EQ(late.frames.size(), in_time.frames.size()) << what;
+          std::size_t i = 0;
+          while (i < late.frames.size() && late.frames[i].value == in_time.frames[i].value) ++i;
+          EXPECT_EQ(i, late.frames.size()) << what << ": from tick " << (i < late.frames.size() ? late.frames[i].tick : -1);
+          ++compared;
+        }
+        if (resolution == Resolution::graded && cut) {  // (after speech the lip radius leaves room: not tight)
+          const Fed tight = run(after_speech(hz, resolution, cut, lookahead), lookahead - 1);
+          EXPECT_EQ(tight.speech, Status::late_movement) << "after a cut, " << hz << " Hz: a lookahead tighter";
+          ++refused;
+        }
+      }
+  std::printf("after speech: %d runs the same as in time, %d refused\n", compared, refused);
+}
+
+// A movement near the lips before the speech (Session::speech_lead): a
+// brow raise (its level lowers the nose wrinkler's ceiling, which rounded
+// lips lower too) or a smile (the lips block it) that ends a lookahead and
+// a recovery before the speech's first tick, the tighter of that and the
+// engine's two lookaheads: the frames of the same items fed in time, the
+// head 2 to L − 1 past it; two lookaheads tighter (ending within the
+// recovery before it), the brow is refused (graded).
+Plan after_movement(int hz, Resolution resolution, bool brow, Tick tighter) {
+  Plan p = plan_of(hz, resolution, Other::none);
+  const Tick lookahead = p.config.dmin_offset[index(Param::zygomatic_major_l)];
+  p.speech = sentence(p.from - 1, hz);  // its first tick: p.from
+  const Tick end = std::min(p.from - 2 * lookahead, p.from - lookahead - recovery_of(p.config)) + tighter;
+  MovementSpec m = brow ? testing::movement(Channel::conversational, 0, 0.4, 0.1, 0.15,
+                                            {{Param::frontalis_medialis_l, 0.8}, {Param::frontalis_medialis_r, 0.8},
+                                             {Param::frontalis_lateralis_l, 0.6}}, hz)
+                        : testing::movement(Channel::emotion, 0, 1.0, 0.3, 0.3,
+                                            {{Param::zygomatic_major_l, 0.9}, {Param::zygomatic_major_r, 0.9}}, hz);
+  m.start += end - m.end;
+  m.end = end;
+  p.movements.push_back(m);
+  return p;
+}
+
+TEST(LateSpeech, AfterAMovementNearTheLips) {
+  if (!detail::kSimdLanes) GTEST_SKIP() << "speech behind the head needs 128-bit lanes";
+  int compared = 0;
+  for (const int hz : {100, 60})
+    for (const Resolution resolution : {Resolution::graded, Resolution::paper})
+      for (const bool brow : {true, false}) {
+        const Plan plan = after_movement(hz, resolution, brow, 0);
+        const Tick lookahead = plan.config.dmin_offset[index(Param::zygomatic_major_l)];
+        const Fed in_time = run(plan, 1);
+        ASSERT_EQ(in_time.speech, Status::ok);
+        for (const Tick behind : {Tick{2}, Tick{5}, Tick{15}, lookahead - 2, lookahead - 1}) {
+          const std::string what = std::string(brow ? "a brow raise, " : "a smile, ") + std::to_string(hz) + " Hz, " +
+                                   (resolution == Resolution::graded ? "graded" : "paper") + ", head " +
+                                   std::to_string(behind) + " past the speech";
+          const Fed late = run(plan, behind);
+          EXPECT_EQ(late.speech, Status::ok) << what;
+          ASSERT_EQ(late.frames.size(), in_time.frames.size()) << what;
+          std::size_t i = 0;
+          while (i < late.frames.size() && late.frames[i].value == in_time.frames[i].value) ++i;
+          EXPECT_EQ(i, late.frames.size()) << what << ": from tick " << (i < late.frames.size() ? late.frames[i].tick : -1);
+          ++compared;
+        }
+        if (resolution == Resolution::graded && brow) {
+          const Fed tight = run(after_movement(hz, resolution, brow, 2 * lookahead), lookahead - 1);
+          EXPECT_EQ(tight.speech, Status::late_movement) << "a brow raise, " << hz << " Hz: two lookaheads tighter";
+        }
+      }
+  EXPECT_EQ(compared, 40);
 }
 
 // The lips of the speech behind the head do move (the test above compares

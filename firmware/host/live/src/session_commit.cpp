@@ -357,6 +357,7 @@ void Session::send(const Request& r, const script::Script& s, Tick base, Tick ar
     segments_.push_back({seg, tag});
     speech_end_q8_ = seg.end;
     quiet_q8_ = std::max(quiet_q8_, static_cast<std::int64_t>(seg.end) + lip_radius_q8_);
+    blocks_q8_ = std::max(blocks_q8_, static_cast<std::int64_t>(seg.end) + lip_radius_q8_);
     end = std::max(end, static_cast<Tick>((seg.end + 255) / 256));
     first = std::min(first, static_cast<Tick>(seg.start / 256));
     LiveItem item;

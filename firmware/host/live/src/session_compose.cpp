@@ -131,14 +131,22 @@ Tick Session::speech_lead(const script::Script& out, Tick placed, Tick base) con
   Tick onset = 0;  // the longest Dmin+, ticks
   for (const Tick d : options_.engine.dmin_onset) onset = std::max(onset, d);
   const Tick recovery = (onset * options_.engine.graded_release + 3) / 4 + options_.engine.tick_hz / 4 + 2;
-  // The speech before it: its lips block nothing from its quiet point on
-  // (a lip radius after its end, or a cut's keep_from), and the ceilings
-  // they lowered are back a recovery later, a lookahead before the first
-  // tick. Another channel's movement: off the lips' reach two lookaheads
-  // and a recovery before it (EngineCore::behind_admissible).
+  // The speech before it: its lips block nothing from blocks_q8_ on (a lip
+  // radius after its end; after a cut, the tick after the interrupt's
+  // placement, not its keep_from a lip radius later), and the graded
+  // ceilings they lowered are back a recovery later, a lookahead before the
+  // first tick (the engine's unrest_at); its first segment at or after the
+  // engine's quiet point (a cut's keep_from). Another channel's movement:
+  // off the lips' reach two lookaheads before it (the engine's own rule),
+  // and what lowers a ceiling in reach, like the speech, a lookahead and a
+  // recovery (EngineCore::behind_admissible; engine.LateSpeech.AfterSpeechAndAfterACut
+  // and .AfterAMovementNearTheLips hold these windows).
   const Tick speech_quiet = first_tick - lookahead - recovery;
-  const Tick movements_quiet = first_tick - 2 * lookahead - recovery;
-  if (quiet_q8_ > static_cast<std::int64_t>(speech_quiet) * 256 || near_lips_until_ > movements_quiet) return base;
+  const Tick movements_quiet = std::min(first_tick - 2 * lookahead, first_tick - lookahead - recovery);
+  const std::int64_t first_q8 = static_cast<std::int64_t>(first_tick) * 256 + out.segments.front().start;
+  if (blocks_q8_ > static_cast<std::int64_t>(speech_quiet) * 256 || first_q8 < quiet_q8_ ||
+      near_lips_until_ > movements_quiet)
+    return base;
   // Its time 0 (the audio's first sample, espeak-ng's lead-in before the
   // first sound) there too: the audio plays a clip from its start tick, and
   // one whose start the output has passed starts into it (its first sound

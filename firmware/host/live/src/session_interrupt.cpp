@@ -77,8 +77,16 @@ Tick Session::drop_speech(std::uint32_t first_tag, Tick at, std::uint32_t tag, s
   // Where speech from rest may start again (EngineCore::segment_admissible):
   // after a cut, its keep_from (past the fall; what it drops lies before);
   // else the lip radius after the last segment left.
-  if (cut_from >= 0) quiet_q8_ = speech_at8;
-  else if (!segments_.empty()) quiet_q8_ = static_cast<std::int64_t>(segments_.back().first.end) + lip_radius_q8_;
+  // Its lips block nothing from (speech_lead): after a cut, at + 1, the
+  // first head whose lip window reaches keep_from (= speech_at8), where the
+  // engine drops the cut segments before it marks the head; else the quiet point.
+  if (cut_from >= 0) {
+    quiet_q8_ = speech_at8;
+    blocks_q8_ = std::min(blocks_q8_, static_cast<std::int64_t>(at + 1) * 256);
+  } else if (!segments_.empty()) {
+    quiet_q8_ = static_cast<std::int64_t>(segments_.back().first.end) + lip_radius_q8_;
+    blocks_q8_ = quiet_q8_;
+  }
   return cut_from;
 }
 

@@ -489,6 +489,17 @@ TEST(SayFromRest, BehindTheHeadWithItsEmotion) {
   }
 }
 
+// 1.6 s after an interrupt (2.1 s and more before): the cut's lips block
+// nothing from the tick after its placement (the engine drops the cut
+// segments there), not from its keep_from a lip radius later, and the
+// released signals count a lookahead and a recovery, not two lookaheads
+// and a recovery (engine.LateSpeech.AfterSpeechAndAfterACut,
+// .AfterAMovementNearTheLips). Here the release of the say's signals (to
+// tick 155) is what holds it: from 271 on.
+TEST(SayFromRest, BehindTheHead1point6SecondsAfterAnInterrupt) {
+  expect_behind({{50, kSay}, {120, kInterrupt}, {280, kPlain}}, 280, 580);
+}
+
 TEST(SayFromRest, AtThePlacementSoonAfterSpeechOrAnEmotion) {
   // Within a second of an interrupt's lip window, or with a smile queued
   // by a markup request: placed as before (the first sound 5 ticks on).

@@ -283,6 +283,10 @@ class Session {
   // (EngineCore::segment_admissible): the last segment's end plus the lip
   // radius, or a speech cut's keep_from.
   std::int64_t quiet_q8_ = 0;
+  // Q8 ticks: from where the speech queued or cut blocks nothing (speech_lead):
+  // the last segment's end plus the lip radius, or, after a cut, the tick
+  // after the interrupt's placement (the engine drops the cut segments there).
+  std::int64_t blocks_q8_ = 0;
   double look_yaw_ = 0, look_pitch_ = 0;  // the last look's target
   std::array<double, 2> look_head_{};      // the last look's head (yaw, pitch) with a head share
   Tick look_head_end_ = -1;                // the end of that look's head movement (-1: none)
