@@ -276,7 +276,6 @@ class Session {
   Tick shown_ = -1;
   Tick busy_until_ = 0;  // the end of the last thing queued (a look: its arrival)
   Tick near_lips_until_ = -(1 << 30);  // the latest end of a request movement queued near_lips
-  bool say_has_emotion_ = false;  // the say being composed has an emotion (placed in time)
   std::array<std::vector<Queued>, kChannelCount> channels_{};  // per channel, in start order
   std::vector<std::pair<LipSegment, std::uint32_t>> segments_;  // queued speech, in time order
   std::int32_t speech_end_q8_ = 0;
@@ -284,6 +283,10 @@ class Session {
   // (EngineCore::segment_admissible): the last segment's end plus the lip
   // radius, or a speech cut's keep_from.
   std::int64_t quiet_q8_ = 0;
+  // Q8 ticks: from where the speech queued or cut blocks nothing (speech_lead):
+  // the last segment's end plus the lip radius, or, after a cut, the tick
+  // after the interrupt's placement (the engine drops the cut segments there).
+  std::int64_t blocks_q8_ = 0;
   double look_yaw_ = 0, look_pitch_ = 0;  // the last look's target
   std::array<double, 2> look_head_{};      // the last look's head (yaw, pitch) with a head share
   Tick look_head_end_ = -1;                // the end of that look's head movement (-1: none)
