@@ -1,0 +1,163 @@
+// A say from rest through a live Session (speech_steps.hpp): its first
+// sound at its placement, or behind the engine's head where the face is
+// quiet (Session::speech_lead), with and without its emotion, after an
+// interrupt and after other speech; the lips ramp in without a step.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "speech_steps.hpp"
+
+namespace mien::live {
+namespace {
+
+using namespace speech_test;
+
+// A say from rest (no speech reaching its placement): its first sound is
+// placed at the placement plus espeak-ng's lead-in (<= 6 ticks), not beyond
+// the lip window (41 ticks at 100 Hz); the lips ramp in from there with no
+// step over 0.2 a tick.
+void expect_from_rest(const std::vector<std::pair<Tick, std::string>>& lines, Tick placed, const std::string& id,
+                      Tick end) {
+  // (Not compared with the head short of it: espeak-ng's times move by a
+  // millisecond between two syntheses in a process; the engine's test
+  // LipChannel.SpeechFromRestDoesNotDependOnWhereTheHeadWas does that.)
+  const Played r = run(lines, 3, end);
+  // The first word's tick: its first sound (accepted's is the emotion's start, the placement).
+  const std::vector<Json> words = of(r, "word", id);
+  ASSERT_FALSE(words.empty());
+  const Tick first = words[0]["tick"].get<Tick>();
+  EXPECT_GE(first, placed);
+  EXPECT_LE(first, placed + 6) << "the first sound is not at the placement";
+  // At rest before it (the anticipation is left out), moving within 2 ticks of it.
+  Tick moving = -1;
+  for (Tick k = placed - 40; k < end && moving < 0; ++k)
+    if (r.lips[static_cast<std::size_t>(k)] > kRest) moving = k;
+  EXPECT_GE(moving, first);
+  EXPECT_LE(moving, first + 2);
+  EXPECT_LE(largest_lip_step(r, placed - 40, end), kStep);
+}
+
+const std::string kHello = R"({"type":"say","id":"h","text":"Hello there.","emotion":{"happiness":0.6}})";
+
+TEST(SayFromRest, FirstSoundAtThePlacement) { expect_from_rest({{100, kHello}}, 100, "h", 400); }
+
+TEST(SayFromRest, AfterASayHasEnded) {
+  // The say before it has ended (its lips at rest a lip radius after its last segment).
+  const Played before = run({{50, kSay}, {51, "clause"}, {52, "clause"}}, 0, 900);
+  const Tick ended = of(before, "ended")[0]["tick"].get<Tick>();
+  expect_from_rest({{50, kSay}, {51, "clause"}, {52, "clause"}, {ended + 50, kHello}}, ended + 50, "h", ended + 400);
+}
+
+TEST(SayFromRest, AfterAnInterrupt) {
+  // The cut's keep_from (the lip window of its tick) passed: from rest again.
+  expect_from_rest({{50, kSay}, {120, kInterrupt}, {170, kHello}}, 170, "h", 500);
+}
+
+TEST(SayFromRest, NotWithinAnInterruptsLipWindow) {
+  // Just after an interrupt the say waits for the cut's keep_from (what the
+  // cut drops lies before it), as speech waits for the lip window.
+  const Played r = run({{50, kSay}, {120, kInterrupt}, {125, kHello}}, 0, 500);
+  ASSERT_FALSE(of(r, "word", "h").empty());
+  EXPECT_GE(of(r, "word", "h")[0]["tick"].get<Tick>(), 120 + 42);
+}
+
+// A say from rest without an emotion, on a face quiet for a second or more
+// (no speech, nothing a request moved near the lips): it starts behind the
+// engine's head, at the tick after the one it emits next (placement −
+// lookahead + 1; its first sound espeak-ng's lead-in later), not at the
+// placement; the lips ramp in from
+// there as from the placement, with the head on time or 3 ticks short
+// (a live session's head; a replay's is on time). Session::speech_lead.
+const std::string kPlain = R"({"type":"say","id":"p","text":"Hello there."})";
+
+void expect_behind(const std::vector<std::pair<Tick, std::string>>& lines, Tick placed, Tick end) {
+  for (const Tick lag : {Tick{0}, Tick{3}}) {
+    const Played r = run(lines, lag, end);
+    const std::vector<Json> words = of(r, "word", "p");
+    ASSERT_FALSE(words.empty());
+    const Tick first = words[0]["tick"].get<Tick>();
+    // The lookahead at 100 Hz: 30 ticks; then espeak-ng's lead-in (5
+    // ticks; the word's tick its first sound's start rounded).
+    EXPECT_GE(first, placed - 30 + 1 + 4) << "lag " << lag;
+    EXPECT_LE(first, placed - 30 + 1 + 6) << "lag " << lag;
+    Tick moving = -1;
+    for (Tick k = placed - 80; k < end && moving < 0; ++k)
+      if (r.lips[static_cast<std::size_t>(k)] > kRest) moving = k;
+    EXPECT_GE(moving, first);
+    EXPECT_LE(moving, first + 2);
+    EXPECT_LE(largest_lip_step(r, placed - 80, end), kStep);
+  }
+}
+
+TEST(SayFromRest, BehindTheHeadOnAQuietFace) { expect_behind({{300, kPlain}}, 300, 600); }
+
+TEST(SayFromRest, BehindTheHeadASecondAfterAnInterrupt) {
+  expect_behind({{50, kSay}, {120, kInterrupt}, {400, kPlain}}, 400, 700);
+}
+
+// A say with its own emotion on a quiet face: its speech behind the head
+// as a say without one; its display from the placement on (it needs the
+// lookahead: the smile conflicts with the lips), up to a lookahead after
+// the first sound, and up there. Session::say_clause.
+TEST(SayFromRest, BehindTheHeadWithItsEmotion) {
+  const std::string happy = R"({"type":"say","id":"p","text":"Hello there.","emotion":{"happiness":0.7}})";
+  expect_behind({{300, happy}}, 300, 600);
+  for (const Tick lag : {Tick{0}, Tick{3}}) {
+    const Played r = run({{300, happy}}, lag, 600);
+    const auto smile = [&](Tick k) { return int{r.frames[static_cast<std::size_t>(k)].value[index(Param::zygomatic_major_l)]}; };
+    int before = 0, after = 0;
+    for (Tick k = 200; k <= 300; ++k) before = std::max(before, smile(k));
+    for (Tick k = 301; k < 400; ++k) after = std::max(after, smile(k));
+    EXPECT_EQ(before, 0) << "lag " << lag << ": the display starts at the placement";
+    EXPECT_GT(after, 3277) << "lag " << lag;
+  }
+}
+
+// 1.6 s after an interrupt (2.1 s and more before): the cut's lips block
+// nothing from the tick after its placement (the engine drops the cut
+// segments there), not from its keep_from a lip radius later, and the
+// released signals count a lookahead and a recovery, not two lookaheads
+// and a recovery (engine.LateSpeech.AfterSpeechAndAfterACut,
+// .AfterAMovementNearTheLips). Here the release of the say's signals (to
+// tick 155) is what holds it: from 271 on.
+TEST(SayFromRest, BehindTheHead1point6SecondsAfterAnInterrupt) {
+  expect_behind({{50, kSay}, {120, kInterrupt}, {280, kPlain}}, 280, 580);
+}
+
+TEST(SayFromRest, AtThePlacementSoonAfterSpeechOrAnEmotion) {
+  // Within a second of an interrupt's lip window, or with a smile queued
+  // by a markup request: placed as before (the first sound 5 ticks on).
+  const std::string smile = R"({"type":"markup","markup":"<EMOTIONDISPLAY time=\"0\" duration=\"1\" happiness=\"0.8\"/>"})";
+  for (const auto& lines : {std::vector<std::pair<Tick, std::string>>{{50, kSay}, {120, kInterrupt}, {200, kPlain}},
+                            std::vector<std::pair<Tick, std::string>>{{100, smile}, {300, kPlain}}}) {
+    const Played r = run(lines, 0, 700);
+    const std::vector<Json> words = of(r, "word", "p");
+    ASSERT_FALSE(words.empty());
+    EXPECT_GE(words[0]["tick"].get<Tick>(), lines.back().first);
+  }
+}
+
+// Marks from rest: their lips may start at the placement, so audio that
+// starts the output's delay (+ 4 ticks) after audio_started is in sync,
+// no warning (before, they waited for the lip window: 0.41 s late).
+TEST(SayFromRest, MarksFromRestStartAtThePlacement) {
+  const std::string marks =
+      R"({"type":"marks","id":"m","marks":[{"time":0,"type":"word","value":"Bob"},{"time":0,"type":"viseme","value":"p"},)"
+      R"({"time":100,"type":"viseme","value":"a"},{"time":250,"type":"viseme","value":"p"},{"time":320,"type":"viseme","value":"sil"}]})";
+  const std::string started = R"({"type":"audio_started","marks":"m","time":10.35,"clock":10.0})";
+  const Played r = run({{300, marks}, {301, started}}, 0, 700);
+  EXPECT_TRUE(of(r, "warning").empty()) << (of(r, "warning").empty() ? "" : of(r, "warning")[0].dump());
+  const std::vector<Json> words = of(r, "word", "m");
+  ASSERT_EQ(words.size(), 1u);
+  // The audio's tick: shown (now − the output's delay) + 0.35 s, at or after the placement.
+  EXPECT_GE(words[0]["tick"].get<Tick>(), 301);
+  EXPECT_LE(words[0]["tick"].get<Tick>(), 301 + 5);
+}
+
+}  // namespace
+}  // namespace mien::live
