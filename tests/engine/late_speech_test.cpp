@@ -4,7 +4,8 @@
 // frames, bit for bit, under both resolutions and at two tick rates, with
 // other channels' movements (a smile, a surprise's jaw, a brow signal, a
 // blink, a look) before, during and after it; where the condition fails
-// (a smile on the face before it) the engine refuses the speech there.
+// (a smile on the face before it) the engine refuses the speech there;
+// and (graded, never at rest) the view's runs see the levels it lowers.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -183,6 +184,44 @@ TEST(LateSpeech, LipsMoveFromTheirStart) {
   }
   EXPECT_EQ(before, 0);
   EXPECT_GT(after, q(0.3));
+}
+
+// Graded, with a steady ceiling elsewhere on the face (the lids: eyes half
+// closed by a conversational signal over a gaze's lid raise), the engine
+// is never at rest, so the lowest ceiling in view comes from the runs of L
+// ticks (view_by_runs) built before the speech came. Speech admitted behind
+// the head lowers ceilings those runs cover (rounded lips, then closed ones
+// lower the smile's zygomatics), and a smile starting under them must rise
+// as it does with the speech in time: the runs are built again.
+TEST(LateSpeech, ViewRunsSeeTheSpeechBehind) {
+  if (!detail::kSimdLanes) GTEST_SKIP() << "speech behind the head needs 128-bit lanes";
+  const int hz = 60;
+  Plan p;
+  p.config = EngineConfig::at_rate(hz);
+  p.config.resolution = Resolution::graded;
+  p.from = 182;
+  p.last = p.from + 2 * hz;
+  p.speech = {{46821, 50754, Viseme::oh, false, 1}, {50754, 51319, Viseme::PP, true, 1}};
+  p.movements = {
+      testing::movement(Channel::gaze, 0.5, 8.0, 0.2, 0.3, {{Param::levator_palpebrae_superioris_l, 0.9}}, hz),
+      testing::movement(Channel::conversational, 1.0, 6.0, 0.2, 0.3, {{Param::orbicularis_oculi_palpebralis_l, 0.7}}, hz),
+      testing::movement(Channel::emotion, 190.0 / hz, 1.5, 0.19, 0.4,
+                        {{Param::zygomatic_major_l, 1.0}, {Param::zygomatic_major_r, 1.0}, {Param::zygomatic_minor_l, 0.6}}, hz)};
+  testing::sort_plan(p.movements);
+  const Fed in_time = run(p, 0);
+  ASSERT_EQ(in_time.speech, Status::ok);
+  const Tick lookahead = p.config.dmin_offset[index(Param::zygomatic_major_l)];
+  int compared = 0;
+  for (Tick behind = 1; behind <= lookahead; ++behind) {
+    const Fed late = run(p, behind);
+    if (late.speech != Status::ok) continue;
+    ASSERT_EQ(late.frames.size(), in_time.frames.size()) << "head " << behind << " past the speech";
+    std::size_t i = 0;
+    while (i < late.frames.size() && late.frames[i].value == in_time.frames[i].value) ++i;
+    EXPECT_EQ(i, late.frames.size()) << "head " << behind << " past the speech: from tick " << late.frames[i < late.frames.size() ? i : 0].tick;
+    ++compared;
+  }
+  EXPECT_GE(compared, 10);
 }
 
 // Not down to the next emitted tick itself, nor while a speech cut is under way.
