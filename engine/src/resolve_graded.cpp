@@ -2,6 +2,8 @@
 // default rule): the activated values at the head and the levels and
 // ceilings they set into the lookahead ring; the shared ceiling at the
 // emitted tick and the caps on each channel's row.
+#include <type_traits>
+
 #include "graded_kernels.hpp"
 
 namespace mien {
@@ -29,6 +31,68 @@ using engine_src::store_lanes;
 using engine_src::store_row;
 
 constexpr q14 kFlickerStep = kOne / 10;
+
+// The parameters of 16..31 outside the default conflicts (16, 17, 22..27):
+// where none conflicts, advance_graded_ceiling takes 16..31's conflicting
+// ones as one vector (18..21, 28..31).
+constexpr std::uint64_t kPairGap = 0x0FC30000;
+
+// 8 lanes of the recovery (advance_graded_ceiling): the ring's ceiling, the
+// lowest in view, the shared ceiling, the recovery step, the dip's top and
+// bottom (Q14), the flicker window's ticks left and the lips' reach (0/−1).
+struct RecoveryLanes {
+  Lanes16 ring, seen, now, step, top, bottom, settle, reach;
+};
+
+// 4 lanes from lo and 4 from hi, as one vector.
+inline Lanes16 load_halves(const q14_storage* lo, const q14_storage* hi) {
+  Lanes16 v;
+  __builtin_memcpy(&v, lo, 8);
+  __builtin_memcpy(reinterpret_cast<char*>(&v) + 8, hi, 8);
+  return v;
+}
+inline void store_halves(q14_storage* lo, q14_storage* hi, Lanes16 v) {
+  __builtin_memcpy(lo, &v, 8);
+  __builtin_memcpy(hi, reinterpret_cast<const char*>(&v) + 8, 8);
+}
+
+// The shared ceiling's step at 8 lanes (advance_graded_ceiling's comment):
+// r.now becomes the next ceiling, with its dip and window.
+[[gnu::always_inline]] inline void recover_lanes(RecoveryLanes& r, Lanes16 window, Lanes16& rested, Lanes16& near) {
+  const Lanes16 one = splat(kOne);
+  const Lanes16 flicker = splat(kFlickerStep);
+  const Lanes16 peak_step = splat(kOne / 64);
+  const Lanes16 now = r.now, ring = r.ring;
+  const Lanes16 sum = engine_src::add_saturated(now, r.step);  // now, step in [0, 1]: 2 saturates to 2^15 − 1
+  const Lanes16 back = sum < one ? sum : one;
+  const Lanes16 cap = r.seen > now ? r.seen : now;
+  const Lanes16 up = back > cap ? cap : back;
+  Lanes16 next = ring < up ? ring : up;
+  Lanes16 top = r.top, bottom = r.bottom, settle = r.settle;
+  const Lanes16 settling = settle > 0;
+  const Lanes16 fell = next < now;
+  const Lanes16 rose = next > now;
+  // A fall: the bottom follows it; 0.1 or more below the peak opens the window.
+  bottom = fell ? next : bottom;
+  settle = (fell & (top - next >= flicker)) ? window : settle;
+  // A rise: within the window not 0.1 past the bottom; free of a dip, a
+  // new peak (a rise of a few Q8 steps, not the ring's rounding).
+  const Lanes16 limit = bottom + splat(kFlickerStep - 1);
+  // (limit > 0: where the lane is not rising in a window the bound is 2^15 − 1)
+  next = engine_src::min_lanes(next, limit | (splat(0x7FFF) & ~(rose & settling)));
+  const Lanes16 peak = rose & ~settling & (next - bottom > peak_step);
+  top = (peak | (rose & (next > top))) ? next : top;
+  bottom = peak ? next : bottom;
+  settle = settle + (settling & ~(next < now));  // −1 a tick (where it did not fall: settle was settle there)
+  rested &= (next == one) & (settle == 0);
+  // Following the ring without a rise, and with no window closing while
+  // it holds (late_speech.cpp: the speech's ramp may then join in late).
+  near |= ~((next == ring) & (next <= now) & ((next < now) | (settle == 0))) & r.reach;
+  r.now = next;
+  r.top = top;
+  r.bottom = bottom;
+  r.settle = settle;
+}
 }  // namespace
 
 // The graded tick's own parts inlined into it where flash is no object (no
@@ -348,60 +412,66 @@ void EngineCore::advance_graded_ceiling(Tick k, const LookaheadEntry& at_k) {
     recover_scalar(at_k, in_view.data());
     return;
   }
-  const Lanes16 one = splat(kOne);
-  const Lanes16 flicker = splat(kFlickerStep);
-  const Lanes16 peak_step = splat(kOne / 64);
+  alignas(8) std::uint8_t pair_bytes[8];
+  // Two halves of 4 lanes (p.., q..) where the vector is not 8 parameters in
+  // a row: the conflicting parameters of 16..31 (18..21, 28..31 with the
+  // default conflicts; the others' ceilings stay 1 with no window open).
+  const auto load = [&](auto split, std::size_t p, std::size_t q) {
+    const auto q14s = [&](const q14_storage* a) { return split ? load_halves(a + p, a + q) : load_lanes(a + p); };
+    const auto bytes = [&](const std::uint8_t* a) {
+      if (!split) return a + p;
+      __builtin_memcpy(pair_bytes, a + p, 4);
+      __builtin_memcpy(pair_bytes + 4, a + q, 4);
+      return static_cast<const std::uint8_t*>(pair_bytes);
+    };
+    RecoveryLanes r;
+    r.ring = ceiling_q14(bytes(at_k.ceiling.data()));
+    r.seen = ceiling_q14(bytes(in_view.data()));
+    r.settle = engine_src::widen_bytes8(bytes(settle_.data()));
+    r.now = q14s(graded_ceiling_.data());
+    r.step = q14s(recovery_step_.data());
+    r.top = q14s(dip_top_.data());
+    r.bottom = q14s(dip_bottom_.data());
+    r.reach = q14s(behind_[0].reach_lanes.data());
+    return r;
+  };
+  const auto store = [&](auto split, std::size_t p, std::size_t q, const RecoveryLanes& r) {
+    const auto q14s = [&](q14_storage* a, Lanes16 v) { split ? store_halves(a + p, a + q, v) : store_lanes(a + p, v); };
+    q14s(graded_ceiling_.data(), r.now);
+    q14s(dip_top_.data(), r.top);
+    q14s(dip_bottom_.data(), r.bottom);
+    const Bytes8 settle8 = __builtin_convertvector(r.settle, Bytes8);
+    if (split) {
+      __builtin_memcpy(settle_.data() + p, &settle8, 4);
+      __builtin_memcpy(settle_.data() + q, reinterpret_cast<const std::uint8_t*>(&settle8) + 4, 4);
+    } else {
+      __builtin_memcpy(settle_.data() + p, &settle8, 8);
+    }
+  };
   const Lanes16 window = splat(settle_ticks_);
   Lanes16 rested = ~Lanes16{};  // lanes of a ceiling at 1 with no window open
   Lanes16 near{};               // lanes among the lips' reach not following the ring at rest (behind_admissible)
-  MIEN_LANES_UNROLL
-  for (std::size_t b = 0; b < kParamCount / 8; ++b) {
-    const std::size_t p = 8 * b;
-    const Lanes16 ring = ceiling_q14(at_k.ceiling.data() + p);
-    const Lanes16 seen = ceiling_q14(in_view.data() + p);
-    const Lanes16 now = load_lanes(graded_ceiling_.data() + p);
-    const Lanes16 step = load_lanes(recovery_step_.data() + p);
-    const Lanes16 sum = engine_src::add_saturated(now, step);  // now, step in [0, 1]: 2 saturates to 2^15 − 1
-    const Lanes16 back = sum < one ? sum : one;
-    const Lanes16 cap = seen > now ? seen : now;
-    const Lanes16 up = back > cap ? cap : back;
-    Lanes16 next = ring < up ? ring : up;
-    Lanes16 top = load_lanes(dip_top_.data() + p);
-    Lanes16 bottom = load_lanes(dip_bottom_.data() + p);
-    Lanes16 settle = engine_src::widen_bytes8(settle_.data() + p);
-    // The last block holds the 5 signed parameters (never in a conflict)
-    // and 3 muscles: mostly steady (the jaw held at 0 under speech's lips).
-    // Where the ring is the ceiling, the view no lower and no window open,
-    // every value stays as it is (next = now) and nothing is near.
-    if (b == kParamCount / 8 - 1 && all_lanes((ring == now) & (seen >= now) & (settle == 0))) {
-      rested &= now == one;
-      continue;
-    }
-    const Lanes16 settling = settle > 0;
-    const Lanes16 fell = next < now;
-    const Lanes16 rose = next > now;
-    // A fall: the bottom follows it; 0.1 or more below the peak opens the window.
-    bottom = fell ? next : bottom;
-    settle = (fell & (top - next >= flicker)) ? window : settle;
-    // A rise: within the window not 0.1 past the bottom; free of a dip, a
-    // new peak (a rise of a few Q8 steps, not the ring's rounding).
-    const Lanes16 limit = bottom + splat(kFlickerStep - 1);
-    // (limit > 0: where the lane is not rising in a window the bound is 2^15 − 1)
-    next = engine_src::min_lanes(next, limit | (splat(0x7FFF) & ~(rose & settling)));
-    const Lanes16 peak = rose & ~settling & (next - bottom > peak_step);
-    top = (peak | (rose & (next > top))) ? next : top;
-    bottom = peak ? next : bottom;
-    settle = settle + (settling & ~(next < now));  // −1 a tick (where it did not fall: settle was settle there)
-    rested &= (next == one) & (settle == 0);
-    // Following the ring without a rise, and with no window closing while
-    // it holds (late_speech.cpp: the speech's ramp may then join in late).
-    near |= ~((next == ring) & (next <= now) & ((next < now) | (settle == 0))) &
-            load_lanes(behind_[0].reach_lanes.data() + p);
-    store_lanes(graded_ceiling_.data() + p, next);
-    store_lanes(dip_top_.data() + p, top);
-    store_lanes(dip_bottom_.data() + p, bottom);
-    const Bytes8 settle8 = __builtin_convertvector(settle, Bytes8);
-    __builtin_memcpy(settle_.data() + p, &settle8, 8);
+  const auto run = [&](auto split, std::size_t p, std::size_t q) {
+    RecoveryLanes r = load(split, p, q);
+    recover_lanes(r, window, rested, near);
+    store(split, p, q, r);
+  };
+  run(std::false_type{}, 0, 4);
+  run(std::false_type{}, 8, 12);
+  if ((conflicting_mask_ & kPairGap) == 0) {
+    run(std::true_type{}, 18, 28);
+  } else {
+    run(std::false_type{}, 16, 20);
+    run(std::false_type{}, 24, 28);
+  }
+  // The last block (5 signed parameters, 3 muscles) is mostly steady: where the ring is the
+  // ceiling, the view no lower and no window open, nothing moves (next = now) or is near.
+  RecoveryLanes last = load(std::false_type{}, 32, 36);
+  if (all_lanes((last.ring == last.now) & (last.seen >= last.now) & (last.settle == 0))) {
+    rested &= last.now == splat(kOne);
+  } else {
+    recover_lanes(last, window, rested, near);
+    store(std::false_type{}, 32, 36, last);
   }
   std::uint64_t halves[2];
   __builtin_memcpy(halves, &rested, sizeof halves);
