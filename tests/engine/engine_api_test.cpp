@@ -199,5 +199,24 @@ TEST(EngineApi, SameSeedSameSequence) {
   for (int i = 0; i < 10; ++i) EXPECT_EQ(a->rng().next(), b->rng().next());
 }
 
+// A conflict table of one's own that pairs parameters outside the default
+// table's in 16..31 (the outer brow raiser with the eye closing): graded,
+// a blink holds a raised brow back and lets it come back after, as it does
+// a smile under the lips (advance_graded_ceiling takes those 8 parameters
+// in a row then, not only the default's conflicting ones).
+TEST(EngineApi, OwnConflictsOutsideTheDefaultsHoldBack) {
+  const MusclePair pairs[] = {{10, 17}};
+  EngineConfig config = EngineConfig::at_rate(100);
+  config.resolution = Resolution::graded;
+  config.conflicts = ConflictTable{pairs, 1};
+  const auto run = testing::run_engine(config, {movement(C::emotion, 0.0, 3.0, 0.2, 0.2, {{P::frontalis_lateralis_l, 0.8}}),
+                                                movement(C::conversational, 1.0, 0.6, 0.1, 0.1, {{P::orbicularis_oculi_palpebralis_l, 1.0}})});
+  ASSERT_EQ(run.result.status, Status::ok);
+  const auto brow = [&](Tick t) { return run.frames.at(static_cast<std::size_t>(t)).value[index(P::frontalis_lateralis_l)]; };
+  EXPECT_EQ(brow(80), testing::q(0.8));
+  EXPECT_LT(brow(130), testing::q(0.1));  // the lid closed: blocked
+  EXPECT_EQ(brow(260), testing::q(0.8));
+}
+
 }  // namespace
 }  // namespace mien
