@@ -378,8 +378,9 @@ bool EngineCore::view_by_runs(Tick k, std::uint8_t* out) const {
     // (suffix_from is kNone where the head rows are off; from < head: L > 0 there)
     const HeadRowRing& r = head_rows_[0];
     const Tick from = k + 1;
-    const Tick into = from - r.suffix_from;  // from's place in the run, >= 0
-    if (r.suffix_from == kNone || into >= lookahead_) return false;
+    if (r.suffix_from == kNone) return false;  // (before the difference: from − kNone overflows)
+    const Tick into = from - r.suffix_from;     // from's place in the run, >= 0
+    if (into >= lookahead_) return false;
     const std::uint8_t* suffix = r.rows[static_cast<std::size_t>(from) & (r.capacity - 1)].view_suffix.data();
     if (into == 0) {
       store_row(out, load_row(suffix));
