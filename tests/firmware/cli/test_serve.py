@@ -183,7 +183,12 @@ def check_behind_and_replay(run, check, tmp):
     live_frames = os.path.join(tmp, "behind_live.csv")
     p = run.popen("serve", "--headless", "--stdio", "--no-audio", "--record", record, "--frames", live_frames,
                   stdin=-1, stdout=-1)
-    time.sleep(2.0)
+    for _ in range(1200):  # 2 s of the session's own ticks (a slow start, an emulator: later by the clock)
+        p.stdin.write(b'{"type":"state","id":"wait"}\n')
+        p.stdin.flush()
+        if json.loads(p.stdout.readline()).get("tick", 0) >= 2 * HZ:
+            break
+        time.sleep(0.05)
     say = {"type": "say", "id": "e", "text": "Hello there.", "emotion": {"happiness": 0.7}}
     out, err = p.communicate((json.dumps(say) + "\n").encode(), timeout=120)
     events = [json.loads(x) for x in out.decode().splitlines() if x.strip()]
@@ -201,7 +206,8 @@ def check_behind_and_replay(run, check, tmp):
     rb = run("serve", "--headless", "--replay", record, "--frames", b, text=True)
     check("behind: the recording replays to the same frames twice, and the same events",
           ra.returncode == 0 and rb.returncode == 0 and mien_cli.read_bytes(a) == mien_cli.read_bytes(b) and
-          sorted(ra.stdout.splitlines()) == sorted(json.dumps(e, separators=(",", ":")) for e in events),
+          sorted(x for x in ra.stdout.splitlines() if json.loads(x).get("event") != "state") ==
+          sorted(json.dumps(e, separators=(",", ":")) for e in events),
           ra.stderr[-300:])
     s = summary(err)
     if kept_every_deadline(s):
@@ -317,7 +323,8 @@ def check_marks(run, check, tmp):
     rb = run("serve", "--headless", "--replay", record, "--frames", b, text=True)
     check("marks: the recording replays to the same frames twice, and the same events",
           ra.returncode == 0 and mien_cli.read_bytes(a) == mien_cli.read_bytes(b) and
-          sorted(ra.stdout.splitlines()) == sorted(json.dumps(e, separators=(",", ":")) for e in events),
+          sorted(x for x in ra.stdout.splitlines() if json.loads(x).get("event") != "state") ==
+          sorted(json.dumps(e, separators=(",", ":")) for e in events),
           ra.stderr[-300:])
     s = summary(err)
     if kept_every_deadline(s):

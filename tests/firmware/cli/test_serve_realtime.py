@@ -55,10 +55,12 @@ def check_realtime(run, check):
           st.get("event") == "state" and before < st.get("tick0_ns", 0) < after, (before, st, after))
     if granted:
         fifo = [t[:2] for t in threads if t[0] != 0]  # its nice (inherited) does not apply to SCHED_FIFO
+        # Under an emulator (qemu-user) the process has threads of the emulator's own, at nice 0.
+        niced = [t for t in threads if t == (0, 0, rt.get("session_nice"))]
+        others = [t for t in threads if t[0] == 0]
         check("--realtime auto granted: the tick thread alone SCHED_FIFO 20, the others SCHED_OTHER at the "
               "session's nice (a flood keeps them busy: real-time they would starve the machine)",
-              fifo == [(1, 20)] and len(threads) >= 3 and
-              all(t == (0, 0, rt.get("session_nice")) for t in threads if t[0] == 0), (threads, rt))
+              fifo == [(1, 20)] and len(niced) >= 2 and (run.emulated or niced == others), (threads, rt))
     events, err, code = serve(run, state, "--no-audio", "--realtime", "off")
     rt = summary(err).get("realtime", {})
     check("--realtime off: SCHED_OTHER, no note", code == 0 and rt == {
