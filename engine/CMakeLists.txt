@@ -5,6 +5,7 @@ add_library(mien_engine STATIC
   src/resolve.cpp
   src/speech_cut.cpp
   src/resolve_graded.cpp
+  src/graded_head.cpp
   src/late_speech.cpp
   src/fixed.cpp
   src/conflicts.cpp

@@ -1,10 +1,18 @@
 // Private to the engine (engine/src): the graded rule's kernels that
-// resolve_graded.cpp runs on the head's levels and the ring's ceilings: the
+// graded_head.cpp and resolve_graded.cpp run on the head's levels and the ring's ceilings: the
 // level of an activation, the levels lowered in byte lanes, the lowest
 // ceiling of a view, the strongest activations folded.
 #pragma once
 
 #include "resolve_lanes.hpp"
+
+// The graded tick's own parts inlined into it where flash is no object (no
+// call each; the Cortex-M4 keeps them apart).
+#if defined(__SSE2__) || defined(__ARM_NEON)
+#define MIEN_GRADED_FLATTEN [[gnu::flatten]]
+#else
+#define MIEN_GRADED_FLATTEN
+#endif
 
 namespace mien::engine_src {
 
