@@ -71,6 +71,17 @@ Fed run(const Plan& plan, Tick behind) {
   return out;
 }
 
+// The late run's frames are the in-time run's, bit for bit (else the first
+// tick they differ at, after `what`).
+void expect_as_in_time(const Fed& late, const Fed& in_time, const std::string& what) {
+  ASSERT_EQ(late.frames.size(), in_time.frames.size()) << what;
+  std::size_t i = 0;
+  while (i < late.frames.size() && late.frames[i].value == in_time.frames[i].value) ++i;
+  EXPECT_EQ(i, late.frames.size()) << what << ": from tick " << (i < late.frames.size() ? late.frames[i].tick : -1);
+}
+
+const char* rule_name(Resolution r) { return r == Resolution::graded ? "graded" : "paper"; }
+
 // A sentence's lips from tick `from` (+ 77/256 tick): rounded, closed,
 // open and f/v sounds, which block or lower every lip conflict.
 std::vector<LipSegment> sentence(Tick from, int hz) {
@@ -159,7 +170,7 @@ TEST(LateSpeech, SameFramesAsInTime) {
         ASSERT_EQ(in_time.speech, Status::ok) << name(other);
         for (const Tick behind : {Tick{1}, Tick{2}, Tick{5}, Tick{15}, lookahead - 1, lookahead, lookahead + 1}) {
           const std::string what = std::string(name(other)) + ", " + std::to_string(hz) + " Hz, " +
-                                   (resolution == Resolution::graded ? "graded" : "paper") + ", head " +
+                                   rule_name(resolution) + ", head " +
                                    std::to_string(behind) + " past the speech";
           const Fed late = run(plan, behind);
           if (!admissible(other, resolution, behind, lookahead)) {
@@ -168,10 +179,7 @@ TEST(LateSpeech, SameFramesAsInTime) {
             continue;
           }
           EXPECT_EQ(late.speech, Status::ok) << what;
-          ASSERT_EQ(late.frames.size(), in_time.frames.size()) << what;
-          std::size_t i = 0;
-          while (i < late.frames.size() && late.frames[i].value == in_time.frames[i].value) ++i;
-          EXPECT_EQ(i, late.frames.size()) << what << ": from tick " << (i < late.frames.size() ? late.frames[i].tick : -1);
+          expect_as_in_time(late, in_time, what);
           ++compared;
         }
       }
@@ -202,16 +210,13 @@ TEST(LateSpeech, TheSaysEmotionAtTheHead) {
         display.start += plan.from + behind;
         display.end += plan.from + behind;
         plan.movements.push_back(display);
-        const std::string what = std::to_string(hz) + " Hz, " + (resolution == Resolution::graded ? "graded" : "paper") +
+        const std::string what = std::to_string(hz) + " Hz, " + rule_name(resolution) +
                                  ", head " + std::to_string(behind) + " past the speech";
         const Fed in_time = run(plan, 0);
         const Fed late = run(plan, behind);
         ASSERT_EQ(in_time.speech, Status::ok) << what;
         EXPECT_EQ(late.speech, Status::ok) << what;
-        ASSERT_EQ(late.frames.size(), in_time.frames.size()) << what;
-        std::size_t i = 0;
-        while (i < late.frames.size() && late.frames[i].value == in_time.frames[i].value) ++i;
-        EXPECT_EQ(i, late.frames.size()) << what << ": from tick " << (i < late.frames.size() ? late.frames[i].tick : -1);
+        expect_as_in_time(late, in_time, what);
         // The speech lowers the smile (the comparison sees the blocks): without it the smile is higher somewhere.
         Plan alone = plan;
         alone.speech.clear();
@@ -275,6 +280,26 @@ Plan after_speech(int hz, Resolution resolution, bool cut, Tick tighter) {
   return p;
 }
 
+// The plan's speech fed with the head 2 to L − 1 past its first tick (L −
+// 1: at the tick after the next emitted one, as Session::speech_lead
+// places it), each run's frames those of the speech fed in time (at 1): the
+// runs compared.
+int behind_as_in_time(const Plan& plan, const std::string& label) {
+  const Tick lookahead = plan.config.dmin_offset[index(Param::zygomatic_major_l)];
+  const Fed in_time = run(plan, 1);
+  EXPECT_EQ(in_time.speech, Status::ok) << label;
+  int compared = 0;
+  for (const Tick behind : {Tick{2}, Tick{5}, Tick{15}, lookahead - 2, lookahead - 1}) {
+    const std::string what = label + std::to_string(plan.config.tick_hz) + " Hz, " + rule_name(plan.config.resolution) +
+                             ", head " + std::to_string(behind) + " past the speech";
+    const Fed late = run(plan, behind);
+    EXPECT_EQ(late.speech, Status::ok) << what;
+    expect_as_in_time(late, in_time, what);
+    ++compared;
+  }
+  return compared;
+}
+
 TEST(LateSpeech, AfterSpeechAndAfterACut) {
   if (!detail::kSimdLanes) GTEST_SKIP() << "speech behind the head needs 128-bit lanes";
   int compared = 0, refused = 0;
@@ -283,20 +308,7 @@ TEST(LateSpeech, AfterSpeechAndAfterACut) {
       for (const bool cut : {false, true}) {
         const Plan plan = after_speech(hz, resolution, cut, 0);
         const Tick lookahead = plan.config.dmin_offset[index(Param::zygomatic_major_l)];
-        const Fed in_time = run(plan, 1);
-        ASSERT_EQ(in_time.speech, Status::ok);
-        for (const Tick behind : {Tick{2}, Tick{5}, Tick{15}, lookahead - 2, lookahead - 1}) {
-          const std::string what = std::string(cut ? "after a cut, " : "after speech, ") + std::to_string(hz) + " Hz, " +
-                                   (resolution == Resolution::graded ? "graded" : "paper") + ", head " +
-                                   std::to_string(behind) + " past the speech";
-          const Fed late = run(plan, behind);
-          EXPECT_EQ(late.speech, Status::ok) << what;
-          ASSERT_EQ(late.frames.size(), in_time.frames.size()) << what;
-          std::size_t i = 0;
-          while (i < late.frames.size() && late.frames[i].value == in_time.frames[i].value) ++i;
-          EXPECT_EQ(i, late.frames.size()) << what << ": from tick " << (i < late.frames.size() ? late.frames[i].tick : -1);
-          ++compared;
-        }
+        compared += behind_as_in_time(plan, cut ? "after a cut, " : "after speech, ");
         if (resolution == Resolution::graded && cut) {  // (after speech the lip radius leaves room: not tight)
           const Fed tight = run(after_speech(hz, resolution, cut, lookahead), lookahead - 1);
           EXPECT_EQ(tight.speech, Status::late_movement) << "after a cut, " << hz << " Hz: a lookahead tighter";
@@ -337,20 +349,7 @@ TEST(LateSpeech, AfterAMovementNearTheLips) {
       for (const bool brow : {true, false}) {
         const Plan plan = after_movement(hz, resolution, brow, 0);
         const Tick lookahead = plan.config.dmin_offset[index(Param::zygomatic_major_l)];
-        const Fed in_time = run(plan, 1);
-        ASSERT_EQ(in_time.speech, Status::ok);
-        for (const Tick behind : {Tick{2}, Tick{5}, Tick{15}, lookahead - 2, lookahead - 1}) {
-          const std::string what = std::string(brow ? "a brow raise, " : "a smile, ") + std::to_string(hz) + " Hz, " +
-                                   (resolution == Resolution::graded ? "graded" : "paper") + ", head " +
-                                   std::to_string(behind) + " past the speech";
-          const Fed late = run(plan, behind);
-          EXPECT_EQ(late.speech, Status::ok) << what;
-          ASSERT_EQ(late.frames.size(), in_time.frames.size()) << what;
-          std::size_t i = 0;
-          while (i < late.frames.size() && late.frames[i].value == in_time.frames[i].value) ++i;
-          EXPECT_EQ(i, late.frames.size()) << what << ": from tick " << (i < late.frames.size() ? late.frames[i].tick : -1);
-          ++compared;
-        }
+        compared += behind_as_in_time(plan, brow ? "a brow raise, " : "a smile, ");
         if (resolution == Resolution::graded && brow) {
           const Fed tight = run(after_movement(hz, resolution, brow, 2 * lookahead), lookahead - 1);
           EXPECT_EQ(tight.speech, Status::late_movement) << "a brow raise, " << hz << " Hz: two lookaheads tighter";
@@ -404,10 +403,7 @@ TEST(LateSpeech, ViewRunsSeeTheSpeechBehind) {
   for (Tick behind = 1; behind <= lookahead; ++behind) {
     const Fed late = run(p, behind);
     if (late.speech != Status::ok) continue;
-    ASSERT_EQ(late.frames.size(), in_time.frames.size()) << "head " << behind << " past the speech";
-    std::size_t i = 0;
-    while (i < late.frames.size() && late.frames[i].value == in_time.frames[i].value) ++i;
-    EXPECT_EQ(i, late.frames.size()) << "head " << behind << " past the speech: from tick " << late.frames[i < late.frames.size() ? i : 0].tick;
+    expect_as_in_time(late, in_time, "head " + std::to_string(behind) + " past the speech");
     ++compared;
   }
   EXPECT_GE(compared, 10);
