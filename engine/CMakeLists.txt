@@ -2,6 +2,7 @@
 # The cortex-m4 images link it with malloc/new/exception support banned.
 add_library(mien_engine STATIC
   src/engine.cpp
+  src/engine_admit.cpp
   src/resolve.cpp
   src/speech_cut.cpp
   src/resolve_graded.cpp
