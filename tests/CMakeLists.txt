@@ -80,7 +80,7 @@ target_link_libraries(mien_reference PUBLIC mien_engine PRIVATE mien_warnings)
 
 mien_add_test(mien_engine_tests PREFIX "engine."
   SOURCES engine/fixed_test.cpp engine/q14_lanes_test.cpp engine/ring_rng_conflicts_test.cpp engine/engine_api_test.cpp
-          engine/golden_test.cpp engine/lips_test.cpp engine/late_speech_test.cpp engine/generators_test.cpp
+          engine/golden_test.cpp engine/lips_test.cpp engine/late_speech_test.cpp engine/resume_after_cut_test.cpp engine/generators_test.cpp
           engine/generators_blinks_test.cpp engine/generators_gaze_test.cpp engine/generators_head_test.cpp
   LIBS mien_reference mien_firmware INCLUDES engine
   PROPERTIES ENVIRONMENT "MIEN_TEST_SAMPLE=${MIEN_TEST_SAMPLE}")

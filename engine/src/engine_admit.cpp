@@ -287,8 +287,10 @@ EngineCore::SegmentFit EngineCore::segment_fit(const LipSegment& s) const {
     if constexpr (detail::kSimdLanes) {
       // Speech from rest behind the head: its first tick after the next emitted one.
       const Tick from = static_cast<Tick>((static_cast<std::int64_t>(s.start) + 255) / 256);
-      if (s.start >= quiet8_ && s.start >= 0 && from > next_emit_tick() && behind_admissible(from))
-        return SegmentFit::behind;
+      if (s.start >= 0 && from > next_emit_tick()) {
+        if (s.start >= quiet8_ && behind_admissible(from)) return SegmentFit::behind;
+        return after_cut_fit(from);
+      }
     }
     return SegmentFit::late;
   }
@@ -300,15 +302,17 @@ EngineCore::SegmentFit EngineCore::segment_fit(const LipSegment& s) const {
 Status EngineCore::add_segment(const LipSegment& s) {
   if (!configured_) return Status::not_configured;
   const SegmentFit fit = segment_fit(s);
-  if (fit == SegmentFit::late) return Status::late_movement;
+  if (fit == SegmentFit::late || fit == SegmentFit::waits) return Status::late_movement;
   const Status st = lips_.add(s);
   if (!ok(st)) return st;
-  if (fit == SegmentFit::opens_gate || fit == SegmentFit::behind) lips_.set_gate(s.start);
+  const bool behind = fit == SegmentFit::behind || fit == SegmentFit::after_cut;
+  if (fit == SegmentFit::opens_gate || behind) lips_.set_gate(s.start);
   if constexpr (detail::kSimdLanes)
-    if (fit == SegmentFit::behind) behind_[0].remark_from = static_cast<Tick>((static_cast<std::int64_t>(s.start) + 255) / 256);
-  // A segment a speech cut drops (before its keep_from) makes no speech
-  // that lasts: the cut set where its speech is quiet.
-  if (s.start >= cut_.keep_from) {
+    if (behind) behind_[0].remark_from = static_cast<Tick>((static_cast<std::int64_t>(s.start) + 255) / 256);
+  // A segment a speech cut drops (before its keep_from, until the drop)
+  // makes no speech that lasts: the cut set where its speech is quiet.
+  if (cut_.dropped || s.start >= cut_.keep_from) {
+    cut_.resumable = false;
     const std::int64_t quiet = static_cast<std::int64_t>(s.end) + lips_.radius();
     if (quiet > quiet8_) quiet8_ = quiet;
   }

@@ -76,12 +76,32 @@ bool EngineCore::behind_admissible(Tick from) const {
   return false;
 }
 
+// Speech resuming behind the head after a cut (segment_fit): from the
+// cut's from up to the head at which its segments were dropped (the ticks
+// the head marked without them are all marked again), no segment added
+// since, speech the highest channel; at the tick after the next emitted
+// one only, so that the ticks marked again (and the frames) are the same
+// wherever the head was when it came: before that it waits.
+EngineCore::SegmentFit EngineCore::after_cut_fit(Tick from) const {
+  if constexpr (detail::kSimdLanes) {
+    if (config_.priority[0] != Channel::speech || !cut_.resumable || from < cut_.from) return SegmentFit::late;
+    if (from > next_emit_tick() + 1) return SegmentFit::waits;
+    return cut_.dropped && from <= cut_.drop_head ? SegmentFit::after_cut : SegmentFit::late;
+  }
+  return SegmentFit::late;
+}
+
 void EngineCore::remark_behind() {
   if constexpr (detail::kSimdLanes) {
     Behind& b = behind_[0];
     const Tick from = b.remark_from;
     b.remark_from = kNone;
-    for (Tick t = from; t < head_; ++t) remark_tick(t);
+    for (Tick t = from; t < head_; ++t) {
+      remark_tick(t);
+      // After a cut's drop (after_cut_fit) the head blends its fall by max
+      // (cut_after_head): so here too, in the ticks the fall reaches.
+      if (cut_.dropped && t < cut_.from + cut_.fall) cut_after_head(t, lookahead_at(t));
+    }
     retrack_blocks();
   }
 }

@@ -23,6 +23,8 @@ Status EngineCore::cut_speech(const SpeechCut& cut) {
   cut_.recip = reciprocal_q31(cut.fall);
   cut_.keep_from = cut.keep_from;
   cut_.dropped = false;  // keep_from is past the lip window: nothing kept is held yet
+  cut_.resumable = true;
+  cut_.drop_head = kNone;
   cut_.active = true;
   cut_.level_known = false;
   // Quiet from the fall's end and keep_from on: the segments held or to
@@ -45,6 +47,7 @@ void EngineCore::cut_before_head(Tick h) {
     // and none kept is blended with them: the cut ones go before h is evaluated.
     lips_.drop_before(cut_.keep_from);
     cut_.dropped = true;
+    cut_.drop_head = h;
   }
   if (!cut_.level_known && h == cut_.from) {
     cut_.level = h > 0 ? lookahead_at(h - 1).lips : LipValues{};

@@ -139,6 +139,20 @@ class Ws(Tcp):
                 return json.loads(payload)
 
 
+def summary(stderr):
+    """The summary line `mien serve` writes to stderr at its end, as a dict."""
+    m = re.search(r"mien serve: (\{.*\})", stderr)
+    return json.loads(m.group(1)) if m else {}
+
+
+def kept_every_deadline(s):
+    """A live run whose frames its replay must equal: no frame repeated or
+    late, no item or cancel too late for the tick thread (docs/live.md)."""
+    pace = s.get("pace", {})
+    return bool(s) and pace.get("repeated_frames") == 0 and pace.get("late_frames") == 0 and \
+        all(s.get(k) == 0 for k in ("late_movements", "late_segments", "late_cancels", "late_cuts"))
+
+
 def frames(path):
     """A `mien frames` CSV: (header, rows of floats)."""
     with open(path) as f:

@@ -17,7 +17,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 import mien_cli  # noqa: E402
-from live_client import frames, replay  # noqa: E402
+from live_client import frames, kept_every_deadline, replay, summary  # noqa: E402
 
 HZ = 100
 
@@ -33,19 +33,6 @@ def serve(run, requests, *extra, raw=None):
 
 def of(events, kind, rid=None):
     return [e for e in events if e.get("event") == kind and (rid is None or e.get("id") == rid)]
-
-
-def summary(stderr):
-    m = re.search(r"mien serve: (\{.*\})", stderr)
-    return json.loads(m.group(1)) if m else {}
-
-
-def kept_every_deadline(s):
-    """A live run whose frames its replay must equal: no frame repeated or
-    late, no item or cancel too late for the tick thread (docs/live.md)."""
-    pace = s.get("pace", {})
-    return bool(s) and pace.get("repeated_frames") == 0 and pace.get("late_frames") == 0 and \
-        all(s.get(k) == 0 for k in ("late_movements", "late_segments", "late_cancels", "late_cuts"))
 
 
 def check_kinds(run, check, tmp):

@@ -5,16 +5,18 @@ around requests (blinks, gaze, the head's drift, the eyes' reflex); a
 markup BLINK against a say's sentence-end blink; and a request recorded at
 any tick from 0 on, including those before the first frame's head (1 to
 the lookahead, which a live run never records: its first placement is the
-lookahead + 1). Prints 'N passed, N failed'."""
+lookahead + 1); a barge-in (an interrupt and a say sent together) live and
+in its replay. Prints 'N passed, N failed'."""
 import csv
 import json
 import os
 import sys
 import tempfile
+import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 import mien_cli  # noqa: E402
-from live_client import replay  # noqa: E402
+from live_client import frames, kept_every_deadline, replay, summary  # noqa: E402
 
 HZ = 100
 LOOK = json.dumps({"type": "look", "yaw": 0.3, "head": 0})
@@ -146,6 +148,74 @@ def check_early_lines(run, check, tmp):
               (r.returncode, reached[:1], states, r.stderr[-300:]))
 
 
+def first_word(events, rid):
+    words = of(events, "word", rid)
+    return words[0]["tick"] if words else None
+
+
+def largest_lip_step(rows, header):
+    cols = [i for i, h in enumerate(header) if any(n in h for n in ("jaw", "orbicularis_oris", "mentalis", "depressor_labii"))]
+    return max((abs(rows[i][c] - rows[i - 1][c]) for i in range(1, len(rows)) for c in cols), default=1)
+
+
+def check_barge_in_follows_the_cut(run, check, tmp):
+    """examples/live/chat.py's barge-in: an interrupt and a say sent together
+    while the face speaks. The say follows the cut behind the engine's head
+    (its first word a lookahead before its placement, docs/live.md
+    "Latency"), in a hand-written recording and live, and the live run's
+    recording replays to its frames and events."""
+    talk = {"type": "say", "id": "talk", "text": "We were talking about something rather long and winding, were we not?"}
+    stop, say = {"type": "interrupt", "id": "stop"}, {"type": "say", "id": "next", "text": "Sorry, go on."}
+    for after in (0, 4):
+        events, (header, rows), code, err = replay(run, tmp, "barge_follow", [(31, talk), (120, stop), (120 + after, say)])
+        first, behind = first_word(events, "next"), 120 + after - 30 + 1 + 5  # time 0 after the next emitted tick, then the lead-in
+        check("barge-in, replayed: the say %d ticks after the interrupt sounds at %s (behind the head: %d..%d)" %
+              (after, first, behind - 1, behind + 1), code == 0 and first is not None and abs(first - behind) <= 1, err[-300:])
+        check("barge-in, replayed: no lip step over 0.2 a tick (worst %.3f)" % largest_lip_step(rows, header),
+              code == 0 and largest_lip_step(rows, header) <= 0.2)
+
+    record, live = os.path.join(tmp, "barge_live.ndjson"), os.path.join(tmp, "barge_live.csv")
+    p = run.popen("serve", "--headless", "--stdio", "--no-audio", "--record", record, "--frames", live,
+                  stdin=-1, stdout=-1)
+    p.stdin.write((json.dumps(talk) + "\n").encode())
+    events = []
+    for _ in range(1200):  # 1 s into the speech, by the session's own ticks
+        p.stdin.write(b'{"type":"state","id":"wait"}\n')
+        p.stdin.flush()
+        e = json.loads(p.stdout.readline())
+        while e.get("event") != "state":
+            events.append(e)
+            e = json.loads(p.stdout.readline())
+        if e.get("tick", 0) >= 130:
+            break
+        time.sleep(0.05)
+    out, err = p.communicate((json.dumps(stop) + "\n" + json.dumps(say) + "\n").encode(), timeout=120)
+    events += [json.loads(x) for x in out.decode().splitlines() if x.strip()]
+    err = err.decode(errors="replace")
+    check("barge-in, live: session ends (exit 0), no error", p.returncode == 0 and not of(events, "error"), err[-300:])
+    recorded = [json.loads(x) for x in mien_cli.read_text(record).splitlines()]
+    ticks = {json.loads(x["line"]).get("id"): x["tick"] for x in recorded if "line" in x}
+    first, at, placed = first_word(events, "next"), ticks.get("stop"), ticks.get("next")
+    if at is not None and placed is not None and placed - at <= 24:  # its synthesis within 0.24 s (it takes ms)
+        check("barge-in, live: the say (placed %s, %s after the interrupt) sounds a lookahead before it (%s)" %
+              (placed, placed - at, first), first is not None and placed - 26 <= first <= placed - 24)
+    else:
+        print("note  barge-in, live: the say came %s ticks after the interrupt: not behind the head" %
+              (None if at is None or placed is None else placed - at))
+    a, b = (os.path.join(tmp, "barge_replay_%s.csv" % k) for k in "ab")
+    ra = run("serve", "--headless", "--replay", record, "--frames", a, text=True)
+    rb = run("serve", "--headless", "--replay", record, "--frames", b, text=True)
+    check("barge-in, live: the recording replays to the same frames twice, and the same events",
+          ra.returncode == 0 and rb.returncode == 0 and mien_cli.read_bytes(a) == mien_cli.read_bytes(b) and
+          sorted(x for x in ra.stdout.splitlines() if json.loads(x).get("event") != "state") ==
+          sorted(json.dumps(e, separators=(",", ":")) for e in events if e.get("event") != "state"),
+          ra.stderr[-300:])
+    if kept_every_deadline(summary(err)):
+        check("barge-in, live: replay = the live run's frames, bit for bit", mien_cli.read_bytes(live) == mien_cli.read_bytes(a))
+    else:
+        print("note  barge-in, live: live run missed deadlines (%r): live = replay frames not compared" % summary(err))
+
+
 def main():
     args = mien_cli.arguments()
     run = mien_cli.Mien(args)
@@ -155,6 +225,7 @@ def main():
         check_idle_life(run, check, tmp)
         check_blink_gives_way(run, check, tmp)
         check_early_lines(run, check, tmp)
+        check_barge_in_follows_the_cut(run, check, tmp)
     return check.report()
 
 

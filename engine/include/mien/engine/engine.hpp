@@ -175,7 +175,26 @@ class EngineCore {
   // ring without rising (holding still only with no flicker window open:
   // at rest, they do) at every tick emitted from a lookahead before it. The segments after it in the same feed (before the next
   // step()) follow it there (tests/engine/late_speech_test.cpp).
+  //
+  // Speech may also resume behind the head after a cut (barge-in: say
+  // something else now), on the same hosts: when speech is the highest
+  // channel, no segment came after the cut, and its first tick `from` lies
+  // from the cut's from to the head at which the cut segments were dropped
+  // (every tick evaluated after the drop is then marked again with it).
+  // Only at the tick after next_emit_tick(), so its frames do not depend on
+  // where the head was when it came: before that it waits (segment_waits;
+  // a live feed holds it back). The ticks marked again get what the head
+  // gives after a drop: the lips the fall's and the new speech's by max,
+  // the blocks the new speech's, and (graded) the levels the lower of those
+  // marked with the cut speech and the new speech's.
   bool segment_admissible(const LipSegment& s) const { return segment_fit(s) != SegmentFit::late; }
+  bool segment_waits(const LipSegment& s) const { return segment_fit(s) == SegmentFit::waits; }
+  // s resumes speech after a cut, now or once it stops waiting: the cut
+  // speech it follows is dropped, so it need not start after that.
+  bool segment_resumes(const LipSegment& s) const {
+    const SegmentFit f = segment_fit(s);
+    return f == SegmentFit::after_cut || f == SegmentFit::waits;
+  }
 
   // Cuts the speech held and to come that starts before cut.keep_from: from
   // cut.from on its lips fall from their value at from − 1 to 0 as a cut
@@ -241,7 +260,7 @@ class EngineCore {
   // How a segment fits (segment_admissible): refused, beyond the lip
   // window, opening speech from rest (its start the lip gate), or after
   // such a start not yet evaluated.
-  enum class SegmentFit : std::uint8_t { late, window, opens_gate, in_gate, behind };
+  enum class SegmentFit : std::uint8_t { late, window, opens_gate, in_gate, behind, after_cut, waits };
   SegmentFit segment_fit(const LipSegment& s) const;
   // Speech from rest behind the head (segment_admissible), where there are
   // 128-bit lanes: whether its first tick `from` may be, the parameters the
@@ -249,6 +268,7 @@ class EngineCore {
   // re-marking of [from, head) at the next step() and the block runs'
   // bookkeeping after it (engine/src/late_speech.cpp).
   bool behind_admissible(Tick from) const;
+  SegmentFit after_cut_fit(Tick from) const;  // after_cut, waits or late
   bool touches_reach(const MovementSlot& s) const;
   void note_retired(std::size_t c, const MovementSlot& s);
   void remark_behind();
@@ -336,6 +356,10 @@ class EngineCore {
     std::int32_t keep_from = 0;
     LipValues level{};        // Q14, the lips at from − 1
     bool active = false, level_known = false, dropped = false;
+    // Speech may resume behind the head (after_cut_fit): no segment added
+    // since the cut; the head at which its segments were dropped.
+    bool resumable = false;
+    Tick drop_head = kNone;
   };
   CutState cut_{};
   // Q8 ticks: where speech from rest may start (segment_admissible): each

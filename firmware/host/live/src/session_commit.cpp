@@ -351,6 +351,7 @@ void Session::send(const Request& r, const script::Script& s, Tick base, Tick ar
     item.movement = m;
     outbox_.push_back(item);
   }
+  if (!s.segments.empty()) resume_cut_at_ = kNotPlaced;
   for (LipSegment seg : s.segments) {
     seg.start += base * 256 + clause_.shift_q8;
     seg.end += base * 256 + clause_.shift_q8;

@@ -128,6 +128,17 @@ Tick Session::speech_lead(const script::Script& out, Tick placed, Tick base) con
       options_.engine.priority[0] != Channel::speech)
     return base;
   const Tick first_tick = placed - lookahead + 1;  // after the tick the engine emits next (the fence holds its head at placed)
+  if (resume_cut_at_ != kNotPlaced && out.segments.front().start >= 0) {
+    // Right after an interrupt's cut, no speech queued since (the engine's
+    // after_cut_fit): the engine takes it at the head a lookahead less one
+    // past its first segment's tick, live and in a replay alike. That tick
+    // at or before the head at which the engine drops the cut segments (the
+    // interrupt's placement + 1), and the head taking it past the drop
+    // (at + 2 or later: its time 0 moved on as far as that needs).
+    const Tick into = static_cast<Tick>((out.segments.front().start + 255) / 256);  // its first segment's tick from its time 0
+    const Tick lead = std::max(first_tick, resume_cut_at_ + 3 - lookahead - into);
+    if (lead + into <= resume_cut_at_ + 1) return std::min(lead, base);
+  }
   Tick onset = 0;  // the longest Dmin+, ticks
   for (const Tick d : options_.engine.dmin_onset) onset = std::max(onset, d);
   const Tick recovery = (onset * options_.engine.graded_release + 3) / 4 + options_.engine.tick_hz / 4 + 2;

@@ -81,6 +81,7 @@ Tick Session::drop_speech(std::uint32_t first_tag, Tick at, std::uint32_t tag, s
   // first head whose lip window reaches keep_from (= speech_at8), where the
   // engine drops the cut segments before it marks the head; else the quiet point.
   if (cut_from >= 0) {
+    resume_cut_at_ = at;
     quiet_q8_ = speech_at8;
     blocks_q8_ = std::min(blocks_q8_, static_cast<std::int64_t>(at + 1) * 256);
   } else if (!segments_.empty()) {

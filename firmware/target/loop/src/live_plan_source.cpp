@@ -103,8 +103,9 @@ void LivePlanSource::drop_late() {
   // allow (it ends the speech before it): judged once it is.
   if (have_cut_) return;
   late = 0;
-  while (late < segment_count_ && (!engine_->segment_admissible(segments_[late].segment) ||
-                                   segments_[late].segment.start < last_segment_end_))
+  while (late < segment_count_ &&
+         (!engine_->segment_admissible(segments_[late].segment) ||
+          (segments_[late].segment.start < last_segment_end_ && !engine_->segment_resumes(segments_[late].segment))))
     ++late;
   if (late > 0) {
     for (std::size_t j = late; j < segment_count_; ++j) segments_[j - late] = segments_[j];
@@ -149,8 +150,11 @@ void LivePlanSource::take_movement() {
 const LipSegment* LivePlanSource::peek_segment() {
   drain();
   drop_late();
-  // A cut goes in before the segments after it (the feeder takes it first).
-  return segment_count_ > 0 && !have_cut_ ? &segments_[0].segment : nullptr;
+  // A cut goes in before the segments after it (the feeder takes it first);
+  // speech resuming after a cut behind the head goes in at one head only
+  // (EngineCore::segment_waits), so a replay's frames are the live ones.
+  if (segment_count_ == 0 || have_cut_ || engine_->segment_waits(segments_[0].segment)) return nullptr;
+  return &segments_[0].segment;
 }
 
 void LivePlanSource::take_segment() {

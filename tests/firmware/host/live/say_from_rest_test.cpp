@@ -59,11 +59,12 @@ TEST(SayFromRest, AfterAnInterrupt) {
 }
 
 TEST(SayFromRest, NotWithinAnInterruptsLipWindow) {
-  // Just after an interrupt the say waits for the cut's keep_from (what the
-  // cut drops lies before it), as speech waits for the lip window.
-  const Played r = run({{50, kSay}, {120, kInterrupt}, {125, kHello}}, 0, 500);
+  // A lookahead after an interrupt, too late to follow its cut behind the
+  // head (below), the say waits for the cut's keep_from (what the cut
+  // drops lies before it), as speech waits for the lip window.
+  const Played r = run({{50, kSay}, {120, kInterrupt}, {155, kHello}}, 0, 500);
   ASSERT_FALSE(of(r, "word", "h").empty());
-  EXPECT_GE(of(r, "word", "h")[0]["tick"].get<Tick>(), 120 + 42);
+  EXPECT_GE(of(r, "word", "h")[0]["tick"].get<Tick>(), 155 + 7);
 }
 
 // A say from rest without an emotion, on a face quiet for a second or more
@@ -98,6 +99,29 @@ TEST(SayFromRest, BehindTheHeadOnAQuietFace) { expect_behind({{300, kPlain}}, 30
 
 TEST(SayFromRest, BehindTheHeadASecondAfterAnInterrupt) {
   expect_behind({{50, kSay}, {120, kInterrupt}, {400, kPlain}}, 400, 700);
+}
+
+// Barge-in (examples/live/chat.py: an interrupt, then a say its synthesis
+// later): the say follows the cut behind the engine's head, its first
+// sound at the tick after the next emitted one (placement − lookahead + 1)
+// plus espeak-ng's lead-in, instead of after the cut's keep_from (a
+// lookahead and a lip radius after the interrupt); the lips fall from the
+// cut into it without a step over 0.2 a tick, with the head on time or 3
+// ticks short (EngineCore's after_cut_fit: it waits for the head), with
+// and without the say's emotion, and none of it is late.
+TEST(SayFromRest, BehindTheHeadRightAfterAnInterrupt) {
+  for (const std::string& say : {kPlain, std::string(R"({"type":"say","id":"p","text":"Hello there.","emotion":{"happiness":0.7}})")})
+    for (const Tick placed : {Tick{120}, Tick{121}, Tick{126}, Tick{140}})  // 120: at the interrupt's tick
+      for (const Tick lag : {Tick{0}, Tick{3}}) {
+        const Played r = run({{50, kSay}, {120, kInterrupt}, {placed, say}}, lag, 500);
+        const std::vector<Json> words = of(r, "word", "p");
+        ASSERT_FALSE(words.empty());
+        const Tick first = words[0]["tick"].get<Tick>();
+        EXPECT_GE(first, placed - 30 + 1 + 4) << "placed " << placed << ", lag " << lag;
+        EXPECT_LE(first, placed - 30 + 1 + 6) << "placed " << placed << ", lag " << lag;
+        EXPECT_GT(lips_after(r, first, first + 20), 3277) << "placed " << placed << ", lag " << lag << ": it speaks";
+        EXPECT_LE(largest_lip_step(r, 80, 500), kStep) << "placed " << placed << ", lag " << lag;
+      }
 }
 
 // A say with its own emotion on a quiet face: its speech behind the head

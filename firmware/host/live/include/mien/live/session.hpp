@@ -287,6 +287,9 @@ class Session {
   // the last segment's end plus the lip radius, or, after a cut, the tick
   // after the interrupt's placement (the engine drops the cut segments there).
   std::int64_t blocks_q8_ = 0;
+  // The placement of the interrupt whose cut no speech has followed yet
+  // (speech_lead: speech may resume behind the head), kNotPlaced if none.
+  Tick resume_cut_at_ = kNotPlaced;
   double look_yaw_ = 0, look_pitch_ = 0;  // the last look's target
   std::array<double, 2> look_head_{};      // the last look's head (yaw, pitch) with a head share
   Tick look_head_end_ = -1;                // the end of that look's head movement (-1: none)
