@@ -183,5 +183,23 @@ TEST(SayFromRest, MarksFromRestStartAtThePlacement) {
   EXPECT_LE(words[0]["tick"].get<Tick>(), 301 + 5);
 }
 
+// Barge-in twice (a second interrupt while the say that followed the first
+// cut speaks): the second interrupt cuts that say too, and the third say
+// follows its cut behind the head.
+TEST(SayFromRest, BargeInTwice) {
+  const std::string third = R"({"type":"say","id":"t","text":"Hello there."})";
+  const std::string second = R"({"type":"interrupt","id":"j"})";
+  for (const Tick again : {Tick{122}, Tick{140}, Tick{165}}) {  // as the second say starts, within it
+    const Played r = run({{50, kSay}, {120, kInterrupt}, {120, kPlain}, {again, second}, {again, third}}, 0, 500);
+    ASSERT_FALSE(of(r, "accepted", "j").empty());
+    EXPECT_TRUE(of(r, "accepted", "j")[0].contains("cut_tick")) << of(r, "accepted", "j")[0].dump();
+    const std::vector<Json> words = of(r, "word", "t");
+    ASSERT_FALSE(words.empty());
+    EXPECT_GE(words[0]["tick"].get<Tick>(), again - 30 + 1 + 4) << "again at " << again;
+    EXPECT_LE(words[0]["tick"].get<Tick>(), again - 30 + 1 + 6) << "again at " << again;
+    EXPECT_LE(largest_lip_step(r, 80, 500), kStep) << "again at " << again;
+  }
+}
+
 }  // namespace
 }  // namespace mien::live
