@@ -95,7 +95,7 @@ void EngineCore::retire(Tick next_emit) {
   Tick next = kMaxTick;
   for (std::size_t c = 0; c < kChannelCount; ++c) {
     while (count_[c] >= 2 && slot(c, 1).start <= next_emit) {
-      if constexpr (detail::kSimdLanes) note_retired(c, slot(c, 0));
+      if constexpr (detail::kSimdLanes) note_retired(c, slot(c, 0), slot(c, 1).start);
       first_[c] = (first_[c] + 1) % slots_per_channel_;
       --count_[c];
       if constexpr (detail::kSimdLanes) head_rows_[0].piece[c].slot = nullptr;

@@ -35,26 +35,43 @@ namespace mien {
 
 using engine_src::lowest_bit;
 
-bool EngineCore::touches_reach(const MovementSlot& s) const {
+// The tick up to which s's curve may be off 0 on a parameter in reach
+// (kNone: none), the channel's curve being s's own from its start up to
+// `next`, the start of the movement after it on its channel (kMaxTick:
+// none yet): up to its end where it has a target there; where it only falls
+// into it from the curve before it (a release: its targets there are 0),
+// the end of that fall, at 0 from its start + the movement before's
+// offset Dr1 on (paper-notes §3: PV + (1 + e)·2^(−x/Dr1) − 1 <= PV for x >=
+// Dr1, e = h − PV <= 1 on a muscle; + 1 tick for the factor's rounding).
+// 8 lanes at a time (a retire's test, every tick on a dense plan).
+Tick EngineCore::reach_until(const MovementSlot& s, Tick next) const {
   if constexpr (detail::kSimdLanes) {
-    // The parameters its curve may be off 0 on (its own or the fall into
-    // it) among the reach, 8 lanes at a time (a retire's test, every tick
-    // on a dense plan).
     const q14_storage* reach = behind_[0].reach_lanes.data();
-    engine_src::Lanes16 touched{};
-    for (std::size_t p = 0; p < kParamCount; p += 8)
-      touched |= (engine_src::load_lanes(s.target.data() + p) | engine_src::load_lanes(s.excess.data() + p)) & engine_src::load_lanes(reach + p);
-    std::uint64_t halves[2];
-    __builtin_memcpy(halves, &touched, sizeof halves);
-    return (halves[0] | halves[1]) != 0;
+    engine_src::Lanes16 targeted{}, fell{};
+    for (std::size_t p = 0; p < kParamCount; p += 8) {
+      const engine_src::Lanes16 r = engine_src::load_lanes(reach + p);
+      targeted |= engine_src::load_lanes(s.target.data() + p) & r;
+      fell |= engine_src::load_lanes(s.excess.data() + p) & r;
+    }
+    std::uint64_t t[2], f[2];
+    __builtin_memcpy(t, &targeted, sizeof t);
+    __builtin_memcpy(f, &fell, sizeof f);
+    const Tick end = next < s.end ? next : s.end;
+    if ((t[0] | t[1]) != 0) return end;
+    if ((f[0] | f[1]) != 0) return s.start + s.prev_offset + 1 < end ? s.start + s.prev_offset + 1 : end;
+    return kNone;
   }
-  return true;
+  return s.end;
 }
 
-void EngineCore::note_retired(std::size_t c, const MovementSlot& s) {
+// s, the first movement on channel c, retired: the next one started at `next`.
+void EngineCore::note_retired(std::size_t c, const MovementSlot& s, Tick next) {
   if constexpr (detail::kSimdLanes) {
     Behind& b = behind_[0];
-    if (c != index(Channel::speech) && s.end > b.busy_until && touches_reach(s)) b.busy_until = s.end;
+    if (c != index(Channel::speech) && s.end > b.busy_until) {
+      const Tick until = reach_until(s, next);
+      if (until > b.busy_until) b.busy_until = until;
+    }
   }
 }
 
@@ -68,7 +85,8 @@ bool EngineCore::behind_admissible(Tick from) const {
       if (c == index(Channel::speech)) continue;
       for (std::size_t i = 0; i < count_[c]; ++i) {
         const MovementSlot& s = slot(c, i);
-        if (s.start < from && s.end > quiet && touches_reach(s)) return false;
+        if (s.start < from && s.end > quiet && reach_until(s, i + 1 < count_[c] ? slot(c, i + 1).start : kMaxTick) > quiet)
+          return false;
       }
     }
     return config_.resolution != Resolution::graded || b.unrest_at < from - lookahead_;

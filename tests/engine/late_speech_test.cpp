@@ -358,6 +358,45 @@ TEST(LateSpeech, AfterAMovementNearTheLips) {
   EXPECT_EQ(compared, 40);
 }
 
+// A release before the speech (an interrupt's: a movement with no target
+// that the channel's curve falls into from a smile, lasting to long after
+// the speech's start for the channel's order): counted to the end of its
+// fall (EngineCore::reach_until), not to its end, so the speech goes behind
+// the head once the fall ended the same window before it as a movement
+// near the lips (the frames of the same items fed in time, the head 2 to
+// L − 1 past it); with the fall ending a lookahead later it is refused.
+Plan after_release(int hz, Resolution resolution, Tick later) {
+  Plan p = plan_of(hz, resolution, Other::none);
+  const Tick lookahead = p.config.dmin_offset[index(Param::zygomatic_major_l)];
+  p.speech = sentence(p.from - 1, hz);  // its first tick: p.from
+  const Tick fallen = std::min(p.from - 2 * lookahead, p.from - lookahead - recovery_of(p.config)) + later;
+  MovementSpec smile = testing::movement(Channel::emotion, 0, 3.0, 0.3, 0.3,
+                                         {{Param::zygomatic_major_l, 0.9}, {Param::zygomatic_major_r, 0.9}}, hz);
+  MovementSpec release = smile;
+  release.target.fill(0);
+  release.onset = smile.offset;
+  release.offset = 0;
+  release.start = fallen - smile.offset - 1;  // at 0 from start + the smile's offset on (+ 1: reach_until)
+  release.end = p.from + hz;                  // long after: the smile's end + 1 in a live release
+  smile.start = release.start - hz;
+  smile.end = release.end - 1;
+  p.movements = {smile, release};
+  return p;
+}
+
+TEST(LateSpeech, AfterARelease) {
+  if (!detail::kSimdLanes) GTEST_SKIP() << "speech behind the head needs 128-bit lanes";
+  int compared = 0;
+  for (const int hz : {100, 60})
+    for (const Resolution resolution : {Resolution::graded, Resolution::paper}) {
+      compared += behind_as_in_time(after_release(hz, resolution, 0), "after a release, ");
+      const Tick lookahead = EngineConfig::at_rate(static_cast<std::uint16_t>(hz)).dmin_offset[index(Param::zygomatic_major_l)];
+      const Fed tight = run(after_release(hz, resolution, lookahead + 2), lookahead - 1);
+      EXPECT_EQ(tight.speech, Status::late_movement) << "a release, " << hz << " Hz: its fall a lookahead later";
+    }
+  EXPECT_EQ(compared, 20);
+}
+
 // The lips of the speech behind the head do move (the test above compares
 // something), and the ticks before its start keep the rest.
 TEST(LateSpeech, LipsMoveFromTheirStart) {

@@ -269,8 +269,8 @@ class EngineCore {
   // bookkeeping after it (engine/src/late_speech.cpp).
   bool behind_admissible(Tick from) const;
   SegmentFit after_cut_fit(Tick from) const;  // after_cut, waits or late
-  bool touches_reach(const MovementSlot& s) const;
-  void note_retired(std::size_t c, const MovementSlot& s);
+  Tick reach_until(const MovementSlot& s, Tick next) const;
+  void note_retired(std::size_t c, const MovementSlot& s, Tick next);
   void remark_behind();
   void remark_tick(Tick t);
   void retrack_blocks();

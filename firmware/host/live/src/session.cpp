@@ -150,6 +150,13 @@ Tick Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     // head the session read) stays: released after it, not removed.
     const Tick from = std::max(at, source_->taken_start(channel) + 1);
     std::erase_if(q, [&](const Queued& m) { return m.tag >= first_tag && m.start >= from; });
+    // Near the lips (Session::speech_lead): what was dropped never plays.
+    // What ended before `from` ended by min(·, from); what is left after it
+    // is in q.
+    Tick& near = near_lips_until_[c];
+    near = std::min(near, from);
+    for (const Queued& m : q)
+      if (m.near && m.end > near) near = m.end;
     if (q.empty() || q.back().end <= from || q.back().start >= from) continue;
     const bool theirs = q.back().tag >= first_tag && !q.back().held && channel != Channel::gaze &&
                         channel != Channel::manipulator && channel != Channel::emotion;
@@ -173,9 +180,12 @@ Tick Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     item.movement = m;
     outbox_.push_back(item);
     q.push_back({m.start, m.end, 0, tag});
-    // Its fall may be near the lips (Session::speech_lead; the engine counts
-    // a movement to its end).
-    if (channel != Channel::head) near_lips_until_ = std::max(near_lips_until_, m.end);
+    // Near the lips (Session::speech_lead), the channel's movements end at
+    // the release's start (its curve is the release's from there), and its
+    // fall is at 0 from its start + the released movement's offset on
+    // (m.onset: that offset, at least 1), where the engine stops counting
+    // it (EngineCore::reach_until: + 1 tick), not at its end.
+    if (near > m.start) near = std::max(m.start, std::min(m.end, m.start + m.onset + 1));
     // At 0 from start + onset on: what is left of it (to a long movement's
     // end, for the channel's order) keeps no one waiting.
     released = std::max(released, m.start + m.onset);

@@ -324,6 +324,7 @@ std::optional<RequestError> Session::order(const Request& r, const script::Scrip
     if (stretch && spec.channel == Channel::head) pace_stretched(spec, p);
     const bool blocking = blocks(spec, queue);
     queue.push_back({spec.start, spec.end, m.spec.offset, tag, arrived >= 0, false, natural_end, blocking, !scripted});
+    queue.back().near = near_lips(spec);
     p.kept.push_back(spec);
     p.last_end = std::max(p.last_end, natural_end);
   }
@@ -344,7 +345,7 @@ void Session::send(const Request& r, const script::Script& s, Tick base, Tick ar
   Tick first = p.kept.empty() ? base : p.kept.front().start;
   Tick end = p.last_end;
   for (const MovementSpec& m : p.kept) {
-    if (m.end > near_lips_until_ && near_lips(m)) near_lips_until_ = m.end;
+    if (Tick& until = near_lips_until_[index(m.channel)]; m.end > until && near_lips(m)) until = m.end;
     LiveItem item;
     item.kind = LiveItem::Kind::movement;
     item.tag = tag;

@@ -156,7 +156,7 @@ Tick Session::speech_lead(const script::Script& out, Tick placed, Tick base) con
   const Tick movements_quiet = std::min(first_tick - 2 * lookahead, first_tick - lookahead - recovery);
   const std::int64_t first_q8 = static_cast<std::int64_t>(first_tick) * 256 + out.segments.front().start;
   if (blocks_q8_ > static_cast<std::int64_t>(speech_quiet) * 256 || first_q8 < quiet_q8_ ||
-      near_lips_until_ > movements_quiet)
+      *std::max_element(near_lips_until_.begin(), near_lips_until_.end()) > movements_quiet)
     return base;
   // Its time 0 (the audio's first sample, espeak-ng's lead-in before the
   // first sound) there too: the audio plays a clip from its start tick, and

@@ -147,10 +147,24 @@ TEST(SayFromRest, BehindTheHeadWithItsEmotion) {
 // segments there), not from its keep_from a lip radius later, and the
 // released signals count a lookahead and a recovery, not two lookaheads
 // and a recovery (engine.LateSpeech.AfterSpeechAndAfterACut,
-// .AfterAMovementNearTheLips). Here the release of the say's signals (to
-// tick 155) is what holds it: from 271 on.
-TEST(SayFromRest, BehindTheHead1point6SecondsAfterAnInterrupt) {
-  expect_behind({{50, kSay}, {120, kInterrupt}, {280, kPlain}}, 280, 580);
+// .AfterAMovementNearTheLips). Here the release of the say's signals is
+// what holds it: its fall (to tick 149; it ends at 155, where the signal
+// it releases would have, which counted before: from 271 on,
+// engine.LateSpeech.AfterARelease), a lookahead and a recovery before the
+// first tick: from 267 on, 1.47 s after the interrupt.
+TEST(SayFromRest, BehindTheHead1point5SecondsAfterAnInterrupt) {
+  expect_behind({{50, kSay}, {120, kInterrupt}, {267, kPlain}}, 267, 567);
+}
+
+// A say interrupted as it starts (bench-audio's rounds): the auto signals
+// it queued near the lips are dropped, never played, and hold no later say
+// back: 1.3 s after the interrupt the next say goes behind the head. (They
+// counted to their ends before, seconds on, and every other say of
+// `scripts/bench-audio --quiet 1.6` waited.)
+TEST(SayFromRest, BehindTheHeadAfterASayCutAsItStarted) {
+  const std::string say = R"({"type":"say","id":"f","text":"Hello there, how are you doing today?"})";
+  for (const Tick cut : {Tick{206}, Tick{210}})  // the say at 200 placed as before: speech 0.65 s before it
+    expect_behind({{100, say}, {135, kInterrupt}, {200, say}, {cut, kInterrupt}, {cut + 130, kPlain}}, cut + 130, cut + 430);
 }
 
 TEST(SayFromRest, AtThePlacementSoonAfterSpeechOrAnEmotion) {

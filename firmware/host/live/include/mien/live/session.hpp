@@ -164,6 +164,7 @@ class Session {
     Tick natural_end = 0;  // a request's, before a running idle movement stretched it (0: end)
     bool blocking = true;  // may activate a conflicting parameter (or follows one that does): needs the lookahead
     bool generated = false;  // an auto signal (a say's nod, its sentence-end blink): gives way to a request's own
+    bool near = false;       // a request's, near_lips (speech_lead)
     // An idle head drift piece's targets (pitch, yaw, roll, Q14) and onset: a
     // request's head movement inside it returns to them (stretch_rests).
     std::array<std::int16_t, 3> drift{};
@@ -275,7 +276,13 @@ class Session {
   std::optional<Tick> shown_at_;  // asked by the line being handled
   Tick shown_ = -1;
   Tick busy_until_ = 0;  // the end of the last thing queued (a look: its arrival)
-  Tick near_lips_until_ = -(1 << 30);  // the latest end of a request movement queued near_lips
+  // Per channel, the latest tick a request movement queued near_lips may
+  // be off 0 there (its end; cut to a release's start, then the release's fall).
+  std::array<Tick, kChannelCount> near_lips_until_ = [] {
+    std::array<Tick, kChannelCount> never;
+    never.fill(-(1 << 30));
+    return never;
+  }();
   std::array<std::vector<Queued>, kChannelCount> channels_{};  // per channel, in start order
   std::vector<std::pair<LipSegment, std::uint32_t>> segments_;  // queued speech, in time order
   std::int32_t speech_end_q8_ = 0;
