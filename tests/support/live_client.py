@@ -175,3 +175,23 @@ def replay(run, tmp, name, lines, *flags, idle_until=None, hz=100):
     r = run("serve", "--headless", *flags, "--replay", rec, "--frames", out, text=True)
     events = [json.loads(x) for x in r.stdout.splitlines() if x.strip()]
     return events, frames(out) if r.returncode == 0 else ([], []), r.returncode, r.stderr
+
+
+def check_replays(run, check, tmp, label, record, events, err, live_frames):
+    """A live run's recording replayed twice: the same frames both times, the
+    same events as the live run (but `state`), and, where the live run kept
+    every deadline, its frames. Returns the first replay's frames file."""
+    a, b = (os.path.join(tmp, "%s_replay_%s.csv" % (label.split(",")[0].replace(" ", "_"), k)) for k in "ab")
+    ra = run("serve", "--headless", "--replay", record, "--frames", a, text=True)
+    rb = run("serve", "--headless", "--replay", record, "--frames", b, text=True)
+    check("%s: the recording replays to the same frames twice, and the same events" % label,
+          ra.returncode == 0 and rb.returncode == 0 and open(a, "rb").read() == open(b, "rb").read() and
+          sorted(x for x in ra.stdout.splitlines() if json.loads(x).get("event") != "state") ==
+          sorted(json.dumps(e, separators=(",", ":")) for e in events if e.get("event") != "state"),
+          ra.stderr[-300:])
+    s = summary(err)
+    if kept_every_deadline(s):
+        check("%s: replay = the live run's frames, bit for bit" % label, open(live_frames, "rb").read() == open(a, "rb").read())
+    else:
+        print("note  %s: live run missed deadlines (%r): live = replay frames not compared" % (label, s))
+    return a

@@ -17,7 +17,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 import mien_cli  # noqa: E402
-from live_client import frames, kept_every_deadline, replay, summary  # noqa: E402
+from live_client import check_replays, frames, kept_every_deadline, replay, summary  # noqa: E402
 
 HZ = 100
 
@@ -188,19 +188,7 @@ def check_behind_and_replay(run, check, tmp):
     # Behind the head: time 0 at placed - 30 + 1 (100 Hz), the first sound espeak-ng's lead-in (5 ticks) later.
     check("behind: a say with an emotion sounds a lookahead before its placement (word at %s, placed %s)" % (first, placed),
           placed and first is not None and placed[0] - 26 <= first <= placed[0] - 24, words[:1])
-    a, b = (os.path.join(tmp, "behind_replay_%s.csv" % k) for k in "ab")
-    ra = run("serve", "--headless", "--replay", record, "--frames", a, text=True)
-    rb = run("serve", "--headless", "--replay", record, "--frames", b, text=True)
-    check("behind: the recording replays to the same frames twice, and the same events",
-          ra.returncode == 0 and rb.returncode == 0 and mien_cli.read_bytes(a) == mien_cli.read_bytes(b) and
-          sorted(x for x in ra.stdout.splitlines() if json.loads(x).get("event") != "state") ==
-          sorted(json.dumps(e, separators=(",", ":")) for e in events),
-          ra.stderr[-300:])
-    s = summary(err)
-    if kept_every_deadline(s):
-        check("behind: replay = the live run's frames, bit for bit", mien_cli.read_bytes(live_frames) == mien_cli.read_bytes(a))
-    else:
-        print("note  behind: live run missed deadlines (%r): live = replay frames not compared" % s)
+    a = check_replays(run, check, tmp, "behind", record, events, err, live_frames)
     header, rows = frames(a)
     z = header.index("zygomatic_major_l") if "zygomatic_major_l" in header else None
     t = header.index("tick") if "tick" in header else 0

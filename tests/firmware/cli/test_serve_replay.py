@@ -16,7 +16,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 import mien_cli  # noqa: E402
-from live_client import frames, kept_every_deadline, replay, summary  # noqa: E402
+from live_client import check_replays, frames, replay  # noqa: E402
 
 HZ = 100
 LOOK = json.dumps({"type": "look", "yaw": 0.3, "head": 0})
@@ -202,18 +202,7 @@ def check_barge_in_follows_the_cut(run, check, tmp):
     else:
         print("note  barge-in, live: the say came %s ticks after the interrupt: not behind the head" %
               (None if at is None or placed is None else placed - at))
-    a, b = (os.path.join(tmp, "barge_replay_%s.csv" % k) for k in "ab")
-    ra = run("serve", "--headless", "--replay", record, "--frames", a, text=True)
-    rb = run("serve", "--headless", "--replay", record, "--frames", b, text=True)
-    check("barge-in, live: the recording replays to the same frames twice, and the same events",
-          ra.returncode == 0 and rb.returncode == 0 and mien_cli.read_bytes(a) == mien_cli.read_bytes(b) and
-          sorted(x for x in ra.stdout.splitlines() if json.loads(x).get("event") != "state") ==
-          sorted(json.dumps(e, separators=(",", ":")) for e in events if e.get("event") != "state"),
-          ra.stderr[-300:])
-    if kept_every_deadline(summary(err)):
-        check("barge-in, live: replay = the live run's frames, bit for bit", mien_cli.read_bytes(live) == mien_cli.read_bytes(a))
-    else:
-        print("note  barge-in, live: live run missed deadlines (%r): live = replay frames not compared" % summary(err))
+    check_replays(run, check, tmp, "barge-in, live", record, events, err, live)
 
 
 def main():
