@@ -192,9 +192,13 @@ Tick Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
   }
   const Tick cut_from = drop_speech(first_tag, at, tag, speech_at8);
   // Events: what was dropped never comes; a request cut short says so.
+  // Its words from the speech cut on (at − the lookahead) are not spoken
+  // either: the lips fall from there, and the audio stopped as the
+  // interrupt came.
   std::map<std::uint32_t, bool> interrupted;
   for (auto it = scheduled_.begin(); it != scheduled_.end();) {
-    if (it->second.tag >= first_tag && it->first >= at) {
+    const bool silenced = cut_from >= 0 && it->first >= cut_from && it->second.event["event"] == "word";
+    if (it->second.tag >= first_tag && (it->first >= at || silenced)) {
       interrupted[it->second.tag] = true;
       it = scheduled_.erase(it);
     } else {

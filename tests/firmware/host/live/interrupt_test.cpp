@@ -52,6 +52,8 @@ Played check_interrupt(Tick at, const std::string& interrupt = kInterrupt,
   EXPECT_EQ(cut0.cut.value("cut_tick", -1), cut);
   EXPECT_EQ(cut0.cut.value("rest_tick", -1), cut + fall);
   EXPECT_TRUE(same_frames(cut0, cut3)) << "the frames depend on where the head was";
+  // No word of it from the cut on: the lips fall from there, the audio stopped when the interrupt came.
+  for (const Json& w : of(cut0, "word")) EXPECT_LT(w["tick"].get<Tick>(), cut) << "a word the cut silenced: " << w.dump();
   // Unchanged up to the cut, no lip step over 0.2 from it on, at rest from cut + fall on.
   for (Tick k = 0; k < cut; ++k)
     EXPECT_EQ(cut0.frames[static_cast<std::size_t>(k)].value, plain.frames[static_cast<std::size_t>(k)].value) << "tick " << k;
