@@ -191,10 +191,21 @@ Tick Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     released = std::max(released, m.start + m.onset);
   }
   const Tick cut_from = drop_speech(first_tag, at, tag, speech_at8);
-  // Events: what was dropped never comes; a request cut short says so.
-  // Its words from the speech cut on (at − the lookahead) are not spoken
-  // either: the lips fall from there, and the audio stopped as the
-  // interrupt came.
+  end_interrupted(first_tag, at, cut_from);
+  // Busy until what is left has played (the requests kept, the releases,
+  // the speech up to its rest), not until what was dropped would have ended.
+  Tick busy = std::max(released, static_cast<Tick>((speech_end_q8_ + 255) / 256));
+  for (const auto& [t, known] : open_) busy = std::max(busy, known.end);
+  busy_until_ = busy;
+  return cut_from;
+}
+
+// The events of the requests an interrupt at `at` drops (from first_tag
+// on): what was dropped never comes; a request cut short says so. Its
+// words from the speech cut on (cut_from, at − the lookahead; −1: no cut)
+// are not spoken either: the lips fall from there, and the audio stopped
+// as the interrupt came.
+void Session::end_interrupted(std::uint32_t first_tag, Tick at, Tick cut_from) {
   std::map<std::uint32_t, bool> interrupted;
   for (auto it = scheduled_.begin(); it != scheduled_.end();) {
     const bool silenced = cut_from >= 0 && it->first >= cut_from && it->second.event["event"] == "word";
@@ -223,12 +234,6 @@ Tick Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     if (auto known = ids_.find(id_key(open->second.id)); known != ids_.end()) known->second.end = at;
     open_.erase(open);
   }
-  // Busy until what is left has played (the requests kept, the releases,
-  // the speech up to its rest), not until what was dropped would have ended.
-  Tick busy = std::max(released, static_cast<Tick>((speech_end_q8_ + 255) / 256));
-  for (const auto& [t, known] : open_) busy = std::max(busy, known.end);
-  busy_until_ = busy;
-  return cut_from;
 }
 
 void add_counters(Json& e, const firmware::LiveCounters& c) {

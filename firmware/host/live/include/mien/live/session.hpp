@@ -233,6 +233,7 @@ class Session {
   // session_interrupt.cpp: the queued speech from speech_at8 on dropped,
   // what plays cut (or closed with a rest); returns the cut's first tick, or -1.
   Tick drop_speech(std::uint32_t first_tag, Tick at, std::uint32_t tag, std::int64_t speech_at8);
+  void end_interrupted(std::uint32_t first_tag, Tick at, Tick cut_from);
   // The speech cut of an interrupt at `at` (its lips fall from what the
   // output shows then), unless a kept request still speaks past it;
   // returns the cut's first tick, or -1.
