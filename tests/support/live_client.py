@@ -153,6 +153,13 @@ def kept_every_deadline(s):
         all(s.get(k) == 0 for k in ("late_movements", "late_segments", "late_cancels", "late_cuts"))
 
 
+def lip_columns(header):
+    """The columns of a frames CSV header that the lips move."""
+    names = ("jaw", "orbicularis_oris", "masseter", "mentalis", "depressor_labii", "levator_labii", "risorius",
+             "buccinator", "lips")
+    return [i for i, h in enumerate(header) if any(n in h for n in names)]
+
+
 def frames(path):
     """A `mien frames` CSV: (header, rows of floats)."""
     with open(path) as f:

@@ -17,7 +17,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 import mien_cli  # noqa: E402
-from live_client import check_replays, frames, kept_every_deadline, replay, summary  # noqa: E402
+from live_client import check_replays, frames, kept_every_deadline, lip_columns, replay, summary  # noqa: E402
 
 HZ = 100
 
@@ -108,12 +108,6 @@ def check_bad_requests(run, check):
     flood = [e for e in of(events, "error") if e["request"] > k + 1]
     check("a flood of %d bad requests: %d errors, then a say plays" % (n, n),
           len(flood) == n and len(of(events, "ended", "after")) == 1, len(flood))
-
-
-def lip_columns(header):
-    names = ("jaw", "orbicularis_oris", "masseter", "mentalis", "depressor_labii", "levator_labii", "risorius",
-             "buccinator", "lips")
-    return [i for i, h in enumerate(header) if any(n in h for n in names)]
 
 
 def check_interrupt_and_replay(run, check, tmp):

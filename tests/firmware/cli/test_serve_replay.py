@@ -16,7 +16,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 import mien_cli  # noqa: E402
-from live_client import check_replays, frames, replay  # noqa: E402
+from live_client import check_replays, lip_columns, replay  # noqa: E402
 
 HZ = 100
 LOOK = json.dumps({"type": "look", "yaw": 0.3, "head": 0})
@@ -154,7 +154,7 @@ def first_word(events, rid):
 
 
 def largest_lip_step(rows, header):
-    cols = [i for i, h in enumerate(header) if any(n in h for n in ("jaw", "orbicularis_oris", "mentalis", "depressor_labii"))]
+    cols = lip_columns(header)
     return max((abs(rows[i][c] - rows[i - 1][c]) for i in range(1, len(rows)) for c in cols), default=1)
 
 
