@@ -255,7 +255,7 @@ class EngineCore {
   ~EngineCore() = default;
 
  private:
-  static constexpr Tick kNone = -0x7FFFFFFF;  // "no such tick"
+  static constexpr Tick kNone = detail::kNoTick;  // "no such tick"
 
   // How a segment fits (segment_admissible): refused, beyond the lip
   // window, opening speech from rest (its start the lip gate), or after
@@ -350,17 +350,7 @@ class EngineCore {
   void cut_after_head(Tick h, LookaheadEntry& entry);
 
   // The speech cut under way (cut_speech).
-  struct CutState {
-    Tick from = 0, fall = 1;
-    std::uint32_t recip = 0;  // reciprocal_q31(fall)
-    std::int32_t keep_from = 0;
-    LipValues level{};        // Q14, the lips at from − 1
-    bool active = false, level_known = false, dropped = false;
-    // Speech may resume behind the head (after_cut_fit): no segment added
-    // since the cut; the head at which its segments were dropped.
-    bool resumable = false;
-    Tick drop_head = kNone;
-  };
+  using CutState = detail::CutState;
   CutState cut_{};
   // Q8 ticks: where speech from rest may start (segment_admissible): each
   // segment added ends the lip radius before it, and a cut's fall and
@@ -447,47 +437,14 @@ class EngineCore {
   Tick graded_low_until_ = -1;
   bool graded_rest_ = true;
   // Speech from rest behind the head (behind_admissible), only where there
-  // are 128-bit lanes: the first tick to mark again at the next step()
-  // (kNone: none); the latest end of a retired movement of another channel
-  // on a parameter in reach; the latest emitted tick at which a shared
-  // ceiling in reach left the ring's value, rose, or held still with its
-  // flicker window open; reach, the
-  // conflicts of the lip parameters, and the same as lanes (0 / −1).
-  struct Behind {
-    Tick remark_from = kNone, busy_until = kNone, unrest_at = kNone;
-    std::uint64_t reach = 0;
-    std::array<q14_storage, kParamCount> reach_lanes{};
-  };
+  // are 128-bit lanes (detail::BehindState).
+  using Behind = detail::BehindState;
   [[no_unique_address]] std::array<Behind, detail::kSimdLanes ? 1 : 0> behind_{};
-  // The head rows (HeadRow), only where there are 128-bit lanes: the ring
-  // (capacity a power of two) and whether the lookahead fits in it.
-  // Each channel's piece at the head (evaluate_head_channels): the latest
-  // movement started at or before the head and the tick up to which it
-  // stays so (the next one's start; kMaxTick for the latest); none after a
-  // retirement on the channel.
-  static constexpr Tick kMaxTick = 0x7FFFFFFF;
-  struct HeadPiece {
-    const MovementSlot* slot = nullptr;
-    Tick until = 0;
-  };
-  struct HeadRowRing {
-    // (with the head rows, where there are lanes: one empty member on a
-    // scalar core, not three, which took it 8 B)
-    std::array<HeadPiece, kChannelCount> piece{};
-    // The earliest start of a channel's second movement (retire's first
-    // retirement: none before it), kMaxTick if none.
-    Tick retire_at = kMaxTick;
-    HeadRow* rows = nullptr;
-    std::size_t capacity = 0;
-    bool on = false;
-    // Graded, the view by runs of L ticks (view_by_runs, L the lookahead;
-    // runs begin at multiples of L): the lowest level set from the head's
-    // run's first tick prefix_from (kNone: not known) up to the head, and
-    // the first tick of the run whose rows' view_suffix are built
-    // (suffix_from, kNone: none); the next run's first tick for each.
-    std::array<std::uint8_t, kParamCount> prefix{};
-    Tick prefix_from = kNone, next_prefix = 0, suffix_from = kNone, next_suffix = 0;
-  };
+  // The head rows (HeadRow), only where there are 128-bit lanes
+  // (detail::HeadRowRing).
+  static constexpr Tick kMaxTick = detail::kMaxTick;
+  using HeadPiece = detail::HeadPiece;
+  using HeadRowRing = detail::HeadRowRing;
   [[no_unique_address]] std::array<HeadRowRing, detail::kSimdLanes ? 1 : 0> head_rows_{};
   Pcg32 rng_{0};
   EngineObserver* observer_ = nullptr;

@@ -1,7 +1,9 @@
 // The engine's storage types: what the core keeps of each admitted movement
 // (MovementSlot), of each tick in its lookahead (LookaheadEntry) and, where
 // there are 128-bit lanes, of each channel's row at the head (HeadRow); and
-// the static storage an Engine<...> hands its core (detail::EngineStorage).
+// the static storage an Engine<...> hands its core (detail::EngineStorage);
+// and the core's private state of a speech cut, of speech behind the head
+// and of the head rows.
 // engine.hpp includes it; nothing else needs to.
 #pragma once
 
@@ -101,6 +103,64 @@ constexpr std::size_t head_row_ticks(std::size_t lookahead_capacity) {
 }
 
 namespace detail {
+inline constexpr Tick kNoTick = -0x7FFFFFFF;  // "no such tick" (EngineCore::kNone)
+inline constexpr Tick kMaxTick = 0x7FFFFFFF;
+
+// The speech cut under way (EngineCore::cut_speech).
+struct CutState {
+  Tick from = 0, fall = 1;
+  std::uint32_t recip = 0;  // reciprocal_q31(fall)
+  std::int32_t keep_from = 0;
+  LipValues level{};        // Q14, the lips at from − 1
+  bool active = false, level_known = false, dropped = false;
+  // Speech may resume behind the head (after_cut_fit): no segment added
+  // since the cut; the head at which its segments were dropped.
+  bool resumable = false;
+  Tick drop_head = kNoTick;
+};
+
+// Speech from rest behind the head (EngineCore::behind_admissible): the
+// first tick to mark again at the next step() (kNoTick: none); the latest
+// end of a retired movement of another channel on a parameter in reach;
+// the latest emitted tick at which a shared ceiling in reach left the
+// ring's value, rose, or held still with its flicker window open; reach,
+// the conflicts of the lip parameters, and the same as lanes (0 / −1).
+struct BehindState {
+  Tick remark_from = kNoTick, busy_until = kNoTick, unrest_at = kNoTick;
+  std::uint64_t reach = 0;
+  std::array<q14_storage, kParamCount> reach_lanes{};
+};
+
+// Each channel's piece at the head (evaluate_head_channels): the latest
+// movement started at or before the head and the tick up to which it
+// stays so (the next one's start; kMaxTick for the latest); none after a
+// retirement on the channel.
+struct HeadPiece {
+  const MovementSlot* slot = nullptr;
+  Tick until = 0;
+};
+
+// The head rows (HeadRow): the ring (capacity a power of two) and whether
+// the lookahead fits in it.
+struct HeadRowRing {
+  // (with the head rows, where there are lanes: one empty member on a
+  // scalar core, not three, which took it 8 B)
+  std::array<HeadPiece, kChannelCount> piece{};
+  // The earliest start of a channel's second movement (retire's first
+  // retirement: none before it), kMaxTick if none.
+  Tick retire_at = kMaxTick;
+  HeadRow* rows = nullptr;
+  std::size_t capacity = 0;
+  bool on = false;
+  // Graded, the view by runs of L ticks (view_by_runs, L the lookahead;
+  // runs begin at multiples of L): the lowest level set from the head's
+  // run's first tick prefix_from (kNoTick: not known) up to the head, and
+  // the first tick of the run whose rows' view_suffix are built
+  // (suffix_from, kNoTick: none); the next run's first tick for each.
+  std::array<std::uint8_t, kParamCount> prefix{};
+  Tick prefix_from = kNoTick, next_prefix = 0, suffix_from = kNoTick, next_suffix = 0;
+};
+
 // The head rows' storage; none (no bytes) where there are none.
 template <std::size_t Ticks>
 struct HeadRowStorage {
