@@ -75,12 +75,12 @@ void EngineCore::note_retired(std::size_t c, const MovementSlot& s, Tick next) {
   }
 }
 
-bool EngineCore::behind_admissible(Tick from) const {
+// Whether every other channel's curve is at 0 on the parameters in reach
+// from tick `quiet` on, as far as the movements started before `from` and
+// the retired ones reach.
+bool EngineCore::reach_quiet(Tick from, Tick quiet) const {
   if constexpr (detail::kSimdLanes) {
-    const Behind& b = behind_[0];
-    if (config_.priority[0] != Channel::speech || cut_.active || from >= head_) return false;
-    const Tick quiet = from - 2 * lookahead_;  // the other channels off reach from here
-    if (b.busy_until > quiet) return false;
+    if (behind_[0].busy_until > quiet) return false;
     for (std::size_t c = 0; c < kChannelCount; ++c) {
       if (c == index(Channel::speech)) continue;
       for (std::size_t i = 0; i < count_[c]; ++i) {
@@ -89,22 +89,37 @@ bool EngineCore::behind_admissible(Tick from) const {
           return false;
       }
     }
-    return config_.resolution != Resolution::graded || b.unrest_at < from - lookahead_;
+    return true;
   }
   return false;
 }
 
-// Speech resuming behind the head after a cut (segment_fit): from the
-// cut's from up to the head at which its segments were dropped (the ticks
-// the head marked without them are all marked again), no segment added
-// since, speech the highest channel; at the tick after the next emitted
-// one only, so that the ticks marked again (and the frames) are the same
-// wherever the head was when it came: before that it waits.
+bool EngineCore::behind_admissible(Tick from) const {
+  if constexpr (detail::kSimdLanes) {
+    if (config_.priority[0] != Channel::speech || cut_.active || from >= head_) return false;
+    if (!reach_quiet(from, from - 2 * lookahead_)) return false;
+    return config_.resolution != Resolution::graded || behind_[0].unrest_at < from - lookahead_;
+  }
+  return false;
+}
+
+// Speech resuming behind the head after a cut (segment_fit): no segment
+// added since the cut, speech the highest channel, its first tick `from`
+// at the tick after the next emitted one E only, so that the ticks marked
+// again (and the frames) are the same wherever the head was when it came:
+// before that it waits. Either from the cut's from up to the head at which
+// its segments were dropped (the ticks the head marked without them are
+// all marked again: what they held down stays so), or later, where no
+// other channel's curve is off 0 on a parameter in reach from E − 1 on
+// (what came back after the drop is at rest: the blocks and levels the new
+// speech sets from E on cap nothing that moves, and no ramp of theirs
+// that in time would have begun before E shows).
 EngineCore::SegmentFit EngineCore::after_cut_fit(Tick from) const {
   if constexpr (detail::kSimdLanes) {
     if (config_.priority[0] != Channel::speech || !cut_.resumable || from < cut_.from) return SegmentFit::late;
     if (from > next_emit_tick() + 1) return SegmentFit::waits;
-    return cut_.dropped && from <= cut_.drop_head ? SegmentFit::after_cut : SegmentFit::late;
+    if (!cut_.dropped) return SegmentFit::late;
+    return from <= cut_.drop_head || reach_quiet(from, from - 2) ? SegmentFit::after_cut : SegmentFit::late;
   }
   return SegmentFit::late;
 }

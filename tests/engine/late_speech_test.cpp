@@ -310,8 +310,12 @@ TEST(LateSpeech, AfterSpeechAndAfterACut) {
         const Tick lookahead = plan.config.dmin_offset[index(Param::zygomatic_major_l)];
         compared += behind_as_in_time(plan, cut ? "after a cut, " : "after speech, ");
         if (resolution == Resolution::graded && cut) {  // (after speech the lip radius leaves room: not tight)
-          const Fed tight = run(after_speech(hz, resolution, cut, lookahead), lookahead - 1);
-          EXPECT_EQ(tight.speech, Status::late_movement) << "after a cut, " << hz << " Hz: a lookahead tighter";
+          // A lookahead tighter, not as in time: refused before the tick
+          // after the next emitted one, where it goes in as speech resuming
+          // after the cut (engine.ResumeAfterCut.PastTheDrop*).
+          const Plan tight = after_speech(hz, resolution, cut, lookahead);
+          EXPECT_EQ(run(tight, lookahead - 2).speech, Status::late_movement) << "after a cut, " << hz << " Hz: a lookahead tighter";
+          EXPECT_EQ(run(tight, lookahead - 1).speech, Status::ok) << "after a cut, " << hz << " Hz: resuming after it";
           ++refused;
         }
       }

@@ -1,12 +1,14 @@
-// Speech resuming behind the head right after a cut (barge-in: an
-// interrupt and a new say; EngineCore::after_cut_fit): admitted only at
-// the tick after the next emitted one, so the frames are the same wherever
-// the head was when it came (it waits until then); from the end of the
-// cut's fall on they are those of the new speech alone from rest; the lips
-// and the other channels move no more a tick than when the new speech
-// waits for the cut's keep_from; refused where the cut segments are not
-// dropped yet, where the head marked ticks after the drop that the new
-// speech does not reach back to, and after other speech.
+// Speech resuming behind the head after a cut (barge-in: an interrupt and
+// a new say; EngineCore::after_cut_fit), right after it or, on a face with
+// nothing else on the lips' reach, later: admitted only at the tick after
+// the next emitted one, so the frames are the same wherever the head was
+// when it came (it waits until then); from the end of the cut's fall on
+// they are those of the new speech alone from rest; the lips and the other
+// channels move no more a tick than when the new speech waits for the
+// cut's keep_from; refused where the cut segments are not dropped yet,
+// where the head marked ticks after the drop that the new speech does not
+// reach back to and something it lowers moved there, and after other
+// speech.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -41,6 +43,7 @@ struct Barge {
   int hz = 100;
   Resolution resolution = Resolution::graded;
   bool smile = false;  // an emotion's smile under both sentences
+  double smile_s = 6.0;  // its duration from 0.5 s
   Tick at = 200;       // the interrupt's placement (the head when it comes)
   Tick placed = 205;   // the new say's: its first tick the one after the next emitted one there
   Tick lag = 0;        // ticks the head is short of `placed` when the new speech comes
@@ -76,7 +79,7 @@ Fed run(const Barge& b) {
   const std::vector<LipSegment> again = sentence(b.at_keep_from ? keep_from : (b.placed - lookahead) * 256 + 77, b.hz, 2);
   std::vector<MovementSpec> movements;
   if (b.smile)
-    movements.push_back(testing::movement(Channel::emotion, 0.5, 6.0, 0.3, 0.4,
+    movements.push_back(testing::movement(Channel::emotion, 0.5, b.smile_s, 0.3, 0.4,
                                           {{Param::zygomatic_major_l, 0.9}, {Param::zygomatic_major_r, 0.9}}, b.hz));
   Fed out;
   std::size_t next_first = 0, next_again = 0, next_movement = 0;
@@ -143,7 +146,7 @@ Tick lookahead_at(int hz) {
 
 std::string what_of(const Barge& b) {
   return std::to_string(b.hz) + " Hz, " + (b.resolution == Resolution::graded ? "graded" : "paper") +
-         (b.smile ? ", a smile" : "") + ", placed " + std::to_string(b.placed - b.at) + " after the interrupt, lag " +
+         (b.smile ? ", a smile of " + std::to_string(b.smile_s) + " s" : "") + ", placed " + std::to_string(b.placed - b.at) + " after the interrupt, lag " +
          std::to_string(b.lag);
 }
 
@@ -175,6 +178,45 @@ TEST(ResumeAfterCut, SameFramesWhereverTheHeadWas) {
   EXPECT_EQ(runs, 48);
 }
 
+// Past the drop's head, on a face with nothing else on the lips' reach (or
+// a smile that ended before the cut): the same, the new speech placed a
+// lookahead and 5 ticks and two lookaheads and 10 after the interrupt, the
+// head 1 tick and a lookahead less 2 short. (The paper's rule takes speech
+// from the cut's keep_from on behind the head in time's frames,
+// LateSpeech.AfterSpeechAndAfterACut: wherever the head was.)
+TEST(ResumeAfterCut, PastTheDropSameFramesWhereverTheHeadWas) {
+  if (!detail::kSimdLanes) GTEST_SKIP() << "speech behind the head needs 128-bit lanes";
+  int runs = 0;
+  for (const int hz : {100, 60})
+    for (const Resolution resolution : {Resolution::graded, Resolution::paper})
+      for (const bool smile : {false, true}) {
+        const Tick lookahead = lookahead_at(hz);
+        for (const Tick after : {lookahead + 5, 2 * lookahead + 10}) {
+          Barge b;
+          b.hz = hz;
+          b.resolution = resolution;
+          b.smile = smile;
+          b.smile_s = 1.0;  // to 1.5 s, before the interrupt at 2 s
+          b.at = 2 * hz;
+          b.placed = b.at + after;
+          const Fed on_time = run(b);
+          EXPECT_EQ(on_time.resumed, Status::ok) << what_of(b);
+          EXPECT_EQ(on_time.taken_at, b.placed) << what_of(b);
+          for (const Tick lag : {Tick{1}, lookahead - 2}) {
+            b.lag = lag;
+            const Fed early = run(b);
+            EXPECT_EQ(early.resumed, Status::ok) << what_of(b);
+            if (resolution == Resolution::graded) {
+              EXPECT_EQ(early.taken_at, b.placed) << what_of(b) << ": it waits for the head";
+            }
+            EXPECT_TRUE(same_values(early, on_time)) << what_of(b);
+            ++runs;
+          }
+        }
+      }
+  EXPECT_EQ(runs, 32);
+}
+
 // The lips fall from where the cut left them, by max with the new speech's
 // (the frames of the cut alone and of the new speech alone from rest):
 // from the end of the fall on, the new speech's alone.
@@ -182,7 +224,7 @@ TEST(ResumeAfterCut, TheFallAndTheNewSpeechByMax) {
   if (!detail::kSimdLanes) GTEST_SKIP() << "speech behind the head needs 128-bit lanes";
   for (const int hz : {100, 60})
     for (const Resolution resolution : {Resolution::graded, Resolution::paper})
-      for (const Tick after : {Tick{2}, Tick{4}}) {  // its first tick 3 and 5 ticks into the fall
+      for (const Tick after : {Tick{2}, Tick{4}, lookahead_at(hz) + 5}) {  // its first tick 3 and 5 ticks into the fall, and past it
         Barge b;
         b.hz = hz;
         b.resolution = resolution;
@@ -206,7 +248,9 @@ TEST(ResumeAfterCut, TheFallAndTheNewSpeechByMax) {
                 << what_of(b) << ": tick " << k << ", parameter " << p;
             falling += static_cast<Tick>(k) >= from && c > a;
           }
-        EXPECT_GT(falling, 0) << what_of(b) << ": the new speech starts inside the fall";
+        if (after < 5) {
+          EXPECT_GT(falling, 0) << what_of(b) << ": the new speech starts inside the fall";
+        }
       }
 }
 
@@ -215,12 +259,16 @@ TEST(ResumeAfterCut, TheFallAndTheNewSpeechByMax) {
 // tick on the lips at 100 Hz.
 TEST(ResumeAfterCut, NoLargerStepThanWaiting) {
   if (!detail::kSimdLanes) GTEST_SKIP() << "speech behind the head needs 128-bit lanes";
+  const Tick lookahead = lookahead_at(100);
   for (const Resolution resolution : {Resolution::graded, Resolution::paper})
     for (const bool smile : {false, true})
-      for (const Tick after : {Tick{2}, Tick{5}}) {  // 2: the new speech inside the cut's fall
+      // 2: the new speech inside the cut's fall; past the drop (the smile
+      // then one that ended before the interrupt).
+      for (const Tick after : {Tick{2}, Tick{5}, lookahead + 5, 2 * lookahead + 10}) {
       Barge b;
       b.resolution = resolution;
       b.smile = smile;
+      if (after > lookahead) b.smile_s = 1.0;
       b.placed = b.at + after;
       const Fed resumed = run(b);
       ASSERT_EQ(resumed.resumed, Status::ok) << what_of(b);
@@ -245,9 +293,21 @@ TEST(ResumeAfterCut, RefusedWhereItWouldNotBeTheSame) {
   // The cut segments not dropped yet (the head at the interrupt's + 1 drops them).
   b.placed = b.at + 1;
   EXPECT_EQ(run(b).resumed, Status::late_movement);
-  // Its first tick after the head that dropped them: the ticks between were marked without it.
+  // Its first tick after the head that dropped them, with a smile the
+  // ticks between (marked without it) show coming back, or one that ends
+  // at the next emitted tick E, not at 0 before it: the new speech would
+  // lower them there, over less than the lookahead it needs.
   b.placed = b.at + lookahead + 1;
+  b.smile = true;
   EXPECT_EQ(run(b).resumed, Status::late_movement);
+  b.placed = b.at + 2 * lookahead;
+  b.smile_s = static_cast<double>(b.placed - lookahead - 50) / b.hz;  // its end at E (from 0.5 s)
+  EXPECT_EQ(run(b).resumed, Status::late_movement);
+  b.smile_s -= 1.0 / b.hz;  // at E − 1: at 0 from there on
+  EXPECT_EQ(run(b).resumed, Status::ok);
+  b.smile = false;
+  b.placed = b.at + lookahead + 1;
+  EXPECT_EQ(run(b).resumed, Status::ok);
   // Other speech after the cut (kept): in order after it only.
   b.placed = b.at + 5;
   b.kept = true;

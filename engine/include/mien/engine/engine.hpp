@@ -180,7 +180,9 @@ class EngineCore {
   // something else now), on the same hosts: when speech is the highest
   // channel, no segment came after the cut, and its first tick `from` lies
   // from the cut's from to the head at which the cut segments were dropped
-  // (every tick evaluated after the drop is then marked again with it).
+  // (every tick evaluated after the drop is then marked again with it), or
+  // later where no other channel's movement is off 0 on a parameter the
+  // lips may block or lower from the tick before the next emitted one on.
   // Only at the tick after next_emit_tick(), so its frames do not depend on
   // where the head was when it came: before that it waits (segment_waits;
   // a live feed holds it back). The ticks marked again get what the head
@@ -268,6 +270,7 @@ class EngineCore {
   // re-marking of [from, head) at the next step() and the block runs'
   // bookkeeping after it (engine/src/late_speech.cpp).
   bool behind_admissible(Tick from) const;
+  bool reach_quiet(Tick from, Tick quiet) const;
   SegmentFit after_cut_fit(Tick from) const;  // after_cut, waits or late
   Tick reach_until(const MovementSlot& s, Tick next) const;
   void note_retired(std::size_t c, const MovementSlot& s, Tick next);

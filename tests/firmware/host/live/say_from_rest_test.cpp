@@ -53,16 +53,22 @@ TEST(SayFromRest, AfterASayHasEnded) {
   expect_from_rest({{50, kSay}, {51, "clause"}, {52, "clause"}, {ended + 50, kHello}}, ended + 50, "h", ended + 400);
 }
 
-TEST(SayFromRest, AfterAnInterrupt) {
+// The say before smiling, and its smile kept by the interrupt (no
+// release_emotions): the lips' reach is not quiet after the cut.
+const std::string kSmilingSay =
+    R"({"type":"say","id":"a","text":"Hello there, how are you today? I am very well indeed.","emotion":{"happiness":0.6}})";
+
+TEST(SayFromRest, AfterAnInterruptWithItsSmileKept) {
   // The cut's keep_from (the lip window of its tick) passed: from rest again.
-  expect_from_rest({{50, kSay}, {120, kInterrupt}, {170, kHello}}, 170, "h", 500);
+  expect_from_rest({{50, kSmilingSay}, {120, kInterrupt}, {170, kHello}}, 170, "h", 500);
 }
 
-TEST(SayFromRest, NotWithinAnInterruptsLipWindow) {
+TEST(SayFromRest, NotWithinAnInterruptsLipWindowWithItsSmileKept) {
   // A lookahead after an interrupt, too late to follow its cut behind the
-  // head (below), the say waits for the cut's keep_from (what the cut
-  // drops lies before it), as speech waits for the lip window.
-  const Played r = run({{50, kSay}, {120, kInterrupt}, {155, kHello}}, 0, 500);
+  // head with the smile coming back (below), the say waits for the cut's
+  // keep_from (what the cut drops lies before it), as speech waits for the
+  // lip window.
+  const Played r = run({{50, kSmilingSay}, {120, kInterrupt}, {155, kHello}}, 0, 500);
   ASSERT_FALSE(of(r, "word", "h").empty());
   EXPECT_GE(of(r, "word", "h")[0]["tick"].get<Tick>(), 155 + 7);
 }
@@ -76,7 +82,9 @@ TEST(SayFromRest, NotWithinAnInterruptsLipWindow) {
 // (a live session's head; a replay's is on time). Session::speech_lead.
 const std::string kPlain = R"({"type":"say","id":"p","text":"Hello there."})";
 
-void expect_behind(const std::vector<std::pair<Tick, std::string>>& lines, Tick placed, Tick end) {
+// The lips at rest from still_from (default placed − 80) up to the first sound.
+void expect_behind(const std::vector<std::pair<Tick, std::string>>& lines, Tick placed, Tick end, Tick still_from = -1) {
+  if (still_from < 0) still_from = placed - 80;
   for (const Tick lag : {Tick{0}, Tick{3}}) {
     const Played r = run(lines, lag, end);
     const std::vector<Json> words = of(r, "word", "p");
@@ -87,11 +95,11 @@ void expect_behind(const std::vector<std::pair<Tick, std::string>>& lines, Tick 
     EXPECT_GE(first, placed - 30 + 1 + 4) << "lag " << lag;
     EXPECT_LE(first, placed - 30 + 1 + 6) << "lag " << lag;
     Tick moving = -1;
-    for (Tick k = placed - 80; k < end && moving < 0; ++k)
+    for (Tick k = still_from; k < end && moving < 0; ++k)
       if (r.lips[static_cast<std::size_t>(k)] > kRest) moving = k;
-    EXPECT_GE(moving, first);
-    EXPECT_LE(moving, first + 2);
-    EXPECT_LE(largest_lip_step(r, placed - 80, end), kStep);
+    EXPECT_GE(moving, first) << "lag " << lag;
+    EXPECT_LE(moving, first + 2) << "lag " << lag;
+    EXPECT_LE(largest_lip_step(r, placed - 80, end), kStep) << "lag " << lag;
   }
 }
 
@@ -122,6 +130,20 @@ TEST(SayFromRest, BehindTheHeadRightAfterAnInterrupt) {
         EXPECT_GT(lips_after(r, first, first + 20), 3277) << "placed " << placed << ", lag " << lag << ": it speaks";
         EXPECT_LE(largest_lip_step(r, 80, 500), kStep) << "placed " << placed << ", lag " << lag;
       }
+}
+
+// Later after an interrupt, with nothing a request queued on the lips'
+// reach left moving (the say's signals released, its lips fallen by tick
+// 100): behind the head too, from 0.3 s to over a second after it, where
+// the cut speech's lowered ceilings are still coming back (EngineCore's
+// after_cut_fit past the drop: it waits for the head), with and without
+// the say's emotion. (Before, from ≈ 0.25 s to ≈ 1.2 s after an interrupt
+// its first sound came a lookahead and the lead-in after it.)
+TEST(SayFromRest, BehindTheHeadWithinASecondOfAnInterrupt) {
+  const std::string happy = R"({"type":"say","id":"p","text":"Hello there.","emotion":{"happiness":0.7}})";
+  for (const std::string& say : {kPlain, happy})
+    for (const Tick placed : {Tick{150}, Tick{155}, Tick{170}, Tick{200}, Tick{240}})
+      expect_behind({{50, kSay}, {120, kInterrupt}, {placed, say}}, placed, placed + 300, 101);
 }
 
 // A say with its own emotion on a quiet face: its speech behind the head
@@ -168,10 +190,11 @@ TEST(SayFromRest, BehindTheHeadAfterASayCutAsItStarted) {
 }
 
 TEST(SayFromRest, AtThePlacementSoonAfterSpeechOrAnEmotion) {
-  // Within a second of an interrupt's lip window, or with a smile queued
-  // by a markup request: placed as before (the first sound 5 ticks on).
+  // Within a second of an interrupt's lip window with the smile kept, or
+  // with a smile queued by a markup request: placed as before (the first
+  // sound 5 ticks on).
   const std::string smile = R"({"type":"markup","markup":"<EMOTIONDISPLAY time=\"0\" duration=\"1\" happiness=\"0.8\"/>"})";
-  for (const auto& lines : {std::vector<std::pair<Tick, std::string>>{{50, kSay}, {120, kInterrupt}, {200, kPlain}},
+  for (const auto& lines : {std::vector<std::pair<Tick, std::string>>{{50, kSmilingSay}, {120, kInterrupt}, {200, kPlain}},
                             std::vector<std::pair<Tick, std::string>>{{100, smile}, {300, kPlain}}}) {
     const Played r = run(lines, 0, 700);
     const std::vector<Json> words = of(r, "word", "p");
