@@ -163,10 +163,11 @@ def check_barge_in_follows_the_cut(run, check, tmp):
     while the face speaks. The say follows the cut behind the engine's head
     (its first word a lookahead before its placement, docs/live.md
     "Latency"), in a hand-written recording and live, and the live run's
-    recording replays to its frames and events."""
+    recording replays to its frames and events. So does a say 0.4 and 0.8 s
+    after the interrupt, with nothing left on the lips' reach."""
     talk = {"type": "say", "id": "talk", "text": "We were talking about something rather long and winding, were we not?"}
     stop, say = {"type": "interrupt", "id": "stop"}, {"type": "say", "id": "next", "text": "Sorry, go on."}
-    for after in (0, 4):
+    for after in (0, 4, 40, 80):
         events, (header, rows), code, err = replay(run, tmp, "barge_follow", [(31, talk), (120, stop), (120 + after, say)])
         first, behind = first_word(events, "next"), 120 + after - 30 + 1 + 5  # time 0 after the next emitted tick, then the lead-in
         check("barge-in, replayed: the say %d ticks after the interrupt sounds at %s (behind the head: %d..%d)" %
