@@ -146,6 +146,19 @@ TEST(SayFromRest, BehindTheHeadWithinASecondOfAnInterrupt) {
       expect_behind({{50, kSay}, {120, kInterrupt}, {placed, say}}, placed, placed + 300, 101);
 }
 
+// The smile released by the interrupt (release_emotions) instead of kept:
+// once its fall is over (the released display's offset after the
+// interrupt's tick), behind the head as without one; 0.5 s after the
+// interrupt it still falls, and the say waits.
+TEST(SayFromRest, BehindTheHeadOnceTheInterruptsReleasedSmileFell) {
+  const std::string release = R"({"type":"interrupt","id":"i","release_emotions":true})";
+  for (const Tick placed : {Tick{200}, Tick{240}})
+    expect_behind({{50, kSmilingSay}, {120, release}, {placed, kPlain}}, placed, placed + 300, 101);
+  const Played r = run({{50, kSmilingSay}, {120, release}, {170, kPlain}}, 0, 500);
+  ASSERT_FALSE(of(r, "word", "p").empty());
+  EXPECT_GE(of(r, "word", "p")[0]["tick"].get<Tick>(), 170);
+}
+
 // A say with its own emotion on a quiet face: its speech behind the head
 // as a say without one; its display from the placement on (it needs the
 // lookahead: the smile conflicts with the lips), up to a lookahead after
