@@ -17,7 +17,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 import mien_cli  # noqa: E402
-from live_client import check_replays, frames, kept_every_deadline, lip_columns, replay, summary  # noqa: E402
+from live_client import check_replays, frames, lip_columns, replay  # noqa: E402
 
 HZ = 100
 
@@ -129,23 +129,7 @@ def check_interrupt_and_replay(run, check, tmp):
     check("interrupt: no word of it from the interrupt on", stop and not late_words, late_words)
     check("the say after the interrupt plays", len(of(events, "ended", "next")) == 1)
 
-    replay_a = os.path.join(tmp, "replay_a.csv")
-    replay_b = os.path.join(tmp, "replay_b.csv")
-    ra = run("serve", "--headless", "--replay", record, "--frames", replay_a, text=True)
-    rb = run("serve", "--headless", "--replay", record, "--frames", replay_b, text=True)
-    check("replay runs (exit 0)", ra.returncode == 0 and rb.returncode == 0, ra.stderr[-300:])
-    a, b = mien_cli.read_bytes(replay_a), mien_cli.read_bytes(replay_b)
-    check("replay: the same frames twice, bit for bit", a == b and len(a) > 0)
-    replayed_events = [json.loads(x) for x in ra.stdout.splitlines()]
-    check("replay: the same events as the live run, but for timing",
-          sorted(json.dumps(e, sort_keys=True) for e in replayed_events if e["event"] != "state") ==
-          sorted(json.dumps(e, sort_keys=True) for e in events if e["event"] != "state"))
-    s = summary(err)
-    if kept_every_deadline(s):
-        check("replay = the live run's frames, bit for bit (the live run kept every deadline)",
-              mien_cli.read_bytes(live_frames) == a)
-    else:
-        print("note  live run missed deadlines (%r): live = replay frames not compared" % s)
+    replay_a = check_replays(run, check, tmp, "interrupt", record, events, err, live_frames)
     header, rows = frames(replay_a)
     cols = lip_columns(header)
     worst = max((abs(rows[i][c] - rows[i - 1][c]) for i in range(1, len(rows)) for c in cols), default=1)
@@ -287,19 +271,7 @@ def check_marks(run, check, tmp):
     check("marks: word events at the audio's tick + their time (audio at tick %d)" % audio,
           [(w["index"], w["text"], w["time"], w["tick"]) for w in words] ==
           [(0, "Hello", 0.006, audio + 1), (1, "Bob", 0.33, audio + 33)], words)
-    a, b = (os.path.join(tmp, "marks_replay_%s.csv" % k) for k in "ab")
-    ra = run("serve", "--headless", "--replay", record, "--frames", a, text=True)
-    rb = run("serve", "--headless", "--replay", record, "--frames", b, text=True)
-    check("marks: the recording replays to the same frames twice, and the same events",
-          ra.returncode == 0 and mien_cli.read_bytes(a) == mien_cli.read_bytes(b) and
-          sorted(x for x in ra.stdout.splitlines() if json.loads(x).get("event") != "state") ==
-          sorted(json.dumps(e, separators=(",", ":")) for e in events),
-          ra.stderr[-300:])
-    s = summary(err)
-    if kept_every_deadline(s):
-        check("marks: replay = the live run's frames, bit for bit", mien_cli.read_bytes(live) == mien_cli.read_bytes(a))
-    else:
-        print("note  marks: live run missed deadlines (%r): live = replay frames not compared" % s)
+    check_replays(run, check, tmp, "marks", record, events, err, live)
 
     # The visemes on their ticks: a Rhubarb cue list whose audio starts at
     # tick 69 (a recording at tick 0 without "shown": 0 - 31 + 100, the

@@ -10,7 +10,8 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 import mien_cli  # noqa: E402
-from test_serve import of, serve, summary  # noqa: E402
+from live_client import summary  # noqa: E402
+from test_serve import of, serve  # noqa: E402
 
 
 def running_threads(run):
