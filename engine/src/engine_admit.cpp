@@ -305,10 +305,13 @@ Status EngineCore::add_segment(const LipSegment& s) {
   if (fit == SegmentFit::late || fit == SegmentFit::waits) return Status::late_movement;
   const Status st = lips_.add(s);
   if (!ok(st)) return st;
-  const bool behind = fit == SegmentFit::behind || fit == SegmentFit::after_cut;
+  const bool behind = fit == SegmentFit::behind || fit == SegmentFit::after_cut || fit == SegmentFit::after_cut_lips;
   if (fit == SegmentFit::opens_gate || behind) lips_.set_gate(s.start);
   if constexpr (detail::kSimdLanes)
-    if (behind) behind_[0].remark_from = static_cast<Tick>((static_cast<std::int64_t>(s.start) + 255) / 256);
+    if (behind) {
+      behind_[0].remark_from = static_cast<Tick>((static_cast<std::int64_t>(s.start) + 255) / 256);
+      behind_[0].lips_only = fit == SegmentFit::after_cut_lips;
+    }
   // A segment a speech cut drops (before its keep_from, until the drop)
   // makes no speech that lasts: the cut set where its speech is quiet.
   if (cut_.dropped || s.start >= cut_.keep_from) {

@@ -113,13 +113,19 @@ bool EngineCore::behind_admissible(Tick from) const {
 // other channel's curve is off 0 on a parameter in reach from E − 1 on
 // (what came back after the drop is at rest: the blocks and levels the new
 // speech sets from E on cap nothing that moves, and no ramp of theirs
-// that in time would have begun before E shows).
+// that in time would have begun before E shows). Graded, also where one
+// is (a smile the interrupt kept, coming back): its lips only behind the
+// head, its blocks and levels from the head on, as for speech added at the
+// head, so what they lower yields over a whole lookahead from E while the
+// lips already move (graded shows a conflicting muscle partly under the
+// lips anyway; the paper's rule never shows both: there it is refused).
 EngineCore::SegmentFit EngineCore::after_cut_fit(Tick from) const {
   if constexpr (detail::kSimdLanes) {
     if (config_.priority[0] != Channel::speech || !cut_.resumable || from < cut_.from) return SegmentFit::late;
     if (from > next_emit_tick() + 1) return SegmentFit::waits;
     if (!cut_.dropped) return SegmentFit::late;
-    return from <= cut_.drop_head || reach_quiet(from, from - 2) ? SegmentFit::after_cut : SegmentFit::late;
+    if (from <= cut_.drop_head || reach_quiet(from, from - 2)) return SegmentFit::after_cut;
+    return config_.resolution == Resolution::graded ? SegmentFit::after_cut_lips : SegmentFit::late;
   }
   return SegmentFit::late;
 }
@@ -129,13 +135,16 @@ void EngineCore::remark_behind() {
     Behind& b = behind_[0];
     const Tick from = b.remark_from;
     b.remark_from = kNone;
+    const bool lips_only = b.lips_only;  // after_cut_lips: the blocks and levels as marked
+    b.lips_only = false;
     for (Tick t = from; t < head_; ++t) {
-      remark_tick(t);
+      if (lips_only) lips_activation(t, lookahead_at(t));
+      else remark_tick(t);
       // After a cut's drop (after_cut_fit) the head blends its fall by max
       // (cut_after_head): so here too, in the ticks the fall reaches.
       if (cut_.dropped && t < cut_.from + cut_.fall) cut_after_head(t, lookahead_at(t));
     }
-    retrack_blocks();
+    if (!lips_only) retrack_blocks();
   }
 }
 

@@ -254,6 +254,63 @@ TEST(ResumeAfterCut, TheFallAndTheNewSpeechByMax) {
       }
 }
 
+// Graded, past the drop with a smile kept under both sentences (it comes
+// back after the cut): the new speech's lips behind the head, its blocks
+// from the head on. The same frames wherever the head was; the smile as
+// with the cut alone in every tick emitted before the new speech came
+// (before E, the next emitted tick then), then lower than that from E on,
+// by the head at the latest (it yields over the lookahead to the head,
+// while the lips already move from E + 1), and while it speaks.
+TEST(ResumeAfterCut, WithASmileTheLipsLead) {
+  if (!detail::kSimdLanes) GTEST_SKIP() << "speech behind the head needs 128-bit lanes";
+  int runs = 0;
+  for (const int hz : {100, 60}) {
+    const Tick lookahead = lookahead_at(hz);
+    for (const Tick after : {lookahead + 5, 2 * lookahead + 10}) {
+      Barge b;
+      b.hz = hz;
+      b.smile = true;
+      b.at = 2 * hz;
+      b.placed = b.at + after;
+      const Fed on_time = run(b);
+      ASSERT_EQ(on_time.resumed, Status::ok) << what_of(b);
+      EXPECT_EQ(on_time.taken_at, b.placed) << what_of(b);
+      for (const Tick lag : {Tick{1}, lookahead - 2}) {
+        b.lag = lag;
+        const Fed early = run(b);
+        EXPECT_EQ(early.resumed, Status::ok) << what_of(b);
+        EXPECT_EQ(early.taken_at, b.placed) << what_of(b) << ": it waits for the head";
+        EXPECT_TRUE(same_values(early, on_time)) << what_of(b);
+        ++runs;
+      }
+      b.lag = 0;
+      b.again = false;
+      const Fed cut = run(b);
+      ASSERT_EQ(cut.frames.size(), on_time.frames.size());
+      const std::size_t smile = index(Param::zygomatic_major_l);
+      const Tick from = b.placed - lookahead + 1;  // its first tick (the head at placed, E = from − 1)
+      int first_lower = -1;
+      for (std::size_t k = 0; k < cut.frames.size() && first_lower < 0; ++k) {
+        if (static_cast<Tick>(k) < from - 1) {
+          ASSERT_EQ(on_time.frames[k].value[smile], cut.frames[k].value[smile]) << what_of(b) << ": tick " << k;
+        } else if (on_time.frames[k].value[smile] < cut.frames[k].value[smile]) {
+          first_lower = static_cast<int>(k);
+        }
+      }
+      EXPECT_GE(first_lower, from - 1) << what_of(b);
+      // (where the ceilings the cut speech lowered are still coming back,
+      // the ramp meets them later)
+      EXPECT_LE(first_lower, b.placed) << what_of(b) << ": it yields from E on, by the head";
+      int most = 0;  // how far it yields while the new sentence speaks (its lips from `from`)
+      for (Tick k = b.placed; k < from + hz; ++k)
+        most = std::max(most, cut.frames[static_cast<std::size_t>(k)].value[smile] - on_time.frames[static_cast<std::size_t>(k)].value[smile]);
+      std::printf("%s: the smile lowered by up to %d (Q14) under the new speech\n", what_of(b).c_str(), most);
+      EXPECT_GT(most, int{testing::q(0.1)}) << what_of(b);
+    }
+  }
+  EXPECT_EQ(runs, 8);
+}
+
 // No step larger than when the new speech waits for the cut's keep_from
 // (its first sound a lookahead and a lip radius later), nor than 0.2 a
 // tick on the lips at 100 Hz.
@@ -262,13 +319,14 @@ TEST(ResumeAfterCut, NoLargerStepThanWaiting) {
   const Tick lookahead = lookahead_at(100);
   for (const Resolution resolution : {Resolution::graded, Resolution::paper})
     for (const bool smile : {false, true})
-      // 2: the new speech inside the cut's fall; past the drop (the smile
-      // then one that ended before the interrupt).
+      // 2: the new speech inside the cut's fall; past the drop (by the
+      // paper's rule the smile then one that ended before the interrupt;
+      // graded, kept: the lips lead its blocks).
       for (const Tick after : {Tick{2}, Tick{5}, lookahead + 5, 2 * lookahead + 10}) {
       Barge b;
       b.resolution = resolution;
       b.smile = smile;
-      if (after > lookahead) b.smile_s = 1.0;
+      if (after > lookahead && resolution == Resolution::paper) b.smile_s = 1.0;
       b.placed = b.at + after;
       const Fed resumed = run(b);
       ASSERT_EQ(resumed.resumed, Status::ok) << what_of(b);
@@ -293,10 +351,12 @@ TEST(ResumeAfterCut, RefusedWhereItWouldNotBeTheSame) {
   // The cut segments not dropped yet (the head at the interrupt's + 1 drops them).
   b.placed = b.at + 1;
   EXPECT_EQ(run(b).resumed, Status::late_movement);
-  // Its first tick after the head that dropped them, with a smile the
-  // ticks between (marked without it) show coming back, or one that ends
-  // at the next emitted tick E, not at 0 before it: the new speech would
-  // lower them there, over less than the lookahead it needs.
+  // Its first tick after the head that dropped them, by the paper's rule
+  // with a smile the ticks between (marked without it) show coming back, or
+  // one that ends at the next emitted tick E, not at 0 before it: the new
+  // speech would block them there, over less than the lookahead it needs
+  // (graded its lips lead its blocks instead: WithASmileTheLipsLead).
+  b.resolution = Resolution::paper;
   b.placed = b.at + lookahead + 1;
   b.smile = true;
   EXPECT_EQ(run(b).resumed, Status::late_movement);
@@ -308,6 +368,7 @@ TEST(ResumeAfterCut, RefusedWhereItWouldNotBeTheSame) {
   b.smile = false;
   b.placed = b.at + lookahead + 1;
   EXPECT_EQ(run(b).resumed, Status::ok);
+  b.resolution = Resolution::graded;
   // Other speech after the cut (kept): in order after it only.
   b.placed = b.at + 5;
   b.kept = true;

@@ -183,6 +183,9 @@ class EngineCore {
   // (every tick evaluated after the drop is then marked again with it), or
   // later where no other channel's movement is off 0 on a parameter the
   // lips may block or lower from the tick before the next emitted one on.
+  // Graded, later where one is: then the ticks behind the head get its lips
+  // only, and its blocks start at the head, as for speech added there (what
+  // they lower yields over the lookahead while it already speaks).
   // Only at the tick after next_emit_tick(), so its frames do not depend on
   // where the head was when it came: before that it waits (segment_waits;
   // a live feed holds it back). The ticks marked again get what the head
@@ -195,7 +198,7 @@ class EngineCore {
   // speech it follows is dropped, so it need not start after that.
   bool segment_resumes(const LipSegment& s) const {
     const SegmentFit f = segment_fit(s);
-    return f == SegmentFit::after_cut || f == SegmentFit::waits;
+    return f == SegmentFit::after_cut || f == SegmentFit::after_cut_lips || f == SegmentFit::waits;
   }
 
   // Cuts the speech held and to come that starts before cut.keep_from: from
@@ -262,7 +265,9 @@ class EngineCore {
   // How a segment fits (segment_admissible): refused, beyond the lip
   // window, opening speech from rest (its start the lip gate), or after
   // such a start not yet evaluated.
-  enum class SegmentFit : std::uint8_t { late, window, opens_gate, in_gate, behind, after_cut, waits };
+  // after_cut_lips: resuming after a cut, its lips behind the head and its
+  // blocks from the head on (after_cut_fit).
+  enum class SegmentFit : std::uint8_t { late, window, opens_gate, in_gate, behind, after_cut, after_cut_lips, waits };
   SegmentFit segment_fit(const LipSegment& s) const;
   // Speech from rest behind the head (segment_admissible), where there are
   // 128-bit lanes: whether its first tick `from` may be, the parameters the
@@ -271,7 +276,7 @@ class EngineCore {
   // bookkeeping after it (engine/src/late_speech.cpp).
   bool behind_admissible(Tick from) const;
   bool reach_quiet(Tick from, Tick quiet) const;
-  SegmentFit after_cut_fit(Tick from) const;  // after_cut, waits or late
+  SegmentFit after_cut_fit(Tick from) const;  // after_cut, after_cut_lips, waits or late
   Tick reach_until(const MovementSlot& s, Tick next) const;
   void note_retired(std::size_t c, const MovementSlot& s, Tick next);
   void remark_behind();

@@ -120,13 +120,15 @@ struct CutState {
 };
 
 // Speech from rest behind the head (EngineCore::behind_admissible): the
-// first tick to mark again at the next step() (kNoTick: none); the latest
+// first tick to mark again at the next step() (kNoTick: none), and whether
+// with the lips only (after_cut_lips: the blocks as marked); the latest
 // end of a retired movement of another channel on a parameter in reach;
 // the latest emitted tick at which a shared ceiling in reach left the
 // ring's value, rose, or held still with its flicker window open; reach,
 // the conflicts of the lip parameters, and the same as lanes (0 / −1).
 struct BehindState {
   Tick remark_from = kNoTick, busy_until = kNoTick, unrest_at = kNoTick;
+  bool lips_only = false;
   std::uint64_t reach = 0;
   std::array<q14_storage, kParamCount> reach_lanes{};
 };

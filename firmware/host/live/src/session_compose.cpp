@@ -142,11 +142,14 @@ Tick Session::speech_lead(const script::Script& out, Tick placed, Tick base) con
     const Tick into = static_cast<Tick>((out.segments.front().start + 255) / 256);  // its first segment's tick from its time 0
     const Tick lead = std::max(first_tick, resume_cut_at_ + 3 - lookahead - into);
     if (lead + into <= resume_cut_at_ + 1) return std::min(lead, base);
-    // Later, its first segment past that head, where no movement a request
-    // queued on the lips' reach may be off 0 from the tick before the one
-    // the engine emits as it takes it (that segment's tick less 2:
-    // EngineCore's reach_quiet): at first_tick, as on a quiet face.
-    if (first_tick + into > resume_cut_at_ + 1 && *std::max_element(lips_until_[1].begin(), lips_until_[1].end()) <= first_tick + into - 2)
+    // Later, its first segment past that head: at first_tick, as on a quiet
+    // face. Graded, always (with something on the lips' reach still moving,
+    // the engine's blocks of it start at its head); by the paper's rule
+    // where no movement a request queued on the lips' reach may be off 0
+    // from the tick before the one the engine emits as it takes it (that
+    // segment's tick less 2: EngineCore's reach_quiet).
+    const bool quiet = *std::max_element(lips_until_[1].begin(), lips_until_[1].end()) <= first_tick + into - 2;
+    if (first_tick + into > resume_cut_at_ + 1 && (options_.engine.resolution == Resolution::graded || quiet))
       return std::min(first_tick, base);
   }
   Tick onset = 0;  // the longest Dmin+, ticks

@@ -58,17 +58,21 @@ TEST(SayFromRest, AfterASayHasEnded) {
 const std::string kSmilingSay =
     R"({"type":"say","id":"a","text":"Hello there, how are you today? I am very well indeed.","emotion":{"happiness":0.6}})";
 
-TEST(SayFromRest, AfterAnInterruptWithItsSmileKept) {
-  // The cut's keep_from (the lip window of its tick) passed: from rest again.
-  expect_from_rest({{50, kSmilingSay}, {120, kInterrupt}, {170, kHello}}, 170, "h", 500);
+TEST(SayFromRest, AfterAnInterruptByThePapersRule) {
+  // The paper's rule with the smile kept: the cut's keep_from (the lip
+  // window of its tick) passed, from rest again at the placement.
+  const Played r = run({{50, kSmilingSay}, {120, kInterrupt}, {170, kHello}}, 0, 500, Resolution::paper);
+  ASSERT_FALSE(of(r, "word", "h").empty());
+  EXPECT_GE(of(r, "word", "h")[0]["tick"].get<Tick>(), 170);
+  EXPECT_LE(of(r, "word", "h")[0]["tick"].get<Tick>(), 170 + 6);
 }
 
-TEST(SayFromRest, NotWithinAnInterruptsLipWindowWithItsSmileKept) {
-  // A lookahead after an interrupt, too late to follow its cut behind the
-  // head with the smile coming back (below), the say waits for the cut's
-  // keep_from (what the cut drops lies before it), as speech waits for the
-  // lip window.
-  const Played r = run({{50, kSmilingSay}, {120, kInterrupt}, {155, kHello}}, 0, 500);
+TEST(SayFromRest, NotWithinAnInterruptsLipWindowByThePapersRule) {
+  // The paper's rule, a lookahead after an interrupt, with the smile
+  // coming back: too late to follow its cut behind the head (below), the
+  // say waits for the cut's keep_from (what the cut drops lies before it),
+  // as speech waits for the lip window.
+  const Played r = run({{50, kSmilingSay}, {120, kInterrupt}, {155, kHello}}, 0, 500, Resolution::paper);
   ASSERT_FALSE(of(r, "word", "h").empty());
   EXPECT_GE(of(r, "word", "h")[0]["tick"].get<Tick>(), 155 + 7);
 }
@@ -132,31 +136,38 @@ TEST(SayFromRest, BehindTheHeadRightAfterAnInterrupt) {
       }
 }
 
-// Later after an interrupt, with nothing a request queued on the lips'
-// reach left moving (the say's signals released, its lips fallen by tick
-// 100): behind the head too, from 0.3 s to over a second after it, where
-// the cut speech's lowered ceilings are still coming back (EngineCore's
-// after_cut_fit past the drop: it waits for the head), with and without
-// the say's emotion. (Before, from ≈ 0.25 s to ≈ 1.2 s after an interrupt
-// its first sound came a lookahead and the lead-in after it.)
+// Later after an interrupt, from 0.3 s to over a second after it: behind
+// the head too (EngineCore's after_cut_fit past the drop: it waits for the
+// head), with and without the say's emotion, after a say without one (the
+// cut speech's lowered ceilings still coming back), and after one whose
+// smile the interrupt kept (it comes back after the cut; the new speech's
+// blocks start at the head, so the smile yields from the next emitted tick
+// on while the lips already move: no larger step than the cut's or the
+// say's alone) or released.
+// (Before, from ≈ 0.25 s to ≈ 1.2 s after an interrupt its first sound
+// came a lookahead and the lead-in after it.)
 TEST(SayFromRest, BehindTheHeadWithinASecondOfAnInterrupt) {
   const std::string happy = R"({"type":"say","id":"p","text":"Hello there.","emotion":{"happiness":0.7}})";
-  for (const std::string& say : {kPlain, happy})
-    for (const Tick placed : {Tick{150}, Tick{155}, Tick{170}, Tick{200}, Tick{240}})
-      expect_behind({{50, kSay}, {120, kInterrupt}, {placed, say}}, placed, placed + 300, 101);
-}
-
-// The smile released by the interrupt (release_emotions) instead of kept:
-// once its fall is over (the released display's offset after the
-// interrupt's tick), behind the head as without one; 0.5 s after the
-// interrupt it still falls, and the say waits.
-TEST(SayFromRest, BehindTheHeadOnceTheInterruptsReleasedSmileFell) {
   const std::string release = R"({"type":"interrupt","id":"i","release_emotions":true})";
-  for (const Tick placed : {Tick{200}, Tick{240}})
-    expect_behind({{50, kSmilingSay}, {120, release}, {placed, kPlain}}, placed, placed + 300, 101);
-  const Played r = run({{50, kSmilingSay}, {120, release}, {170, kPlain}}, 0, 500);
-  ASSERT_FALSE(of(r, "word", "p").empty());
-  EXPECT_GE(of(r, "word", "p")[0]["tick"].get<Tick>(), 170);
+  const std::pair<std::string, std::string> cuts[] = {{kSay, kInterrupt}, {kSmilingSay, kInterrupt}, {kSmilingSay, release}};
+  for (const auto& [before, stop] : cuts)
+    for (const std::string& say : {kPlain, happy})
+      for (const Tick placed : {Tick{150}, Tick{170}, Tick{200}, Tick{240}}) {
+        expect_behind({{50, before}, {120, stop}, {placed, say}}, placed, placed + 300, 101);
+        const auto largest_smile_step = [](const Played& r) {
+          int most = 0;
+          for (std::size_t k = 101; k < r.frames.size(); ++k)
+            most = std::max(most, std::abs(r.frames[k].value[index(Param::zygomatic_major_l)] -
+                                           r.frames[k - 1].value[index(Param::zygomatic_major_l)]));
+          return most;
+        };
+        // The smile moves no more a tick than with the cut alone (coming
+        // back, or released) or the new say alone (its own emotion's onset).
+        const int most = largest_smile_step(run({{50, before}, {120, stop}, {placed, say}}, 0, placed + 300));
+        const int cut_alone = largest_smile_step(run({{50, before}, {120, stop}}, 0, placed + 300));
+        const int say_alone = largest_smile_step(run({{placed, say}}, 0, placed + 300));
+        EXPECT_LE(most, std::max(cut_alone, say_alone)) << "placed " << placed << ": the smile's largest step, Q14";
+      }
 }
 
 // A say with its own emotion on a quiet face: its speech behind the head
@@ -202,18 +213,14 @@ TEST(SayFromRest, BehindTheHeadAfterASayCutAsItStarted) {
     expect_behind({{100, say}, {135, kInterrupt}, {200, say}, {cut, kInterrupt}, {cut + 130, kPlain}}, cut + 130, cut + 430);
 }
 
-TEST(SayFromRest, AtThePlacementSoonAfterSpeechOrAnEmotion) {
-  // Within a second of an interrupt's lip window with the smile kept, or
-  // with a smile queued by a markup request: placed as before (the first
-  // sound 5 ticks on).
+TEST(SayFromRest, AtThePlacementWithASmileOnTheFace) {
+  // A smile queued by a markup request (no interrupt): placed as before
+  // (the first sound 5 ticks on).
   const std::string smile = R"({"type":"markup","markup":"<EMOTIONDISPLAY time=\"0\" duration=\"1\" happiness=\"0.8\"/>"})";
-  for (const auto& lines : {std::vector<std::pair<Tick, std::string>>{{50, kSmilingSay}, {120, kInterrupt}, {200, kPlain}},
-                            std::vector<std::pair<Tick, std::string>>{{100, smile}, {300, kPlain}}}) {
-    const Played r = run(lines, 0, 700);
-    const std::vector<Json> words = of(r, "word", "p");
-    ASSERT_FALSE(words.empty());
-    EXPECT_GE(words[0]["tick"].get<Tick>(), lines.back().first);
-  }
+  const Played r = run({{100, smile}, {300, kPlain}}, 0, 700);
+  const std::vector<Json> words = of(r, "word", "p");
+  ASSERT_FALSE(words.empty());
+  EXPECT_GE(words[0]["tick"].get<Tick>(), 300);
 }
 
 // Marks from rest: their lips may start at the placement, so audio that

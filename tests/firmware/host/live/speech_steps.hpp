@@ -47,10 +47,12 @@ struct Played {
 };
 
 // lines: (tick, request) in order; lag: ticks the head is short of the tick.
-inline Played run(const std::vector<std::pair<Tick, std::string>>& lines, Tick lag, Tick end) {
+inline Played run(const std::vector<std::pair<Tick, std::string>>& lines, Tick lag, Tick end,
+                  Resolution resolution = Resolution::graded) {
   auto engine = std::make_unique<TestEngine>();
   SessionOptions o;
   o.idle_life = false;
+  o.engine.resolution = resolution;
   EXPECT_TRUE(ok(engine->configure(o.engine)));
   o.slots_per_channel = engine->slots_per_channel();
   o.lookahead_ticks = engine->lookahead_ticks();
