@@ -153,12 +153,10 @@ Tick Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     // Near the lips (Session::speech_lead): what was dropped never plays.
     // What ended before `from` ended by min(·, from); what is left after it
     // is in q.
-    for (std::size_t k = 0; k < lips_until_.size(); ++k) {
-      Tick& until = lips_until_[k][c];
-      until = std::min(until, from);
-      for (const Queued& m : q)
-        if (((m.lips >> k) & 1u) != 0 && m.end > until) until = m.end;
-    }
+    Tick& near = near_lips_until_[c];
+    near = std::min(near, from);
+    for (const Queued& m : q)
+      if (m.near && m.end > near) near = m.end;
     if (q.empty() || q.back().end <= from || q.back().start >= from) continue;
     const bool theirs = q.back().tag >= first_tag && !q.back().held && channel != Channel::gaze &&
                         channel != Channel::manipulator && channel != Channel::emotion;
@@ -187,8 +185,7 @@ Tick Session::cancel_from(std::uint32_t first_tag, Tick at, std::uint32_t tag, b
     // fall is at 0 from its start + the released movement's offset on
     // (m.onset: that offset, at least 1), where the engine stops counting
     // it (EngineCore::reach_until: + 1 tick), not at its end.
-    for (auto& until : lips_until_)
-      if (until[c] > m.start) until[c] = std::max(m.start, std::min(m.end, m.start + m.onset + 1));
+    if (near > m.start) near = std::max(m.start, std::min(m.end, m.start + m.onset + 1));
     // At 0 from start + onset on: what is left of it (to a long movement's
     // end, for the channel's order) keeps no one waiting.
     released = std::max(released, m.start + m.onset);

@@ -324,7 +324,7 @@ std::optional<RequestError> Session::order(const Request& r, const script::Scrip
     if (stretch && spec.channel == Channel::head) pace_stretched(spec, p);
     const bool blocking = blocks(spec, queue);
     queue.push_back({spec.start, spec.end, m.spec.offset, tag, arrived >= 0, false, natural_end, blocking, !scripted});
-    queue.back().lips = lips_touch(spec);
+    queue.back().near = near_lips(spec);
     p.kept.push_back(spec);
     p.last_end = std::max(p.last_end, natural_end);
   }
@@ -345,9 +345,7 @@ void Session::send(const Request& r, const script::Script& s, Tick base, Tick ar
   Tick first = p.kept.empty() ? base : p.kept.front().start;
   Tick end = p.last_end;
   for (const MovementSpec& m : p.kept) {
-    const std::uint8_t lips = lips_touch(m);
-    for (std::size_t k = 0; k < lips_until_.size(); ++k)
-      if (Tick& until = lips_until_[k][index(m.channel)]; m.end > until && ((lips >> k) & 1u) != 0) until = m.end;
+    if (Tick& until = near_lips_until_[index(m.channel)]; m.end > until && near_lips(m)) until = m.end;
     LiveItem item;
     item.kind = LiveItem::Kind::movement;
     item.tag = tag;

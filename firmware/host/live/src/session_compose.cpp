@@ -93,9 +93,9 @@ void Session::place_speech(script::Script& out, Tick placed, Tick& base) {
   }
 }
 
-std::uint8_t Session::lips_touch(const MovementSpec& m) const {
+bool Session::near_lips(const MovementSpec& m) const {
   std::uint64_t conflicts[kParamCount];
-  if (!expand_conflicts(options_.engine.conflicts, conflicts)) return kNearLips | kReachLips;
+  if (!expand_conflicts(options_.engine.conflicts, conflicts)) return true;
   std::uint64_t reach = 0, near = 0;  // what the lips block or lower; what lowers that
   for (std::size_t g = 0; g < kLipParamCount; ++g)
     for (std::size_t p = 0; p < kParamCount; ++p)
@@ -103,13 +103,9 @@ std::uint8_t Session::lips_touch(const MovementSpec& m) const {
   near = reach;
   for (std::size_t p = 0; p < kParamCount; ++p)
     if (((reach >> p) & 1u) != 0) near |= conflicts[p];
-  std::uint8_t touch = 0;
   for (std::size_t p = 0; p < kParamCount; ++p)
-    if (m.target[p] != 0) {
-      if (((near >> p) & 1u) != 0) touch |= kNearLips;
-      if (((reach >> p) & 1u) != 0) touch |= kReachLips;
-    }
-  return touch;
+    if (m.target[p] != 0 && ((near >> p) & 1u) != 0) return true;
+  return false;
 }
 
 // Speech from rest whose first sound may start behind the engine's head,
@@ -145,10 +141,11 @@ Tick Session::speech_lead(const script::Script& out, Tick placed, Tick base) con
     // Later, its first segment past that head: at first_tick, as on a quiet
     // face. Graded, always (with something on the lips' reach still moving,
     // the engine's blocks of it start at its head); by the paper's rule
-    // where no movement a request queued on the lips' reach may be off 0
-    // from the tick before the one the engine emits as it takes it (that
-    // segment's tick less 2: EngineCore's reach_quiet).
-    const bool quiet = *std::max_element(lips_until_[1].begin(), lips_until_[1].end()) <= first_tick + into - 2;
+    // where no movement a request queued near the lips may be off 0 from
+    // the tick before the one the engine emits as it takes it (that
+    // segment's tick less 2; the engine counts the lips' reach alone:
+    // EngineCore's reach_quiet).
+    const bool quiet = *std::max_element(near_lips_until_.begin(), near_lips_until_.end()) <= first_tick + into - 2;
     if (first_tick + into > resume_cut_at_ + 1 && (options_.engine.resolution == Resolution::graded || quiet))
       return std::min(first_tick, base);
   }
@@ -169,7 +166,7 @@ Tick Session::speech_lead(const script::Script& out, Tick placed, Tick base) con
   const Tick movements_quiet = std::min(first_tick - 2 * lookahead, first_tick - lookahead - recovery);
   const std::int64_t first_q8 = static_cast<std::int64_t>(first_tick) * 256 + out.segments.front().start;
   if (blocks_q8_ > static_cast<std::int64_t>(speech_quiet) * 256 || first_q8 < quiet_q8_ ||
-      *std::max_element(lips_until_[0].begin(), lips_until_[0].end()) > movements_quiet)
+      *std::max_element(near_lips_until_.begin(), near_lips_until_.end()) > movements_quiet)
     return base;
   // Its time 0 (the audio's first sample, espeak-ng's lead-in before the
   // first sound) there too: the audio plays a clip from its start tick, and

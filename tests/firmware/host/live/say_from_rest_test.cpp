@@ -87,10 +87,11 @@ TEST(SayFromRest, NotWithinAnInterruptsLipWindowByThePapersRule) {
 const std::string kPlain = R"({"type":"say","id":"p","text":"Hello there."})";
 
 // The lips at rest from still_from (default placed − 80) up to the first sound.
-void expect_behind(const std::vector<std::pair<Tick, std::string>>& lines, Tick placed, Tick end, Tick still_from = -1) {
+void expect_behind(const std::vector<std::pair<Tick, std::string>>& lines, Tick placed, Tick end, Tick still_from = -1,
+                   Resolution resolution = Resolution::graded) {
   if (still_from < 0) still_from = placed - 80;
   for (const Tick lag : {Tick{0}, Tick{3}}) {
-    const Played r = run(lines, lag, end);
+    const Played r = run(lines, lag, end, resolution);
     const std::vector<Json> words = of(r, "word", "p");
     ASSERT_FALSE(words.empty());
     const Tick first = words[0]["tick"].get<Tick>();
@@ -168,6 +169,15 @@ TEST(SayFromRest, BehindTheHeadWithinASecondOfAnInterrupt) {
         const int say_alone = largest_smile_step(run({{placed, say}}, 0, placed + 300));
         EXPECT_LE(most, std::max(cut_alone, say_alone)) << "placed " << placed << ": the smile's largest step, Q14";
       }
+  // The paper's rule: the same once nothing near the lips is left moving
+  // (the session counts what lowers the lips' reach too, wider than the
+  // engine's test: the released signals' fall holds a say 0.3 s after the
+  // interrupt at its placement).
+  for (const Tick placed : {Tick{200}, Tick{240}})
+    expect_behind({{50, kSay}, {120, kInterrupt}, {placed, kPlain}}, placed, placed + 300, 101, Resolution::paper);
+  const Played r = run({{50, kSay}, {120, kInterrupt}, {150, kPlain}}, 0, 450, Resolution::paper);
+  ASSERT_FALSE(of(r, "word", "p").empty());
+  EXPECT_GE(of(r, "word", "p")[0]["tick"].get<Tick>(), 150);
 }
 
 // A say with its own emotion on a quiet face: its speech behind the head

@@ -164,7 +164,7 @@ class Session {
     Tick natural_end = 0;  // a request's, before a running idle movement stretched it (0: end)
     bool blocking = true;  // may activate a conflicting parameter (or follows one that does): needs the lookahead
     bool generated = false;  // an auto signal (a say's nod, its sentence-end blink): gives way to a request's own
-    std::uint8_t lips = 0;   // a request's: lips_touch (speech_lead)
+    bool near = false;       // a request's, near_lips (speech_lead)
     // An idle head drift piece's targets (pitch, yaw, roll, Q14) and onset: a
     // request's head movement inside it returns to them (stretch_rests).
     std::array<std::int16_t, 3> drift{};
@@ -187,11 +187,9 @@ class Session {
   // the engine gives it the frames of speech placed in time (docs/live.md
   // "Latency"): the base (< placed), or placed where it may not.
   Tick speech_lead(const script::Script& out, Tick placed, Tick base) const;
-  // Whether m moves a parameter the lips may block or lower (kReachLips:
-  // the conflicts of the lip parameters), or one of those or one that
-  // lowers those (kNearLips: and their conflicts).
-  static constexpr std::uint8_t kNearLips = 1, kReachLips = 2;
-  std::uint8_t lips_touch(const MovementSpec& m) const;
+  // Whether m moves a parameter the lips may block or lower, or one that
+  // lowers those (the conflicts of the lip parameters' conflicts).
+  bool near_lips(const MovementSpec& m) const;
   void extend(const Request& r, Tick end);
   std::optional<RequestError> markup(const Request& r);
   std::optional<RequestError> look(const Request& r);
@@ -279,12 +277,11 @@ class Session {
   std::optional<Tick> shown_at_;  // asked by the line being handled
   Tick shown_ = -1;
   Tick busy_until_ = 0;  // the end of the last thing queued (a look: its arrival)
-  // Per channel, the latest tick a request movement queued near the lips
-  // may be off 0 there (its end; cut to a release's start, then the
-  // release's fall): [0] kNearLips, [1] kReachLips.
-  std::array<std::array<Tick, kChannelCount>, 2> lips_until_ = [] {
-    std::array<std::array<Tick, kChannelCount>, 2> never;
-    for (auto& u : never) u.fill(-(1 << 30));
+  // Per channel, the latest tick a request movement queued near_lips may
+  // be off 0 there (its end; cut to a release's start, then the release's fall).
+  std::array<Tick, kChannelCount> near_lips_until_ = [] {
+    std::array<Tick, kChannelCount> never;
+    never.fill(-(1 << 30));
     return never;
   }();
   std::array<std::vector<Queued>, kChannelCount> channels_{};  // per channel, in start order
