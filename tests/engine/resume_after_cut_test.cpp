@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
 #include <memory>
 #include <string>
 #include <vector>
@@ -150,6 +151,26 @@ std::string what_of(const Barge& b) {
          std::to_string(b.lag);
 }
 
+// b fed with the head on time, then with the new speech queued each lag
+// ticks before it: every run takes it (at b.placed where it waits for the
+// head) with the same frames. Counts the runs compared; returns the first.
+Fed same_wherever_the_head_was(Barge b, std::initializer_list<Tick> lags, bool waits, int& runs) {
+  const Fed on_time = run(b);
+  EXPECT_EQ(on_time.resumed, Status::ok) << what_of(b);
+  EXPECT_EQ(on_time.taken_at, b.placed) << what_of(b);
+  for (const Tick lag : lags) {
+    b.lag = lag;
+    const Fed early = run(b);
+    EXPECT_EQ(early.resumed, Status::ok) << what_of(b);
+    if (waits) {
+      EXPECT_EQ(early.taken_at, b.placed) << what_of(b) << ": it waits for the head";
+    }
+    EXPECT_TRUE(same_values(early, on_time)) << what_of(b);
+    ++runs;
+  }
+  return on_time;
+}
+
 TEST(ResumeAfterCut, SameFramesWhereverTheHeadWas) {
   if (!detail::kSimdLanes) GTEST_SKIP() << "speech behind the head needs 128-bit lanes";
   int runs = 0;
@@ -163,17 +184,7 @@ TEST(ResumeAfterCut, SameFramesWhereverTheHeadWas) {
           b.smile = smile;
           b.at = 2 * hz;
           b.placed = b.at + after;
-          const Fed on_time = run(b);
-          EXPECT_EQ(on_time.resumed, Status::ok) << what_of(b);
-          EXPECT_EQ(on_time.taken_at, b.placed) << what_of(b);
-          for (const Tick lag : {Tick{1}, after - 1}) {  // it comes after the interrupt
-            b.lag = lag;
-            const Fed early = run(b);
-            EXPECT_EQ(early.resumed, Status::ok) << what_of(b);
-            EXPECT_EQ(early.taken_at, b.placed) << what_of(b) << ": it waits for the head";
-            EXPECT_TRUE(same_values(early, on_time)) << what_of(b);
-            ++runs;
-          }
+          same_wherever_the_head_was(b, {Tick{1}, after - 1}, true, runs);  // it comes after the interrupt
         }
   EXPECT_EQ(runs, 48);
 }
@@ -199,19 +210,7 @@ TEST(ResumeAfterCut, PastTheDropSameFramesWhereverTheHeadWas) {
           b.smile_s = 1.0;  // to 1.5 s, before the interrupt at 2 s
           b.at = 2 * hz;
           b.placed = b.at + after;
-          const Fed on_time = run(b);
-          EXPECT_EQ(on_time.resumed, Status::ok) << what_of(b);
-          EXPECT_EQ(on_time.taken_at, b.placed) << what_of(b);
-          for (const Tick lag : {Tick{1}, lookahead - 2}) {
-            b.lag = lag;
-            const Fed early = run(b);
-            EXPECT_EQ(early.resumed, Status::ok) << what_of(b);
-            if (resolution == Resolution::graded) {
-              EXPECT_EQ(early.taken_at, b.placed) << what_of(b) << ": it waits for the head";
-            }
-            EXPECT_TRUE(same_values(early, on_time)) << what_of(b);
-            ++runs;
-          }
+          same_wherever_the_head_was(b, {Tick{1}, lookahead - 2}, resolution == Resolution::graded, runs);
         }
       }
   EXPECT_EQ(runs, 32);
@@ -272,18 +271,8 @@ TEST(ResumeAfterCut, WithASmileTheLipsLead) {
       b.smile = true;
       b.at = 2 * hz;
       b.placed = b.at + after;
-      const Fed on_time = run(b);
+      const Fed on_time = same_wherever_the_head_was(b, {Tick{1}, lookahead - 2}, true, runs);
       ASSERT_EQ(on_time.resumed, Status::ok) << what_of(b);
-      EXPECT_EQ(on_time.taken_at, b.placed) << what_of(b);
-      for (const Tick lag : {Tick{1}, lookahead - 2}) {
-        b.lag = lag;
-        const Fed early = run(b);
-        EXPECT_EQ(early.resumed, Status::ok) << what_of(b);
-        EXPECT_EQ(early.taken_at, b.placed) << what_of(b) << ": it waits for the head";
-        EXPECT_TRUE(same_values(early, on_time)) << what_of(b);
-        ++runs;
-      }
-      b.lag = 0;
       b.again = false;
       const Fed cut = run(b);
       ASSERT_EQ(cut.frames.size(), on_time.frames.size());
