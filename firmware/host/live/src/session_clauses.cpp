@@ -78,7 +78,16 @@ std::optional<RequestError> Session::say(const Request& r) {
   clause_.several = clauses.size() > 1;
   std::optional<RequestError> error = say_clause(r, clauses.front());
   if (!error && clauses.size() > 1) clauses_ = WaitingSay{r, std::move(clauses), 1, clause_.words, clause_.start_q8};
+  const bool behind = !error && clause_.start_q8 < static_cast<std::int64_t>(now()) * 256;
   clause_ = {};
+  // Its first clause behind the engine's head (speech_lead): the clauses
+  // that would start within the lip window of now go with it, in the same
+  // feed (the engine takes them after it, before it marks the ticks behind
+  // the head again); placed in a later round they would wait for that
+  // window, a longer pause than the clause's own (0.13 s more after a
+  // short first clause).
+  while (behind && clauses_ && speech_end_q8_ < static_cast<std::int64_t>(now() - 1) * 256 + lip_radius_q8_)
+    place_clause(true);
   return error;
 }
 
@@ -127,11 +136,20 @@ void Session::next_clause(const NowFn& now) {
   if (!clauses_) return;
   clock_ = &now;
   placed_ = kNotPlaced;
+  place_clause(false);
+  if (record_clause_) record_clause_(this->now());
+  clock_ = nullptr;
+}
+
+// The waiting say's next clause, placed at now() (with_opener: in the same
+// round as its first clause, which went behind the head).
+void Session::place_clause(bool with_opener) {
   words_.clear();
   WaitingSay& w = *clauses_;
   const Request r = w.request;
   clause_ = {};
   clause_.later = clause_.several = true;
+  clause_.with_opener = with_opener;
   clause_.first_word = w.words;
   clause_.say_start_q8 = w.start_q8;
   if (std::optional<RequestError> e = say_clause(r, w.clauses[w.next])) {
@@ -148,8 +166,6 @@ void Session::next_clause(const NowFn& now) {
     if (++w.next == w.clauses.size()) clauses_.reset();
   }
   clause_ = {};
-  if (record_clause_) record_clause_(this->now());
-  clock_ = nullptr;
 }
 
 // A request that comes while a say's clauses wait: they go first, each

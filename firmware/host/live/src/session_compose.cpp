@@ -73,7 +73,7 @@ void Session::place_speech(script::Script& out, Tick placed, Tick& base) {
     // the first segment may start at the placement itself: the engine has
     // evaluated no tick from there on (the placement is at or past its
     // head), and leaves out the anticipation before it.
-    std::int64_t earliest = placed > 0 ? static_cast<std::int64_t>(placed - 1) * 256 + lip_radius_q8_ : 0;
+    std::int64_t earliest = placed > 0 && !clause_.with_opener ? static_cast<std::int64_t>(placed - 1) * 256 + lip_radius_q8_ : 0;
     earliest = std::max<std::int64_t>(earliest, speech_end_q8_);
     if (placed > 0 && !clause_.later)
       earliest = std::min(earliest, std::max({static_cast<std::int64_t>(placed) * 256,

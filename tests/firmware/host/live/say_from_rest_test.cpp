@@ -180,6 +180,39 @@ TEST(SayFromRest, BehindTheHeadWithinASecondOfAnInterrupt) {
   EXPECT_GE(of(r, "word", "p")[0]["tick"].get<Tick>(), 150);
 }
 
+// A say of two clauses behind the head, on a quiet face and after an
+// interrupt: the second clause goes with the first (Session::say), so the
+// pause between them is the one at the head (53 ticks from "Sorry" to "go"
+// here; 66 before, when it waited for the lip window of its own round),
+// and its lips move, with the head on time and 3 ticks short.
+TEST(SayFromRest, TheClausesAfterOneBehindTheHeadKeepTheirPause) {
+  const std::string two = R"({"type":"say","id":"p","text":"Sorry, go on."})";
+  const std::string smile = R"({"type":"markup","markup":"<EMOTIONDISPLAY time=\"0\" duration=\"1\" happiness=\"0.8\"/>"})";
+  const auto gap = [](const Played& r) {
+    const std::vector<Json> words = of(r, "word", "p");
+    EXPECT_GE(words.size(), 2u);
+    return words.size() < 2 ? Tick{-1} : words[1]["tick"].get<Tick>() - words[0]["tick"].get<Tick>();
+  };
+  // A smile on the face: at the placement, its second clause the next round.
+  const Tick at_head = gap(run({{100, smile}, {300, two}, {301, "clause"}}, 0, 700));
+  EXPECT_GT(at_head, 0);
+  // (A runner's next round one tick later: nothing is left for it.)
+  for (const auto& lines : {std::vector<std::pair<Tick, std::string>>{{300, two}, {301, "clause"}},
+                            std::vector<std::pair<Tick, std::string>>{{50, kSay}, {120, kInterrupt}, {200, two}, {201, "clause"}}})
+    for (const Tick lag : {Tick{0}, Tick{3}}) {
+      const Played r = run(lines, lag, 700);
+      const Tick placed = lines[lines.size() - 2].first;
+      const std::vector<Json> words = of(r, "word", "p");
+      ASSERT_GE(words.size(), 2u);
+      EXPECT_LE(words[0]["tick"].get<Tick>(), placed - 30 + 1 + 6) << "lag " << lag << ": behind the head";
+      // (±1: espeak-ng's times move by a millisecond between two syntheses in a process)
+      EXPECT_NEAR(gap(r), at_head, 1) << "placed " << placed << ", lag " << lag;
+      const Tick go = words[1]["tick"].get<Tick>();
+      EXPECT_GT(lips_after(r, go, go + 20), 3277) << "placed " << placed << ", lag " << lag << ": the second clause speaks";
+      EXPECT_LE(largest_lip_step(r, placed - 80, 700), kStep) << "placed " << placed << ", lag " << lag;
+    }
+}
+
 // A say with its own emotion on a quiet face: its speech behind the head
 // as a say without one; its display from the placement on (it needs the
 // lookahead: the smile conflicts with the lips), up to a lookahead after

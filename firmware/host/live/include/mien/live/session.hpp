@@ -181,6 +181,7 @@ class Session {
   // session_clauses.cpp: one clause of a say composed, placed and committed.
   std::optional<RequestError> say_clause(const Request& r, const SayClause& clause);
   void place_waiting_clauses();
+  void place_clause(bool with_opener);
   void fit_clause_audio(const script::Script& s, int sample_rate);
   void place_speech(script::Script& out, Tick placed, Tick& base);
   // session_compose.cpp: speech from rest behind the engine's head, where
@@ -326,6 +327,7 @@ class Session {
   struct ClauseAt {
     bool later = false;        // a later clause: placed where the speech queued ends, no events of its own but words and ended
     bool several = false;      // of a say of several clauses: its audio ends with its speech
+    bool with_opener = false;  // a later clause placed with a first one behind the head: in its feed, not held by the lip window
     std::size_t first_word = 0;
     std::size_t words = 0;      // the clause's words (compose)
     std::int64_t say_start_q8 = 0;
