@@ -128,6 +128,7 @@ Tick Session::speech_lead(const script::Script& out, Tick placed, Tick base) con
       options_.engine.priority[0] != Channel::speech)
     return base;
   const Tick first_tick = placed - lookahead + 1;  // after the tick the engine emits next (the fence holds its head at placed)
+  const Tick near_until = *std::max_element(near_lips_until_.begin(), near_lips_until_.end());  // any channel's
   if (resume_cut_at_ != kNotPlaced && out.segments.front().start >= 0) {
     // Right after an interrupt's cut, no speech queued since (the engine's
     // after_cut_fit): the engine takes it at the head a lookahead less one
@@ -145,8 +146,8 @@ Tick Session::speech_lead(const script::Script& out, Tick placed, Tick base) con
     // the tick before the one the engine emits as it takes it (that
     // segment's tick less 2; the engine counts the lips' reach alone:
     // EngineCore's reach_quiet).
-    const bool quiet = *std::max_element(near_lips_until_.begin(), near_lips_until_.end()) <= first_tick + into - 2;
-    if (first_tick + into > resume_cut_at_ + 1 && (options_.engine.resolution == Resolution::graded || quiet))
+    if (first_tick + into > resume_cut_at_ + 1 &&
+        (options_.engine.resolution == Resolution::graded || near_until <= first_tick + into - 2))
       return std::min(first_tick, base);
   }
   Tick onset = 0;  // the longest Dmin+, ticks
@@ -166,7 +167,7 @@ Tick Session::speech_lead(const script::Script& out, Tick placed, Tick base) con
   const Tick movements_quiet = std::min(first_tick - 2 * lookahead, first_tick - lookahead - recovery);
   const std::int64_t first_q8 = static_cast<std::int64_t>(first_tick) * 256 + out.segments.front().start;
   if (blocks_q8_ > static_cast<std::int64_t>(speech_quiet) * 256 || first_q8 < quiet_q8_ ||
-      *std::max_element(near_lips_until_.begin(), near_lips_until_.end()) > movements_quiet)
+      near_until > movements_quiet)
     return base;
   // Its time 0 (the audio's first sample, espeak-ng's lead-in before the
   // first sound) there too: the audio plays a clip from its start tick, and
