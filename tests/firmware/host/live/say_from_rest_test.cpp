@@ -86,12 +86,14 @@ TEST(SayFromRest, NotWithinAnInterruptsLipWindowByThePapersRule) {
 // (a live session's head; a replay's is on time). Session::speech_lead.
 const std::string kPlain = R"({"type":"say","id":"p","text":"Hello there."})";
 
-// The lips at rest from still_from (default placed − 80) up to the first sound.
+// The lips at rest from still_from (default placed − 80) up to the first
+// sound. The run with the head on time into on_time, if asked.
 void expect_behind(const std::vector<std::pair<Tick, std::string>>& lines, Tick placed, Tick end, Tick still_from = -1,
-                   Resolution resolution = Resolution::graded) {
+                   Resolution resolution = Resolution::graded, Played* on_time = nullptr) {
   if (still_from < 0) still_from = placed - 80;
   for (const Tick lag : {Tick{0}, Tick{3}}) {
     const Played r = run(lines, lag, end, resolution);
+    if (lag == 0 && on_time != nullptr) *on_time = r;
     const std::vector<Json> words = of(r, "word", "p");
     ASSERT_FALSE(words.empty());
     const Tick first = words[0]["tick"].get<Tick>();
@@ -151,20 +153,21 @@ TEST(SayFromRest, BehindTheHeadWithinASecondOfAnInterrupt) {
   const std::string happy = R"({"type":"say","id":"p","text":"Hello there.","emotion":{"happiness":0.7}})";
   const std::string release = R"({"type":"interrupt","id":"i","release_emotions":true})";
   const std::pair<std::string, std::string> cuts[] = {{kSay, kInterrupt}, {kSmilingSay, kInterrupt}, {kSmilingSay, release}};
+  const auto largest_smile_step = [](const Played& r) {  // from tick 101 on, Q14
+    int most = 0;
+    for (std::size_t k = 101; k < r.frames.size(); ++k)
+      most = std::max(most, std::abs(r.frames[k].value[index(Param::zygomatic_major_l)] -
+                                     r.frames[k - 1].value[index(Param::zygomatic_major_l)]));
+    return most;
+  };
   for (const auto& [before, stop] : cuts)
     for (const std::string& say : {kPlain, happy})
       for (const Tick placed : {Tick{150}, Tick{170}, Tick{200}, Tick{240}}) {
-        expect_behind({{50, before}, {120, stop}, {placed, say}}, placed, placed + 300, 101);
-        const auto largest_smile_step = [](const Played& r) {
-          int most = 0;
-          for (std::size_t k = 101; k < r.frames.size(); ++k)
-            most = std::max(most, std::abs(r.frames[k].value[index(Param::zygomatic_major_l)] -
-                                           r.frames[k - 1].value[index(Param::zygomatic_major_l)]));
-          return most;
-        };
+        Played resumed;
+        expect_behind({{50, before}, {120, stop}, {placed, say}}, placed, placed + 300, 101, Resolution::graded, &resumed);
         // The smile moves no more a tick than with the cut alone (coming
         // back, or released) or the new say alone (its own emotion's onset).
-        const int most = largest_smile_step(run({{50, before}, {120, stop}, {placed, say}}, 0, placed + 300));
+        const int most = largest_smile_step(resumed);
         const int cut_alone = largest_smile_step(run({{50, before}, {120, stop}}, 0, placed + 300));
         const int say_alone = largest_smile_step(run({{placed, say}}, 0, placed + 300));
         EXPECT_LE(most, std::max(cut_alone, say_alone)) << "placed " << placed << ": the smile's largest step, Q14";
